@@ -1,0 +1,39 @@
+cmake_minimum_required(VERSION 3.25)
+project(vkhair VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(VKHAIR_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
+option(VKHAIR_BUILD_TESTS "Build the unit tests" ON)
+option(VKHAIR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+add_library(vkhair_warnings INTERFACE)
+target_compile_options(vkhair_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                       -Wconversion -Wno-sign-conversion -Wnon-virtual-dtor)
+if(VKHAIR_WERROR)
+  target_compile_options(vkhair_warnings INTERFACE -Werror)
+endif()
+
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(glm REQUIRED)
+# Debian's OpenImageIOConfig.cmake names /usr/include/opencv4, which exists only
+# with libopencv-dev installed; its pkg-config file has no such problem.
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+pkg_check_modules(JSONCPP REQUIRED IMPORTED_TARGET jsoncpp)
+
+add_subdirectory(common)
+add_subdirectory(texelgen)
+
+if(VKHAIR_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

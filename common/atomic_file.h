@@ -1,0 +1,44 @@
+#pragma once
+// Output files appear whole or not at all: data goes to a temporary file in the
+// same directory, which is renamed over the target only once fully written.
+//
+//   AtomicOutput out("bake.fzt");            // picks "bake.fzt.tmp-1234-0.fzt"
+//   writeSomething(out.tempPath());          // any writer that takes a path
+//   VKH_TRY(out.commit());                   // rename; the destructor removes
+//                                            // the temp file if never committed
+#include <cstdint>
+#include <span>
+#include <string>
+
+#include "common/result.h"
+
+namespace vkh {
+
+class AtomicOutput {
+public:
+    explicit AtomicOutput(std::string finalPath);
+    ~AtomicOutput();
+    AtomicOutput(const AtomicOutput&) = delete;
+    AtomicOutput& operator=(const AtomicOutput&) = delete;
+    AtomicOutput(AtomicOutput&& o) noexcept;
+    AtomicOutput& operator=(AtomicOutput&&) = delete;
+
+    // The temporary path keeps the final extension, so format-by-extension
+    // writers (OpenImageIO) pick the right format.
+    const std::string& tempPath() const { return m_temp; }
+    const std::string& finalPath() const { return m_final; }
+    Status commit();
+
+private:
+    std::string m_final;
+    std::string m_temp;
+    bool m_done = false;
+};
+
+// Writes bytes to path atomically.
+Status writeFileAtomic(const std::string& path, std::span<const uint8_t> bytes);
+
+// Reads a whole file; the error names the file and the OS reason.
+Result<std::string> readFileText(const std::string& path);
+
+} // namespace vkh

@@ -1,0 +1,39 @@
+#pragma once
+// Progress lines on stderr for work that may take a while. Nothing is printed
+// for work that finishes within `quietSeconds` (default one second), so quick
+// bakes stay silent; on a terminal the line is redrawn in place.
+//
+//   Progress p("marching cells", strands.size());
+//   for (...) { ...; p.advance(); }   // thread-safe
+//   p.finish();
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <mutex>
+#include <string>
+
+namespace vkh {
+
+class Progress {
+public:
+    Progress(std::string label, uint64_t total, bool enabled = true, double quietSeconds = 1.0);
+    ~Progress();
+    void advance(uint64_t n = 1);
+    void finish();
+
+private:
+    void print(uint64_t done, bool final);
+    std::string m_label;
+    uint64_t m_total;
+    bool m_enabled;
+    double m_quiet;
+    bool m_tty;
+    std::atomic<uint64_t> m_done{0};
+    std::chrono::steady_clock::time_point m_start;
+    std::chrono::steady_clock::time_point m_lastPrint;
+    std::mutex m_mutex;
+    bool m_printed = false;
+    bool m_finished = false;
+};
+
+} // namespace vkh

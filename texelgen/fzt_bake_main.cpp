@@ -1,0 +1,285 @@
+// fzt-bake: bakes 3D fuzzy textures (.fzt) from seed strands. Parses flags into
+// Settings, calls the texelgen library, returns an exit code.
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <zlib.h>
+
+#include "common/atomic_file.h"
+#include "common/json_doc.h"
+#include "texelgen/baker.h"
+#include "texelgen/fzt_file.h"
+#include "texelgen/preview.h"
+
+using namespace vkh;
+using namespace vkh::texelgen;
+
+namespace {
+
+struct Settings {
+    std::string recipePath;
+    std::string preset;
+    std::string output;
+    std::string resolution;
+    std::optional<uint64_t> seed;
+    std::optional<double> poissonDistance;
+    std::string rootMode;
+    std::optional<uint32_t> clusters;
+    std::optional<double> tension;
+    std::optional<double> opacity;
+    std::string filter;
+    std::optional<double> sigma;
+    int threads = 0;
+    std::string strandsPath;
+    std::string dumpStrandsPath;
+    std::string infoPath;
+    bool json = false;
+    std::string previewPath;
+    std::string previewAxis = "y";
+    bool quiet = false;
+};
+
+Result<std::array<uint32_t, 3>> parseResolutionFlag(const std::string& s) {
+    std::array<uint32_t, 3> r{};
+    unsigned a = 0, b = 0, c = 0;
+    char tail = 0;
+    int n = std::sscanf(s.c_str(), "%ux%ux%u%c", &a, &b, &c, &tail);
+    if (n == 1 && s.find('x') == std::string::npos)
+        r = {a, a, a};
+    else if (n == 3)
+        r = {a, b, c};
+    else
+        return makeError("--resolution: expected N or NXxNYxNZ (e.g. 64 or 64x64x128), got '", s,
+                         "'");
+    for (uint32_t v : r)
+        if (v < 1 || v > kMaxResolution)
+            return makeError("--resolution: each size must be in [1, 512], got '", s, "'");
+    return r;
+}
+
+Status applyOverrides(const Settings& s, BakeRecipe& r) {
+    if (!s.resolution.empty()) {
+        auto res = parseResolutionFlag(s.resolution);
+        if (!res)
+            return res.error();
+        r.resolution = *res;
+    }
+    if (s.seed)
+        r.seed = *s.seed;
+    if (s.poissonDistance)
+        r.roots.minDistance = *s.poissonDistance;
+    if (s.rootMode == "darts")
+        r.roots.mode = PoissonMode::kDarts;
+    else if (s.rootMode == "maximal")
+        r.roots.mode = PoissonMode::kMaximal;
+    if (s.clusters)
+        r.clusters = *s.clusters;
+    if (s.tension)
+        for (auto& seed : r.seeds)
+            seed.tension = *s.tension;
+    if (s.opacity)
+        r.opacity = *s.opacity;
+    if (s.filter == "none")
+        r.filter = FilterKind::kNone;
+    else if (s.filter == "gaussian")
+        r.filter = FilterKind::kGaussian;
+    if (s.sigma)
+        r.sigma = *s.sigma;
+    return validateRecipe(r, "fzt-bake");
+}
+
+int printInfo(const Settings& s) {
+    auto t = readFzt(s.infoPath);
+    if (!t) {
+        std::cerr << "fzt-bake: " << t.error().message << "\n";
+        return 1;
+    }
+    TextureStats st = computeStats(*t);
+    FztLayout l = fztLayout(t->nx, t->ny, t->nz, t->provenance.size());
+    Json::Value prov;
+    if (auto doc = JsonDoc::parse(t->provenance, s.infoPath + " (provenance)"))
+        prov = doc->root();
+    if (s.json) {
+        Json::Value j(Json::objectValue);
+        j["file"] = s.infoPath;
+        j["bytes"] = Json::UInt64(l.fileBytes);
+        j["version"] = kFztVersion;
+        Json::Value res(Json::arrayValue);
+        res.append(t->nx), res.append(t->ny), res.append(t->nz);
+        j["resolution"] = res;
+        j["densityFormat"] = "R16_SFLOAT";
+        j["densityOffset"] = Json::UInt64(l.densityOffset);
+        j["tangentFormat"] = "R8G8B8A8_SNORM";
+        j["tangentOffset"] = Json::UInt64(l.tangentOffset);
+        j["checksums"] = "ok";
+        j["cells"] = Json::UInt64(st.cells);
+        j["nonEmptyCells"] = Json::UInt64(st.nonEmptyCells);
+        j["totalDensity"] = st.totalDensity;
+        j["maxDensity"] = st.maxDensity;
+        j["meanDensityNonEmpty"] = st.meanDensityNonEmpty;
+        j["meanCoherence"] = st.meanCoherence;
+        j["provenance"] = prov;
+        std::cout << jsonToPrettyString(j) << "\n";
+        return 0;
+    }
+    std::printf("file         %s (%llu bytes)\n", s.infoPath.c_str(),
+                (unsigned long long)l.fileBytes);
+    std::printf("version      %u\n", kFztVersion);
+    std::printf("resolution   %u x %u x %u\n", t->nx, t->ny, t->nz);
+    std::printf("density      R16_SFLOAT at byte %llu\n", (unsigned long long)l.densityOffset);
+    std::printf("tangent      R8G8B8A8_SNORM at byte %llu\n", (unsigned long long)l.tangentOffset);
+    std::printf("checksums    ok\n");
+    std::printf("cells        %llu, non-empty %llu (%.1f%%)\n", (unsigned long long)st.cells,
+                (unsigned long long)st.nonEmptyCells,
+                st.cells ? 100.0 * double(st.nonEmptyCells) / double(st.cells) : 0.0);
+    std::printf("density      total %.4g, max %.4g, mean over non-empty %.4g\n", st.totalDensity,
+                st.maxDensity, st.meanDensityNonEmpty);
+    std::printf("coherence    mean %.3f over non-empty cells\n", st.meanCoherence);
+    std::printf("provenance   %s\n", t->provenance.c_str());
+    return 0;
+}
+
+int run(const Settings& s) {
+    if (!s.infoPath.empty())
+        return printInfo(s);
+    auto fail = [](const std::string& msg) {
+        std::cerr << "fzt-bake: " << msg << "\n";
+        return 1;
+    };
+    if (s.output.empty() && s.previewPath.empty() && s.dumpStrandsPath.empty())
+        return fail("nothing to do: give -o OUT.fzt, --preview OUT.png or --dump-strands FILE "
+                    "(see --help)");
+    if (!s.recipePath.empty() && !s.preset.empty())
+        return fail("give a recipe file or --preset, not both");
+
+    Result<BakeRecipe> recipe = s.recipePath.empty() ? presetRecipe(s.preset.empty() ? "curly"
+                                                                                     : s.preset)
+                                                     : loadRecipe(s.recipePath);
+    if (!recipe)
+        return fail(recipe.error().message);
+    if (auto st = applyOverrides(s, *recipe); !st)
+        return fail(st.error().message);
+
+    BakeOptions opt;
+    opt.threads = s.threads;
+    opt.progress = !s.quiet;
+    auto t0 = std::chrono::steady_clock::now();
+    BakeResult result;
+    bool bake = !s.output.empty() || !s.previewPath.empty();
+    if (!s.strandsPath.empty()) {
+        auto strands = loadStrands(s.strandsPath, recipe->seeds.front().tension, recipe->opacity);
+        if (!strands)
+            return fail(strands.error().message);
+        auto text = readFileText(s.strandsPath);
+        Json::Value prov(Json::objectValue);
+        prov["generator"] = "fzt-bake";
+        prov["strandsFile"] = std::filesystem::path(s.strandsPath).filename().string();
+        prov["strandsCrc32"] = Json::UInt(
+            crc32(0, reinterpret_cast<const Bytef*>(text->data()), uInt(text->size())));
+        Json::Value res(Json::arrayValue);
+        for (uint32_t n : recipe->resolution)
+            res.append(n);
+        prov["resolution"] = res;
+        prov["filter"] = filterName(recipe->filter);
+        prov["sigma"] = recipe->sigma;
+        result = bakeStrands({recipe->resolution[0], recipe->resolution[1], recipe->resolution[2]},
+                             std::move(*strands), {recipe->filter, recipe->sigma},
+                             jsonToCompactString(prov), opt);
+    } else if (bake) {
+        result = bakeRecipe(*recipe, opt);
+    } else {
+        result.strands = growStrands(*recipe);
+    }
+    double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+    // Everything goes to temporary files first; only when all succeeded are
+    // they moved into place, so a failure leaves no partial output.
+    std::vector<AtomicOutput> outs;
+    if (!s.output.empty()) {
+        outs.emplace_back(s.output);
+        if (auto st = writeFileAtomic(outs.back().tempPath(), serializeFzt(result.texture)); !st)
+            return fail(s.output + ": " + st.error().message);
+    }
+    if (!s.previewPath.empty()) {
+        int axis = s.previewAxis == "x" ? 0 : (s.previewAxis == "z" ? 2 : 1);
+        outs.emplace_back(s.previewPath);
+        if (auto st = writePreview(outs.back().tempPath(), result.texture, axis); !st)
+            return fail(st.error().message);
+    }
+    if (!s.dumpStrandsPath.empty()) {
+        outs.emplace_back(s.dumpStrandsPath);
+        if (auto st = saveStrands(outs.back().tempPath(), result.strands); !st)
+            return fail(st.error().message);
+    }
+    for (auto& o : outs)
+        if (auto st = o.commit(); !st)
+            return fail(st.error().message);
+    if (!s.quiet) {
+        const auto& t = result.texture;
+        std::fprintf(stderr, "fzt-bake: %zu strands", result.strands.size());
+        if (bake)
+            std::fprintf(stderr, ", %ux%ux%u, %zu cell visits, %.3f s", t.nx, t.ny, t.nz,
+                         result.stats.visits, secs);
+        for (auto& o : outs)
+            std::fprintf(stderr, "; wrote %s", o.finalPath().c_str());
+        std::fprintf(stderr, "\n");
+    }
+    return 0;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    Settings s;
+    CLI::App app{"fzt-bake: bake a 3D fuzzy texture (.fzt) from seed hair strands.\n"
+                 "  fzt-bake RECIPE.json -o OUT.fzt\n"
+                 "  fzt-bake --preset curly -o OUT.fzt --preview OUT.png\n"
+                 "  fzt-bake --info OUT.fzt [--json]\n"
+                 "Recipe format: docs/recipe-format.md; file format: docs/fzt-format.md.",
+                 "fzt-bake"};
+    app.add_option("recipe", s.recipePath, "Bake recipe (JSON)")->check(CLI::ExistingFile);
+    app.add_option("-o,--output", s.output, "Write the fuzzy texture here (.fzt)");
+    std::string presets;
+    for (const auto& p : presetNames())
+        presets += (presets.empty() ? "" : ", ") + p;
+    app.add_option("--preset", s.preset, "Use a built-in seed strand: " + presets + " (default curly)")
+        ->check(CLI::IsMember(presetNames()));
+    app.add_option("--resolution", s.resolution, "Cells per axis: N or NXxNYxNZ, each 1..512");
+    app.add_option("--seed", s.seed, "Random seed");
+    app.add_option("--poisson-distance", s.poissonDistance,
+                   "Minimum distance between roots, unit-cube units, in [0.002, 1]")
+        ->check(CLI::Range(0.002, 1.0));
+    app.add_option("--root-mode", s.rootMode, "Root placement: darts (thesis) or maximal")
+        ->check(CLI::IsMember({"darts", "maximal"}));
+    app.add_option("--clusters", s.clusters, "Self-similar clusters (0 = no clustering)")
+        ->check(CLI::Range(0u, 4096u));
+    app.add_option("--tension", s.tension, "Cardinal spline tension for every seed, in [-1, 1]")
+        ->check(CLI::Range(-1.0, 1.0));
+    app.add_option("--opacity", s.opacity, "Opacity each strand adds to a cell, in (0, 1]")
+        ->check(CLI::Range(1e-9, 1.0));
+    app.add_option("--filter", s.filter, "Antialiasing: gaussian (3x3x3) or none")
+        ->check(CLI::IsMember({"none", "gaussian"}));
+    app.add_option("--sigma", s.sigma, "Gaussian sigma in cells, in (0, 4]")
+        ->check(CLI::Range(1e-6, 4.0));
+    app.add_option("--threads", s.threads, "Worker threads (0 = all cores)")
+        ->check(CLI::Range(0, 256));
+    app.add_option("--strands", s.strandsPath, "Bake these strands (JSON) instead of growing any")
+        ->check(CLI::ExistingFile);
+    app.add_option("--dump-strands", s.dumpStrandsPath, "Write the grown strands (JSON)");
+    app.add_option("--info", s.infoPath, "Print a .fzt file's header and statistics, then exit");
+    app.add_flag("--json", s.json, "With --info: print JSON");
+    app.add_option("--preview", s.previewPath,
+                   "Write a PNG: density projected along an axis, and the middle slice");
+    app.add_option("--preview-axis", s.previewAxis, "Projection axis for --preview: x, y or z")
+        ->check(CLI::IsMember({"x", "y", "z"}));
+    app.add_flag("-q,--quiet", s.quiet, "No progress or summary on stderr");
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e);
+    }
+    return run(s);
+}

@@ -1,0 +1,70 @@
+#pragma once
+// A bake recipe: everything that decides a fuzzy texture's bytes. Read from
+// JSON (docs/recipe-format.md), overridden by fzt-bake flags, and written back
+// into each .fzt as its provenance. Defaults are the values below.
+//
+//   auto r = loadRecipe("curly.json");          // or presetRecipe("curly")
+//   if (!r) { report(r.error()); }
+//   Json::Value provenance = recipeToJson(*r);  // canonical, with defaults
+#include <array>
+#include <cstdint>
+#include <glm/vec3.hpp>
+#include <json/value.h>
+#include <string>
+#include <vector>
+
+#include "common/result.h"
+#include "texelgen/poisson_disk.h"
+
+namespace vkh::texelgen {
+
+constexpr uint32_t kMaxResolution = 512;
+
+enum class FilterKind { kNone, kGaussian };
+
+// One seed strand: a named preset or explicit control points. Points are
+// unit-cube positions; only their offsets from the first point matter, since
+// every grown strand is the seed translated to its own root.
+struct SeedStrand {
+    std::string preset = "curly"; // "" when `points` were given
+    double amplitude = 0.1;       // cube units: wave amplitude / helix radius
+    double frequency = 2.5;       // waves or turns over the cube's height
+    int pointsPerPeriod = 8;
+    double tension = 0.5;
+    std::vector<glm::dvec3> points; // resolved control points
+};
+
+struct BakeRecipe {
+    std::array<uint32_t, 3> resolution{64, 64, 64};
+    uint64_t seed = 1;
+    double opacity = 0.25;
+    FilterKind filter = FilterKind::kGaussian;
+    double sigma = 0.7; // in cells
+    PoissonSettings roots;
+    uint32_t clusters = 6;
+    double clusterRadius = 0.3;
+    double strandDensity = 1.0; // fraction of roots in a cluster that grow a strand
+    double clump = 0.7;         // how far tips pull towards the cluster's own seed copy
+    std::vector<SeedStrand> seeds;
+};
+
+// The presets: straight, wavy, curly (helical) and zigzag (Fig. 3.4).
+const std::vector<std::string>& presetNames();
+// Fills seed.points from seed.preset and its parameters.
+Status resolvePreset(SeedStrand& seed);
+// The default recipe with one seed of the given preset (and that preset's tension).
+Result<BakeRecipe> presetRecipe(const std::string& preset);
+
+Result<BakeRecipe> loadRecipe(const std::string& path);
+Result<BakeRecipe> parseRecipe(const std::string& text, const std::string& fileName);
+// Checks every range; the error names `origin` (a file or "command line").
+Status validateRecipe(const BakeRecipe& r, const std::string& origin);
+
+Json::Value recipeToJson(const BakeRecipe& r);
+const char* filterName(FilterKind f);
+const char* poissonModeName(PoissonMode m);
+
+// Checks control points (at least two, all finite); names `where` in errors.
+Status validateControlPoints(const std::vector<glm::dvec3>& pts, const std::string& where);
+
+} // namespace vkh::texelgen
