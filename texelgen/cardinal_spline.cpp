@@ -19,11 +19,13 @@ CardinalSpline::CardinalSpline(std::vector<glm::dvec3> points, double tension)
         glm::dvec3 p2 = m_points[k + 1];
         glm::dvec3 p0 = k > 0 ? m_points[k - 1] : 2.0 * p1 - p2;
         glm::dvec3 p3 = k + 2 < n ? m_points[k + 2] : 2.0 * p2 - p1;
-        // Rows of the cardinal matrix M_C (eq. 3.5) times the four knots.
+        // Rows of the cardinal matrix M_C (eq. 3.5) times the four knots,
+        // regrouped into differences so that equal coordinates (a strand lying
+        // in a wall plane) give exactly zero coefficients instead of rounding noise.
         SplineSegment seg;
-        seg.a = -s * p0 + (2.0 - s) * p1 + (s - 2.0) * p2 + s * p3;
-        seg.b = 2.0 * s * p0 + (s - 3.0) * p1 + (3.0 - 2.0 * s) * p2 - s * p3;
-        seg.c = -s * p0 + s * p2;
+        seg.a = s * (p3 - p0) + (2.0 - s) * (p1 - p2);
+        seg.b = s * ((p0 - p2) + (p0 - p3) + (p1 - p2)) + 3.0 * (p2 - p1);
+        seg.c = s * (p2 - p0);
         seg.d = p1;
         m_segments.push_back(seg);
     }

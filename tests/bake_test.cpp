@@ -1,0 +1,36 @@
+#include <gtest/gtest.h>
+
+#include "texelgen/baker.h"
+#include "texelgen/fzt_file.h"
+
+using namespace vkh;
+using namespace vkh::texelgen;
+
+TEST(Bake, SameRecipeSameBytesAtAnyThreadCount) {
+    BakeRecipe r = *presetRecipe("curly");
+    r.resolution = {32, 32, 48};
+    std::vector<uint8_t> first;
+    for (int threads : {1, 2, 5}) {
+        BakeOptions o;
+        o.threads = threads;
+        auto bytes = serializeFzt(bakeRecipe(r, o).texture);
+        if (first.empty())
+            first = bytes;
+        EXPECT_EQ(bytes, first) << threads << " threads";
+    }
+    r.seed = 2;
+    BakeOptions o;
+    EXPECT_NE(serializeFzt(bakeRecipe(r, o).texture), first);
+}
+
+TEST(Bake, DensityAccountsForEveryVisit) {
+    BakeRecipe r = *presetRecipe("wavy");
+    r.resolution = {40, 40, 40};
+    BakeOptions o;
+    auto res = bakeRecipe(r, o);
+    EXPECT_GT(res.stats.strands, 500u);
+    EXPECT_NEAR(res.stats.depositedDensity, double(res.stats.visits) * r.opacity, 1e-6 * res.stats.depositedDensity);
+    EXPECT_NEAR(res.stats.totalDensityExact, res.stats.depositedDensity, 1e-9 * res.stats.depositedDensity);
+    // Each strand rises through the full height: at least nz visits.
+    EXPECT_GE(res.stats.visits, res.stats.strands * 40);
+}

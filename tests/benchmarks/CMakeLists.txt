@@ -1,0 +1,3 @@
+find_package(benchmark REQUIRED)
+add_executable(texelgen_bench texelgen_bench.cpp)
+target_link_libraries(texelgen_bench PRIVATE vkhair_texelgen benchmark::benchmark vkhair_warnings)

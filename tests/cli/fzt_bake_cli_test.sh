@@ -1,0 +1,83 @@
+#!/usr/bin/env bash
+# End-to-end checks of the fzt-bake command line: outputs, determinism, and
+# that bad input fails cleanly (message, non-zero exit, no output file).
+# Usage: fzt_bake_cli_test.sh FZT_BAKE DATA_DIR
+set -u
+bake=$1
+data=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+passed=0
+failed=0
+ok() { passed=$((passed + 1)); }
+bad() { echo "FAIL: $*"; failed=$((failed + 1)); }
+
+# expect_fail NAME NEEDLE ARGS... : non-zero exit, NEEDLE on stderr, no output left.
+expect_fail() {
+  local name=$1 needle=$2
+  shift 2
+  rm -rf "$tmp/out"; mkdir -p "$tmp/out"
+  if "$bake" "$@" >"$tmp/stdout" 2>"$tmp/stderr"; then
+    bad "$name: exit 0"
+    return
+  fi
+  if ! grep -qF -- "$needle" "$tmp/stderr"; then
+    bad "$name: stderr lacks '$needle': $(cat "$tmp/stderr")"
+    return
+  fi
+  if [ -n "$(ls -A "$tmp/out")" ]; then
+    bad "$name: left files: $(ls -A "$tmp/out")"
+    return
+  fi
+  ok
+}
+
+# Help on every mode.
+if "$bake" --help | grep -q -- "--poisson-distance"; then ok; else bad "--help"; fi
+
+# A bake with preview and strands, then --info both ways.
+if "$bake" "$data/good_small.json" -o "$tmp/a.fzt" --preview "$tmp/a.png" \
+    --dump-strands "$tmp/a.json" -q && [ -s "$tmp/a.fzt" ] && [ -s "$tmp/a.png" ] && [ -s "$tmp/a.json" ]; then
+  ok
+else
+  bad "good bake"
+fi
+if "$bake" --info "$tmp/a.fzt" | grep -q "24 x 24 x 32"; then ok; else bad "--info"; fi
+if "$bake" --info "$tmp/a.fzt" --json | grep -q '"nonEmptyCells"'; then ok; else bad "--info --json"; fi
+if file "$tmp/a.png" 2>/dev/null | grep -q PNG || head -c 4 "$tmp/a.png" | grep -q PNG; then ok; else bad "preview is not PNG"; fi
+
+# Determinism across thread counts, and --strands reproduces the grown bake.
+"$bake" "$data/good_small.json" -o "$tmp/t1.fzt" --threads 1 -q
+"$bake" "$data/good_small.json" -o "$tmp/t2.fzt" --threads 2 -q
+if cmp -s "$tmp/t1.fzt" "$tmp/t2.fzt" && cmp -s "$tmp/t1.fzt" "$tmp/a.fzt"; then ok; else bad "thread determinism"; fi
+"$bake" --strands "$tmp/a.json" --resolution 24x24x32 -o "$tmp/s.fzt" -q
+if "$bake" --info "$tmp/s.fzt" --json | grep -q '"strandsFile"'; then ok; else bad "--strands bake"; fi
+# Same density as the grown bake (provenance differs, so compare statistics).
+a_total=$("$bake" --info "$tmp/a.fzt" --json | grep totalDensity)
+s_total=$("$bake" --info "$tmp/s.fzt" --json | grep totalDensity)
+if [ "$a_total" = "$s_total" ]; then ok; else bad "--strands density $a_total vs $s_total"; fi
+
+# Overwriting an existing output is atomic: a failed bake keeps the old file.
+cp "$tmp/a.fzt" "$tmp/keep.fzt"
+"$bake" "$data/bad_tension.json" -o "$tmp/keep.fzt" -q 2>/dev/null
+if cmp -s "$tmp/a.fzt" "$tmp/keep.fzt"; then ok; else bad "failed bake touched existing output"; fi
+
+# Bad input.
+expect_fail syntax "bad_syntax.json:4:" "$data/bad_syntax.json" -o "$tmp/out/x.fzt"
+expect_fail tension "field 'seeds[0].tension'" "$data/bad_tension.json" -o "$tmp/out/x.fzt"
+expect_fail one-point "at least two control points" --strands "$data/one_point_strand.json" -o "$tmp/out/x.fzt"
+expect_fail res0 "--resolution" --preset curly --resolution 0 -o "$tmp/out/x.fzt"
+expect_fail res513 "--resolution" --preset curly --resolution 64x64x513 -o "$tmp/out/x.fzt"
+expect_fail dist0 "--poisson-distance" --preset curly --poisson-distance 0 -o "$tmp/out/x.fzt"
+expect_fail distneg "--poisson-distance" --preset curly --poisson-distance -1 -o "$tmp/out/x.fzt"
+expect_fail tension-flag "--tension" --preset curly --tension 1.5 -o "$tmp/out/x.fzt"
+expect_fail missing-recipe "missing.json" "$tmp/missing.json" -o "$tmp/out/x.fzt"
+expect_fail nothing "nothing to do" --preset curly
+printf 'not a fzt file at all, just text padding to be long enough for a header....' >"$tmp/junk.fzt"
+expect_fail info-junk "bad magic" --info "$tmp/junk.fzt"
+head -c 1000 "$tmp/a.fzt" >"$tmp/trunc.fzt"
+expect_fail info-trunc "truncated" --info "$tmp/trunc.fzt"
+expect_fail info-missing "no such file" --info "$tmp/nope.fzt"
+
+echo "fzt_bake_cli: $passed passed, $failed failed"
+[ "$failed" -eq 0 ]
