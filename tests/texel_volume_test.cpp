@@ -30,7 +30,8 @@ TEST(TexelVolume, GaussianPreservesTotalDensityBordersIncluded) {
         for (double sigma : {0.4, 0.7, 1.5}) {
             VolumeStats st;
             auto tex = buildTexture(dims, visits, {k, sigma}, 2, &st);
-            EXPECT_NEAR(st.totalDensityExact, st.depositedDensity, 1e-9 * st.depositedDensity);
+            // Float accumulation: a lost border weight would be off by percents.
+            EXPECT_NEAR(st.totalDensityExact, st.depositedDensity, 1e-5 * st.depositedDensity);
             // The half floats written keep it to their precision.
             EXPECT_NEAR(computeStats(tex).totalDensity, st.depositedDensity,
                         1e-3 * st.depositedDensity);

@@ -72,7 +72,7 @@ BakeResult bakeStrands(GridDims dims, std::vector<Strand> strands, FilterSetting
     r.stats.volumeSeconds = since(t1);
     // Peak: visits twice (per strand and bucketed), the output, slice buffers.
     r.stats.workingBytes = 2 * r.stats.visits * sizeof(CellVisit) + dims.cells() * 6 +
-                           size_t(threads) * dims.nx * dims.ny * 7 * sizeof(double);
+                           size_t(threads) * dims.nx * dims.ny * 8 * sizeof(float);
     return r;
 }
 

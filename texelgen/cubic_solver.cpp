@@ -68,8 +68,9 @@ double polishBracketed(const Cubic& c, double a, double b, double fa) {
         // Newton only while it stays strictly inside the bracket.
         if (!(nx > a && nx < b))
             nx = 0.5 * (a + b);
-        if (nx == x || b - a <= 2.0 * kEps * std::max(std::fabs(a), std::fabs(b)) ||
-            std::nextafter(a, b) == b) {
+        double mid = a + 0.5 * (b - a); // equals an end once a and b are adjacent doubles
+        if (nx == x || b - a <= 2.0 * kEps * std::max(std::fabs(a), std::fabs(b)) || mid == a ||
+            mid == b) {
             return nx;
         }
         x = nx;

@@ -14,30 +14,42 @@ bool principalDirection(const double t[6], double dir[3], double& coherence) {
     double trace = xx + yy + zz;
     if (!(trace > 0.0))
         return false;
-    // Start from the column with the largest diagonal: never orthogonal to the
-    // principal axis of a positive semi-definite tensor.
-    double v[3];
-    if (xx >= yy && xx >= zz) {
-        v[0] = xx, v[1] = xy, v[2] = xz;
-    } else if (yy >= zz) {
-        v[0] = xy, v[1] = yy, v[2] = yz;
-    } else {
-        v[0] = xz, v[1] = yz, v[2] = zz;
+    // Power iteration by repeated squaring: A = T/trace squared three times is
+    // A^8, whose columns point along the principal axis up to (λ2/λ1)^8; two
+    // more products give the equivalent of 24 plain iterations for the cost of
+    // a handful. Renormalising by the trace keeps the numbers in range.
+    const double inv = 1.0 / trace;
+    double m[6] = {xx * inv, yy * inv, zz * inv, xy * inv, xz * inv, yz * inv};
+    for (int sq = 0; sq < 3; ++sq) {
+        const double a = m[0], b = m[1], c = m[2], d = m[3], e = m[4], f = m[5];
+        double n[6] = {a * a + d * d + e * e, d * d + b * b + f * f, e * e + f * f + c * c,
+                       a * d + d * b + e * f, a * e + d * f + e * c, d * e + b * f + f * c};
+        double tr = n[0] + n[1] + n[2];
+        if (!(tr > 0.0))
+            break;
+        const double r = 1.0 / tr;
+        for (int i = 0; i < 6; ++i)
+            m[i] = n[i] * r;
     }
-    double lambda = 0.0;
-    for (int it = 0; it < 32; ++it) {
-        double w0 = xx * v[0] + xy * v[1] + xz * v[2];
-        double w1 = xy * v[0] + yy * v[1] + yz * v[2];
-        double w2 = xz * v[0] + yz * v[1] + zz * v[2];
+    // Start from the column with the largest diagonal: never orthogonal to the
+    // principal axis of a positive semi-definite matrix.
+    double v[3];
+    if (m[0] >= m[1] && m[0] >= m[2]) {
+        v[0] = m[0], v[1] = m[3], v[2] = m[4];
+    } else if (m[1] >= m[2]) {
+        v[0] = m[3], v[1] = m[1], v[2] = m[5];
+    } else {
+        v[0] = m[4], v[1] = m[5], v[2] = m[2];
+    }
+    for (int it = 0; it < 2; ++it) {
+        double w0 = m[0] * v[0] + m[3] * v[1] + m[4] * v[2];
+        double w1 = m[3] * v[0] + m[1] * v[1] + m[5] * v[2];
+        double w2 = m[4] * v[0] + m[5] * v[1] + m[2] * v[2];
         double len = std::sqrt(w0 * w0 + w1 * w1 + w2 * w2);
         if (!(len > 0.0))
             break;
-        w0 /= len, w1 /= len, w2 /= len;
-        double change = std::fabs(w0 - v[0]) + std::fabs(w1 - v[1]) + std::fabs(w2 - v[2]);
-        v[0] = w0, v[1] = w1, v[2] = w2;
-        lambda = len;
-        if (change < 1e-9)
-            break;
+        const double r = 1.0 / len;
+        v[0] = w0 * r, v[1] = w1 * r, v[2] = w2 * r;
     }
     double len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
     if (!(len > 0.0))
@@ -45,7 +57,7 @@ bool principalDirection(const double t[6], double dir[3], double& coherence) {
     for (double& c : v)
         c /= len;
     // Rayleigh quotient for the eigenvalue, robust even if not fully converged.
-    lambda = v[0] * (xx * v[0] + xy * v[1] + xz * v[2]) + v[1] * (xy * v[0] + yy * v[1] + yz * v[2]) +
+    double lambda = v[0] * (xx * v[0] + xy * v[1] + xz * v[2]) + v[1] * (xy * v[0] + yy * v[1] + yz * v[2]) +
              v[2] * (xz * v[0] + yz * v[1] + zz * v[2]);
     // Canonical sign: z >= 0, ties broken on y then x.
     constexpr double kTie = 1e-9;
@@ -95,6 +107,7 @@ FuzzyTexture buildTexture(GridDims dims, const std::vector<std::vector<CellVisit
         double e = std::exp(-1.0 / (2.0 * filter.sigma * filter.sigma));
         g[0] = e, g[2] = e;
     }
+    const float gf[3] = {float(g[0]), float(g[1]), float(g[2])};
     auto norm1d = [&](uint32_t i, uint32_t n) {
         double s = g[1];
         if (i > 0)
@@ -107,7 +120,9 @@ FuzzyTexture buildTexture(GridDims dims, const std::vector<std::vector<CellVisit
     std::vector<double> exactTotals(dims.nz, 0.0);
     std::atomic<uint32_t> nextSlice{0};
     auto worker = [&] {
-        std::vector<double> acc(size_t(sliceCells) * 7);
+        // Eight floats a cell (density, six tensor terms, padding) so the
+        // inner update is two SSE or one AVX operation.
+        std::vector<float> acc(size_t(sliceCells) * 8);
         for (;;) {
             uint32_t z = nextSlice.fetch_add(1);
             if (z >= dims.nz)
@@ -124,9 +139,11 @@ FuzzyTexture buildTexture(GridDims dims, const std::vector<std::vector<CellVisit
                     const CellVisit& v = sorted[i];
                     uint32_t inSlice = v.cell % sliceCells;
                     uint32_t x = inSlice % dims.nx, y = inSlice / dims.nx;
-                    double wxy = wz * norm1d(x, dims.nx) * norm1d(y, dims.ny) * v.opacity;
-                    const double tx = v.tangent[0], ty = v.tangent[1], tz = v.tangent[2];
-                    const double tt[6] = {tx * tx, ty * ty, tz * tz, tx * ty, tx * tz, ty * tz};
+                    const float wxy =
+                        float(wz * norm1d(x, dims.nx) * norm1d(y, dims.ny) * v.opacity);
+                    const float tx = v.tangent[0], ty = v.tangent[1], tz = v.tangent[2];
+                    const float tt[8] = {1.0f,    tx * tx, ty * ty, tz * tz,
+                                         tx * ty, tx * tz, ty * tz, 0.0f};
                     for (int dy = dzLo; dy <= dzHi; ++dy) {
                         int yy = int(y) + dy;
                         if (yy < 0 || yy >= int(dims.ny))
@@ -135,20 +152,20 @@ FuzzyTexture buildTexture(GridDims dims, const std::vector<std::vector<CellVisit
                             int xx = int(x) + dx;
                             if (xx < 0 || xx >= int(dims.nx))
                                 continue;
-                            double w = wxy * g[dy + 1] * g[dx + 1];
-                            double* a = &acc[(size_t(yy) * dims.nx + size_t(xx)) * 7];
-                            a[0] += w;
-                            for (int c = 0; c < 6; ++c)
-                                a[1 + c] += w * tt[c];
+                            const float w = wxy * gf[dy + 1] * gf[dx + 1];
+                            float* a = &acc[(size_t(yy) * dims.nx + size_t(xx)) * 8];
+                            for (int c = 0; c < 8; ++c)
+                                a[c] += w * tt[c];
                         }
                     }
                 }
             }
             double total = 0.0;
             for (uint32_t i = 0; i < sliceCells; ++i) {
-                const double* a = &acc[size_t(i) * 7];
-                if (!(a[0] > 0.0))
+                const float* af = &acc[size_t(i) * 8];
+                if (!(af[0] > 0.0f))
                     continue;
+                const double a[7] = {af[0], af[1], af[2], af[3], af[4], af[5], af[6]};
                 total += a[0];
                 size_t out = size_t(z) * sliceCells + i;
                 tex.density[out] = floatToHalf(float(a[0]));

@@ -21,6 +21,9 @@ void report(benchmark::State& state, const BakeResult& r) {
         benchmark::Counter(double(r.stats.strands), benchmark::Counter::kIsIterationInvariantRate);
     state.counters["cells/s"] =
         benchmark::Counter(double(r.stats.visits), benchmark::Counter::kIsIterationInvariantRate);
+    state.counters["grow_ms"] = r.stats.growSeconds * 1e3;
+    state.counters["march_ms"] = r.stats.marchSeconds * 1e3;
+    state.counters["volume_ms"] = r.stats.volumeSeconds * 1e3;
     state.counters["work_MiB"] = double(r.stats.workingBytes) / (1 << 20);
     rusage u{};
     getrusage(RUSAGE_SELF, &u);
