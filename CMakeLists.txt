@@ -15,7 +15,9 @@ option(VKHAIR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 
 add_library(vkhair_warnings INTERFACE)
 target_compile_options(vkhair_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
-                       -Wconversion -Wno-sign-conversion -Wnon-virtual-dtor)
+                       -Wconversion -Wno-sign-conversion -Wnon-virtual-dtor
+                       # Vulkan structs are set up as VkFoo x{VK_STRUCTURE_TYPE_FOO}: the rest is zero.
+                       -Wno-missing-field-initializers)
 if(VKHAIR_WERROR)
   target_compile_options(vkhair_warnings INTERFACE -Werror)
 endif()
@@ -32,6 +34,8 @@ pkg_check_modules(JSONCPP REQUIRED IMPORTED_TARGET jsoncpp)
 
 add_subdirectory(common)
 add_subdirectory(texelgen)
+add_subdirectory(shaders)
+add_subdirectory(engine)
 
 if(VKHAIR_BUILD_TESTS)
   enable_testing()

@@ -1,0 +1,273 @@
+#include "engine/device.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include "engine/vk_check.h"
+
+namespace vkh {
+
+namespace {
+constexpr const char* kValidationLayer = "VK_LAYER_KHRONOS_validation";
+
+bool hasLayer(const char* name) {
+    uint32_t n = 0;
+    vkEnumerateInstanceLayerProperties(&n, nullptr);
+    std::vector<VkLayerProperties> layers(n);
+    vkEnumerateInstanceLayerProperties(&n, layers.data());
+    for (const auto& l : layers)
+        if (std::strcmp(l.layerName, name) == 0)
+            return true;
+    return false;
+}
+
+Result<VkInstance> makeInstance(bool validation) {
+    VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
+    app.pApplicationName = "vkhair";
+    app.apiVersion = VK_API_VERSION_1_3;
+    std::vector<const char*> layers, exts;
+    if (validation) {
+        if (!hasLayer(kValidationLayer))
+            return makeError("the Vulkan validation layer (", kValidationLayer,
+                             ") is not installed: apt-get install vulkan-validationlayers");
+        layers.push_back(kValidationLayer);
+        exts.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+    }
+    VkInstanceCreateInfo ci{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
+    ci.pApplicationInfo = &app;
+    ci.enabledLayerCount = uint32_t(layers.size());
+    ci.ppEnabledLayerNames = layers.data();
+    ci.enabledExtensionCount = uint32_t(exts.size());
+    ci.ppEnabledExtensionNames = exts.data();
+    VkInstance inst = VK_NULL_HANDLE;
+    VkResult r = vkCreateInstance(&ci, nullptr, &inst);
+    if (r != VK_SUCCESS)
+        return makeError("cannot create a Vulkan 1.3 instance (", vkResultName(r),
+                         "): is a Vulkan driver installed? (apt-get install mesa-vulkan-drivers)");
+    return inst;
+}
+
+std::vector<VkPhysicalDevice> physicalDevices(VkInstance inst) {
+    uint32_t n = 0;
+    vkEnumeratePhysicalDevices(inst, &n, nullptr);
+    std::vector<VkPhysicalDevice> devs(n);
+    vkEnumeratePhysicalDevices(inst, &n, devs.data());
+    return devs;
+}
+} // namespace
+
+VKAPI_ATTR VkBool32 VKAPI_CALL Device::onMessage(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
+                                                 VkDebugUtilsMessageTypeFlagsEXT,
+                                                 const VkDebugUtilsMessengerCallbackDataEXT* data,
+                                                 void* user) {
+    auto* self = static_cast<Device*>(user);
+    self->m_messages.fetch_add(1);
+    std::fprintf(stderr, "vulkan validation %s: %s\n",
+                 severity >= VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT ? "error" : "warning",
+                 data->pMessage ? data->pMessage : "");
+    return VK_FALSE;
+}
+
+Result<std::vector<DeviceInfo>> Device::list() {
+    auto inst = makeInstance(false);
+    if (!inst)
+        return inst.error();
+    std::vector<DeviceInfo> out;
+    uint32_t i = 0;
+    for (VkPhysicalDevice pd : physicalDevices(*inst)) {
+        VkPhysicalDeviceProperties p;
+        vkGetPhysicalDeviceProperties(pd, &p);
+        out.push_back({p.deviceName, i++, p.deviceType});
+    }
+    vkDestroyInstance(*inst, nullptr);
+    return out;
+}
+
+Result<std::unique_ptr<Device>> Device::create(const DeviceOptions& options) {
+    std::unique_ptr<Device> d(new Device());
+    auto inst = makeInstance(options.validation);
+    if (!inst)
+        return inst.error();
+    d->m_instance = *inst;
+    d->m_validation = options.validation;
+    if (options.validation) {
+        VkDebugUtilsMessengerCreateInfoEXT mi{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
+        mi.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT |
+                             VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
+        mi.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT |
+                         VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
+                         VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT;
+        mi.pfnUserCallback = &Device::onMessage;
+        mi.pUserData = d.get();
+        auto create = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
+            vkGetInstanceProcAddr(d->m_instance, "vkCreateDebugUtilsMessengerEXT"));
+        VK_CHECK(create(d->m_instance, &mi, nullptr, &d->m_messenger));
+    }
+
+    auto devs = physicalDevices(d->m_instance);
+    if (devs.empty())
+        return makeError("no Vulkan device found (apt-get install mesa-vulkan-drivers gives the "
+                         "lavapipe CPU driver)");
+    std::string select = options.select;
+    if (select.empty())
+        if (const char* env = std::getenv("VKHAIR_DEVICE"))
+            select = env;
+    int chosen = -1;
+    std::string names;
+    for (size_t i = 0; i < devs.size(); ++i) {
+        VkPhysicalDeviceProperties p;
+        vkGetPhysicalDeviceProperties(devs[i], &p);
+        names += (names.empty() ? "" : ", ") + std::to_string(i) + ": " + p.deviceName;
+        if (!select.empty()) {
+            bool isIndex = std::all_of(select.begin(), select.end(), ::isdigit);
+            if ((isIndex && std::to_string(i) == select) ||
+                (!isIndex && std::strstr(p.deviceName, select.c_str())))
+                if (chosen < 0)
+                    chosen = int(i);
+        } else if (chosen < 0 && p.deviceType == VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU) {
+            chosen = int(i);
+        }
+    }
+    if (chosen < 0 && !select.empty())
+        return makeError("no Vulkan device matches '", select, "' (devices: ", names, ")");
+    if (chosen < 0)
+        chosen = 0;
+    d->m_physical = devs[size_t(chosen)];
+    vkGetPhysicalDeviceProperties(d->m_physical, &d->m_props);
+    vkGetPhysicalDeviceMemoryProperties(d->m_physical, &d->m_memProps);
+    d->m_name = d->m_props.deviceName;
+    if (d->m_props.apiVersion < VK_API_VERSION_1_3)
+        return makeError(d->m_name, " supports Vulkan ", VK_API_VERSION_MAJOR(d->m_props.apiVersion),
+                         ".", VK_API_VERSION_MINOR(d->m_props.apiVersion), "; vkhair needs 1.3");
+
+    // Features we rely on.
+    VkPhysicalDeviceVulkan13Features f13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
+    VkPhysicalDeviceVulkan12Features f12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
+    f12.pNext = &f13;
+    VkPhysicalDeviceFeatures2 f2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
+    f2.pNext = &f12;
+    vkGetPhysicalDeviceFeatures2(d->m_physical, &f2);
+    if (!f2.features.fragmentStoresAndAtomics)
+        return makeError(d->m_name, " lacks fragmentStoresAndAtomics, needed for per-pixel lists");
+    if (!f13.dynamicRendering || !f13.synchronization2 || !f13.maintenance4)
+        return makeError(d->m_name, " lacks dynamicRendering, synchronization2 or maintenance4");
+
+    VkPhysicalDeviceVulkan11Properties p11{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_1_PROPERTIES};
+    VkPhysicalDeviceVulkan12Properties p12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_PROPERTIES};
+    p11.pNext = &p12;
+    VkPhysicalDeviceProperties2 p2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
+    p2.pNext = &p11;
+    vkGetPhysicalDeviceProperties2(d->m_physical, &p2);
+    d->m_subgroupFragment = (p11.subgroupSupportedStages & VK_SHADER_STAGE_FRAGMENT_BIT) &&
+                            (p11.subgroupSupportedOperations & VK_SUBGROUP_FEATURE_BALLOT_BIT) &&
+                            (p11.subgroupSupportedOperations & VK_SUBGROUP_FEATURE_ARITHMETIC_BIT);
+    d->m_lavapipe = p12.driverID == VK_DRIVER_ID_MESA_LLVMPIPE;
+
+    uint32_t nq = 0;
+    vkGetPhysicalDeviceQueueFamilyProperties(d->m_physical, &nq, nullptr);
+    std::vector<VkQueueFamilyProperties> qs(nq);
+    vkGetPhysicalDeviceQueueFamilyProperties(d->m_physical, &nq, qs.data());
+    int family = -1;
+    for (uint32_t i = 0; i < nq; ++i)
+        if ((qs[i].queueFlags & VK_QUEUE_GRAPHICS_BIT) && (qs[i].queueFlags & VK_QUEUE_COMPUTE_BIT)) {
+            family = int(i);
+            break;
+        }
+    if (family < 0)
+        return makeError(d->m_name, " has no queue that does both graphics and compute");
+    d->m_queueFamily = uint32_t(family);
+    if (qs[size_t(family)].timestampValidBits > 0)
+        d->m_timestampNs = d->m_props.limits.timestampPeriod;
+
+    float prio = 1.0f;
+    VkDeviceQueueCreateInfo qci{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
+    qci.queueFamilyIndex = d->m_queueFamily;
+    qci.queueCount = 1;
+    qci.pQueuePriorities = &prio;
+    VkPhysicalDeviceVulkan13Features e13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
+    e13.dynamicRendering = VK_TRUE;
+    e13.synchronization2 = VK_TRUE;
+    e13.maintenance4 = VK_TRUE; // glslc's vulkan1.3 target emits LocalSizeId
+    VkPhysicalDeviceFeatures2 e2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
+    e2.pNext = &e13;
+    e2.features.fragmentStoresAndAtomics = VK_TRUE;
+    VkDeviceCreateInfo dci{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
+    dci.pNext = &e2;
+    dci.queueCreateInfoCount = 1;
+    dci.pQueueCreateInfos = &qci;
+    VkResult r = vkCreateDevice(d->m_physical, &dci, nullptr, &d->m_device);
+    if (r != VK_SUCCESS)
+        return makeError("cannot create a device on ", d->m_name, ": ", vkResultName(r));
+    vkGetDeviceQueue(d->m_device, d->m_queueFamily, 0, &d->m_queue);
+
+    VkCommandPoolCreateInfo pci{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+    pci.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+    pci.queueFamilyIndex = d->m_queueFamily;
+    VK_CHECK(vkCreateCommandPool(d->m_device, &pci, nullptr, &d->m_pool));
+    VkFenceCreateInfo fci{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+    VK_CHECK(vkCreateFence(d->m_device, &fci, nullptr, &d->m_fence));
+    return d;
+}
+
+Device::~Device() {
+    if (m_device) {
+        vkDeviceWaitIdle(m_device);
+        vkDestroyFence(m_device, m_fence, nullptr);
+        vkDestroyCommandPool(m_device, m_pool, nullptr);
+        vkDestroyDevice(m_device, nullptr);
+    }
+    if (m_messenger) {
+        auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
+            vkGetInstanceProcAddr(m_instance, "vkDestroyDebugUtilsMessengerEXT"));
+        destroy(m_instance, m_messenger, nullptr);
+    }
+    if (m_instance)
+        vkDestroyInstance(m_instance, nullptr);
+}
+
+uint32_t Device::memoryType(uint32_t typeBits, VkMemoryPropertyFlags want) const {
+    for (uint32_t i = 0; i < m_memProps.memoryTypeCount; ++i)
+        if ((typeBits & (1u << i)) && (m_memProps.memoryTypes[i].propertyFlags & want) == want)
+            return i;
+    std::fprintf(stderr, "vkhair: no memory type with flags 0x%x among 0x%x\n", want, typeBits);
+    std::abort();
+}
+
+UniqueMemory Device::allocate(VkMemoryRequirements req, VkMemoryPropertyFlags want) const {
+    VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+    ai.allocationSize = req.size;
+    ai.memoryTypeIndex = memoryType(req.memoryTypeBits, want);
+    VkDeviceMemory mem = VK_NULL_HANDLE;
+    VK_CHECK(vkAllocateMemory(m_device, &ai, nullptr, &mem));
+    return UniqueMemory(m_device, mem);
+}
+
+VkCommandBuffer Device::beginCommands() {
+    VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+    ai.commandPool = m_pool;
+    ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+    ai.commandBufferCount = 1;
+    VkCommandBuffer cmd = VK_NULL_HANDLE;
+    VK_CHECK(vkAllocateCommandBuffers(m_device, &ai, &cmd));
+    VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+    bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    VK_CHECK(vkBeginCommandBuffer(cmd, &bi));
+    return cmd;
+}
+
+void Device::submitAndWait(VkCommandBuffer cmd) {
+    VK_CHECK(vkEndCommandBuffer(cmd));
+    VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+    si.commandBufferCount = 1;
+    si.pCommandBuffers = &cmd;
+    VK_CHECK(vkQueueSubmit(m_queue, 1, &si, m_fence));
+    VK_CHECK(vkWaitForFences(m_device, 1, &m_fence, VK_TRUE, UINT64_MAX));
+    VK_CHECK(vkResetFences(m_device, 1, &m_fence));
+    vkFreeCommandBuffers(m_device, m_pool, 1, &cmd);
+}
+
+void Device::waitIdle() const { VK_CHECK(vkDeviceWaitIdle(m_device)); }
+
+} // namespace vkh

@@ -1,0 +1,95 @@
+#pragma once
+// The one Vulkan context of vkhair: instance, optional validation with a
+// message counter, device selection, one graphics+compute queue, command
+// submission, memory allocation and timestamp support. Serves the headless
+// renderer, the tests and (later) the viewer; the window system is optional
+// and not needed here.
+//
+//   DeviceOptions o; o.validation = true;           // tests always do this
+//   auto dev = Device::create(o);                   // Result<std::unique_ptr<Device>>
+//   if (!dev) { print((*dev).error()); }
+//   VkCommandBuffer cmd = (*dev)->beginCommands();
+//   ...; (*dev)->submitAndWait(cmd);
+//   EXPECT_EQ((*dev)->validationMessages(), 0u);
+#include <atomic>
+#include <memory>
+#include <string>
+#include <vector>
+#include <vulkan/vulkan.h>
+
+#include "common/result.h"
+#include "engine/vk_handles.h"
+
+namespace vkh {
+
+struct DeviceOptions {
+    bool validation = false;
+    // Which device: an index ("1") or part of its name ("llvmpipe"); empty
+    // takes VKHAIR_DEVICE from the environment, then the first discrete GPU,
+    // then the first device.
+    std::string select;
+};
+
+struct DeviceInfo {
+    std::string name;
+    uint32_t index = 0;
+    VkPhysicalDeviceType type = VK_PHYSICAL_DEVICE_TYPE_OTHER;
+};
+
+class Device {
+public:
+    static Result<std::unique_ptr<Device>> create(const DeviceOptions& options);
+    static Result<std::vector<DeviceInfo>> list();
+    ~Device();
+    Device(const Device&) = delete;
+    Device& operator=(const Device&) = delete;
+
+    VkInstance instance() const { return m_instance; }
+    VkPhysicalDevice physical() const { return m_physical; }
+    VkDevice device() const { return m_device; }
+    VkQueue queue() const { return m_queue; }
+    uint32_t queueFamily() const { return m_queueFamily; }
+    const VkPhysicalDeviceProperties& properties() const { return m_props; }
+    const std::string& name() const { return m_name; }
+    bool subgroupFragmentBallot() const { return m_subgroupFragment; }
+    bool isLavapipe() const { return m_lavapipe; }
+    // Nanoseconds per timestamp tick; 0 if the queue has no timestamps.
+    double timestampPeriodNs() const { return m_timestampNs; }
+
+    // Validation messages (warnings and errors) seen so far; each is also
+    // printed to stderr.
+    uint32_t validationMessages() const { return m_messages.load(); }
+    bool validationEnabled() const { return m_validation; }
+
+    uint32_t memoryType(uint32_t typeBits, VkMemoryPropertyFlags want) const;
+    UniqueMemory allocate(VkMemoryRequirements req, VkMemoryPropertyFlags want) const;
+
+    VkCommandBuffer beginCommands();
+    void submitAndWait(VkCommandBuffer cmd);
+    void waitIdle() const;
+
+private:
+    Device() = default;
+    static VKAPI_ATTR VkBool32 VKAPI_CALL onMessage(VkDebugUtilsMessageSeverityFlagBitsEXT,
+                                                    VkDebugUtilsMessageTypeFlagsEXT,
+                                                    const VkDebugUtilsMessengerCallbackDataEXT*,
+                                                    void*);
+    VkInstance m_instance = VK_NULL_HANDLE;
+    VkDebugUtilsMessengerEXT m_messenger = VK_NULL_HANDLE;
+    VkPhysicalDevice m_physical = VK_NULL_HANDLE;
+    VkDevice m_device = VK_NULL_HANDLE;
+    VkQueue m_queue = VK_NULL_HANDLE;
+    uint32_t m_queueFamily = 0;
+    VkPhysicalDeviceProperties m_props{};
+    VkPhysicalDeviceMemoryProperties m_memProps{};
+    std::string m_name;
+    bool m_subgroupFragment = false;
+    bool m_lavapipe = false;
+    bool m_validation = false;
+    double m_timestampNs = 0.0;
+    std::atomic<uint32_t> m_messages{0};
+    VkCommandPool m_pool = VK_NULL_HANDLE;
+    VkFence m_fence = VK_NULL_HANDLE;
+};
+
+} // namespace vkh

@@ -1,0 +1,68 @@
+#pragma once
+// Buffers and images with their memory, move-only. Host-visible buffers stay
+// mapped for their lifetime.
+//
+//   Buffer ubo = Buffer::create(dev, 256, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, kHostVisible);
+//   std::memcpy(ubo.mapped(), &u, sizeof u);
+//   Image vol = Image::create3D(dev, {64, 64, 64}, VK_FORMAT_R16_SFLOAT, usage);
+//   uploadImage(dev, vol, bytes.data(), bytes.size());   // staging copy, waits
+#include <cstddef>
+#include <vulkan/vulkan.h>
+
+#include "engine/device.h"
+#include "engine/vk_handles.h"
+
+namespace vkh {
+
+constexpr VkMemoryPropertyFlags kHostVisible =
+    VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
+constexpr VkMemoryPropertyFlags kDeviceLocal = VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT;
+
+class Buffer {
+public:
+    Buffer() = default;
+    static Buffer create(const Device& dev, VkDeviceSize size, VkBufferUsageFlags usage,
+                         VkMemoryPropertyFlags memory);
+    VkBuffer get() const { return m_buffer.get(); }
+    VkDeviceSize size() const { return m_size; }
+    void* mapped() const { return m_mapped; }
+
+private:
+    UniqueBuffer m_buffer;
+    UniqueMemory m_memory;
+    VkDeviceSize m_size = 0;
+    void* m_mapped = nullptr;
+};
+
+class Image {
+public:
+    Image() = default;
+    static Image create(const Device& dev, VkImageType type, VkExtent3D extent, VkFormat format,
+                        VkImageUsageFlags usage, VkImageAspectFlags aspect = VK_IMAGE_ASPECT_COLOR_BIT);
+    VkImage get() const { return m_image.get(); }
+    VkImageView view() const { return m_view.get(); }
+    VkExtent3D extent() const { return m_extent; }
+    VkFormat format() const { return m_format; }
+
+private:
+    UniqueImage m_image;
+    UniqueMemory m_memory;
+    UniqueImageView m_view;
+    VkExtent3D m_extent{};
+    VkFormat m_format = VK_FORMAT_UNDEFINED;
+};
+
+// Records a layout transition of a whole colour (or depth) image.
+void transitionImage(VkCommandBuffer cmd, VkImage image, VkImageLayout from, VkImageLayout to,
+                     VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess,
+                     VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess,
+                     VkImageAspectFlags aspect = VK_IMAGE_ASPECT_COLOR_BIT);
+// A global memory barrier.
+void memoryBarrier(VkCommandBuffer cmd, VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess,
+                   VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess);
+
+// Copies tightly packed texels into the image through a staging buffer and
+// leaves it in SHADER_READ_ONLY_OPTIMAL. Waits for completion.
+void uploadImage(Device& dev, const Image& image, const void* data, size_t bytes);
+
+} // namespace vkh

@@ -1,0 +1,574 @@
+#include "engine/hair_renderer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <deque>
+#include <fstream>
+#include <vector>
+
+#include "common/check.h"
+#include "engine/gpu_types.h"
+#include "engine/vk_check.h"
+
+#ifndef VKHAIR_DEFAULT_SHADER_DIR
+#define VKHAIR_DEFAULT_SHADER_DIR "shaders"
+#endif
+
+namespace vkh {
+
+std::string shaderDirectory() {
+    if (const char* env = std::getenv("VKHAIR_SHADER_DIR"))
+        return env;
+    return VKHAIR_DEFAULT_SHADER_DIR;
+}
+
+namespace {
+
+constexpr uint32_t kVertexCapacitySlices = 4096;
+constexpr uint32_t kQueries = 8;
+constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
+
+UniqueShaderModule loadShader(VkDevice dev, const std::string& name) {
+    std::string path = shaderDirectory() + "/" + name + ".spv";
+    std::ifstream in(path, std::ios::binary | std::ios::ate);
+    if (!in) {
+        std::fprintf(stderr, "vkhair: cannot open compiled shader %s (set VKHAIR_SHADER_DIR)\n",
+                     path.c_str());
+        std::abort();
+    }
+    std::vector<uint32_t> code(size_t(in.tellg()) / 4);
+    in.seekg(0);
+    in.read(reinterpret_cast<char*>(code.data()), std::streamsize(code.size() * 4));
+    VkShaderModuleCreateInfo ci{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
+    ci.codeSize = code.size() * 4;
+    ci.pCode = code.data();
+    VkShaderModule m = VK_NULL_HANDLE;
+    VK_CHECK(vkCreateShaderModule(dev, &ci, nullptr, &m));
+    return UniqueShaderModule(dev, m);
+}
+
+struct Binding {
+    VkDescriptorType type;
+    VkShaderStageFlags stages;
+};
+
+UniqueDescriptorSetLayout makeSetLayout(VkDevice dev, std::initializer_list<Binding> bindings) {
+    std::vector<VkDescriptorSetLayoutBinding> b;
+    uint32_t i = 0;
+    for (const Binding& x : bindings)
+        b.push_back({i++, x.type, 1, x.stages, nullptr});
+    VkDescriptorSetLayoutCreateInfo ci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+    ci.bindingCount = uint32_t(b.size());
+    ci.pBindings = b.data();
+    VkDescriptorSetLayout l = VK_NULL_HANDLE;
+    VK_CHECK(vkCreateDescriptorSetLayout(dev, &ci, nullptr, &l));
+    return UniqueDescriptorSetLayout(dev, l);
+}
+
+UniquePipelineLayout makePipelineLayout(VkDevice dev, VkDescriptorSetLayout set,
+                                        uint32_t pushBytes) {
+    VkPushConstantRange pc{VK_SHADER_STAGE_COMPUTE_BIT, 0, pushBytes};
+    VkPipelineLayoutCreateInfo ci{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+    ci.setLayoutCount = 1;
+    ci.pSetLayouts = &set;
+    ci.pushConstantRangeCount = pushBytes ? 1 : 0;
+    ci.pPushConstantRanges = &pc;
+    VkPipelineLayout l = VK_NULL_HANDLE;
+    VK_CHECK(vkCreatePipelineLayout(dev, &ci, nullptr, &l));
+    return UniquePipelineLayout(dev, l);
+}
+
+UniquePipeline makeCompute(VkDevice dev, VkPipelineLayout layout, VkShaderModule module) {
+    VkComputePipelineCreateInfo ci{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
+    ci.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0,
+                VK_SHADER_STAGE_COMPUTE_BIT, module, "main", nullptr};
+    ci.layout = layout;
+    VkPipeline p = VK_NULL_HANDLE;
+    VK_CHECK(vkCreateComputePipelines(dev, VK_NULL_HANDLE, 1, &ci, nullptr, &p));
+    return UniquePipeline(dev, p);
+}
+
+struct GraphicsDesc {
+    VkShaderModule vert, frag;
+    VkPipelineLayout layout;
+    const VkSpecializationInfo* fragSpec = nullptr;
+    VkFormat colorFormat = VK_FORMAT_UNDEFINED; // none: storage-only output
+    VkFormat depthFormat = VK_FORMAT_UNDEFINED;
+    bool blendPremultiplied = false;
+};
+
+UniquePipeline makeGraphics(VkDevice dev, const GraphicsDesc& d) {
+    VkPipelineShaderStageCreateInfo stages[2] = {
+        {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_VERTEX_BIT,
+         d.vert, "main", nullptr},
+        {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0,
+         VK_SHADER_STAGE_FRAGMENT_BIT, d.frag, "main", d.fragSpec}};
+    VkPipelineVertexInputStateCreateInfo vi{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+    VkPipelineInputAssemblyStateCreateInfo ia{
+        VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
+    ia.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+    VkPipelineViewportStateCreateInfo vp{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
+    vp.viewportCount = 1;
+    vp.scissorCount = 1;
+    VkPipelineRasterizationStateCreateInfo rs{
+        VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
+    rs.polygonMode = VK_POLYGON_MODE_FILL;
+    rs.cullMode = VK_CULL_MODE_NONE;
+    rs.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
+    rs.lineWidth = 1.0f;
+    VkPipelineMultisampleStateCreateInfo ms{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
+    ms.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
+    VkPipelineDepthStencilStateCreateInfo ds{
+        VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
+    ds.depthTestEnable = d.depthFormat != VK_FORMAT_UNDEFINED;
+    ds.depthWriteEnable = VK_FALSE;
+    ds.depthCompareOp = VK_COMPARE_OP_LESS_OR_EQUAL;
+    VkPipelineColorBlendAttachmentState att{};
+    att.colorWriteMask = 0xf;
+    if (d.blendPremultiplied) {
+        att.blendEnable = VK_TRUE;
+        att.srcColorBlendFactor = VK_BLEND_FACTOR_ONE;
+        att.dstColorBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+        att.colorBlendOp = VK_BLEND_OP_ADD;
+        att.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
+        att.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+        att.alphaBlendOp = VK_BLEND_OP_ADD;
+    }
+    VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
+    cb.attachmentCount = d.colorFormat != VK_FORMAT_UNDEFINED ? 1 : 0;
+    cb.pAttachments = &att;
+    VkDynamicState dyn[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
+    VkPipelineDynamicStateCreateInfo dy{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
+    dy.dynamicStateCount = 2;
+    dy.pDynamicStates = dyn;
+    VkPipelineRenderingCreateInfo ri{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
+    ri.colorAttachmentCount = d.colorFormat != VK_FORMAT_UNDEFINED ? 1 : 0;
+    ri.pColorAttachmentFormats = &d.colorFormat;
+    ri.depthAttachmentFormat = d.depthFormat;
+    VkGraphicsPipelineCreateInfo ci{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
+    ci.pNext = &ri;
+    ci.stageCount = 2;
+    ci.pStages = stages;
+    ci.pVertexInputState = &vi;
+    ci.pInputAssemblyState = &ia;
+    ci.pViewportState = &vp;
+    ci.pRasterizationState = &rs;
+    ci.pMultisampleState = &ms;
+    ci.pDepthStencilState = &ds;
+    ci.pColorBlendState = &cb;
+    ci.pDynamicState = &dy;
+    ci.layout = d.layout;
+    VkPipeline p = VK_NULL_HANDLE;
+    VK_CHECK(vkCreateGraphicsPipelines(dev, VK_NULL_HANDLE, 1, &ci, nullptr, &p));
+    return UniquePipeline(dev, p);
+}
+
+struct Rect {
+    uint32_t x0, y0, x1, y1;
+    uint64_t area() const { return uint64_t(x1 - x0) * (y1 - y0); }
+};
+
+void timestamp(VkCommandBuffer cmd, VkQueryPool pool, uint32_t q) {
+    // A barrier first: lavapipe may otherwise land the stamp after the next dispatch.
+    memoryBarrier(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT,
+                  VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                  VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT);
+    vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, pool, q);
+}
+
+} // namespace
+
+struct HairRenderer::Impl {
+    VkDevice dev;
+    UniqueShaderModule sliceCs, appendVs, appendFs, resolveCs, fillVs, fillFs;
+    UniqueDescriptorSetLayout sliceSetLayout, appendSetLayout, resolveSetLayout, fillSetLayout;
+    UniquePipelineLayout sliceLayout, appendLayout, resolveLayout, fillLayout;
+    UniquePipeline slicePipe, appendPipe, resolvePipe, fillPipe;
+    UniqueDescriptorPool pool;
+    VkDescriptorSet sliceSet = VK_NULL_HANDLE, appendSet = VK_NULL_HANDLE,
+                    resolveSet = VK_NULL_HANDLE, fillSet = VK_NULL_HANDLE;
+    UniqueSampler sampler;
+    UniqueQueryPool queries;
+    Image density, tangent;
+    std::array<uint32_t, 3> res{0, 0, 0};
+    Buffer ubo, vertices, indirect, counters, nodes, readback;
+    Buffer heads;
+    Image depth, output, fillTarget;
+    uint32_t width = 0, height = 0;
+    uint64_t nodeBytes = 0;
+};
+
+Result<std::unique_ptr<HairRenderer>> HairRenderer::create(Device& device) {
+    std::unique_ptr<HairRenderer> r(new HairRenderer(device));
+    r->m_impl = std::make_unique<Impl>();
+    Impl& m = *r->m_impl;
+    VkDevice dev = m.dev = device.device();
+    m.sliceCs = loadShader(dev, "slice.comp");
+    m.appendVs = loadShader(dev, "hair_append.vert");
+    m.appendFs = loadShader(dev, "hair_append.frag");
+    m.resolveCs = loadShader(dev, "resolve.comp");
+    m.fillVs = loadShader(dev, "baseline_fill.vert");
+    m.fillFs = loadShader(dev, "baseline_fill.frag");
+
+    const auto cs = VK_SHADER_STAGE_COMPUTE_BIT, fs = VK_SHADER_STAGE_FRAGMENT_BIT;
+    const auto ub = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, sb = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+               si = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE,
+               ci = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+    // Tight per-pipeline layouts, every binding written (lavapipe crashes on an
+    // unwritten sampler binding visible to compute).
+    m.sliceSetLayout = makeSetLayout(dev, {{ub, cs}, {sb, cs}, {sb, cs}});
+    m.appendSetLayout = makeSetLayout(
+        dev, {{ub, VK_SHADER_STAGE_VERTEX_BIT | fs}, {ci, fs}, {ci, fs}, {sb, fs}, {sb, fs}, {sb, fs},
+              {sb, VK_SHADER_STAGE_VERTEX_BIT}});
+    m.resolveSetLayout = makeSetLayout(dev, {{ub, cs}, {sb, cs}, {sb, cs}, {sb, cs}, {si, cs}});
+    m.fillSetLayout = makeSetLayout(dev, {{ci, fs}});
+    m.sliceLayout = makePipelineLayout(dev, m.sliceSetLayout.get(), 0);
+    m.appendLayout = makePipelineLayout(dev, m.appendSetLayout.get(), 0);
+    m.resolveLayout = makePipelineLayout(dev, m.resolveSetLayout.get(), sizeof(gpu::BucketRect));
+    m.fillLayout = makePipelineLayout(dev, m.fillSetLayout.get(), 0);
+
+    m.slicePipe = makeCompute(dev, m.sliceLayout.get(), m.sliceCs.get());
+    m.resolvePipe = makeCompute(dev, m.resolveLayout.get(), m.resolveCs.get());
+    VkBool32 subgroups = device.subgroupFragmentBallot() && device.isLavapipe() ? VK_TRUE : VK_FALSE;
+    VkSpecializationMapEntry entry{0, 0, sizeof(VkBool32)};
+    VkSpecializationInfo spec{1, &entry, sizeof(VkBool32), &subgroups};
+    GraphicsDesc gd{m.appendVs.get(), m.appendFs.get(), m.appendLayout.get(), &spec,
+                    VK_FORMAT_UNDEFINED, kDepthFormat, false};
+    m.appendPipe = makeGraphics(dev, gd);
+    GraphicsDesc fd{m.fillVs.get(), m.fillFs.get(), m.fillLayout.get(), nullptr,
+                    VK_FORMAT_R8G8B8A8_UNORM, VK_FORMAT_UNDEFINED, true};
+    m.fillPipe = makeGraphics(dev, fd);
+
+    VkDescriptorPoolSize sizes[4] = {{ub, 4}, {sb, 12}, {si, 6}, {ci, 6}};
+    VkDescriptorPoolCreateInfo pci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+    pci.maxSets = 4;
+    pci.poolSizeCount = 4;
+    pci.pPoolSizes = sizes;
+    VkDescriptorPool pool = VK_NULL_HANDLE;
+    VK_CHECK(vkCreateDescriptorPool(dev, &pci, nullptr, &pool));
+    m.pool = UniqueDescriptorPool(dev, pool);
+    VkDescriptorSetLayout layouts[4] = {m.sliceSetLayout.get(), m.appendSetLayout.get(),
+                                        m.resolveSetLayout.get(), m.fillSetLayout.get()};
+    VkDescriptorSet sets[4];
+    VkDescriptorSetAllocateInfo ai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+    ai.descriptorPool = pool;
+    ai.descriptorSetCount = 4;
+    ai.pSetLayouts = layouts;
+    VK_CHECK(vkAllocateDescriptorSets(dev, &ai, sets));
+    m.sliceSet = sets[0], m.appendSet = sets[1], m.resolveSet = sets[2], m.fillSet = sets[3];
+
+    VkSamplerCreateInfo sci{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+    sci.magFilter = sci.minFilter = VK_FILTER_LINEAR;
+    sci.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+    sci.addressModeU = sci.addressModeV = sci.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER;
+    sci.borderColor = VK_BORDER_COLOR_FLOAT_TRANSPARENT_BLACK;
+    VkSampler smp = VK_NULL_HANDLE;
+    VK_CHECK(vkCreateSampler(dev, &sci, nullptr, &smp));
+    m.sampler = UniqueSampler(dev, smp);
+
+    VkQueryPoolCreateInfo qci{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+    qci.queryType = VK_QUERY_TYPE_TIMESTAMP;
+    qci.queryCount = kQueries;
+    VkQueryPool qp = VK_NULL_HANDLE;
+    VK_CHECK(vkCreateQueryPool(dev, &qci, nullptr, &qp));
+    m.queries = UniqueQueryPool(dev, qp);
+
+    m.ubo = Buffer::create(device, sizeof(gpu::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                           kHostVisible);
+    m.vertices = Buffer::create(device,
+                                VkDeviceSize(kVertexCapacitySlices) * VKH_SLICE_VERTICES *
+                                    sizeof(gpu::SliceVertex),
+                                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, kDeviceLocal);
+    m.indirect = Buffer::create(device, 16,
+                                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT,
+                                kDeviceLocal);
+    m.counters = Buffer::create(device, VKH_COUNTER_COUNT * 4,
+                                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                kHostVisible);
+    return r;
+}
+
+HairRenderer::HairRenderer(Device& d) : m_dev(d) {}
+HairRenderer::~HairRenderer() { m_dev.waitIdle(); }
+
+void HairRenderer::setVolume(const texelgen::FuzzyTexture& tex) {
+    Impl& m = *m_impl;
+    m_dev.waitIdle();
+    VkExtent3D ext{tex.nx, tex.ny, tex.nz};
+    const VkImageUsageFlags usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+    m.density = Image::create(m_dev, VK_IMAGE_TYPE_3D, ext, VK_FORMAT_R16_SFLOAT, usage);
+    m.tangent = Image::create(m_dev, VK_IMAGE_TYPE_3D, ext, VK_FORMAT_R8G8B8A8_SNORM, usage);
+    uploadImage(m_dev, m.density, tex.density.data(), tex.density.size() * 2);
+    uploadImage(m_dev, m.tangent, tex.tangent.data(), tex.tangent.size() * 4);
+    m.res = {tex.nx, tex.ny, tex.nz};
+    m.width = 0; // descriptors are rewritten on the next frame
+}
+
+RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& placement,
+                               FrameStats* statsOut) {
+    auto wall0 = std::chrono::steady_clock::now();
+    Impl& m = *m_impl;
+    VKH_ASSERT(m.res[0] > 0);
+    VkDevice dev = m.dev;
+    const uint64_t nodeBytes = std::min<uint64_t>(
+        std::max<uint64_t>(s.nodePoolBytes, 1u << 16),
+        std::min<uint64_t>(m_dev.properties().limits.maxStorageBufferRange, 1ull << 31));
+    const uint32_t capacity = uint32_t(nodeBytes / gpu::kNodeBytes);
+
+    if (s.width != m.width || s.height != m.height || nodeBytes != m.nodeBytes) {
+        m_dev.waitIdle();
+        VkExtent3D ext{s.width, s.height, 1};
+        m.heads = Buffer::create(m_dev, VkDeviceSize(s.width) * s.height * 4,
+                                 VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                 kDeviceLocal);
+        m.depth = Image::create(m_dev, VK_IMAGE_TYPE_2D, ext, kDepthFormat,
+                                VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, VK_IMAGE_ASPECT_DEPTH_BIT);
+        m.output = Image::create(m_dev, VK_IMAGE_TYPE_2D, ext, VK_FORMAT_R32G32B32A32_SFLOAT,
+                                 VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
+        m.readback = Buffer::create(m_dev, VkDeviceSize(s.width) * s.height * 16,
+                                    VK_BUFFER_USAGE_TRANSFER_DST_BIT, kHostVisible);
+        m.nodes = Buffer::create(m_dev, nodeBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, kDeviceLocal);
+        m.width = s.width, m.height = s.height, m.nodeBytes = nodeBytes;
+        VkCommandBuffer cmd = m_dev.beginCommands();
+        transitionImage(cmd, m.output.get(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL,
+                            VK_PIPELINE_STAGE_2_NONE, 0, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                            VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT);
+        transitionImage(cmd, m.depth.get(), VK_IMAGE_LAYOUT_UNDEFINED,
+                        VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, 0,
+                        VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT,
+                        VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_IMAGE_ASPECT_DEPTH_BIT);
+        m_dev.submitAndWait(cmd);
+
+        VkDescriptorBufferInfo uboI{m.ubo.get(), 0, VK_WHOLE_SIZE};
+        VkDescriptorBufferInfo vtxI{m.vertices.get(), 0, VK_WHOLE_SIZE};
+        VkDescriptorBufferInfo indI{m.indirect.get(), 0, VK_WHOLE_SIZE};
+        VkDescriptorBufferInfo nodeI{m.nodes.get(), 0, VK_WHOLE_SIZE};
+        VkDescriptorBufferInfo cntI{m.counters.get(), 0, VK_WHOLE_SIZE};
+        VkDescriptorImageInfo denI{m.sampler.get(), m.density.view(),
+                                   VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+        VkDescriptorImageInfo tanI{m.sampler.get(), m.tangent.view(),
+                                   VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+        VkDescriptorBufferInfo headI{m.heads.get(), 0, VK_WHOLE_SIZE};
+        VkDescriptorImageInfo outI{VK_NULL_HANDLE, m.output.view(), VK_IMAGE_LAYOUT_GENERAL};
+        std::vector<VkWriteDescriptorSet> w;
+        auto buf = [&](VkDescriptorSet set, uint32_t b, VkDescriptorType t,
+                       const VkDescriptorBufferInfo* i) {
+            VkWriteDescriptorSet x{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+            x.dstSet = set, x.dstBinding = b, x.descriptorCount = 1, x.descriptorType = t;
+            x.pBufferInfo = i;
+            w.push_back(x);
+        };
+        auto img = [&](VkDescriptorSet set, uint32_t b, VkDescriptorType t,
+                       const VkDescriptorImageInfo* i) {
+            VkWriteDescriptorSet x{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+            x.dstSet = set, x.dstBinding = b, x.descriptorCount = 1, x.descriptorType = t;
+            x.pImageInfo = i;
+            w.push_back(x);
+        };
+        const auto ub = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, sb = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                   si = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE,
+                   ci = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+        buf(m.sliceSet, 0, ub, &uboI);
+        buf(m.sliceSet, 1, sb, &vtxI);
+        buf(m.sliceSet, 2, sb, &indI);
+        buf(m.appendSet, 0, ub, &uboI);
+        img(m.appendSet, 1, ci, &denI);
+        img(m.appendSet, 2, ci, &tanI);
+        buf(m.appendSet, 3, sb, &headI);
+        buf(m.appendSet, 4, sb, &nodeI);
+        buf(m.appendSet, 5, sb, &cntI);
+        buf(m.appendSet, 6, sb, &vtxI);
+        buf(m.resolveSet, 0, ub, &uboI);
+        buf(m.resolveSet, 1, sb, &headI);
+        buf(m.resolveSet, 2, sb, &nodeI);
+        buf(m.resolveSet, 3, sb, &cntI);
+        img(m.resolveSet, 4, si, &outI);
+        img(m.fillSet, 0, ci, &denI);
+        vkUpdateDescriptorSets(dev, uint32_t(w.size()), w.data(), 0, nullptr);
+    }
+
+    RenderSettings clamped = s;
+    clamped.maxSlices = std::min(s.maxSlices, kVertexCapacitySlices);
+    gpu::FrameUniforms u = makeFrameUniforms(clamped, placement, m.res, capacity);
+    std::memcpy(m.ubo.mapped(), &u, sizeof u);
+
+    FrameStats st;
+    st.nodeCapacity = capacity;
+    st.slices = uint32_t(std::clamp(std::ceil((u.boxMinD.y - u.boxMinD.x) / u.forward.w), 0.0f,
+                                    float(clamped.maxSlices)));
+    const double tick = m_dev.timestampPeriodNs() * 1e-6;
+    std::deque<Rect> todo{{0, 0, s.width, s.height}};
+    bool first = true;
+    while (!todo.empty()) {
+        Rect r = todo.front();
+        todo.pop_front();
+        VkCommandBuffer cmd = m_dev.beginCommands();
+        vkCmdResetQueryPool(cmd, m.queries.get(), 0, kQueries);
+        if (first) {
+            timestamp(cmd, m.queries.get(), 0);
+            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m.slicePipe.get());
+            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m.sliceLayout.get(), 0, 1,
+                                    &m.sliceSet, 0, nullptr);
+            vkCmdDispatch(cmd, 8, 1, 1);
+            memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                          VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                          VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT,
+                          VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+            timestamp(cmd, m.queries.get(), 1);
+        }
+        vkCmdFillBuffer(cmd, m.counters.get(), 0, VK_WHOLE_SIZE, 0);
+        vkCmdFillBuffer(cmd, m.heads.get(), 0, VK_WHOLE_SIZE, VKH_LIST_END);
+        memoryBarrier(cmd, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                      VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                      VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+        timestamp(cmd, m.queries.get(), 2);
+
+        VkRenderingAttachmentInfo da{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+        da.imageView = m.depth.view();
+        da.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+        da.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+        da.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+        da.clearValue.depthStencil = {1.0f, 0};
+        VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
+        ri.renderArea = {{0, 0}, {s.width, s.height}};
+        ri.layerCount = 1;
+        ri.pDepthAttachment = &da;
+        vkCmdBeginRendering(cmd, &ri);
+        VkViewport vp{0, 0, float(s.width), float(s.height), 0, 1};
+        VkRect2D sc{{int32_t(r.x0), int32_t(r.y0)}, {r.x1 - r.x0, r.y1 - r.y0}};
+        vkCmdSetViewport(cmd, 0, 1, &vp);
+        vkCmdSetScissor(cmd, 0, 1, &sc);
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.appendPipe.get());
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.appendLayout.get(), 0, 1,
+                                &m.appendSet, 0, nullptr);
+        vkCmdDrawIndirect(cmd, m.indirect.get(), 0, 1, 16);
+        vkCmdEndRendering(cmd);
+        memoryBarrier(cmd, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                      VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                      VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+        timestamp(cmd, m.queries.get(), 3);
+
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m.resolvePipe.get());
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m.resolveLayout.get(), 0, 1,
+                                &m.resolveSet, 0, nullptr);
+        gpu::BucketRect br{glm::uvec4(r.x0, r.y0, r.x1, r.y1)};
+        vkCmdPushConstants(cmd, m.resolveLayout.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof br, &br);
+        vkCmdDispatch(cmd, (r.x1 - r.x0 + 7) / 8, (r.y1 - r.y0 + 7) / 8, 1);
+        memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                      VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                      VK_PIPELINE_STAGE_2_HOST_BIT | VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                      VK_ACCESS_2_HOST_READ_BIT | VK_ACCESS_2_MEMORY_READ_BIT);
+        timestamp(cmd, m.queries.get(), 4);
+        m_dev.submitAndWait(cmd);
+
+        uint64_t q[5] = {0, 0, 0, 0, 0};
+        uint32_t firstQ = first ? 0 : 2;
+        VK_CHECK(vkGetQueryPoolResults(dev, m.queries.get(), firstQ, 5 - firstQ,
+                                       sizeof(uint64_t) * (5 - firstQ), q + firstQ, sizeof(uint64_t),
+                                       VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+        if (first)
+            st.sliceMs += double(q[1] - q[0]) * tick;
+        st.appendMs += double(q[3] - q[2]) * tick;
+        st.resolveMs += double(q[4] - q[3]) * tick;
+        first = false;
+
+        const uint32_t* c = static_cast<const uint32_t*>(m.counters.mapped());
+        uint64_t needed = c[VKH_COUNTER_NODES];
+        if (needed > capacity && r.area() > 1) {
+            // Overflow: this region's image is incomplete. Split it so each
+            // part should fit (with headroom), and redo them.
+            ++st.overflowedPasses;
+            uint64_t parts = std::max<uint64_t>(2, (needed * 5 / 4 + capacity - 1) / capacity);
+            uint32_t w = r.x1 - r.x0, h = r.y1 - r.y0;
+            uint32_t gx = std::max(1u, uint32_t(std::lround(std::sqrt(double(parts) * w / h))));
+            gx = std::min(gx, w);
+            uint32_t gy = std::min(h, uint32_t((parts + gx - 1) / gx));
+            if (gx * gy < 2)
+                gx = std::min(w, 2u), gy = gx >= 2 ? 1 : std::min(h, 2u);
+            for (uint32_t j = 0; j < gy; ++j)
+                for (uint32_t i = 0; i < gx; ++i)
+                    todo.push_back({r.x0 + w * i / gx, r.y0 + h * j / gy, r.x0 + w * (i + 1) / gx,
+                                    r.y0 + h * (j + 1) / gy});
+            continue;
+        }
+        ++st.buckets;
+        st.fragments += c[VKH_COUNTER_FRAGMENTS];
+        st.nodes += std::min<uint64_t>(needed, capacity);
+        st.longestList = std::max(st.longestList, c[VKH_COUNTER_MAX_LIST]);
+        st.tailNodes += c[VKH_COUNTER_TAIL];
+    }
+
+    VkCommandBuffer cmd = m_dev.beginCommands();
+    VkBufferImageCopy region{};
+    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    region.imageExtent = {s.width, s.height, 1};
+    transitionImage(cmd, m.output.get(), VK_IMAGE_LAYOUT_GENERAL,
+                    VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                    VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
+                    VK_ACCESS_2_TRANSFER_READ_BIT);
+    vkCmdCopyImageToBuffer(cmd, m.output.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                           m.readback.get(), 1, &region);
+    transitionImage(cmd, m.output.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                    VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COPY_BIT,
+                    VK_ACCESS_2_TRANSFER_READ_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                    VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+    memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                  VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
+    m_dev.submitAndWait(cmd);
+    RgbaImage img(s.width, s.height);
+    std::memcpy(img.pixels.data(), m.readback.mapped(), img.pixels.size() * 16);
+    st.gpuMs = st.sliceMs + st.appendMs + st.resolveMs;
+    st.wallMs =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall0).count();
+    if (statsOut)
+        *statsOut = st;
+    return img;
+}
+
+HairRenderer::BaselineFill HairRenderer::baselineFill(uint32_t width, uint32_t height, uint64_t fragments) {
+    Impl& m = *m_impl;
+    VKH_ASSERT(m.res[0] > 0 && m.width == width && m.height == height);
+    if (!m.fillTarget.get() || m.fillTarget.extent().width != width ||
+        m.fillTarget.extent().height != height)
+        m.fillTarget = Image::create(m_dev, VK_IMAGE_TYPE_2D, {width, height, 1},
+                                     VK_FORMAT_R8G8B8A8_UNORM, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT);
+    const uint64_t perQuad = uint64_t(width) * height;
+    const uint32_t quads = uint32_t(std::max<uint64_t>(1, (fragments + perQuad / 2) / perQuad));
+    VkCommandBuffer cmd = m_dev.beginCommands();
+    vkCmdResetQueryPool(cmd, m.queries.get(), 0, kQueries);
+    transitionImage(cmd, m.fillTarget.get(), VK_IMAGE_LAYOUT_UNDEFINED,
+                    VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, 0,
+                    VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                    VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+    timestamp(cmd, m.queries.get(), 0);
+    VkRenderingAttachmentInfo ca{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    ca.imageView = m.fillTarget.view();
+    ca.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    ca.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    ca.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
+    ri.renderArea = {{0, 0}, {width, height}};
+    ri.layerCount = 1;
+    ri.colorAttachmentCount = 1;
+    ri.pColorAttachments = &ca;
+    vkCmdBeginRendering(cmd, &ri);
+    VkViewport vp{0, 0, float(width), float(height), 0, 1};
+    VkRect2D sc{{0, 0}, {width, height}};
+    vkCmdSetViewport(cmd, 0, 1, &vp);
+    vkCmdSetScissor(cmd, 0, 1, &sc);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.fillPipe.get());
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.fillLayout.get(), 0, 1,
+                            &m.fillSet, 0, nullptr);
+    vkCmdDraw(cmd, 3, quads, 0, 0); // one covering triangle per "quad"
+    vkCmdEndRendering(cmd);
+    timestamp(cmd, m.queries.get(), 1);
+    m_dev.submitAndWait(cmd);
+    uint64_t q[2];
+    VK_CHECK(vkGetQueryPoolResults(m.dev, m.queries.get(), 0, 2, sizeof q, q, sizeof(uint64_t),
+                                   VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+    return {double(q[1] - q[0]) * m_dev.timestampPeriodNs() * 1e-6, perQuad * quads};
+}
+
+} // namespace vkh

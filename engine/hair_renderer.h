@@ -1,0 +1,73 @@
+#pragma once
+// The hair passes of thesis §6.1–6.2 on today's GPUs:
+//   slice   (compute) view-facing slices through the fuzzy texture's box, with
+//           3D texture coordinates, into a vertex buffer + indirect draw args;
+//   append  (raster)  density is opacity; empty samples leave first; the rest
+//           are shaded (Kajiya–Kay) and appended to per-pixel linked lists
+//           (atomic counter, r32ui head image, one node pool);
+//   resolve (compute) each list sorted by depth (stable tie-break on colour)
+//           and blended front to back over the background.
+// Memory is bounded by the node pool. When a frame needs more nodes than the
+// pool holds (the counter says so), the frame is redone in screen buckets
+// (thesis §7.4), splitting any bucket that still overflows, until every
+// fragment has fit.
+//
+//   auto r = HairRenderer::create(device);
+//   (*r)->setVolume(texture);
+//   FrameStats st;
+//   RgbaImage img = (*r)->render(settings, VolumePlacement::standing(), &st);
+#include <array>
+#include <memory>
+#include <string>
+
+#include "common/result.h"
+#include "engine/device.h"
+#include "engine/gpu_resources.h"
+#include "engine/render_settings.h"
+#include "engine/rgba_image.h"
+#include "texelgen/fuzzy_texture.h"
+
+namespace vkh {
+
+struct FrameStats {
+    uint32_t slices = 0;
+    uint64_t fragments = 0;   // rasterized by the append pass (all buckets)
+    uint64_t nodes = 0;       // appended to lists (all buckets)
+    uint32_t longestList = 0;
+    uint64_t tailNodes = 0;   // nodes past the exact-sort limit
+    uint32_t buckets = 0;     // 1 when everything fit at once
+    uint32_t overflowedPasses = 0;
+    uint64_t nodeCapacity = 0;
+    double sliceMs = 0, appendMs = 0, resolveMs = 0; // GPU timestamps
+    double gpuMs = 0;  // slice + append + resolve
+    double wallMs = 0; // host time for the whole frame, readback included
+};
+
+class HairRenderer {
+public:
+    static Result<std::unique_ptr<HairRenderer>> create(Device& device);
+    ~HairRenderer();
+
+    void setVolume(const texelgen::FuzzyTexture& tex);
+    RgbaImage render(const RenderSettings& s, const VolumePlacement& placement, FrameStats* stats);
+
+    // Benchmark baseline: fills about `fragments` textured, alpha-blended
+    // fragments as full-screen passes at width×height (after a render at that
+    // size); returns the GPU time and the exact number filled.
+    struct BaselineFill {
+        double ms;
+        uint64_t fragments;
+    };
+    BaselineFill baselineFill(uint32_t width, uint32_t height, uint64_t fragments);
+
+private:
+    explicit HairRenderer(Device& d);
+    struct Impl;
+    Device& m_dev;
+    std::unique_ptr<Impl> m_impl;
+};
+
+// Directory with the compiled shaders: $VKHAIR_SHADER_DIR, else the build's.
+std::string shaderDirectory();
+
+} // namespace vkh

@@ -1,0 +1,68 @@
+#include "engine/render_settings.h"
+
+#include <algorithm>
+#include <cmath>
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_inverse.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+
+namespace vkh {
+
+VolumePlacement VolumePlacement::standing(float size) {
+    glm::mat4 m(0.0f);
+    m[0] = glm::vec4(size, 0, 0, 0);  // texture x → world x
+    m[1] = glm::vec4(0, 0, -size, 0); // texture y → world −z
+    m[2] = glm::vec4(0, size, 0, 0);  // texture z → world +y
+    m[3] = glm::vec4(-0.5f * size, -0.5f * size, 0.5f * size, 1.0f);
+    return {m};
+}
+
+gpu::FrameUniforms makeFrameUniforms(const RenderSettings& s, const VolumePlacement& v,
+                                     std::array<uint32_t, 3> res, uint32_t nodeCapacity) {
+    gpu::FrameUniforms u{};
+    const Camera& c = s.camera;
+    float aspect = float(s.width) / float(s.height);
+    u.viewProj = c.projection(aspect) * c.view();
+    u.invViewProj = glm::inverse(u.viewProj);
+    u.texToWorld = v.texToWorld;
+    u.worldToTex = glm::inverse(v.texToWorld);
+    glm::vec3 fwd = c.forward();
+    u.eye = glm::vec4(c.eye, c.nearPlane);
+
+    // Slice spacing: one slab per cell crossed along the view direction.
+    // A unit step along f in texture space crosses nx|fx| + ny|fy| + nz|fz| walls.
+    glm::vec3 fTexRaw = glm::mat3(u.worldToTex) * fwd;
+    float texPerWorld = glm::length(fTexRaw);
+    glm::vec3 fTex = fTexRaw / texPerWorld;
+    float crossings = float(res[0]) * std::fabs(fTex.x) + float(res[1]) * std::fabs(fTex.y) +
+                      float(res[2]) * std::fabs(fTex.z);
+    float spacingTex = s.sliceSpacing / std::max(crossings, 1.0f);
+    float spacingWorld = spacingTex / texPerWorld;
+    u.forward = glm::vec4(fwd, spacingWorld);
+
+    u.hairColor = glm::vec4(s.shading.hairColor, s.shading.densityScale);
+    u.shading = glm::vec4(s.shading.ambient, s.shading.kd, s.shading.ks, s.shading.exponent);
+    uint32_t nl = uint32_t(std::min<size_t>(s.lights.size(), VKH_MAX_LIGHTS));
+    for (uint32_t i = 0; i < nl; ++i) {
+        const Light& l = s.lights[i];
+        u.lightVec[i] = glm::vec4(l.point ? l.vector : glm::normalize(l.vector), l.point ? 1.0f : 0.0f);
+        u.lightColor[i] = glm::vec4(l.color, 0.0f);
+    }
+    glm::vec4 bg = s.background;
+    u.background = glm::vec4(glm::vec3(bg) * bg.a, bg.a);
+    u.counts = glm::uvec4(nl, nodeCapacity, s.width, s.height);
+    float cell = std::cbrt(1.0f / (float(res[0]) * float(res[1]) * float(res[2])));
+    u.volume = glm::vec4(cell, s.alphaCutoff, 1.0f / texPerWorld, float(s.maxSlices));
+    float dmin = 1e30f, dmax = -1e30f;
+    for (int i = 0; i < 8; ++i) {
+        glm::vec3 corner(float(i & 1), float((i >> 1) & 1), float((i >> 2) & 1));
+        glm::vec3 w = glm::vec3(v.texToWorld * glm::vec4(corner, 1.0f));
+        float d = glm::dot(w - c.eye, fwd);
+        dmin = std::min(dmin, d);
+        dmax = std::max(dmax, d);
+    }
+    u.boxMinD = glm::vec4(dmin, dmax, 0.0f, 0.0f);
+    return u;
+}
+
+} // namespace vkh

@@ -1,0 +1,61 @@
+#pragma once
+// Everything that decides a hair image besides the volume itself, with the
+// defaults `vkhair render` uses. Shared by the GPU renderer and the CPU
+// reference, so both see the same frame.
+//
+//   RenderSettings s;  s.width = 256;  s.height = 256;
+//   s.camera = Camera::orbit({0, 0, 0}, 30, 20, 2.2f);
+//   gpu::FrameUniforms u = makeFrameUniforms(s, volumePlacement, {64, 64, 64});
+#include <array>
+#include <cstdint>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+#include <vector>
+
+#include "engine/camera.h"
+#include "engine/gpu_types.h"
+
+namespace vkh {
+
+struct Light {
+    bool point = false;       // false: directional
+    glm::vec3 vector{0.5f, 0.8f, 0.6f}; // direction to the light, or its position
+    glm::vec3 color{1.0f, 1.0f, 1.0f};
+};
+
+struct Shading {
+    glm::vec3 hairColor{0.55f, 0.36f, 0.2f}; // linear albedo
+    float ambient = 0.12f;
+    float kd = 0.75f;     // Kajiya–Kay diffuse, eq. 6.1
+    float ks = 0.3f;      // Kajiya–Kay specular, eq. 6.2 (the thesis's k_a)
+    float exponent = 40.0f; // Phong exponent p
+    float densityScale = 1.0f; // optical depth per unit density per cell crossed
+};
+
+struct RenderSettings {
+    uint32_t width = 512, height = 512;
+    Camera camera = Camera::orbit({0.0f, 0.0f, 0.0f}, 30.0f, 20.0f, 2.2f);
+    std::vector<Light> lights{Light{}, Light{false, {-0.6f, 0.3f, -0.7f}, {0.35f, 0.38f, 0.45f}}};
+    Shading shading;
+    glm::vec4 background{0.0f, 0.0f, 0.0f, 0.0f}; // straight (not premultiplied) linear RGBA
+    float sliceSpacing = 1.0f;  // slices per cell crossed along the view, inverted: 1 = one per cell
+    float alphaCutoff = 1.0f / 1024.0f; // samples fainter than this are dropped
+    uint32_t maxSlices = 4096;
+    uint64_t nodePoolBytes = 64ull << 20; // per-pixel list node pool (16 bytes a node)
+};
+
+// Where the fuzzy texture's unit cube sits in the world. The default stands
+// it up centred on the origin: texture x → world x, texture z (the hair's
+// growth direction) → world +Y, texture y → world −Z.
+struct VolumePlacement {
+    glm::mat4 texToWorld;
+    static VolumePlacement standing(float size = 1.0f);
+};
+
+// The per-frame constants of the hair passes: view, shading, and the slicing
+// geometry (spacing from the texture's resolution along the view, the box's
+// extent along the view).
+gpu::FrameUniforms makeFrameUniforms(const RenderSettings& s, const VolumePlacement& v,
+                                     std::array<uint32_t, 3> resolution, uint32_t nodeCapacity);
+
+} // namespace vkh

@@ -1,0 +1,59 @@
+#pragma once
+// Move-only owners of Vulkan objects. A handle is destroyed with its device
+// when the owner goes; callers make sure the GPU is done with it first (the
+// engine waits for every submission it makes, and destroys after a
+// vkDeviceWaitIdle).
+//
+//   DeviceHandle<VkBuffer, vkDestroyBuffer> buf(device, rawBuffer);
+//   vkCmdCopyBuffer(cmd, buf.get(), ...);
+#include <utility>
+#include <vulkan/vulkan.h>
+
+namespace vkh {
+
+template <class T, void (*Destroy)(VkDevice, T, const VkAllocationCallbacks*)>
+class DeviceHandle {
+public:
+    DeviceHandle() = default;
+    DeviceHandle(VkDevice device, T handle) : m_device(device), m_handle(handle) {}
+    ~DeviceHandle() { reset(); }
+    DeviceHandle(const DeviceHandle&) = delete;
+    DeviceHandle& operator=(const DeviceHandle&) = delete;
+    DeviceHandle(DeviceHandle&& o) noexcept
+        : m_device(o.m_device), m_handle(std::exchange(o.m_handle, VK_NULL_HANDLE)) {}
+    DeviceHandle& operator=(DeviceHandle&& o) noexcept {
+        if (this != &o) {
+            reset();
+            m_device = o.m_device;
+            m_handle = std::exchange(o.m_handle, VK_NULL_HANDLE);
+        }
+        return *this;
+    }
+    void reset() {
+        if (m_handle != VK_NULL_HANDLE)
+            Destroy(m_device, m_handle, nullptr);
+        m_handle = VK_NULL_HANDLE;
+    }
+    T get() const { return m_handle; }
+    explicit operator bool() const { return m_handle != VK_NULL_HANDLE; }
+
+private:
+    VkDevice m_device = VK_NULL_HANDLE;
+    T m_handle = VK_NULL_HANDLE;
+};
+
+using UniqueBuffer = DeviceHandle<VkBuffer, vkDestroyBuffer>;
+using UniqueImage = DeviceHandle<VkImage, vkDestroyImage>;
+using UniqueImageView = DeviceHandle<VkImageView, vkDestroyImageView>;
+using UniqueMemory = DeviceHandle<VkDeviceMemory, vkFreeMemory>;
+using UniqueSampler = DeviceHandle<VkSampler, vkDestroySampler>;
+using UniqueShaderModule = DeviceHandle<VkShaderModule, vkDestroyShaderModule>;
+using UniquePipeline = DeviceHandle<VkPipeline, vkDestroyPipeline>;
+using UniquePipelineLayout = DeviceHandle<VkPipelineLayout, vkDestroyPipelineLayout>;
+using UniqueDescriptorSetLayout = DeviceHandle<VkDescriptorSetLayout, vkDestroyDescriptorSetLayout>;
+using UniqueDescriptorPool = DeviceHandle<VkDescriptorPool, vkDestroyDescriptorPool>;
+using UniqueQueryPool = DeviceHandle<VkQueryPool, vkDestroyQueryPool>;
+using UniqueCommandPool = DeviceHandle<VkCommandPool, vkDestroyCommandPool>;
+using UniqueFence = DeviceHandle<VkFence, vkDestroyFence>;
+
+} // namespace vkh

@@ -1,0 +1,358 @@
+// vkhair: renders fuzzy-texture hair with Vulkan. Parses flags into Settings,
+// calls the engine, returns an exit code.
+//   vkhair render --fzt curly.fzt -o curly.png --size 512x512
+//   vkhair bench  --fzt curly.fzt --size 256x256
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <json/json.h>
+#include <sstream>
+
+#include "common/json_doc.h"
+#include "engine/device.h"
+#include "engine/hair_renderer.h"
+#include "texelgen/fzt_file.h"
+
+using namespace vkh;
+
+namespace {
+
+struct Settings {
+    std::string fzt;
+    std::string output;
+    std::string size = "512x512";
+    float azimuth = 30.0f, elevation = 20.0f, distance = 2.2f;
+    std::string eye, target = "0,0,0", up = "0,1,0";
+    float fov = 40.0f;
+    std::vector<std::string> lights;
+    std::string hairColor;
+    float ambient = -1, kd = -1, ks = -1, exponent = -1, densityScale = -1;
+    float sliceSpacing = 1.0f;
+    float alphaCutoff = 1.0f / 1024.0f;
+    double nodePoolMiB = 64;
+    std::string background = "transparent";
+    bool stats = false, json = false, validate = false;
+    std::string device;
+    int repeat = 5;
+};
+
+Result<std::vector<float>> parseFloats(const std::string& flag, const std::string& s, size_t n) {
+    std::vector<float> v;
+    std::stringstream ss(s);
+    std::string part;
+    while (std::getline(ss, part, ',')) {
+        char* end = nullptr;
+        float f = std::strtof(part.c_str(), &end);
+        if (part.empty() || *end != '\0' || !std::isfinite(f))
+            return makeError(flag, ": '", s, "' is not a list of ", n, " numbers");
+        v.push_back(f);
+    }
+    if (v.size() != n)
+        return makeError(flag, ": expected ", n, " comma-separated numbers, got '", s, "'");
+    return v;
+}
+
+Result<glm::vec3> vec3Flag(const std::string& flag, const std::string& s) {
+    auto v = parseFloats(flag, s, 3);
+    if (!v)
+        return v.error();
+    return glm::vec3((*v)[0], (*v)[1], (*v)[2]);
+}
+
+Result<RenderSettings> toRenderSettings(const Settings& s) {
+    RenderSettings r;
+    unsigned w = 0, h = 0;
+    char tail = 0;
+    if (std::sscanf(s.size.c_str(), "%ux%u%c", &w, &h, &tail) != 2 || w < 1 || h < 1 || w > 16384 ||
+        h > 16384)
+        return makeError("--size: expected WxH with each in 1..16384, got '", s.size, "'");
+    r.width = w, r.height = h;
+    auto target = vec3Flag("--target", s.target);
+    if (!target)
+        return target.error();
+    if (!(s.distance > 0.0f))
+        return makeError("--distance: must be > 0, got ", s.distance);
+    if (!(s.fov > 1.0f && s.fov < 179.0f))
+        return makeError("--fov: must be in (1, 179) degrees, got ", s.fov);
+    r.camera = Camera::orbit(*target, s.azimuth, s.elevation, s.distance);
+    if (!s.eye.empty()) {
+        auto eye = vec3Flag("--eye", s.eye);
+        if (!eye)
+            return eye.error();
+        r.camera.eye = *eye;
+    }
+    auto up = vec3Flag("--up", s.up);
+    if (!up)
+        return up.error();
+    r.camera.up = *up;
+    r.camera.fovYDegrees = s.fov;
+    if (glm::length(r.camera.target - r.camera.eye) < 1e-6f)
+        return makeError("--eye: the eye must differ from the target");
+    if (!s.lights.empty()) {
+        r.lights.clear();
+        for (const std::string& spec : s.lights) {
+            // kind:x,y,z[:r,g,b]
+            auto c1 = spec.find(':');
+            std::string kind = spec.substr(0, c1);
+            if (c1 == std::string::npos || (kind != "dir" && kind != "point"))
+                return makeError("--light: expected dir:X,Y,Z[:R,G,B] or point:X,Y,Z[:R,G,B], got '",
+                                 spec, "'");
+            auto c2 = spec.find(':', c1 + 1);
+            auto vec = vec3Flag("--light", spec.substr(c1 + 1, c2 - c1 - 1));
+            if (!vec)
+                return vec.error();
+            Light l;
+            l.point = kind == "point";
+            l.vector = *vec;
+            if (!l.point && glm::length(l.vector) < 1e-6f)
+                return makeError("--light: a direction cannot be zero");
+            if (c2 != std::string::npos) {
+                auto col = vec3Flag("--light", spec.substr(c2 + 1));
+                if (!col)
+                    return col.error();
+                l.color = *col;
+            }
+            r.lights.push_back(l);
+        }
+        if (r.lights.size() > VKH_MAX_LIGHTS)
+            return makeError("--light: at most ", VKH_MAX_LIGHTS, " lights");
+    }
+    if (!s.hairColor.empty()) {
+        auto c = vec3Flag("--hair-color", s.hairColor);
+        if (!c)
+            return c.error();
+        r.shading.hairColor = *c;
+    }
+    if (s.ambient >= 0) r.shading.ambient = s.ambient;
+    if (s.kd >= 0) r.shading.kd = s.kd;
+    if (s.ks >= 0) r.shading.ks = s.ks;
+    if (s.exponent >= 0) r.shading.exponent = s.exponent;
+    if (s.densityScale >= 0) r.shading.densityScale = s.densityScale;
+    r.sliceSpacing = s.sliceSpacing;
+    r.alphaCutoff = s.alphaCutoff;
+    r.nodePoolBytes = uint64_t(s.nodePoolMiB * 1024.0 * 1024.0);
+    if (s.background == "transparent") {
+        r.background = glm::vec4(0.0f);
+    } else {
+        auto bg = parseFloats("--background", s.background, 4);
+        if (!bg)
+            return bg.error();
+        r.background = glm::vec4((*bg)[0], (*bg)[1], (*bg)[2], (*bg)[3]);
+    }
+    return r;
+}
+
+Json::Value statsJson(const FrameStats& st, const RenderSettings& r) {
+    Json::Value j(Json::objectValue);
+    j["width"] = r.width;
+    j["height"] = r.height;
+    j["slices"] = st.slices;
+    j["fragments"] = Json::UInt64(st.fragments);
+    j["nodes"] = Json::UInt64(st.nodes);
+    j["longestList"] = st.longestList;
+    j["tailNodes"] = Json::UInt64(st.tailNodes);
+    j["buckets"] = st.buckets;
+    j["overflowedPasses"] = st.overflowedPasses;
+    j["nodeCapacity"] = Json::UInt64(st.nodeCapacity);
+    j["nodePoolBytesPerPixel"] = double(st.nodeCapacity) * 16.0 / (double(r.width) * r.height);
+    j["sliceMs"] = st.sliceMs;
+    j["appendMs"] = st.appendMs;
+    j["resolveMs"] = st.resolveMs;
+    j["gpuMs"] = st.gpuMs;
+    j["wallMs"] = st.wallMs;
+    return j;
+}
+
+void printStats(const FrameStats& st, const RenderSettings& r, FILE* f) {
+    std::fprintf(f,
+                 "%ux%u: %u slices, %llu fragments, %llu nodes, longest list %u, %llu tail nodes, "
+                 "%u bucket(s)%s\n",
+                 r.width, r.height, st.slices, (unsigned long long)st.fragments,
+                 (unsigned long long)st.nodes, st.longestList, (unsigned long long)st.tailNodes,
+                 st.buckets, st.overflowedPasses ? " after overflow" : "");
+    std::fprintf(f, "GPU: slice %.2f ms, append %.2f ms, resolve %.2f ms, total %.2f ms; wall %.2f ms\n",
+                 st.sliceMs, st.appendMs, st.resolveMs, st.gpuMs, st.wallMs);
+}
+
+struct Session {
+    std::unique_ptr<Device> device;
+    std::unique_ptr<HairRenderer> renderer;
+};
+
+Result<Session> open(const Settings& s) {
+    if (s.fzt.empty())
+        return makeError("give a fuzzy texture with --fzt FILE.fzt (see --help)");
+    auto tex = texelgen::readFzt(s.fzt);
+    if (!tex)
+        return tex.error();
+    DeviceOptions o;
+    o.validation = s.validate;
+    o.select = s.device;
+    auto dev = Device::create(o);
+    if (!dev)
+        return dev.error();
+    auto r = HairRenderer::create(**dev);
+    if (!r)
+        return r.error();
+    (*r)->setVolume(*tex);
+    return Session{std::move(*dev), std::move(*r)};
+}
+
+int fail(const std::string& msg) {
+    std::cerr << "vkhair: " << msg << "\n";
+    return 1;
+}
+
+int runRender(const Settings& s) {
+    if (s.output.empty())
+        return fail("give an output image with -o OUT.png or OUT.exr");
+    auto rs = toRenderSettings(s);
+    if (!rs)
+        return fail(rs.error().message);
+    auto session = open(s);
+    if (!session)
+        return fail(session.error().message);
+    FrameStats st;
+    RgbaImage img = session->renderer->render(*rs, VolumePlacement::standing(), &st);
+    if (auto w = writeImage(s.output, img); !w)
+        return fail(w.error().message);
+    if (s.json)
+        std::cout << jsonToPrettyString(statsJson(st, *rs)) << "\n";
+    else if (s.stats)
+        printStats(st, *rs, stdout);
+    if (s.validate && session->device->validationMessages() > 0)
+        return fail(std::to_string(session->device->validationMessages()) + " validation messages");
+    return 0;
+}
+
+int runBench(const Settings& s) {
+    auto rs = toRenderSettings(s);
+    if (!rs)
+        return fail(rs.error().message);
+    auto session = open(s);
+    if (!session)
+        return fail(session.error().message);
+    FrameStats best;
+    best.gpuMs = 1e30;
+    double wallBest = 1e30;
+    session->renderer->render(*rs, VolumePlacement::standing(), nullptr); // warm up
+    for (int i = 0; i < std::max(1, s.repeat); ++i) {
+        FrameStats st;
+        session->renderer->render(*rs, VolumePlacement::standing(), &st);
+        if (st.gpuMs < best.gpuMs)
+            best = st;
+        wallBest = std::min(wallBest, st.wallMs);
+    }
+    best.wallMs = wallBest;
+    double baseMs = 1e30;
+    uint64_t baseFrags = 0;
+    for (int i = 0; i < std::max(1, s.repeat); ++i) {
+        auto b = session->renderer->baselineFill(rs->width, rs->height, best.fragments);
+        baseMs = std::min(baseMs, b.ms);
+        baseFrags = b.fragments;
+    }
+    double hairRate = double(best.fragments) / (best.gpuMs * 1e-3);
+    double baseRate = double(baseFrags) / (baseMs * 1e-3);
+    Json::Value j = statsJson(best, *rs);
+    j["device"] = session->device->name();
+    j["hairFragmentsPerSecond"] = hairRate;
+    j["baselineFragments"] = Json::UInt64(baseFrags);
+    j["baselineMs"] = baseMs;
+    j["baselineFragmentsPerSecond"] = baseRate;
+    j["rateRatio"] = hairRate / baseRate;
+    if (s.json) {
+        std::cout << jsonToPrettyString(j) << "\n";
+    } else {
+        std::printf("device: %s (best of %d)\n", session->device->name().c_str(), s.repeat);
+        printStats(best, *rs, stdout);
+        std::printf("hair frame: %.1f M fragments/s; baseline textured alpha fill: %.1f M "
+                    "fragments/s (%llu in %.2f ms); ratio %.2f\n",
+                    hairRate * 1e-6, baseRate * 1e-6, (unsigned long long)baseFrags, baseMs,
+                    hairRate / baseRate);
+        std::printf("node pool: %.1f bytes per pixel (%llu nodes of 16 bytes)\n",
+                    double(best.nodeCapacity) * 16.0 / (double(rs->width) * rs->height),
+                    (unsigned long long)best.nodeCapacity);
+    }
+    return 0;
+}
+
+void addCommon(CLI::App* c, Settings& s) {
+    c->add_option("--fzt", s.fzt, "Fuzzy texture to render (.fzt)")->required();
+    c->add_option("--size", s.size, "Image size WxH")->capture_default_str();
+    c->add_option("--azimuth", s.azimuth, "Camera orbit: degrees about +Y from +Z")
+        ->capture_default_str();
+    c->add_option("--elevation", s.elevation, "Camera orbit: degrees above the ground plane")
+        ->capture_default_str();
+    c->add_option("--distance", s.distance, "Camera orbit: distance from the target")
+        ->capture_default_str();
+    c->add_option("--target", s.target, "Camera target X,Y,Z")->capture_default_str();
+    c->add_option("--eye", s.eye, "Camera position X,Y,Z (overrides the orbit)");
+    c->add_option("--up", s.up, "Camera up vector X,Y,Z")->capture_default_str();
+    c->add_option("--fov", s.fov, "Vertical field of view, degrees")->capture_default_str();
+    c->add_option("--light", s.lights,
+                  "A light, repeatable, up to 4: dir:X,Y,Z[:R,G,B] (direction to the light) or "
+                  "point:X,Y,Z[:R,G,B]; replaces the default key and fill lights");
+    c->add_option("--hair-color", s.hairColor, "Hair albedo R,G,B, linear (default 0.55,0.36,0.2)");
+    c->add_option("--ambient", s.ambient, "Ambient term (default 0.12)");
+    c->add_option("--kd", s.kd, "Kajiya-Kay diffuse coefficient Kd (default 0.75)");
+    c->add_option("--ks", s.ks, "Kajiya-Kay specular coefficient (default 0.3)");
+    c->add_option("--exponent", s.exponent, "Kajiya-Kay Phong exponent p (default 40)");
+    c->add_option("--density-scale", s.densityScale,
+                  "Optical depth per unit density per cell crossed (default 1)");
+    c->add_option("--slice-spacing", s.sliceSpacing,
+                  "Slice spacing in cells crossed along the view (1 = one slice per cell)")
+        ->check(CLI::Range(0.05, 16.0))
+        ->capture_default_str();
+    c->add_option("--alpha-cutoff", s.alphaCutoff, "Samples fainter than this are dropped")
+        ->check(CLI::Range(0.0, 0.5));
+    c->add_option("--node-pool-mib", s.nodePoolMiB,
+                  "Per-pixel list node pool, MiB; frames that need more are rendered in buckets")
+        ->check(CLI::Range(0.0625, 2048.0))
+        ->capture_default_str();
+    c->add_option("--background", s.background, "R,G,B,A (linear, straight) or 'transparent'")
+        ->capture_default_str();
+    c->add_flag("--validate", s.validate, "Enable the Vulkan validation layer");
+    c->add_option("--device", s.device,
+                  "Vulkan device: index or part of its name (default: $VKHAIR_DEVICE, then the "
+                  "first discrete GPU)");
+    c->add_flag("--json", s.json, "Print statistics as JSON");
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    Settings s;
+    CLI::App app{"vkhair: render hair made of 3D fuzzy textures with Vulkan", "vkhair"};
+    app.require_subcommand(1);
+    CLI::App* render = app.add_subcommand("render", "Render an image (PNG or EXR), headless");
+    addCommon(render, s);
+    render->add_option("-o,--output", s.output, "Output image (.png: sRGB straight alpha; .exr: "
+                                                "linear premultiplied)")
+        ->required();
+    render->add_flag("--stats", s.stats, "Print fragments, nodes, lists, buckets and pass times");
+    CLI::App* bench = app.add_subcommand(
+        "bench", "Time the hair passes and a textured alpha-fill baseline on the same device");
+    addCommon(bench, s);
+    bench->add_option("--repeat", s.repeat, "Frames to time (the best is reported)")
+        ->capture_default_str();
+    CLI::App* devices = app.add_subcommand("devices", "List the Vulkan devices");
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e);
+    }
+    if (render->parsed())
+        return runRender(s);
+    if (bench->parsed())
+        return runBench(s);
+    if (devices->parsed()) {
+        auto l = Device::list();
+        if (!l)
+            return fail(l.error().message);
+        for (const auto& d : *l)
+            std::printf("%u: %s\n", d.index, d.name.c_str());
+        return 0;
+    }
+    return 0;
+}

@@ -1,0 +1,74 @@
+#version 460
+// Append pass, fragment stage: density is opacity; empty samples leave before
+// any atomic; the rest push {tangent, alpha, depth} onto their pixel's linked
+// list (heads: one uint a pixel in a storage buffer — cheaper than image
+// atomics on CPU drivers). Shading waits for resolve, which only shades nodes that still show.
+// Early depth tests reject hair behind meshes before anything runs.
+#extension GL_GOOGLE_include_directive : require
+#extension GL_KHR_shader_subgroup_ballot : require
+#extension GL_KHR_shader_subgroup_arithmetic : require
+#include "shared/shared_types.h"
+#include "shared/node_packing.h"
+
+layout(early_fragment_tests) in;
+// One counter atomic per subgroup instead of one per fragment. Only safe where
+// helper lanes never take part in subgroup operations (their atomics have no
+// effect, so an elected helper would lose the whole subgroup's nodes): the
+// engine turns it on for lavapipe, whose uncovered lanes are inactive and which
+// cannot query gl_HelperInvocation at all. Elsewhere per-fragment atomics are
+// used, and helper lanes' atomics are simply ignored.
+layout(constant_id = 0) const bool kSubgroupAtomics = false;
+
+layout(set = 0, binding = 0) uniform Frame { FrameUniforms u; };
+layout(set = 0, binding = 1) uniform sampler3D densityTex;
+layout(set = 0, binding = 2) uniform sampler3D tangentTex;
+layout(set = 0, binding = 3, std430) coherent buffer Heads { uint heads[]; };
+layout(set = 0, binding = 4, std430) writeonly buffer Nodes { uvec4 nodes[]; };
+layout(set = 0, binding = 5, std430) coherent buffer Counters { uint counters[]; };
+
+layout(location = 0) in vec3 inTex;
+layout(location = 1) in vec3 inWorld;
+
+void main() {
+    // Explicit LOD: 3D textures have one level and no derivatives are needed.
+    float rho = textureLod(densityTex, inTex, 0.0).r;
+    // Path length through this slice's slab, in cells: the slab is `spacing`
+    // thick along the view axis, and the ray crosses it obliquely.
+    vec3 ray = normalize(inWorld - u.eye.xyz);
+    float cosRay = max(dot(ray, u.forward.xyz), 1e-3);
+    float pathCells = u.forward.w / cosRay / (u.volume.z * u.volume.x);
+    float alpha = 1.0 - exp(-u.hairColor.w * rho * pathCells);
+    bool keep = alpha > u.volume.y;
+
+    if (kSubgroupAtomics) {
+        uint frags = subgroupAdd(1u);
+        if (subgroupElect())
+            atomicAdd(counters[VKH_COUNTER_FRAGMENTS], frags);
+    } else {
+        atomicAdd(counters[VKH_COUNTER_FRAGMENTS], 1u);
+    }
+    if (!keep)
+        return;
+
+    vec3 t = mat3(u.texToWorld) * textureLod(tangentTex, inTex, 0.0).xyz;
+    float len2 = dot(t, t);
+    t = len2 > 1e-12 ? t * inversesqrt(len2) : vec3(0.0, 1.0, 0.0);
+
+    uint index;
+    if (kSubgroupAtomics) {
+        uvec4 ballot = subgroupBallot(true);
+        uint n = subgroupBallotBitCount(ballot);
+        uint base = 0u;
+        if (subgroupElect())
+            base = atomicAdd(counters[VKH_COUNTER_NODES], n);
+        base = subgroupBroadcastFirst(base);
+        index = base + subgroupBallotExclusiveBitCount(ballot);
+    } else {
+        index = atomicAdd(counters[VKH_COUNTER_NODES], 1u);
+    }
+    if (index >= u.counts.y)
+        return; // pool full: counted, so the frame is redone in buckets
+    uint next = atomicExchange(heads[uint(gl_FragCoord.y) * u.counts.z + uint(gl_FragCoord.x)], index);
+    uint a16 = uint(round(clamp(alpha, 0.0, 1.0) * 65535.0));
+    nodes[index] = uvec4(packTangent(t), a16, floatBitsToUint(gl_FragCoord.z), next);
+}

@@ -1,0 +1,71 @@
+// Structs shared by C++ and GLSL, defined once. Included by shaders (GLSL 4.6
+// with GL_GOOGLE_include_directive) and by engine/ C++ (with glm), where
+// engine/gpu_types.h static_asserts every size and offset.
+//
+// Layout rules: only vec4, uvec4, mat4 and 4-byte scalars in groups of four, so
+// std140 (uniform) and std430 (storage) agree with C++ without padding tricks.
+#ifndef VKHAIR_SHARED_TYPES_H
+#define VKHAIR_SHARED_TYPES_H
+
+#ifdef __cplusplus
+#include <cstdint>
+#include <glm/mat4x4.hpp>
+#include <glm/vec4.hpp>
+namespace vkh::gpu {
+using vec4 = glm::vec4;
+using uvec4 = glm::uvec4;
+using mat4 = glm::mat4;
+using uint = uint32_t;
+#endif
+
+#define VKH_MAX_LIGHTS 4
+#define VKH_SLICE_VERTICES 12 // a slice polygon has at most 6 corners: 4 triangles
+#define VKH_LIST_END 0xffffffffu
+#define VKH_EXACT_SORT_NODES 256 // lists up to this long are sorted exactly
+
+// Counters written by the hair passes (a storage buffer of uints).
+#define VKH_COUNTER_NODES 0      // nodes requested (may exceed the pool)
+#define VKH_COUNTER_FRAGMENTS 1  // fragments rasterized by the append pass
+#define VKH_COUNTER_MAX_LIST 2   // longest per-pixel list seen by resolve
+#define VKH_COUNTER_RESOLVED 3   // nodes read by resolve
+#define VKH_COUNTER_TAIL 4       // nodes beyond the exact-sort limit (approximated)
+#define VKH_COUNTER_COUNT 8
+
+struct FrameUniforms {
+    mat4 viewProj;
+    mat4 invViewProj; // clip (Vulkan NDC, depth 0..1) to world
+    mat4 texToWorld;  // fuzzy-texture cube [0,1]^3 to world
+    mat4 worldToTex;
+    vec4 eye;         // xyz world eye position, w = near plane distance
+    vec4 forward;     // xyz unit view direction, w = slice spacing (world, along forward)
+    vec4 hairColor;   // rgb linear albedo, w = density scale
+    vec4 shading;     // x ambient, y Kd, z Ks, w Phong exponent p
+    vec4 lightVec[VKH_MAX_LIGHTS];   // xyz: direction to light (w = 0) or position (w = 1)
+    vec4 lightColor[VKH_MAX_LIGHTS]; // rgb intensity
+    vec4 background;  // premultiplied linear RGBA
+    uvec4 counts;     // x lights, y node capacity, z width, w height
+    vec4 volume;      // x cell size (texture units, geometric mean), y alpha cut-off,
+                      // z texture-to-world scale, w max slices
+    vec4 boxMinD;     // x nearest, y farthest corner distance along forward
+};
+
+// A list node (uvec4): x = world tangent as snorm 10:10:10 (2 bits spare),
+// y = alpha as unorm16 | material index << 16, z = depth bits, w = next.
+// Shading is deferred to resolve, which shades only nodes that still show.
+
+// One slice-polygon vertex, written by slice.comp, read by hair_append.vert.
+struct SliceVertex {
+    vec4 world; // xyz world position, w = 1
+    vec4 tex;   // xyz texture coordinate, w = slice index
+};
+
+// Region of the frame a bucket covers, in pixels: [x0, x1) × [y0, y1).
+struct BucketRect {
+    uvec4 rect;
+};
+
+#ifdef __cplusplus
+} // namespace vkh::gpu
+#endif
+
+#endif
