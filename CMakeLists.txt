@@ -36,6 +36,7 @@ add_subdirectory(common)
 add_subdirectory(texelgen)
 add_subdirectory(shaders)
 add_subdirectory(engine)
+add_subdirectory(tools/reference)
 
 if(VKHAIR_BUILD_TESTS)
   enable_testing()

@@ -61,7 +61,7 @@ gpu::FrameUniforms makeFrameUniforms(const RenderSettings& s, const VolumePlacem
         dmin = std::min(dmin, d);
         dmax = std::max(dmax, d);
     }
-    u.boxMinD = glm::vec4(dmin, dmax, 0.0f, 0.0f);
+    u.boxMinD = glm::vec4(dmin, dmax, s.reverseSliceOrder ? 1.0f : 0.0f, 0.0f);
     return u;
 }
 

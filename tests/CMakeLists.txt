@@ -13,6 +13,28 @@ add_executable(texelgen_tests
 target_link_libraries(texelgen_tests PRIVATE vkhair_texelgen GTest::gtest_main ZLIB::ZLIB vkhair_warnings)
 gtest_discover_tests(texelgen_tests DISCOVERY_TIMEOUT 60)
 
+add_executable(engine_tests engine_test.cpp)
+target_link_libraries(engine_tests PRIVATE vkhair_engine vkhair_reference GTest::gtest_main vkhair_warnings)
+# Lavapipe only, so golden images do not depend on which GPU a machine has.
+set(VKHAIR_TEST_ENV
+  "VK_ICD_FILENAMES=/usr/share/vulkan/icd.d/lvp_icd.x86_64.json"
+  "MESA_VK_IGNORE_CONFORMANCE_WARNING=1"
+  "VKHAIR_SHADER_DIR=${VKHAIR_SHADER_DIR}")
+gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${VKHAIR_TEST_ENV}")
+
+foreach(golden fig7_1_straight fig7_2_curly fig7_3_clustered)
+  add_test(NAME golden_${golden}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/golden/run_golden.sh ${golden}
+            $<TARGET_FILE:fzt-bake> $<TARGET_FILE:vkhair> $<TARGET_FILE:vkhair-compare>
+            ${CMAKE_CURRENT_BINARY_DIR}/test-output/golden)
+  set_tests_properties(golden_${golden} PROPERTIES ENVIRONMENT "${VKHAIR_TEST_ENV}")
+endforeach()
+
+add_test(NAME vkhair_cli
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/vkhair_cli_test.sh $<TARGET_FILE:vkhair>
+          $<TARGET_FILE:fzt-bake>)
+set_tests_properties(vkhair_cli PROPERTIES ENVIRONMENT "${VKHAIR_TEST_ENV}")
+
 add_test(NAME fzt_bake_cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/fzt_bake_cli_test.sh $<TARGET_FILE:fzt-bake>
           ${CMAKE_CURRENT_SOURCE_DIR}/data)

@@ -46,7 +46,8 @@ struct FrameUniforms {
     uvec4 counts;     // x lights, y node capacity, z width, w height
     vec4 volume;      // x cell size (texture units, geometric mean), y alpha cut-off,
                       // z texture-to-world scale, w max slices
-    vec4 boxMinD;     // x nearest, y farthest corner distance along forward
+    vec4 boxMinD;     // x nearest, y farthest corner distance along forward,
+                      // z 1 = draw slices far to near (testing)
 };
 
 // A list node (uvec4): x = world tangent as snorm 10:10:10 (2 bits spare),

@@ -1,0 +1,166 @@
+// GPU renderer tests on lavapipe, validation layer always on: any validation
+// message fails the test that caused it.
+#include <filesystem>
+#include <gtest/gtest.h>
+
+#include "engine/hair_renderer.h"
+#include "texelgen/baker.h"
+#include "tools/reference/cpu_reference.h"
+
+using namespace vkh;
+
+namespace {
+
+std::unique_ptr<Device> gDevice;
+std::unique_ptr<HairRenderer> gRenderer;
+
+texelgen::FuzzyTexture bake(const std::string& preset, uint32_t clusters, uint32_t res = 32) {
+    auto r = texelgen::presetRecipe(preset);
+    r->resolution = {res, res, res};
+    r->clusters = clusters;
+    texelgen::BakeOptions o;
+    return texelgen::bakeRecipe(*r, o).texture;
+}
+
+RenderSettings smallFrame(uint32_t w = 96, uint32_t h = 96) {
+    RenderSettings s;
+    s.width = w;
+    s.height = h;
+    s.background = {0.1f, 0.1f, 0.12f, 1.0f};
+    return s;
+}
+
+std::string outDir() {
+    auto d = std::filesystem::path("test-output");
+    std::filesystem::create_directories(d);
+    return d.string();
+}
+
+class Engine : public ::testing::Test {
+protected:
+    static void SetUpTestSuite() {
+        DeviceOptions o;
+        o.validation = true;
+        auto d = Device::create(o);
+        ASSERT_TRUE(d) << d.error().message;
+        gDevice = std::move(*d);
+        auto r = HairRenderer::create(*gDevice);
+        ASSERT_TRUE(r) << r.error().message;
+        gRenderer = std::move(*r);
+    }
+    static void TearDownTestSuite() {
+        gRenderer.reset();
+        gDevice.reset();
+    }
+    void SetUp() override { m_messagesBefore = gDevice->validationMessages(); }
+    void TearDown() override {
+        EXPECT_EQ(gDevice->validationMessages(), m_messagesBefore) << "Vulkan validation messages";
+    }
+    uint32_t m_messagesBefore = 0;
+};
+
+} // namespace
+
+TEST_F(Engine, MatchesCpuReference) {
+    auto tex = bake("curly", 6);
+    gRenderer->setVolume(tex);
+    RenderSettings s = smallFrame(128, 128);
+    FrameStats st;
+    RgbaImage gpu = gRenderer->render(s, VolumePlacement::standing(), &st);
+    RgbaImage cpu = renderReference(tex, s, VolumePlacement::standing());
+    // Tolerance: the two differ only by rasterizer vs exact edge coverage, 8-bit
+    // sub-texel filtering precision, 10-bit tangents and 16-bit alpha in nodes.
+    ImageDiff d = compareImages(gpu, cpu, 0.03);
+    if (d.rmse > 0.01 || d.failFraction > 0.01) {
+        (void)writeImage(outDir() + "/reference_gpu.png", gpu);
+        (void)writeImage(outDir() + "/reference_cpu.png", cpu);
+        (void)writeImage(outDir() + "/reference_diff.png", diffImage(gpu, cpu));
+    }
+    EXPECT_LT(d.rmse, 0.01);
+    EXPECT_LT(d.failFraction, 0.01);
+    EXPECT_GT(st.nodes, 10000u);
+    // The image is not trivially empty: hair covers a good part of it.
+    size_t covered = 0;
+    for (const auto& p : cpu.pixels)
+        covered += std::abs(p.r - 0.1f) > 0.05f;
+    EXPECT_GT(covered, cpu.pixels.size() / 5);
+}
+
+TEST_F(Engine, SameImageWhicheverOrderFragmentsArrive) {
+    // Slices drawn far to near make every list arrive nearest first, which
+    // sends resolve down its general sorting path; the image must not change
+    // beyond blending round-off.
+    auto tex = bake("wavy", 4);
+    gRenderer->setVolume(tex);
+    RenderSettings s = smallFrame();
+    RgbaImage a = gRenderer->render(s, VolumePlacement::standing(), nullptr);
+    s.reverseSliceOrder = true;
+    RgbaImage b = gRenderer->render(s, VolumePlacement::standing(), nullptr);
+    ImageDiff d = compareImages(a, b, 2e-3);
+    EXPECT_LT(d.maxError, 2e-3);
+    // Same inputs, same pixels.
+    s.reverseSliceOrder = false;
+    RgbaImage c = gRenderer->render(s, VolumePlacement::standing(), nullptr);
+    EXPECT_EQ(a.pixels, c.pixels);
+}
+
+TEST_F(Engine, ResolveOrdersKnownDepths) {
+    // Two layers of known depth: near the camera opaque-ish hair running along
+    // x, far behind it hair running along y, with a light that makes the two
+    // directions shade very differently. Composite order decides the colour.
+    texelgen::FuzzyTexture t;
+    t.nx = t.ny = t.nz = 8;
+    t.density.assign(512, 0);
+    t.tangent.assign(512, {0, 0, 0, 0});
+    for (uint32_t y = 0; y < 8; ++y)
+        for (uint32_t x = 0; x < 8; ++x) {
+            // Texture y maps to world −z: y = 1 is nearer a camera on +z.
+            for (uint32_t z = 0; z < 8; ++z) {
+                t.density[t.index(x, 1, z)] = texelgen::floatToHalf(3.0f);
+                t.tangent[t.index(x, 1, z)] = {127, 0, 0, 127}; // along x
+                t.density[t.index(x, 6, z)] = texelgen::floatToHalf(3.0f);
+                t.tangent[t.index(x, 6, z)] = {0, 0, 127, 127}; // along texture z = world y
+            }
+        }
+    gRenderer->setVolume(t);
+    RenderSettings s = smallFrame(64, 64);
+    s.camera = Camera::orbit({0, 0, 0}, 0.0f, 0.0f, 3.0f); // on +z, looking at −z
+    s.lights = {Light{false, {0.0f, 1.0f, 0.0f}, {1, 1, 1}}}; // from above: lights x-hair only
+    s.shading.ambient = 0.0f;
+    s.shading.ks = 0.0f;
+    s.background = {0, 0, 0, 1};
+    for (bool reverse : {false, true}) {
+        s.reverseSliceOrder = reverse;
+        RgbaImage img = gRenderer->render(s, VolumePlacement::standing(), nullptr);
+        // Centre pixel: the near layer (tangent ⟂ light: sin = 1) is bright and
+        // nearly opaque; the far layer (tangent ∥ light: sin = 0) is black.
+        glm::vec4 c = img.at(32, 32);
+        RgbaImage cpu = renderReference(t, s, VolumePlacement::standing());
+        glm::vec4 r = cpu.at(32, 32);
+        EXPECT_GT(c.r, 0.3f) << "reverse=" << reverse;
+        EXPECT_NEAR(c.r, r.r, 0.01f);
+        EXPECT_NEAR(c.g, r.g, 0.01f);
+    }
+    // Seen from behind, the dark layer is in front and hides the bright one.
+    s.reverseSliceOrder = false;
+    s.camera = Camera::orbit({0, 0, 0}, 180.0f, 0.0f, 3.0f);
+    RgbaImage back = gRenderer->render(s, VolumePlacement::standing(), nullptr);
+    EXPECT_LT(back.at(32, 32).r, 0.05f);
+}
+
+TEST_F(Engine, OverflowRendersInBucketsWithTheSameImage) {
+    auto tex = bake("curly", 6);
+    gRenderer->setVolume(tex);
+    RenderSettings s = smallFrame(128, 128);
+    FrameStats whole, split;
+    RgbaImage a = gRenderer->render(s, VolumePlacement::standing(), &whole);
+    ASSERT_EQ(whole.buckets, 1u);
+    s.nodePoolBytes = (whole.nodes / 5) * 16; // a fifth of what the frame needs
+    RgbaImage b = gRenderer->render(s, VolumePlacement::standing(), &split);
+    EXPECT_GT(split.buckets, 4u);
+    EXPECT_GE(split.overflowedPasses, 1u);
+    EXPECT_EQ(split.nodes, whole.nodes);
+    EXPECT_EQ(split.fragments, whole.fragments);
+    EXPECT_EQ(split.longestList, whole.longestList);
+    EXPECT_EQ(a.pixels, b.pixels);
+}

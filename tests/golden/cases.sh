@@ -1,0 +1,10 @@
+# Golden-image cases: NAME|fzt-bake arguments|vkhair render arguments.
+# Sourced by tests/golden/run_golden.sh (the test) and tools/update-goldens.sh
+# (which rewrites the references, on purpose). Each NAME.png has its tolerance
+# in NAME.tolerance.json beside it.
+GOLDEN_RENDER_COMMON="--size 256x256 --background 0.18,0.18,0.2,1"
+GOLDEN_CASES=(
+  "fig7_1_straight|--preset straight --clusters 0 --resolution 64|--elevation 15"
+  "fig7_2_curly|--preset curly --clusters 0 --resolution 64|"
+  "fig7_3_clustered|--preset curly --resolution 64|"
+)

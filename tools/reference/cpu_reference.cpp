@@ -1,0 +1,158 @@
+#include "tools/reference/cpu_reference.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+#include <thread>
+
+#include "shared/kajiya_kay.h"
+
+namespace vkh {
+namespace {
+
+// Trilinear sampling matching Vulkan's: texel centres at (i + 0.5)/n,
+// CLAMP_TO_BORDER with transparent black.
+struct Sampler {
+    const texelgen::FuzzyTexture& t;
+    std::vector<float> density;
+    explicit Sampler(const texelgen::FuzzyTexture& tex) : t(tex), density(tex.cells()) {
+        for (size_t i = 0; i < density.size(); ++i)
+            density[i] = texelgen::halfToFloat(tex.density[i]);
+    }
+    template <class Fetch> auto trilinear(glm::vec3 c, Fetch fetch) const {
+        glm::vec3 x = c * glm::vec3(float(t.nx), float(t.ny), float(t.nz)) - 0.5f;
+        glm::vec3 f0 = glm::floor(x);
+        glm::vec3 f = x - f0;
+        glm::ivec3 i0(f0);
+        decltype(fetch(0, 0, 0)) acc{};
+        for (int dz = 0; dz < 2; ++dz)
+            for (int dy = 0; dy < 2; ++dy)
+                for (int dx = 0; dx < 2; ++dx) {
+                    int xi = i0.x + dx, yi = i0.y + dy, zi = i0.z + dz;
+                    if (xi < 0 || yi < 0 || zi < 0 || xi >= int(t.nx) || yi >= int(t.ny) ||
+                        zi >= int(t.nz))
+                        continue;
+                    float w = (dx ? f.x : 1 - f.x) * (dy ? f.y : 1 - f.y) * (dz ? f.z : 1 - f.z);
+                    acc += w * fetch(xi, yi, zi);
+                }
+        return acc;
+    }
+    float rho(glm::vec3 c) const {
+        return trilinear(c, [&](int x, int y, int z) {
+            return density[t.index(uint32_t(x), uint32_t(y), uint32_t(z))];
+        });
+    }
+    glm::vec3 tangent(glm::vec3 c) const {
+        return trilinear(c, [&](int x, int y, int z) {
+            const auto& q = t.tangent[t.index(uint32_t(x), uint32_t(y), uint32_t(z))];
+            return glm::vec3(std::max(q[0] / 127.0f, -1.0f), std::max(q[1] / 127.0f, -1.0f),
+                             std::max(q[2] / 127.0f, -1.0f));
+        });
+    }
+};
+
+} // namespace
+
+RgbaImage renderReference(const texelgen::FuzzyTexture& tex, const RenderSettings& s,
+                          const VolumePlacement& placement, ReferenceSampling sampling,
+                          float stepCells, int threads) {
+    const gpu::FrameUniforms u = makeFrameUniforms(s, placement, {tex.nx, tex.ny, tex.nz}, 0);
+    Sampler smp(tex);
+    RgbaImage img(s.width, s.height);
+    const glm::vec3 eye(u.eye), fwd(u.forward);
+    const float spacing = sampling == ReferenceSampling::kSlicePlanes
+                              ? u.forward.w
+                              : u.forward.w * stepCells / s.sliceSpacing;
+    const float dmin = u.boxMinD.x, dmax = u.boxMinD.y;
+    const uint32_t slices = uint32_t(std::clamp(std::ceil((dmax - dmin) / spacing), 0.0f,
+                                                sampling == ReferenceSampling::kSlicePlanes
+                                                    ? float(s.maxSlices)
+                                                    : 1e9f));
+    const glm::mat3 texRot(u.texToWorld);
+    const float cellWorld = u.volume.z * u.volume.x;
+    auto pixel = [&](uint32_t px, uint32_t py) {
+        glm::vec2 ndc = (glm::vec2(float(px), float(py)) + 0.5f) /
+                            glm::vec2(float(s.width), float(s.height)) * 2.0f - 1.0f;
+        glm::vec4 far = u.invViewProj * glm::vec4(ndc, 1.0f, 1.0f);
+        glm::vec3 ray = glm::normalize(glm::vec3(far) / far.w - eye);
+        float cosRay = std::max(glm::dot(ray, fwd), 1e-3f);
+        float pathCells = spacing / cosRay / cellWorld;
+        glm::vec4 acc(0.0f);
+        for (uint32_t i = 0; i < slices && acc.a < 0.9999f; ++i) {
+            float d = dmin + (float(i) + 0.5f) * spacing;
+            if (d <= u.eye.w)
+                continue;
+            glm::vec3 p = eye + ray * (d / cosRay);
+            glm::vec3 c = glm::vec3(u.worldToTex * glm::vec4(p, 1.0f));
+            if (c.x < 0 || c.y < 0 || c.z < 0 || c.x > 1 || c.y > 1 || c.z > 1)
+                continue;
+            float alpha = 1.0f - std::exp(-u.hairColor.w * smp.rho(c) * pathCells);
+            if (!(alpha > u.volume.y))
+                continue;
+            glm::vec3 t = texRot * smp.tangent(c);
+            float len = glm::length(t);
+            t = len > 1e-6f ? t / len : glm::vec3(0, 1, 0);
+            glm::vec3 e = glm::normalize(eye - p);
+            glm::vec3 rgb = glm::vec3(u.hairColor) * u.shading.x;
+            for (uint32_t l = 0; l < u.counts.x; ++l) {
+                glm::vec4 lv = u.lightVec[l];
+                glm::vec3 ld = lv.w > 0.5f ? glm::normalize(glm::vec3(lv) - p) : glm::vec3(lv);
+                glm::vec2 ds = gpu::kajiyaKay(t, ld, e, u.shading.y, u.shading.z, u.shading.w);
+                rgb += glm::vec3(u.lightColor[l]) * (glm::vec3(u.hairColor) * ds.x + glm::vec3(ds.y));
+            }
+            acc += (1.0f - acc.a) * glm::vec4(rgb * alpha, alpha);
+        }
+        img.at(px, py) = acc + (1.0f - acc.a) * u.background;
+    };
+    int n = threads > 0 ? threads : int(std::max(1u, std::thread::hardware_concurrency()));
+    std::atomic<uint32_t> row{0};
+    auto worker = [&] {
+        for (uint32_t y; (y = row.fetch_add(1)) < s.height;)
+            for (uint32_t x = 0; x < s.width; ++x)
+                pixel(x, y);
+    };
+    std::vector<std::thread> pool;
+    for (int i = 1; i < n; ++i)
+        pool.emplace_back(worker);
+    worker();
+    for (auto& t : pool)
+        t.join();
+    return img;
+}
+
+ImageDiff compareImages(const RgbaImage& a, const RgbaImage& b, double threshold) {
+    ImageDiff d;
+    if (a.width != b.width || a.height != b.height) {
+        d.rmse = d.maxError = d.failFraction = 1.0;
+        return d;
+    }
+    double sum = 0.0;
+    size_t fails = 0;
+    for (size_t i = 0; i < a.pixels.size(); ++i) {
+        double worst = 0.0;
+        for (int c = 0; c < 4; ++c) {
+            double e = std::fabs(double(a.pixels[i][c]) - double(b.pixels[i][c]));
+            sum += e * e;
+            worst = std::max(worst, e);
+        }
+        d.maxError = std::max(d.maxError, worst);
+        fails += worst > threshold;
+    }
+    d.rmse = std::sqrt(sum / double(a.pixels.size() * 4));
+    d.failFraction = double(fails) / double(a.pixels.size());
+    return d;
+}
+
+RgbaImage diffImage(const RgbaImage& a, const RgbaImage& b, float gain) {
+    RgbaImage out(a.width, a.height);
+    for (size_t i = 0; i < a.pixels.size() && i < b.pixels.size(); ++i) {
+        glm::vec4 e = glm::abs(a.pixels[i] - b.pixels[i]) * gain;
+        float m = std::min(1.0f, std::max({e.r, e.g, e.b, e.a}));
+        out.pixels[i] = glm::vec4(m, m, m, 1.0f);
+    }
+    return out;
+}
+
+} // namespace vkh

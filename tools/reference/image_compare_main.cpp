@@ -1,0 +1,65 @@
+// vkhair-compare: compares an image against a reference under a tolerance
+// file, for golden tests. Exit 0 within tolerance, 1 outside (writing a diff
+// image), 2 on bad input.
+//   vkhair-compare ACTUAL.png REFERENCE.png --tolerance REF.tolerance.json --diff DIFF.png
+#include <CLI/CLI.hpp>
+#include <cstdio>
+
+#include "common/json_doc.h"
+#include "tools/reference/cpu_reference.h"
+
+using namespace vkh;
+
+int main(int argc, char** argv) {
+    std::string actual, reference, tolerancePath, diffPath;
+    CLI::App app{"vkhair-compare: compare an image with its reference under a tolerance",
+                 "vkhair-compare"};
+    app.add_option("actual", actual, "Image to check (PNG)")->required()->check(CLI::ExistingFile);
+    app.add_option("reference", reference, "Reference image (PNG)")->required();
+    app.add_option("--tolerance", tolerancePath,
+                   "JSON with maxRmse, maxError, maxFailFraction, failThreshold")
+        ->required();
+    app.add_option("--diff", diffPath, "Write a diff image here when outside tolerance");
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e);
+    }
+    auto doc = JsonDoc::load(tolerancePath);
+    if (!doc) {
+        std::fprintf(stderr, "vkhair-compare: %s\n", doc.error().message.c_str());
+        return 2;
+    }
+    JsonFields f(*doc, doc->root(), "");
+    double maxRmse = 0, maxError = 0, maxFail = 0, threshold = 0;
+    std::string note;
+    Status st = f.number("maxRmse", maxRmse, {0.0, 1.0});
+    if (st) st = f.number("maxError", maxError, {0.0, 1.0});
+    if (st) st = f.number("maxFailFraction", maxFail, {0.0, 1.0});
+    if (st) st = f.number("failThreshold", threshold, {0.0, 1.0});
+    if (st) st = f.string("note", note);
+    if (st) st = f.rejectUnknown();
+    if (!st) {
+        std::fprintf(stderr, "vkhair-compare: %s\n", st.error().message.c_str());
+        return 2;
+    }
+    auto a = readImage(actual);
+    auto b = readImage(reference);
+    if (!a || !b) {
+        std::fprintf(stderr, "vkhair-compare: %s\n", (!a ? a : b).error().message.c_str());
+        return 2;
+    }
+    ImageDiff d = compareImages(*a, *b, threshold);
+    bool ok = d.rmse <= maxRmse && d.maxError <= maxError && d.failFraction <= maxFail;
+    std::printf("%s: rmse %.5f (max %.5f), largest error %.4f (max %.4f), failing pixels %.4f%% "
+                "(max %.4f%%, threshold %.3f): %s\n",
+                actual.c_str(), d.rmse, maxRmse, d.maxError, maxError, d.failFraction * 100,
+                maxFail * 100, threshold, ok ? "ok" : "OUTSIDE TOLERANCE");
+    if (!ok && !diffPath.empty()) {
+        if (auto w = writeImage(diffPath, diffImage(*a, *b)); !w)
+            std::fprintf(stderr, "vkhair-compare: %s\n", w.error().message.c_str());
+        else
+            std::printf("diff written to %s\n", diffPath.c_str());
+    }
+    return ok ? 0 : 1;
+}
