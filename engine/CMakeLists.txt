@@ -14,4 +14,4 @@ target_compile_definitions(vkhair_engine PRIVATE VKHAIR_DEFAULT_SHADER_DIR="${VK
 add_dependencies(vkhair_engine vkhair_shaders)
 
 add_executable(vkhair vkhair_main.cpp)
-target_link_libraries(vkhair PRIVATE vkhair_engine CLI11::CLI11 vkhair_warnings)
+target_link_libraries(vkhair PRIVATE vkhair_engine vkhair_reference CLI11::CLI11 vkhair_warnings)

@@ -42,7 +42,7 @@ struct RenderSettings {
     float alphaCutoff = 1.0f / 1024.0f; // samples fainter than this are dropped
     uint32_t maxSlices = 4096;
     uint64_t nodePoolBytes = 64ull << 20; // per-pixel list node pool (16 bytes a node)
-    bool reverseSliceOrder = false; // testing: draw slices far to near
+    bool reverseSliceOrder = false; // testing: draw slices near to far (lists arrive unsorted)
 };
 
 // Where the fuzzy texture's unit cube sits in the world. The default stands

@@ -13,6 +13,7 @@
 #include "engine/device.h"
 #include "engine/hair_renderer.h"
 #include "texelgen/fzt_file.h"
+#include "tools/reference/cpu_reference.h"
 
 using namespace vkh;
 
@@ -35,6 +36,7 @@ struct Settings {
     bool stats = false, json = false, validate = false;
     std::string device;
     int repeat = 5;
+    std::string reference; // "", "slices" or "fine"
 };
 
 Result<std::vector<float>> parseFloats(const std::string& flag, const std::string& s, size_t n) {
@@ -210,6 +212,18 @@ int runRender(const Settings& s) {
     auto rs = toRenderSettings(s);
     if (!rs)
         return fail(rs.error().message);
+    if (!s.reference.empty()) {
+        // The CPU reference renderer instead of the GPU (no device needed).
+        auto tex = texelgen::readFzt(s.fzt);
+        if (!tex)
+            return fail(tex.error().message);
+        RgbaImage img = renderReference(*tex, *rs, VolumePlacement::standing(),
+                                        s.reference == "fine" ? ReferenceSampling::kFineSteps
+                                                              : ReferenceSampling::kSlicePlanes);
+        if (auto w = writeImage(s.output, img); !w)
+            return fail(w.error().message);
+        return 0;
+    }
     auto session = open(s);
     if (!session)
         return fail(session.error().message);
@@ -331,6 +345,10 @@ int main(int argc, char** argv) {
                                                 "linear premultiplied)")
         ->required();
     render->add_flag("--stats", s.stats, "Print fragments, nodes, lists, buckets and pass times");
+    render->add_option("--reference", s.reference,
+                       "Render on the CPU with the reference ray marcher instead: 'slices' samples "
+                       "at the GPU's slice planes, 'fine' every quarter cell")
+        ->check(CLI::IsMember({"slices", "fine"}));
     CLI::App* bench = app.add_subcommand(
         "bench", "Time the hair passes and a textured alpha-fill baseline on the same device");
     addCommon(bench, s);

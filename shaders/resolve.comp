@@ -5,16 +5,17 @@
 //   the nearest VKH_EXACT_SORT_NODES stay sorted and the rest (the tail) are
 //   blended behind them as one layer of their average colour and combined
 //   opacity (documented approximation; counted in VKH_COUNTER_TAIL).
-// - Blending stops once the pixel is 99.9% opaque: what lies behind changes
-//   no 8-bit value.
+// - Shading and blending stop once the pixel is 99.9% opaque: what lies
+//   behind changes no 8-bit value.
 // - Ties in depth are broken on the node's other bits, so the order — and the
 //   image — does not depend on the order in which fragments reached the list.
-// Fast path: lists usually arrive farthest first (the head is the last
-// fragment drawn, and slices are drawn near to far, in order on each pixel on
-// drivers that keep primitive order as lavapipe does). Such a list is already
-// sorted: it is blended back to front in one walk, exactly, at any length.
-// The first node out of order sends the pixel to the general path, which
-// sorts into an array kept in descending order.
+// Fast path: lists usually arrive nearest first (the head is the last
+// fragment drawn, slices are drawn far to near, and drivers such as lavapipe
+// keep primitive order on each pixel). Such a list is walked once, front to
+// back, shading only until the pixel is opaque; every node is still checked
+// for order, since nothing in Vulkan promises it. The first node out of order
+// sends the pixel to the general path, which sorts into an array kept in
+// descending depth.
 #extension GL_GOOGLE_include_directive : require
 #include "shared/shared_types.h"
 #include "shared/kajiya_kay.h"
@@ -59,24 +60,24 @@ void main() {
     uint head = heads[p.y * u.counts.z + p.x];
     uint cap = u.counts.y;
     {
-        vec4 back = vec4(0.0);
+        vec4 front = vec4(0.0);
         uint count = 0u;
         bool ordered = true;
         uvec4 prev = uvec4(0u);
         for (uint at = head; at != VKH_LIST_END && at < cap;) {
             uvec4 node = nodes[at];
             at = node.w;
-            if (count > 0u && farther(node, prev)) {
+            if (count > 0u && farther(prev, node)) {
                 ordered = false;
                 break;
             }
-            vec4 c = shade(node, ndc);
-            back = c + (1.0 - c.a) * back;
+            if (front.a < 0.999)
+                front += (1.0 - front.a) * shade(node, ndc);
             prev = node;
             ++count;
         }
         if (ordered) {
-            imageStore(outImage, ivec2(p), back + (1.0 - back.a) * u.background);
+            imageStore(outImage, ivec2(p), front + (1.0 - front.a) * u.background);
             if (count > 0u) {
                 atomicMax(counters[VKH_COUNTER_MAX_LIST], count);
                 atomicAdd(counters[VKH_COUNTER_RESOLVED], count);

@@ -65,9 +65,10 @@ void main() {
                 vec3 tp = pts[j]; pts[j] = pts[j - 1]; pts[j - 1] = tp;
                 vec3 tt = tex[j]; tex[j] = tex[j - 1]; tex[j - 1] = tt;
             }
-        // Slices go near to far, or far to near when asked (a test of resolve's
-        // general sorting path).
-        uint slot = u.boxMinD.z > 0.5 ? count - 1u - s : s;
+        // Slices are drawn far to near, so each pixel's list (newest first)
+        // usually arrives sorted near to far; near to far when asked (a test
+        // of resolve's general sorting path).
+        uint slot = u.boxMinD.z > 0.5 ? s : count - 1u - s;
         uint base = slot * VKH_SLICE_VERTICES;
         for (int k = 0; k < 4; ++k) {
             bool tri = usable && k + 2 < n;

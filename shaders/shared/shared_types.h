@@ -47,7 +47,7 @@ struct FrameUniforms {
     vec4 volume;      // x cell size (texture units, geometric mean), y alpha cut-off,
                       // z texture-to-world scale, w max slices
     vec4 boxMinD;     // x nearest, y farthest corner distance along forward,
-                      // z 1 = draw slices far to near (testing)
+                      // z 1 = draw slices near to far (testing)
 };
 
 // A list node (uvec4): x = world tangent as snorm 10:10:10 (2 bits spare),
