@@ -180,12 +180,56 @@ void timestamp(VkCommandBuffer cmd, VkQueryPool pool, uint32_t q) {
 
 } // namespace
 
+// Cuts the frame into rectangles whose tile counts each stay within `budget`:
+// strips of whole tile rows, and a row too full on its own is cut into runs of
+// tiles. A single tile over budget becomes its own bucket (and is split
+// further if it really overflows).
+std::vector<Rect> planBuckets(const uint32_t* tiles, uint32_t tx, uint32_t ty, uint32_t width,
+                              uint32_t height, uint64_t budget) {
+    constexpr uint32_t T = VKH_COUNT_TILE;
+    std::vector<Rect> out;
+    uint64_t total = 0;
+    for (uint32_t i = 0; i < tx * ty; ++i)
+        total += tiles[i];
+    if (total <= budget)
+        return {{0, 0, width, height}};
+    auto rowSum = [&](uint32_t y) {
+        uint64_t sum = 0;
+        for (uint32_t x = 0; x < tx; ++x)
+            sum += tiles[y * tx + x];
+        return sum;
+    };
+    uint32_t y = 0;
+    while (y < ty) {
+        uint64_t sum = rowSum(y);
+        if (sum > budget) { // this row alone is too much: runs of tiles
+            uint32_t x = 0;
+            while (x < tx) {
+                uint32_t x1 = x;
+                uint64_t run = 0;
+                while (x1 < tx && (x1 == x || run + tiles[y * tx + x1] <= budget))
+                    run += tiles[y * tx + x1++];
+                out.push_back({x * T, y * T, std::min(width, x1 * T), std::min(height, (y + 1) * T)});
+                x = x1;
+            }
+            ++y;
+            continue;
+        }
+        uint32_t y1 = y + 1;
+        while (y1 < ty && sum + rowSum(y1) <= budget)
+            sum += rowSum(y1++);
+        out.push_back({0, y * T, width, std::min(height, y1 * T)});
+        y = y1;
+    }
+    return out;
+}
+
 struct HairRenderer::Impl {
     VkDevice dev;
     UniqueShaderModule sliceCs, appendVs, appendFs, resolveCs, fillVs, fillFs;
     UniqueDescriptorSetLayout sliceSetLayout, appendSetLayout, resolveSetLayout, fillSetLayout;
     UniquePipelineLayout sliceLayout, appendLayout, resolveLayout, fillLayout;
-    UniquePipeline slicePipe, appendPipe, resolvePipe, fillPipe;
+    UniquePipeline slicePipe, appendPipe, countPipe, resolvePipe, fillPipe;
     UniqueDescriptorPool pool;
     VkDescriptorSet sliceSet = VK_NULL_HANDLE, appendSet = VK_NULL_HANDLE,
                     resolveSet = VK_NULL_HANDLE, fillSet = VK_NULL_HANDLE;
@@ -193,11 +237,40 @@ struct HairRenderer::Impl {
     UniqueQueryPool queries;
     Image density, tangent;
     std::array<uint32_t, 3> res{0, 0, 0};
-    Buffer ubo, vertices, indirect, counters, nodes, readback;
+    Buffer ubo, vertices, indirect, counters, nodes, readback, tileCounts;
+    uint32_t tilesX = 0, tilesY = 0;
+    uint64_t lastNodes = UINT64_MAX; // node count of the last frame at this size, if any
     Buffer heads;
     Image depth, output, fillTarget;
     uint32_t width = 0, height = 0;
     uint64_t nodeBytes = 0;
+
+    // Draws the slices through `pipe` (append or count) within `r`.
+    // `scale` > 1 draws at 1/scale of the resolution (the counting pre-pass).
+    void recordAppend(VkCommandBuffer cmd, VkPipeline pipe, Rect r, const RenderSettings& s,
+                      uint32_t scale = 1) {
+        VkRenderingAttachmentInfo da{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+        da.imageView = depth.view();
+        da.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+        da.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+        da.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+        da.clearValue.depthStencil = {1.0f, 0};
+        VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
+        ri.renderArea = {{0, 0}, {s.width, s.height}};
+        ri.layerCount = 1;
+        ri.pDepthAttachment = &da;
+        vkCmdBeginRendering(cmd, &ri);
+        VkViewport vp{0, 0, float(s.width) / float(scale), float(s.height) / float(scale), 0, 1};
+        VkRect2D sc{{int32_t(r.x0 / scale), int32_t(r.y0 / scale)},
+                    {std::max(1u, (r.x1 - r.x0) / scale), std::max(1u, (r.y1 - r.y0) / scale)}};
+        vkCmdSetViewport(cmd, 0, 1, &vp);
+        vkCmdSetScissor(cmd, 0, 1, &sc);
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipe);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, appendLayout.get(), 0, 1,
+                                &appendSet, 0, nullptr);
+        vkCmdDrawIndirect(cmd, indirect.get(), 0, 1, 16);
+        vkCmdEndRendering(cmd);
+    }
 };
 
 Result<std::unique_ptr<HairRenderer>> HairRenderer::create(Device& device) {
@@ -221,7 +294,7 @@ Result<std::unique_ptr<HairRenderer>> HairRenderer::create(Device& device) {
     m.sliceSetLayout = makeSetLayout(dev, {{ub, cs}, {sb, cs}, {sb, cs}});
     m.appendSetLayout = makeSetLayout(
         dev, {{ub, VK_SHADER_STAGE_VERTEX_BIT | fs}, {ci, fs}, {ci, fs}, {sb, fs}, {sb, fs}, {sb, fs},
-              {sb, VK_SHADER_STAGE_VERTEX_BIT}});
+              {sb, VK_SHADER_STAGE_VERTEX_BIT}, {sb, fs}});
     m.resolveSetLayout = makeSetLayout(dev, {{ub, cs}, {sb, cs}, {sb, cs}, {sb, cs}, {si, cs}});
     m.fillSetLayout = makeSetLayout(dev, {{ci, fs}});
     m.sliceLayout = makePipelineLayout(dev, m.sliceSetLayout.get(), 0);
@@ -231,17 +304,21 @@ Result<std::unique_ptr<HairRenderer>> HairRenderer::create(Device& device) {
 
     m.slicePipe = makeCompute(dev, m.sliceLayout.get(), m.sliceCs.get());
     m.resolvePipe = makeCompute(dev, m.resolveLayout.get(), m.resolveCs.get());
-    VkBool32 subgroups = device.subgroupFragmentBallot() && device.isLavapipe() ? VK_TRUE : VK_FALSE;
-    VkSpecializationMapEntry entry{0, 0, sizeof(VkBool32)};
-    VkSpecializationInfo spec{1, &entry, sizeof(VkBool32), &subgroups};
+    VkBool32 specValues[2] = {
+        device.subgroupFragmentBallot() && device.isLavapipe() ? VK_TRUE : VK_FALSE, VK_FALSE};
+    VkSpecializationMapEntry entries[2] = {{0, 0, sizeof(VkBool32)},
+                                           {1, sizeof(VkBool32), sizeof(VkBool32)}};
+    VkSpecializationInfo spec{2, entries, sizeof specValues, specValues};
     GraphicsDesc gd{m.appendVs.get(), m.appendFs.get(), m.appendLayout.get(), &spec,
                     VK_FORMAT_UNDEFINED, kDepthFormat, false};
     m.appendPipe = makeGraphics(dev, gd);
+    specValues[1] = VK_TRUE;
+    m.countPipe = makeGraphics(dev, gd);
     GraphicsDesc fd{m.fillVs.get(), m.fillFs.get(), m.fillLayout.get(), nullptr,
                     VK_FORMAT_R8G8B8A8_UNORM, VK_FORMAT_UNDEFINED, true};
     m.fillPipe = makeGraphics(dev, fd);
 
-    VkDescriptorPoolSize sizes[4] = {{ub, 4}, {sb, 12}, {si, 6}, {ci, 6}};
+    VkDescriptorPoolSize sizes[4] = {{ub, 4}, {sb, 14}, {si, 6}, {ci, 6}};
     VkDescriptorPoolCreateInfo pci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
     pci.maxSets = 4;
     pci.poolSizeCount = 4;
@@ -330,7 +407,14 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
         m.readback = Buffer::create(m_dev, VkDeviceSize(s.width) * s.height * 16,
                                     VK_BUFFER_USAGE_TRANSFER_DST_BIT, kHostVisible);
         m.nodes = Buffer::create(m_dev, nodeBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, kDeviceLocal);
+        m.tilesX = (s.width + VKH_COUNT_TILE - 1) / VKH_COUNT_TILE;
+        m.tilesY = (s.height + VKH_COUNT_TILE - 1) / VKH_COUNT_TILE;
+        m.tileCounts = Buffer::create(m_dev, VkDeviceSize(m.tilesX) * m.tilesY * 4,
+                                      VK_BUFFER_USAGE_STORAGE_BUFFER_BIT |
+                                          VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                      kHostVisible);
         m.width = s.width, m.height = s.height, m.nodeBytes = nodeBytes;
+        m.lastNodes = UINT64_MAX;
         VkCommandBuffer cmd = m_dev.beginCommands();
         transitionImage(cmd, m.output.get(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL,
                             VK_PIPELINE_STAGE_2_NONE, 0, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
@@ -351,6 +435,7 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
         VkDescriptorImageInfo tanI{m.sampler.get(), m.tangent.view(),
                                    VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
         VkDescriptorBufferInfo headI{m.heads.get(), 0, VK_WHOLE_SIZE};
+        VkDescriptorBufferInfo tileI{m.tileCounts.get(), 0, VK_WHOLE_SIZE};
         VkDescriptorImageInfo outI{VK_NULL_HANDLE, m.output.view(), VK_IMAGE_LAYOUT_GENERAL};
         std::vector<VkWriteDescriptorSet> w;
         auto buf = [&](VkDescriptorSet set, uint32_t b, VkDescriptorType t,
@@ -380,6 +465,7 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
         buf(m.appendSet, 4, sb, &nodeI);
         buf(m.appendSet, 5, sb, &cntI);
         buf(m.appendSet, 6, sb, &vtxI);
+        buf(m.appendSet, 7, sb, &tileI);
         buf(m.resolveSet, 0, ub, &uboI);
         buf(m.resolveSet, 1, sb, &headI);
         buf(m.resolveSet, 2, sb, &nodeI);
@@ -399,25 +485,56 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
     st.slices = uint32_t(std::clamp(std::ceil((u.boxMinD.y - u.boxMinD.x) / u.forward.w), 0.0f,
                                     float(clamped.maxSlices)));
     const double tick = m_dev.timestampPeriodNs() * 1e-6;
-    std::deque<Rect> todo{{0, 0, s.width, s.height}};
-    bool first = true;
+    // Slices once per frame; then, unless the last frame at this size fitted
+    // easily, a counting pre-pass that tells how many nodes each 32×32 tile
+    // will get, so buckets can be planned before anything is appended.
+    const bool countFirst = s.planBuckets && m.lastNodes > capacity / 2;
+    {
+        VkCommandBuffer cmd = m_dev.beginCommands();
+        vkCmdResetQueryPool(cmd, m.queries.get(), 0, kQueries);
+        timestamp(cmd, m.queries.get(), 0);
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m.slicePipe.get());
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m.sliceLayout.get(), 0, 1,
+                                &m.sliceSet, 0, nullptr);
+        vkCmdDispatch(cmd, 8, 1, 1);
+        memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                      VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                      VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT,
+                      VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+        timestamp(cmd, m.queries.get(), 1);
+        if (countFirst) {
+            vkCmdFillBuffer(cmd, m.tileCounts.get(), 0, VK_WHOLE_SIZE, 0);
+            vkCmdFillBuffer(cmd, m.counters.get(), 0, VK_WHOLE_SIZE, 0);
+            memoryBarrier(cmd, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                          VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                          VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+            m.recordAppend(cmd, m.countPipe.get(), {0, 0, s.width, s.height}, s, VKH_COUNT_SCALE);
+            memoryBarrier(cmd, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                          VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
+                          VK_ACCESS_2_HOST_READ_BIT);
+        }
+        timestamp(cmd, m.queries.get(), 2);
+        m_dev.submitAndWait(cmd);
+        uint64_t q[3];
+        VK_CHECK(vkGetQueryPoolResults(dev, m.queries.get(), 0, 3, sizeof q, q, sizeof(uint64_t),
+                                       VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+        st.sliceMs = double(q[1] - q[0]) * tick;
+        st.countMs = double(q[2] - q[1]) * tick;
+    }
+    std::deque<Rect> todo;
+    if (countFirst) {
+        const uint32_t* tiles = static_cast<const uint32_t*>(m.tileCounts.mapped());
+        for (const Rect& r : planBuckets(tiles, m.tilesX, m.tilesY, s.width, s.height,
+                                         uint64_t(capacity) * 9 / 10))
+            todo.push_back(r);
+    } else {
+        todo.push_back({0, 0, s.width, s.height});
+    }
     while (!todo.empty()) {
         Rect r = todo.front();
         todo.pop_front();
         VkCommandBuffer cmd = m_dev.beginCommands();
         vkCmdResetQueryPool(cmd, m.queries.get(), 0, kQueries);
-        if (first) {
-            timestamp(cmd, m.queries.get(), 0);
-            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m.slicePipe.get());
-            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m.sliceLayout.get(), 0, 1,
-                                    &m.sliceSet, 0, nullptr);
-            vkCmdDispatch(cmd, 8, 1, 1);
-            memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                          VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                          VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT,
-                          VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
-            timestamp(cmd, m.queries.get(), 1);
-        }
         vkCmdFillBuffer(cmd, m.counters.get(), 0, VK_WHOLE_SIZE, 0);
         vkCmdFillBuffer(cmd, m.heads.get(), 0, VK_WHOLE_SIZE, VKH_LIST_END);
         memoryBarrier(cmd, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
@@ -425,26 +542,7 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
                       VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
         timestamp(cmd, m.queries.get(), 2);
 
-        VkRenderingAttachmentInfo da{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-        da.imageView = m.depth.view();
-        da.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
-        da.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-        da.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-        da.clearValue.depthStencil = {1.0f, 0};
-        VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
-        ri.renderArea = {{0, 0}, {s.width, s.height}};
-        ri.layerCount = 1;
-        ri.pDepthAttachment = &da;
-        vkCmdBeginRendering(cmd, &ri);
-        VkViewport vp{0, 0, float(s.width), float(s.height), 0, 1};
-        VkRect2D sc{{int32_t(r.x0), int32_t(r.y0)}, {r.x1 - r.x0, r.y1 - r.y0}};
-        vkCmdSetViewport(cmd, 0, 1, &vp);
-        vkCmdSetScissor(cmd, 0, 1, &sc);
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.appendPipe.get());
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m.appendLayout.get(), 0, 1,
-                                &m.appendSet, 0, nullptr);
-        vkCmdDrawIndirect(cmd, m.indirect.get(), 0, 1, 16);
-        vkCmdEndRendering(cmd);
+        m.recordAppend(cmd, m.appendPipe.get(), r, s);
         memoryBarrier(cmd, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
                       VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                       VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
@@ -464,15 +562,11 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
         m_dev.submitAndWait(cmd);
 
         uint64_t q[5] = {0, 0, 0, 0, 0};
-        uint32_t firstQ = first ? 0 : 2;
-        VK_CHECK(vkGetQueryPoolResults(dev, m.queries.get(), firstQ, 5 - firstQ,
-                                       sizeof(uint64_t) * (5 - firstQ), q + firstQ, sizeof(uint64_t),
+        VK_CHECK(vkGetQueryPoolResults(dev, m.queries.get(), 2, 3, sizeof(uint64_t) * 3, q + 2,
+                                       sizeof(uint64_t),
                                        VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
-        if (first)
-            st.sliceMs += double(q[1] - q[0]) * tick;
         st.appendMs += double(q[3] - q[2]) * tick;
         st.resolveMs += double(q[4] - q[3]) * tick;
-        first = false;
 
         const uint32_t* c = static_cast<const uint32_t*>(m.counters.mapped());
         uint64_t needed = c[VKH_COUNTER_NODES];
@@ -519,7 +613,8 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
     m_dev.submitAndWait(cmd);
     RgbaImage img(s.width, s.height);
     std::memcpy(img.pixels.data(), m.readback.mapped(), img.pixels.size() * 16);
-    st.gpuMs = st.sliceMs + st.appendMs + st.resolveMs;
+    st.gpuMs = st.sliceMs + st.countMs + st.appendMs + st.resolveMs;
+    m.lastNodes = st.nodes;
     st.wallMs =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall0).count();
     if (statsOut)

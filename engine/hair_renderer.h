@@ -7,10 +7,11 @@
 //           (atomic counter, r32ui head image, one node pool);
 //   resolve (compute) each list sorted by depth (stable tie-break on colour)
 //           and blended front to back over the background.
-// Memory is bounded by the node pool. When a frame needs more nodes than the
-// pool holds (the counter says so), the frame is redone in screen buckets
-// (thesis §7.4), splitting any bucket that still overflows, until every
-// fragment has fit.
+// Memory is bounded by the node pool. A counting pre-pass (skipped when the
+// last frame at this size fitted easily) counts the nodes each 32×32 tile
+// will get, and the frame is cut into screen buckets that fit (thesis §7.4).
+// Should a bucket still need more nodes than the pool holds (the counter says
+// so), it is split and redone, until every fragment has fit.
 //
 //   auto r = HairRenderer::create(device);
 //   (*r)->setVolume(texture);
@@ -38,8 +39,8 @@ struct FrameStats {
     uint32_t buckets = 0;     // 1 when everything fit at once
     uint32_t overflowedPasses = 0;
     uint64_t nodeCapacity = 0;
-    double sliceMs = 0, appendMs = 0, resolveMs = 0; // GPU timestamps
-    double gpuMs = 0;  // slice + append + resolve
+    double sliceMs = 0, countMs = 0, appendMs = 0, resolveMs = 0; // GPU timestamps
+    double gpuMs = 0;  // slice + count + append + resolve
     double wallMs = 0; // host time for the whole frame, readback included
 };
 

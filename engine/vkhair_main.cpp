@@ -159,6 +159,7 @@ Json::Value statsJson(const FrameStats& st, const RenderSettings& r) {
     j["nodeCapacity"] = Json::UInt64(st.nodeCapacity);
     j["nodePoolBytesPerPixel"] = double(st.nodeCapacity) * 16.0 / (double(r.width) * r.height);
     j["sliceMs"] = st.sliceMs;
+    j["countMs"] = st.countMs;
     j["appendMs"] = st.appendMs;
     j["resolveMs"] = st.resolveMs;
     j["gpuMs"] = st.gpuMs;
@@ -173,8 +174,10 @@ void printStats(const FrameStats& st, const RenderSettings& r, FILE* f) {
                  r.width, r.height, st.slices, (unsigned long long)st.fragments,
                  (unsigned long long)st.nodes, st.longestList, (unsigned long long)st.tailNodes,
                  st.buckets, st.overflowedPasses ? " after overflow" : "");
-    std::fprintf(f, "GPU: slice %.2f ms, append %.2f ms, resolve %.2f ms, total %.2f ms; wall %.2f ms\n",
-                 st.sliceMs, st.appendMs, st.resolveMs, st.gpuMs, st.wallMs);
+    std::fprintf(f,
+                 "GPU: slice %.2f ms, count %.2f ms, append %.2f ms, resolve %.2f ms, total %.2f ms; "
+                 "wall %.2f ms\n",
+                 st.sliceMs, st.countMs, st.appendMs, st.resolveMs, st.gpuMs, st.wallMs);
 }
 
 struct Session {

@@ -7,6 +7,7 @@
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_ballot : require
 #extension GL_KHR_shader_subgroup_arithmetic : require
+#extension GL_KHR_shader_subgroup_vote : require
 #include "shared/shared_types.h"
 #include "shared/node_packing.h"
 
@@ -18,6 +19,9 @@ layout(early_fragment_tests) in;
 // cannot query gl_HelperInvocation at all. Elsewhere per-fragment atomics are
 // used, and helper lanes' atomics are simply ignored.
 layout(constant_id = 0) const bool kSubgroupAtomics = false;
+// Counting pre-pass: only count the nodes each screen tile would get, so the
+// frame can be cut into buckets that fit the node pool before any is drawn.
+layout(constant_id = 1) const bool kCountOnly = false;
 
 layout(set = 0, binding = 0) uniform Frame { FrameUniforms u; };
 layout(set = 0, binding = 1) uniform sampler3D densityTex;
@@ -25,6 +29,7 @@ layout(set = 0, binding = 2) uniform sampler3D tangentTex;
 layout(set = 0, binding = 3, std430) coherent buffer Heads { uint heads[]; };
 layout(set = 0, binding = 4, std430) writeonly buffer Nodes { uvec4 nodes[]; };
 layout(set = 0, binding = 5, std430) coherent buffer Counters { uint counters[]; };
+layout(set = 0, binding = 7, std430) coherent buffer TileCounts { uint tileCounts[]; };
 
 layout(location = 0) in vec3 inTex;
 layout(location = 1) in vec3 inWorld;
@@ -49,6 +54,22 @@ void main() {
     }
     if (!keep)
         return;
+    if (kCountOnly) {
+        // Drawn at 1/VKH_COUNT_SCALE resolution: each fragment stands for
+        // VKH_COUNT_SCALE² pixels of the real frame.
+        const uint lowTile = VKH_COUNT_TILE / VKH_COUNT_SCALE;
+        uvec2 tile = uvec2(gl_FragCoord.xy) / lowTile;
+        uint ti = tile.y * ((u.counts.z + VKH_COUNT_TILE - 1u) / VKH_COUNT_TILE) + tile.x;
+        const uint weight = VKH_COUNT_SCALE * VKH_COUNT_SCALE;
+        if (kSubgroupAtomics && subgroupAllEqual(ti)) {
+            uint n = subgroupBallotBitCount(subgroupBallot(true));
+            if (subgroupElect())
+                atomicAdd(tileCounts[ti], n * weight);
+        } else {
+            atomicAdd(tileCounts[ti], weight);
+        }
+        return;
+    }
 
     vec3 t = mat3(u.texToWorld) * textureLod(tangentTex, inTex, 0.0).xyz;
     float len2 = dot(t, t);

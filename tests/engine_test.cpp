@@ -156,11 +156,17 @@ TEST_F(Engine, OverflowRendersInBucketsWithTheSameImage) {
     RgbaImage a = gRenderer->render(s, VolumePlacement::standing(), &whole);
     ASSERT_EQ(whole.buckets, 1u);
     s.nodePoolBytes = (whole.nodes / 5) * 16; // a fifth of what the frame needs
-    RgbaImage b = gRenderer->render(s, VolumePlacement::standing(), &split);
-    EXPECT_GT(split.buckets, 4u);
-    EXPECT_GE(split.overflowedPasses, 1u);
-    EXPECT_EQ(split.nodes, whole.nodes);
-    EXPECT_EQ(split.fragments, whole.fragments);
-    EXPECT_EQ(split.longestList, whole.longestList);
-    EXPECT_EQ(a.pixels, b.pixels);
+    // Planned from the counting pre-pass, and found by overflowing and splitting.
+    for (bool plan : {true, false}) {
+        s.planBuckets = plan;
+        RgbaImage b = gRenderer->render(s, VolumePlacement::standing(), &split);
+        EXPECT_GT(split.buckets, 4u) << plan;
+        if (!plan) {
+            EXPECT_GE(split.overflowedPasses, 1u);
+        }
+        EXPECT_EQ(split.nodes, whole.nodes) << plan;
+        EXPECT_EQ(split.fragments, whole.fragments) << plan;
+        EXPECT_EQ(split.longestList, whole.longestList) << plan;
+        EXPECT_EQ(a.pixels, b.pixels) << plan;
+    }
 }

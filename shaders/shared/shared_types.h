@@ -30,6 +30,8 @@ using uint = uint32_t;
 #define VKH_COUNTER_RESOLVED 3   // nodes read by resolve
 #define VKH_COUNTER_TAIL 4       // nodes beyond the exact-sort limit (approximated)
 #define VKH_COUNTER_COUNT 8
+#define VKH_COUNT_TILE 32u // pixels per side of a tile in the counting pre-pass
+#define VKH_COUNT_SCALE 4u // the counting pre-pass runs at 1/4 of the resolution
 
 struct FrameUniforms {
     mat4 viewProj;
