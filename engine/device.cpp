@@ -151,6 +151,9 @@ Result<std::unique_ptr<Device>> Device::create(const DeviceOptions& options) {
     vkGetPhysicalDeviceFeatures2(d->m_physical, &f2);
     if (!f2.features.fragmentStoresAndAtomics)
         return makeError(d->m_name, " lacks fragmentStoresAndAtomics, needed for per-pixel lists");
+    if (!f2.features.shaderInt64 || !f12.shaderBufferInt64Atomics)
+        return makeError(d->m_name, " lacks 64-bit integers or 64-bit buffer atomics (list heads "
+                                    "hold a depth and an index)");
     if (!f13.dynamicRendering || !f13.synchronization2 || !f13.maintenance4)
         return makeError(d->m_name, " lacks dynamicRendering, synchronization2 or maintenance4");
 
@@ -190,9 +193,13 @@ Result<std::unique_ptr<Device>> Device::create(const DeviceOptions& options) {
     e13.dynamicRendering = VK_TRUE;
     e13.synchronization2 = VK_TRUE;
     e13.maintenance4 = VK_TRUE; // glslc's vulkan1.3 target emits LocalSizeId
+    VkPhysicalDeviceVulkan12Features e12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
+    e12.pNext = &e13;
+    e12.shaderBufferInt64Atomics = VK_TRUE;
     VkPhysicalDeviceFeatures2 e2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
-    e2.pNext = &e13;
+    e2.pNext = &e12;
     e2.features.fragmentStoresAndAtomics = VK_TRUE;
+    e2.features.shaderInt64 = VK_TRUE;
     VkDeviceCreateInfo dci{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
     dci.pNext = &e2;
     dci.queueCreateInfoCount = 1;

@@ -240,7 +240,7 @@ struct HairRenderer::Impl {
     Buffer ubo, vertices, indirect, counters, nodes, readback, tileCounts;
     uint32_t tilesX = 0, tilesY = 0;
     uint64_t lastNodes = UINT64_MAX; // node count of the last frame at this size, if any
-    Buffer heads;
+    Buffer heads, unsorted;
     Image depth, output, fillTarget;
     uint32_t width = 0, height = 0;
     uint64_t nodeBytes = 0;
@@ -294,8 +294,8 @@ Result<std::unique_ptr<HairRenderer>> HairRenderer::create(Device& device) {
     m.sliceSetLayout = makeSetLayout(dev, {{ub, cs}, {sb, cs}, {sb, cs}});
     m.appendSetLayout = makeSetLayout(
         dev, {{ub, VK_SHADER_STAGE_VERTEX_BIT | fs}, {ci, fs}, {ci, fs}, {sb, fs}, {sb, fs}, {sb, fs},
-              {sb, VK_SHADER_STAGE_VERTEX_BIT}, {sb, fs}});
-    m.resolveSetLayout = makeSetLayout(dev, {{ub, cs}, {sb, cs}, {sb, cs}, {sb, cs}, {si, cs}});
+              {sb, VK_SHADER_STAGE_VERTEX_BIT}, {sb, fs}, {sb, fs}});
+    m.resolveSetLayout = makeSetLayout(dev, {{ub, cs}, {sb, cs}, {sb, cs}, {sb, cs}, {si, cs}, {sb, cs}});
     m.fillSetLayout = makeSetLayout(dev, {{ci, fs}});
     m.sliceLayout = makePipelineLayout(dev, m.sliceSetLayout.get(), 0);
     m.appendLayout = makePipelineLayout(dev, m.appendSetLayout.get(), 0);
@@ -318,7 +318,7 @@ Result<std::unique_ptr<HairRenderer>> HairRenderer::create(Device& device) {
                     VK_FORMAT_R8G8B8A8_UNORM, VK_FORMAT_UNDEFINED, true};
     m.fillPipe = makeGraphics(dev, fd);
 
-    VkDescriptorPoolSize sizes[4] = {{ub, 4}, {sb, 14}, {si, 6}, {ci, 6}};
+    VkDescriptorPoolSize sizes[4] = {{ub, 4}, {sb, 16}, {si, 6}, {ci, 6}};
     VkDescriptorPoolCreateInfo pci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
     pci.maxSets = 4;
     pci.poolSizeCount = 4;
@@ -397,7 +397,11 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
     if (s.width != m.width || s.height != m.height || nodeBytes != m.nodeBytes) {
         m_dev.waitIdle();
         VkExtent3D ext{s.width, s.height, 1};
-        m.heads = Buffer::create(m_dev, VkDeviceSize(s.width) * s.height * 4,
+        m.unsorted = Buffer::create(m_dev, VkDeviceSize(s.width) * s.height * 4,
+                                    VK_BUFFER_USAGE_STORAGE_BUFFER_BIT |
+                                        VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                    kDeviceLocal);
+        m.heads = Buffer::create(m_dev, VkDeviceSize(s.width) * s.height * 8,
                                  VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                                  kDeviceLocal);
         m.depth = Image::create(m_dev, VK_IMAGE_TYPE_2D, ext, kDepthFormat,
@@ -436,6 +440,7 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
                                    VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
         VkDescriptorBufferInfo headI{m.heads.get(), 0, VK_WHOLE_SIZE};
         VkDescriptorBufferInfo tileI{m.tileCounts.get(), 0, VK_WHOLE_SIZE};
+        VkDescriptorBufferInfo unsI{m.unsorted.get(), 0, VK_WHOLE_SIZE};
         VkDescriptorImageInfo outI{VK_NULL_HANDLE, m.output.view(), VK_IMAGE_LAYOUT_GENERAL};
         std::vector<VkWriteDescriptorSet> w;
         auto buf = [&](VkDescriptorSet set, uint32_t b, VkDescriptorType t,
@@ -466,11 +471,13 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
         buf(m.appendSet, 5, sb, &cntI);
         buf(m.appendSet, 6, sb, &vtxI);
         buf(m.appendSet, 7, sb, &tileI);
+        buf(m.appendSet, 8, sb, &unsI);
         buf(m.resolveSet, 0, ub, &uboI);
         buf(m.resolveSet, 1, sb, &headI);
         buf(m.resolveSet, 2, sb, &nodeI);
         buf(m.resolveSet, 3, sb, &cntI);
         img(m.resolveSet, 4, si, &outI);
+        buf(m.resolveSet, 5, sb, &unsI);
         img(m.fillSet, 0, ci, &denI);
         vkUpdateDescriptorSets(dev, uint32_t(w.size()), w.data(), 0, nullptr);
     }
@@ -537,6 +544,7 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
         vkCmdResetQueryPool(cmd, m.queries.get(), 0, kQueries);
         vkCmdFillBuffer(cmd, m.counters.get(), 0, VK_WHOLE_SIZE, 0);
         vkCmdFillBuffer(cmd, m.heads.get(), 0, VK_WHOLE_SIZE, VKH_LIST_END);
+        vkCmdFillBuffer(cmd, m.unsorted.get(), 0, VK_WHOLE_SIZE, 0);
         memoryBarrier(cmd, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                       VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                       VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);

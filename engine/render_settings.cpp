@@ -61,7 +61,8 @@ gpu::FrameUniforms makeFrameUniforms(const RenderSettings& s, const VolumePlacem
         dmin = std::min(dmin, d);
         dmax = std::max(dmax, d);
     }
-    u.boxMinD = glm::vec4(dmin, dmax, s.reverseSliceOrder ? 1.0f : 0.0f, 0.0f);
+    u.boxMinD = glm::vec4(dmin, dmax, s.reverseSliceOrder ? 1.0f : 0.0f,
+                          s.fullListStats ? 1.0f : 0.0f);
     return u;
 }
 

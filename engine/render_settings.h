@@ -44,6 +44,7 @@ struct RenderSettings {
     uint64_t nodePoolBytes = 64ull << 20; // per-pixel list node pool (16 bytes a node)
     bool reverseSliceOrder = false; // testing: draw slices near to far (lists arrive unsorted)
     bool planBuckets = true; // counting pre-pass when needed; false: discover overflow by trying
+    bool fullListStats = true; // walk whole lists to report the longest (costs time)
 };
 
 // Where the fuzzy texture's unit cube sits in the world. The default stands

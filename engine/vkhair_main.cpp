@@ -253,7 +253,10 @@ int runBench(const Settings& s) {
     FrameStats best;
     best.gpuMs = 1e30;
     double wallBest = 1e30;
-    session->renderer->render(*rs, VolumePlacement::standing(), nullptr); // warm up
+    // One frame walks whole lists for the statistics; timed frames do not.
+    FrameStats full;
+    session->renderer->render(*rs, VolumePlacement::standing(), &full);
+    rs->fullListStats = false;
     for (int i = 0; i < std::max(1, s.repeat); ++i) {
         FrameStats st;
         session->renderer->render(*rs, VolumePlacement::standing(), &st);
@@ -262,6 +265,7 @@ int runBench(const Settings& s) {
         wallBest = std::min(wallBest, st.wallMs);
     }
     best.wallMs = wallBest;
+    best.longestList = full.longestList;
     double baseMs = 1e30;
     uint64_t baseFrags = 0;
     for (int i = 0; i < std::max(1, s.repeat); ++i) {

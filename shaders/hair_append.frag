@@ -1,13 +1,15 @@
 #version 460
 // Append pass, fragment stage: density is opacity; empty samples leave before
 // any atomic; the rest push {tangent, alpha, depth} onto their pixel's linked
-// list (heads: one uint a pixel in a storage buffer — cheaper than image
+// list (heads: 64 bits a pixel in a storage buffer — cheaper than image
 // atomics on CPU drivers). Shading waits for resolve, which only shades nodes that still show.
 // Early depth tests reject hair behind meshes before anything runs.
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_ballot : require
 #extension GL_KHR_shader_subgroup_arithmetic : require
 #extension GL_KHR_shader_subgroup_vote : require
+#extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
+#extension GL_EXT_shader_atomic_int64 : require
 #include "shared/shared_types.h"
 #include "shared/node_packing.h"
 
@@ -26,10 +28,11 @@ layout(constant_id = 1) const bool kCountOnly = false;
 layout(set = 0, binding = 0) uniform Frame { FrameUniforms u; };
 layout(set = 0, binding = 1) uniform sampler3D densityTex;
 layout(set = 0, binding = 2) uniform sampler3D tangentTex;
-layout(set = 0, binding = 3, std430) coherent buffer Heads { uint heads[]; };
+layout(set = 0, binding = 3, std430) coherent buffer Heads { uint64_t heads[]; };
 layout(set = 0, binding = 4, std430) writeonly buffer Nodes { uvec4 nodes[]; };
 layout(set = 0, binding = 5, std430) coherent buffer Counters { uint counters[]; };
 layout(set = 0, binding = 7, std430) coherent buffer TileCounts { uint tileCounts[]; };
+layout(set = 0, binding = 8, std430) writeonly buffer Unsorted { uint unsorted[]; };
 
 layout(location = 0) in vec3 inTex;
 layout(location = 1) in vec3 inWorld;
@@ -89,7 +92,16 @@ void main() {
     }
     if (index >= u.counts.y)
         return; // pool full: counted, so the frame is redone in buckets
-    uint next = atomicExchange(heads[uint(gl_FragCoord.y) * u.counts.z + uint(gl_FragCoord.x)], index);
+    // The head holds {depth, index} in one 64-bit word, so swapping in the new
+    // node also tells, race-free, whether it is strictly nearer than the node
+    // it now points to. If not, the pixel is marked unsorted and resolve sorts
+    // it; otherwise resolve may walk it front to back and stop when opaque.
+    uint pixel = uint(gl_FragCoord.y) * u.counts.z + uint(gl_FragCoord.x);
+    uint depthBits = floatBitsToUint(gl_FragCoord.z);
+    uint64_t prev = atomicExchange(heads[pixel], (uint64_t(depthBits) << 32) | uint64_t(index));
+    uint next = uint(prev & 0xffffffffUL);
+    if (next != VKH_LIST_END && !(depthBits < uint(prev >> 32)))
+        unsorted[pixel] = 1u;
     uint a16 = uint(round(clamp(alpha, 0.0, 1.0) * 65535.0));
-    nodes[index] = uvec4(packTangent(t), a16, floatBitsToUint(gl_FragCoord.z), next);
+    nodes[index] = uvec4(packTangent(t), a16, depthBits, next);
 }

@@ -11,22 +11,25 @@
 //   image — does not depend on the order in which fragments reached the list.
 // Fast path: lists usually arrive nearest first (the head is the last
 // fragment drawn, slices are drawn far to near, and drivers such as lavapipe
-// keep primitive order on each pixel). Such a list is walked once, front to
-// back, shading only until the pixel is opaque; every node is still checked
-// for order, since nothing in Vulkan promises it. The first node out of order
-// sends the pixel to the general path, which sorts into an array kept in
-// descending depth.
+// keep primitive order on each pixel). The append pass checks that order
+// exactly as it builds the list (see hair_append.frag); a list it found in
+// strict near-to-far order is walked front to back, shading only until the
+// pixel is opaque, and not walked further unless full list statistics are
+// asked for. Any other list takes the general path, which sorts into an array
+// kept in descending depth.
 #extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
 #include "shared/shared_types.h"
 #include "shared/kajiya_kay.h"
 #include "shared/node_packing.h"
 
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(set = 0, binding = 0) uniform Frame { FrameUniforms u; };
-layout(set = 0, binding = 1, std430) readonly buffer Heads { uint heads[]; };
+layout(set = 0, binding = 1, std430) readonly buffer Heads { uint64_t heads[]; };
 layout(set = 0, binding = 2, std430) readonly buffer Nodes { uvec4 nodes[]; };
 layout(set = 0, binding = 3, std430) coherent buffer Counters { uint counters[]; };
 layout(set = 0, binding = 4, rgba32f) uniform writeonly image2D outImage;
+layout(set = 0, binding = 5, std430) readonly buffer Unsorted { uint unsorted[]; };
 layout(push_constant) uniform Push { BucketRect bucket; };
 
 // Depths are non-negative floats: their bit patterns order like them.
@@ -57,33 +60,28 @@ void main() {
     if (p.x >= bucket.rect.z || p.y >= bucket.rect.w)
         return;
     vec3 ndc = vec3((vec2(p) + 0.5) / vec2(u.counts.zw) * 2.0 - 1.0, 0.0);
-    uint head = heads[p.y * u.counts.z + p.x];
+    uint pixel = p.y * u.counts.z + p.x;
+    uint head = uint(heads[pixel] & 0xffffffffUL);
+    const bool fullStats = u.boxMinD.w > 0.5;
     uint cap = u.counts.y;
-    {
+    if (unsorted[pixel] == 0u) {
         vec4 front = vec4(0.0);
         uint count = 0u;
-        bool ordered = true;
-        uvec4 prev = uvec4(0u);
         for (uint at = head; at != VKH_LIST_END && at < cap;) {
+            if (front.a >= 0.999 && !fullStats)
+                break;
             uvec4 node = nodes[at];
             at = node.w;
-            if (count > 0u && farther(prev, node)) {
-                ordered = false;
-                break;
-            }
             if (front.a < 0.999)
                 front += (1.0 - front.a) * shade(node, ndc);
-            prev = node;
             ++count;
         }
-        if (ordered) {
-            imageStore(outImage, ivec2(p), front + (1.0 - front.a) * u.background);
-            if (count > 0u) {
-                atomicMax(counters[VKH_COUNTER_MAX_LIST], count);
-                atomicAdd(counters[VKH_COUNTER_RESOLVED], count);
-            }
-            return;
+        imageStore(outImage, ivec2(p), front + (1.0 - front.a) * u.background);
+        if (count > 0u) {
+            atomicMax(counters[VKH_COUNTER_MAX_LIST], count);
+            atomicAdd(counters[VKH_COUNTER_RESOLVED], count);
         }
+        return;
     }
     uvec4 sorted[VKH_EXACT_SORT_NODES]; // descending depth: nearest last
     uint n = 0u, total = 0u;

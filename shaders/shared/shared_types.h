@@ -26,7 +26,7 @@ using uint = uint32_t;
 // Counters written by the hair passes (a storage buffer of uints).
 #define VKH_COUNTER_NODES 0      // nodes requested (may exceed the pool)
 #define VKH_COUNTER_FRAGMENTS 1  // fragments rasterized by the append pass
-#define VKH_COUNTER_MAX_LIST 2   // longest per-pixel list seen by resolve
+#define VKH_COUNTER_MAX_LIST 2   // longest per-pixel list seen by resolve (exact with full statistics)
 #define VKH_COUNTER_RESOLVED 3   // nodes read by resolve
 #define VKH_COUNTER_TAIL 4       // nodes beyond the exact-sort limit (approximated)
 #define VKH_COUNTER_COUNT 8
@@ -49,7 +49,8 @@ struct FrameUniforms {
     vec4 volume;      // x cell size (texture units, geometric mean), y alpha cut-off,
                       // z texture-to-world scale, w max slices
     vec4 boxMinD;     // x nearest, y farthest corner distance along forward,
-                      // z 1 = draw slices near to far (testing)
+                      // z 1 = draw slices near to far (testing),
+                      // w 1 = walk whole lists for statistics
 };
 
 // A list node (uvec4): x = world tangent as snorm 10:10:10 (2 bits spare),
