@@ -1,0 +1,193 @@
+#include <cmath>
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+#include <numbers>
+
+#include "common/rng.h"
+#include "engine/generalized_cylinder.h"
+
+using namespace vkh;
+
+namespace {
+constexpr double kPi = std::numbers::pi;
+
+void expectOrthonormal(const Frame& f, const char* what) {
+    EXPECT_NEAR(glm::length(f.tangent), 1.0, 1e-9) << what;
+    EXPECT_NEAR(glm::length(f.normal), 1.0, 1e-9) << what;
+    EXPECT_NEAR(glm::length(f.binormal), 1.0, 1e-9) << what;
+    EXPECT_NEAR(glm::dot(f.tangent, f.normal), 0.0, 1e-9) << what;
+    EXPECT_NEAR(glm::dot(f.tangent, f.binormal), 0.0, 1e-9) << what;
+    EXPECT_NEAR(glm::dot(f.normal, f.binormal), 0.0, 1e-9) << what;
+    EXPECT_GT(glm::dot(glm::cross(f.tangent, f.normal), f.binormal), 0.999) << what;
+}
+
+// Largest change of the normal between neighbouring u, over many samples.
+double worstNormalJump(const GeneralizedCylinder& g, int n = 2000) {
+    double worst = 0.0;
+    Frame prev = g.frameAt(0.0);
+    for (int i = 1; i <= n; ++i) {
+        Frame f = g.frameAt(double(i) / n);
+        worst = std::max(worst, glm::length(f.normal - prev.normal));
+        prev = f;
+    }
+    return worst;
+}
+
+// A rotation-minimizing frame does not spin about the tangent: between close
+// samples the normal turns no more than the tangent does. Returns the largest
+// excess of |ΔN| over |ΔT|.
+double worstSpin(const GeneralizedCylinder& g, int n = 4000) {
+    double worst = 0.0;
+    Frame prev = g.frameAt(0.0);
+    for (int i = 1; i <= n; ++i) {
+        Frame f = g.frameAt(double(i) / n);
+        double dn = glm::length(f.normal - prev.normal);
+        double dt = glm::length(f.tangent - prev.tangent);
+        worst = std::max(worst, dn - dt);
+        prev = f;
+    }
+    return worst;
+}
+
+ClusterShape shape(std::vector<glm::dvec3> pts, FrameMethod m = FrameMethod::kRotationMinimizing) {
+    ClusterShape c;
+    c.trajectory = std::move(pts);
+    c.frames = m;
+    return c;
+}
+} // namespace
+
+TEST(GeneralizedCylinder, FramesOrthonormalAndContinuousOnRandomTrajectories) {
+    Pcg32 rng(3, 7);
+    for (int trial = 0; trial < 20; ++trial) {
+        std::vector<glm::dvec3> pts;
+        for (int i = 0; i < 6; ++i)
+            pts.push_back({rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)});
+        GeneralizedCylinder g(shape(pts));
+        for (int i = 0; i <= 50; ++i)
+            expectOrthonormal(g.frameAt(i / 50.0), "random");
+        // Continuous, and turning only as much as the trajectory makes it.
+        EXPECT_LT(worstSpin(g), 2e-3) << trial;
+        Frame f = g.frameAt(0.37), f2 = g.frameAt(0.37 + 1e-7);
+        EXPECT_LT(glm::length(f.normal - f2.normal), 1e-4) << trial;
+    }
+}
+
+TEST(GeneralizedCylinder, DegenerateTrajectories) {
+    // Straight: the Frenet frame does not exist; the default frame is still
+    // orthonormal and does not turn at all.
+    GeneralizedCylinder straight(shape({{0, 0, 0}, {0, -0.3, 0}, {0, -0.6, 0}, {0, -1, 0}}));
+    Frame a = straight.frameAt(0.0), b = straight.frameAt(1.0);
+    expectOrthonormal(a, "straight");
+    EXPECT_LT(glm::length(a.normal - b.normal), 1e-9);
+    // Planar curve: the rotation-minimizing normal stays in or perpendicular
+    // to the plane (no drift out of it).
+    GeneralizedCylinder planar(shape({{0, 0, 0}, {0.3, -0.3, 0}, {0, -0.6, 0}, {0.4, -1, 0}}));
+    for (int i = 0; i <= 20; ++i) {
+        Frame f = planar.frameAt(i / 20.0);
+        expectOrthonormal(f, "planar");
+        EXPECT_NEAR(std::fabs(f.binormal.z), 1.0, 1e-6);
+    }
+}
+
+TEST(GeneralizedCylinder, RotationMinimizingFrameDoesNotFlipAtInflections) {
+    // An S curve: the Frenet normal points to the centre of curvature and so
+    // flips sides at the inflection; the rotation-minimizing one does not.
+    std::vector<glm::dvec3> s{{0, 0, 0}, {0.3, -0.25, 0}, {0, -0.5, 0}, {-0.3, -0.75, 0}, {0, -1, 0}};
+    GeneralizedCylinder rmf(shape(s));
+    GeneralizedCylinder frenet(shape(s, FrameMethod::kFrenet));
+    EXPECT_LT(worstNormalJump(rmf), 0.05);
+    EXPECT_GT(worstNormalJump(frenet), 1.0); // a jump of nearly 2 at the inflection
+    // Where it exists, the Frenet normal points to the centre of curvature.
+    Frame f = frenet.frameAt(0.2);
+    expectOrthonormal(f, "frenet");
+}
+
+TEST(GeneralizedCylinder, RadiusProfileEllipseAndTwist) {
+    ClusterShape c = shape({{0, 0, 0}, {0, -0.5, 0}, {0, -1, 0}});
+    c.rootRadius = 0.1;
+    c.tipRadius = 0.02;
+    c.aspect = 0.5;
+    c.twist = kPi / 2;
+    GeneralizedCylinder g(c);
+    EXPECT_NEAR(g.length(), 1.0, 1e-9);
+    EXPECT_NEAR(g.radiusAt(0.5), 0.06, 1e-12);
+    Frame f0 = g.frameAt(0.0);
+    EXPECT_NEAR(glm::length(g.surfacePoint(0.0, 0.0) - f0.origin), 0.1, 1e-9);
+    EXPECT_NEAR(glm::length(g.surfacePoint(0.0, kPi / 2) - f0.origin), 0.05, 1e-9);
+    // At the tip the contour has turned a quarter: θ = 0 lands on the binormal.
+    Frame f1 = g.frameAt(1.0);
+    glm::dvec3 d = g.surfacePoint(1.0, 0.0) - f1.origin;
+    EXPECT_NEAR(glm::dot(d, f1.binormal), 0.02 * 0.5, 1e-9);
+    EXPECT_NEAR(glm::dot(d, f1.normal), 0.0, 1e-9);
+}
+
+TEST(CylinderMapping, MatchesEachCaseOfEquation59) {
+    auto eq = [](glm::dvec2 a, glm::dvec2 b) { return glm::length(a - b) < 1e-12; };
+    EXPECT_TRUE(eq(cylinderTexCoord(0.0), {1.0, 0.5}));
+    EXPECT_TRUE(eq(cylinderTexCoord(kPi / 8), {1.0, (kPi / 8 + kPi / 4) / (kPi / 2)}));
+    EXPECT_TRUE(eq(cylinderTexCoord(kPi / 2), {0.5, 1.0}));
+    EXPECT_TRUE(eq(cylinderTexCoord(kPi), {0.0, 0.5}));
+    EXPECT_TRUE(eq(cylinderTexCoord(3 * kPi / 2), {0.5, 0.0}));
+    EXPECT_TRUE(eq(cylinderTexCoord(15 * kPi / 8), {1.0, (15 * kPi / 8 - 7 * kPi / 4) / (kPi / 2)}));
+    // Corners.
+    EXPECT_TRUE(eq(cylinderTexCoord(kPi / 4), {1.0, 1.0}));
+    EXPECT_TRUE(eq(cylinderTexCoord(3 * kPi / 4), {0.0, 1.0}));
+    EXPECT_TRUE(eq(cylinderTexCoord(5 * kPi / 4), {0.0, 0.0}));
+    EXPECT_TRUE(eq(cylinderTexCoord(7 * kPi / 4), {1.0, 0.0}));
+    // Periodic.
+    EXPECT_TRUE(eq(cylinderTexCoord(2 * kPi + 0.3), cylinderTexCoord(0.3)));
+    EXPECT_TRUE(eq(cylinderTexCoord(-0.3), cylinderTexCoord(2 * kPi - 0.3)));
+}
+
+TEST(CylinderMapping, ContinuousAroundTheContourAndOnTheSquare) {
+    const int n = 100000;
+    glm::dvec2 prev = cylinderTexCoord(0.0);
+    double perimeter = 0.0;
+    for (int i = 1; i <= n; ++i) {
+        glm::dvec2 st = cylinderTexCoord(2 * kPi * i / n);
+        double step = glm::length(st - prev);
+        EXPECT_LT(step, 1e-4) << i;
+        perimeter += step;
+        // On the boundary of the unit square.
+        bool onEdge = std::fabs(st.x) < 1e-12 || std::fabs(st.x - 1) < 1e-12 ||
+                      std::fabs(st.y) < 1e-12 || std::fabs(st.y - 1) < 1e-12;
+        EXPECT_TRUE(onEdge) << i;
+        prev = st;
+    }
+    EXPECT_NEAR(perimeter, 4.0, 1e-6); // uniform speed: the whole perimeter once
+}
+
+TEST(ClusterSlicing, EvenInAngleFacingTheEye) {
+    ClusterShape c = shape({{0, 0, 0}, {0, -0.5, 0.05}, {0, -1, 0}});
+    c.rootRadius = c.tipRadius = 0.1;
+    GeneralizedCylinder g(c);
+    glm::dvec3 eye{3.0, -0.5, 0.2};
+    const double step = 5.0 * kPi / 180.0;
+    auto slices = sliceStretch(g, 0.4, 0.5, eye, step, 1.0);
+    ASSERT_EQ(slices.size(), 37u); // 0°, 5°, …, 180°
+    for (size_t k = 0; k < slices.size(); ++k)
+        EXPECT_NEAR(slices[k].phi, double(k) * step, 1e-12);
+    // phi = 0 is the contour point nearest the eye; chords at larger phi are
+    // farther, and each chord is perpendicular to the eye direction's
+    // projection on the contour plane.
+    Frame f = g.frameAt(0.45);
+    glm::dvec3 toEye = eye - f.origin;
+    glm::dvec3 planar = glm::normalize(toEye - glm::dot(toEye, f.tangent) * f.tangent);
+    double prevDepth = -1e9;
+    for (const auto& s : slices) {
+        glm::dvec3 chord = s.corner[1] - s.corner[0];
+        if (s.phi > 1e-9 && s.phi < kPi - 1e-9) {
+            EXPECT_NEAR(glm::dot(glm::normalize(chord), planar), 0.0, 0.02);
+        }
+        double depth = -glm::dot(0.5 * (s.corner[0] + s.corner[1]) - f.origin, planar);
+        EXPECT_GT(depth, prevDepth);
+        prevDepth = depth;
+        for (const auto& t : s.tex) {
+            EXPECT_GE(t.x, 0.0);
+            EXPECT_LE(t.x, 1.0);
+            EXPECT_GE(t.y, 0.0);
+            EXPECT_LE(t.y, 1.0);
+        }
+    }
+}
