@@ -2,7 +2,7 @@ find_package(Vulkan REQUIRED)
 
 # Frame set-up, camera and image output: no Vulkan, shared with the CPU reference.
 add_library(vkhair_render_common STATIC camera.cpp generalized_cylinder.cpp render_settings.cpp
-            rgba_image.cpp)
+            rgba_image.cpp scene.cpp)
 target_include_directories(vkhair_render_common PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/shaders)
 target_link_libraries(vkhair_render_common PUBLIC vkhair_common vkhair_texelgen glm::glm
                       PRIVATE vkhair_warnings PkgConfig::OIIO)

@@ -120,19 +120,20 @@ Status validateRecipe(const BakeRecipe& r, const std::string& origin) {
 namespace {
 
 Status parseResolution(JsonFields& f, BakeRecipe& r) {
+    const std::string field = f.fieldName("resolution");
     const Json::Value* v = f.get("resolution");
     if (!v)
         return {};
     auto one = [&](const Json::Value& e, uint32_t& out) -> Status {
         if (!e.isIntegral() || e.asInt64() < 1 || e.asInt64() > kMaxResolution)
-            return f.error(e, "field 'resolution': each entry must be an integer in [1, 512], got " +
+            return f.error(e, "field '" + field + "': each entry must be an integer in [1, 512], got " +
                                   (e.isNumeric() ? formatNumber(e.asDouble()) : e.toStyledString()));
         out = static_cast<uint32_t>(e.asInt64());
         return {};
     };
     if (v->isArray()) {
         if (v->size() != 3)
-            return f.error(*v, "field 'resolution': expected one integer or [x, y, z], got " +
+            return f.error(*v, "field '" + field + "': expected one integer or [x, y, z], got " +
                                    std::to_string(v->size()) + " entries");
         for (Json::ArrayIndex i = 0; i < 3; ++i)
             VKH_TRY(one((*v)[i], r.resolution[i]));
@@ -204,8 +205,15 @@ Result<BakeRecipe> parseRecipe(const std::string& text, const std::string& fileN
     auto doc = JsonDoc::parse(text, fileName);
     if (!doc)
         return doc.error();
+    return parseRecipeValue(*doc, doc->root(), "");
+}
+
+Result<BakeRecipe> parseRecipeValue(const JsonDoc& docRef, const Json::Value& root,
+                                    const std::string& prefix) {
+    const JsonDoc* doc = &docRef;
+    auto join = [&](const std::string& name) { return prefix.empty() ? name : prefix + "." + name; };
     BakeRecipe r;
-    JsonFields f(*doc, doc->root(), "");
+    JsonFields f(*doc, root, prefix);
     VKH_TRY(f.isObject());
     VKH_TRY(parseResolution(f, r));
     int64_t seed = 1;
@@ -219,12 +227,12 @@ Result<BakeRecipe> parseRecipe(const std::string& text, const std::string& fileN
     else if (filter == "none")
         r.filter = FilterKind::kNone;
     else
-        return f.error(*f.get("filter"), "field 'filter': expected \"gaussian\" or \"none\", got \"" +
+        return f.error(*f.get("filter"), "field '" + join("filter") + "': expected \"gaussian\" or \"none\", got \"" +
                                              filter + "\"");
     VKH_TRY(f.number("sigma", r.sigma, {0.0, 4.0, true}));
 
     if (const Json::Value* rv = f.get("roots")) {
-        JsonFields rf(*doc, *rv, "roots");
+        JsonFields rf(*doc, *rv, join("roots"));
         VKH_TRY(rf.isObject());
         VKH_TRY(rf.number("poissonDistance", r.roots.minDistance, {0.002, 1.0}));
         std::string mode = "darts";
@@ -235,7 +243,7 @@ Result<BakeRecipe> parseRecipe(const std::string& text, const std::string& fileN
             r.roots.mode = PoissonMode::kMaximal;
         else
             return rf.error(*rf.get("mode"),
-                            "field 'roots.mode': expected \"darts\" or \"maximal\", got \"" + mode +
+                            "field '" + join("roots.mode") + "': expected \"darts\" or \"maximal\", got \"" + mode +
                                 "\"");
         int64_t darts = r.roots.darts;
         VKH_TRY(rf.integer("darts", darts, 1, 10'000'000));
@@ -243,7 +251,7 @@ Result<BakeRecipe> parseRecipe(const std::string& text, const std::string& fileN
         VKH_TRY(rf.rejectUnknown());
     }
     if (const Json::Value* cv = f.get("clusters")) {
-        JsonFields cf(*doc, *cv, "clusters");
+        JsonFields cf(*doc, *cv, join("clusters"));
         VKH_TRY(cf.isObject());
         int64_t count = r.clusters;
         VKH_TRY(cf.integer("count", count, 0, 4096));
@@ -255,10 +263,10 @@ Result<BakeRecipe> parseRecipe(const std::string& text, const std::string& fileN
     }
     if (const Json::Value* sv = f.get("seeds")) {
         if (!sv->isArray() || sv->empty())
-            return f.error(*sv, "field 'seeds': expected a non-empty array of seed strands");
+            return f.error(*sv, "field '" + join("seeds") + "': expected a non-empty array of seed strands");
         for (Json::ArrayIndex i = 0; i < sv->size(); ++i) {
             SeedStrand s;
-            VKH_TRY(parseSeed(*doc, (*sv)[i], "seeds[" + std::to_string(i) + "]", s));
+            VKH_TRY(parseSeed(*doc, (*sv)[i], join("seeds[" + std::to_string(i) + "]"), s));
             r.seeds.push_back(std::move(s));
         }
     } else {
@@ -266,7 +274,7 @@ Result<BakeRecipe> parseRecipe(const std::string& text, const std::string& fileN
         r.seeds = def->seeds;
     }
     VKH_TRY(f.rejectUnknown());
-    VKH_TRY(validateRecipe(r, fileName));
+    VKH_TRY(validateRecipe(r, doc->where(root)));
     return r;
 }
 

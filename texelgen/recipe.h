@@ -16,6 +16,10 @@
 #include "common/result.h"
 #include "texelgen/poisson_disk.h"
 
+namespace vkh {
+class JsonDoc;
+}
+
 namespace vkh::texelgen {
 
 constexpr uint32_t kMaxResolution = 512;
@@ -57,6 +61,10 @@ Result<BakeRecipe> presetRecipe(const std::string& preset);
 
 Result<BakeRecipe> loadRecipe(const std::string& path);
 Result<BakeRecipe> parseRecipe(const std::string& text, const std::string& fileName);
+// A recipe embedded in another JSON document (a scene's inline texture);
+// `prefix` is its dotted field path there, for error messages.
+Result<BakeRecipe> parseRecipeValue(const JsonDoc& doc, const Json::Value& value,
+                                    const std::string& prefix);
 // Checks every range; the error names `origin` (a file or "command line").
 Status validateRecipe(const BakeRecipe& r, const std::string& origin);
 

@@ -1,0 +1,126 @@
+#include <filesystem>
+#include <fstream>
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+
+#include "common/json_doc.h"
+#include "engine/scene.h"
+
+using namespace vkh;
+namespace fs = std::filesystem;
+
+namespace {
+// A scratch folder with a (fake) mesh and texture file, so paths resolve.
+fs::path scratch() {
+    static fs::path dir = [] {
+        fs::path d = fs::temp_directory_path() / "vkhair_scene_test";
+        fs::create_directories(d / "assets");
+        std::ofstream(d / "assets" / "head.glb") << "glTF";
+        std::ofstream(d / "curly.fzt") << "x";
+        return d;
+    }();
+    return dir;
+}
+Result<Scene> parse(const std::string& text) {
+    return parseScene(text, (scratch() / "s.json").string());
+}
+std::string errorOf(const std::string& text) {
+    auto r = parse(text);
+    return r ? std::string("(accepted)") : r.error().message;
+}
+const char* kGood = R"({
+  "format": "vkhair-scene", "version": 1,
+  "image": {"width": 320, "height": 240, "background": [0.1, 0.1, 0.1, 1]},
+  "camera": {"orbit": {"target": [0, 0.75, 0], "azimuth": 20, "elevation": 10, "distance": 0.8}, "fov": 35},
+  "lights": [{"type": "directional", "direction": [0, 1, 1], "color": [1, 1, 1]},
+             {"type": "point", "position": [0.5, 1, 0.5], "color": [0.3, 0.3, 0.3]}],
+  "textures": {"curly": {"file": "curly.fzt"},
+               "wavy": {"recipe": {"resolution": 32, "seeds": [{"preset": "wavy"}]}}},
+  "attributes": {"texture": "curly", "hairColor": [0.3, 0.2, 0.1]},
+  "nodes": [
+    {"name": "head", "transform": {"translate": [0, 0.1, 0], "rotate": [30, 0, 1, 0]},
+     "mesh": {"file": "assets/head.glb"},
+     "attributes": {"ks": 0.5},
+     "children": [
+       {"name": "lock", "transform": {"rotate": [90, 0, 0, 1], "scale": 2},
+        "clusters": [{"points": [[0, 0, 0], [1, 0, 0]], "radius": [0.01, 0.005], "twist": 90}],
+        "attributes": {"texture": "wavy"}}
+     ]}
+  ]
+})";
+} // namespace
+
+TEST(Scene, ParsesHierarchyTransformsAndAttributes) {
+    auto s = parse(kGood);
+    ASSERT_TRUE(s) << s.error().message;
+    EXPECT_EQ(s->width, 320u);
+    EXPECT_NEAR(s->camera.fovYDegrees, 35.0f, 1e-6f);
+    ASSERT_EQ(s->lights.size(), 2u);
+    EXPECT_TRUE(s->lights[1].point);
+    ASSERT_EQ(s->meshes.size(), 1u);
+    EXPECT_TRUE(fs::path(s->meshes[0].file).is_absolute());
+    EXPECT_NEAR(s->meshes[0].transform[3].y, 0.1f, 1e-6f);
+    ASSERT_EQ(s->clusters.size(), 1u);
+    const SceneCluster& c = s->clusters[0];
+    // translate(0, 0.1, 0) · rotate 30° about y · rotate 90° about z · scale 2:
+    // (1, 0, 0) → (0, 2, 0) → (0, 2.1, 0).
+    EXPECT_LT(glm::length(c.shape.trajectory[1] - glm::dvec3(0, 2.1, 0)), 1e-6);
+    EXPECT_NEAR(c.shape.rootRadius, 0.02, 1e-9); // scaled with the node
+    EXPECT_NEAR(c.shape.twist, 3.14159265 / 2, 1e-6);
+    // Inherited colour from the root, ks from "head", texture from "lock".
+    EXPECT_NEAR(c.attributes.shading.hairColor.r, 0.3f, 1e-6f);
+    EXPECT_NEAR(c.attributes.shading.ks, 0.5f, 1e-6f);
+    EXPECT_EQ(c.attributes.texture, "wavy");
+    ASSERT_TRUE(s->textures.at("wavy").recipe.has_value());
+    EXPECT_EQ(s->textures.at("wavy").recipe->resolution[0], 32u);
+}
+
+TEST(Scene, RoundTrips) {
+    auto a = parse(kGood);
+    ASSERT_TRUE(a) << a.error().message;
+    std::string text = jsonToPrettyString(sceneToJson(*a));
+    auto b = parse(text);
+    ASSERT_TRUE(b) << b.error().message << "\n" << text;
+    EXPECT_EQ(jsonToCompactString(sceneToJson(*a)), jsonToCompactString(sceneToJson(*b)));
+    ASSERT_EQ(b->clusters.size(), 1u);
+    EXPECT_EQ(b->clusters[0].shape.trajectory, a->clusters[0].shape.trajectory);
+    EXPECT_EQ(b->camera.eye, a->camera.eye);
+    ASSERT_EQ(b->meshes.size(), 1u);
+    EXPECT_EQ(b->meshes[0].transform, a->meshes[0].transform); // rotation survives
+    EXPECT_NE(a->meshes[0].transform[0].z, 0.0f);
+}
+
+TEST(Scene, EveryClassOfMalformedSceneNamesFileLineAndField) {
+    auto expect = [](const std::string& text, const std::string& needle) {
+        std::string e = errorOf(text);
+        EXPECT_NE(e.find(needle), std::string::npos) << "wanted '" << needle << "', got: " << e;
+        EXPECT_NE(e.find("s.json:"), std::string::npos) << e;
+    };
+    const std::string head = R"({"format": "vkhair-scene", "textures": {"c": {"file": "curly.fzt"}},)";
+    expect("{\n  \"format\": \"vkhair-scene\",\n  \"nodes\": [}\n", "s.json:3:");
+    expect(R"({"format": "scene"})", "field 'format'");
+    expect(R"({"format": "vkhair-scene", "version": 2})", "field 'version'");
+    expect(R"({"format": "vkhair-scene", "image": {"width": 0}})", "field 'image.width'");
+    expect(R"({"format": "vkhair-scene", "camera": {"eye": [0, 0, 1], "target": [0, 0, 1]}})",
+           "the eye must differ");
+    expect(R"({"format": "vkhair-scene", "lights": [{"type": "spot"}]})", "lights[0].type");
+    expect(R"({"format": "vkhair-scene", "textures": {"c": {"file": "missing.fzt"}}})",
+           "texture file 'missing.fzt' not found");
+    expect(R"({"format": "vkhair-scene", "textures": {"c": {"recipe": {"resolution": 0}}}})",
+           "field 'textures.c.recipe.resolution'");
+    expect(head + R"("nodes": [{"mesh": {"file": "assets/none.glb"}}]})",
+           "field 'nodes[0].mesh.file': mesh file 'assets/none.glb' not found");
+    expect(head + R"("nodes": [{"transform": {"rotate": [90, 0, 0, 0]}}]})", "axis cannot be zero");
+    expect(head + R"("nodes": [{"transform": {"scale": 0}}]})", "scale cannot be zero");
+    expect(head + R"("nodes": [{"clusters": [{"points": [[0, 0, 0]], "attributes": {"texture": "c"}}]}]})",
+           "field 'nodes[0].clusters[0].points': a trajectory needs at least two control points");
+    expect(head + R"("nodes": [{"clusters": [{"points": [[0, 0, 0], [1, 0, 0]]}]}]})",
+           "no texture for this cluster");
+    expect(head + R"("nodes": [{"attributes": {"texture": "nope"}}]})", "no texture named 'nope'");
+    expect(head + R"("nodes": [{"clusters": [{"points": [[0, 0, 0], [1, 0, 0]], "radius": -1, "attributes": {"texture": "c"}}]}]})",
+           "radii must be > 0");
+    expect(head + R"("nodes": [{"clusters": [{"points": [[0, 0, 0], [1, 0, 0]], "tension": 3, "attributes": {"texture": "c"}}]}]})",
+           "field 'nodes[0].clusters[0].tension'");
+    expect(head + R"("nodes": [{"grow": {"count": 3, "attributes": {"texture": "c"}}}]})", "missing 'from'");
+    expect(head + R"("nodes": [{"children": [{"colour": 1}]}]})", "unknown field 'nodes[0].children[0].colour'");
+}
