@@ -27,6 +27,7 @@ find_package(PkgConfig REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(glm REQUIRED)
+find_package(TinyGLTF REQUIRED)
 # Debian's OpenImageIOConfig.cmake names /usr/include/opencv4, which exists only
 # with libopencv-dev installed; its pkg-config file has no such problem.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
