@@ -6,18 +6,24 @@
 #include "shared/shared_types.h"
 
 namespace vkh::gpu {
-static_assert(sizeof(FrameUniforms) == 4 * 64 + 4 * 16 + 2 * VKH_MAX_LIGHTS * 16 + 4 * 16);
+static_assert(sizeof(FrameUniforms) == 4 * 64 + 2 * 16 + 2 * VKH_MAX_LIGHTS * 16 + 4 * 16 +
+                                            2 * VKH_MAX_MATERIALS * 16);
 static_assert(offsetof(FrameUniforms, texToWorld) == 128);
 static_assert(offsetof(FrameUniforms, eye) == 256);
 static_assert(offsetof(FrameUniforms, forward) == 272);
-static_assert(offsetof(FrameUniforms, shading) == 304);
-static_assert(offsetof(FrameUniforms, lightVec) == 320);
-static_assert(offsetof(FrameUniforms, lightColor) == 320 + 16 * VKH_MAX_LIGHTS);
-static_assert(offsetof(FrameUniforms, background) == 320 + 32 * VKH_MAX_LIGHTS);
-static_assert(offsetof(FrameUniforms, counts) == 336 + 32 * VKH_MAX_LIGHTS);
-static_assert(offsetof(FrameUniforms, volume) == 352 + 32 * VKH_MAX_LIGHTS);
-static_assert(offsetof(FrameUniforms, boxMinD) == 368 + 32 * VKH_MAX_LIGHTS);
-static_assert(sizeof(SliceVertex) == 32 && offsetof(SliceVertex, tex) == 16);
+static_assert(offsetof(FrameUniforms, lightVec) == 288);
+static_assert(offsetof(FrameUniforms, lightColor) == 288 + 16 * VKH_MAX_LIGHTS);
+static_assert(offsetof(FrameUniforms, background) == 288 + 32 * VKH_MAX_LIGHTS);
+static_assert(offsetof(FrameUniforms, counts) == 304 + 32 * VKH_MAX_LIGHTS);
+static_assert(offsetof(FrameUniforms, volume) == 320 + 32 * VKH_MAX_LIGHTS);
+static_assert(offsetof(FrameUniforms, boxMinD) == 336 + 32 * VKH_MAX_LIGHTS);
+static_assert(offsetof(FrameUniforms, materialColor) == 352 + 32 * VKH_MAX_LIGHTS);
+static_assert(offsetof(FrameUniforms, materialShading) ==
+              352 + 32 * VKH_MAX_LIGHTS + 16 * VKH_MAX_MATERIALS);
+static_assert(sizeof(SliceVertex) == 80 && offsetof(SliceVertex, tex) == 16 &&
+              offsetof(SliceVertex, slabNormal) == 64);
+static_assert(sizeof(ClusterRing) == 64 && offsetof(ClusterRing, params) == 48);
+static_assert(sizeof(ClusterSlicePush) == 32);
 static_assert(sizeof(BucketRect) == 16);
 // A list node: uvec4 {tangent 10:10:10, alpha16 | material << 16, depth bits, next}.
 constexpr size_t kNodeBytes = 16;

@@ -40,8 +40,11 @@ gpu::FrameUniforms makeFrameUniforms(const RenderSettings& s, const VolumePlacem
     float spacingWorld = spacingTex / texPerWorld;
     u.forward = glm::vec4(fwd, spacingWorld);
 
-    u.hairColor = glm::vec4(s.shading.hairColor, s.shading.densityScale);
-    u.shading = glm::vec4(s.shading.ambient, s.shading.kd, s.shading.ks, s.shading.exponent);
+    for (size_t i = 0; i < VKH_MAX_MATERIALS; ++i) {
+        const Shading& m = i == 0 || i > s.materials.size() ? s.shading : s.materials[i - 1];
+        u.materialColor[i] = glm::vec4(m.hairColor, m.densityScale);
+        u.materialShading[i] = glm::vec4(m.ambient, m.kd, m.ks, m.exponent);
+    }
     uint32_t nl = uint32_t(std::min<size_t>(s.lights.size(), VKH_MAX_LIGHTS));
     for (uint32_t i = 0; i < nl; ++i) {
         const Light& l = s.lights[i];

@@ -36,7 +36,8 @@ struct RenderSettings {
     uint32_t width = 512, height = 512;
     Camera camera = Camera::orbit({0.0f, 0.0f, 0.0f}, 30.0f, 20.0f, 2.2f);
     std::vector<Light> lights{Light{}, Light{false, {-0.6f, 0.3f, -0.7f}, {0.35f, 0.38f, 0.45f}}};
-    Shading shading;
+    Shading shading;                // material 0
+    std::vector<Shading> materials; // materials 1 … (clusters refer to them by index)
     glm::vec4 background{0.0f, 0.0f, 0.0f, 0.0f}; // straight (not premultiplied) linear RGBA
     float sliceSpacing = 1.0f;  // slices per cell crossed along the view, inverted: 1 = one per cell
     float alphaCutoff = 1.0f / 1024.0f; // samples fainter than this are dropped

@@ -36,16 +36,21 @@ layout(set = 0, binding = 8, std430) writeonly buffer Unsorted { uint unsorted[]
 
 layout(location = 0) in vec3 inTex;
 layout(location = 1) in vec3 inWorld;
+layout(location = 2) in vec3 inFrameN;
+layout(location = 3) in vec3 inFrameB;
+layout(location = 4) in vec3 inSlabNormal;
+layout(location = 5) in float inSlabCells;
+layout(location = 6) flat in uint inMaterial;
 
 void main() {
     // Explicit LOD: 3D textures have one level and no derivatives are needed.
     float rho = textureLod(densityTex, inTex, 0.0).r;
-    // Path length through this slice's slab, in cells: the slab is `spacing`
-    // thick along the view axis, and the ray crosses it obliquely.
+    // Path length through this slice's slab, in cells: the slab is
+    // inSlabCells thick along its normal, and the ray crosses it obliquely.
     vec3 ray = normalize(inWorld - u.eye.xyz);
-    float cosRay = max(dot(ray, u.forward.xyz), 1e-3);
-    float pathCells = u.forward.w / cosRay / (u.volume.z * u.volume.x);
-    float alpha = 1.0 - exp(-u.hairColor.w * rho * pathCells);
+    float cosRay = max(abs(dot(ray, normalize(inSlabNormal))), 1e-3);
+    float pathCells = inSlabCells / cosRay;
+    float alpha = 1.0 - exp(-u.materialColor[inMaterial].w * rho * pathCells);
     bool keep = alpha > u.volume.y;
 
     if (kSubgroupAtomics) {
@@ -74,7 +79,11 @@ void main() {
         return;
     }
 
-    vec3 t = mat3(u.texToWorld) * textureLod(tangentTex, inTex, 0.0).xyz;
+    // Texture tangent to world through the slice's frame (texture x, y, z =
+    // N, B, N × B): the box's axes, or a cluster's contour frame.
+    vec3 n = normalize(inFrameN), b = normalize(inFrameB);
+    vec3 tt = textureLod(tangentTex, inTex, 0.0).xyz;
+    vec3 t = tt.x * n + tt.y * b + tt.z * cross(n, b);
     float len2 = dot(t, t);
     t = len2 > 1e-12 ? t * inversesqrt(len2) : vec3(0.0, 1.0, 0.0);
 
@@ -102,6 +111,6 @@ void main() {
     uint next = uint(prev & 0xffffffffUL);
     if (next != VKH_LIST_END && !(depthBits < uint(prev >> 32)))
         unsorted[pixel] = 1u;
-    uint a16 = uint(round(clamp(alpha, 0.0, 1.0) * 65535.0));
+    uint a16 = uint(round(clamp(alpha, 0.0, 1.0) * 65535.0)) | (inMaterial << 16);
     nodes[index] = uvec4(packTangent(t), a16, depthBits, next);
 }

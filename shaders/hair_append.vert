@@ -7,10 +7,20 @@ layout(set = 0, binding = 0) uniform Frame { FrameUniforms u; };
 layout(set = 0, binding = 6, std430) readonly buffer Vertices { SliceVertex vertices[]; };
 layout(location = 0) out vec3 outTex;
 layout(location = 1) out vec3 outWorld;
+layout(location = 2) out vec3 outFrameN;
+layout(location = 3) out vec3 outFrameB;
+layout(location = 4) out vec3 outSlabNormal;
+layout(location = 5) out float outSlabCells;
+layout(location = 6) flat out uint outMaterial;
 
 void main() {
     SliceVertex v = vertices[gl_VertexIndex];
     outTex = v.tex.xyz;
     outWorld = v.world.xyz;
-    gl_Position = u.viewProj * v.world;
+    outFrameN = v.frameN.xyz;
+    outFrameB = v.frameB.xyz;
+    outSlabNormal = v.slabNormal.xyz;
+    outSlabCells = v.world.w;
+    outMaterial = uint(v.tex.w);
+    gl_Position = u.viewProj * vec4(v.world.xyz, 1.0);
 }

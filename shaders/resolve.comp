@@ -45,12 +45,15 @@ vec4 shade(uvec4 node, vec3 pixelNdc) {
     vec3 pos = w.xyz / w.w;
     vec3 e = normalize(u.eye.xyz - pos);
     vec3 t = normalize(unpackTangent(node.x));
-    vec3 rgb = u.hairColor.rgb * u.shading.x;
+    uint m = min(node.y >> 16, uint(VKH_MAX_MATERIALS - 1));
+    vec3 albedo = u.materialColor[m].rgb;
+    vec4 sh = u.materialShading[m];
+    vec3 rgb = albedo * sh.x;
     for (uint i = 0; i < u.counts.x; ++i) {
         vec4 lv = u.lightVec[i];
         vec3 l = lv.w > 0.5 ? normalize(lv.xyz - pos) : lv.xyz;
-        vec2 ds = kajiyaKay(t, l, e, u.shading.y, u.shading.z, u.shading.w);
-        rgb += u.lightColor[i].rgb * (u.hairColor.rgb * ds.x + vec3(ds.y));
+        vec2 ds = kajiyaKay(t, l, e, sh.y, sh.z, sh.w);
+        rgb += u.lightColor[i].rgb * (albedo * ds.x + vec3(ds.y));
     }
     return vec4(rgb * alpha, alpha);
 }

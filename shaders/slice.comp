@@ -70,6 +70,10 @@ void main() {
         // of resolve's general sorting path).
         uint slot = u.boxMinD.z > 0.5 ? s : count - 1u - s;
         uint base = slot * VKH_SLICE_VERTICES;
+        // Each slice stands for a slab `spacing` thick along the view.
+        float slabCells = spacing / (u.volume.z * u.volume.x);
+        vec3 frameN = normalize(u.texToWorld[0].xyz);
+        vec3 frameB = normalize(u.texToWorld[1].xyz);
         for (int k = 0; k < 4; ++k) {
             bool tri = usable && k + 2 < n;
             int i0 = 0, i1 = k + 1, i2 = k + 2;
@@ -77,8 +81,11 @@ void main() {
                 int idx = v == 0 ? i0 : (v == 1 ? i1 : i2);
                 SliceVertex sv;
                 // Unused triangles collapse onto one point: no fragments.
-                sv.world = tri ? vec4(pts[idx], 1.0) : vec4(c, 1.0);
-                sv.tex = vec4(tri ? tex[idx] : vec3(0.0), float(s));
+                sv.world = vec4(tri ? pts[idx] : c, slabCells);
+                sv.tex = vec4(tri ? tex[idx] : vec3(0.0), 0.0); // material 0
+                sv.frameN = vec4(frameN, 0.0);
+                sv.frameB = vec4(frameB, 0.0);
+                sv.slabNormal = vec4(u.forward.xyz, 0.0);
                 vertices[base + uint(k * 3 + v)] = sv;
             }
         }

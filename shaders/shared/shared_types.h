@@ -19,6 +19,7 @@ using uint = uint32_t;
 #endif
 
 #define VKH_MAX_LIGHTS 4
+#define VKH_MAX_MATERIALS 8
 #define VKH_SLICE_VERTICES 12 // a slice polygon has at most 6 corners: 4 triangles
 #define VKH_LIST_END 0xffffffffu
 #define VKH_EXACT_SORT_NODES 256 // lists up to this long are sorted exactly
@@ -40,8 +41,6 @@ struct FrameUniforms {
     mat4 worldToTex;
     vec4 eye;         // xyz world eye position, w = near plane distance
     vec4 forward;     // xyz unit view direction, w = slice spacing (world, along forward)
-    vec4 hairColor;   // rgb linear albedo, w = density scale
-    vec4 shading;     // x ambient, y Kd, z Ks, w Phong exponent p
     vec4 lightVec[VKH_MAX_LIGHTS];   // xyz: direction to light (w = 0) or position (w = 1)
     vec4 lightColor[VKH_MAX_LIGHTS]; // rgb intensity
     vec4 background;  // premultiplied linear RGBA
@@ -51,16 +50,35 @@ struct FrameUniforms {
     vec4 boxMinD;     // x nearest, y farthest corner distance along forward,
                       // z 1 = draw slices near to far (testing),
                       // w 1 = walk whole lists for statistics
+    vec4 materialColor[VKH_MAX_MATERIALS];   // rgb linear albedo, w = density scale
+    vec4 materialShading[VKH_MAX_MATERIALS]; // x ambient, y Kd, z Ks, w Phong exponent p
 };
 
 // A list node (uvec4): x = world tangent as snorm 10:10:10 (2 bits spare),
 // y = alpha as unorm16 | material index << 16, z = depth bits, w = next.
 // Shading is deferred to resolve, which shades only nodes that still show.
 
-// One slice-polygon vertex, written by slice.comp, read by hair_append.vert.
+// One slice-polygon vertex, written by slice.comp (the texture's box) or
+// cluster_slice.comp (generalized cylinders), read by hair_append.vert.
 struct SliceVertex {
-    vec4 world; // xyz world position, w = 1
-    vec4 tex;   // xyz texture coordinate, w = slice index
+    vec4 world;      // xyz world position, w = the slab's thickness in cells
+    vec4 tex;        // xyz texture coordinate, w = material index
+    vec4 frameN;     // xyz world direction of texture +x (unit)
+    vec4 frameB;     // xyz world direction of texture +y (unit); +z is N × B
+    vec4 slabNormal; // xyz unit normal of the slab this slice stands for
+};
+
+// One contour of a cluster, uploaded by the engine for cluster_slice.comp.
+struct ClusterRing {
+    vec4 origin;   // xyz trajectory point, w = texture r (arc length / repeat length)
+    vec4 normal;   // xyz contour axis of texture +x (twist applied), w = radius
+    vec4 binormal; // xyz contour axis of texture +y, w = aspect (binormal / normal radius)
+    vec4 params;   // x material index, y texture resolution across (nx)
+};
+
+struct ClusterSlicePush {
+    uvec4 counts; // x stretches, y slices per stretch, z 1 = near to far (testing)
+    vec4 step;    // x slice angle step (radians)
 };
 
 // Region of the frame a bucket covers, in pixels: [x0, x1) × [y0, y1).

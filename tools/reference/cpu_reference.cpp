@@ -88,19 +88,19 @@ RgbaImage renderReference(const texelgen::FuzzyTexture& tex, const RenderSetting
             glm::vec3 c = glm::vec3(u.worldToTex * glm::vec4(p, 1.0f));
             if (c.x < 0 || c.y < 0 || c.z < 0 || c.x > 1 || c.y > 1 || c.z > 1)
                 continue;
-            float alpha = 1.0f - std::exp(-u.hairColor.w * smp.rho(c) * pathCells);
+            float alpha = 1.0f - std::exp(-u.materialColor[0].w * smp.rho(c) * pathCells);
             if (!(alpha > u.volume.y))
                 continue;
             glm::vec3 t = texRot * smp.tangent(c);
             float len = glm::length(t);
             t = len > 1e-6f ? t / len : glm::vec3(0, 1, 0);
             glm::vec3 e = glm::normalize(eye - p);
-            glm::vec3 rgb = glm::vec3(u.hairColor) * u.shading.x;
+            glm::vec3 rgb = glm::vec3(u.materialColor[0]) * u.materialShading[0].x;
             for (uint32_t l = 0; l < u.counts.x; ++l) {
                 glm::vec4 lv = u.lightVec[l];
                 glm::vec3 ld = lv.w > 0.5f ? glm::normalize(glm::vec3(lv) - p) : glm::vec3(lv);
-                glm::vec2 ds = gpu::kajiyaKay(t, ld, e, u.shading.y, u.shading.z, u.shading.w);
-                rgb += glm::vec3(u.lightColor[l]) * (glm::vec3(u.hairColor) * ds.x + glm::vec3(ds.y));
+                glm::vec2 ds = gpu::kajiyaKay(t, ld, e, u.materialShading[0].y, u.materialShading[0].z, u.materialShading[0].w);
+                rgb += glm::vec3(u.lightColor[l]) * (glm::vec3(u.materialColor[0]) * ds.x + glm::vec3(ds.y));
             }
             acc += (1.0f - acc.a) * glm::vec4(rgb * alpha, alpha);
         }
