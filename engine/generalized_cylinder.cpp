@@ -145,29 +145,31 @@ std::vector<ClusterSlice> sliceStretch(const GeneralizedCylinder& g, double u0, 
     const double um = 0.5 * (u0 + u1);
     Frame mid = g.frameAt(um);
     // Angle of the contour point nearest the eye, in the middle frame; the
-    // same chord direction is used on both contours so slices stay planar.
+    // same chord angles are used on both contours so slices stay planar.
     glm::dvec3 toEye = eye - mid.origin;
     double ex = glm::dot(toEye, mid.normal), ey = glm::dot(toEye, mid.binormal);
     double nearest = std::atan2(ey / g.shape().aspect, ex) - g.shape().twist * um;
-    const int steps = std::max(1, int(std::floor(kPi / stepRadians)));
-    for (int k = 0; k <= steps; ++k) {
-        double phi = std::min(kPi, k * stepRadians);
+    const int steps = clusterSliceCount(stepRadians);
+    const double step = kPi / steps;
+    for (int k = 0; k < steps; ++k) {
         ClusterSlice s;
-        s.phi = phi;
+        s.phi = (k + 0.5) * step;
         double us[2] = {u0, u1};
         double angles[4][2] = {{0, -1}, {0, +1}, {1, +1}, {1, -1}};
         for (int c = 0; c < 4; ++c) {
             double u = us[int(angles[c][0])];
-            double theta = nearest + angles[c][1] * phi;
+            double theta = nearest + angles[c][1] * s.phi;
             s.corner[c] = g.surfacePoint(u, theta);
-            glm::dvec2 st = cylinderTexCoord(theta);
+            glm::dvec2 st = cylinderTexCoord(theta); // the material angle: texture twists too
             s.tex[c] = {st.x, st.y, u * g.length() / repeatLength};
         }
         out.push_back(s);
-        if (phi >= kPi)
-            break;
     }
     return out;
+}
+
+int clusterSliceCount(double stepRadians) {
+    return std::max(2, int(std::ceil(kPi / stepRadians - 1e-9)));
 }
 
 } // namespace vkh

@@ -75,15 +75,19 @@ glm::dvec2 cylinderTexCoord(double theta);
 
 // One slice across a stretch of cluster between two contours (§5.4): a chord
 // of each contour perpendicular to the eye direction, at contour angle ±phi
-// from the point nearest the eye.
+// from the point nearest the eye. With K = clusterSliceCount(step) slices at
+// phi = (k + ½)·π/K, the slabs [k·π/K, (k+1)·π/K] cover the contour once.
 struct ClusterSlice {
     double phi;             // angle from the nearest point on the contour
     glm::dvec3 corner[4];   // u0 −phi, u0 +phi, u1 +phi, u1 −phi
     glm::dvec3 tex[4];      // (s, t, r) per corner, r = arc length / repeat
 };
 
-// Slices between contours at u0 and u1, spaced `stepRadians` apart in
-// contour angle (the thesis used 4–5°), nearest first.
+int clusterSliceCount(double stepRadians);
+
+// Slices between contours at u0 and u1, about `stepRadians` apart in contour
+// angle (the thesis used 4–5°; rounded so π is a whole number of steps),
+// nearest first.
 std::vector<ClusterSlice> sliceStretch(const GeneralizedCylinder& g, double u0, double u1,
                                        glm::dvec3 eye, double stepRadians, double repeatLength);
 

@@ -97,6 +97,7 @@ struct GraphicsDesc {
     VkFormat colorFormat = VK_FORMAT_UNDEFINED; // none: storage-only output
     VkFormat depthFormat = VK_FORMAT_UNDEFINED;
     bool blendPremultiplied = false;
+    bool depthWrite = false;
 };
 
 UniquePipeline makeGraphics(VkDevice dev, const GraphicsDesc& d) {
@@ -123,7 +124,7 @@ UniquePipeline makeGraphics(VkDevice dev, const GraphicsDesc& d) {
     VkPipelineDepthStencilStateCreateInfo ds{
         VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
     ds.depthTestEnable = d.depthFormat != VK_FORMAT_UNDEFINED;
-    ds.depthWriteEnable = VK_FALSE;
+    ds.depthWriteEnable = d.depthWrite ? VK_TRUE : VK_FALSE;
     ds.depthCompareOp = VK_COMPARE_OP_LESS_OR_EQUAL;
     VkPipelineColorBlendAttachmentState att{};
     att.colorWriteMask = 0xf;
@@ -226,10 +227,27 @@ std::vector<Rect> planBuckets(const uint32_t* tiles, uint32_t tx, uint32_t ty, u
 
 struct HairRenderer::Impl {
     VkDevice dev;
-    UniqueShaderModule sliceCs, appendVs, appendFs, resolveCs, fillVs, fillFs;
-    UniqueDescriptorSetLayout sliceSetLayout, appendSetLayout, resolveSetLayout, fillSetLayout;
-    UniquePipelineLayout sliceLayout, appendLayout, resolveLayout, fillLayout;
-    UniquePipeline slicePipe, appendPipe, countPipe, resolvePipe, fillPipe;
+    UniqueShaderModule sliceCs, clusterSliceCs, appendVs, appendFs, resolveCs, fillVs, fillFs,
+        meshVs, meshFs;
+    UniqueDescriptorSetLayout meshSetLayout;
+    UniquePipelineLayout meshLayout;
+    UniquePipeline meshPipe;
+    VkDescriptorSet meshSet = VK_NULL_HANDLE;
+    Buffer meshVertices, meshIndices;
+    struct MeshDraw {
+        uint32_t firstIndex, indexCount;
+        glm::vec4 color;
+    };
+    std::vector<MeshDraw> meshDraws;
+    Image under; // meshes over the background; resolve composites hair over it
+    UniqueDescriptorSetLayout sliceSetLayout, clusterSliceSetLayout, appendSetLayout,
+        resolveSetLayout, fillSetLayout;
+    UniquePipelineLayout sliceLayout, clusterSliceLayout, appendLayout, resolveLayout, fillLayout;
+    UniquePipeline slicePipe, clusterSlicePipe, appendPipe, countPipe, resolvePipe, fillPipe;
+    VkDescriptorSet clusterSliceSet = VK_NULL_HANDLE, clusterAppendSet = VK_NULL_HANDLE;
+    UniqueSampler repeatSampler; // clusters: the texture repeats along r
+    Buffer rings, stretches, clusterVertices, clusterIndirect;
+    uint32_t stretchCount = 0;
     UniqueDescriptorPool pool;
     VkDescriptorSet sliceSet = VK_NULL_HANDLE, appendSet = VK_NULL_HANDLE,
                     resolveSet = VK_NULL_HANDLE, fillSet = VK_NULL_HANDLE;
@@ -246,14 +264,69 @@ struct HairRenderer::Impl {
     uint64_t nodeBytes = 0;
 
     // Draws the slices through `pipe` (append or count) within `r`.
+    // Clears `under` to the background and depth to far, and draws the meshes.
+    void recordMeshes(VkCommandBuffer cmd, const RenderSettings& s, glm::vec4 background) {
+        transitionImage(cmd, under.get(), VK_IMAGE_LAYOUT_UNDEFINED,
+                        VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                        VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT,
+                        VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                        VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+        VkRenderingAttachmentInfo ca{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+        ca.imageView = under.view();
+        ca.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+        ca.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+        ca.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+        ca.clearValue.color = {{background.r, background.g, background.b, background.a}};
+        VkRenderingAttachmentInfo da{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+        da.imageView = depth.view();
+        da.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+        da.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+        da.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+        da.clearValue.depthStencil = {1.0f, 0};
+        VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
+        ri.renderArea = {{0, 0}, {s.width, s.height}};
+        ri.layerCount = 1;
+        ri.colorAttachmentCount = 1;
+        ri.pColorAttachments = &ca;
+        ri.pDepthAttachment = &da;
+        vkCmdBeginRendering(cmd, &ri);
+        if (!meshDraws.empty()) {
+            VkViewport vp{0, 0, float(s.width), float(s.height), 0, 1};
+            VkRect2D sc{{0, 0}, {s.width, s.height}};
+            vkCmdSetViewport(cmd, 0, 1, &vp);
+            vkCmdSetScissor(cmd, 0, 1, &sc);
+            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, meshPipe.get());
+            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, meshLayout.get(), 0, 1,
+                                    &meshSet, 0, nullptr);
+            vkCmdBindIndexBuffer(cmd, meshIndices.get(), 0, VK_INDEX_TYPE_UINT32);
+            for (const MeshDraw& d : meshDraws) {
+                gpu::MeshPush pc{d.color};
+                vkCmdPushConstants(cmd, meshLayout.get(), VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                                   sizeof pc, &pc);
+                vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, 0, 0);
+            }
+        }
+        vkCmdEndRendering(cmd);
+        transitionImage(cmd, under.get(), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                        VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                        VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+                        VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+        memoryBarrier(cmd, VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                      VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+                      VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT,
+                      VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT |
+                          VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
+    }
+
     // `scale` > 1 draws at 1/scale of the resolution (the counting pre-pass).
     void recordAppend(VkCommandBuffer cmd, VkPipeline pipe, Rect r, const RenderSettings& s,
                       uint32_t scale = 1) {
         VkRenderingAttachmentInfo da{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
         da.imageView = depth.view();
         da.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
-        da.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-        da.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+        // The mesh pass's depth: hair behind meshes fails the early test.
+        da.loadOp = scale == 1 ? VK_ATTACHMENT_LOAD_OP_LOAD : VK_ATTACHMENT_LOAD_OP_CLEAR;
+        da.storeOp = scale == 1 ? VK_ATTACHMENT_STORE_OP_STORE : VK_ATTACHMENT_STORE_OP_DONT_CARE;
         da.clearValue.depthStencil = {1.0f, 0};
         VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
         ri.renderArea = {{0, 0}, {s.width, s.height}};
@@ -266,9 +339,16 @@ struct HairRenderer::Impl {
         vkCmdSetViewport(cmd, 0, 1, &vp);
         vkCmdSetScissor(cmd, 0, 1, &sc);
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipe);
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, appendLayout.get(), 0, 1,
-                                &appendSet, 0, nullptr);
-        vkCmdDrawIndirect(cmd, indirect.get(), 0, 1, 16);
+        if (s.drawVolumeBox) {
+            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, appendLayout.get(), 0, 1,
+                                    &appendSet, 0, nullptr);
+            vkCmdDrawIndirect(cmd, indirect.get(), 0, 1, 16);
+        }
+        if (stretchCount > 0) {
+            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, appendLayout.get(), 0, 1,
+                                    &clusterAppendSet, 0, nullptr);
+            vkCmdDrawIndirect(cmd, clusterIndirect.get(), 0, 1, 16);
+        }
         vkCmdEndRendering(cmd);
     }
 };
@@ -279,9 +359,12 @@ Result<std::unique_ptr<HairRenderer>> HairRenderer::create(Device& device) {
     Impl& m = *r->m_impl;
     VkDevice dev = m.dev = device.device();
     m.sliceCs = loadShader(dev, "slice.comp");
+    m.clusterSliceCs = loadShader(dev, "cluster_slice.comp");
     m.appendVs = loadShader(dev, "hair_append.vert");
     m.appendFs = loadShader(dev, "hair_append.frag");
     m.resolveCs = loadShader(dev, "resolve.comp");
+    m.meshVs = loadShader(dev, "mesh.vert");
+    m.meshFs = loadShader(dev, "mesh.frag");
     m.fillVs = loadShader(dev, "baseline_fill.vert");
     m.fillFs = loadShader(dev, "baseline_fill.frag");
 
@@ -292,17 +375,36 @@ Result<std::unique_ptr<HairRenderer>> HairRenderer::create(Device& device) {
     // Tight per-pipeline layouts, every binding written (lavapipe crashes on an
     // unwritten sampler binding visible to compute).
     m.sliceSetLayout = makeSetLayout(dev, {{ub, cs}, {sb, cs}, {sb, cs}});
+    m.clusterSliceSetLayout = makeSetLayout(dev, {{ub, cs}, {sb, cs}, {sb, cs}, {sb, cs}, {sb, cs}});
     m.appendSetLayout = makeSetLayout(
         dev, {{ub, VK_SHADER_STAGE_VERTEX_BIT | fs}, {ci, fs}, {ci, fs}, {sb, fs}, {sb, fs}, {sb, fs},
               {sb, VK_SHADER_STAGE_VERTEX_BIT}, {sb, fs}, {sb, fs}});
-    m.resolveSetLayout = makeSetLayout(dev, {{ub, cs}, {sb, cs}, {sb, cs}, {sb, cs}, {si, cs}, {sb, cs}});
+    m.resolveSetLayout =
+        makeSetLayout(dev, {{ub, cs}, {sb, cs}, {sb, cs}, {sb, cs}, {si, cs}, {sb, cs}, {si, cs}});
+    m.meshSetLayout = makeSetLayout(dev, {{ub, VK_SHADER_STAGE_VERTEX_BIT | fs},
+                                          {sb, VK_SHADER_STAGE_VERTEX_BIT}});
     m.fillSetLayout = makeSetLayout(dev, {{ci, fs}});
     m.sliceLayout = makePipelineLayout(dev, m.sliceSetLayout.get(), 0);
+    m.clusterSliceLayout =
+        makePipelineLayout(dev, m.clusterSliceSetLayout.get(), sizeof(gpu::ClusterSlicePush));
     m.appendLayout = makePipelineLayout(dev, m.appendSetLayout.get(), 0);
     m.resolveLayout = makePipelineLayout(dev, m.resolveSetLayout.get(), sizeof(gpu::BucketRect));
     m.fillLayout = makePipelineLayout(dev, m.fillSetLayout.get(), 0);
+    {
+        VkPushConstantRange pc{VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(gpu::MeshPush)};
+        VkDescriptorSetLayout l = m.meshSetLayout.get();
+        VkPipelineLayoutCreateInfo lci{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+        lci.setLayoutCount = 1;
+        lci.pSetLayouts = &l;
+        lci.pushConstantRangeCount = 1;
+        lci.pPushConstantRanges = &pc;
+        VkPipelineLayout pl = VK_NULL_HANDLE;
+        VK_CHECK(vkCreatePipelineLayout(dev, &lci, nullptr, &pl));
+        m.meshLayout = UniquePipelineLayout(dev, pl);
+    }
 
     m.slicePipe = makeCompute(dev, m.sliceLayout.get(), m.sliceCs.get());
+    m.clusterSlicePipe = makeCompute(dev, m.clusterSliceLayout.get(), m.clusterSliceCs.get());
     m.resolvePipe = makeCompute(dev, m.resolveLayout.get(), m.resolveCs.get());
     VkBool32 specValues[2] = {
         device.subgroupFragmentBallot() && device.isLavapipe() ? VK_TRUE : VK_FALSE, VK_FALSE};
@@ -317,24 +419,31 @@ Result<std::unique_ptr<HairRenderer>> HairRenderer::create(Device& device) {
     GraphicsDesc fd{m.fillVs.get(), m.fillFs.get(), m.fillLayout.get(), nullptr,
                     VK_FORMAT_R8G8B8A8_UNORM, VK_FORMAT_UNDEFINED, true};
     m.fillPipe = makeGraphics(dev, fd);
+    GraphicsDesc md{m.meshVs.get(), m.meshFs.get(), m.meshLayout.get(), nullptr,
+                    VK_FORMAT_R16G16B16A16_SFLOAT, kDepthFormat, false};
+    md.depthWrite = true;
+    m.meshPipe = makeGraphics(dev, md);
 
-    VkDescriptorPoolSize sizes[4] = {{ub, 4}, {sb, 16}, {si, 6}, {ci, 6}};
+    VkDescriptorPoolSize sizes[4] = {{ub, 8}, {sb, 36}, {si, 8}, {ci, 8}};
     VkDescriptorPoolCreateInfo pci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-    pci.maxSets = 4;
+    pci.maxSets = 7;
     pci.poolSizeCount = 4;
     pci.pPoolSizes = sizes;
     VkDescriptorPool pool = VK_NULL_HANDLE;
     VK_CHECK(vkCreateDescriptorPool(dev, &pci, nullptr, &pool));
     m.pool = UniqueDescriptorPool(dev, pool);
-    VkDescriptorSetLayout layouts[4] = {m.sliceSetLayout.get(), m.appendSetLayout.get(),
-                                        m.resolveSetLayout.get(), m.fillSetLayout.get()};
-    VkDescriptorSet sets[4];
+    VkDescriptorSetLayout layouts[7] = {m.sliceSetLayout.get(),    m.appendSetLayout.get(),
+                                        m.resolveSetLayout.get(),  m.fillSetLayout.get(),
+                                        m.clusterSliceSetLayout.get(), m.appendSetLayout.get(),
+                                        m.meshSetLayout.get()};
+    VkDescriptorSet sets[7];
     VkDescriptorSetAllocateInfo ai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
     ai.descriptorPool = pool;
-    ai.descriptorSetCount = 4;
+    ai.descriptorSetCount = 7;
     ai.pSetLayouts = layouts;
     VK_CHECK(vkAllocateDescriptorSets(dev, &ai, sets));
     m.sliceSet = sets[0], m.appendSet = sets[1], m.resolveSet = sets[2], m.fillSet = sets[3];
+    m.clusterSliceSet = sets[4], m.clusterAppendSet = sets[5], m.meshSet = sets[6];
 
     VkSamplerCreateInfo sci{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
     sci.magFilter = sci.minFilter = VK_FILTER_LINEAR;
@@ -344,6 +453,9 @@ Result<std::unique_ptr<HairRenderer>> HairRenderer::create(Device& device) {
     VkSampler smp = VK_NULL_HANDLE;
     VK_CHECK(vkCreateSampler(dev, &sci, nullptr, &smp));
     m.sampler = UniqueSampler(dev, smp);
+    sci.addressModeW = VK_SAMPLER_ADDRESS_MODE_REPEAT;
+    VK_CHECK(vkCreateSampler(dev, &sci, nullptr, &smp));
+    m.repeatSampler = UniqueSampler(dev, smp);
 
     VkQueryPoolCreateInfo qci{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
     qci.queryType = VK_QUERY_TYPE_TIMESTAMP;
@@ -383,6 +495,56 @@ void HairRenderer::setVolume(const texelgen::FuzzyTexture& tex) {
     m.width = 0; // descriptors are rewritten on the next frame
 }
 
+void HairRenderer::setClusters(const ClusterRings& r) {
+    Impl& m = *m_impl;
+    m_dev.waitIdle();
+    m.stretchCount = uint32_t(r.stretchFirstRing.size());
+    if (m.stretchCount == 0)
+        return;
+    auto upload = [&](const void* data, size_t bytes) {
+        Buffer b = Buffer::create(m_dev, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, kHostVisible);
+        std::memcpy(b.mapped(), data, bytes);
+        return b;
+    };
+    m.rings = upload(r.rings.data(), r.rings.size() * sizeof(gpu::ClusterRing));
+    m.stretches = upload(r.stretchFirstRing.data(), r.stretchFirstRing.size() * 4);
+    const VkDeviceSize perStretch = VkDeviceSize(clusterSliceCount(0.5 * 3.14159265358979 / 180.0));
+    // Room for slices down to half a degree apart.
+    m.clusterVertices = Buffer::create(m_dev, VkDeviceSize(m.stretchCount) * perStretch * 6 *
+                                                  sizeof(gpu::SliceVertex),
+                                       VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, kDeviceLocal);
+    m.clusterIndirect = Buffer::create(
+        m_dev, 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT,
+        kDeviceLocal);
+    m.width = 0; // descriptors are rewritten on the next frame
+}
+
+void HairRenderer::setMeshes(const std::vector<MeshPrimitive>& meshes) {
+    Impl& m = *m_impl;
+    m_dev.waitIdle();
+    std::vector<gpu::MeshVertex> verts;
+    std::vector<uint32_t> indices;
+    m.meshDraws.clear();
+    for (const MeshPrimitive& p : meshes) {
+        uint32_t base = uint32_t(verts.size());
+        for (size_t i = 0; i < p.positions.size(); ++i)
+            verts.push_back({glm::vec4(p.positions[i], 1.0f), glm::vec4(p.normals[i], 0.0f)});
+        Impl::MeshDraw d{uint32_t(indices.size()), uint32_t(p.indices.size()), p.baseColor};
+        for (uint32_t idx : p.indices)
+            indices.push_back(base + idx);
+        m.meshDraws.push_back(d);
+    }
+    if (verts.empty())
+        return;
+    m.meshVertices = Buffer::create(m_dev, verts.size() * sizeof(gpu::MeshVertex),
+                                    VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, kHostVisible);
+    std::memcpy(m.meshVertices.mapped(), verts.data(), verts.size() * sizeof(gpu::MeshVertex));
+    m.meshIndices = Buffer::create(m_dev, indices.size() * 4, VK_BUFFER_USAGE_INDEX_BUFFER_BIT,
+                                   kHostVisible);
+    std::memcpy(m.meshIndices.mapped(), indices.data(), indices.size() * 4);
+    m.width = 0; // descriptors are rewritten on the next frame
+}
+
 RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& placement,
                                FrameStats* statsOut) {
     auto wall0 = std::chrono::steady_clock::now();
@@ -408,6 +570,8 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
                                 VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, VK_IMAGE_ASPECT_DEPTH_BIT);
         m.output = Image::create(m_dev, VK_IMAGE_TYPE_2D, ext, VK_FORMAT_R32G32B32A32_SFLOAT,
                                  VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
+        m.under = Image::create(m_dev, VK_IMAGE_TYPE_2D, ext, VK_FORMAT_R16G16B16A16_SFLOAT,
+                                VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT);
         m.readback = Buffer::create(m_dev, VkDeviceSize(s.width) * s.height * 16,
                                     VK_BUFFER_USAGE_TRANSFER_DST_BIT, kHostVisible);
         m.nodes = Buffer::create(m_dev, nodeBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, kDeviceLocal);
@@ -442,6 +606,7 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
         VkDescriptorBufferInfo tileI{m.tileCounts.get(), 0, VK_WHOLE_SIZE};
         VkDescriptorBufferInfo unsI{m.unsorted.get(), 0, VK_WHOLE_SIZE};
         VkDescriptorImageInfo outI{VK_NULL_HANDLE, m.output.view(), VK_IMAGE_LAYOUT_GENERAL};
+        VkDescriptorImageInfo underI{VK_NULL_HANDLE, m.under.view(), VK_IMAGE_LAYOUT_GENERAL};
         std::vector<VkWriteDescriptorSet> w;
         auto buf = [&](VkDescriptorSet set, uint32_t b, VkDescriptorType t,
                        const VkDescriptorBufferInfo* i) {
@@ -478,7 +643,36 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
         buf(m.resolveSet, 3, sb, &cntI);
         img(m.resolveSet, 4, si, &outI);
         buf(m.resolveSet, 5, sb, &unsI);
+        img(m.resolveSet, 6, si, &underI);
+        buf(m.meshSet, 0, ub, &uboI);
+        VkDescriptorBufferInfo mvI{m.meshVertices.get(), 0, VK_WHOLE_SIZE};
+        if (!m.meshDraws.empty())
+            buf(m.meshSet, 1, sb, &mvI);
         img(m.fillSet, 0, ci, &denI);
+        VkDescriptorBufferInfo ringI{m.rings.get(), 0, VK_WHOLE_SIZE};
+        VkDescriptorBufferInfo strI{m.stretches.get(), 0, VK_WHOLE_SIZE};
+        VkDescriptorBufferInfo cvI{m.clusterVertices.get(), 0, VK_WHOLE_SIZE};
+        VkDescriptorBufferInfo ciI{m.clusterIndirect.get(), 0, VK_WHOLE_SIZE};
+        VkDescriptorImageInfo denR{m.repeatSampler.get(), m.density.view(),
+                                   VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+        VkDescriptorImageInfo tanR{m.repeatSampler.get(), m.tangent.view(),
+                                   VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+        if (m.stretchCount > 0) {
+            buf(m.clusterSliceSet, 0, ub, &uboI);
+            buf(m.clusterSliceSet, 1, sb, &ringI);
+            buf(m.clusterSliceSet, 2, sb, &strI);
+            buf(m.clusterSliceSet, 3, sb, &cvI);
+            buf(m.clusterSliceSet, 4, sb, &ciI);
+            buf(m.clusterAppendSet, 0, ub, &uboI);
+            img(m.clusterAppendSet, 1, ci, &denR);
+            img(m.clusterAppendSet, 2, ci, &tanR);
+            buf(m.clusterAppendSet, 3, sb, &headI);
+            buf(m.clusterAppendSet, 4, sb, &nodeI);
+            buf(m.clusterAppendSet, 5, sb, &cntI);
+            buf(m.clusterAppendSet, 6, sb, &cvI);
+            buf(m.clusterAppendSet, 7, sb, &tileI);
+            buf(m.clusterAppendSet, 8, sb, &unsI);
+        }
         vkUpdateDescriptorSets(dev, uint32_t(w.size()), w.data(), 0, nullptr);
     }
 
@@ -499,11 +693,27 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
     {
         VkCommandBuffer cmd = m_dev.beginCommands();
         vkCmdResetQueryPool(cmd, m.queries.get(), 0, kQueries);
+        timestamp(cmd, m.queries.get(), 5);
+        m.recordMeshes(cmd, s, u.background);
         timestamp(cmd, m.queries.get(), 0);
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m.slicePipe.get());
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m.sliceLayout.get(), 0, 1,
                                 &m.sliceSet, 0, nullptr);
         vkCmdDispatch(cmd, 8, 1, 1);
+        if (m.stretchCount > 0) {
+            double step = std::max(0.5, double(s.clusterSliceDegrees)) * 3.14159265358979 / 180.0;
+            int k = clusterSliceCount(step);
+            gpu::ClusterSlicePush pc{};
+            pc.counts = glm::uvec4(m.stretchCount, uint32_t(k), s.reverseSliceOrder ? 1u : 0u, 0u);
+            pc.step = glm::vec4(float(3.14159265358979 / k), 0.0f, 0.0f, 0.0f);
+            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m.clusterSlicePipe.get());
+            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m.clusterSliceLayout.get(),
+                                    0, 1, &m.clusterSliceSet, 0, nullptr);
+            vkCmdPushConstants(cmd, m.clusterSliceLayout.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0,
+                               sizeof pc, &pc);
+            uint32_t groups = std::min(1024u, (m.stretchCount * uint32_t(k) + 63) / 64);
+            vkCmdDispatch(cmd, groups, 1, 1);
+        }
         memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                       VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                       VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT,
@@ -522,9 +732,14 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
         }
         timestamp(cmd, m.queries.get(), 2);
         m_dev.submitAndWait(cmd);
-        uint64_t q[3];
-        VK_CHECK(vkGetQueryPoolResults(dev, m.queries.get(), 0, 3, sizeof q, q, sizeof(uint64_t),
+        uint64_t q[6] = {0, 0, 0, 0, 0, 0};
+        VK_CHECK(vkGetQueryPoolResults(dev, m.queries.get(), 0, 3, 3 * sizeof(uint64_t), q,
+                                       sizeof(uint64_t),
                                        VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+        VK_CHECK(vkGetQueryPoolResults(dev, m.queries.get(), 5, 1, sizeof(uint64_t), q + 5,
+                                       sizeof(uint64_t),
+                                       VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+        st.meshMs = double(q[0] - q[5]) * tick;
         st.sliceMs = double(q[1] - q[0]) * tick;
         st.countMs = double(q[2] - q[1]) * tick;
     }
@@ -621,7 +836,7 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
     m_dev.submitAndWait(cmd);
     RgbaImage img(s.width, s.height);
     std::memcpy(img.pixels.data(), m.readback.mapped(), img.pixels.size() * 16);
-    st.gpuMs = st.sliceMs + st.countMs + st.appendMs + st.resolveMs;
+    st.gpuMs = st.meshMs + st.sliceMs + st.countMs + st.appendMs + st.resolveMs;
     m.lastNodes = st.nodes;
     st.wallMs =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall0).count();

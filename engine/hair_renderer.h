@@ -22,7 +22,9 @@
 #include <string>
 
 #include "common/result.h"
+#include "engine/cluster_geometry.h"
 #include "engine/device.h"
+#include "engine/gltf_mesh.h"
 #include "engine/gpu_resources.h"
 #include "engine/render_settings.h"
 #include "engine/rgba_image.h"
@@ -39,8 +41,8 @@ struct FrameStats {
     uint32_t buckets = 0;     // 1 when everything fit at once
     uint32_t overflowedPasses = 0;
     uint64_t nodeCapacity = 0;
-    double sliceMs = 0, countMs = 0, appendMs = 0, resolveMs = 0; // GPU timestamps
-    double gpuMs = 0;  // slice + count + append + resolve
+    double meshMs = 0, sliceMs = 0, countMs = 0, appendMs = 0, resolveMs = 0; // GPU timestamps
+    double gpuMs = 0;  // mesh + slice + count + append + resolve
     double wallMs = 0; // host time for the whole frame, readback included
 };
 
@@ -50,6 +52,12 @@ public:
     ~HairRenderer();
 
     void setVolume(const texelgen::FuzzyTexture& tex);
+    // Generalized-cylinder clusters to slice and draw (with the texture set by
+    // setVolume, repeating along each cluster). Empty: none.
+    void setClusters(const ClusterRings& rings);
+    // Opaque meshes (world space) drawn before the hair, which they hide and
+    // which hair is composited over. Empty: none.
+    void setMeshes(const std::vector<MeshPrimitive>& meshes);
     RgbaImage render(const RenderSettings& s, const VolumePlacement& placement, FrameStats* stats);
 
     // Benchmark baseline: fills about `fragments` textured, alpha-blended

@@ -282,10 +282,20 @@ Status parseNode(Ctx& c, const Json::Value& v, const std::string& path, const gl
         mesh.node = name;
         mesh.transform = xf;
         VKH_TRY(pathField(c, mf, "file", mesh.file, "mesh file"));
-        if (mesh.file.empty())
-            return mf.error(*m, "field '" + f.fieldName("mesh") + "': missing 'file'");
+        double radius = 0.0;
+        VKH_TRY(mf.number("sphere", radius, {0.0, 1e6, true}));
+        mesh.sphereRadius = float(radius);
+        if (const Json::Value* col = mf.get("color")) {
+            auto rgb = vec3At(c.doc, *col, mf.fieldName("color"));
+            if (!rgb)
+                return rgb.error();
+            mesh.color = glm::vec4(glm::vec3(*rgb), 1.0f);
+        }
+        if (mesh.file.empty() == (mesh.sphereRadius == 0.0f))
+            return mf.error(*m, "field '" + f.fieldName("mesh") +
+                                    "': give either a glTF 'file' or a 'sphere' radius");
         std::string ext = fs::path(mesh.file).extension().string();
-        if (ext != ".gltf" && ext != ".glb")
+        if (!mesh.file.empty() && ext != ".gltf" && ext != ".glb")
             return mf.error(*mf.get("file"), "field '" + mf.fieldName("file") +
                                                  "': expected a .gltf or .glb file");
         VKH_TRY(mf.rejectUnknown());
@@ -488,7 +498,12 @@ Json::Value sceneToJson(const Scene& s) {
     for (const SceneMesh& m : s.meshes) {
         Json::Value n(Json::objectValue);
         n["name"] = m.node;
-        n["mesh"]["file"] = m.file;
+        if (m.file.empty()) {
+            n["mesh"]["sphere"] = m.sphereRadius;
+            n["mesh"]["color"] = vec(glm::dvec3(glm::vec3(m.color)));
+        } else {
+            n["mesh"]["file"] = m.file;
+        }
         Json::Value mat(Json::arrayValue);
         for (int col = 0; col < 4; ++col)
             for (int row = 0; row < 4; ++row)

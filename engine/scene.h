@@ -44,7 +44,9 @@ struct SceneCluster {
 
 struct SceneMesh {
     std::string node;
-    std::string file; // absolute path to .gltf/.glb
+    std::string file; // absolute path to .gltf/.glb; empty for a sphere
+    float sphereRadius = 0.0f; // a procedural sphere at the node's origin instead of a file
+    glm::vec4 color{0.8f, 0.8f, 0.8f, 1.0f}; // the sphere's colour
     glm::mat4 transform{1.0f};
 };
 

@@ -7,11 +7,13 @@
 #include <cstdio>
 #include <iostream>
 #include <json/json.h>
+#include <set>
 #include <sstream>
 
 #include "common/json_doc.h"
 #include "engine/device.h"
 #include "engine/hair_renderer.h"
+#include "engine/scene_setup.h"
 #include "texelgen/fzt_file.h"
 #include "tools/reference/cpu_reference.h"
 
@@ -20,7 +22,9 @@ using namespace vkh;
 namespace {
 
 struct Settings {
+    std::string scene;
     std::string fzt;
+    std::set<std::string> given; // flags given on the command line (they override a scene)
     std::string output;
     std::string size = "512x512";
     float azimuth = 30.0f, elevation = 20.0f, distance = 2.2f;
@@ -36,6 +40,7 @@ struct Settings {
     bool stats = false, json = false, validate = false;
     std::string device;
     int repeat = 5;
+    float sliceDegrees = 4.5f;
     std::string reference; // "", "slices" or "fine"
 };
 
@@ -132,6 +137,7 @@ Result<RenderSettings> toRenderSettings(const Settings& s) {
     if (s.exponent >= 0) r.shading.exponent = s.exponent;
     if (s.densityScale >= 0) r.shading.densityScale = s.densityScale;
     r.sliceSpacing = s.sliceSpacing;
+    r.clusterSliceDegrees = s.sliceDegrees;
     r.alphaCutoff = s.alphaCutoff;
     r.nodePoolBytes = uint64_t(s.nodePoolMiB * 1024.0 * 1024.0);
     if (s.background == "transparent") {
@@ -185,12 +191,58 @@ struct Session {
     std::unique_ptr<HairRenderer> renderer;
 };
 
-Result<Session> open(const Settings& s) {
-    if (s.fzt.empty())
-        return makeError("give a fuzzy texture with --fzt FILE.fzt (see --help)");
-    auto tex = texelgen::readFzt(s.fzt);
-    if (!tex)
-        return tex.error();
+// Scene values first, then whatever the command line names explicitly.
+Result<RenderSettings> sceneSettings(const Settings& s, RenderSettings scene) {
+    auto flags = toRenderSettings(s);
+    if (!flags)
+        return flags.error();
+    RenderSettings r = scene;
+    auto given = [&](const char* f) { return s.given.count(f) > 0; };
+    if (given("--size"))
+        r.width = flags->width, r.height = flags->height;
+    if (given("--azimuth") || given("--elevation") || given("--distance") || given("--eye") ||
+        given("--target"))
+        r.camera.eye = flags->camera.eye, r.camera.target = flags->camera.target;
+    if (given("--up"))
+        r.camera.up = flags->camera.up;
+    if (given("--fov"))
+        r.camera.fovYDegrees = flags->camera.fovYDegrees;
+    if (given("--light"))
+        r.lights = flags->lights;
+    if (given("--background"))
+        r.background = flags->background;
+    r.sliceSpacing = flags->sliceSpacing;
+    r.alphaCutoff = flags->alphaCutoff;
+    r.nodePoolBytes = flags->nodePoolBytes;
+    if (given("--slice-degrees"))
+        r.clusterSliceDegrees = flags->clusterSliceDegrees;
+    return r;
+}
+
+Result<Session> open(const Settings& s, RenderSettings* settings) {
+    if (s.fzt.empty() == s.scene.empty())
+        return makeError("give a scene file (SCENE.json) or a fuzzy texture (--fzt FILE.fzt), "
+                         "one of the two (see --help)");
+    texelgen::FuzzyTexture texture;
+    std::optional<PreparedScene> prepared;
+    if (!s.scene.empty()) {
+        auto scene = loadScene(s.scene);
+        if (!scene)
+            return scene.error();
+        auto ready = prepareScene(*scene);
+        if (!ready)
+            return ready.error();
+        auto merged = sceneSettings(s, ready->settings);
+        if (!merged)
+            return merged.error();
+        *settings = *merged;
+        prepared = std::move(*ready);
+    } else {
+        auto tex = texelgen::readFzt(s.fzt);
+        if (!tex)
+            return tex.error();
+        texture = std::move(*tex);
+    }
     DeviceOptions o;
     o.validation = s.validate;
     o.select = s.device;
@@ -200,7 +252,13 @@ Result<Session> open(const Settings& s) {
     auto r = HairRenderer::create(**dev);
     if (!r)
         return r.error();
-    (*r)->setVolume(*tex);
+    if (prepared) {
+        (*r)->setVolume(prepared->texture);
+        (*r)->setClusters(prepared->rings);
+        (*r)->setMeshes(prepared->meshes);
+    } else {
+        (*r)->setVolume(texture);
+    }
     return Session{std::move(*dev), std::move(*r)};
 }
 
@@ -215,6 +273,8 @@ int runRender(const Settings& s) {
     auto rs = toRenderSettings(s);
     if (!rs)
         return fail(rs.error().message);
+    if (!s.reference.empty() && !s.scene.empty())
+        return fail("--reference renders bare .fzt textures only");
     if (!s.reference.empty()) {
         // The CPU reference renderer instead of the GPU (no device needed).
         auto tex = texelgen::readFzt(s.fzt);
@@ -227,7 +287,7 @@ int runRender(const Settings& s) {
             return fail(w.error().message);
         return 0;
     }
-    auto session = open(s);
+    auto session = open(s, &*rs);
     if (!session)
         return fail(session.error().message);
     FrameStats st;
@@ -247,7 +307,7 @@ int runBench(const Settings& s) {
     auto rs = toRenderSettings(s);
     if (!rs)
         return fail(rs.error().message);
-    auto session = open(s);
+    auto session = open(s, &*rs);
     if (!session)
         return fail(session.error().message);
     FrameStats best;
@@ -299,7 +359,11 @@ int runBench(const Settings& s) {
 }
 
 void addCommon(CLI::App* c, Settings& s) {
-    c->add_option("--fzt", s.fzt, "Fuzzy texture to render (.fzt)")->required();
+    c->add_option("scene", s.scene, "Scene file (.json, docs/scene-format.md)");
+    c->add_option("--fzt", s.fzt, "Render a bare fuzzy texture (.fzt) standing on the origin");
+    c->add_option("--slice-degrees", s.sliceDegrees,
+                  "Contour angle between cluster slices, degrees (default 4.5)")
+        ->check(CLI::Range(0.5, 45.0));
     c->add_option("--size", s.size, "Image size WxH")->capture_default_str();
     c->add_option("--azimuth", s.azimuth, "Camera orbit: degrees about +Y from +Z")
         ->capture_default_str();
@@ -367,6 +431,10 @@ int main(int argc, char** argv) {
     } catch (const CLI::ParseError& e) {
         return app.exit(e);
     }
+    for (CLI::App* sub : {render, bench})
+        for (const CLI::Option* opt : sub->get_options())
+            if (opt->count() > 0)
+                s.given.insert(opt->get_name());
     if (render->parsed())
         return runRender(s);
     if (bench->parsed())

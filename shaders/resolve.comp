@@ -1,6 +1,7 @@
 #version 460
 // Resolve pass: sorts each pixel's nodes by depth, shades them (Kajiya–Kay)
-// and blends them front to back over the background.
+// and blends them front to back over what the mesh pass drew (meshes over
+// the background): the compositor of thesis §6.1.3.
 // - Lists of up to VKH_EXACT_SORT_NODES nodes are sorted exactly; beyond that
 //   the nearest VKH_EXACT_SORT_NODES stay sorted and the rest (the tail) are
 //   blended behind them as one layer of their average colour and combined
@@ -30,6 +31,7 @@ layout(set = 0, binding = 2, std430) readonly buffer Nodes { uvec4 nodes[]; };
 layout(set = 0, binding = 3, std430) coherent buffer Counters { uint counters[]; };
 layout(set = 0, binding = 4, rgba32f) uniform writeonly image2D outImage;
 layout(set = 0, binding = 5, std430) readonly buffer Unsorted { uint unsorted[]; };
+layout(set = 0, binding = 6, rgba16f) uniform readonly image2D under; // meshes over background
 layout(push_constant) uniform Push { BucketRect bucket; };
 
 // Depths are non-negative floats: their bit patterns order like them.
@@ -79,7 +81,7 @@ void main() {
                 front += (1.0 - front.a) * shade(node, ndc);
             ++count;
         }
-        imageStore(outImage, ivec2(p), front + (1.0 - front.a) * u.background);
+        imageStore(outImage, ivec2(p), front + (1.0 - front.a) * imageLoad(under, ivec2(p)));
         if (count > 0u) {
             atomicMax(counters[VKH_COUNTER_MAX_LIST], count);
             atomicAdd(counters[VKH_COUNTER_RESOLVED], count);
@@ -126,7 +128,7 @@ void main() {
     }
     if (total > n)
         atomicAdd(counters[VKH_COUNTER_TAIL], total - n);
-    acc += (1.0 - acc.a) * u.background;
+    acc += (1.0 - acc.a) * imageLoad(under, ivec2(p));
     imageStore(outImage, ivec2(p), acc);
     if (total > 0u) {
         atomicMax(counters[VKH_COUNTER_MAX_LIST], total);

@@ -165,9 +165,9 @@ TEST(ClusterSlicing, EvenInAngleFacingTheEye) {
     glm::dvec3 eye{3.0, -0.5, 0.2};
     const double step = 5.0 * kPi / 180.0;
     auto slices = sliceStretch(g, 0.4, 0.5, eye, step, 1.0);
-    ASSERT_EQ(slices.size(), 37u); // 0°, 5°, …, 180°
+    ASSERT_EQ(slices.size(), 36u); // 2.5°, 7.5°, …, 177.5°: 36 slabs of 5°
     for (size_t k = 0; k < slices.size(); ++k)
-        EXPECT_NEAR(slices[k].phi, double(k) * step, 1e-12);
+        EXPECT_NEAR(slices[k].phi, (double(k) + 0.5) * step, 1e-12);
     // phi = 0 is the contour point nearest the eye; chords at larger phi are
     // farther, and each chord is perpendicular to the eye direction's
     // projection on the contour plane.
@@ -177,9 +177,7 @@ TEST(ClusterSlicing, EvenInAngleFacingTheEye) {
     double prevDepth = -1e9;
     for (const auto& s : slices) {
         glm::dvec3 chord = s.corner[1] - s.corner[0];
-        if (s.phi > 1e-9 && s.phi < kPi - 1e-9) {
-            EXPECT_NEAR(glm::dot(glm::normalize(chord), planar), 0.0, 0.02);
-        }
+        EXPECT_NEAR(glm::dot(glm::normalize(chord), planar), 0.0, 0.02);
         double depth = -glm::dot(0.5 * (s.corner[0] + s.corner[1]) - f.origin, planar);
         EXPECT_GT(depth, prevDepth);
         prevDepth = depth;

@@ -76,6 +76,16 @@ struct ClusterRing {
     vec4 params;   // x material index, y texture resolution across (nx)
 };
 
+// A mesh vertex (world space), for the mesh pass.
+struct MeshVertex {
+    vec4 position; // xyz, w = 1
+    vec4 normal;   // xyz unit normal
+};
+
+struct MeshPush {
+    vec4 baseColor; // linear RGBA
+};
+
 struct ClusterSlicePush {
     uvec4 counts; // x stretches, y slices per stretch, z 1 = near to far (testing)
     vec4 step;    // x slice angle step (radians)

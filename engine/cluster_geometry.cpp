@@ -1,0 +1,38 @@
+#include "engine/cluster_geometry.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace vkh {
+
+ClusterRings buildClusterRings(const std::vector<SceneCluster>& clusters,
+                               const std::vector<uint32_t>& materials, uint32_t textureWidth) {
+    ClusterRings out;
+    for (size_t ci = 0; ci < clusters.size(); ++ci) {
+        const SceneCluster& c = clusters[ci];
+        GeneralizedCylinder g(c.shape);
+        // Contours about half a radius apart: fine enough that chords of
+        // neighbouring contours follow the trajectory's bends.
+        double meanRadius = 0.5 * (c.shape.rootRadius + c.shape.tipRadius);
+        int n = std::clamp(int(std::ceil(g.length() / (0.5 * meanRadius))), 8, 512);
+        uint32_t first = uint32_t(out.rings.size());
+        for (int i = 0; i <= n; ++i) {
+            double u = double(i) / n;
+            Frame f = g.frameAt(u);
+            double tw = c.shape.twist * u;
+            glm::dvec3 nrm = std::cos(tw) * f.normal + std::sin(tw) * f.binormal;
+            glm::dvec3 bin = -std::sin(tw) * f.normal + std::cos(tw) * f.binormal;
+            gpu::ClusterRing r{};
+            r.origin = glm::vec4(glm::vec3(f.origin), float(u * g.length() / c.attributes.repeatLength));
+            r.normal = glm::vec4(glm::vec3(nrm), float(g.radiusAt(u)));
+            r.binormal = glm::vec4(glm::vec3(bin), float(c.shape.aspect));
+            r.params = glm::vec4(float(materials[ci]), float(textureWidth), 0.0f, 0.0f);
+            out.rings.push_back(r);
+            if (i > 0)
+                out.stretchFirstRing.push_back(first + uint32_t(i) - 1);
+        }
+    }
+    return out;
+}
+
+} // namespace vkh

@@ -1,0 +1,130 @@
+#include "engine/scene_setup.h"
+
+#include <cmath>
+#include <set>
+
+#include "engine/cluster_growth.h"
+#include "engine/gltf_mesh.h"
+#include "texelgen/baker.h"
+#include "texelgen/fzt_file.h"
+
+namespace vkh {
+
+namespace {
+MeshPrimitive uvSphere(float radius, glm::vec4 color) {
+    MeshPrimitive p;
+    p.mesh = "sphere";
+    p.baseColor = color;
+    const int rings = 48, segs = 96;
+    for (int i = 0; i <= rings; ++i)
+        for (int j = 0; j <= segs; ++j) {
+            float th = 3.14159265f * float(i) / rings, ph = 6.2831853f * float(j) / segs;
+            glm::vec3 n(std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph));
+            p.positions.push_back(radius * n);
+            p.normals.push_back(n);
+        }
+    for (int i = 0; i < rings; ++i)
+        for (int j = 0; j < segs; ++j) {
+            uint32_t a = uint32_t(i * (segs + 1) + j), b = a + uint32_t(segs + 1);
+            p.indices.insert(p.indices.end(), {a, b, a + 1, a + 1, b, b + 1});
+        }
+    return p;
+}
+} // namespace
+
+Result<PreparedScene> prepareScene(const Scene& scene, int threads) {
+    PreparedScene out;
+    out.clusters = scene.clusters;
+    for (const SceneMesh& m : scene.meshes) {
+        if (m.file.empty()) {
+            out.meshes.push_back(transformed(uvSphere(m.sphereRadius, m.color), m.transform));
+            continue;
+        }
+        auto loaded = loadGltf(m.file);
+        if (!loaded)
+            return loaded.error();
+        for (const MeshPrimitive& p : loaded->primitives)
+            out.meshes.push_back(transformed(p, m.transform));
+    }
+    for (const GrowRule& g : scene.growth) {
+        if (g.mesh.empty()) {
+            auto grown = growClusters(g, nullptr);
+            out.clusters.insert(out.clusters.end(), grown.begin(), grown.end());
+            continue;
+        }
+        const SceneMesh* mesh = nullptr;
+        for (const SceneMesh& m : scene.meshes)
+            if (m.node == g.mesh)
+                mesh = &m;
+        if (!mesh)
+            return makeError(scene.file, ": node '", g.node, "' grows from mesh '", g.mesh,
+                             "', but no node of that name has a mesh");
+        auto loaded = loadGltf(mesh->file);
+        if (!loaded)
+            return loaded.error();
+        const MeshPrimitive* region = loaded->find(g.material);
+        if (!region)
+            return makeError(scene.file, ": node '", g.node, "' grows from material '", g.material,
+                             "', which ", mesh->file, " does not have");
+        MeshPrimitive world = transformed(*region, mesh->transform);
+        auto grown = growClusters(g, &world);
+        out.clusters.insert(out.clusters.end(), grown.begin(), grown.end());
+    }
+    if (out.clusters.empty())
+        return makeError(scene.file, ": the scene has no hair clusters");
+
+    // One fuzzy texture per scene for now (see docs/scene-format.md).
+    std::set<std::string> names;
+    for (const auto& c : out.clusters)
+        names.insert(c.attributes.texture);
+    if (names.size() > 1) {
+        std::string list;
+        for (const auto& n : names)
+            list += (list.empty() ? "" : ", ") + n;
+        return makeError(scene.file, ": clusters use several textures (", list,
+                         "); this version renders one texture per scene");
+    }
+    const TextureSource& src = scene.textures.at(*names.begin());
+    if (src.recipe) {
+        texelgen::BakeOptions o;
+        o.threads = threads;
+        out.texture = texelgen::bakeRecipe(*src.recipe, o).texture;
+    } else {
+        auto t = texelgen::readFzt(src.file);
+        if (!t)
+            return t.error();
+        out.texture = std::move(*t);
+    }
+
+    RenderSettings& s = out.settings;
+    s.width = scene.width;
+    s.height = scene.height;
+    s.camera = scene.camera;
+    s.lights = scene.lights;
+    s.background = scene.background;
+    s.drawVolumeBox = false;
+    // Materials: each distinct set of hair attributes once, from index 1.
+    std::vector<uint32_t> materialOf;
+    for (const auto& c : out.clusters) {
+        const Shading& sh = c.attributes.shading;
+        uint32_t found = 0;
+        for (size_t i = 0; i < s.materials.size(); ++i) {
+            const Shading& o = s.materials[i];
+            if (o.hairColor == sh.hairColor && o.ambient == sh.ambient && o.kd == sh.kd &&
+                o.ks == sh.ks && o.exponent == sh.exponent && o.densityScale == sh.densityScale)
+                found = uint32_t(i + 1);
+        }
+        if (!found) {
+            if (s.materials.size() + 1 >= VKH_MAX_MATERIALS)
+                return makeError(scene.file, ": more than ", VKH_MAX_MATERIALS - 1,
+                                 " different hair materials");
+            s.materials.push_back(sh);
+            found = uint32_t(s.materials.size());
+        }
+        materialOf.push_back(found);
+    }
+    out.rings = buildClusterRings(out.clusters, materialOf, out.texture.nx);
+    return out;
+}
+
+} // namespace vkh

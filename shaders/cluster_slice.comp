@@ -1,0 +1,88 @@
+#version 460
+// Cluster slice pass (thesis §5.4): for every stretch of a generalized
+// cylinder between two neighbouring contours, slices facing the eye: chords of
+// both contours at angles nearest ± φ from the contour point nearest the eye,
+// φ = (k + ½)·step, so the slabs [k·step, (k+1)·step] cover the contour once
+// at equal arc-length (angle) spacing. Each slice is a quad (two triangles)
+// with 3D texture coordinates from the cylindrical mapping (eq. 5.9) and the
+// contour frame for the tangents. engine/generalized_cylinder.h holds the same
+// geometry on the CPU (sliceStretch), which the tests compare against.
+#extension GL_GOOGLE_include_directive : require
+#include "shared/shared_types.h"
+
+layout(local_size_x = 64) in;
+layout(set = 0, binding = 0) uniform Frame { FrameUniforms u; };
+layout(set = 0, binding = 1, std430) readonly buffer Rings { ClusterRing rings[]; };
+layout(set = 0, binding = 2, std430) readonly buffer Stretches { uint stretchRing[]; };
+layout(set = 0, binding = 3, std430) writeonly buffer Vertices { SliceVertex vertices[]; };
+layout(set = 0, binding = 4, std430) writeonly buffer Indirect { uint indirect[4]; };
+layout(push_constant) uniform Push { ClusterSlicePush pc; };
+
+const float kPi = 3.14159265358979;
+
+// Eq. 5.9, as cylinderTexCoord() in engine/generalized_cylinder.cpp.
+vec2 cylinderTexCoord(float theta) {
+    float th = mod(theta, 2.0 * kPi);
+    const float q = kPi / 2.0;
+    if (th >= 7.0 * kPi / 4.0) return vec2(1.0, (th - 7.0 * kPi / 4.0) / q);
+    if (th <= kPi / 4.0) return vec2(1.0, (th + kPi / 4.0) / q);
+    if (th <= 3.0 * kPi / 4.0) return vec2(1.0 - (th - kPi / 4.0) / q, 1.0);
+    if (th <= 5.0 * kPi / 4.0) return vec2(0.0, 1.0 - (th - 3.0 * kPi / 4.0) / q);
+    return vec2((th - 5.0 * kPi / 4.0) / q, 0.0);
+}
+
+SliceVertex corner(ClusterRing r, float theta, float slabCells, vec3 slabNormal) {
+    SliceVertex v;
+    float radius = r.normal.w, aspect = r.binormal.w;
+    vec3 p = r.origin.xyz + radius * cos(theta) * r.normal.xyz +
+             radius * aspect * sin(theta) * r.binormal.xyz;
+    v.world = vec4(p, slabCells);
+    v.tex = vec4(cylinderTexCoord(theta), r.origin.w, r.params.x);
+    v.frameN = vec4(r.normal.xyz, 0.0);
+    v.frameB = vec4(r.binormal.xyz, 0.0);
+    v.slabNormal = vec4(slabNormal, 0.0);
+    return v;
+}
+
+void main() {
+    uint perStretch = pc.counts.y;
+    uint total = pc.counts.x * perStretch;
+    if (gl_GlobalInvocationID.x == 0u) {
+        indirect[0] = total * 6u;
+        indirect[1] = 1u;
+        indirect[2] = 0u;
+        indirect[3] = 0u;
+    }
+    for (uint i = gl_GlobalInvocationID.x; i < total; i += gl_NumWorkGroups.x * 64u) {
+        uint s = i / perStretch, k = i % perStretch;
+        ClusterRing a = rings[stretchRing[s]], b = rings[stretchRing[s] + 1u];
+        vec3 mid = 0.5 * (a.origin.xyz + b.origin.xyz);
+        vec3 n = normalize(a.normal.xyz + b.normal.xyz);
+        vec3 bn = normalize(a.binormal.xyz + b.binormal.xyz);
+        vec3 toEye = u.eye.xyz - mid;
+        float ex = dot(toEye, n), ey = dot(toEye, bn);
+        float aspect = 0.5 * (a.binormal.w + b.binormal.w);
+        float nearest = atan(ey / aspect, ex);
+        float step = pc.step.x;
+        float phi = (float(k) + 0.5) * step;
+        // The slab between contour angles k·step and (k+1)·step is
+        // (nx/2)(cos k·step − cos (k+1)·step) cells thick along the
+        // projected eye direction (a texture cell is 2R/nx across).
+        float slabCells = 0.5 * a.params.y * (cos(float(k) * step) - cos(min(float(k + 1u) * step, kPi)));
+        vec3 slabNormal = normalize(ex * n + ey * bn);
+        SliceVertex c0 = corner(a, nearest - phi, slabCells, slabNormal);
+        SliceVertex c1 = corner(a, nearest + phi, slabCells, slabNormal);
+        SliceVertex c2 = corner(b, nearest + phi, slabCells, slabNormal);
+        SliceVertex c3 = corner(b, nearest - phi, slabCells, slabNormal);
+        // Far slices first within a stretch (lists then arrive near to far),
+        // or near first when testing the general resolve path.
+        uint kk = pc.counts.z == 1u ? k : perStretch - 1u - k;
+        uint base = (s * perStretch + kk) * 6u;
+        vertices[base + 0u] = c0;
+        vertices[base + 1u] = c1;
+        vertices[base + 2u] = c2;
+        vertices[base + 3u] = c0;
+        vertices[base + 4u] = c2;
+        vertices[base + 5u] = c3;
+    }
+}

@@ -1,0 +1,26 @@
+#version 460
+// Mesh pass: base colour with simple lighting (ambient plus Lambert from the
+// scene's lights), opaque, with depth — hair behind it is rejected by the
+// append pass's early depth test, and resolve lays hair over this image.
+#extension GL_GOOGLE_include_directive : require
+#include "shared/shared_types.h"
+
+layout(set = 0, binding = 0) uniform Frame { FrameUniforms u; };
+layout(push_constant) uniform Push { MeshPush pc; };
+layout(location = 0) in vec3 inNormal;
+layout(location = 1) in vec3 inWorld;
+layout(location = 0) out vec4 outColor;
+
+void main() {
+    vec3 n = normalize(inNormal);
+    vec3 toEye = normalize(u.eye.xyz - inWorld);
+    if (dot(n, toEye) < 0.0)
+        n = -n; // two-sided: the crop leaves open edges
+    vec3 light = vec3(0.15);
+    for (uint i = 0; i < u.counts.x; ++i) {
+        vec4 lv = u.lightVec[i];
+        vec3 l = lv.w > 0.5 ? normalize(lv.xyz - inWorld) : lv.xyz;
+        light += u.lightColor[i].rgb * max(dot(n, l), 0.0);
+    }
+    outColor = vec4(pc.baseColor.rgb * light, 1.0);
+}
