@@ -98,6 +98,7 @@ struct GraphicsDesc {
     VkFormat depthFormat = VK_FORMAT_UNDEFINED;
     bool blendPremultiplied = false;
     bool depthWrite = false;
+    bool depthTest = true;
 };
 
 UniquePipeline makeGraphics(VkDevice dev, const GraphicsDesc& d) {
@@ -123,7 +124,7 @@ UniquePipeline makeGraphics(VkDevice dev, const GraphicsDesc& d) {
     ms.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
     VkPipelineDepthStencilStateCreateInfo ds{
         VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
-    ds.depthTestEnable = d.depthFormat != VK_FORMAT_UNDEFINED;
+    ds.depthTestEnable = d.depthFormat != VK_FORMAT_UNDEFINED && d.depthTest;
     ds.depthWriteEnable = d.depthWrite ? VK_TRUE : VK_FALSE;
     ds.depthCompareOp = VK_COMPARE_OP_LESS_OR_EQUAL;
     VkPipelineColorBlendAttachmentState att{};
@@ -324,9 +325,10 @@ struct HairRenderer::Impl {
         VkRenderingAttachmentInfo da{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
         da.imageView = depth.view();
         da.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
-        // The mesh pass's depth: hair behind meshes fails the early test.
-        da.loadOp = scale == 1 ? VK_ATTACHMENT_LOAD_OP_LOAD : VK_ATTACHMENT_LOAD_OP_CLEAR;
-        da.storeOp = scale == 1 ? VK_ATTACHMENT_STORE_OP_STORE : VK_ATTACHMENT_STORE_OP_DONT_CARE;
+        // The mesh pass's depth: hair behind meshes fails the early test
+        // (and the counting pass must leave it as it is).
+        da.loadOp = VK_ATTACHMENT_LOAD_OP_LOAD;
+        da.storeOp = scale == 1 ? VK_ATTACHMENT_STORE_OP_STORE : VK_ATTACHMENT_STORE_OP_NONE;
         da.clearValue.depthStencil = {1.0f, 0};
         VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
         ri.renderArea = {{0, 0}, {s.width, s.height}};
@@ -415,6 +417,10 @@ Result<std::unique_ptr<HairRenderer>> HairRenderer::create(Device& device) {
                     VK_FORMAT_UNDEFINED, kDepthFormat, false};
     m.appendPipe = makeGraphics(dev, gd);
     specValues[1] = VK_TRUE;
+    // The count runs at a quarter of the resolution, where the mesh depth
+    // does not line up: it counts without depth tests (an overestimate, so
+    // buckets err on the safe side) and leaves the depth image untouched.
+    gd.depthTest = false;
     m.countPipe = makeGraphics(dev, gd);
     GraphicsDesc fd{m.fillVs.get(), m.fillFs.get(), m.fillLayout.get(), nullptr,
                     VK_FORMAT_R8G8B8A8_UNORM, VK_FORMAT_UNDEFINED, true};
@@ -499,6 +505,7 @@ void HairRenderer::setClusters(const ClusterRings& r) {
     Impl& m = *m_impl;
     m_dev.waitIdle();
     m.stretchCount = uint32_t(r.stretchFirstRing.size());
+    m.width = 0; // descriptors are rewritten on the next frame
     if (m.stretchCount == 0)
         return;
     auto upload = [&](const void* data, size_t bytes) {
@@ -525,6 +532,7 @@ void HairRenderer::setMeshes(const std::vector<MeshPrimitive>& meshes) {
     std::vector<gpu::MeshVertex> verts;
     std::vector<uint32_t> indices;
     m.meshDraws.clear();
+    m.width = 0;
     for (const MeshPrimitive& p : meshes) {
         uint32_t base = uint32_t(verts.size());
         for (size_t i = 0; i < p.positions.size(); ++i)
@@ -683,8 +691,13 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
 
     FrameStats st;
     st.nodeCapacity = capacity;
-    st.slices = uint32_t(std::clamp(std::ceil((u.boxMinD.y - u.boxMinD.x) / u.forward.w), 0.0f,
-                                    float(clamped.maxSlices)));
+    st.slices = s.drawVolumeBox
+                    ? uint32_t(std::clamp(std::ceil((u.boxMinD.y - u.boxMinD.x) / u.forward.w),
+                                          0.0f, float(clamped.maxSlices)))
+                    : 0;
+    if (m.stretchCount > 0)
+        st.slices += m.stretchCount * uint32_t(clusterSliceCount(
+                         std::max(0.5, double(s.clusterSliceDegrees)) * 3.14159265358979 / 180.0));
     const double tick = m_dev.timestampPeriodNs() * 1e-6;
     // Slices once per frame; then, unless the last frame at this size fitted
     // easily, a counting pre-pass that tells how many nodes each 32×32 tile

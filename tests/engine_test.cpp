@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/hair_renderer.h"
+#include "engine/scene_setup.h"
 #include "texelgen/baker.h"
 #include "tools/reference/cpu_reference.h"
 
@@ -169,4 +170,44 @@ TEST_F(Engine, OverflowRendersInBucketsWithTheSameImage) {
         EXPECT_EQ(split.longestList, whole.longestList) << plan;
         EXPECT_EQ(a.pixels, b.pixels) << plan;
     }
+}
+
+TEST_F(Engine, MeshesHideHairBehindThemAndHairCompositesOverMeshes) {
+    // A cluster running left to right behind a sphere, seen along −z.
+    const char* text = R"({
+      "format": "vkhair-scene",
+      "image": {"width": 96, "height": 96, "background": [0, 0, 0, 1]},
+      "camera": {"eye": [0, 0, 3], "target": [0, 0, 0], "fov": 40},
+      "lights": [{"type": "directional", "direction": [0, 0, 1], "color": [1, 1, 1]}],
+      "textures": {"t": {"recipe": {"resolution": 24, "roots": {"poissonDistance": 0.08}}}},
+      "attributes": {"texture": "t", "hairColor": [0.2, 0.9, 0.2], "densityScale": 4},
+      "nodes": [
+        {"name": "ball", "transform": {"translate": [0, 0, 0.3]},
+         "mesh": {"sphere": 0.3, "color": [0.9, 0.1, 0.1]}},
+        {"name": "hair", "clusters": [{"points": [[-0.9, 0, -0.3], [0.9, 0, -0.3]], "radius": 0.2}]}
+      ]})";
+    auto scene = parseScene(text, "mem.json");
+    ASSERT_TRUE(scene) << scene.error().message;
+    auto ready = prepareScene(*scene, 1);
+    ASSERT_TRUE(ready) << ready.error().message;
+    gRenderer->setVolume(ready->texture);
+    gRenderer->setClusters(ready->rings);
+    FrameStats withMesh, without;
+    gRenderer->setMeshes(ready->meshes);
+    RgbaImage a = gRenderer->render(ready->settings, VolumePlacement::standing(), &withMesh);
+    gRenderer->setMeshes({});
+    RgbaImage b = gRenderer->render(ready->settings, VolumePlacement::standing(), &without);
+    // Fragments behind the sphere never reach the lists.
+    EXPECT_GT(without.nodes, 0u);
+    EXPECT_LT(withMesh.nodes, without.nodes);
+    // Centre: the sphere exactly as the mesh pass lights it (ambient 0.15 plus
+    // a head-on light: 1.15 × its colour), no hair over it; without the
+    // sphere, green hair.
+    glm::vec4 c = a.at(48, 48), h = b.at(48, 48);
+    EXPECT_NEAR(c.r, 0.9f * 1.15f, 0.02f);
+    EXPECT_NEAR(c.g, 0.1f * 1.15f, 0.02f);
+    EXPECT_GT(h.g, 0.2f);
+    // Far left: hair in front of the black background in both.
+    EXPECT_NEAR(a.at(10, 48).g, b.at(10, 48).g, 1e-6f);
+    gRenderer->setClusters({});
 }

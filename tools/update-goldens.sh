@@ -12,10 +12,15 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 for c in "${GOLDEN_CASES[@]}"; do
   IFS='|' read -r name bakeArgs renderArgs <<<"$c"
-  # shellcheck disable=SC2086
-  "$build/texelgen/fzt-bake" $bakeArgs -o "$tmp/$name.fzt" -q
-  # shellcheck disable=SC2086
-  "$build/engine/vkhair" render --fzt "$tmp/$name.fzt" -o "tests/golden/$name.png" \
-    $GOLDEN_RENDER_COMMON $renderArgs --validate
+  if [[ $bakeArgs == @* ]]; then
+    # shellcheck disable=SC2086
+    "$build/engine/vkhair" render "${bakeArgs#@}" -o "tests/golden/$name.png" $renderArgs --validate
+  else
+    # shellcheck disable=SC2086
+    "$build/texelgen/fzt-bake" $bakeArgs -o "$tmp/$name.fzt" -q
+    # shellcheck disable=SC2086
+    "$build/engine/vkhair" render --fzt "$tmp/$name.fzt" -o "tests/golden/$name.png" \
+      $GOLDEN_RENDER_COMMON $renderArgs --validate
+  fi
   echo "updated tests/golden/$name.png"
 done

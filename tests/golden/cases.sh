@@ -1,4 +1,5 @@
-# Golden-image cases: NAME|fzt-bake arguments|vkhair render arguments.
+# Golden-image cases: NAME|fzt-bake arguments|vkhair render arguments, or
+# NAME|@SCENE (relative to the repository)|vkhair render arguments.
 # Sourced by tests/golden/run_golden.sh (the test) and tools/update-goldens.sh
 # (which rewrites the references, on purpose). Each NAME.png has its tolerance
 # in NAME.tolerance.json beside it.
@@ -7,4 +8,12 @@ GOLDEN_CASES=(
   "fig7_1_straight|--preset straight --clusters 0 --resolution 64|--elevation 15"
   "fig7_2_curly|--preset curly --clusters 0 --resolution 64|"
   "fig7_3_clustered|--preset curly --resolution 64|"
+  "scene_fig7_6|@scenes/fig7_6.json|"
+  "scene_fig7_7|@scenes/fig7_7.json|"
+  "scene_fig7_8|@scenes/fig7_8.json|"
+  "scene_fig7_9|@scenes/fig7_9.json|"
+  "scene_fig7_10|@scenes/fig7_10.json|"
+  "scene_curly|@scenes/curly.json|"
+  "scene_straight|@scenes/straight.json|"
 )
+# Scene images take their size and background from the scene (256², grey).

@@ -10,10 +10,15 @@ mkdir -p "$out"
 for c in "${GOLDEN_CASES[@]}"; do
   IFS='|' read -r n bakeArgs renderArgs <<<"$c"
   [ "$n" = "$name" ] || continue
-  # shellcheck disable=SC2086
-  "$bake" $bakeArgs -o "$out/$name.fzt" -q
-  # shellcheck disable=SC2086
-  "$vkhair" render --fzt "$out/$name.fzt" -o "$out/$name.png" $GOLDEN_RENDER_COMMON $renderArgs --validate
+  if [[ $bakeArgs == @* ]]; then
+    # shellcheck disable=SC2086
+    "$vkhair" render "$here/../../${bakeArgs#@}" -o "$out/$name.png" $renderArgs --validate
+  else
+    # shellcheck disable=SC2086
+    "$bake" $bakeArgs -o "$out/$name.fzt" -q
+    # shellcheck disable=SC2086
+    "$vkhair" render --fzt "$out/$name.fzt" -o "$out/$name.png" $GOLDEN_RENDER_COMMON $renderArgs --validate
+  fi
   "$compare" "$out/$name.png" "$here/$name.png" --tolerance "$here/$name.tolerance.json" \
     --diff "$out/$name.diff.png"
   exit $?
