@@ -46,5 +46,17 @@ expect_fail light "--light" render --fzt "$tmp/w.fzt" -o "$tmp/out/x.png" --ligh
 expect_fail eye "--eye" render --fzt "$tmp/w.fzt" -o "$tmp/out/x.png" --eye 1,2
 expect_fail device "no Vulkan device matches" render --fzt "$tmp/w.fzt" -o "$tmp/out/x.png" --device nosuchgpu
 
+# Scenes: one renders; broken ones fail with file:line:col and leave nothing.
+scenes=$(cd "$(dirname "$0")/../../scenes" && pwd)
+if "$vkhair" render "$scenes/fig7_6.json" -o "$tmp/scene.png" --size 64x64 --validate && [ -s "$tmp/scene.png" ]; then ok; else bad "scene render"; fi
+printf '{\n  "format": "vkhair-scene",\n  "nodes": [\n    {"clusters": [{"points": [[0, 0, 0]]}]}\n  ]\n}\n' >"$tmp/bad_scene.json"
+expect_fail scene-points "bad_scene.json:4:" render "$tmp/bad_scene.json" -o "$tmp/out/x.png"
+printf '{"format": "vkhair-scene", "nodes": [{"mesh": {"file": "nowhere.glb"}}]}' >"$tmp/missing_asset.json"
+expect_fail scene-asset "mesh file 'nowhere.glb' not found" render "$tmp/missing_asset.json" -o "$tmp/out/x.png"
+printf '{"format": "vkhair-scene", "nodes": [{"name": "x"}]}' >"$tmp/empty.json"
+expect_fail scene-empty "no hair clusters" render "$tmp/empty.json" -o "$tmp/out/x.png"
+expect_fail scene-missing "no such file" render "$tmp/none.json" -o "$tmp/out/x.png"
+expect_fail both "one of the two" render "$scenes/fig7_6.json" --fzt "$tmp/w.fzt" -o "$tmp/out/x.png"
+
 echo "vkhair_cli: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]
