@@ -249,6 +249,8 @@ struct HairRenderer::Impl {
     UniqueSampler repeatSampler; // clusters: the texture repeats along r
     Buffer rings, stretches, clusterVertices, clusterIndirect;
     uint32_t stretchCount = 0;
+    std::vector<uint32_t> stretchFirst;    // as given
+    std::vector<glm::vec3> stretchMiddle;  // for ordering far to near each frame
     UniqueDescriptorPool pool;
     VkDescriptorSet sliceSet = VK_NULL_HANDLE, appendSet = VK_NULL_HANDLE,
                     resolveSet = VK_NULL_HANDLE, fillSet = VK_NULL_HANDLE;
@@ -514,6 +516,11 @@ void HairRenderer::setClusters(const ClusterRings& r) {
         return b;
     };
     m.rings = upload(r.rings.data(), r.rings.size() * sizeof(gpu::ClusterRing));
+    m.stretchFirst = r.stretchFirstRing;
+    m.stretchMiddle.clear();
+    for (uint32_t first : r.stretchFirstRing)
+        m.stretchMiddle.push_back(0.5f * (glm::vec3(r.rings[first].origin) +
+                                          glm::vec3(r.rings[first + 1].origin)));
     m.stretches = upload(r.stretchFirstRing.data(), r.stretchFirstRing.size() * 4);
     const VkDeviceSize perStretch = VkDeviceSize(clusterSliceCount(0.5 * 3.14159265358979 / 180.0));
     // Room for slices down to half a degree apart.
@@ -714,6 +721,20 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
                                 &m.sliceSet, 0, nullptr);
         vkCmdDispatch(cmd, 8, 1, 1);
         if (m.stretchCount > 0) {
+            // Stretches far to near (near to far when testing), so that most
+            // pixels' lists arrive sorted and resolve can take its fast path.
+            std::vector<uint32_t> order(m.stretchCount);
+            std::vector<float> dist(m.stretchCount);
+            for (uint32_t i = 0; i < m.stretchCount; ++i) {
+                order[i] = i;
+                dist[i] = glm::dot(m.stretchMiddle[i] - s.camera.eye, s.camera.forward());
+            }
+            std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+                return s.reverseSliceOrder ? dist[a] < dist[b] : dist[a] > dist[b];
+            });
+            auto* dst = static_cast<uint32_t*>(m.stretches.mapped());
+            for (uint32_t i = 0; i < m.stretchCount; ++i)
+                dst[i] = m.stretchFirst[order[i]];
             double step = std::max(0.5, double(s.clusterSliceDegrees)) * 3.14159265358979 / 180.0;
             int k = clusterSliceCount(step);
             gpu::ClusterSlicePush pc{};

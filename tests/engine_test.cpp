@@ -209,5 +209,10 @@ TEST_F(Engine, MeshesHideHairBehindThemAndHairCompositesOverMeshes) {
     EXPECT_GT(h.g, 0.2f);
     // Far left: hair in front of the black background in both.
     EXPECT_NEAR(a.at(10, 48).g, b.at(10, 48).g, 1e-6f);
+    // Cluster slices drawn near to far (lists arrive unsorted): same image.
+    RenderSettings reversed = ready->settings;
+    reversed.reverseSliceOrder = true;
+    RgbaImage r = gRenderer->render(reversed, VolumePlacement::standing(), nullptr);
+    EXPECT_LT(compareImages(r, b, 2e-3).maxError, 2e-3);
     gRenderer->setClusters({});
 }
