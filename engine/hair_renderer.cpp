@@ -526,7 +526,9 @@ void HairRenderer::setClusters(const ClusterRings& r) {
     // Room for slices down to half a degree apart.
     m.clusterVertices = Buffer::create(m_dev, VkDeviceSize(m.stretchCount) * perStretch * 6 *
                                                   sizeof(gpu::SliceVertex),
-                                       VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, kDeviceLocal);
+                                       VK_BUFFER_USAGE_STORAGE_BUFFER_BIT |
+                                           VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                                       kDeviceLocal);
     m.clusterIndirect = Buffer::create(
         m_dev, 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT,
         kDeviceLocal);
@@ -877,6 +879,23 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
     if (statsOut)
         *statsOut = st;
     return img;
+}
+
+std::vector<gpu::SliceVertex> HairRenderer::readClusterVertices() {
+    Impl& m = *m_impl;
+    if (m.stretchCount == 0)
+        return {};
+    const VkDeviceSize bytes = m.clusterVertices.size();
+    Buffer staging = Buffer::create(m_dev, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, kHostVisible);
+    VkCommandBuffer cmd = m_dev.beginCommands();
+    VkBufferCopy region{0, 0, bytes};
+    vkCmdCopyBuffer(cmd, m.clusterVertices.get(), staging.get(), 1, &region);
+    memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                  VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
+    m_dev.submitAndWait(cmd);
+    std::vector<gpu::SliceVertex> out(bytes / sizeof(gpu::SliceVertex));
+    std::memcpy(out.data(), staging.mapped(), out.size() * sizeof(gpu::SliceVertex));
+    return out;
 }
 
 HairRenderer::BaselineFill HairRenderer::baselineFill(uint32_t width, uint32_t height, uint64_t fragments) {

@@ -63,6 +63,10 @@ public:
     // Benchmark baseline: fills about `fragments` textured, alpha-blended
     // fragments as full-screen passes at width×height (after a render at that
     // size); returns the GPU time and the exact number filled.
+    // Testing: the cluster slice vertices the last frame generated, in
+    // stretch-major order as the compute pass wrote them.
+    std::vector<gpu::SliceVertex> readClusterVertices();
+
     struct BaselineFill {
         double ms;
         uint64_t fragments;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/hair_renderer.h"
+#include "engine/generalized_cylinder.h"
 #include "engine/scene_setup.h"
 #include "texelgen/baker.h"
 #include "tools/reference/cpu_reference.h"
@@ -214,5 +215,61 @@ TEST_F(Engine, MeshesHideHairBehindThemAndHairCompositesOverMeshes) {
     reversed.reverseSliceOrder = true;
     RgbaImage r = gRenderer->render(reversed, VolumePlacement::standing(), nullptr);
     EXPECT_LT(compareImages(r, b, 2e-3).maxError, 2e-3);
+    gRenderer->setClusters({});
+}
+
+TEST_F(Engine, ClusterSlicePassMatchesTheCpuGeometry) {
+    // One straight, untwisted cluster: the GPU's chords must be the CPU's
+    // (engine/generalized_cylinder.h sliceStretch) for every stretch.
+    const char* text = R"({
+      "format": "vkhair-scene",
+      "image": {"width": 64, "height": 64},
+      "camera": {"eye": [1.5, 0.2, 2], "target": [0, 0, 0]},
+      "textures": {"t": {"recipe": {"resolution": 16, "roots": {"poissonDistance": 0.2}}}},
+      "attributes": {"texture": "t", "repeatLength": 0.5},
+      "nodes": [{"clusters": [{"points": [[0, 0.5, 0], [0.1, 0, 0.05], [0, -0.5, 0]], "radius": [0.15, 0.1]}]}]
+    })";
+    auto scene = parseScene(text, "mem.json");
+    ASSERT_TRUE(scene) << scene.error().message;
+    auto ready = prepareScene(*scene, 1);
+    ASSERT_TRUE(ready) << ready.error().message;
+    gRenderer->setVolume(ready->texture);
+    gRenderer->setClusters(ready->rings);
+    gRenderer->setMeshes({});
+    RenderSettings s = ready->settings;
+    gRenderer->render(s, VolumePlacement::standing(), nullptr);
+    auto verts = gRenderer->readClusterVertices();
+    GeneralizedCylinder g(ready->clusters[0].shape);
+    const uint32_t stretches = uint32_t(ready->rings.stretchFirstRing.size());
+    const double step = s.clusterSliceDegrees * 3.14159265358979 / 180.0;
+    const uint32_t k = uint32_t(clusterSliceCount(step));
+    ASSERT_GE(verts.size(), size_t(stretches) * k * 6);
+    double worst = 0.0, worstTex = 0.0;
+    // Slot order: stretches sorted far to near, slices far to near within
+    // each — so match each GPU quad to the CPU slice with the nearest corner.
+    std::vector<glm::dvec3> cpuCorners;
+    std::vector<glm::dvec3> cpuTex;
+    for (uint32_t st = 0; st < stretches; ++st) {
+        double u0 = double(st) / stretches, u1 = double(st + 1) / stretches;
+        for (const ClusterSlice& cs : sliceStretch(g, u0, u1, glm::dvec3(s.camera.eye), step,
+                                                   ready->clusters[0].attributes.repeatLength)) {
+            cpuCorners.push_back(cs.corner[0]);
+            cpuTex.push_back(cs.tex[0]);
+        }
+    }
+    for (uint32_t q = 0; q < stretches * k; ++q) {
+        glm::dvec3 p(verts[q * 6].world);
+        double best = 1e9;
+        size_t bi = 0;
+        for (size_t i = 0; i < cpuCorners.size(); ++i) {
+            double d = glm::length(cpuCorners[i] - p);
+            if (d < best)
+                best = d, bi = i;
+        }
+        worst = std::max(worst, best);
+        worstTex = std::max(worstTex, glm::length(cpuTex[bi] - glm::dvec3(verts[q * 6].tex)));
+    }
+    EXPECT_LT(worst, 2e-3);    // world units; the cluster is 0.3 across
+    EXPECT_LT(worstTex, 2e-2); // texture units
     gRenderer->setClusters({});
 }
