@@ -186,6 +186,23 @@ Result<LoadedMesh> loadGltf(const std::string& path) {
                     const auto& c = mat.pbrMetallicRoughness.baseColorFactor;
                     if (c.size() == 4)
                         mp.baseColor = glm::vec4(float(c[0]), float(c[1]), float(c[2]), float(c[3]));
+                    const auto& bt = mat.pbrMetallicRoughness.baseColorTexture;
+                    auto uv = prim.attributes.find("TEXCOORD_" + std::to_string(bt.texCoord));
+                    if (bt.index >= 0 && size_t(bt.index) < model.textures.size() &&
+                        uv != prim.attributes.end() &&
+                        readFloats(model, model.accessors[size_t(uv->second)], 2, f) &&
+                        f.size() == mp.positions.size() * 2) {
+                        int src = model.textures[size_t(bt.index)].source;
+                        if (src < 0 || size_t(src) >= model.images.size() ||
+                            model.images[size_t(src)].image.empty()) {
+                            failure = where + ": base colour texture " + std::to_string(bt.index) +
+                                      " has no decodable image";
+                            return;
+                        }
+                        for (size_t i = 0; i + 1 < f.size(); i += 2)
+                            mp.uvs.push_back({f[i], f[i + 1]});
+                        mp.baseColorImage = src;
+                    }
                 }
                 out.primitives.push_back(std::move(mp));
             }
@@ -203,6 +220,19 @@ Result<LoadedMesh> loadGltf(const std::string& path) {
     }
     if (!failure.empty())
         return makeError(path, ": ", failure);
+    for (const tinygltf::Image& im : model.images) {
+        MeshImage mi;
+        if (!im.image.empty() && im.component >= 3 && im.bits == 8) {
+            mi.width = uint32_t(im.width);
+            mi.height = uint32_t(im.height);
+            mi.rgba.resize(size_t(im.width) * size_t(im.height) * 4);
+            for (size_t p = 0; p < size_t(im.width) * size_t(im.height); ++p)
+                for (int ch = 0; ch < 4; ++ch)
+                    mi.rgba[p * 4 + size_t(ch)] =
+                        ch < im.component ? im.image[p * size_t(im.component) + size_t(ch)] : 255;
+        }
+        out.images.push_back(std::move(mi));
+    }
     if (out.primitives.empty())
         return makeError(path, ": the file holds no triangle meshes");
     return out;

@@ -5,6 +5,7 @@
 //
 //   auto mesh = loadGltf("scenes/assets/head/head.glb");
 //   const MeshPrimitive* scalp = mesh->find("scalp");   // by material name
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 #include <string>
@@ -14,10 +15,18 @@
 
 namespace vkh {
 
+// A base-colour texture, decoded to 8-bit RGBA (sRGB-encoded, as glTF says).
+struct MeshImage {
+    uint32_t width = 0, height = 0;
+    std::vector<uint8_t> rgba;
+};
+
 struct MeshPrimitive {
     std::string mesh;     // glTF mesh name
     std::string material; // glTF material name
     glm::vec4 baseColor{1.0f};
+    int baseColorImage = -1;      // index into LoadedMesh::images, or −1
+    std::vector<glm::vec2> uvs;   // TEXCOORD_0, one per position when textured
     std::vector<glm::vec3> positions;
     std::vector<glm::vec3> normals; // one per position (flat normals if the file has none)
     std::vector<uint32_t> indices;  // triangles
@@ -27,6 +36,7 @@ struct MeshPrimitive {
 struct LoadedMesh {
     std::string file;
     std::vector<MeshPrimitive> primitives;
+    std::vector<MeshImage> images;
     const MeshPrimitive* find(const std::string& materialOrMesh) const;
     glm::vec3 boundsMin() const;
     glm::vec3 boundsMax() const;

@@ -24,7 +24,7 @@ static_assert(sizeof(SliceVertex) == 80 && offsetof(SliceVertex, tex) == 16 &&
               offsetof(SliceVertex, slabNormal) == 64);
 static_assert(sizeof(ClusterRing) == 64 && offsetof(ClusterRing, params) == 48);
 static_assert(sizeof(ClusterSlicePush) == 32);
-static_assert(sizeof(MeshVertex) == 32 && sizeof(MeshPush) == 16);
+static_assert(sizeof(MeshVertex) == 32 && sizeof(MeshPush) == 32);
 static_assert(sizeof(BucketRect) == 16);
 // A list node: uvec4 {tangent 10:10:10, alpha16 | material << 16, depth bits, next}.
 constexpr size_t kNodeBytes = 16;

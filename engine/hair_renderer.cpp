@@ -235,9 +235,11 @@ struct HairRenderer::Impl {
     UniquePipeline meshPipe;
     VkDescriptorSet meshSet = VK_NULL_HANDLE;
     Buffer meshVertices, meshIndices;
+    std::vector<Image> meshTextures; // slot 0: 1×1 white, so every array entry is written
     struct MeshDraw {
         uint32_t firstIndex, indexCount;
         glm::vec4 color;
+        uint32_t textureSlot; // 0: none
     };
     std::vector<MeshDraw> meshDraws;
     Image under; // meshes over the background; resolve composites hair over it
@@ -247,6 +249,7 @@ struct HairRenderer::Impl {
     UniquePipeline slicePipe, clusterSlicePipe, appendPipe, countPipe, resolvePipe, fillPipe;
     VkDescriptorSet clusterSliceSet = VK_NULL_HANDLE, clusterAppendSet = VK_NULL_HANDLE;
     UniqueSampler repeatSampler; // clusters: the texture repeats along r
+    UniqueSampler meshSampler;   // mesh textures: linear, repeating
     Buffer rings, stretches, clusterVertices, clusterIndirect;
     uint32_t stretchCount = 0;
     std::vector<uint32_t> stretchFirst;    // as given
@@ -303,7 +306,7 @@ struct HairRenderer::Impl {
                                     &meshSet, 0, nullptr);
             vkCmdBindIndexBuffer(cmd, meshIndices.get(), 0, VK_INDEX_TYPE_UINT32);
             for (const MeshDraw& d : meshDraws) {
-                gpu::MeshPush pc{d.color};
+                gpu::MeshPush pc{d.color, glm::uvec4(d.textureSlot, 0, 0, 0)};
                 vkCmdPushConstants(cmd, meshLayout.get(), VK_SHADER_STAGE_FRAGMENT_BIT, 0,
                                    sizeof pc, &pc);
                 vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, 0, 0);
@@ -385,8 +388,19 @@ Result<std::unique_ptr<HairRenderer>> HairRenderer::create(Device& device) {
               {sb, VK_SHADER_STAGE_VERTEX_BIT}, {sb, fs}, {sb, fs}});
     m.resolveSetLayout =
         makeSetLayout(dev, {{ub, cs}, {sb, cs}, {sb, cs}, {sb, cs}, {si, cs}, {sb, cs}, {si, cs}});
-    m.meshSetLayout = makeSetLayout(dev, {{ub, VK_SHADER_STAGE_VERTEX_BIT | fs},
-                                          {sb, VK_SHADER_STAGE_VERTEX_BIT}});
+    {
+        // Binding 2 is an array of base-colour textures.
+        VkDescriptorSetLayoutBinding b[3] = {
+            {0, ub, 1, VK_SHADER_STAGE_VERTEX_BIT | fs, nullptr},
+            {1, sb, 1, VK_SHADER_STAGE_VERTEX_BIT, nullptr},
+            {2, ci, VKH_MAX_MESH_TEXTURES, fs, nullptr}};
+        VkDescriptorSetLayoutCreateInfo lci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+        lci.bindingCount = 3;
+        lci.pBindings = b;
+        VkDescriptorSetLayout l = VK_NULL_HANDLE;
+        VK_CHECK(vkCreateDescriptorSetLayout(dev, &lci, nullptr, &l));
+        m.meshSetLayout = UniqueDescriptorSetLayout(dev, l);
+    }
     m.fillSetLayout = makeSetLayout(dev, {{ci, fs}});
     m.sliceLayout = makePipelineLayout(dev, m.sliceSetLayout.get(), 0);
     m.clusterSliceLayout =
@@ -396,6 +410,7 @@ Result<std::unique_ptr<HairRenderer>> HairRenderer::create(Device& device) {
     m.fillLayout = makePipelineLayout(dev, m.fillSetLayout.get(), 0);
     {
         VkPushConstantRange pc{VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(gpu::MeshPush)};
+        // (the mesh pipeline's layout: one set, push constants for the colour)
         VkDescriptorSetLayout l = m.meshSetLayout.get();
         VkPipelineLayoutCreateInfo lci{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
         lci.setLayoutCount = 1;
@@ -432,7 +447,7 @@ Result<std::unique_ptr<HairRenderer>> HairRenderer::create(Device& device) {
     md.depthWrite = true;
     m.meshPipe = makeGraphics(dev, md);
 
-    VkDescriptorPoolSize sizes[4] = {{ub, 8}, {sb, 36}, {si, 8}, {ci, 8}};
+    VkDescriptorPoolSize sizes[4] = {{ub, 8}, {sb, 36}, {si, 8}, {ci, 8 + VKH_MAX_MESH_TEXTURES}};
     VkDescriptorPoolCreateInfo pci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
     pci.maxSets = 7;
     pci.poolSizeCount = 4;
@@ -464,6 +479,9 @@ Result<std::unique_ptr<HairRenderer>> HairRenderer::create(Device& device) {
     sci.addressModeW = VK_SAMPLER_ADDRESS_MODE_REPEAT;
     VK_CHECK(vkCreateSampler(dev, &sci, nullptr, &smp));
     m.repeatSampler = UniqueSampler(dev, smp);
+    sci.addressModeU = sci.addressModeV = VK_SAMPLER_ADDRESS_MODE_REPEAT;
+    VK_CHECK(vkCreateSampler(dev, &sci, nullptr, &smp));
+    m.meshSampler = UniqueSampler(dev, smp);
 
     VkQueryPoolCreateInfo qci{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
     qci.queryType = VK_QUERY_TYPE_TIMESTAMP;
@@ -535,18 +553,39 @@ void HairRenderer::setClusters(const ClusterRings& r) {
     m.width = 0; // descriptors are rewritten on the next frame
 }
 
-void HairRenderer::setMeshes(const std::vector<MeshPrimitive>& meshes) {
+void HairRenderer::setMeshes(const std::vector<MeshPrimitive>& meshes,
+                             const std::vector<MeshImage>& images) {
     Impl& m = *m_impl;
     m_dev.waitIdle();
     std::vector<gpu::MeshVertex> verts;
     std::vector<uint32_t> indices;
     m.meshDraws.clear();
     m.width = 0;
+    m.meshTextures.clear();
+    auto addTexture = [&](uint32_t w, uint32_t h, const uint8_t* rgba) {
+        Image im = Image::create(m_dev, VK_IMAGE_TYPE_2D, {w, h, 1}, VK_FORMAT_R8G8B8A8_SRGB,
+                                 VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
+        uploadImage(m_dev, im, rgba, size_t(w) * h * 4);
+        m.meshTextures.push_back(std::move(im));
+    };
+    const uint8_t white[4] = {255, 255, 255, 255};
+    addTexture(1, 1, white);
+    std::vector<uint32_t> slotOf(images.size(), 0);
+    for (size_t i = 0; i < images.size(); ++i)
+        if (images[i].width > 0 && m.meshTextures.size() < VKH_MAX_MESH_TEXTURES) {
+            addTexture(images[i].width, images[i].height, images[i].rgba.data());
+            slotOf[i] = uint32_t(m.meshTextures.size() - 1);
+        }
     for (const MeshPrimitive& p : meshes) {
         uint32_t base = uint32_t(verts.size());
-        for (size_t i = 0; i < p.positions.size(); ++i)
-            verts.push_back({glm::vec4(p.positions[i], 1.0f), glm::vec4(p.normals[i], 0.0f)});
-        Impl::MeshDraw d{uint32_t(indices.size()), uint32_t(p.indices.size()), p.baseColor};
+        bool textured = p.baseColorImage >= 0 && size_t(p.baseColorImage) < images.size() &&
+                        slotOf[size_t(p.baseColorImage)] > 0 && p.uvs.size() == p.positions.size();
+        for (size_t i = 0; i < p.positions.size(); ++i) {
+            glm::vec2 uv = textured ? p.uvs[i] : glm::vec2(0.0f);
+            verts.push_back({glm::vec4(p.positions[i], uv.x), glm::vec4(p.normals[i], uv.y)});
+        }
+        Impl::MeshDraw d{uint32_t(indices.size()), uint32_t(p.indices.size()), p.baseColor,
+                         textured ? slotOf[size_t(p.baseColorImage)] : 0u};
         for (uint32_t idx : p.indices)
             indices.push_back(base + idx);
         m.meshDraws.push_back(d);
@@ -663,8 +702,20 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
         img(m.resolveSet, 6, si, &underI);
         buf(m.meshSet, 0, ub, &uboI);
         VkDescriptorBufferInfo mvI{m.meshVertices.get(), 0, VK_WHOLE_SIZE};
-        if (!m.meshDraws.empty())
+        std::vector<VkDescriptorImageInfo> texI;
+        if (!m.meshDraws.empty()) {
             buf(m.meshSet, 1, sb, &mvI);
+            for (uint32_t i = 0; i < VKH_MAX_MESH_TEXTURES; ++i) {
+                const Image& im = m.meshTextures[i < m.meshTextures.size() ? i : 0];
+                texI.push_back({m.meshSampler.get(), im.view(),
+                                VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL});
+            }
+            VkWriteDescriptorSet x{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+            x.dstSet = m.meshSet, x.dstBinding = 2, x.descriptorCount = VKH_MAX_MESH_TEXTURES;
+            x.descriptorType = ci;
+            x.pImageInfo = texI.data();
+            w.push_back(x);
+        }
         img(m.fillSet, 0, ci, &denI);
         VkDescriptorBufferInfo ringI{m.rings.get(), 0, VK_WHOLE_SIZE};
         VkDescriptorBufferInfo strI{m.stretches.get(), 0, VK_WHOLE_SIZE};

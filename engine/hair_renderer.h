@@ -57,7 +57,9 @@ public:
     void setClusters(const ClusterRings& rings);
     // Opaque meshes (world space) drawn before the hair, which they hide and
     // which hair is composited over. Empty: none.
-    void setMeshes(const std::vector<MeshPrimitive>& meshes);
+    // Base-colour textures are `images` (at most VKH_MAX_MESH_TEXTURES).
+    void setMeshes(const std::vector<MeshPrimitive>& meshes,
+                   const std::vector<MeshImage>& images = {});
     RgbaImage render(const RenderSettings& s, const VolumePlacement& placement, FrameStats* stats);
 
     // Benchmark baseline: fills about `fragments` textured, alpha-blended

@@ -43,8 +43,13 @@ Result<PreparedScene> prepareScene(const Scene& scene, int threads) {
         auto loaded = loadGltf(m.file);
         if (!loaded)
             return loaded.error();
-        for (const MeshPrimitive& p : loaded->primitives)
+        const int imageBase = int(out.meshImages.size());
+        out.meshImages.insert(out.meshImages.end(), loaded->images.begin(), loaded->images.end());
+        for (const MeshPrimitive& p : loaded->primitives) {
             out.meshes.push_back(transformed(p, m.transform));
+            if (p.baseColorImage >= 0)
+                out.meshes.back().baseColorImage = imageBase + p.baseColorImage;
+        }
     }
     for (const GrowRule& g : scene.growth) {
         if (g.mesh.empty()) {

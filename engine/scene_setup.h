@@ -20,6 +20,7 @@ struct PreparedScene {
     texelgen::FuzzyTexture texture;
     std::vector<SceneCluster> clusters; // given and grown, in world space
     std::vector<MeshPrimitive> meshes;  // world space
+    std::vector<MeshImage> meshImages;  // their base-colour textures
     ClusterRings rings;
     RenderSettings settings;
 };

@@ -255,7 +255,7 @@ Result<Session> open(const Settings& s, RenderSettings* settings) {
     if (prepared) {
         (*r)->setVolume(prepared->texture);
         (*r)->setClusters(prepared->rings);
-        (*r)->setMeshes(prepared->meshes);
+        (*r)->setMeshes(prepared->meshes, prepared->meshImages);
     } else {
         (*r)->setVolume(texture);
     }

@@ -1,14 +1,16 @@
 #version 460
-// Mesh pass: base colour with simple lighting (ambient plus Lambert from the
+// Mesh pass: base colour (factor times texture) with simple lighting (ambient plus Lambert from the
 // scene's lights), opaque, with depth — hair behind it is rejected by the
 // append pass's early depth test, and resolve lays hair over this image.
 #extension GL_GOOGLE_include_directive : require
 #include "shared/shared_types.h"
 
 layout(set = 0, binding = 0) uniform Frame { FrameUniforms u; };
+layout(set = 0, binding = 2) uniform sampler2D baseColorTex[VKH_MAX_MESH_TEXTURES];
 layout(push_constant) uniform Push { MeshPush pc; };
 layout(location = 0) in vec3 inNormal;
 layout(location = 1) in vec3 inWorld;
+layout(location = 2) in vec2 inUv;
 layout(location = 0) out vec4 outColor;
 
 void main() {
@@ -22,5 +24,8 @@ void main() {
         vec3 l = lv.w > 0.5 ? normalize(lv.xyz - inWorld) : lv.xyz;
         light += u.lightColor[i].rgb * max(dot(n, l), 0.0);
     }
-    outColor = vec4(pc.baseColor.rgb * light, 1.0);
+    vec3 base = pc.baseColor.rgb;
+    if (pc.texture.x > 0u) // sRGB texture views decode to linear here
+        base *= texture(baseColorTex[pc.texture.x], inUv).rgb;
+    outColor = vec4(base * light, 1.0);
 }

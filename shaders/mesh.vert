@@ -7,10 +7,12 @@ layout(set = 0, binding = 0) uniform Frame { FrameUniforms u; };
 layout(set = 0, binding = 1, std430) readonly buffer Vertices { MeshVertex vertices[]; };
 layout(location = 0) out vec3 outNormal;
 layout(location = 1) out vec3 outWorld;
+layout(location = 2) out vec2 outUv;
 
 void main() {
     MeshVertex v = vertices[gl_VertexIndex];
     outNormal = v.normal.xyz;
     outWorld = v.position.xyz;
+    outUv = vec2(v.position.w, v.normal.w);
     gl_Position = u.viewProj * vec4(v.position.xyz, 1.0);
 }

@@ -1,6 +1,7 @@
 // GPU renderer tests on lavapipe, validation layer always on: any validation
 // message fails the test that caused it.
 #include <filesystem>
+#include <fstream>
 #include <gtest/gtest.h>
 
 #include "engine/hair_renderer.h"
@@ -194,7 +195,7 @@ TEST_F(Engine, MeshesHideHairBehindThemAndHairCompositesOverMeshes) {
     gRenderer->setVolume(ready->texture);
     gRenderer->setClusters(ready->rings);
     FrameStats withMesh, without;
-    gRenderer->setMeshes(ready->meshes);
+    gRenderer->setMeshes(ready->meshes, ready->meshImages);
     RgbaImage a = gRenderer->render(ready->settings, VolumePlacement::standing(), &withMesh);
     gRenderer->setMeshes({});
     RgbaImage b = gRenderer->render(ready->settings, VolumePlacement::standing(), &without);
@@ -272,4 +273,69 @@ TEST_F(Engine, ClusterSlicePassMatchesTheCpuGeometry) {
     EXPECT_LT(worst, 2e-3);    // world units; the cluster is 0.3 across
     EXPECT_LT(worstTex, 2e-2); // texture units
     gRenderer->setClusters({});
+}
+
+TEST_F(Engine, MeshBaseColourTextures) {
+    // A textured quad in a glTF written here: 2×2 texels red, green / blue, white.
+    namespace fs = std::filesystem;
+    fs::path dir = fs::temp_directory_path() / "vkhair_textured_quad";
+    fs::create_directories(dir);
+    RgbaImage tex(2, 2);
+    tex.at(0, 0) = {1, 0, 0, 1};
+    tex.at(1, 0) = {0, 1, 0, 1};
+    tex.at(0, 1) = {0, 0, 1, 1};
+    tex.at(1, 1) = {1, 1, 1, 1};
+    ASSERT_TRUE(writeImage((dir / "tex.png").string(), tex));
+    const float pos[12] = {-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0};
+    const float nrm[12] = {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1};
+    const float uv[8] = {0, 1, 1, 1, 1, 0, 0, 0};
+    const uint16_t idx[6] = {0, 1, 2, 0, 2, 3};
+    {
+        std::ofstream bin(dir / "quad.bin", std::ios::binary);
+        bin.write(reinterpret_cast<const char*>(pos), sizeof pos);
+        bin.write(reinterpret_cast<const char*>(nrm), sizeof nrm);
+        bin.write(reinterpret_cast<const char*>(uv), sizeof uv);
+        bin.write(reinterpret_cast<const char*>(idx), sizeof idx);
+    }
+    std::ofstream(dir / "quad.gltf") << R"({
+      "asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
+      "nodes": [{"mesh": 0}],
+      "meshes": [{"name": "quad", "primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1, "TEXCOORD_0": 2},
+                                                  "indices": 3, "material": 0}]}],
+      "materials": [{"name": "paint", "pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}],
+      "textures": [{"source": 0}], "images": [{"uri": "tex.png"}],
+      "buffers": [{"uri": "quad.bin", "byteLength": 140}],
+      "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 48},
+                      {"buffer": 0, "byteOffset": 48, "byteLength": 48},
+                      {"buffer": 0, "byteOffset": 96, "byteLength": 32},
+                      {"buffer": 0, "byteOffset": 128, "byteLength": 12}],
+      "accessors": [
+        {"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [-1, -1, 0], "max": [1, 1, 0]},
+        {"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC3"},
+        {"bufferView": 2, "componentType": 5126, "count": 4, "type": "VEC2"},
+        {"bufferView": 3, "componentType": 5123, "count": 6, "type": "SCALAR"}]
+    })";
+    auto mesh = loadGltf((dir / "quad.gltf").string());
+    ASSERT_TRUE(mesh) << mesh.error().message;
+    ASSERT_EQ(mesh->images.size(), 1u);
+    ASSERT_EQ(mesh->primitives[0].baseColorImage, 0);
+    gRenderer->setVolume(bake("straight", 0, 8));
+    gRenderer->setClusters({});
+    gRenderer->setMeshes(mesh->primitives, mesh->images);
+    RenderSettings s = smallFrame(64, 64);
+    s.drawVolumeBox = false;
+    s.camera.eye = {0, 0, 3};
+    s.camera.target = {0, 0, 0};
+    s.camera.fovYDegrees = 36.8699f; // 2·atan(1/3): the quad exactly fills the frame
+    s.lights = {Light{false, {0, 0, 1}, {1, 1, 1}}};
+    RgbaImage img = gRenderer->render(s, VolumePlacement::standing(), nullptr);
+    // Ambient 0.15 plus the head-on light: 1.15 × the texel, in each quadrant.
+    // Pixel centres sit 1/64 of a texel off the texel centres: linear filtering
+    // bleeds about 1.6% from each neighbour, hence the tolerance.
+    auto near = [](glm::vec4 a, glm::vec3 b) { return glm::length(glm::vec3(a) - b) < 0.06f; };
+    EXPECT_TRUE(near(img.at(16, 16), {1.15f, 0, 0})) << img.at(16, 16).r << " " << img.at(16, 16).g;
+    EXPECT_TRUE(near(img.at(48, 16), {0, 1.15f, 0}));
+    EXPECT_TRUE(near(img.at(16, 48), {0, 0, 1.15f}));
+    EXPECT_TRUE(near(img.at(48, 48), {1.15f, 1.15f, 1.15f}));
+    gRenderer->setMeshes({});
 }

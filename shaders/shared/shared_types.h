@@ -76,14 +76,17 @@ struct ClusterRing {
     vec4 params;   // x material index, y texture resolution across (nx)
 };
 
+#define VKH_MAX_MESH_TEXTURES 8
+
 // A mesh vertex (world space), for the mesh pass.
 struct MeshVertex {
-    vec4 position; // xyz, w = 1
-    vec4 normal;   // xyz unit normal
+    vec4 position; // xyz, w = texture u
+    vec4 normal;   // xyz unit normal, w = texture v
 };
 
 struct MeshPush {
-    vec4 baseColor; // linear RGBA
+    vec4 baseColor; // linear RGBA factor
+    uvec4 texture;  // x: base-colour texture slot (0: none; slot 0 is a white texel)
 };
 
 struct ClusterSlicePush {
