@@ -684,15 +684,21 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
         buf(m.sliceSet, 0, ub, &uboI);
         buf(m.sliceSet, 1, sb, &vtxI);
         buf(m.sliceSet, 2, sb, &indI);
-        buf(m.appendSet, 0, ub, &uboI);
-        img(m.appendSet, 1, ci, &denI);
-        img(m.appendSet, 2, ci, &tanI);
-        buf(m.appendSet, 3, sb, &headI);
-        buf(m.appendSet, 4, sb, &nodeI);
-        buf(m.appendSet, 5, sb, &cntI);
-        buf(m.appendSet, 6, sb, &vtxI);
-        buf(m.appendSet, 7, sb, &tileI);
-        buf(m.appendSet, 8, sb, &unsI);
+        // The box and the clusters share the append layout; they differ in
+        // the sampler (clusters repeat along r) and the vertex buffer.
+        auto appendWrites = [&](VkDescriptorSet set, const VkDescriptorImageInfo* den,
+                                const VkDescriptorImageInfo* tan, const VkDescriptorBufferInfo* vtx) {
+            buf(set, 0, ub, &uboI);
+            img(set, 1, ci, den);
+            img(set, 2, ci, tan);
+            buf(set, 3, sb, &headI);
+            buf(set, 4, sb, &nodeI);
+            buf(set, 5, sb, &cntI);
+            buf(set, 6, sb, vtx);
+            buf(set, 7, sb, &tileI);
+            buf(set, 8, sb, &unsI);
+        };
+        appendWrites(m.appendSet, &denI, &tanI, &vtxI);
         buf(m.resolveSet, 0, ub, &uboI);
         buf(m.resolveSet, 1, sb, &headI);
         buf(m.resolveSet, 2, sb, &nodeI);
@@ -731,15 +737,7 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
             buf(m.clusterSliceSet, 2, sb, &strI);
             buf(m.clusterSliceSet, 3, sb, &cvI);
             buf(m.clusterSliceSet, 4, sb, &ciI);
-            buf(m.clusterAppendSet, 0, ub, &uboI);
-            img(m.clusterAppendSet, 1, ci, &denR);
-            img(m.clusterAppendSet, 2, ci, &tanR);
-            buf(m.clusterAppendSet, 3, sb, &headI);
-            buf(m.clusterAppendSet, 4, sb, &nodeI);
-            buf(m.clusterAppendSet, 5, sb, &cntI);
-            buf(m.clusterAppendSet, 6, sb, &cvI);
-            buf(m.clusterAppendSet, 7, sb, &tileI);
-            buf(m.clusterAppendSet, 8, sb, &unsI);
+            appendWrites(m.clusterAppendSet, &denR, &tanR, &cvI);
         }
         vkUpdateDescriptorSets(dev, uint32_t(w.size()), w.data(), 0, nullptr);
     }

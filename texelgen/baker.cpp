@@ -5,6 +5,7 @@
 #include <chrono>
 #include <thread>
 
+#include "common/parallel.h"
 #include "common/json_doc.h"
 #include "common/progress.h"
 
@@ -45,12 +46,7 @@ BakeResult bakeStrands(GridDims dims, std::vector<Strand> strands, FilterSetting
                 progress.advance();
             }
         };
-        std::vector<std::thread> pool;
-        for (int i = 1; i < threads; ++i)
-            pool.emplace_back(worker);
-        worker();
-        for (auto& t : pool)
-            t.join();
+        runOnThreads(threads, worker);
     }
     for (size_t i = 0; i < visits.size(); ++i) {
         r.stats.visits += visits[i].size();

@@ -145,7 +145,38 @@ Status parseResolution(JsonFields& f, BakeRecipe& r) {
     return {};
 }
 
-Status parsePoints(const JsonDoc& doc, const Json::Value& v, const std::string& field,
+Status parseSeed(const JsonDoc& doc, const Json::Value& v, const std::string& path,
+                 SeedStrand& s) {
+    JsonFields f(doc, v, path);
+    VKH_TRY(f.isObject());
+    bool hasPoints = f.has("points");
+    std::string preset;
+    VKH_TRY(f.string("preset", preset));
+    if (hasPoints && !preset.empty())
+        return f.error(v, "field '" + path + "': give either 'preset' or 'points', not both");
+    if (!hasPoints && preset.empty())
+        return f.error(v, "field '" + path + "': needs a 'preset' name or 'points'");
+    s.preset = preset;
+    s.tension = hasPoints ? 0.5 : presetTension(preset);
+    VKH_TRY(f.number("tension", s.tension, {kMinTension, kMaxTension}));
+    if (hasPoints) {
+        const Json::Value* p = f.get("points");
+        VKH_TRY(parseControlPoints(doc, *p, path + ".points", s.points));
+    } else {
+        VKH_TRY(f.number("amplitude", s.amplitude, {0.0, 1.0}));
+        VKH_TRY(f.number("frequency", s.frequency, {0.0, 64.0}));
+        int64_t ppp = s.pointsPerPeriod;
+        VKH_TRY(f.integer("pointsPerPeriod", ppp, 3, 64));
+        s.pointsPerPeriod = static_cast<int>(ppp);
+        if (auto st = resolvePreset(s); !st)
+            return f.error(*f.get("preset"), st.error().message);
+    }
+    return f.rejectUnknown();
+}
+
+} // namespace
+
+Status parseControlPoints(const JsonDoc& doc, const Json::Value& v, const std::string& field,
                    std::vector<glm::dvec3>& out) {
     if (!v.isArray())
         return makeError(doc.where(v), ": field '", field, "': expected an array of [x, y, z]");
@@ -170,36 +201,17 @@ Status parsePoints(const JsonDoc& doc, const Json::Value& v, const std::string& 
     return {};
 }
 
-Status parseSeed(const JsonDoc& doc, const Json::Value& v, const std::string& path,
-                 SeedStrand& s) {
-    JsonFields f(doc, v, path);
-    VKH_TRY(f.isObject());
-    bool hasPoints = f.has("points");
-    std::string preset;
-    VKH_TRY(f.string("preset", preset));
-    if (hasPoints && !preset.empty())
-        return f.error(v, "field '" + path + "': give either 'preset' or 'points', not both");
-    if (!hasPoints && preset.empty())
-        return f.error(v, "field '" + path + "': needs a 'preset' name or 'points'");
-    s.preset = preset;
-    s.tension = hasPoints ? 0.5 : presetTension(preset);
-    VKH_TRY(f.number("tension", s.tension, {kMinTension, kMaxTension}));
-    if (hasPoints) {
-        const Json::Value* p = f.get("points");
-        VKH_TRY(parsePoints(doc, *p, path + ".points", s.points));
-    } else {
-        VKH_TRY(f.number("amplitude", s.amplitude, {0.0, 1.0}));
-        VKH_TRY(f.number("frequency", s.frequency, {0.0, 64.0}));
-        int64_t ppp = s.pointsPerPeriod;
-        VKH_TRY(f.integer("pointsPerPeriod", ppp, 3, 64));
-        s.pointsPerPeriod = static_cast<int>(ppp);
-        if (auto st = resolvePreset(s); !st)
-            return f.error(*f.get("preset"), st.error().message);
+Json::Value pointsToJson(const std::vector<glm::dvec3>& points) {
+    Json::Value pts(Json::arrayValue);
+    for (const auto& p : points) {
+        Json::Value q(Json::arrayValue);
+        q.append(p.x);
+        q.append(p.y);
+        q.append(p.z);
+        pts.append(q);
     }
-    return f.rejectUnknown();
+    return pts;
 }
-
-} // namespace
 
 Result<BakeRecipe> parseRecipe(const std::string& text, const std::string& fileName) {
     auto doc = JsonDoc::parse(text, fileName);
@@ -317,15 +329,7 @@ Json::Value recipeToJson(const BakeRecipe& r) {
             sj["frequency"] = s.frequency;
             sj["pointsPerPeriod"] = s.pointsPerPeriod;
         } else {
-            Json::Value pts(Json::arrayValue);
-            for (const auto& p : s.points) {
-                Json::Value q(Json::arrayValue);
-                q.append(p.x);
-                q.append(p.y);
-                q.append(p.z);
-                pts.append(q);
-            }
-            sj["points"] = pts;
+            sj["points"] = pointsToJson(s.points);
         }
         seeds.append(sj);
     }

@@ -72,6 +72,11 @@ Json::Value recipeToJson(const BakeRecipe& r);
 const char* filterName(FilterKind f);
 const char* poissonModeName(PoissonMode m);
 
+// Reads an array of at least two finite [x, y, z] at `v`; `field` names it in errors.
+Status parseControlPoints(const JsonDoc& doc, const Json::Value& v, const std::string& field,
+                          std::vector<glm::dvec3>& out);
+Json::Value pointsToJson(const std::vector<glm::dvec3>& points);
+
 // Checks control points (at least two, all finite); names `where` in errors.
 Status validateControlPoints(const std::vector<glm::dvec3>& pts, const std::string& where);
 

@@ -138,23 +138,7 @@ Result<std::vector<Strand>> loadStrands(const std::string& path, double defaultT
         const Json::Value* pts = f.get("points");
         if (!pts)
             return f.error((*arr)[i], "field '" + name + "': missing 'points'");
-        if (!pts->isArray() || pts->size() < 2)
-            return f.error(*pts, "field '" + name +
-                                     ".points': a strand needs at least two control points");
-        for (Json::ArrayIndex k = 0; k < pts->size(); ++k) {
-            const Json::Value& p = (*pts)[k];
-            std::string pn = name + ".points[" + std::to_string(k) + "]";
-            if (!p.isArray() || p.size() != 3)
-                return f.error(p, "field '" + pn + "': expected [x, y, z]");
-            glm::dvec3 q;
-            for (Json::ArrayIndex a = 0; a < 3; ++a) {
-                auto c = jsonFiniteNumber(*doc, p[a], pn);
-                if (!c)
-                    return c.error();
-                q[static_cast<int>(a)] = *c;
-            }
-            s.points.push_back(q);
-        }
+        VKH_TRY(parseControlPoints(*doc, *pts, name + ".points", s.points));
         VKH_TRY(f.rejectUnknown());
         out.push_back(std::move(s));
     }
@@ -170,15 +154,7 @@ Status saveStrands(const std::string& path, const std::vector<Strand>& strands) 
         Json::Value sj(Json::objectValue);
         sj["tension"] = s.tension;
         sj["opacity"] = s.opacity;
-        Json::Value pts(Json::arrayValue);
-        for (const auto& p : s.points) {
-            Json::Value q(Json::arrayValue);
-            q.append(p.x);
-            q.append(p.y);
-            q.append(p.z);
-            pts.append(q);
-        }
-        sj["points"] = pts;
+        sj["points"] = pointsToJson(s.points);
         arr.append(sj);
     }
     j["strands"] = arr;

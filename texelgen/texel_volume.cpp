@@ -5,6 +5,7 @@
 #include <cmath>
 #include <thread>
 
+#include "common/parallel.h"
 #include "common/check.h"
 
 namespace vkh::texelgen {
@@ -180,12 +181,7 @@ FuzzyTexture buildTexture(GridDims dims, const std::vector<std::vector<CellVisit
         }
     };
     int n = std::clamp(threads, 1, int(std::max(1u, dims.nz)));
-    std::vector<std::thread> pool;
-    for (int i = 1; i < n; ++i)
-        pool.emplace_back(worker);
-    worker();
-    for (auto& t : pool)
-        t.join();
+    runOnThreads(n, worker);
     if (stats) {
         stats->depositedDensity = deposited;
         stats->totalDensityExact = 0.0;

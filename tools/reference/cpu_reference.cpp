@@ -7,6 +7,8 @@
 #include <glm/mat3x3.hpp>
 #include <thread>
 
+#include "common/parallel.h"
+
 #include "shared/kajiya_kay.h"
 
 namespace vkh {
@@ -113,12 +115,7 @@ RgbaImage renderReference(const texelgen::FuzzyTexture& tex, const RenderSetting
             for (uint32_t x = 0; x < s.width; ++x)
                 pixel(x, y);
     };
-    std::vector<std::thread> pool;
-    for (int i = 1; i < n; ++i)
-        pool.emplace_back(worker);
-    worker();
-    for (auto& t : pool)
-        t.join();
+    runOnThreads(n, worker);
     return img;
 }
 
