@@ -99,6 +99,7 @@ struct GraphicsDesc {
     bool blendPremultiplied = false;
     bool depthWrite = false;
     bool depthTest = true;
+    bool meshVertices = false; // vertex input: MeshVertex (two vec4 attributes)
 };
 
 UniquePipeline makeGraphics(VkDevice dev, const GraphicsDesc& d) {
@@ -108,6 +109,16 @@ UniquePipeline makeGraphics(VkDevice dev, const GraphicsDesc& d) {
         {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0,
          VK_SHADER_STAGE_FRAGMENT_BIT, d.frag, "main", d.fragSpec}};
     VkPipelineVertexInputStateCreateInfo vi{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+    VkVertexInputBindingDescription vb{0, sizeof(gpu::MeshVertex), VK_VERTEX_INPUT_RATE_VERTEX};
+    VkVertexInputAttributeDescription va[2] = {
+        {0, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(gpu::MeshVertex, position)},
+        {1, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(gpu::MeshVertex, normal)}};
+    if (d.meshVertices) {
+        vi.vertexBindingDescriptionCount = 1;
+        vi.pVertexBindingDescriptions = &vb;
+        vi.vertexAttributeDescriptionCount = 2;
+        vi.pVertexAttributeDescriptions = va;
+    }
     VkPipelineInputAssemblyStateCreateInfo ia{
         VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
     ia.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
@@ -117,7 +128,9 @@ UniquePipeline makeGraphics(VkDevice dev, const GraphicsDesc& d) {
     VkPipelineRasterizationStateCreateInfo rs{
         VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
     rs.polygonMode = VK_POLYGON_MODE_FILL;
-    rs.cullMode = VK_CULL_MODE_NONE;
+    // Meshes: glTF triangles are counter-clockwise; culling their backs halves
+    // what lavapipe sets up (the head's crop edge then shows no inside).
+    rs.cullMode = d.meshVertices ? VK_CULL_MODE_BACK_BIT : VK_CULL_MODE_NONE;
     rs.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
     rs.lineWidth = 1.0f;
     VkPipelineMultisampleStateCreateInfo ms{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
@@ -305,6 +318,9 @@ struct HairRenderer::Impl {
             vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, meshLayout.get(), 0, 1,
                                     &meshSet, 0, nullptr);
             vkCmdBindIndexBuffer(cmd, meshIndices.get(), 0, VK_INDEX_TYPE_UINT32);
+            VkBuffer vbuf = meshVertices.get();
+            VkDeviceSize zero = 0;
+            vkCmdBindVertexBuffers(cmd, 0, 1, &vbuf, &zero);
             for (const MeshDraw& d : meshDraws) {
                 gpu::MeshPush pc{d.color, glm::uvec4(d.textureSlot, 0, 0, 0)};
                 vkCmdPushConstants(cmd, meshLayout.get(), VK_SHADER_STAGE_FRAGMENT_BIT, 0,
@@ -392,7 +408,7 @@ Result<std::unique_ptr<HairRenderer>> HairRenderer::create(Device& device) {
         // Binding 2 is an array of base-colour textures.
         VkDescriptorSetLayoutBinding b[3] = {
             {0, ub, 1, VK_SHADER_STAGE_VERTEX_BIT | fs, nullptr},
-            {1, sb, 1, VK_SHADER_STAGE_VERTEX_BIT, nullptr},
+            {1, sb, 1, VK_SHADER_STAGE_VERTEX_BIT, nullptr}, // unused since vertex input
             {2, ci, VKH_MAX_MESH_TEXTURES, fs, nullptr}};
         VkDescriptorSetLayoutCreateInfo lci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
         lci.bindingCount = 3;
@@ -445,6 +461,7 @@ Result<std::unique_ptr<HairRenderer>> HairRenderer::create(Device& device) {
     GraphicsDesc md{m.meshVs.get(), m.meshFs.get(), m.meshLayout.get(), nullptr,
                     VK_FORMAT_R16G16B16A16_SFLOAT, kDepthFormat, false};
     md.depthWrite = true;
+    md.meshVertices = true;
     m.meshPipe = makeGraphics(dev, md);
 
     VkDescriptorPoolSize sizes[4] = {{ub, 8}, {sb, 36}, {si, 8}, {ci, 8 + VKH_MAX_MESH_TEXTURES}};
@@ -593,7 +610,9 @@ void HairRenderer::setMeshes(const std::vector<MeshPrimitive>& meshes,
     if (verts.empty())
         return;
     m.meshVertices = Buffer::create(m_dev, verts.size() * sizeof(gpu::MeshVertex),
-                                    VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, kHostVisible);
+                                    VK_BUFFER_USAGE_STORAGE_BUFFER_BIT |
+                                        VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
+                                    kHostVisible);
     std::memcpy(m.meshVertices.mapped(), verts.data(), verts.size() * sizeof(gpu::MeshVertex));
     m.meshIndices = Buffer::create(m_dev, indices.size() * 4, VK_BUFFER_USAGE_INDEX_BUFFER_BIT,
                                    kHostVisible);

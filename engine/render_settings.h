@@ -44,7 +44,7 @@ struct RenderSettings {
     uint32_t maxSlices = 4096;
     uint64_t nodePoolBytes = 64ull << 20; // per-pixel list node pool (16 bytes a node)
     bool drawVolumeBox = true;        // the bare texture's unit cube (scenes draw clusters)
-    float clusterSliceDegrees = 4.5f; // contour angle between cluster slices (thesis: 4–5°)
+    float clusterSliceDegrees = 5.0f; // contour angle between cluster slices (thesis: 4–5°)
     bool reverseSliceOrder = false; // testing: draw slices near to far (lists arrive unsorted)
     bool planBuckets = true; // counting pre-pass when needed; false: discover overflow by trying
     bool fullListStats = true; // walk whole lists to report the longest (costs time)

@@ -40,7 +40,7 @@ struct Settings {
     bool stats = false, json = false, validate = false;
     std::string device;
     int repeat = 5;
-    float sliceDegrees = 4.5f;
+    float sliceDegrees = 5.0f;
     std::string reference; // "", "slices" or "fine"
 };
 
@@ -362,7 +362,7 @@ void addCommon(CLI::App* c, Settings& s) {
     c->add_option("scene", s.scene, "Scene file (.json, docs/scene-format.md)");
     c->add_option("--fzt", s.fzt, "Render a bare fuzzy texture (.fzt) standing on the origin");
     c->add_option("--slice-degrees", s.sliceDegrees,
-                  "Contour angle between cluster slices, degrees (default 4.5)")
+                  "Contour angle between cluster slices, degrees (default 5)")
         ->check(CLI::Range(0.5, 45.0));
     c->add_option("--size", s.size, "Image size WxH")->capture_default_str();
     c->add_option("--azimuth", s.azimuth, "Camera orbit: degrees about +Y from +Z")

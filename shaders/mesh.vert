@@ -4,15 +4,17 @@
 #include "shared/shared_types.h"
 
 layout(set = 0, binding = 0) uniform Frame { FrameUniforms u; };
-layout(set = 0, binding = 1, std430) readonly buffer Vertices { MeshVertex vertices[]; };
+// Vertex attributes rather than pulling from a buffer: lavapipe fetches them
+// through its fixed vertex path, measurably faster for a 50 k-triangle head.
+layout(location = 0) in vec4 inPosition; // MeshVertex.position
+layout(location = 1) in vec4 inNormal;   // MeshVertex.normal
 layout(location = 0) out vec3 outNormal;
 layout(location = 1) out vec3 outWorld;
 layout(location = 2) out vec2 outUv;
 
 void main() {
-    MeshVertex v = vertices[gl_VertexIndex];
-    outNormal = v.normal.xyz;
-    outWorld = v.position.xyz;
-    outUv = vec2(v.position.w, v.normal.w);
-    gl_Position = u.viewProj * vec4(v.position.xyz, 1.0);
+    outNormal = inNormal.xyz;
+    outWorld = inPosition.xyz;
+    outUv = vec2(inPosition.w, inNormal.w);
+    gl_Position = u.viewProj * vec4(inPosition.xyz, 1.0);
 }
