@@ -16,5 +16,10 @@ target_link_libraries(vkhair_engine PUBLIC vkhair_render_common vkhair_texelgen 
 target_compile_definitions(vkhair_engine PRIVATE VKHAIR_DEFAULT_SHADER_DIR="${VKHAIR_SHADER_DIR}")
 add_dependencies(vkhair_engine vkhair_shaders)
 
+find_package(glfw3 REQUIRED)
+add_library(vkhair_viewer STATIC viewer.cpp)
+target_link_libraries(vkhair_viewer PUBLIC vkhair_engine PRIVATE glfw vkhair_warnings)
+
 add_executable(vkhair vkhair_main.cpp)
-target_link_libraries(vkhair PRIVATE vkhair_engine vkhair_reference CLI11::CLI11 vkhair_warnings)
+target_link_libraries(vkhair PRIVATE vkhair_engine vkhair_viewer vkhair_reference CLI11::CLI11
+                      vkhair_warnings)

@@ -23,7 +23,7 @@ bool hasLayer(const char* name) {
     return false;
 }
 
-Result<VkInstance> makeInstance(bool validation) {
+Result<VkInstance> makeInstance(bool validation, const std::vector<std::string>& extra = {}) {
     VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
     app.pApplicationName = "vkhair";
     app.apiVersion = VK_API_VERSION_1_3;
@@ -35,6 +35,8 @@ Result<VkInstance> makeInstance(bool validation) {
         layers.push_back(kValidationLayer);
         exts.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
     }
+    for (const std::string& e : extra)
+        exts.push_back(e.c_str());
     VkInstanceCreateInfo ci{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
     ci.pApplicationInfo = &app;
     ci.enabledLayerCount = uint32_t(layers.size());
@@ -87,7 +89,7 @@ Result<std::vector<DeviceInfo>> Device::list() {
 
 Result<std::unique_ptr<Device>> Device::create(const DeviceOptions& options) {
     std::unique_ptr<Device> d(new Device());
-    auto inst = makeInstance(options.validation);
+    auto inst = makeInstance(options.validation, options.instanceExtensions);
     if (!inst)
         return inst.error();
     d->m_instance = *inst;
@@ -204,6 +206,11 @@ Result<std::unique_ptr<Device>> Device::create(const DeviceOptions& options) {
     dci.pNext = &e2;
     dci.queueCreateInfoCount = 1;
     dci.pQueueCreateInfos = &qci;
+    const char* swapchainExt = VK_KHR_SWAPCHAIN_EXTENSION_NAME;
+    if (options.swapchain) {
+        dci.enabledExtensionCount = 1;
+        dci.ppEnabledExtensionNames = &swapchainExt;
+    }
     VkResult r = vkCreateDevice(d->m_physical, &dci, nullptr, &d->m_device);
     if (r != VK_SUCCESS)
         return makeError("cannot create a device on ", d->m_name, ": ", vkResultName(r));
@@ -274,6 +281,8 @@ void Device::submitAndWait(VkCommandBuffer cmd) {
     VK_CHECK(vkResetFences(m_device, 1, &m_fence));
     vkFreeCommandBuffers(m_device, m_pool, 1, &cmd);
 }
+
+void Device::freeCommands(VkCommandBuffer cmd) { vkFreeCommandBuffers(m_device, m_pool, 1, &cmd); }
 
 void Device::waitIdle() const { VK_CHECK(vkDeviceWaitIdle(m_device)); }
 

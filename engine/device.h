@@ -28,6 +28,10 @@ struct DeviceOptions {
     // takes VKHAIR_DEVICE from the environment, then the first discrete GPU,
     // then the first device.
     std::string select;
+    // For a window: instance extensions the window system needs (from GLFW)
+    // and a swapchain on the device. Empty/false: headless.
+    std::vector<std::string> instanceExtensions;
+    bool swapchain = false;
 };
 
 struct DeviceInfo {
@@ -66,6 +70,8 @@ public:
 
     VkCommandBuffer beginCommands();
     void submitAndWait(VkCommandBuffer cmd);
+    // Frees a command buffer the caller submitted itself and waited for.
+    void freeCommands(VkCommandBuffer cmd);
     void waitIdle() const;
 
 private:

@@ -620,8 +620,10 @@ void HairRenderer::setMeshes(const std::vector<MeshPrimitive>& meshes,
     m.width = 0; // descriptors are rewritten on the next frame
 }
 
+VkImage HairRenderer::outputImage() const { return m_impl->output.get(); }
+
 RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& placement,
-                               FrameStats* statsOut) {
+                               FrameStats* statsOut, bool readback) {
     auto wall0 = std::chrono::steady_clock::now();
     Impl& m = *m_impl;
     VKH_ASSERT(m.res[0] > 0);
@@ -921,6 +923,15 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
         st.tailNodes += c[VKH_COUNTER_TAIL];
     }
 
+    if (!readback) {
+        st.gpuMs = st.meshMs + st.sliceMs + st.countMs + st.appendMs + st.resolveMs;
+        m.lastNodes = st.nodes;
+        st.wallMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall0)
+                        .count();
+        if (statsOut)
+            *statsOut = st;
+        return {};
+    }
     VkCommandBuffer cmd = m_dev.beginCommands();
     VkBufferImageCopy region{};
     region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};

@@ -60,7 +60,12 @@ public:
     // Base-colour textures are `images` (at most VKH_MAX_MESH_TEXTURES).
     void setMeshes(const std::vector<MeshPrimitive>& meshes,
                    const std::vector<MeshImage>& images = {});
-    RgbaImage render(const RenderSettings& s, const VolumePlacement& placement, FrameStats* stats);
+    // readback = false leaves the frame on the GPU only (outputImage(), in
+    // VK_IMAGE_LAYOUT_GENERAL) and returns an empty image: the viewer's path.
+    RgbaImage render(const RenderSettings& s, const VolumePlacement& placement, FrameStats* stats,
+                     bool readback = true);
+    // The last frame: premultiplied linear RGBA32F, layout GENERAL.
+    VkImage outputImage() const;
 
     // Benchmark baseline: fills about `fragments` textured, alpha-blended
     // fragments as full-screen passes at width×height (after a render at that

@@ -14,6 +14,7 @@
 #include "engine/device.h"
 #include "engine/hair_renderer.h"
 #include "engine/scene_setup.h"
+#include "engine/viewer.h"
 #include "texelgen/fzt_file.h"
 #include "tools/reference/cpu_reference.h"
 
@@ -40,6 +41,8 @@ struct Settings {
     bool stats = false, json = false, validate = false;
     std::string device;
     int repeat = 5;
+    int frames = 0;
+    std::string screenshot;
     float sliceDegrees = 5.0f;
     std::string reference; // "", "slices" or "fine"
 };
@@ -219,12 +222,12 @@ Result<RenderSettings> sceneSettings(const Settings& s, RenderSettings scene) {
     return r;
 }
 
-Result<Session> open(const Settings& s, RenderSettings* settings) {
+// What to draw: a scene (its settings merged with the flags) or a bare texture.
+Result<ViewContent> loadContent(const Settings& s, const RenderSettings& flags) {
     if (s.fzt.empty() == s.scene.empty())
         return makeError("give a scene file (SCENE.json) or a fuzzy texture (--fzt FILE.fzt), "
                          "one of the two (see --help)");
-    texelgen::FuzzyTexture texture;
-    std::optional<PreparedScene> prepared;
+    ViewContent c;
     if (!s.scene.empty()) {
         auto scene = loadScene(s.scene);
         if (!scene)
@@ -235,14 +238,26 @@ Result<Session> open(const Settings& s, RenderSettings* settings) {
         auto merged = sceneSettings(s, ready->settings);
         if (!merged)
             return merged.error();
-        *settings = *merged;
-        prepared = std::move(*ready);
-    } else {
-        auto tex = texelgen::readFzt(s.fzt);
-        if (!tex)
-            return tex.error();
-        texture = std::move(*tex);
+        c.settings = *merged;
+        c.texture = std::move(ready->texture);
+        c.rings = std::move(ready->rings);
+        c.meshes = std::move(ready->meshes);
+        c.meshImages = std::move(ready->meshImages);
+        return c;
     }
+    auto tex = texelgen::readFzt(s.fzt);
+    if (!tex)
+        return tex.error();
+    c.texture = std::move(*tex);
+    c.settings = flags;
+    return c;
+}
+
+Result<Session> open(const Settings& s, RenderSettings* settings) {
+    auto content = loadContent(s, *settings);
+    if (!content)
+        return content.error();
+    *settings = content->settings;
     DeviceOptions o;
     o.validation = s.validate;
     o.select = s.device;
@@ -252,13 +267,9 @@ Result<Session> open(const Settings& s, RenderSettings* settings) {
     auto r = HairRenderer::create(**dev);
     if (!r)
         return r.error();
-    if (prepared) {
-        (*r)->setVolume(prepared->texture);
-        (*r)->setClusters(prepared->rings);
-        (*r)->setMeshes(prepared->meshes, prepared->meshImages);
-    } else {
-        (*r)->setVolume(texture);
-    }
+    (*r)->setVolume(content->texture);
+    (*r)->setClusters(content->rings);
+    (*r)->setMeshes(content->meshes, content->meshImages);
     return Session{std::move(*dev), std::move(*r)};
 }
 
@@ -301,6 +312,20 @@ int runRender(const Settings& s) {
     if (s.validate && session->device->validationMessages() > 0)
         return fail(std::to_string(session->device->validationMessages()) + " validation messages");
     return 0;
+}
+
+int runView(const Settings& s) {
+    auto rs = toRenderSettings(s);
+    if (!rs)
+        return fail(rs.error().message);
+    ViewerConfig cfg;
+    cfg.load = [s, flags = *rs] { return loadContent(s, flags); };
+    cfg.watchFile = s.scene;
+    cfg.frames = s.frames;
+    cfg.screenshot = s.screenshot;
+    cfg.validate = s.validate;
+    cfg.device = s.device;
+    return runViewer(cfg);
 }
 
 int runBench(const Settings& s) {
@@ -425,13 +450,23 @@ int main(int argc, char** argv) {
     addCommon(bench, s);
     bench->add_option("--repeat", s.repeat, "Frames to time (the best is reported)")
         ->capture_default_str();
+    CLI::App* view = app.add_subcommand(
+        "view", "Show a scene or texture in a window: left drag orbits, right/middle drag pans, "
+                "wheel dollies; F frames, S saves a screenshot, R reloads (scenes also reload "
+                "when the file changes)");
+    addCommon(view, s);
+    view->add_option("--frames", s.frames, "Exit after this many frames (scripted runs)")
+        ->check(CLI::Range(0, 1000000));
+    view->add_option("--screenshot", s.screenshot,
+                     "PNG written on S, and at the end of a --frames run (the same image "
+                     "`vkhair render` writes for that view)");
     CLI::App* devices = app.add_subcommand("devices", "List the Vulkan devices");
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
         return app.exit(e);
     }
-    for (CLI::App* sub : {render, bench})
+    for (CLI::App* sub : {render, bench, view})
         for (const CLI::Option* opt : sub->get_options())
             if (opt->count() > 0)
                 s.given.insert(opt->get_name());
@@ -439,6 +474,8 @@ int main(int argc, char** argv) {
         return runRender(s);
     if (bench->parsed())
         return runBench(s);
+    if (view->parsed())
+        return runView(s);
     if (devices->parsed()) {
         auto l = Device::list();
         if (!l)

@@ -41,6 +41,11 @@ add_test(NAME vkhair_cli
           $<TARGET_FILE:fzt-bake>)
 set_tests_properties(vkhair_cli PROPERTIES ENVIRONMENT "${VKHAIR_TEST_ENV}")
 
+add_test(NAME vkhair_view
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/vkhair_view_test.sh $<TARGET_FILE:vkhair>
+          $<TARGET_FILE:vkhair-compare> ${PROJECT_SOURCE_DIR}/scenes)
+set_tests_properties(vkhair_view PROPERTIES ENVIRONMENT "${VKHAIR_TEST_ENV}")
+
 add_test(NAME fzt_bake_cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/fzt_bake_cli_test.sh $<TARGET_FILE:fzt-bake>
           ${CMAKE_CURRENT_SOURCE_DIR}/data)

@@ -1,0 +1,318 @@
+#include "engine/viewer.h"
+
+#define GLFW_INCLUDE_VULKAN
+#include <GLFW/glfw3.h>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <glm/geometric.hpp>
+
+#include "engine/vk_check.h"
+
+namespace vkh {
+namespace {
+
+struct Swapchain {
+    VkSwapchainKHR handle = VK_NULL_HANDLE;
+    VkExtent2D extent{};
+    std::vector<VkImage> images;
+};
+
+Swapchain makeSwapchain(Device& dev, VkSurfaceKHR surface, GLFWwindow* window, VkSwapchainKHR old) {
+    VkSurfaceCapabilitiesKHR caps;
+    VK_CHECK(vkGetPhysicalDeviceSurfaceCapabilitiesKHR(dev.physical(), surface, &caps));
+    uint32_t n = 0;
+    vkGetPhysicalDeviceSurfaceFormatsKHR(dev.physical(), surface, &n, nullptr);
+    std::vector<VkSurfaceFormatKHR> formats(n);
+    vkGetPhysicalDeviceSurfaceFormatsKHR(dev.physical(), surface, &n, formats.data());
+    VkSurfaceFormatKHR fmt = formats[0];
+    for (const auto& f : formats)
+        if (f.format == VK_FORMAT_B8G8R8A8_SRGB || f.format == VK_FORMAT_R8G8B8A8_SRGB)
+            fmt = f; // blits into sRGB encode, matching the PNG output
+    Swapchain sc;
+    int w = 0, h = 0;
+    glfwGetFramebufferSize(window, &w, &h);
+    sc.extent = caps.currentExtent.width != UINT32_MAX
+                    ? caps.currentExtent
+                    : VkExtent2D{uint32_t(std::max(w, 1)), uint32_t(std::max(h, 1))};
+    VkSwapchainCreateInfoKHR ci{VK_STRUCTURE_TYPE_SWAPCHAIN_CREATE_INFO_KHR};
+    ci.surface = surface;
+    ci.minImageCount = std::max(2u, caps.minImageCount);
+    if (caps.maxImageCount)
+        ci.minImageCount = std::min(ci.minImageCount, caps.maxImageCount);
+    ci.imageFormat = fmt.format;
+    ci.imageColorSpace = fmt.colorSpace;
+    ci.imageExtent = sc.extent;
+    ci.imageArrayLayers = 1;
+    ci.imageUsage = VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+    ci.imageSharingMode = VK_SHARING_MODE_EXCLUSIVE;
+    ci.preTransform = caps.currentTransform;
+    ci.compositeAlpha = VK_COMPOSITE_ALPHA_OPAQUE_BIT_KHR;
+    ci.presentMode = VK_PRESENT_MODE_FIFO_KHR;
+    ci.clipped = VK_TRUE;
+    ci.oldSwapchain = old;
+    VK_CHECK(vkCreateSwapchainKHR(dev.device(), &ci, nullptr, &sc.handle));
+    vkGetSwapchainImagesKHR(dev.device(), sc.handle, &n, nullptr);
+    sc.images.resize(n);
+    vkGetSwapchainImagesKHR(dev.device(), sc.handle, &n, sc.images.data());
+    return sc;
+}
+
+struct Input {
+    double lastX = 0, lastY = 0;
+    bool orbiting = false, panning = false;
+    double wheel = 0;
+};
+
+void onScroll(GLFWwindow* w, double, double dy) {
+    static_cast<Input*>(glfwGetWindowUserPointer(w))->wheel += dy;
+}
+
+std::filesystem::file_time_type mtime(const std::string& f) {
+    std::error_code ec;
+    return f.empty() ? std::filesystem::file_time_type{} : std::filesystem::last_write_time(f, ec);
+}
+
+} // namespace
+
+int runViewer(const ViewerConfig& cfg) {
+    if (!glfwInit()) {
+        std::fprintf(stderr, "vkhair view: no display (cannot initialise GLFW; is DISPLAY set?)\n");
+        return 1;
+    }
+    struct GlfwGuard {
+        ~GlfwGuard() { glfwTerminate(); }
+    } guard;
+    if (!glfwVulkanSupported()) {
+        std::fprintf(stderr, "vkhair view: no Vulkan surface support on this display\n");
+        return 1;
+    }
+    auto content = cfg.load();
+    if (!content) {
+        std::fprintf(stderr, "vkhair: %s\n", content.error().message.c_str());
+        return 1;
+    }
+    uint32_t nExt = 0;
+    const char** ext = glfwGetRequiredInstanceExtensions(&nExt);
+    DeviceOptions o;
+    o.validation = cfg.validate;
+    o.select = cfg.device;
+    o.swapchain = true;
+    for (uint32_t i = 0; i < nExt; ++i)
+        o.instanceExtensions.push_back(ext[i]);
+    auto dev = Device::create(o);
+    if (!dev) {
+        std::fprintf(stderr, "vkhair: %s\n", dev.error().message.c_str());
+        return 1;
+    }
+    Device& d = **dev;
+    auto renderer = HairRenderer::create(d);
+    if (!renderer) {
+        std::fprintf(stderr, "vkhair: %s\n", renderer.error().message.c_str());
+        return 1;
+    }
+    auto upload = [&](const ViewContent& c) {
+        (*renderer)->setVolume(c.texture);
+        (*renderer)->setClusters(c.rings);
+        (*renderer)->setMeshes(c.meshes, c.meshImages);
+    };
+    upload(*content);
+    RenderSettings settings = content->settings;
+    const Camera home = settings.camera;
+
+    glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
+    glfwWindowHint(GLFW_RESIZABLE, GLFW_TRUE);
+    GLFWwindow* window = glfwCreateWindow(int(settings.width), int(settings.height), "vkhair view",
+                                          nullptr, nullptr);
+    if (!window) {
+        std::fprintf(stderr, "vkhair view: cannot open a window on this display\n");
+        return 1;
+    }
+    VkSurfaceKHR surface = VK_NULL_HANDLE;
+    if (glfwCreateWindowSurface(d.instance(), window, nullptr, &surface) != VK_SUCCESS) {
+        std::fprintf(stderr, "vkhair view: cannot create a Vulkan surface for the window\n");
+        glfwDestroyWindow(window);
+        return 1;
+    }
+    VkBool32 canPresent = VK_FALSE;
+    vkGetPhysicalDeviceSurfaceSupportKHR(d.physical(), d.queueFamily(), surface, &canPresent);
+    if (!canPresent) {
+        std::fprintf(stderr, "vkhair view: %s cannot present to this window\n", d.name().c_str());
+        vkDestroySurfaceKHR(d.instance(), surface, nullptr);
+        glfwDestroyWindow(window);
+        return 1;
+    }
+    Swapchain sc = makeSwapchain(d, surface, window, VK_NULL_HANDLE);
+    VkSemaphoreCreateInfo sci{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
+    VkSemaphore acquired = VK_NULL_HANDLE;
+    VK_CHECK(vkCreateSemaphore(d.device(), &sci, nullptr, &acquired));
+    Input input;
+    glfwSetWindowUserPointer(window, &input);
+    glfwSetScrollCallback(window, onScroll);
+    auto watched = mtime(cfg.watchFile);
+    int frame = 0, exitCode = 0;
+    auto t0 = std::chrono::steady_clock::now();
+    double fps = 0.0;
+    bool wantShot = false, prevS = false, prevR = false, prevF = false;
+    auto screenshot = [&](const std::string& path) {
+        RgbaImage img = (*renderer)->render(settings, VolumePlacement::standing(), nullptr, true);
+        if (auto w = writeImage(path, img); !w) {
+            std::fprintf(stderr, "vkhair: %s\n", w.error().message.c_str());
+            return false;
+        }
+        std::fprintf(stderr, "vkhair view: wrote %s\n", path.c_str());
+        return true;
+    };
+    while (!glfwWindowShouldClose(window)) {
+        glfwPollEvents();
+        // Camera: orbit, pan, dolly about the target, keeping the up axis.
+        double x, y;
+        glfwGetCursorPos(window, &x, &y);
+        bool left = glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
+        bool right = glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS ||
+                     glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_MIDDLE) == GLFW_PRESS;
+        Camera& c = settings.camera;
+        glm::vec3 off = c.eye - c.target;
+        float dist = glm::length(off);
+        if (left && input.orbiting) {
+            float az = std::atan2(off.x, off.z) - float(x - input.lastX) * 0.01f;
+            float el = std::asin(glm::clamp(off.y / dist, -1.0f, 1.0f)) + float(y - input.lastY) * 0.01f;
+            el = glm::clamp(el, -1.5f, 1.5f);
+            c.eye = c.target + dist * glm::vec3(std::cos(el) * std::sin(az), std::sin(el),
+                                                std::cos(el) * std::cos(az));
+        }
+        if (right && input.panning) {
+            glm::vec3 f = glm::normalize(-off), r = glm::normalize(glm::cross(f, c.up));
+            glm::vec3 u = glm::cross(r, f);
+            glm::vec3 move = (-float(x - input.lastX) * r + float(y - input.lastY) * u) * dist * 0.002f;
+            c.eye += move;
+            c.target += move;
+        }
+        if (input.wheel != 0.0) {
+            c.eye = c.target + off * float(std::pow(0.9, input.wheel));
+            input.wheel = 0.0;
+        }
+        input.orbiting = left, input.panning = right, input.lastX = x, input.lastY = y;
+        bool keyS = glfwGetKey(window, GLFW_KEY_S) == GLFW_PRESS;
+        bool keyR = glfwGetKey(window, GLFW_KEY_R) == GLFW_PRESS;
+        bool keyF = glfwGetKey(window, GLFW_KEY_F) == GLFW_PRESS;
+        if (keyF && !prevF)
+            settings.camera = home;
+        wantShot = wantShot || (keyS && !prevS);
+        bool reload = keyR && !prevR;
+        prevS = keyS, prevR = keyR, prevF = keyF;
+        if (!cfg.watchFile.empty() && mtime(cfg.watchFile) != watched) {
+            watched = mtime(cfg.watchFile);
+            reload = true;
+        }
+        if (reload) {
+            auto again = cfg.load();
+            if (!again) {
+                std::fprintf(stderr, "vkhair: %s (keeping the last good scene)\n",
+                             again.error().message.c_str());
+            } else {
+                Camera keep = settings.camera;
+                upload(*again);
+                settings = again->settings;
+                settings.camera = keep;
+            }
+        }
+
+        // Render at the swapchain's size, then blit to the swapchain image.
+        settings.width = sc.extent.width;
+        settings.height = sc.extent.height;
+        FrameStats st;
+        (*renderer)->render(settings, VolumePlacement::standing(), &st, false);
+        uint32_t index = 0;
+        VkResult ar = vkAcquireNextImageKHR(d.device(), sc.handle, UINT64_MAX, acquired,
+                                            VK_NULL_HANDLE, &index);
+        if (ar == VK_ERROR_OUT_OF_DATE_KHR || ar == VK_SUBOPTIMAL_KHR) {
+            d.waitIdle();
+            Swapchain next = makeSwapchain(d, surface, window, sc.handle);
+            vkDestroySwapchainKHR(d.device(), sc.handle, nullptr);
+            sc = next;
+            if (ar == VK_ERROR_OUT_OF_DATE_KHR) {
+                vkDestroySemaphore(d.device(), acquired, nullptr);
+                VK_CHECK(vkCreateSemaphore(d.device(), &sci, nullptr, &acquired));
+                continue;
+            }
+        } else {
+            VK_CHECK(ar);
+        }
+        VkCommandBuffer cmd = d.beginCommands();
+        VkImage dst = sc.images[index];
+        transitionImage(cmd, dst, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                        VK_PIPELINE_STAGE_2_NONE, 0, VK_PIPELINE_STAGE_2_BLIT_BIT,
+                        VK_ACCESS_2_TRANSFER_WRITE_BIT);
+        VkImage src = (*renderer)->outputImage();
+        transitionImage(cmd, src, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                        VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                        VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
+        VkImageBlit blit{};
+        blit.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        blit.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        blit.srcOffsets[1] = {int32_t(settings.width), int32_t(settings.height), 1};
+        blit.dstOffsets[1] = {int32_t(sc.extent.width), int32_t(sc.extent.height), 1};
+        vkCmdBlitImage(cmd, src, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, dst,
+                       VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &blit, VK_FILTER_NEAREST);
+        transitionImage(cmd, src, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_GENERAL,
+                        VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
+                        VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+        transitionImage(cmd, dst, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                        VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, VK_PIPELINE_STAGE_2_BLIT_BIT,
+                        VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_NONE, 0);
+        VK_CHECK(vkEndCommandBuffer(cmd));
+        VkPipelineStageFlags waitStage = VK_PIPELINE_STAGE_TRANSFER_BIT;
+        VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+        si.waitSemaphoreCount = 1;
+        si.pWaitSemaphores = &acquired;
+        si.pWaitDstStageMask = &waitStage;
+        si.commandBufferCount = 1;
+        si.pCommandBuffers = &cmd;
+        VK_CHECK(vkQueueSubmit(d.queue(), 1, &si, VK_NULL_HANDLE));
+        d.waitIdle(); // one frame in flight: simple and enough for a CPU driver
+        VkPresentInfoKHR pi{VK_STRUCTURE_TYPE_PRESENT_INFO_KHR};
+        pi.swapchainCount = 1;
+        pi.pSwapchains = &sc.handle;
+        pi.pImageIndices = &index;
+        VkResult pr = vkQueuePresentKHR(d.queue(), &pi);
+        if (pr != VK_SUCCESS && pr != VK_SUBOPTIMAL_KHR && pr != VK_ERROR_OUT_OF_DATE_KHR)
+            VK_CHECK(pr);
+        d.freeCommands(cmd);
+
+        ++frame;
+        double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        fps = frame / std::max(secs, 1e-6);
+        char title[256];
+        std::snprintf(title, sizeof title,
+                      "vkhair view — %.1f fps, GPU %.1f ms (append %.1f, resolve %.1f), %llu frags, "
+                      "longest list %u, %u bucket(s)",
+                      fps, st.gpuMs, st.appendMs, st.resolveMs, (unsigned long long)st.fragments,
+                      st.longestList, st.buckets);
+        glfwSetWindowTitle(window, title);
+        if (wantShot) {
+            wantShot = false;
+            screenshot(cfg.screenshot.empty() ? "vkhair-screenshot.png" : cfg.screenshot);
+        }
+        if (cfg.frames > 0 && frame >= cfg.frames) {
+            if (!cfg.screenshot.empty() && !screenshot(cfg.screenshot))
+                exitCode = 1;
+            std::fprintf(stderr, "vkhair view: %d frames, %.1f fps\n", frame, fps);
+            break;
+        }
+    }
+    d.waitIdle();
+    vkDestroySemaphore(d.device(), acquired, nullptr);
+    vkDestroySwapchainKHR(d.device(), sc.handle, nullptr);
+    vkDestroySurfaceKHR(d.instance(), surface, nullptr);
+    glfwDestroyWindow(window);
+    renderer->reset();
+    if (cfg.validate && d.validationMessages() > 0) {
+        std::fprintf(stderr, "vkhair view: %u validation messages\n", d.validationMessages());
+        return 1;
+    }
+    return exitCode;
+}
+
+} // namespace vkh

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# vkhair view: a scripted run under Xvfb renders N frames validation-clean and
+# its screenshot matches `vkhair render` of the same view; without a display
+# it fails with a clear message.
+# Usage: vkhair_view_test.sh VKHAIR VKHAIR_COMPARE SCENES_DIR
+set -u
+vkhair=$1 compare=$2 scenes=$3
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+passed=0 failed=0
+ok() { passed=$((passed + 1)); }
+bad() { echo "FAIL: $*"; failed=$((failed + 1)); }
+
+if env -u DISPLAY -u WAYLAND_DISPLAY "$vkhair" view "$scenes/fig7_6.json" --frames 1 2>"$tmp/err"; then
+  bad "no display: exit 0"
+elif grep -q "no display" "$tmp/err"; then ok; else bad "no display: $(cat "$tmp/err")"; fi
+
+if ! command -v xvfb-run >/dev/null; then
+  echo "vkhair_view: xvfb-run missing (apt-get install xvfb)"; exit 1
+fi
+if xvfb-run -a -s "-screen 0 640x480x24" "$vkhair" view "$scenes/fig7_6.json" --size 160x120 \
+     --frames 4 --screenshot "$tmp/view.png" --validate 2>"$tmp/verr"; then ok; else bad "view run: $(cat "$tmp/verr")"; fi
+"$vkhair" render "$scenes/fig7_6.json" --size 160x120 -o "$tmp/render.png" --validate
+# Same engine, same view: identical on one driver; the tolerance allows nothing visible.
+cat >"$tmp/tol.json" <<'TOL'
+{ "maxRmse": 0.002, "maxError": 0.02, "maxFailFraction": 0.0, "failThreshold": 0.02 }
+TOL
+if "$compare" "$tmp/view.png" "$tmp/render.png" --tolerance "$tmp/tol.json" >/dev/null; then ok; else bad "screenshot differs from render"; fi
+
+echo "vkhair_view: $passed passed, $failed failed"
+[ "$failed" -eq 0 ]
