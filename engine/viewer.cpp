@@ -151,10 +151,13 @@ int runViewer(const ViewerConfig& cfg) {
     glfwSetWindowUserPointer(window, &input);
     glfwSetScrollCallback(window, onScroll);
     auto watched = mtime(cfg.watchFile);
-    int frame = 0, exitCode = 0;
+    int frame = 0, exitCode = 0, movingFrames = 0, stillFrames = 0;
+    double movingSecs = 0.0, stillSecs = 0.0;
     auto t0 = std::chrono::steady_clock::now();
     double fps = 0.0;
     bool wantShot = false, prevS = false, prevR = false, prevF = false;
+    glm::vec3 lastEye = settings.camera.eye, lastTarget = settings.camera.target;
+    auto lastMove = std::chrono::steady_clock::now() - std::chrono::seconds(1);
     auto screenshot = [&](const std::string& path) {
         RgbaImage img = (*renderer)->render(settings, VolumePlacement::standing(), nullptr, true);
         if (auto w = writeImage(path, img); !w) {
@@ -194,6 +197,12 @@ int runViewer(const ViewerConfig& cfg) {
             input.wheel = 0.0;
         }
         input.orbiting = left, input.panning = right, input.lastX = x, input.lastY = y;
+        if (cfg.spinDegrees != 0.0f) {
+            glm::vec3 rel = c.eye - c.target;
+            float ang = cfg.spinDegrees * 3.14159265f / 180.0f;
+            float ca = std::cos(ang), sa = std::sin(ang);
+            c.eye = c.target + glm::vec3(ca * rel.x + sa * rel.z, rel.y, -sa * rel.x + ca * rel.z);
+        }
         bool keyS = glfwGetKey(window, GLFW_KEY_S) == GLFW_PRESS;
         bool keyR = glfwGetKey(window, GLFW_KEY_R) == GLFW_PRESS;
         bool keyF = glfwGetKey(window, GLFW_KEY_F) == GLFW_PRESS;
@@ -219,9 +228,16 @@ int runViewer(const ViewerConfig& cfg) {
             }
         }
 
-        // Render at the swapchain's size, then blit to the swapchain image.
-        settings.width = sc.extent.width;
-        settings.height = sc.extent.height;
+        // Render at the swapchain's size (half of it while the view moves),
+        // then blit to the swapchain image.
+        auto now = std::chrono::steady_clock::now();
+        if (c.eye != lastEye || c.target != lastTarget)
+            lastMove = now;
+        lastEye = c.eye, lastTarget = c.target;
+        bool moving = std::chrono::duration<double>(now - lastMove).count() < 0.15;
+        uint32_t div = moving ? 2u : 1u;
+        settings.width = std::max(1u, sc.extent.width / div);
+        settings.height = std::max(1u, sc.extent.height / div);
         FrameStats st;
         (*renderer)->render(settings, VolumePlacement::standing(), &st, false);
         uint32_t index = 0;
@@ -255,7 +271,8 @@ int runViewer(const ViewerConfig& cfg) {
         blit.srcOffsets[1] = {int32_t(settings.width), int32_t(settings.height), 1};
         blit.dstOffsets[1] = {int32_t(sc.extent.width), int32_t(sc.extent.height), 1};
         vkCmdBlitImage(cmd, src, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, dst,
-                       VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &blit, VK_FILTER_NEAREST);
+                       VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &blit,
+                       div > 1 ? VK_FILTER_LINEAR : VK_FILTER_NEAREST);
         transitionImage(cmd, src, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_GENERAL,
                         VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
                         VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
@@ -284,21 +301,33 @@ int runViewer(const ViewerConfig& cfg) {
         ++frame;
         double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         fps = frame / std::max(secs, 1e-6);
+        if (moving)
+            ++movingFrames, movingSecs += std::chrono::duration<double>(
+                                              std::chrono::steady_clock::now() - now).count();
+        else
+            ++stillFrames, stillSecs += std::chrono::duration<double>(
+                                            std::chrono::steady_clock::now() - now).count();
         char title[256];
         std::snprintf(title, sizeof title,
-                      "vkhair view — %.1f fps, GPU %.1f ms (append %.1f, resolve %.1f), %llu frags, "
+                      "vkhair view%s — %.1f fps, GPU %.1f ms (append %.1f, resolve %.1f), %llu frags, "
                       "longest list %u, %u bucket(s)",
-                      fps, st.gpuMs, st.appendMs, st.resolveMs, (unsigned long long)st.fragments,
+                      moving ? " (moving: half resolution)" : "", fps, st.gpuMs, st.appendMs, st.resolveMs, (unsigned long long)st.fragments,
                       st.longestList, st.buckets);
         glfwSetWindowTitle(window, title);
         if (wantShot) {
             wantShot = false;
+            settings.width = sc.extent.width, settings.height = sc.extent.height;
             screenshot(cfg.screenshot.empty() ? "vkhair-screenshot.png" : cfg.screenshot);
         }
         if (cfg.frames > 0 && frame >= cfg.frames) {
+            settings.width = sc.extent.width, settings.height = sc.extent.height;
             if (!cfg.screenshot.empty() && !screenshot(cfg.screenshot))
                 exitCode = 1;
-            std::fprintf(stderr, "vkhair view: %d frames, %.1f fps\n", frame, fps);
+            std::fprintf(stderr,
+                         "vkhair view: %d frames, %.1f fps (moving: %d frames at %.1f fps, "
+                         "half resolution; still: %d frames at %.1f fps)\n",
+                         frame, fps, movingFrames, movingFrames / std::max(movingSecs, 1e-9),
+                         stillFrames, stillFrames / std::max(stillSecs, 1e-9));
             break;
         }
     }

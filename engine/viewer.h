@@ -4,8 +4,11 @@
 // swapchain. Orbit with the left mouse button, pan with the right or middle,
 // dolly with the wheel; F frames the default view again, S saves a
 // screenshot, R reloads; a scene file reloads by itself when it changes.
-// Scripted runs (`--frames N --screenshot OUT.png`) render N frames, save the
-// view exactly as `vkhair render` would and exit.
+// While the camera moves, frames render at half resolution (scaled up on the
+// blit) and the full-resolution frame follows once it has been still for
+// 0.15 s, as viewports do. Scripted runs (`--frames N --screenshot OUT.png`)
+// render N frames, save the view exactly as `vkhair render` would and exit;
+// `--spin DEG` orbits the camera each frame, to measure moving frame rates.
 //
 //   ViewerConfig c; c.load = [&] { return prepareSomething(); };
 //   return runViewer(c);   // exit code; non-zero without a display
@@ -31,6 +34,7 @@ struct ViewerConfig {
     std::string screenshot; // written at the end of a scripted run, and on S
     bool validate = false;
     std::string device;
+    float spinDegrees = 0.0f; // orbit this much each frame (scripted motion, for measuring)
 };
 
 int runViewer(const ViewerConfig& config);

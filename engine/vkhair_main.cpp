@@ -42,6 +42,7 @@ struct Settings {
     std::string device;
     int repeat = 5;
     int frames = 0;
+    float spin = 0.0f;
     std::string screenshot;
     float sliceDegrees = 5.0f;
     std::string reference; // "", "slices" or "fine"
@@ -325,6 +326,7 @@ int runView(const Settings& s) {
     cfg.screenshot = s.screenshot;
     cfg.validate = s.validate;
     cfg.device = s.device;
+    cfg.spinDegrees = s.spin;
     return runViewer(cfg);
 }
 
@@ -457,6 +459,8 @@ int main(int argc, char** argv) {
     addCommon(view, s);
     view->add_option("--frames", s.frames, "Exit after this many frames (scripted runs)")
         ->check(CLI::Range(0, 1000000));
+    view->add_option("--spin", s.spin, "Orbit the camera this many degrees each frame")
+        ->check(CLI::Range(-90.0, 90.0));
     view->add_option("--screenshot", s.screenshot,
                      "PNG written on S, and at the end of a --frames run (the same image "
                      "`vkhair render` writes for that view)");
