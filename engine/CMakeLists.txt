@@ -17,8 +17,18 @@ target_compile_definitions(vkhair_engine PRIVATE VKHAIR_DEFAULT_SHADER_DIR="${VK
 add_dependencies(vkhair_engine vkhair_shaders)
 
 find_package(glfw3 REQUIRED)
+# Dear ImGui's GLFW and Vulkan backends, compiled from the sources that
+# Debian's libimgui-dev ships (not vendored).
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+set(IMGUI_BACKENDS /usr/share/doc/libimgui-dev/examples/backends)
+add_library(vkhair_imgui_backends STATIC ${IMGUI_BACKENDS}/imgui_impl_glfw.cpp
+            ${IMGUI_BACKENDS}/imgui_impl_vulkan.cpp)
+target_include_directories(vkhair_imgui_backends PUBLIC /usr/include/imgui/backends)
+target_link_libraries(vkhair_imgui_backends PUBLIC PkgConfig::IMGUI glfw Vulkan::Vulkan)
+
 add_library(vkhair_viewer STATIC viewer.cpp)
-target_link_libraries(vkhair_viewer PUBLIC vkhair_engine PRIVATE glfw vkhair_warnings)
+target_link_libraries(vkhair_viewer PUBLIC vkhair_engine PRIVATE vkhair_imgui_backends glfw
+                      vkhair_warnings)
 
 add_executable(vkhair vkhair_main.cpp)
 target_link_libraries(vkhair PRIVATE vkhair_engine vkhair_viewer vkhair_reference CLI11::CLI11

@@ -129,6 +129,7 @@ Result<PreparedScene> prepareScene(const Scene& scene, int threads) {
         materialOf.push_back(found);
     }
     out.rings = buildClusterRings(out.clusters, materialOf, out.texture.nx);
+    out.clusterMaterials = materialOf;
     return out;
 }
 

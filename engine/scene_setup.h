@@ -22,6 +22,7 @@ struct PreparedScene {
     std::vector<MeshPrimitive> meshes;  // world space
     std::vector<MeshImage> meshImages;  // their base-colour textures
     ClusterRings rings;
+    std::vector<uint32_t> clusterMaterials; // material index of each cluster
     RenderSettings settings;
 };
 

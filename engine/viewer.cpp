@@ -3,12 +3,19 @@
 #define GLFW_INCLUDE_VULKAN
 #include <GLFW/glfw3.h>
 #include <chrono>
+#include <future>
+#include <optional>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_vulkan.h>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <glm/geometric.hpp>
 
 #include "engine/vk_check.h"
+#include "texelgen/baker.h"
+#include "common/json_doc.h"
 
 namespace vkh {
 namespace {
@@ -16,8 +23,78 @@ namespace {
 struct Swapchain {
     VkSwapchainKHR handle = VK_NULL_HANDLE;
     VkExtent2D extent{};
+    VkFormat format = VK_FORMAT_UNDEFINED;
     std::vector<VkImage> images;
+    std::vector<VkImageView> views;
+    std::vector<VkFramebuffer> framebuffers;
 };
+
+// The panel draws in a render pass over the blitted frame.
+VkRenderPass makeUiPass(VkDevice dev, VkFormat format) {
+    VkAttachmentDescription a{};
+    a.format = format;
+    a.samples = VK_SAMPLE_COUNT_1_BIT;
+    a.loadOp = VK_ATTACHMENT_LOAD_OP_LOAD;
+    a.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    a.stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+    a.stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+    a.initialLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
+    a.finalLayout = VK_IMAGE_LAYOUT_PRESENT_SRC_KHR;
+    VkAttachmentReference ref{0, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
+    VkSubpassDescription sub{};
+    sub.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
+    sub.colorAttachmentCount = 1;
+    sub.pColorAttachments = &ref;
+    VkSubpassDependency dep{};
+    dep.srcSubpass = VK_SUBPASS_EXTERNAL;
+    dep.dstSubpass = 0;
+    dep.srcStageMask = VK_PIPELINE_STAGE_TRANSFER_BIT;
+    dep.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+    dep.dstStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
+    dep.dstAccessMask = VK_ACCESS_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT;
+    VkRenderPassCreateInfo ci{VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO};
+    ci.attachmentCount = 1;
+    ci.pAttachments = &a;
+    ci.subpassCount = 1;
+    ci.pSubpasses = &sub;
+    ci.dependencyCount = 1;
+    ci.pDependencies = &dep;
+    VkRenderPass rp = VK_NULL_HANDLE;
+    VK_CHECK(vkCreateRenderPass(dev, &ci, nullptr, &rp));
+    return rp;
+}
+
+void destroyTargets(VkDevice dev, Swapchain& sc) {
+    for (VkFramebuffer f : sc.framebuffers)
+        vkDestroyFramebuffer(dev, f, nullptr);
+    for (VkImageView v : sc.views)
+        vkDestroyImageView(dev, v, nullptr);
+    sc.framebuffers.clear();
+    sc.views.clear();
+}
+
+void makeTargets(VkDevice dev, Swapchain& sc, VkRenderPass pass) {
+    for (VkImage im : sc.images) {
+        VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+        vi.image = im;
+        vi.viewType = VK_IMAGE_VIEW_TYPE_2D;
+        vi.format = sc.format;
+        vi.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+        VkImageView v = VK_NULL_HANDLE;
+        VK_CHECK(vkCreateImageView(dev, &vi, nullptr, &v));
+        sc.views.push_back(v);
+        VkFramebufferCreateInfo fi{VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
+        fi.renderPass = pass;
+        fi.attachmentCount = 1;
+        fi.pAttachments = &v;
+        fi.width = sc.extent.width;
+        fi.height = sc.extent.height;
+        fi.layers = 1;
+        VkFramebuffer fb = VK_NULL_HANDLE;
+        VK_CHECK(vkCreateFramebuffer(dev, &fi, nullptr, &fb));
+        sc.framebuffers.push_back(fb);
+    }
+}
 
 Swapchain makeSwapchain(Device& dev, VkSurfaceKHR surface, GLFWwindow* window, VkSwapchainKHR old) {
     VkSurfaceCapabilitiesKHR caps;
@@ -45,7 +122,7 @@ Swapchain makeSwapchain(Device& dev, VkSurfaceKHR surface, GLFWwindow* window, V
     ci.imageColorSpace = fmt.colorSpace;
     ci.imageExtent = sc.extent;
     ci.imageArrayLayers = 1;
-    ci.imageUsage = VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+    ci.imageUsage = VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
     ci.imageSharingMode = VK_SHARING_MODE_EXCLUSIVE;
     ci.preTransform = caps.currentTransform;
     ci.compositeAlpha = VK_COMPOSITE_ALPHA_OPAQUE_BIT_KHR;
@@ -53,6 +130,7 @@ Swapchain makeSwapchain(Device& dev, VkSurfaceKHR surface, GLFWwindow* window, V
     ci.clipped = VK_TRUE;
     ci.oldSwapchain = old;
     VK_CHECK(vkCreateSwapchainKHR(dev.device(), &ci, nullptr, &sc.handle));
+    sc.format = fmt.format;
     vkGetSwapchainImagesKHR(dev.device(), sc.handle, &n, nullptr);
     sc.images.resize(n);
     vkGetSwapchainImagesKHR(dev.device(), sc.handle, &n, sc.images.data());
@@ -119,6 +197,8 @@ int runViewer(const ViewerConfig& cfg) {
     };
     upload(*content);
     RenderSettings settings = content->settings;
+    if (!settings.materials.empty())
+        settings.shading = settings.materials[0]; // the panel starts from the scene's hair
     const Camera home = settings.camera;
 
     glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
@@ -149,7 +229,68 @@ int runViewer(const ViewerConfig& cfg) {
     VK_CHECK(vkCreateSemaphore(d.device(), &sci, nullptr, &acquired));
     Input input;
     glfwSetWindowUserPointer(window, &input);
-    glfwSetScrollCallback(window, onScroll);
+    glfwSetScrollCallback(window, onScroll); // before ImGui, which chains to it
+
+    // The panel: Dear ImGui over the blitted frame.
+    VkRenderPass uiPass = makeUiPass(d.device(), sc.format);
+    makeTargets(d.device(), sc, uiPass);
+    IMGUI_CHECKVERSION();
+    ImGui::CreateContext();
+    ImGui::GetIO().IniFilename = nullptr;
+    ImGui_ImplGlfw_InitForVulkan(window, true);
+    VkDescriptorPool uiPool = VK_NULL_HANDLE;
+    {
+        VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 16};
+        VkDescriptorPoolCreateInfo pci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+        pci.flags = VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT;
+        pci.maxSets = 16;
+        pci.poolSizeCount = 1;
+        pci.pPoolSizes = &size;
+        VK_CHECK(vkCreateDescriptorPool(d.device(), &pci, nullptr, &uiPool));
+    }
+    ImGui_ImplVulkan_InitInfo ii{};
+    ii.Instance = d.instance();
+    ii.PhysicalDevice = d.physical();
+    ii.Device = d.device();
+    ii.QueueFamily = d.queueFamily();
+    ii.Queue = d.queue();
+    ii.DescriptorPool = uiPool;
+    ii.MinImageCount = 2;
+    ii.ImageCount = uint32_t(sc.images.size());
+    ii.MSAASamples = VK_SAMPLE_COUNT_1_BIT;
+    ii.CheckVkResultFn = [](VkResult r) { VK_CHECK(r); };
+    ImGui_ImplVulkan_Init(&ii, uiPass);
+    {
+        VkCommandBuffer fc = d.beginCommands();
+        ImGui_ImplVulkan_CreateFontsTexture(fc);
+        d.submitAndWait(fc);
+        ImGui_ImplVulkan_DestroyFontUploadObjects();
+    }
+
+    // What the panel edits beyond `settings`: cluster shape and the texture's recipe.
+    std::vector<SceneCluster> baseClusters = content->clusters;
+    std::vector<uint32_t> clusterMaterials = content->clusterMaterials;
+    uint32_t textureWidth = content->texture.nx;
+    float radiusScale = 1.0f, clusterTension = baseClusters.empty() ? 0.0f
+                                                                     : float(baseClusters[0].shape.tension);
+    std::optional<texelgen::BakeRecipe> recipe;
+    if (auto prov = JsonDoc::parse(content->texture.provenance, "provenance"))
+        if (prov->root().isObject() && prov->root().isMember("recipe"))
+            if (auto r = texelgen::parseRecipeValue(*prov, prov->root()["recipe"], "recipe"))
+                recipe = *r;
+    std::future<texelgen::FuzzyTexture> bakeJob;
+    auto bakeStart = std::chrono::steady_clock::now();
+    auto rebuildClusters = [&] {
+        if (baseClusters.empty())
+            return;
+        std::vector<SceneCluster> edited = baseClusters;
+        for (auto& c : edited) {
+            c.shape.rootRadius *= radiusScale;
+            c.shape.tipRadius *= radiusScale;
+            c.shape.tension = clusterTension;
+        }
+        (*renderer)->setClusters(buildClusterRings(edited, clusterMaterials, textureWidth));
+    };
     auto watched = mtime(cfg.watchFile);
     int frame = 0, exitCode = 0, movingFrames = 0, stillFrames = 0;
     double movingSecs = 0.0, stillSecs = 0.0;
@@ -167,14 +308,98 @@ int runViewer(const ViewerConfig& cfg) {
         std::fprintf(stderr, "vkhair view: wrote %s\n", path.c_str());
         return true;
     };
+    FrameStats st;
     while (!glfwWindowShouldClose(window)) {
         glfwPollEvents();
+        ImGui_ImplVulkan_NewFrame();
+        ImGui_ImplGlfw_NewFrame();
+        ImGui::NewFrame();
+        ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
+        ImGui::SetNextWindowBgAlpha(0.8f);
+        ImGui::Begin("vkhair", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
+        ImGui::Text("%.1f fps, GPU %.1f ms", fps, st.gpuMs);
+        ImGui::Text("mesh %.1f  slice %.2f  count %.1f  append %.1f  resolve %.1f ms", st.meshMs,
+                    st.sliceMs, st.countMs, st.appendMs, st.resolveMs);
+        ImGui::Text("%llu fragments, %llu nodes, longest list %u, %u bucket(s)",
+                    (unsigned long long)st.fragments, (unsigned long long)st.nodes, st.longestList,
+                    st.buckets);
+        if (ImGui::CollapsingHeader("Light", ImGuiTreeNodeFlags_DefaultOpen) && !settings.lights.empty()) {
+            ImGui::SliderFloat3("direction", &settings.lights[0].vector.x, -1.0f, 1.0f);
+            ImGui::ColorEdit3("colour", &settings.lights[0].color.x);
+        }
+        if (ImGui::CollapsingHeader("Hair shading", ImGuiTreeNodeFlags_DefaultOpen)) {
+            Shading& sh = settings.shading;
+            bool changed = ImGui::ColorEdit3("hair colour", &sh.hairColor.x);
+            changed |= ImGui::SliderFloat("ambient", &sh.ambient, 0.0f, 1.0f);
+            changed |= ImGui::SliderFloat("Kd", &sh.kd, 0.0f, 2.0f);
+            changed |= ImGui::SliderFloat("Ks", &sh.ks, 0.0f, 2.0f);
+            changed |= ImGui::SliderFloat("exponent p", &sh.exponent, 1.0f, 200.0f);
+            changed |= ImGui::SliderFloat("density scale", &sh.densityScale, 0.05f, 8.0f);
+            if (changed)
+                for (auto& m : settings.materials)
+                    m = sh; // the panel edits all hair at once
+        }
+        if (ImGui::CollapsingHeader("Slicing")) {
+            ImGui::SliderFloat("cluster slice angle", &settings.clusterSliceDegrees, 1.0f, 15.0f, "%.1f deg");
+            ImGui::SliderFloat("box slice spacing", &settings.sliceSpacing, 0.25f, 4.0f, "%.2f cells");
+        }
+        if (!baseClusters.empty() && ImGui::CollapsingHeader("Clusters")) {
+            bool changed = ImGui::SliderFloat("radius scale", &radiusScale, 0.3f, 3.0f);
+            changed |= ImGui::SliderFloat("tension", &clusterTension, -1.0f, 1.0f);
+            if (changed)
+                rebuildClusters();
+        }
+        if (recipe && ImGui::CollapsingHeader("Fuzzy texture")) {
+            texelgen::SeedStrand& seed = recipe->seeds[0];
+            float amp = float(seed.amplitude), freq = float(seed.frequency), ten = float(seed.tension);
+            int clusters = int(recipe->clusters), res = int(recipe->resolution[0]);
+            bool edit = false;
+            if (!seed.preset.empty()) {
+                edit |= ImGui::SliderFloat("curl amplitude", &amp, 0.0f, 0.3f);
+                edit |= ImGui::SliderFloat("curl frequency", &freq, 0.0f, 8.0f);
+            }
+            edit |= ImGui::SliderFloat("strand tension", &ten, -1.0f, 1.0f);
+            edit |= ImGui::SliderInt("clusters", &clusters, 0, 32);
+            edit |= ImGui::SliderInt("resolution", &res, 16, 128);
+            if (edit) {
+                seed.amplitude = amp, seed.frequency = freq, seed.tension = ten;
+                if (!seed.preset.empty())
+                    (void)texelgen::resolvePreset(seed);
+                recipe->clusters = uint32_t(clusters);
+                recipe->resolution = {uint32_t(res), uint32_t(res), uint32_t(res)};
+            }
+            bool baking = bakeJob.valid();
+            if (baking) {
+                double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - bakeStart).count();
+                ImGui::Text("baking in the background... %.1f s", secs);
+            } else if (ImGui::Button("Re-bake")) {
+                bakeStart = std::chrono::steady_clock::now();
+                bakeJob = std::async(std::launch::async, [r = *recipe] {
+                    texelgen::BakeOptions bo;
+                    bo.threads = 1; // leave the other core to the renderer
+                    return texelgen::bakeRecipe(r, bo).texture;
+                });
+            }
+        }
+        // A finished bake swaps in between frames.
+        if (bakeJob.valid() &&
+            bakeJob.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
+            texelgen::FuzzyTexture t = bakeJob.get();
+            textureWidth = t.nx;
+            (*renderer)->setVolume(t);
+            rebuildClusters();
+        }
+        ImGui::End();
+        ImGui::Render();
+        const bool uiMouse = ImGui::GetIO().WantCaptureMouse;
         // Camera: orbit, pan, dolly about the target, keeping the up axis.
         double x, y;
         glfwGetCursorPos(window, &x, &y);
-        bool left = glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
-        bool right = glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS ||
-                     glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_MIDDLE) == GLFW_PRESS;
+        bool left = !uiMouse && glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
+        bool right = !uiMouse && (glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS ||
+                                  glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_MIDDLE) == GLFW_PRESS);
+        if (uiMouse)
+            input.wheel = 0.0;
         Camera& c = settings.camera;
         glm::vec3 off = c.eye - c.target;
         float dist = glm::length(off);
@@ -238,7 +463,6 @@ int runViewer(const ViewerConfig& cfg) {
         uint32_t div = moving ? 2u : 1u;
         settings.width = std::max(1u, sc.extent.width / div);
         settings.height = std::max(1u, sc.extent.height / div);
-        FrameStats st;
         (*renderer)->render(settings, VolumePlacement::standing(), &st, false);
         uint32_t index = 0;
         VkResult ar = vkAcquireNextImageKHR(d.device(), sc.handle, UINT64_MAX, acquired,
@@ -246,8 +470,10 @@ int runViewer(const ViewerConfig& cfg) {
         if (ar == VK_ERROR_OUT_OF_DATE_KHR || ar == VK_SUBOPTIMAL_KHR) {
             d.waitIdle();
             Swapchain next = makeSwapchain(d, surface, window, sc.handle);
+            destroyTargets(d.device(), sc);
             vkDestroySwapchainKHR(d.device(), sc.handle, nullptr);
             sc = next;
+            makeTargets(d.device(), sc, uiPass);
             if (ar == VK_ERROR_OUT_OF_DATE_KHR) {
                 vkDestroySemaphore(d.device(), acquired, nullptr);
                 VK_CHECK(vkCreateSemaphore(d.device(), &sci, nullptr, &acquired));
@@ -276,9 +502,14 @@ int runViewer(const ViewerConfig& cfg) {
         transitionImage(cmd, src, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_GENERAL,
                         VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
                         VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
-        transitionImage(cmd, dst, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                        VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, VK_PIPELINE_STAGE_2_BLIT_BIT,
-                        VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_NONE, 0);
+        // The panel on top; the pass leaves the image ready to present.
+        VkRenderPassBeginInfo rb{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
+        rb.renderPass = uiPass;
+        rb.framebuffer = sc.framebuffers[index];
+        rb.renderArea = {{0, 0}, sc.extent};
+        vkCmdBeginRenderPass(cmd, &rb, VK_SUBPASS_CONTENTS_INLINE);
+        ImGui_ImplVulkan_RenderDrawData(ImGui::GetDrawData(), cmd);
+        vkCmdEndRenderPass(cmd);
         VK_CHECK(vkEndCommandBuffer(cmd));
         VkPipelineStageFlags waitStage = VK_PIPELINE_STAGE_TRANSFER_BIT;
         VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
@@ -332,6 +563,14 @@ int runViewer(const ViewerConfig& cfg) {
         }
     }
     d.waitIdle();
+    if (bakeJob.valid())
+        bakeJob.wait();
+    ImGui_ImplVulkan_Shutdown();
+    ImGui_ImplGlfw_Shutdown();
+    ImGui::DestroyContext();
+    vkDestroyDescriptorPool(d.device(), uiPool, nullptr);
+    destroyTargets(d.device(), sc);
+    vkDestroyRenderPass(d.device(), uiPass, nullptr);
     vkDestroySemaphore(d.device(), acquired, nullptr);
     vkDestroySwapchainKHR(d.device(), sc.handle, nullptr);
     vkDestroySurfaceKHR(d.instance(), surface, nullptr);

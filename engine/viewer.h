@@ -1,7 +1,11 @@
 #pragma once
 // `vkhair view`: a GLFW window showing a scene or a bare fuzzy texture,
 // rendered by the same HairRenderer as `vkhair render`, blitted to the
-// swapchain. Orbit with the left mouse button, pan with the right or middle,
+// swapchain, with a Dear ImGui panel: statistics (frame rate, per-pass GPU
+// times, fragments, longest list, buckets), the first light, Kajiya–Kay
+// parameters and hair colour, slicing, cluster radius and tension, and the
+// fuzzy texture's recipe, re-baked on a background thread and swapped in
+// when done. Orbit with the left mouse button, pan with the right or middle,
 // dolly with the wheel; F frames the default view again, S saves a
 // screenshot, R reloads; a scene file reloads by itself when it changes.
 // While the camera moves, frames render at half resolution (scaled up on the
@@ -16,12 +20,15 @@
 #include <string>
 
 #include "engine/hair_renderer.h"
+#include "engine/scene.h"
 
 namespace vkh {
 
 struct ViewContent {
     texelgen::FuzzyTexture texture;
     ClusterRings rings;
+    std::vector<SceneCluster> clusters;      // to rebuild rings when the panel edits them
+    std::vector<uint32_t> clusterMaterials;
     std::vector<MeshPrimitive> meshes;
     std::vector<MeshImage> meshImages;
     RenderSettings settings;

@@ -242,6 +242,8 @@ Result<ViewContent> loadContent(const Settings& s, const RenderSettings& flags) 
         c.settings = *merged;
         c.texture = std::move(ready->texture);
         c.rings = std::move(ready->rings);
+        c.clusters = std::move(ready->clusters);
+        c.clusterMaterials = std::move(ready->clusterMaterials);
         c.meshes = std::move(ready->meshes);
         c.meshImages = std::move(ready->meshImages);
         return c;
