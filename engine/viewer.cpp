@@ -453,14 +453,14 @@ int runViewer(const ViewerConfig& cfg) {
             }
         }
 
-        // Render at the swapchain's size (half of it while the view moves),
+        // Render at the swapchain's size (a third of it while the view moves),
         // then blit to the swapchain image.
         auto now = std::chrono::steady_clock::now();
         if (c.eye != lastEye || c.target != lastTarget)
             lastMove = now;
         lastEye = c.eye, lastTarget = c.target;
         bool moving = std::chrono::duration<double>(now - lastMove).count() < 0.15;
-        uint32_t div = moving ? 2u : 1u;
+        uint32_t div = moving ? 3u : 1u;
         settings.width = std::max(1u, sc.extent.width / div);
         settings.height = std::max(1u, sc.extent.height / div);
         (*renderer)->render(settings, VolumePlacement::standing(), &st, false);
@@ -542,7 +542,7 @@ int runViewer(const ViewerConfig& cfg) {
         std::snprintf(title, sizeof title,
                       "vkhair view%s — %.1f fps, GPU %.1f ms (append %.1f, resolve %.1f), %llu frags, "
                       "longest list %u, %u bucket(s)",
-                      moving ? " (moving: half resolution)" : "", fps, st.gpuMs, st.appendMs, st.resolveMs, (unsigned long long)st.fragments,
+                      moving ? " (moving: 1/3 resolution)" : "", fps, st.gpuMs, st.appendMs, st.resolveMs, (unsigned long long)st.fragments,
                       st.longestList, st.buckets);
         glfwSetWindowTitle(window, title);
         if (wantShot) {
@@ -556,7 +556,7 @@ int runViewer(const ViewerConfig& cfg) {
                 exitCode = 1;
             std::fprintf(stderr,
                          "vkhair view: %d frames, %.1f fps (moving: %d frames at %.1f fps, "
-                         "half resolution; still: %d frames at %.1f fps)\n",
+                         "a third of the resolution; still: %d frames at %.1f fps)\n",
                          frame, fps, movingFrames, movingFrames / std::max(movingSecs, 1e-9),
                          stillFrames, stillFrames / std::max(stillSecs, 1e-9));
             break;
