@@ -81,21 +81,25 @@ GeneralizedCylinder::GeneralizedCylinder(ClusterShape shape, int samplesPerSegme
     m_length = arc;
 }
 
-double GeneralizedCylinder::splineParameter(double u) const {
+// The sample interval holding arc-length fraction u, and u's place in it.
+size_t GeneralizedCylinder::locate(double u, double& f) const {
     double target = std::clamp(u, 0.0, 1.0) * m_length;
     auto it = std::lower_bound(m_arc.begin(), m_arc.end(), target);
     size_t i = std::clamp<size_t>(size_t(it - m_arc.begin()), 1, m_arc.size() - 1);
     double a0 = m_arc[i - 1], a1 = m_arc[i];
-    double f = a1 > a0 ? (target - a0) / (a1 - a0) : 0.0;
+    f = a1 > a0 ? (target - a0) / (a1 - a0) : 0.0;
+    return i;
+}
+
+double GeneralizedCylinder::splineParameter(double u) const {
+    double f;
+    size_t i = locate(u, f);
     return m_param[i - 1] + f * (m_param[i] - m_param[i - 1]);
 }
 
 Frame GeneralizedCylinder::frameAt(double u) const {
-    double target = std::clamp(u, 0.0, 1.0) * m_length;
-    auto it = std::lower_bound(m_arc.begin(), m_arc.end(), target);
-    size_t i = std::clamp<size_t>(size_t(it - m_arc.begin()), 1, m_arc.size() - 1);
-    double a0 = m_arc[i - 1], a1 = m_arc[i];
-    double f = a1 > a0 ? (target - a0) / (a1 - a0) : 0.0;
+    double f;
+    size_t i = locate(u, f);
     double p = m_param[i - 1] + f * (m_param[i] - m_param[i - 1]);
     Frame out;
     out.origin = m_spline.position(p);

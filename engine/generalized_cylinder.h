@@ -60,6 +60,7 @@ public:
     double splineParameter(double u) const;
 
 private:
+    size_t locate(double u, double& f) const;
     ClusterShape m_shape;
     texelgen::CardinalSpline m_spline;
     std::vector<double> m_param;   // spline parameter of each sample

@@ -5,32 +5,8 @@
 set -u
 bake=$1
 data=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-passed=0
-failed=0
-ok() { passed=$((passed + 1)); }
-bad() { echo "FAIL: $*"; failed=$((failed + 1)); }
-
-# expect_fail NAME NEEDLE ARGS... : non-zero exit, NEEDLE on stderr, no output left.
-expect_fail() {
-  local name=$1 needle=$2
-  shift 2
-  rm -rf "$tmp/out"; mkdir -p "$tmp/out"
-  if "$bake" "$@" >"$tmp/stdout" 2>"$tmp/stderr"; then
-    bad "$name: exit 0"
-    return
-  fi
-  if ! grep -qF -- "$needle" "$tmp/stderr"; then
-    bad "$name: stderr lacks '$needle': $(cat "$tmp/stderr")"
-    return
-  fi
-  if [ -n "$(ls -A "$tmp/out")" ]; then
-    bad "$name: left files: $(ls -A "$tmp/out")"
-    return
-  fi
-  ok
-}
+source "$(dirname "$0")/lib.sh"
+expect_fail() { expect_fail_with "$bake" "$@"; }
 
 # Help on every mode.
 if "$bake" --help | grep -q -- "--poisson-distance"; then ok; else bad "--help"; fi
@@ -79,5 +55,4 @@ head -c 1000 "$tmp/a.fzt" >"$tmp/trunc.fzt"
 expect_fail info-trunc "truncated" --info "$tmp/trunc.fzt"
 expect_fail info-missing "no such file" --info "$tmp/nope.fzt"
 
-echo "fzt_bake_cli: $passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish fzt_bake_cli

@@ -6,22 +6,8 @@
 set -u
 vkhair=$1
 bake=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-passed=0
-failed=0
-ok() { passed=$((passed + 1)); }
-bad() { echo "FAIL: $*"; failed=$((failed + 1)); }
-
-expect_fail() {
-  local name=$1 needle=$2
-  shift 2
-  rm -rf "$tmp/out"; mkdir -p "$tmp/out"
-  if "$vkhair" "$@" >"$tmp/stdout" 2>"$tmp/stderr"; then bad "$name: exit 0"; return; fi
-  if ! grep -qF -- "$needle" "$tmp/stderr"; then bad "$name: stderr lacks '$needle': $(cat "$tmp/stderr")"; return; fi
-  if [ -n "$(ls -A "$tmp/out")" ]; then bad "$name: left files: $(ls -A "$tmp/out")"; return; fi
-  ok
-}
+source "$(dirname "$0")/lib.sh"
+expect_fail() { expect_fail_with "$vkhair" "$@"; }
 
 "$bake" --preset wavy --resolution 24 -o "$tmp/w.fzt" -q
 if "$vkhair" render --help | grep -q -- "--node-pool-mib"; then ok; else bad "render --help"; fi
@@ -58,5 +44,4 @@ expect_fail scene-empty "no hair clusters" render "$tmp/empty.json" -o "$tmp/out
 expect_fail scene-missing "no such file" render "$tmp/none.json" -o "$tmp/out/x.png"
 expect_fail both "one of the two" render "$scenes/fig7_6.json" --fzt "$tmp/w.fzt" -o "$tmp/out/x.png"
 
-echo "vkhair_cli: $passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish vkhair_cli

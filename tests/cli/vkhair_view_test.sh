@@ -5,11 +5,7 @@
 # Usage: vkhair_view_test.sh VKHAIR VKHAIR_COMPARE SCENES_DIR
 set -u
 vkhair=$1 compare=$2 scenes=$3
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-passed=0 failed=0
-ok() { passed=$((passed + 1)); }
-bad() { echo "FAIL: $*"; failed=$((failed + 1)); }
+source "$(dirname "$0")/lib.sh"
 
 if env -u DISPLAY -u WAYLAND_DISPLAY "$vkhair" view "$scenes/fig7_6.json" --frames 1 2>"$tmp/err"; then
   bad "no display: exit 0"
@@ -27,5 +23,4 @@ cat >"$tmp/tol.json" <<'TOL'
 TOL
 if "$compare" "$tmp/view.png" "$tmp/render.png" --tolerance "$tmp/tol.json" >/dev/null; then ok; else bad "screenshot differs from render"; fi
 
-echo "vkhair_view: $passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish vkhair_view
