@@ -4,6 +4,8 @@
 //   vkhair bench  --fzt curly.fzt --size 256x256
 #include <CLI/CLI.hpp>
 #include <cmath>
+#include <glm/geometric.hpp>
+#include <glm/trigonometric.hpp>
 #include <cstdio>
 #include <iostream>
 #include <json/json.h>
@@ -204,9 +206,19 @@ Result<RenderSettings> sceneSettings(const Settings& s, RenderSettings scene) {
     auto given = [&](const char* f) { return s.given.count(f) > 0; };
     if (given("--size"))
         r.width = flags->width, r.height = flags->height;
-    if (given("--azimuth") || given("--elevation") || given("--distance") || given("--eye") ||
-        given("--target"))
-        r.camera.eye = flags->camera.eye, r.camera.target = flags->camera.target;
+    // Orbit flags move the scene's own camera: what is not given is kept.
+    if (given("--azimuth") || given("--elevation") || given("--distance") || given("--target")) {
+        glm::vec3 off = scene.camera.eye - scene.camera.target;
+        float dist = glm::length(off);
+        glm::vec3 target = given("--target") ? flags->camera.target : scene.camera.target;
+        float az = given("--azimuth") ? s.azimuth : glm::degrees(std::atan2(off.x, off.z));
+        float el = given("--elevation") ? s.elevation
+                                        : glm::degrees(std::asin(glm::clamp(off.y / dist, -1.0f, 1.0f)));
+        Camera c = Camera::orbit(target, az, el, given("--distance") ? s.distance : dist);
+        r.camera.eye = c.eye, r.camera.target = c.target;
+    }
+    if (given("--eye"))
+        r.camera.eye = flags->camera.eye;
     if (given("--up"))
         r.camera.up = flags->camera.up;
     if (given("--fov"))

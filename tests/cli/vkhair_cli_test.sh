@@ -35,6 +35,12 @@ expect_fail device "no Vulkan device matches" render --fzt "$tmp/w.fzt" -o "$tmp
 # Scenes: one renders; broken ones fail with file:line:col and leave nothing.
 scenes=$(cd "$(dirname "$0")/../../scenes" && pwd)
 if "$vkhair" render "$scenes/fig7_6.json" -o "$tmp/scene.png" --size 64x64 --validate && [ -s "$tmp/scene.png" ]; then ok; else bad "scene render"; fi
+# Orbit flags move the scene's camera and keep what they do not name: naming
+# the scene's own azimuth and elevation changes nothing.
+"$vkhair" render "$scenes/fig7_6.json" -o "$tmp/own.png" --size 64x64
+"$vkhair" render "$scenes/fig7_6.json" -o "$tmp/same.png" --size 64x64 --azimuth 0 --elevation 10
+"$vkhair" render "$scenes/fig7_6.json" -o "$tmp/turned.png" --size 64x64 --azimuth 90
+if cmp -s "$tmp/own.png" "$tmp/same.png" && ! cmp -s "$tmp/own.png" "$tmp/turned.png"; then ok; else bad "orbit flags on a scene"; fi
 printf '{\n  "format": "vkhair-scene",\n  "nodes": [\n    {"clusters": [{"points": [[0, 0, 0]]}]}\n  ]\n}\n' >"$tmp/bad_scene.json"
 expect_fail scene-points "bad_scene.json:4:" render "$tmp/bad_scene.json" -o "$tmp/out/x.png"
 printf '{"format": "vkhair-scene", "nodes": [{"mesh": {"file": "nowhere.glb"}}]}' >"$tmp/missing_asset.json"
