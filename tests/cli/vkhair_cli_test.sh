@@ -15,7 +15,7 @@ if "$vkhair" bench --help | grep -q -- "--repeat"; then ok; else bad "bench --he
 if "$vkhair" render --fzt "$tmp/w.fzt" -o "$tmp/w.png" --size 64x48 --validate --json >"$tmp/j" &&
    grep -q '"buckets"' "$tmp/j" && [ -s "$tmp/w.png" ]; then ok; else bad "render png"; fi
 if "$vkhair" render --fzt "$tmp/w.fzt" -o "$tmp/w.exr" --size 32x32 --validate && [ -s "$tmp/w.exr" ]; then ok; else bad "render exr"; fi
-if "$vkhair" render --fzt "$tmp/w.fzt" -o "$tmp/s.png" --size 32x32 --stats | grep -q "fragments"; then ok; else bad "--stats"; fi
+if "$vkhair" render --fzt "$tmp/w.fzt" -o "$tmp/s.png" --size 32x32 --stats --validate | grep -q "fragments"; then ok; else bad "--stats"; fi
 
 expect_fail missing "no such file" render --fzt "$tmp/none.fzt" -o "$tmp/out/x.png"
 printf 'this is not a fuzzy texture, only some text long enough for a header to be read ....' >"$tmp/junk.fzt"
@@ -37,9 +37,9 @@ scenes=$(cd "$(dirname "$0")/../../scenes" && pwd)
 if "$vkhair" render "$scenes/fig7_6.json" -o "$tmp/scene.png" --size 64x64 --validate && [ -s "$tmp/scene.png" ]; then ok; else bad "scene render"; fi
 # Orbit flags move the scene's camera and keep what they do not name: naming
 # the scene's own azimuth and elevation changes nothing.
-"$vkhair" render "$scenes/fig7_6.json" -o "$tmp/own.png" --size 64x64
-"$vkhair" render "$scenes/fig7_6.json" -o "$tmp/same.png" --size 64x64 --azimuth 0 --elevation 10
-"$vkhair" render "$scenes/fig7_6.json" -o "$tmp/turned.png" --size 64x64 --azimuth 90
+"$vkhair" render "$scenes/fig7_6.json" -o "$tmp/own.png" --size 64x64 --validate
+"$vkhair" render "$scenes/fig7_6.json" -o "$tmp/same.png" --size 64x64 --azimuth 0 --elevation 10 --validate
+"$vkhair" render "$scenes/fig7_6.json" -o "$tmp/turned.png" --size 64x64 --azimuth 90 --validate
 if cmp -s "$tmp/own.png" "$tmp/same.png" && ! cmp -s "$tmp/own.png" "$tmp/turned.png"; then ok; else bad "orbit flags on a scene"; fi
 printf '{\n  "format": "vkhair-scene",\n  "nodes": [\n    {"clusters": [{"points": [[0, 0, 0]]}]}\n  ]\n}\n' >"$tmp/bad_scene.json"
 expect_fail scene-points "bad_scene.json:4:" render "$tmp/bad_scene.json" -o "$tmp/out/x.png"
