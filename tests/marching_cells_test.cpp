@@ -55,6 +55,17 @@ std::vector<Cell> marchedSequence(const CardinalSpline& s, GridDims dims, double
     return seq;
 }
 
+// The curly preset's helix, moved inside the cube.
+std::vector<glm::dvec3> helixPoints() {
+    SeedStrand seed;
+    seed.preset = "curly";
+    EXPECT_TRUE(resolvePreset(seed));
+    std::vector<glm::dvec3> pts;
+    for (auto p : seed.points)
+        pts.push_back(p + glm::dvec3(0.6, 0.45, 0.0));
+    return pts;
+}
+
 void expectMatchesSampling(const CardinalSpline& s, GridDims dims, const char* what) {
     const int perSegment = 20000;
     auto marched = marchedSequence(s, dims, 2.0 / perSegment);
@@ -99,12 +110,7 @@ TEST(MarchingCells, ThroughCellCorners) {
 }
 
 TEST(MarchingCells, HelicalStrand) {
-    SeedStrand seed;
-    seed.preset = "curly";
-    ASSERT_TRUE(resolvePreset(seed));
-    std::vector<glm::dvec3> pts;
-    for (auto p : seed.points)
-        pts.push_back(p + glm::dvec3(0.6, 0.45, 0.0));
+    std::vector<glm::dvec3> pts = helixPoints();
     expectMatchesSampling(CardinalSpline(pts, 0.5), {24, 24, 24}, "helix");
 }
 
@@ -156,12 +162,7 @@ TEST(MarchingCells, CostGrowsWithCellsCrossedNotVolume) {
 TEST(MarchingCells, TangentsMatchTheDerivative) {
     // A single helix, no filtering: every cell visited once stores the
     // normalised derivative at its visit (up to sign and snorm8 rounding).
-    SeedStrand seed;
-    seed.preset = "curly";
-    ASSERT_TRUE(resolvePreset(seed));
-    std::vector<glm::dvec3> pts;
-    for (auto p : seed.points)
-        pts.push_back(p + glm::dvec3(0.6, 0.45, 0.0));
+    std::vector<glm::dvec3> pts = helixPoints();
     CardinalSpline s(pts, 0.5);
     GridDims dims{32, 32, 32};
     std::vector<std::vector<CellVisit>> visits(1);
