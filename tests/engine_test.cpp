@@ -339,3 +339,26 @@ TEST_F(Engine, MeshBaseColourTextures) {
     EXPECT_TRUE(near(img.at(48, 48), {1.15f, 1.15f, 1.15f}));
     gRenderer->setMeshes({});
 }
+
+TEST_F(Engine, ListsBeyondTheExactSortLimitStayClose) {
+    // Slices a tenth of a cell apart make lists of several hundred nodes. Drawn far to
+    // near they arrive sorted and resolve exactly at any length; drawn near to
+    // far they take the sorting path, exact for the nearest 256 nodes with the
+    // rest blended as one averaged layer — documented to stay close, since
+    // those nodes lie behind an almost opaque front.
+    auto tex = bake("wavy", 4, 24);
+    gRenderer->setVolume(tex);
+    RenderSettings s = smallFrame(48, 48);
+    s.sliceSpacing = 0.1f;
+    s.shading.densityScale = 0.3f;
+    FrameStats exact, approx;
+    RgbaImage a = gRenderer->render(s, VolumePlacement::standing(), &exact);
+    s.reverseSliceOrder = true;
+    RgbaImage b = gRenderer->render(s, VolumePlacement::standing(), &approx);
+    EXPECT_GT(exact.longestList, uint32_t(VKH_EXACT_SORT_NODES));
+    EXPECT_EQ(exact.tailNodes, 0u);
+    EXPECT_GT(approx.tailNodes, 0u);
+    ImageDiff d = compareImages(a, b, 0.02);
+    EXPECT_LT(d.rmse, 0.01);
+    EXPECT_LT(d.maxError, 0.05);
+}
