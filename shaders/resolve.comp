@@ -41,11 +41,15 @@ bool farther(uvec4 a, uvec4 b) {
     return a.x > b.x;
 }
 
-vec4 shade(uvec4 node, vec3 pixelNdc) {
+// Every node of a pixel lies on the pixel's ray, so the eye vector e is the
+// same for all of them; the node's position is rebuilt only for point lights.
+vec4 shade(uvec4 node, vec3 pixelNdc, vec3 e, bool pointLights) {
     float alpha = float(node.y & 0xffffu) / 65535.0;
-    vec4 w = u.invViewProj * vec4(pixelNdc.xy, uintBitsToFloat(node.z), 1.0);
-    vec3 pos = w.xyz / w.w;
-    vec3 e = normalize(u.eye.xyz - pos);
+    vec3 pos = vec3(0.0);
+    if (pointLights) {
+        vec4 w = u.invViewProj * vec4(pixelNdc.xy, uintBitsToFloat(node.z), 1.0);
+        pos = w.xyz / w.w;
+    }
     vec3 t = normalize(unpackTangent(node.x));
     uint m = min(node.y >> 16, uint(VKH_MAX_MATERIALS - 1));
     vec3 albedo = u.materialColor[m].rgb;
@@ -65,6 +69,11 @@ void main() {
     if (p.x >= bucket.rect.z || p.y >= bucket.rect.w)
         return;
     vec3 ndc = vec3((vec2(p) + 0.5) / vec2(u.counts.zw) * 2.0 - 1.0, 0.0);
+    vec4 farPoint = u.invViewProj * vec4(ndc.xy, 1.0, 1.0);
+    vec3 e = normalize(u.eye.xyz - farPoint.xyz / farPoint.w);
+    bool pointLights = false;
+    for (uint i = 0; i < u.counts.x; ++i)
+        pointLights = pointLights || u.lightVec[i].w > 0.5;
     uint pixel = p.y * u.counts.z + p.x;
     uint head = uint(heads[pixel] & 0xffffffffUL);
     const bool fullStats = u.boxMinD.w > 0.5;
@@ -78,7 +87,7 @@ void main() {
             uvec4 node = nodes[at];
             at = node.w;
             if (front.a < 0.999)
-                front += (1.0 - front.a) * shade(node, ndc);
+                front += (1.0 - front.a) * shade(node, ndc, e, pointLights);
             ++count;
         }
         imageStore(outImage, ivec2(p), front + (1.0 - front.a) * imageLoad(under, ivec2(p)));
@@ -99,10 +108,10 @@ void main() {
         if (n == uint(VKH_EXACT_SORT_NODES)) {
             // Full: the farthest kept node is sorted[0].
             if (farther(node, sorted[0])) {
-                tailSum += shade(node, ndc);
+                tailSum += shade(node, ndc, e, pointLights);
                 continue;
             }
-            tailSum += shade(sorted[0], ndc);
+            tailSum += shade(sorted[0], ndc, e, pointLights);
             for (uint k = 1u; k < n; ++k)
                 sorted[k - 1u] = sorted[k];
             --n;
@@ -117,7 +126,7 @@ void main() {
     }
     vec4 acc = vec4(0.0);
     for (uint i = n; i > 0u && acc.a < 0.999; --i)
-        acc += (1.0 - acc.a) * shade(sorted[i - 1u], ndc);
+        acc += (1.0 - acc.a) * shade(sorted[i - 1u], ndc, e, pointLights);
     if (total > n && acc.a < 0.999) {
         // The tail as one layer: its average colour at its combined opacity.
         uint m = total - n;
