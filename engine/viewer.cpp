@@ -309,6 +309,7 @@ int runViewer(const ViewerConfig& cfg) {
         return true;
     };
     FrameStats st;
+    bool recreate = false;
     while (!glfwWindowShouldClose(window)) {
         glfwPollEvents();
         ImGui_ImplVulkan_NewFrame();
@@ -464,24 +465,36 @@ int runViewer(const ViewerConfig& cfg) {
         settings.width = std::max(1u, sc.extent.width / div);
         settings.height = std::max(1u, sc.extent.height / div);
         (*renderer)->render(settings, VolumePlacement::standing(), &st, false);
-        uint32_t index = 0;
-        VkResult ar = vkAcquireNextImageKHR(d.device(), sc.handle, UINT64_MAX, acquired,
-                                            VK_NULL_HANDLE, &index);
-        if (ar == VK_ERROR_OUT_OF_DATE_KHR || ar == VK_SUBOPTIMAL_KHR) {
+        // Recreate the swapchain between frames, never with an image acquired.
+        {
+            int fw = 0, fh = 0;
+            glfwGetFramebufferSize(window, &fw, &fh);
+            if (fw > 0 && fh > 0 && (uint32_t(fw) != sc.extent.width || uint32_t(fh) != sc.extent.height))
+                recreate = true;
+        }
+        if (recreate) {
+            recreate = false;
             d.waitIdle();
             Swapchain next = makeSwapchain(d, surface, window, sc.handle);
             destroyTargets(d.device(), sc);
             vkDestroySwapchainKHR(d.device(), sc.handle, nullptr);
             sc = next;
             makeTargets(d.device(), sc, uiPass);
-            if (ar == VK_ERROR_OUT_OF_DATE_KHR) {
-                vkDestroySemaphore(d.device(), acquired, nullptr);
-                VK_CHECK(vkCreateSemaphore(d.device(), &sci, nullptr, &acquired));
-                continue;
-            }
-        } else {
-            VK_CHECK(ar);
+            ImGui_ImplVulkan_SetMinImageCount(2);
+            continue; // render the next frame at the new size
         }
+        uint32_t index = 0;
+        VkResult ar = vkAcquireNextImageKHR(d.device(), sc.handle, UINT64_MAX, acquired,
+                                            VK_NULL_HANDLE, &index);
+        if (ar == VK_ERROR_OUT_OF_DATE_KHR) {
+            // Nothing was acquired and the semaphore is unsignalled: start over.
+            recreate = true;
+            continue;
+        }
+        if (ar == VK_SUBOPTIMAL_KHR)
+            recreate = true; // still presentable: finish this frame first
+        else
+            VK_CHECK(ar);
         VkCommandBuffer cmd = d.beginCommands();
         VkImage dst = sc.images[index];
         transitionImage(cmd, dst, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
@@ -525,11 +538,15 @@ int runViewer(const ViewerConfig& cfg) {
         pi.pSwapchains = &sc.handle;
         pi.pImageIndices = &index;
         VkResult pr = vkQueuePresentKHR(d.queue(), &pi);
-        if (pr != VK_SUCCESS && pr != VK_SUBOPTIMAL_KHR && pr != VK_ERROR_OUT_OF_DATE_KHR)
+        if (pr == VK_SUBOPTIMAL_KHR || pr == VK_ERROR_OUT_OF_DATE_KHR)
+            recreate = true;
+        else
             VK_CHECK(pr);
         d.freeCommands(cmd);
 
         ++frame;
+        if (cfg.resizeWidth > 0 && frame == std::max(1, cfg.frames / 2))
+            glfwSetWindowSize(window, int(cfg.resizeWidth), int(cfg.resizeHeight));
         double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         fps = frame / std::max(secs, 1e-6);
         if (moving)

@@ -45,6 +45,7 @@ struct Settings {
     int repeat = 5;
     int frames = 0;
     float spin = 0.0f;
+    std::string resizeTo;
     std::string screenshot;
     float sliceDegrees = 5.0f;
     std::string reference; // "", "slices" or "fine"
@@ -341,6 +342,14 @@ int runView(const Settings& s) {
     cfg.validate = s.validate;
     cfg.device = s.device;
     cfg.spinDegrees = s.spin;
+    if (!s.resizeTo.empty()) {
+        unsigned w = 0, h = 0;
+        char tail = 0;
+        if (std::sscanf(s.resizeTo.c_str(), "%ux%u%c", &w, &h, &tail) != 2 || w < 1 || h < 1 ||
+            w > 16384 || h > 16384)
+            return fail("--resize-to: expected WxH, got '" + s.resizeTo + "'");
+        cfg.resizeWidth = w, cfg.resizeHeight = h;
+    }
     return runViewer(cfg);
 }
 
@@ -473,6 +482,8 @@ int main(int argc, char** argv) {
     addCommon(view, s);
     view->add_option("--frames", s.frames, "Exit after this many frames (scripted runs)")
         ->check(CLI::Range(0, 1000000));
+    view->add_option("--resize-to", s.resizeTo,
+                     "Scripted runs: resize the window to WxH half-way through --frames");
     view->add_option("--spin", s.spin, "Orbit the camera this many degrees each frame")
         ->check(CLI::Range(-90.0, 90.0));
     view->add_option("--screenshot", s.screenshot,

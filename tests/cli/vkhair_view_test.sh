@@ -23,4 +23,11 @@ cat >"$tmp/tol.json" <<'TOL'
 TOL
 if "$compare" "$tmp/view.png" "$tmp/render.png" --tolerance "$tmp/tol.json" >/dev/null; then ok; else bad "screenshot differs from render"; fi
 
+# Resizing the window half-way: the swapchain is remade, validation stays
+# quiet, and the final screenshot has the new size and equals a render of it.
+if xvfb-run -a -s "-screen 0 640x480x24" "$vkhair" view "$scenes/fig7_6.json" --size 160x120 \
+     --frames 6 --resize-to 200x150 --screenshot "$tmp/resized.png" --validate 2>"$tmp/rerr"; then ok; else bad "resize run: $(cat "$tmp/rerr")"; fi
+"$vkhair" render "$scenes/fig7_6.json" --size 200x150 -o "$tmp/render200.png" --validate
+if "$compare" "$tmp/resized.png" "$tmp/render200.png" --tolerance "$tmp/tol.json" >/dev/null; then ok; else bad "resized screenshot differs"; fi
+
 finish vkhair_view
