@@ -30,8 +30,8 @@ void report(benchmark::State& state, const BakeResult& r) {
     state.counters["maxrss_MiB"] = double(u.ru_maxrss) / 1024.0;
 }
 
-void BM_Curly64(benchmark::State& state) {
-    BakeRecipe r = curly(64, 0.02, PoissonMode::kDarts, 1330);
+// Bakes `r` once per iteration on state.range(0) threads and reports the last.
+void timeBake(benchmark::State& state, const BakeRecipe& r) {
     BakeOptions o;
     o.threads = int(state.range(0));
     BakeResult res;
@@ -39,18 +39,17 @@ void BM_Curly64(benchmark::State& state) {
         res = bakeRecipe(r, o);
     report(state, res);
 }
+
+void BM_Curly64(benchmark::State& state) {
+    timeBake(state, curly(64, 0.02, PoissonMode::kDarts, 1330));
+}
 BENCHMARK(BM_Curly64)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 void BM_Curly256(benchmark::State& state) {
     // About 5,000 strands: maximal Poisson coverage at d = 0.0118.
     BakeRecipe r = curly(256, 0.0118, PoissonMode::kMaximal, 0);
     r.clusterRadius = 2.0; // every root grows a strand
-    BakeOptions o;
-    o.threads = int(state.range(0));
-    BakeResult res;
-    for (auto _ : state)
-        res = bakeRecipe(r, o);
-    report(state, res);
+    timeBake(state, r);
 }
 BENCHMARK(BM_Curly256)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(3);
 
