@@ -28,6 +28,7 @@ find_package(ZLIB REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(glm REQUIRED)
 find_package(TinyGLTF REQUIRED)
+find_package(meshoptimizer REQUIRED)
 # Debian's OpenImageIOConfig.cmake names /usr/include/opencv4, which exists only
 # with libopencv-dev installed; its pkg-config file has no such problem.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)

@@ -169,6 +169,7 @@ Result<std::unique_ptr<Device>> Device::create(const DeviceOptions& options) {
                             (p11.subgroupSupportedOperations & VK_SUBGROUP_FEATURE_BALLOT_BIT) &&
                             (p11.subgroupSupportedOperations & VK_SUBGROUP_FEATURE_ARITHMETIC_BIT);
     d->m_lavapipe = p12.driverID == VK_DRIVER_ID_MESA_LLVMPIPE;
+    d->m_pipelineStatistics = f2.features.pipelineStatisticsQuery == VK_TRUE;
 
     uint32_t nq = 0;
     vkGetPhysicalDeviceQueueFamilyProperties(d->m_physical, &nq, nullptr);
@@ -202,6 +203,7 @@ Result<std::unique_ptr<Device>> Device::create(const DeviceOptions& options) {
     e2.pNext = &e12;
     e2.features.fragmentStoresAndAtomics = VK_TRUE;
     e2.features.shaderInt64 = VK_TRUE;
+    e2.features.pipelineStatisticsQuery = d->m_pipelineStatistics ? VK_TRUE : VK_FALSE;
     VkDeviceCreateInfo dci{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
     dci.pNext = &e2;
     dci.queueCreateInfoCount = 1;

@@ -57,6 +57,8 @@ public:
     const std::string& name() const { return m_name; }
     bool subgroupFragmentBallot() const { return m_subgroupFragment; }
     bool isLavapipe() const { return m_lavapipe; }
+    // pipelineStatisticsQuery is enabled (fragment counts without shader atomics).
+    bool pipelineStatistics() const { return m_pipelineStatistics; }
     // Nanoseconds per timestamp tick; 0 if the queue has no timestamps.
     double timestampPeriodNs() const { return m_timestampNs; }
 
@@ -91,6 +93,7 @@ private:
     std::string m_name;
     bool m_subgroupFragment = false;
     bool m_lavapipe = false;
+    bool m_pipelineStatistics = false;
     bool m_validation = false;
     double m_timestampNs = 0.0;
     std::atomic<uint32_t> m_messages{0};

@@ -10,6 +10,7 @@
 
 #include "common/check.h"
 #include "engine/gpu_types.h"
+#include "engine/mesh_lod.h"
 #include "engine/vk_check.h"
 
 #ifndef VKHAIR_DEFAULT_SHADER_DIR
@@ -241,7 +242,7 @@ std::vector<Rect> planBuckets(const uint32_t* tiles, uint32_t tx, uint32_t ty, u
 
 struct HairRenderer::Impl {
     VkDevice dev;
-    UniqueShaderModule sliceCs, clusterSliceCs, appendVs, appendFs, resolveCs, fillVs, fillFs,
+    UniqueShaderModule sliceCs, clusterSliceCs, appendVs, appendFs, resolveCs, resolveSortCs, fillVs, fillFs,
         meshVs, meshFs;
     UniqueDescriptorSetLayout meshSetLayout;
     UniquePipelineLayout meshLayout;
@@ -250,16 +251,16 @@ struct HairRenderer::Impl {
     Buffer meshVertices, meshIndices;
     std::vector<Image> meshTextures; // slot 0: 1×1 white, so every array entry is written
     struct MeshDraw {
-        uint32_t firstIndex, indexCount;
+        MeshLodChain lods; // indices are offset into meshIndices already
         glm::vec4 color;
         uint32_t textureSlot; // 0: none
     };
     std::vector<MeshDraw> meshDraws;
-    Image under; // meshes over the background; resolve composites hair over it
     UniqueDescriptorSetLayout sliceSetLayout, clusterSliceSetLayout, appendSetLayout,
         resolveSetLayout, fillSetLayout;
     UniquePipelineLayout sliceLayout, clusterSliceLayout, appendLayout, resolveLayout, fillLayout;
-    UniquePipeline slicePipe, clusterSlicePipe, appendPipe, countPipe, resolvePipe, fillPipe;
+    UniquePipeline slicePipe, clusterSlicePipe, appendPipe, appendCountingPipe, countPipe,
+        resolvePipe, resolveSortPipe, fillPipe;
     VkDescriptorSet clusterSliceSet = VK_NULL_HANDLE, clusterAppendSet = VK_NULL_HANDLE;
     UniqueSampler repeatSampler; // clusters: the texture repeats along r
     UniqueSampler meshSampler;   // mesh textures: linear, repeating
@@ -272,15 +273,35 @@ struct HairRenderer::Impl {
                     resolveSet = VK_NULL_HANDLE, fillSet = VK_NULL_HANDLE;
     UniqueSampler sampler;
     UniqueQueryPool queries;
+    UniqueQueryPool fragmentQuery; // fragment shader invocations of the append pass, if available
     Image density, tangent;
     std::array<uint32_t, 3> res{0, 0, 0};
     Buffer ubo, vertices, indirect, counters, nodes, readback, tileCounts;
     uint32_t tilesX = 0, tilesY = 0;
     uint64_t lastNodes = UINT64_MAX; // node count of the last frame at this size, if any
-    Buffer heads, unsorted;
+    Buffer heads, unsorted, sortList;
     Image depth, output, fillTarget;
     uint32_t width = 0, height = 0;
     uint64_t nodeBytes = 0;
+    Image under; // meshes over the background; resolve composites hair over it
+
+    // The frame-size-dependent targets of the size used before the current one.
+    struct SizeTargets {
+        uint32_t width = 0, height = 0;
+        Buffer unsorted, heads, readback, tileCounts, sortList;
+        Image depth, output, under;
+        uint32_t tilesX = 0, tilesY = 0;
+        uint64_t lastNodes = UINT64_MAX;
+    } spare;
+    void swapTargets(SizeTargets& t) {
+        std::swap(width, t.width), std::swap(height, t.height);
+        std::swap(unsorted, t.unsorted), std::swap(heads, t.heads);
+        std::swap(readback, t.readback), std::swap(tileCounts, t.tileCounts);
+        std::swap(sortList, t.sortList);
+        std::swap(depth, t.depth), std::swap(output, t.output), std::swap(under, t.under);
+        std::swap(tilesX, t.tilesX), std::swap(tilesY, t.tilesY);
+        std::swap(lastNodes, t.lastNodes);
+    }
 
     // Draws the slices through `pipe` (append or count) within `r`.
     // Clears `under` to the background and depth to far, and draws the meshes.
@@ -325,7 +346,9 @@ struct HairRenderer::Impl {
                 gpu::MeshPush pc{d.color, glm::uvec4(d.textureSlot, 0, 0, 0)};
                 vkCmdPushConstants(cmd, meshLayout.get(), VK_SHADER_STAGE_FRAGMENT_BIT, 0,
                                    sizeof pc, &pc);
-                vkCmdDrawIndexed(cmd, d.indexCount, 1, d.firstIndex, 0, 0);
+                const MeshLodLevel& lv =
+                    d.lods.levels[selectMeshLod(d.lods, s.camera, s.height, s.meshLodPixels)];
+                vkCmdDrawIndexed(cmd, lv.indexCount, 1, lv.firstIndex, 0, 0);
             }
         }
         vkCmdEndRendering(cmd);
@@ -386,6 +409,7 @@ Result<std::unique_ptr<HairRenderer>> HairRenderer::create(Device& device) {
     m.appendVs = loadShader(dev, "hair_append.vert");
     m.appendFs = loadShader(dev, "hair_append.frag");
     m.resolveCs = loadShader(dev, "resolve.comp");
+    m.resolveSortCs = loadShader(dev, "resolve_sort.comp");
     m.meshVs = loadShader(dev, "mesh.vert");
     m.meshFs = loadShader(dev, "mesh.frag");
     m.fillVs = loadShader(dev, "baseline_fill.vert");
@@ -403,7 +427,8 @@ Result<std::unique_ptr<HairRenderer>> HairRenderer::create(Device& device) {
         dev, {{ub, VK_SHADER_STAGE_VERTEX_BIT | fs}, {ci, fs}, {ci, fs}, {sb, fs}, {sb, fs}, {sb, fs},
               {sb, VK_SHADER_STAGE_VERTEX_BIT}, {sb, fs}, {sb, fs}});
     m.resolveSetLayout =
-        makeSetLayout(dev, {{ub, cs}, {sb, cs}, {sb, cs}, {sb, cs}, {si, cs}, {sb, cs}, {si, cs}});
+        makeSetLayout(dev, {{ub, cs}, {sb, cs}, {sb, cs}, {sb, cs}, {si, cs}, {sb, cs}, {si, cs},
+                            {sb, cs}});
     {
         // Binding 2 is an array of base-colour textures.
         VkDescriptorSetLayoutBinding b[3] = {
@@ -441,14 +466,24 @@ Result<std::unique_ptr<HairRenderer>> HairRenderer::create(Device& device) {
     m.slicePipe = makeCompute(dev, m.sliceLayout.get(), m.sliceCs.get());
     m.clusterSlicePipe = makeCompute(dev, m.clusterSliceLayout.get(), m.clusterSliceCs.get());
     m.resolvePipe = makeCompute(dev, m.resolveLayout.get(), m.resolveCs.get());
-    VkBool32 specValues[2] = {
-        device.subgroupFragmentBallot() && device.isLavapipe() ? VK_TRUE : VK_FALSE, VK_FALSE};
-    VkSpecializationMapEntry entries[2] = {{0, 0, sizeof(VkBool32)},
-                                           {1, sizeof(VkBool32), sizeof(VkBool32)}};
-    VkSpecializationInfo spec{2, entries, sizeof specValues, specValues};
+    m.resolveSortPipe = makeCompute(dev, m.resolveLayout.get(), m.resolveSortCs.get());
+    VkBool32 specValues[3] = {
+        device.subgroupFragmentBallot() && device.isLavapipe() ? VK_TRUE : VK_FALSE, VK_FALSE,
+        VK_TRUE};
+    VkSpecializationMapEntry entries[3] = {{0, 0, sizeof(VkBool32)},
+                                           {1, sizeof(VkBool32), sizeof(VkBool32)},
+                                           {2, 2 * sizeof(VkBool32), sizeof(VkBool32)}};
+    VkSpecializationInfo spec{3, entries, sizeof specValues, specValues};
     GraphicsDesc gd{m.appendVs.get(), m.appendFs.get(), m.appendLayout.get(), &spec,
                     VK_FORMAT_UNDEFINED, kDepthFormat, false};
-    m.appendPipe = makeGraphics(dev, gd);
+    // Counting fragments in the shader is exact but costs an atomic each; with
+    // pipeline statistics, frames that do not ask for full statistics skip it.
+    m.appendCountingPipe = makeGraphics(dev, gd);
+    if (device.pipelineStatistics()) {
+        specValues[2] = VK_FALSE;
+        m.appendPipe = makeGraphics(dev, gd);
+        specValues[2] = VK_TRUE;
+    }
     specValues[1] = VK_TRUE;
     // The count runs at a quarter of the resolution, where the mesh depth
     // does not line up: it counts without depth tests (an overestimate, so
@@ -506,6 +541,15 @@ Result<std::unique_ptr<HairRenderer>> HairRenderer::create(Device& device) {
     VkQueryPool qp = VK_NULL_HANDLE;
     VK_CHECK(vkCreateQueryPool(dev, &qci, nullptr, &qp));
     m.queries = UniqueQueryPool(dev, qp);
+    if (device.pipelineStatistics()) {
+        VkQueryPoolCreateInfo sqi{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+        sqi.queryType = VK_QUERY_TYPE_PIPELINE_STATISTICS;
+        sqi.queryCount = 1;
+        sqi.pipelineStatistics = VK_QUERY_PIPELINE_STATISTIC_FRAGMENT_SHADER_INVOCATIONS_BIT;
+        VkQueryPool sp = VK_NULL_HANDLE;
+        VK_CHECK(vkCreateQueryPool(dev, &sqi, nullptr, &sp));
+        m.fragmentQuery = UniqueQueryPool(dev, sp);
+    }
 
     m.ubo = Buffer::create(device, sizeof(gpu::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
                            kHostVisible);
@@ -517,7 +561,8 @@ Result<std::unique_ptr<HairRenderer>> HairRenderer::create(Device& device) {
                                 VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT,
                                 kDeviceLocal);
     m.counters = Buffer::create(device, VKH_COUNTER_COUNT * 4,
-                                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT |
+                                    VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT,
                                 kHostVisible);
     return r;
 }
@@ -601,11 +646,16 @@ void HairRenderer::setMeshes(const std::vector<MeshPrimitive>& meshes,
             glm::vec2 uv = textured ? p.uvs[i] : glm::vec2(0.0f);
             verts.push_back({glm::vec4(p.positions[i], uv.x), glm::vec4(p.normals[i], uv.y)});
         }
-        Impl::MeshDraw d{uint32_t(indices.size()), uint32_t(p.indices.size()), p.baseColor,
+        Impl::MeshDraw d{buildMeshLods(p.positions, p.indices), p.baseColor,
                          textured ? slotOf[size_t(p.baseColorImage)] : 0u};
-        for (uint32_t idx : p.indices)
+        if (d.lods.levels.empty())
+            continue;
+        for (MeshLodLevel& lv : d.lods.levels)
+            lv.firstIndex += uint32_t(indices.size());
+        for (uint32_t idx : d.lods.indices)
             indices.push_back(base + idx);
-        m.meshDraws.push_back(d);
+        d.lods.indices.clear();
+        m.meshDraws.push_back(std::move(d));
     }
     if (verts.empty())
         return;
@@ -636,39 +686,52 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
     if (s.width != m.width || s.height != m.height || nodeBytes != m.nodeBytes) {
         m_dev.waitIdle();
         VkExtent3D ext{s.width, s.height, 1};
-        m.unsorted = Buffer::create(m_dev, VkDeviceSize(s.width) * s.height * 4,
-                                    VK_BUFFER_USAGE_STORAGE_BUFFER_BIT |
-                                        VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                                    kDeviceLocal);
-        m.heads = Buffer::create(m_dev, VkDeviceSize(s.width) * s.height * 8,
-                                 VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                                 kDeviceLocal);
-        m.depth = Image::create(m_dev, VK_IMAGE_TYPE_2D, ext, kDepthFormat,
-                                VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, VK_IMAGE_ASPECT_DEPTH_BIT);
-        m.output = Image::create(m_dev, VK_IMAGE_TYPE_2D, ext, VK_FORMAT_R32G32B32A32_SFLOAT,
-                                 VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
-        m.under = Image::create(m_dev, VK_IMAGE_TYPE_2D, ext, VK_FORMAT_R16G16B16A16_SFLOAT,
-                                VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT);
-        m.readback = Buffer::create(m_dev, VkDeviceSize(s.width) * s.height * 16,
-                                    VK_BUFFER_USAGE_TRANSFER_DST_BIT, kHostVisible);
-        m.nodes = Buffer::create(m_dev, nodeBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, kDeviceLocal);
-        m.tilesX = (s.width + VKH_COUNT_TILE - 1) / VKH_COUNT_TILE;
-        m.tilesY = (s.height + VKH_COUNT_TILE - 1) / VKH_COUNT_TILE;
-        m.tileCounts = Buffer::create(m_dev, VkDeviceSize(m.tilesX) * m.tilesY * 4,
-                                      VK_BUFFER_USAGE_STORAGE_BUFFER_BIT |
-                                          VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                                      kHostVisible);
-        m.width = s.width, m.height = s.height, m.nodeBytes = nodeBytes;
-        m.lastNodes = UINT64_MAX;
-        VkCommandBuffer cmd = m_dev.beginCommands();
-        transitionImage(cmd, m.output.get(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL,
-                            VK_PIPELINE_STAGE_2_NONE, 0, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
-                            VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT);
-        transitionImage(cmd, m.depth.get(), VK_IMAGE_LAYOUT_UNDEFINED,
-                        VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, 0,
-                        VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT,
-                        VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_IMAGE_ASPECT_DEPTH_BIT);
-        m_dev.submitAndWait(cmd);
+        // The viewer alternates between two sizes (moving and still): the
+        // other size's targets are kept, so switching back costs no
+        // allocation, no first-touch of fresh memory and no counting pass.
+        bool reuse = m.spare.width == s.width && m.spare.height == s.height && m.width != 0;
+        if (m.width != 0)
+            m.swapTargets(m.spare);
+        if (nodeBytes != m.nodeBytes)
+            m.nodes = Buffer::create(m_dev, nodeBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, kDeviceLocal);
+        if (reuse) {
+            m.width = s.width, m.height = s.height, m.nodeBytes = nodeBytes;
+        } else {
+            m.unsorted = Buffer::create(m_dev, VkDeviceSize(s.width) * s.height * 4,
+                                        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT |
+                                            VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                        kDeviceLocal);
+            m.sortList = Buffer::create(m_dev, VkDeviceSize(s.width) * s.height * 4,
+                                        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, kDeviceLocal);
+            m.heads = Buffer::create(m_dev, VkDeviceSize(s.width) * s.height * 8,
+                                     VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                     kDeviceLocal);
+            m.depth = Image::create(m_dev, VK_IMAGE_TYPE_2D, ext, kDepthFormat,
+                                    VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, VK_IMAGE_ASPECT_DEPTH_BIT);
+            m.output = Image::create(m_dev, VK_IMAGE_TYPE_2D, ext, VK_FORMAT_R32G32B32A32_SFLOAT,
+                                     VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
+            m.under = Image::create(m_dev, VK_IMAGE_TYPE_2D, ext, VK_FORMAT_R16G16B16A16_SFLOAT,
+                                    VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT);
+            m.readback = Buffer::create(m_dev, VkDeviceSize(s.width) * s.height * 16,
+                                        VK_BUFFER_USAGE_TRANSFER_DST_BIT, kHostVisible);
+            m.tilesX = (s.width + VKH_COUNT_TILE - 1) / VKH_COUNT_TILE;
+            m.tilesY = (s.height + VKH_COUNT_TILE - 1) / VKH_COUNT_TILE;
+            m.tileCounts = Buffer::create(m_dev, VkDeviceSize(m.tilesX) * m.tilesY * 4,
+                                          VK_BUFFER_USAGE_STORAGE_BUFFER_BIT |
+                                              VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                          kHostVisible);
+            m.width = s.width, m.height = s.height, m.nodeBytes = nodeBytes;
+            m.lastNodes = UINT64_MAX;
+            VkCommandBuffer cmd = m_dev.beginCommands();
+            transitionImage(cmd, m.output.get(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL,
+                                VK_PIPELINE_STAGE_2_NONE, 0, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                                VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT);
+            transitionImage(cmd, m.depth.get(), VK_IMAGE_LAYOUT_UNDEFINED,
+                            VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, 0,
+                            VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT,
+                            VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_IMAGE_ASPECT_DEPTH_BIT);
+            m_dev.submitAndWait(cmd);
+        }
 
         VkDescriptorBufferInfo uboI{m.ubo.get(), 0, VK_WHOLE_SIZE};
         VkDescriptorBufferInfo vtxI{m.vertices.get(), 0, VK_WHOLE_SIZE};
@@ -682,6 +745,7 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
         VkDescriptorBufferInfo headI{m.heads.get(), 0, VK_WHOLE_SIZE};
         VkDescriptorBufferInfo tileI{m.tileCounts.get(), 0, VK_WHOLE_SIZE};
         VkDescriptorBufferInfo unsI{m.unsorted.get(), 0, VK_WHOLE_SIZE};
+        VkDescriptorBufferInfo sortI{m.sortList.get(), 0, VK_WHOLE_SIZE};
         VkDescriptorImageInfo outI{VK_NULL_HANDLE, m.output.view(), VK_IMAGE_LAYOUT_GENERAL};
         VkDescriptorImageInfo underI{VK_NULL_HANDLE, m.under.view(), VK_IMAGE_LAYOUT_GENERAL};
         std::vector<VkWriteDescriptorSet> w;
@@ -727,6 +791,7 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
         img(m.resolveSet, 4, si, &outI);
         buf(m.resolveSet, 5, sb, &unsI);
         img(m.resolveSet, 6, si, &underI);
+        buf(m.resolveSet, 7, sb, &sortI);
         buf(m.meshSet, 0, ub, &uboI);
         VkDescriptorBufferInfo mvI{m.meshVertices.get(), 0, VK_WHOLE_SIZE};
         std::vector<VkDescriptorImageInfo> texI;
@@ -871,7 +936,14 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
                       VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
         timestamp(cmd, m.queries.get(), 2);
 
-        m.recordAppend(cmd, m.appendPipe.get(), r, s);
+        if (m.fragmentQuery) {
+            vkCmdResetQueryPool(cmd, m.fragmentQuery.get(), 0, 1);
+            vkCmdBeginQuery(cmd, m.fragmentQuery.get(), 0, 0);
+        }
+        const bool exactFragments = s.fullListStats || !m.fragmentQuery;
+        m.recordAppend(cmd, exactFragments ? m.appendCountingPipe.get() : m.appendPipe.get(), r, s);
+        if (m.fragmentQuery)
+            vkCmdEndQuery(cmd, m.fragmentQuery.get(), 0);
         memoryBarrier(cmd, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
                       VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                       VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
@@ -883,6 +955,14 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
         gpu::BucketRect br{glm::uvec4(r.x0, r.y0, r.x1, r.y1)};
         vkCmdPushConstants(cmd, m.resolveLayout.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof br, &br);
         vkCmdDispatch(cmd, (r.x1 - r.x0 + 7) / 8, (r.y1 - r.y0 + 7) / 8, 1);
+        // Then the pixels it queued for sorting, as many groups as it asked for.
+        memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                      VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                      VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                      VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT |
+                          VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m.resolveSortPipe.get());
+        vkCmdDispatchIndirect(cmd, m.counters.get(), VKH_COUNTER_SORT_DISPATCH * 4);
         memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                       VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                       VK_PIPELINE_STAGE_2_HOST_BIT | VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
@@ -917,10 +997,19 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
             continue;
         }
         ++st.buckets;
-        st.fragments += c[VKH_COUNTER_FRAGMENTS];
+        if (m.fragmentQuery) {
+            uint64_t invocations = 0;
+            VK_CHECK(vkGetQueryPoolResults(dev, m.fragmentQuery.get(), 0, 1, sizeof invocations,
+                                           &invocations, sizeof invocations,
+                                           VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+            st.fragmentInvocations += invocations;
+        }
+        if (exactFragments)
+            st.fragments += c[VKH_COUNTER_FRAGMENTS];
         st.nodes += std::min<uint64_t>(needed, capacity);
         st.longestList = std::max(st.longestList, c[VKH_COUNTER_MAX_LIST]);
         st.tailNodes += c[VKH_COUNTER_TAIL];
+        st.sortedPixels += c[VKH_COUNTER_UNSORTED];
     }
 
     if (!readback) {

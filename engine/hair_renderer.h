@@ -34,10 +34,17 @@ namespace vkh {
 
 struct FrameStats {
     uint32_t slices = 0;
-    uint64_t fragments = 0;   // rasterized by the append pass (all buckets)
+    // Rasterized by the append pass (all buckets), counted exactly — only in
+    // frames with RenderSettings::fullListStats where pipeline statistics
+    // exist (counting costs an atomic a fragment), otherwise 0.
+    uint64_t fragments = 0;
+    // The same from a pipeline-statistics query, free but approximate: it may
+    // include helper invocations (lavapipe's does, ~10% more). 0 if unsupported.
+    uint64_t fragmentInvocations = 0;
     uint64_t nodes = 0;       // appended to lists (all buckets)
     uint32_t longestList = 0;
     uint64_t tailNodes = 0;   // nodes past the exact-sort limit
+    uint64_t sortedPixels = 0; // pixels whose lists arrived out of order and were sorted
     uint32_t buckets = 0;     // 1 when everything fit at once
     uint32_t overflowedPasses = 0;
     uint64_t nodeCapacity = 0;

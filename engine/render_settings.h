@@ -47,7 +47,12 @@ struct RenderSettings {
     float clusterSliceDegrees = 5.0f; // contour angle between cluster slices (thesis: 4–5°)
     bool reverseSliceOrder = false; // testing: draw slices near to far (lists arrive unsorted)
     bool planBuckets = true; // counting pre-pass when needed; false: discover overflow by trying
-    bool fullListStats = true; // walk whole lists to report the longest (costs time)
+    // Exact statistics (costs time): walk whole lists for the longest, and
+    // count fragments in the shader (FrameStats::fragments).
+    bool fullListStats = true;
+    // Meshes may be drawn at a coarser level of detail whose error is at most
+    // this many pixels (engine/mesh_lod.h); 0: always the full mesh.
+    float meshLodPixels = 0.0f;
 };
 
 // Where the fuzzy texture's unit cube sits in the world. The default stands

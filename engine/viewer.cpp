@@ -15,10 +15,16 @@
 
 #include "engine/vk_check.h"
 #include "texelgen/baker.h"
+
+#include <atomic>
+#include <memory>
 #include "common/json_doc.h"
 
 namespace vkh {
 namespace {
+
+constexpr float kMovingMeshLodPixels = 1.0f;
+constexpr double kStillSeconds = 0.1;
 
 struct Swapchain {
     VkSwapchainKHR handle = VK_NULL_HANDLE;
@@ -280,6 +286,8 @@ int runViewer(const ViewerConfig& cfg) {
                 recipe = *r;
     std::future<texelgen::FuzzyTexture> bakeJob;
     auto bakeStart = std::chrono::steady_clock::now();
+    // Shared with the bake thread, which outlives nothing: the job is waited for on exit.
+    auto bakeFraction = std::make_shared<std::atomic<float>>(0.0f);
     auto rebuildClusters = [&] {
         if (baseClusters.empty())
             return;
@@ -294,6 +302,14 @@ int runViewer(const ViewerConfig& cfg) {
     auto watched = mtime(cfg.watchFile);
     int frame = 0, exitCode = 0, movingFrames = 0, stillFrames = 0;
     double movingSecs = 0.0, stillSecs = 0.0;
+    // From the last frame that moved the camera to the first full-resolution
+    // frame presented after it (the largest seen, and the count of stops).
+    double refineSecs = 0.0;
+    int stops = 0;
+    bool refinePending = false;
+    // Exact statistics walk whole lists and count fragments with atomics;
+    // the overlay shows the free approximations unless asked.
+    bool exactStats = false;
     auto t0 = std::chrono::steady_clock::now();
     double fps = 0.0;
     bool wantShot = false, prevS = false, prevR = false, prevF = false;
@@ -321,9 +337,15 @@ int runViewer(const ViewerConfig& cfg) {
         ImGui::Text("%.1f fps, GPU %.1f ms", fps, st.gpuMs);
         ImGui::Text("mesh %.1f  slice %.2f  count %.1f  append %.1f  resolve %.1f ms", st.meshMs,
                     st.sliceMs, st.countMs, st.appendMs, st.resolveMs);
-        ImGui::Text("%llu fragments, %llu nodes, longest list %u, %u bucket(s)",
-                    (unsigned long long)st.fragments, (unsigned long long)st.nodes, st.longestList,
-                    st.buckets);
+        if (exactStats)
+            ImGui::Text("%llu fragments, %llu nodes, longest list %u, %u bucket(s)",
+                        (unsigned long long)st.fragments, (unsigned long long)st.nodes,
+                        st.longestList, st.buckets);
+        else
+            ImGui::Text("~%llu fragments, %llu nodes, longest walked %u, %u bucket(s)",
+                        (unsigned long long)st.fragmentInvocations, (unsigned long long)st.nodes,
+                        st.longestList, st.buckets);
+        ImGui::Checkbox("exact statistics (slower)", &exactStats);
         if (ImGui::CollapsingHeader("Light", ImGuiTreeNodeFlags_DefaultOpen) && !settings.lights.empty()) {
             ImGui::SliderFloat3("direction", &settings.lights[0].vector.x, -1.0f, 1.0f);
             ImGui::ColorEdit3("colour", &settings.lights[0].color.x);
@@ -372,12 +394,16 @@ int runViewer(const ViewerConfig& cfg) {
             bool baking = bakeJob.valid();
             if (baking) {
                 double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - bakeStart).count();
-                ImGui::Text("baking in the background... %.1f s", secs);
+                float done = bakeFraction->load();
+                ImGui::ProgressBar(done, ImVec2(-1.0f, 0.0f));
+                ImGui::Text("baking in the background: %.0f%%, %.1f s", 100.0 * done, secs);
             } else if (ImGui::Button("Re-bake")) {
                 bakeStart = std::chrono::steady_clock::now();
-                bakeJob = std::async(std::launch::async, [r = *recipe] {
+                bakeFraction->store(0.0f);
+                bakeJob = std::async(std::launch::async, [r = *recipe, f = bakeFraction] {
                     texelgen::BakeOptions bo;
                     bo.threads = 1; // leave the other core to the renderer
+                    bo.fraction = f.get();
                     return texelgen::bakeRecipe(r, bo).texture;
                 });
             }
@@ -423,7 +449,8 @@ int runViewer(const ViewerConfig& cfg) {
             input.wheel = 0.0;
         }
         input.orbiting = left, input.panning = right, input.lastX = x, input.lastY = y;
-        if (cfg.spinDegrees != 0.0f) {
+        // Scripted spin: the first frame shows the view as loaded, as for a user.
+        if (cfg.spinDegrees != 0.0f && frame >= 1 && (cfg.spinFrames < 0 || frame <= cfg.spinFrames)) {
             glm::vec3 rel = c.eye - c.target;
             float ang = cfg.spinDegrees * 3.14159265f / 180.0f;
             float ca = std::cos(ang), sa = std::sin(ang);
@@ -460,10 +487,17 @@ int runViewer(const ViewerConfig& cfg) {
         if (c.eye != lastEye || c.target != lastTarget)
             lastMove = now;
         lastEye = c.eye, lastTarget = c.target;
-        bool moving = std::chrono::duration<double>(now - lastMove).count() < 0.15;
+        // Moving until the camera has held still for kStillSeconds: long
+        // enough to bridge frames without input during a drag.
+        bool moving = std::chrono::duration<double>(now - lastMove).count() < kStillSeconds;
         uint32_t div = moving ? 3u : 1u;
         settings.width = std::max(1u, sc.extent.width / div);
         settings.height = std::max(1u, sc.extent.height / div);
+        // While moving, meshes may be a coarser level of detail (a pixel of
+        // error at the reduced resolution); still frames use the full mesh, so
+        // they equal `vkhair render`.
+        settings.meshLodPixels = moving ? kMovingMeshLodPixels : 0.0f;
+        settings.fullListStats = exactStats;
         (*renderer)->render(settings, VolumePlacement::standing(), &st, false);
         // Recreate the swapchain between frames, never with an image acquired.
         {
@@ -545,6 +579,15 @@ int runViewer(const ViewerConfig& cfg) {
         d.freeCommands(cmd);
 
         ++frame;
+        if (moving) {
+            refinePending = true;
+        } else if (refinePending) {
+            refinePending = false;
+            ++stops;
+            refineSecs = std::max(refineSecs, std::chrono::duration<double>(
+                                                  std::chrono::steady_clock::now() - lastMove)
+                                                  .count());
+        }
         if (cfg.resizeWidth > 0 && frame == std::max(1, cfg.frames / 2))
             glfwSetWindowSize(window, int(cfg.resizeWidth), int(cfg.resizeHeight));
         double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -576,6 +619,11 @@ int runViewer(const ViewerConfig& cfg) {
                          "a third of the resolution; still: %d frames at %.1f fps)\n",
                          frame, fps, movingFrames, movingFrames / std::max(movingSecs, 1e-9),
                          stillFrames, stillFrames / std::max(stillSecs, 1e-9));
+            if (stops > 0)
+                std::fprintf(stderr,
+                             "vkhair view: full resolution %.3f s after the camera stopped "
+                             "(worst of %d stop(s))\n",
+                             refineSecs, stops);
             break;
         }
     }

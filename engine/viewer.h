@@ -42,6 +42,7 @@ struct ViewerConfig {
     bool validate = false;
     std::string device;
     float spinDegrees = 0.0f; // orbit this much each frame (scripted motion, for measuring)
+    int spinFrames = -1;      // spin only for the first this many frames (−1: all)
     uint32_t resizeWidth = 0, resizeHeight = 0; // scripted: resize the window half-way through
 };
 

@@ -38,6 +38,7 @@ struct Settings {
     float ambient = -1, kd = -1, ks = -1, exponent = -1, densityScale = -1;
     float sliceSpacing = 1.0f;
     float alphaCutoff = 1.0f / 1024.0f;
+    float meshLodPixels = 0.0f;
     double nodePoolMiB = 64;
     std::string background = "transparent";
     bool stats = false, json = false, validate = false;
@@ -45,6 +46,7 @@ struct Settings {
     int repeat = 5;
     int frames = 0;
     float spin = 0.0f;
+    int spinFrames = -1;
     std::string resizeTo;
     std::string screenshot;
     float sliceDegrees = 5.0f;
@@ -146,6 +148,7 @@ Result<RenderSettings> toRenderSettings(const Settings& s) {
     r.sliceSpacing = s.sliceSpacing;
     r.clusterSliceDegrees = s.sliceDegrees;
     r.alphaCutoff = s.alphaCutoff;
+    r.meshLodPixels = s.meshLodPixels;
     r.nodePoolBytes = uint64_t(s.nodePoolMiB * 1024.0 * 1024.0);
     if (s.background == "transparent") {
         r.background = glm::vec4(0.0f);
@@ -164,13 +167,16 @@ Json::Value statsJson(const FrameStats& st, const RenderSettings& r) {
     j["height"] = r.height;
     j["slices"] = st.slices;
     j["fragments"] = Json::UInt64(st.fragments);
+    j["fragmentInvocations"] = Json::UInt64(st.fragmentInvocations);
     j["nodes"] = Json::UInt64(st.nodes);
     j["longestList"] = st.longestList;
     j["tailNodes"] = Json::UInt64(st.tailNodes);
+    j["sortedPixels"] = Json::UInt64(st.sortedPixels);
     j["buckets"] = st.buckets;
     j["overflowedPasses"] = st.overflowedPasses;
     j["nodeCapacity"] = Json::UInt64(st.nodeCapacity);
     j["nodePoolBytesPerPixel"] = double(st.nodeCapacity) * 16.0 / (double(r.width) * r.height);
+    j["meshMs"] = st.meshMs;
     j["sliceMs"] = st.sliceMs;
     j["countMs"] = st.countMs;
     j["appendMs"] = st.appendMs;
@@ -182,15 +188,16 @@ Json::Value statsJson(const FrameStats& st, const RenderSettings& r) {
 
 void printStats(const FrameStats& st, const RenderSettings& r, FILE* f) {
     std::fprintf(f,
-                 "%ux%u: %u slices, %llu fragments, %llu nodes, longest list %u, %llu tail nodes, "
-                 "%u bucket(s)%s\n",
+                 "%ux%u: %u slices, %llu fragments, %llu nodes, longest list %u, %llu pixels "
+                 "sorted, %llu tail nodes, %u bucket(s)%s\n",
                  r.width, r.height, st.slices, (unsigned long long)st.fragments,
-                 (unsigned long long)st.nodes, st.longestList, (unsigned long long)st.tailNodes,
+                 (unsigned long long)st.nodes, st.longestList,
+                 (unsigned long long)st.sortedPixels, (unsigned long long)st.tailNodes,
                  st.buckets, st.overflowedPasses ? " after overflow" : "");
     std::fprintf(f,
-                 "GPU: slice %.2f ms, count %.2f ms, append %.2f ms, resolve %.2f ms, total %.2f ms; "
+                 "GPU: mesh %.2f ms, slice %.2f ms, count %.2f ms, append %.2f ms, resolve %.2f ms, total %.2f ms; "
                  "wall %.2f ms\n",
-                 st.sliceMs, st.countMs, st.appendMs, st.resolveMs, st.gpuMs, st.wallMs);
+                 st.meshMs, st.sliceMs, st.countMs, st.appendMs, st.resolveMs, st.gpuMs, st.wallMs);
 }
 
 struct Session {
@@ -230,6 +237,7 @@ Result<RenderSettings> sceneSettings(const Settings& s, RenderSettings scene) {
         r.background = flags->background;
     r.sliceSpacing = flags->sliceSpacing;
     r.alphaCutoff = flags->alphaCutoff;
+    r.meshLodPixels = flags->meshLodPixels;
     r.nodePoolBytes = flags->nodePoolBytes;
     if (given("--slice-degrees"))
         r.clusterSliceDegrees = flags->clusterSliceDegrees;
@@ -342,6 +350,7 @@ int runView(const Settings& s) {
     cfg.validate = s.validate;
     cfg.device = s.device;
     cfg.spinDegrees = s.spin;
+    cfg.spinFrames = s.spinFrames;
     if (!s.resizeTo.empty()) {
         unsigned w = 0, h = 0;
         char tail = 0;
@@ -363,7 +372,8 @@ int runBench(const Settings& s) {
     FrameStats best;
     best.gpuMs = 1e30;
     double wallBest = 1e30;
-    // One frame walks whole lists for the statistics; timed frames do not.
+    // One untimed frame takes exact statistics (whole lists walked, fragments
+    // counted in the shader); the timed frames of the same view do not.
     FrameStats full;
     session->renderer->render(*rs, VolumePlacement::standing(), &full);
     rs->fullListStats = false;
@@ -376,6 +386,7 @@ int runBench(const Settings& s) {
     }
     best.wallMs = wallBest;
     best.longestList = full.longestList;
+    best.fragments = full.fragments;
     double baseMs = 1e30;
     uint64_t baseFrags = 0;
     for (int i = 0; i < std::max(1, s.repeat); ++i) {
@@ -441,6 +452,11 @@ void addCommon(CLI::App* c, Settings& s) {
         ->capture_default_str();
     c->add_option("--alpha-cutoff", s.alphaCutoff, "Samples fainter than this are dropped")
         ->check(CLI::Range(0.0, 0.5));
+    c->add_option("--mesh-lod-pixels", s.meshLodPixels,
+                  "Draw meshes at the coarsest level of detail whose error is at most this many "
+                  "pixels (0: always the full mesh)")
+        ->check(CLI::Range(0.0, 64.0))
+        ->capture_default_str();
     c->add_option("--node-pool-mib", s.nodePoolMiB,
                   "Per-pixel list node pool, MiB; frames that need more are rendered in buckets")
         ->check(CLI::Range(0.0625, 2048.0))
@@ -486,6 +502,10 @@ int main(int argc, char** argv) {
                      "Scripted runs: resize the window to WxH half-way through --frames");
     view->add_option("--spin", s.spin, "Orbit the camera this many degrees each frame")
         ->check(CLI::Range(-90.0, 90.0));
+    view->add_option("--spin-frames", s.spinFrames,
+                     "Spin only during the first N frames, then hold still (measures how soon "
+                     "the full-resolution image follows)")
+        ->check(CLI::Range(0, 1000000));
     view->add_option("--screenshot", s.screenshot,
                      "PNG written on S, and at the end of a --frames run (the same image "
                      "`vkhair render` writes for that view)");

@@ -2,7 +2,7 @@
 # glslc depfiles so that edits to included headers rebuild their users.
 find_program(GLSLC glslc REQUIRED)
 set(VKHAIR_SHADER_SOURCES
-  slice.comp cluster_slice.comp mesh.vert mesh.frag hair_append.vert hair_append.frag resolve.comp
+  slice.comp cluster_slice.comp mesh.vert mesh.frag hair_append.vert hair_append.frag resolve.comp resolve_sort.comp
   baseline_fill.vert baseline_fill.frag)
 set(VKHAIR_SHADER_OUT ${CMAKE_BINARY_DIR}/shaders)
 set(spvs)

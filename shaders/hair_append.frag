@@ -24,6 +24,10 @@ layout(constant_id = 0) const bool kSubgroupAtomics = false;
 // Counting pre-pass: only count the nodes each screen tile would get, so the
 // frame can be cut into buckets that fit the node pool before any is drawn.
 layout(constant_id = 1) const bool kCountOnly = false;
+// Where the device has pipeline statistics, the engine counts rasterized
+// fragments with a query: an atomic for every fragment, even once per
+// subgroup, cost a third of this pass on lavapipe.
+layout(constant_id = 2) const bool kCountFragments = true;
 
 layout(set = 0, binding = 0) uniform Frame { FrameUniforms u; };
 layout(set = 0, binding = 1) uniform sampler3D densityTex;
@@ -53,7 +57,8 @@ void main() {
     float alpha = 1.0 - exp(-u.materialColor[inMaterial].w * rho * pathCells);
     bool keep = alpha > u.volume.y;
 
-    if (kSubgroupAtomics) {
+    if (!kCountFragments) {
+    } else if (kSubgroupAtomics) {
         uint frags = subgroupAdd(1u);
         if (subgroupElect())
             atomicAdd(counters[VKH_COUNTER_FRAGMENTS], frags);

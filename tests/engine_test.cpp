@@ -362,3 +362,54 @@ TEST_F(Engine, ListsBeyondTheExactSortLimitStayClose) {
     EXPECT_LT(d.rmse, 0.01);
     EXPECT_LT(d.maxError, 0.05);
 }
+
+TEST_F(Engine, FragmentsCountedExactlyOnlyWhenAskedAndTheImageIsTheSame) {
+    // Full statistics count every append-pass fragment in the shader; other
+    // frames skip that atomic and read a pipeline-statistics query, which may
+    // include helper invocations but never misses a covered fragment.
+    auto tex = bake("curly", 7);
+    gRenderer->setVolume(tex);
+    RenderSettings s = smallFrame(96, 96);
+    FrameStats exact, fast;
+    RgbaImage a = gRenderer->render(s, VolumePlacement::standing(), &exact);
+    s.fullListStats = false;
+    RgbaImage b = gRenderer->render(s, VolumePlacement::standing(), &fast);
+    EXPECT_EQ(a.pixels, b.pixels);
+    EXPECT_EQ(fast.nodes, exact.nodes);
+    ASSERT_GT(exact.fragments, exact.nodes); // empty samples are fragments, not nodes
+    ASSERT_TRUE(gDevice->pipelineStatistics()); // lavapipe has them
+    EXPECT_EQ(fast.fragments, 0u);
+    EXPECT_EQ(fast.fragmentInvocations, exact.fragmentInvocations);
+    EXPECT_GE(exact.fragmentInvocations, exact.fragments);
+    EXPECT_LE(double(exact.fragmentInvocations), 1.3 * double(exact.fragments));
+}
+
+TEST_F(Engine, MeshLevelsOfDetailOnlyWhenAskedAndCloseToTheFullMesh) {
+    // A sphere seen small: with a pixel of allowed error the mesh pass draws a
+    // coarser level; the image stays within a pixel's worth of the full one.
+    const char* text = R"({
+      "format": "vkhair-scene",
+      "image": {"width": 64, "height": 64, "background": [0, 0, 0, 1]},
+      "camera": {"eye": [0, 0, 6], "target": [0, 0, 0], "fov": 40},
+      "textures": {"t": {"recipe": {"resolution": 16, "roots": {"poissonDistance": 0.1}}}},
+      "attributes": {"texture": "t"},
+      "nodes": [{"name": "ball", "mesh": {"sphere": 0.8, "color": [0.9, 0.5, 0.2]}},
+                {"name": "offscreen", "clusters": [{"points": [[9, 9, 0], [10, 9, 0]], "radius": 0.1}]}]})";
+    auto scene = parseScene(text, "mem.json");
+    ASSERT_TRUE(scene) << scene.error().message;
+    auto ready = prepareScene(*scene, 1);
+    ASSERT_TRUE(ready) << ready.error().message;
+    gRenderer->setVolume(ready->texture);
+    gRenderer->setClusters({});
+    gRenderer->setMeshes(ready->meshes, ready->meshImages);
+    RenderSettings s = ready->settings;
+    FrameStats full, coarse;
+    RgbaImage a = gRenderer->render(s, VolumePlacement::standing(), &full);
+    s.meshLodPixels = 1.0f;
+    RgbaImage b = gRenderer->render(s, VolumePlacement::standing(), &coarse);
+    EXPECT_NE(a.pixels, b.pixels); // a coarser level was drawn
+    ImageDiff d = compareImages(a, b, 0.1);
+    EXPECT_LT(d.rmse, 0.03);
+    EXPECT_LT(d.failFraction, 0.03); // silhouette pixels only
+    gRenderer->setMeshes({});
+}

@@ -11,6 +11,7 @@
 
 namespace vkh::texelgen {
 namespace {
+constexpr float kMarchShare = 0.3f; // of BakeOptions::fraction
 double since(std::chrono::steady_clock::time_point t) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
@@ -34,7 +35,7 @@ BakeResult bakeStrands(GridDims dims, std::vector<Strand> strands, FilterSetting
     std::vector<size_t> solved(r.strands.size(), 0);
     {
         Progress progress("fzt-bake: marching cells", r.strands.size(), options.progress);
-        std::atomic<size_t> next{0};
+        std::atomic<size_t> next{0}, marched{0};
         auto worker = [&] {
             for (;;) {
                 size_t i = next.fetch_add(1);
@@ -44,6 +45,9 @@ BakeResult bakeStrands(GridDims dims, std::vector<Strand> strands, FilterSetting
                 CardinalSpline spline(s.points, s.tension);
                 solved[i] = marchStrand(spline, dims, float(s.opacity), visits[i]);
                 progress.advance();
+                if (options.fraction)
+                    options.fraction->store(kMarchShare * float(marched.fetch_add(1) + 1) /
+                                            float(r.strands.size()));
             }
         };
         runOnThreads(threads, worker);
@@ -57,10 +61,24 @@ BakeResult bakeStrands(GridDims dims, std::vector<Strand> strands, FilterSetting
     auto t1 = std::chrono::steady_clock::now();
     VolumeStats vs;
     {
-        Progress progress("fzt-bake: building volume", dims.nz, options.progress);
+        struct Report {
+            Progress progress;
+            std::atomic<float>* fraction;
+            uint32_t slices;
+            std::atomic<uint32_t> done{0};
+        } report{Progress("fzt-bake: building volume", dims.nz, options.progress), options.fraction,
+                 dims.nz};
         r.texture = buildTexture(
             dims, visits, filter, threads, &vs,
-            [](void* p) { static_cast<Progress*>(p)->advance(); }, &progress);
+            [](void* p) {
+                auto* rep = static_cast<Report*>(p);
+                rep->progress.advance();
+                if (rep->fraction)
+                    rep->fraction->store(kMarchShare + (1.0f - kMarchShare) *
+                                                           float(rep->done.fetch_add(1) + 1) /
+                                                           float(rep->slices));
+            },
+            &report);
     }
     r.texture.provenance = provenance;
     r.stats.depositedDensity = vs.depositedDensity;

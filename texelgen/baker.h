@@ -6,6 +6,7 @@
 //   BakeOptions o; o.threads = 2;
 //   BakeResult r = bakeRecipe(recipe, o);      // grows strands first
 //   BakeResult s = bakeStrands(dims, strands, filter, provenanceJson, o);
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,9 @@ namespace vkh::texelgen {
 struct BakeOptions {
     int threads = 0;       // 0: all hardware threads
     bool progress = false; // progress lines on stderr for bakes over a second
+    // If set, the bake keeps its completed fraction in [0, 1] here, for a UI on
+    // another thread (marching cells is the first 30%, the volume the rest).
+    std::atomic<float>* fraction = nullptr;
 };
 
 struct BakeStats {

@@ -11,7 +11,7 @@ packages=(
   libjsoncpp-dev zlib1g-dev libcli11-dev libglm-dev
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools
   glslc glslang-tools spirv-tools
-  libglfw3-dev libtinygltf-dev libimgui-dev xvfb xauth
+  libglfw3-dev libtinygltf-dev libimgui-dev libmeshoptimizer-dev xvfb xauth
 )
 
 missing=()

@@ -30,7 +30,11 @@ using uint = uint32_t;
 #define VKH_COUNTER_MAX_LIST 2   // longest per-pixel list seen by resolve (exact with full statistics)
 #define VKH_COUNTER_RESOLVED 3   // nodes read by resolve
 #define VKH_COUNTER_TAIL 4       // nodes beyond the exact-sort limit (approximated)
-#define VKH_COUNTER_COUNT 8
+#define VKH_COUNTER_UNSORTED 5   // pixels whose lists resolve had to sort
+// VkDispatchIndirectCommand of the sorting resolve pass (x, y, z), 16-byte aligned.
+#define VKH_COUNTER_SORT_DISPATCH 8
+#define VKH_COUNTER_COUNT 12
+#define VKH_SORT_GROUP 64u // invocations a group in resolve_sort.comp
 #define VKH_COUNT_TILE 32u // pixels per side of a tile in the counting pre-pass
 #define VKH_COUNT_SCALE 4u // the counting pre-pass runs at 1/4 of the resolution
 

@@ -1,0 +1,63 @@
+// Shared by resolve.comp and resolve_sort.comp: their bindings, the node
+// order and Kajiya–Kay shading of a node.
+#extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
+#include "shared/shared_types.h"
+#include "shared/kajiya_kay.h"
+#include "shared/node_packing.h"
+
+layout(set = 0, binding = 0) uniform Frame { FrameUniforms u; };
+layout(set = 0, binding = 1, std430) readonly buffer Heads { uint64_t heads[]; };
+layout(set = 0, binding = 2, std430) readonly buffer Nodes { uvec4 nodes[]; };
+layout(set = 0, binding = 3, std430) coherent buffer Counters { uint counters[]; };
+layout(set = 0, binding = 4, rgba32f) uniform writeonly image2D outImage;
+layout(set = 0, binding = 5, std430) readonly buffer Unsorted { uint unsorted[]; };
+layout(set = 0, binding = 6, rgba16f) uniform readonly image2D under; // meshes over background
+// Pixels (x | y << 16) whose lists need sorting, for resolve_sort.comp.
+layout(set = 0, binding = 7, std430) coherent buffer SortList { uint sortList[]; };
+layout(push_constant) uniform Push { BucketRect bucket; };
+
+// Depths are non-negative floats: their bit patterns order like them.
+bool farther(uvec4 a, uvec4 b) {
+    if (a.z != b.z) return a.z > b.z;
+    if (a.y != b.y) return a.y > b.y;
+    return a.x > b.x;
+}
+
+bool anyPointLights() {
+    bool any = false;
+    for (uint i = 0; i < u.counts.x; ++i)
+        any = any || u.lightVec[i].w > 0.5;
+    return any;
+}
+
+vec3 pixelNdc(uvec2 p) { return vec3((vec2(p) + 0.5) / vec2(u.counts.zw) * 2.0 - 1.0, 0.0); }
+
+// Every node of a pixel lies on the pixel's ray, so the eye vector e is the
+// same for all of them.
+vec3 pixelEye(vec3 ndc) {
+    vec4 farPoint = u.invViewProj * vec4(ndc.xy, 1.0, 1.0);
+    return normalize(u.eye.xyz - farPoint.xyz / farPoint.w);
+}
+
+// The node's position is rebuilt only for point lights.
+vec4 shade(uvec4 node, vec3 pixelNdc, vec3 e, bool pointLights) {
+    float alpha = float(node.y & 0xffffu) / 65535.0;
+    vec3 pos = vec3(0.0);
+    if (pointLights) {
+        vec4 w = u.invViewProj * vec4(pixelNdc.xy, uintBitsToFloat(node.z), 1.0);
+        pos = w.xyz / w.w;
+    }
+    vec3 t = normalize(unpackTangent(node.x));
+    uint m = min(node.y >> 16, uint(VKH_MAX_MATERIALS - 1));
+    vec3 albedo = u.materialColor[m].rgb;
+    vec4 sh = u.materialShading[m];
+    vec3 rgb = albedo * sh.x;
+    for (uint i = 0; i < u.counts.x; ++i) {
+        vec4 lv = u.lightVec[i];
+        vec3 l = lv.w > 0.5 ? normalize(lv.xyz - pos) : lv.xyz;
+        vec2 ds = kajiyaKay(t, l, e, sh.y, sh.z, sh.w);
+        rgb += u.lightColor[i].rgb * (albedo * ds.x + vec3(ds.y));
+    }
+    return vec4(rgb * alpha, alpha);
+}
