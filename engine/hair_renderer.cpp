@@ -6,6 +6,7 @@
 #include <cstring>
 #include <deque>
 #include <fstream>
+#include <glm/gtc/packing.hpp>
 #include <vector>
 
 #include "common/check.h"
@@ -274,7 +275,8 @@ struct HairRenderer::Impl {
     UniqueSampler sampler;
     UniqueQueryPool queries;
     UniqueQueryPool fragmentQuery; // fragment shader invocations of the append pass, if available
-    Image density, tangent;
+    Image density; // the baseline fill's texture
+    Image volume;  // RGBA16F: tangent xyz, density w — what the append pass samples
     std::array<uint32_t, 3> res{0, 0, 0};
     Buffer ubo, vertices, indirect, counters, nodes, readback, tileCounts;
     uint32_t tilesX = 0, tilesY = 0;
@@ -424,7 +426,7 @@ Result<std::unique_ptr<HairRenderer>> HairRenderer::create(Device& device) {
     m.sliceSetLayout = makeSetLayout(dev, {{ub, cs}, {sb, cs}, {sb, cs}});
     m.clusterSliceSetLayout = makeSetLayout(dev, {{ub, cs}, {sb, cs}, {sb, cs}, {sb, cs}, {sb, cs}});
     m.appendSetLayout = makeSetLayout(
-        dev, {{ub, VK_SHADER_STAGE_VERTEX_BIT | fs}, {ci, fs}, {ci, fs}, {sb, fs}, {sb, fs}, {sb, fs},
+        dev, {{ub, VK_SHADER_STAGE_VERTEX_BIT | fs}, {ci, fs}, {sb, fs}, {sb, fs}, {sb, fs},
               {sb, VK_SHADER_STAGE_VERTEX_BIT}, {sb, fs}, {sb, fs}});
     m.resolveSetLayout =
         makeSetLayout(dev, {{ub, cs}, {sb, cs}, {sb, cs}, {sb, cs}, {si, cs}, {sb, cs}, {si, cs},
@@ -478,6 +480,7 @@ Result<std::unique_ptr<HairRenderer>> HairRenderer::create(Device& device) {
                     VK_FORMAT_UNDEFINED, kDepthFormat, false};
     // Counting fragments in the shader is exact but costs an atomic each; with
     // pipeline statistics, frames that do not ask for full statistics skip it.
+    if (getenv("XP_NODEPTH")) gd.depthTest = false;
     m.appendCountingPipe = makeGraphics(dev, gd);
     if (device.pipelineStatistics()) {
         specValues[2] = VK_FALSE;
@@ -576,9 +579,20 @@ void HairRenderer::setVolume(const texelgen::FuzzyTexture& tex) {
     VkExtent3D ext{tex.nx, tex.ny, tex.nz};
     const VkImageUsageFlags usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
     m.density = Image::create(m_dev, VK_IMAGE_TYPE_3D, ext, VK_FORMAT_R16_SFLOAT, usage);
-    m.tangent = Image::create(m_dev, VK_IMAGE_TYPE_3D, ext, VK_FORMAT_R8G8B8A8_SNORM, usage);
     uploadImage(m_dev, m.density, tex.density.data(), tex.density.size() * 2);
-    uploadImage(m_dev, m.tangent, tex.tangent.data(), tex.tangent.size() * 4);
+    // One texture for the append pass: a trilinear fetch is most of a hair
+    // fragment's cost on CPU drivers, and density and tangent are always
+    // fetched together. snorm8 tangents decode exactly as the sampler would
+    // (k / 127); halves keep them to 11 bits, below anything shading shows.
+    std::vector<uint16_t> packed(tex.density.size() * 4);
+    for (size_t i = 0; i < tex.density.size(); ++i) {
+        for (int c = 0; c < 3; ++c)
+            packed[4 * i + size_t(c)] =
+                glm::packHalf1x16(std::max(-1.0f, float(tex.tangent[i][size_t(c)]) / 127.0f));
+        packed[4 * i + 3] = tex.density[i];
+    }
+    m.volume = Image::create(m_dev, VK_IMAGE_TYPE_3D, ext, VK_FORMAT_R16G16B16A16_SFLOAT, usage);
+    uploadImage(m_dev, m.volume, packed.data(), packed.size() * 2);
     m.res = {tex.nx, tex.ny, tex.nz};
     m.width = 0; // descriptors are rewritten on the next frame
 }
@@ -740,7 +754,7 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
         VkDescriptorBufferInfo cntI{m.counters.get(), 0, VK_WHOLE_SIZE};
         VkDescriptorImageInfo denI{m.sampler.get(), m.density.view(),
                                    VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-        VkDescriptorImageInfo tanI{m.sampler.get(), m.tangent.view(),
+        VkDescriptorImageInfo volI{m.sampler.get(), m.volume.view(),
                                    VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
         VkDescriptorBufferInfo headI{m.heads.get(), 0, VK_WHOLE_SIZE};
         VkDescriptorBufferInfo tileI{m.tileCounts.get(), 0, VK_WHOLE_SIZE};
@@ -771,19 +785,18 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
         buf(m.sliceSet, 2, sb, &indI);
         // The box and the clusters share the append layout; they differ in
         // the sampler (clusters repeat along r) and the vertex buffer.
-        auto appendWrites = [&](VkDescriptorSet set, const VkDescriptorImageInfo* den,
-                                const VkDescriptorImageInfo* tan, const VkDescriptorBufferInfo* vtx) {
+        auto appendWrites = [&](VkDescriptorSet set, const VkDescriptorImageInfo* vol,
+                                const VkDescriptorBufferInfo* vtx) {
             buf(set, 0, ub, &uboI);
-            img(set, 1, ci, den);
-            img(set, 2, ci, tan);
-            buf(set, 3, sb, &headI);
-            buf(set, 4, sb, &nodeI);
-            buf(set, 5, sb, &cntI);
-            buf(set, 6, sb, vtx);
-            buf(set, 7, sb, &tileI);
-            buf(set, 8, sb, &unsI);
+            img(set, 1, ci, vol);
+            buf(set, 2, sb, &headI);
+            buf(set, 3, sb, &nodeI);
+            buf(set, 4, sb, &cntI);
+            buf(set, 5, sb, vtx);
+            buf(set, 6, sb, &tileI);
+            buf(set, 7, sb, &unsI);
         };
-        appendWrites(m.appendSet, &denI, &tanI, &vtxI);
+        appendWrites(m.appendSet, &volI, &vtxI);
         buf(m.resolveSet, 0, ub, &uboI);
         buf(m.resolveSet, 1, sb, &headI);
         buf(m.resolveSet, 2, sb, &nodeI);
@@ -813,9 +826,7 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
         VkDescriptorBufferInfo strI{m.stretches.get(), 0, VK_WHOLE_SIZE};
         VkDescriptorBufferInfo cvI{m.clusterVertices.get(), 0, VK_WHOLE_SIZE};
         VkDescriptorBufferInfo ciI{m.clusterIndirect.get(), 0, VK_WHOLE_SIZE};
-        VkDescriptorImageInfo denR{m.repeatSampler.get(), m.density.view(),
-                                   VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-        VkDescriptorImageInfo tanR{m.repeatSampler.get(), m.tangent.view(),
+        VkDescriptorImageInfo volR{m.repeatSampler.get(), m.volume.view(),
                                    VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
         if (m.stretchCount > 0) {
             buf(m.clusterSliceSet, 0, ub, &uboI);
@@ -823,7 +834,7 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
             buf(m.clusterSliceSet, 2, sb, &strI);
             buf(m.clusterSliceSet, 3, sb, &cvI);
             buf(m.clusterSliceSet, 4, sb, &ciI);
-            appendWrites(m.clusterAppendSet, &denR, &tanR, &cvI);
+            appendWrites(m.clusterAppendSet, &volR, &cvI);
         }
         vkUpdateDescriptorSets(dev, uint32_t(w.size()), w.data(), 0, nullptr);
     }
@@ -936,13 +947,13 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
                       VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
         timestamp(cmd, m.queries.get(), 2);
 
-        if (m.fragmentQuery) {
+        if (m.fragmentQuery && !getenv("XP_NOQ")) {
             vkCmdResetQueryPool(cmd, m.fragmentQuery.get(), 0, 1);
             vkCmdBeginQuery(cmd, m.fragmentQuery.get(), 0, 0);
         }
         const bool exactFragments = s.fullListStats || !m.fragmentQuery;
         m.recordAppend(cmd, exactFragments ? m.appendCountingPipe.get() : m.appendPipe.get(), r, s);
-        if (m.fragmentQuery)
+        if (m.fragmentQuery && !getenv("XP_NOQ"))
             vkCmdEndQuery(cmd, m.fragmentQuery.get(), 0);
         memoryBarrier(cmd, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
                       VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
@@ -997,7 +1008,7 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
             continue;
         }
         ++st.buckets;
-        if (m.fragmentQuery) {
+        if (m.fragmentQuery && !getenv("XP_NOQ")) {
             uint64_t invocations = 0;
             VK_CHECK(vkGetQueryPoolResults(dev, m.fragmentQuery.get(), 0, 1, sizeof invocations,
                                            &invocations, sizeof invocations,

@@ -30,13 +30,14 @@ layout(constant_id = 1) const bool kCountOnly = false;
 layout(constant_id = 2) const bool kCountFragments = true;
 
 layout(set = 0, binding = 0) uniform Frame { FrameUniforms u; };
-layout(set = 0, binding = 1) uniform sampler3D densityTex;
-layout(set = 0, binding = 2) uniform sampler3D tangentTex;
-layout(set = 0, binding = 3, std430) coherent buffer Heads { uint64_t heads[]; };
-layout(set = 0, binding = 4, std430) writeonly buffer Nodes { uvec4 nodes[]; };
-layout(set = 0, binding = 5, std430) coherent buffer Counters { uint counters[]; };
-layout(set = 0, binding = 7, std430) coherent buffer TileCounts { uint tileCounts[]; };
-layout(set = 0, binding = 8, std430) writeonly buffer Unsorted { uint unsorted[]; };
+// Tangent xyz (texture space) and density w, fetched once: a trilinear fetch
+// is most of a fragment's cost on CPU drivers.
+layout(set = 0, binding = 1) uniform sampler3D volumeTex;
+layout(set = 0, binding = 2, std430) coherent buffer Heads { uint64_t heads[]; };
+layout(set = 0, binding = 3, std430) writeonly buffer Nodes { uvec4 nodes[]; };
+layout(set = 0, binding = 4, std430) coherent buffer Counters { uint counters[]; };
+layout(set = 0, binding = 6, std430) coherent buffer TileCounts { uint tileCounts[]; };
+layout(set = 0, binding = 7, std430) writeonly buffer Unsorted { uint unsorted[]; };
 
 layout(location = 0) in vec3 inTex;
 layout(location = 1) in vec3 inWorld;
@@ -48,7 +49,8 @@ layout(location = 6) flat in uint inMaterial;
 
 void main() {
     // Explicit LOD: 3D textures have one level and no derivatives are needed.
-    float rho = textureLod(densityTex, inTex, 0.0).r;
+    vec4 texel = textureLod(volumeTex, inTex, 0.0);
+    float rho = texel.w;
     // Path length through this slice's slab, in cells: the slab is
     // inSlabCells thick along its normal, and the ray crosses it obliquely.
     vec3 ray = normalize(inWorld - u.eye.xyz);
@@ -87,7 +89,7 @@ void main() {
     // Texture tangent to world through the slice's frame (texture x, y, z =
     // N, B, N × B): the box's axes, or a cluster's contour frame.
     vec3 n = normalize(inFrameN), b = normalize(inFrameB);
-    vec3 tt = textureLod(tangentTex, inTex, 0.0).xyz;
+    vec3 tt = texel.xyz;
     vec3 t = tt.x * n + tt.y * b + tt.z * cross(n, b);
     float len2 = dot(t, t);
     t = len2 > 1e-12 ? t * inversesqrt(len2) : vec3(0.0, 1.0, 0.0);

@@ -4,7 +4,7 @@
 #include "shared/shared_types.h"
 
 layout(set = 0, binding = 0) uniform Frame { FrameUniforms u; };
-layout(set = 0, binding = 6, std430) readonly buffer Vertices { SliceVertex vertices[]; };
+layout(set = 0, binding = 5, std430) readonly buffer Vertices { SliceVertex vertices[]; };
 layout(location = 0) out vec3 outTex;
 layout(location = 1) out vec3 outWorld;
 layout(location = 2) out vec3 outFrameN;
