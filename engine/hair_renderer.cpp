@@ -82,10 +82,11 @@ UniquePipelineLayout makePipelineLayout(VkDevice dev, VkDescriptorSetLayout set,
     return UniquePipelineLayout(dev, l);
 }
 
-UniquePipeline makeCompute(VkDevice dev, VkPipelineLayout layout, VkShaderModule module) {
+UniquePipeline makeCompute(VkDevice dev, VkPipelineLayout layout, VkShaderModule module,
+                           const VkSpecializationInfo* spec = nullptr) {
     VkComputePipelineCreateInfo ci{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
     ci.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0,
-                VK_SHADER_STAGE_COMPUTE_BIT, module, "main", nullptr};
+                VK_SHADER_STAGE_COMPUTE_BIT, module, "main", spec};
     ci.layout = layout;
     VkPipeline p = VK_NULL_HANDLE;
     VK_CHECK(vkCreateComputePipelines(dev, VK_NULL_HANDLE, 1, &ci, nullptr, &p));
@@ -261,7 +262,8 @@ struct HairRenderer::Impl {
         resolveSetLayout, fillSetLayout;
     UniquePipelineLayout sliceLayout, clusterSliceLayout, appendLayout, resolveLayout, fillLayout;
     UniquePipeline slicePipe, clusterSlicePipe, appendPipe, appendCountingPipe, countPipe,
-        resolvePipe, resolveSortPipe, fillPipe;
+        fillPipe;
+    UniquePipeline resolvePipe[2], resolveSortPipe[2]; // [frame has point lights]
     VkDescriptorSet clusterSliceSet = VK_NULL_HANDLE, clusterAppendSet = VK_NULL_HANDLE;
     UniqueSampler repeatSampler; // clusters: the texture repeats along r
     UniqueSampler meshSampler;   // mesh textures: linear, repeating
@@ -467,8 +469,16 @@ Result<std::unique_ptr<HairRenderer>> HairRenderer::create(Device& device) {
 
     m.slicePipe = makeCompute(dev, m.sliceLayout.get(), m.sliceCs.get());
     m.clusterSlicePipe = makeCompute(dev, m.clusterSliceLayout.get(), m.clusterSliceCs.get());
-    m.resolvePipe = makeCompute(dev, m.resolveLayout.get(), m.resolveCs.get());
-    m.resolveSortPipe = makeCompute(dev, m.resolveLayout.get(), m.resolveSortCs.get());
+    // Resolve without and with point lights: CPU drivers run both sides of
+    // a branch, so code for lights the frame does not have is not free.
+    for (int point = 0; point < 2; ++point) {
+        VkBool32 value = point ? VK_TRUE : VK_FALSE;
+        VkSpecializationMapEntry entry{0, 0, sizeof value};
+        VkSpecializationInfo spec{1, &entry, sizeof value, &value};
+        m.resolvePipe[point] = makeCompute(dev, m.resolveLayout.get(), m.resolveCs.get(), &spec);
+        m.resolveSortPipe[point] =
+            makeCompute(dev, m.resolveLayout.get(), m.resolveSortCs.get(), &spec);
+    }
     VkBool32 specValues[3] = {
         device.subgroupFragmentBallot() && device.isLavapipe() ? VK_TRUE : VK_FALSE, VK_FALSE,
         VK_TRUE};
@@ -960,7 +970,9 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
                       VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
         timestamp(cmd, m.queries.get(), 3);
 
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m.resolvePipe.get());
+        const bool pointLights = std::any_of(s.lights.begin(), s.lights.end(),
+                                             [](const Light& l) { return l.point; });
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m.resolvePipe[pointLights].get());
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m.resolveLayout.get(), 0, 1,
                                 &m.resolveSet, 0, nullptr);
         gpu::BucketRect br{glm::uvec4(r.x0, r.y0, r.x1, r.y1)};
@@ -972,7 +984,8 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
                       VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                       VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT |
                           VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m.resolveSortPipe.get());
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE,
+                          m.resolveSortPipe[pointLights].get());
         vkCmdDispatchIndirect(cmd, m.counters.get(), VKH_COUNTER_SORT_DISPATCH * 4);
         memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                       VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,

@@ -36,7 +36,6 @@ void main() {
     }
     vec3 ndc = pixelNdc(p);
     vec3 e = pixelEye(ndc);
-    bool pointLights = anyPointLights();
     const bool fullStats = u.boxMinD.w > 0.5;
     uint cap = u.counts.y;
     vec4 front = vec4(0.0);
@@ -47,7 +46,7 @@ void main() {
         uvec4 node = nodes[at];
         at = node.w;
         if (front.a < 0.999)
-            front += (1.0 - front.a) * shade(node, ndc, e, pointLights);
+            front += (1.0 - front.a) * shade(node, ndc, e);
         ++count;
     }
     imageStore(outImage, ivec2(p), front + (1.0 - front.a) * imageLoad(under, ivec2(p)));

@@ -16,19 +16,14 @@ layout(set = 0, binding = 6, rgba16f) uniform readonly image2D under; // meshes 
 // Pixels (x | y << 16) whose lists need sorting, for resolve_sort.comp.
 layout(set = 0, binding = 7, std430) coherent buffer SortList { uint sortList[]; };
 layout(push_constant) uniform Push { BucketRect bucket; };
+// Whether any light is a point light (one pipeline each).
+layout(constant_id = 0) const bool kPointLights = false;
 
 // Depths are non-negative floats: their bit patterns order like them.
 bool farther(uvec4 a, uvec4 b) {
     if (a.z != b.z) return a.z > b.z;
     if (a.y != b.y) return a.y > b.y;
     return a.x > b.x;
-}
-
-bool anyPointLights() {
-    bool any = false;
-    for (uint i = 0; i < u.counts.x; ++i)
-        any = any || u.lightVec[i].w > 0.5;
-    return any;
 }
 
 vec3 pixelNdc(uvec2 p) { return vec3((vec2(p) + 0.5) / vec2(u.counts.zw) * 2.0 - 1.0, 0.0); }
@@ -41,10 +36,10 @@ vec3 pixelEye(vec3 ndc) {
 }
 
 // The node's position is rebuilt only for point lights.
-vec4 shade(uvec4 node, vec3 pixelNdc, vec3 e, bool pointLights) {
+vec4 shade(uvec4 node, vec3 pixelNdc, vec3 e) {
     float alpha = float(node.y & 0xffffu) / 65535.0;
     vec3 pos = vec3(0.0);
-    if (pointLights) {
+    if (kPointLights) {
         vec4 w = u.invViewProj * vec4(pixelNdc.xy, uintBitsToFloat(node.z), 1.0);
         pos = w.xyz / w.w;
     }
@@ -55,7 +50,7 @@ vec4 shade(uvec4 node, vec3 pixelNdc, vec3 e, bool pointLights) {
     vec3 rgb = albedo * sh.x;
     for (uint i = 0; i < u.counts.x; ++i) {
         vec4 lv = u.lightVec[i];
-        vec3 l = lv.w > 0.5 ? normalize(lv.xyz - pos) : lv.xyz;
+        vec3 l = kPointLights && lv.w > 0.5 ? normalize(lv.xyz - pos) : lv.xyz;
         vec2 ds = kajiyaKay(t, l, e, sh.y, sh.z, sh.w);
         rgb += u.lightColor[i].rgb * (albedo * ds.x + vec3(ds.y));
     }

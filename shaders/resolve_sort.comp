@@ -22,7 +22,6 @@ void main() {
     uint pixel = p.y * u.counts.z + p.x;
     vec3 ndc = pixelNdc(p);
     vec3 e = pixelEye(ndc);
-    bool pointLights = anyPointLights();
     uint cap = u.counts.y;
 
     uvec4 sorted[VKH_EXACT_SORT_NODES]; // descending depth: nearest last
@@ -36,10 +35,10 @@ void main() {
         if (n == uint(VKH_EXACT_SORT_NODES)) {
             // Full: the farthest kept node is sorted[0].
             if (farther(node, sorted[0])) {
-                tailSum += shade(node, ndc, e, pointLights);
+                tailSum += shade(node, ndc, e);
                 continue;
             }
-            tailSum += shade(sorted[0], ndc, e, pointLights);
+            tailSum += shade(sorted[0], ndc, e);
             for (uint k = 1u; k < n; ++k)
                 sorted[k - 1u] = sorted[k];
             --n;
@@ -54,7 +53,7 @@ void main() {
     }
     vec4 acc = vec4(0.0);
     for (uint i = n; i > 0u && acc.a < 0.999; --i)
-        acc += (1.0 - acc.a) * shade(sorted[i - 1u], ndc, e, pointLights);
+        acc += (1.0 - acc.a) * shade(sorted[i - 1u], ndc, e);
     if (total > n && acc.a < 0.999) {
         // The tail as one layer: its average colour at its combined opacity.
         uint m = total - n;

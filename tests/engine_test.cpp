@@ -89,6 +89,25 @@ TEST_F(Engine, MatchesCpuReference) {
     EXPECT_GT(covered, cpu.pixels.size() / 5);
 }
 
+TEST_F(Engine, MatchesCpuReferenceWithAPointLight) {
+    // Point lights take their own resolve pipeline (positions rebuilt from
+    // depth); a warm point light close to the volume, beside a dim fill.
+    auto tex = bake("curly", 6);
+    gRenderer->setVolume(tex);
+    RenderSettings s = smallFrame(96, 96);
+    s.lights = {Light{true, {0.9f, 0.4f, 0.7f}, {1.0f, 0.8f, 0.5f}},
+                Light{false, {-0.6f, 0.3f, -0.7f}, {0.2f, 0.2f, 0.3f}}};
+    RgbaImage gpu = gRenderer->render(s, VolumePlacement::standing(), nullptr);
+    RgbaImage cpu = renderReference(tex, s, VolumePlacement::standing());
+    ImageDiff d = compareImages(gpu, cpu, 0.03);
+    EXPECT_LT(d.rmse, 0.01);
+    EXPECT_LT(d.failFraction, 0.01);
+    // And the point light matters: the same light made directional differs.
+    s.lights[0].point = false;
+    RgbaImage directional = gRenderer->render(s, VolumePlacement::standing(), nullptr);
+    EXPECT_GT(compareImages(gpu, directional, 0.03).rmse, 0.01);
+}
+
 TEST_F(Engine, SameImageWhicheverOrderFragmentsArrive) {
     // Slices drawn far to near make every list arrive nearest first, which
     // sends resolve down its general sorting path; the image must not change
