@@ -490,7 +490,6 @@ Result<std::unique_ptr<HairRenderer>> HairRenderer::create(Device& device) {
                     VK_FORMAT_UNDEFINED, kDepthFormat, false};
     // Counting fragments in the shader is exact but costs an atomic each; with
     // pipeline statistics, frames that do not ask for full statistics skip it.
-    if (getenv("XP_NODEPTH")) gd.depthTest = false;
     m.appendCountingPipe = makeGraphics(dev, gd);
     if (device.pipelineStatistics()) {
         specValues[2] = VK_FALSE;
@@ -957,13 +956,13 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
                       VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
         timestamp(cmd, m.queries.get(), 2);
 
-        if (m.fragmentQuery && !getenv("XP_NOQ")) {
+        if (m.fragmentQuery) {
             vkCmdResetQueryPool(cmd, m.fragmentQuery.get(), 0, 1);
             vkCmdBeginQuery(cmd, m.fragmentQuery.get(), 0, 0);
         }
         const bool exactFragments = s.fullListStats || !m.fragmentQuery;
         m.recordAppend(cmd, exactFragments ? m.appendCountingPipe.get() : m.appendPipe.get(), r, s);
-        if (m.fragmentQuery && !getenv("XP_NOQ"))
+        if (m.fragmentQuery)
             vkCmdEndQuery(cmd, m.fragmentQuery.get(), 0);
         memoryBarrier(cmd, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
                       VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
@@ -1021,7 +1020,7 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
             continue;
         }
         ++st.buckets;
-        if (m.fragmentQuery && !getenv("XP_NOQ")) {
+        if (m.fragmentQuery) {
             uint64_t invocations = 0;
             VK_CHECK(vkGetQueryPoolResults(dev, m.fragmentQuery.get(), 0, 1, sizeof invocations,
                                            &invocations, sizeof invocations,
