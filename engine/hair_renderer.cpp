@@ -956,13 +956,14 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
                       VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
         timestamp(cmd, m.queries.get(), 2);
 
-        if (m.fragmentQuery) {
+        const bool query = m.fragmentQuery && s.fragmentQuery;
+        if (query) {
             vkCmdResetQueryPool(cmd, m.fragmentQuery.get(), 0, 1);
             vkCmdBeginQuery(cmd, m.fragmentQuery.get(), 0, 0);
         }
         const bool exactFragments = s.fullListStats || !m.fragmentQuery;
         m.recordAppend(cmd, exactFragments ? m.appendCountingPipe.get() : m.appendPipe.get(), r, s);
-        if (m.fragmentQuery)
+        if (query)
             vkCmdEndQuery(cmd, m.fragmentQuery.get(), 0);
         memoryBarrier(cmd, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
                       VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
@@ -1020,7 +1021,7 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
             continue;
         }
         ++st.buckets;
-        if (m.fragmentQuery) {
+        if (query) {
             uint64_t invocations = 0;
             VK_CHECK(vkGetQueryPoolResults(dev, m.fragmentQuery.get(), 0, 1, sizeof invocations,
                                            &invocations, sizeof invocations,

@@ -50,6 +50,10 @@ struct RenderSettings {
     // Exact statistics (costs time): walk whole lists for the longest, and
     // count fragments in the shader (FrameStats::fragments).
     bool fullListStats = true;
+    // Otherwise, approximate fragment counts from a pipeline-statistics query
+    // (FrameStats::fragmentInvocations); off for timing, where it costs ~10%
+    // of the append pass on lavapipe.
+    bool fragmentQuery = true;
     // Meshes may be drawn at a coarser level of detail whose error is at most
     // this many pixels (engine/mesh_lod.h); 0: always the full mesh.
     float meshLodPixels = 0.0f;

@@ -377,6 +377,7 @@ int runBench(const Settings& s) {
     FrameStats full;
     session->renderer->render(*rs, VolumePlacement::standing(), &full);
     rs->fullListStats = false;
+    rs->fragmentQuery = false;
     for (int i = 0; i < std::max(1, s.repeat); ++i) {
         FrameStats st;
         session->renderer->render(*rs, VolumePlacement::standing(), &st);
