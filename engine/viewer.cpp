@@ -315,8 +315,11 @@ int runViewer(const ViewerConfig& cfg) {
     bool wantShot = false, prevS = false, prevR = false, prevF = false;
     glm::vec3 lastEye = settings.camera.eye, lastTarget = settings.camera.target;
     auto lastMove = std::chrono::steady_clock::now() - std::chrono::seconds(1);
+    // The image `vkhair render` writes for this view: full mesh, full size.
     auto screenshot = [&](const std::string& path) {
-        RgbaImage img = (*renderer)->render(settings, VolumePlacement::standing(), nullptr, true);
+        RenderSettings shot = settings;
+        shot.meshLodPixels = 0.0f;
+        RgbaImage img = (*renderer)->render(shot, VolumePlacement::standing(), nullptr, true);
         if (auto w = writeImage(path, img); !w) {
             std::fprintf(stderr, "vkhair: %s\n", w.error().message.c_str());
             return false;

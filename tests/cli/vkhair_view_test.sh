@@ -30,4 +30,18 @@ if xvfb-run -a -s "-screen 0 640x480x24" "$vkhair" view "$scenes/fig7_6.json" --
 "$vkhair" render "$scenes/fig7_6.json" --size 200x150 -o "$tmp/render200.png" --validate
 if "$compare" "$tmp/resized.png" "$tmp/render200.png" --tolerance "$tmp/tol.json" >/dev/null; then ok; else bad "resized screenshot differs"; fi
 
+# Moving, then still: five frames orbit 6° each (a third of the resolution,
+# a coarser mesh), then the view holds; the run reports when the full image
+# followed, stays validation-clean, and its screenshot equals a render at the
+# orbit's end (azimuth 30°; the spin accumulates in float, hence the slack).
+if xvfb-run -a -s "-screen 0 640x480x24" "$vkhair" view "$scenes/fig7_6.json" --size 160x120 \
+     --frames 24 --spin 6 --spin-frames 5 --screenshot "$tmp/spun.png" --validate 2>"$tmp/serr"; then ok; else bad "spin run: $(cat "$tmp/serr")"; fi
+if grep -q "moving: [1-9][0-9]* frames" "$tmp/serr" && grep -q "full resolution .* s after the camera stopped" "$tmp/serr"; then ok; else bad "spin run did not move and refine: $(cat "$tmp/serr")"; fi
+"$vkhair" render "$scenes/fig7_6.json" --size 160x120 --azimuth 30 --elevation 10 --distance 2.4 \
+  --target 0,0,0 --fov 40 -o "$tmp/render30.png" --validate
+cat >"$tmp/tol_spin.json" <<'TOL'
+{ "maxRmse": 0.004, "maxError": 0.25, "maxFailFraction": 0.003, "failThreshold": 0.02 }
+TOL
+if "$compare" "$tmp/spun.png" "$tmp/render30.png" --tolerance "$tmp/tol_spin.json" >"$tmp/scmp"; then ok; else bad "spun screenshot differs: $(cat "$tmp/scmp")"; fi
+
 finish vkhair_view
