@@ -22,6 +22,7 @@ struct Camera {
     glm::vec3 forward() const;
     glm::mat4 view() const;
     glm::mat4 projection(float aspect) const;
+    bool operator==(const Camera&) const = default;
 };
 
 } // namespace vkh

@@ -21,6 +21,7 @@ struct Light {
     bool point = false;       // false: directional
     glm::vec3 vector{0.5f, 0.8f, 0.6f}; // direction to the light, or its position
     glm::vec3 color{1.0f, 1.0f, 1.0f};
+    bool operator==(const Light&) const = default;
 };
 
 struct Shading {
@@ -30,6 +31,7 @@ struct Shading {
     float ks = 0.3f;      // Kajiya–Kay specular, eq. 6.2 (the thesis's k_a)
     float exponent = 40.0f; // Phong exponent p
     float densityScale = 1.0f; // optical depth per unit density per cell crossed
+    bool operator==(const Shading&) const = default;
 };
 
 struct RenderSettings {
@@ -57,6 +59,7 @@ struct RenderSettings {
     // Meshes may be drawn at a coarser level of detail whose error is at most
     // this many pixels (engine/mesh_lod.h); 0: always the full mesh.
     float meshLodPixels = 0.0f;
+    bool operator==(const RenderSettings&) const = default; // (the viewer renders on change)
 };
 
 // Where the fuzzy texture's unit cube sits in the world. The default stands

@@ -288,6 +288,10 @@ int runViewer(const ViewerConfig& cfg) {
     auto bakeStart = std::chrono::steady_clock::now();
     // Shared with the bake thread, which outlives nothing: the job is waited for on exit.
     auto bakeFraction = std::make_shared<std::atomic<float>>(0.0f);
+    // Frames are rendered only when something changed (settings, or what the
+    // renderer holds); otherwise the last image is presented again.
+    bool sceneDirty = true, idle = false;
+    std::optional<RenderSettings> lastRendered;
     auto rebuildClusters = [&] {
         if (baseClusters.empty())
             return;
@@ -298,6 +302,7 @@ int runViewer(const ViewerConfig& cfg) {
             c.shape.tension = clusterTension;
         }
         (*renderer)->setClusters(buildClusterRings(edited, clusterMaterials, textureWidth));
+        sceneDirty = true;
     };
     auto watched = mtime(cfg.watchFile);
     int frame = 0, exitCode = 0, movingFrames = 0, stillFrames = 0;
@@ -330,7 +335,12 @@ int runViewer(const ViewerConfig& cfg) {
     FrameStats st;
     bool recreate = false;
     while (!glfwWindowShouldClose(window)) {
-        glfwPollEvents();
+        // Idle (nothing changed last frame) and nobody scripting or baking:
+        // sleep until an event, or a tenth of a second for the file watch.
+        if (idle && cfg.frames == 0 && !bakeJob.valid())
+            glfwWaitEventsTimeout(0.1);
+        else
+            glfwPollEvents();
         ImGui_ImplVulkan_NewFrame();
         ImGui_ImplGlfw_NewFrame();
         ImGui::NewFrame();
@@ -417,6 +427,7 @@ int runViewer(const ViewerConfig& cfg) {
             texelgen::FuzzyTexture t = bakeJob.get();
             textureWidth = t.nx;
             (*renderer)->setVolume(t);
+            sceneDirty = true;
             rebuildClusters();
         }
         ImGui::End();
@@ -479,6 +490,7 @@ int runViewer(const ViewerConfig& cfg) {
             } else {
                 Camera keep = settings.camera;
                 upload(*again);
+                sceneDirty = true;
                 settings = again->settings;
                 settings.camera = keep;
             }
@@ -501,7 +513,12 @@ int runViewer(const ViewerConfig& cfg) {
         // they equal `vkhair render`.
         settings.meshLodPixels = moving ? kMovingMeshLodPixels : 0.0f;
         settings.fullListStats = exactStats;
-        (*renderer)->render(settings, VolumePlacement::standing(), &st, false);
+        const bool rendered = sceneDirty || !lastRendered || !(settings == *lastRendered);
+        if (rendered) {
+            (*renderer)->render(settings, VolumePlacement::standing(), &st, false);
+            lastRendered = settings;
+            sceneDirty = false;
+        }
         // Recreate the swapchain between frames, never with an image acquired.
         {
             int fw = 0, fh = 0;
@@ -595,12 +612,14 @@ int runViewer(const ViewerConfig& cfg) {
             glfwSetWindowSize(window, int(cfg.resizeWidth), int(cfg.resizeHeight));
         double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         fps = frame / std::max(secs, 1e-6);
-        if (moving)
+        // Rates of the frames that rendered (an unchanged view is only presented).
+        if (rendered && moving)
             ++movingFrames, movingSecs += std::chrono::duration<double>(
                                               std::chrono::steady_clock::now() - now).count();
-        else
+        else if (rendered)
             ++stillFrames, stillSecs += std::chrono::duration<double>(
                                             std::chrono::steady_clock::now() - now).count();
+        idle = !rendered;
         char title[256];
         std::snprintf(title, sizeof title,
                       "vkhair view%s — %.1f fps, GPU %.1f ms (append %.1f, resolve %.1f), %llu frags, "
@@ -618,8 +637,9 @@ int runViewer(const ViewerConfig& cfg) {
             if (!cfg.screenshot.empty() && !screenshot(cfg.screenshot))
                 exitCode = 1;
             std::fprintf(stderr,
-                         "vkhair view: %d frames, %.1f fps (moving: %d frames at %.1f fps, "
-                         "a third of the resolution; still: %d frames at %.1f fps)\n",
+                         "vkhair view: %d frames, %.1f fps (rendered — moving: %d frames at "
+                         "%.1f fps, a third of the resolution; still: %d frames at %.1f fps; "
+                         "the rest unchanged, presented again)\n",
                          frame, fps, movingFrames, movingFrames / std::max(movingSecs, 1e-9),
                          stillFrames, stillFrames / std::max(stillSecs, 1e-9));
             if (stops > 0)

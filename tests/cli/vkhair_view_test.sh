@@ -16,6 +16,8 @@ if ! command -v xvfb-run >/dev/null; then
 fi
 if xvfb-run -a -s "-screen 0 640x480x24" "$vkhair" view "$scenes/fig7_6.json" --size 160x120 \
      --frames 4 --screenshot "$tmp/view.png" --validate 2>"$tmp/verr"; then ok; else bad "view run: $(cat "$tmp/verr")"; fi
+# An unchanged view is rendered once and then only presented again.
+if grep -q "still: 1 frames" "$tmp/verr"; then ok; else bad "static view re-rendered: $(cat "$tmp/verr")"; fi
 "$vkhair" render "$scenes/fig7_6.json" --size 160x120 -o "$tmp/render.png" --validate
 # Same engine, same view: identical on one driver; the tolerance allows nothing visible.
 cat >"$tmp/tol.json" <<'TOL'
@@ -35,7 +37,7 @@ if "$compare" "$tmp/resized.png" "$tmp/render200.png" --tolerance "$tmp/tol.json
 # followed, stays validation-clean, and its screenshot equals a render at the
 # orbit's end (azimuth 30°; the spin accumulates in float, hence the slack).
 if xvfb-run -a -s "-screen 0 640x480x24" "$vkhair" view "$scenes/fig7_6.json" --size 160x120 \
-     --frames 24 --spin 6 --spin-frames 5 --screenshot "$tmp/spun.png" --validate 2>"$tmp/serr"; then ok; else bad "spin run: $(cat "$tmp/serr")"; fi
+     --frames 150 --spin 6 --spin-frames 5 --screenshot "$tmp/spun.png" --validate 2>"$tmp/serr"; then ok; else bad "spin run: $(cat "$tmp/serr")"; fi
 if grep -q "moving: [1-9][0-9]* frames" "$tmp/serr" && grep -q "full resolution .* s after the camera stopped" "$tmp/serr"; then ok; else bad "spin run did not move and refine: $(cat "$tmp/serr")"; fi
 "$vkhair" render "$scenes/fig7_6.json" --size 160x120 --azimuth 30 --elevation 10 --distance 2.4 \
   --target 0,0,0 --fov 40 -o "$tmp/render30.png" --validate
