@@ -43,8 +43,9 @@ layout(location = 0) in vec3 inTex;
 layout(location = 1) in vec3 inWorld;
 layout(location = 2) in vec3 inFrameN;
 layout(location = 3) in vec3 inFrameB;
-layout(location = 4) in vec3 inSlabNormal;
-layout(location = 5) in float inSlabCells;
+// The slice's slab: unit normal and thickness in cells, the same at every
+// corner of a slice, so flat (not interpolated, not renormalized).
+layout(location = 4) flat in vec4 inSlab;
 layout(location = 6) flat in uint inMaterial;
 
 void main() {
@@ -54,8 +55,8 @@ void main() {
     // Path length through this slice's slab, in cells: the slab is
     // inSlabCells thick along its normal, and the ray crosses it obliquely.
     vec3 ray = normalize(inWorld - u.eye.xyz);
-    float cosRay = max(abs(dot(ray, normalize(inSlabNormal))), 1e-3);
-    float pathCells = inSlabCells / cosRay;
+    float cosRay = max(abs(dot(ray, inSlab.xyz)), 1e-3);
+    float pathCells = inSlab.w / cosRay;
     float alpha = 1.0 - exp(-u.materialColor[inMaterial].w * rho * pathCells);
     bool keep = alpha > u.volume.y;
 

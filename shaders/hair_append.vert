@@ -9,8 +9,7 @@ layout(location = 0) out vec3 outTex;
 layout(location = 1) out vec3 outWorld;
 layout(location = 2) out vec3 outFrameN;
 layout(location = 3) out vec3 outFrameB;
-layout(location = 4) out vec3 outSlabNormal;
-layout(location = 5) out float outSlabCells;
+layout(location = 4) flat out vec4 outSlab; // unit normal, thickness in cells
 layout(location = 6) flat out uint outMaterial;
 
 void main() {
@@ -19,8 +18,7 @@ void main() {
     outWorld = v.world.xyz;
     outFrameN = v.frameN.xyz;
     outFrameB = v.frameB.xyz;
-    outSlabNormal = v.slabNormal.xyz;
-    outSlabCells = v.world.w;
+    outSlab = vec4(normalize(v.slabNormal.xyz), v.world.w);
     outMaterial = uint(v.tex.w);
     gl_Position = u.viewProj * vec4(v.world.xyz, 1.0);
 }
