@@ -5,6 +5,10 @@
 
 namespace vkh {
 
+static_assert(int(HairAttributes::Tiling::kOnce) == VKH_TILING_ONCE);
+static_assert(int(HairAttributes::Tiling::kRepeat) == VKH_TILING_REPEAT);
+static_assert(int(HairAttributes::Tiling::kMirror) == VKH_TILING_MIRROR);
+
 ClusterRings buildClusterRings(const std::vector<SceneCluster>& clusters,
                                const std::vector<uint32_t>& materials, uint32_t textureWidth) {
     ClusterRings out;
@@ -23,10 +27,13 @@ ClusterRings buildClusterRings(const std::vector<SceneCluster>& clusters,
             glm::dvec3 nrm = std::cos(tw) * f.normal + std::sin(tw) * f.binormal;
             glm::dvec3 bin = -std::sin(tw) * f.normal + std::cos(tw) * f.binormal;
             gpu::ClusterRing r{};
-            r.origin = glm::vec4(glm::vec3(f.origin), float(u * g.length() / c.attributes.repeatLength));
+            const bool once = c.attributes.tiling == HairAttributes::Tiling::kOnce;
+            r.origin = glm::vec4(glm::vec3(f.origin),
+                                 float(once ? u : u * g.length() / c.attributes.repeatLength));
             r.normal = glm::vec4(glm::vec3(nrm), float(g.radiusAt(u)));
             r.binormal = glm::vec4(glm::vec3(bin), float(c.shape.aspect));
-            r.params = glm::vec4(float(materials[ci]), float(textureWidth), 0.0f, 0.0f);
+            r.params = glm::vec4(float(materials[ci]), float(textureWidth),
+                                 float(int(c.attributes.tiling)), 0.0f);
             out.rings.push_back(r);
             if (i > 0)
                 out.stretchFirstRing.push_back(first + uint32_t(i) - 1);

@@ -265,7 +265,7 @@ struct HairRenderer::Impl {
         fillPipe;
     UniquePipeline resolvePipe[2], resolveSortPipe[2]; // [frame has point lights]
     VkDescriptorSet clusterSliceSet = VK_NULL_HANDLE, clusterAppendSet = VK_NULL_HANDLE;
-    UniqueSampler repeatSampler; // clusters: the texture repeats along r
+    UniqueSampler repeatSampler; // clusters: r tiles (mapped in the shader), clamped in w
     UniqueSampler meshSampler;   // mesh textures: linear, repeating
     Buffer rings, stretches, clusterVertices, clusterIndirect;
     uint32_t stretchCount = 0;
@@ -540,7 +540,9 @@ Result<std::unique_ptr<HairRenderer>> HairRenderer::create(Device& device) {
     VkSampler smp = VK_NULL_HANDLE;
     VK_CHECK(vkCreateSampler(dev, &sci, nullptr, &smp));
     m.sampler = UniqueSampler(dev, smp);
-    sci.addressModeW = VK_SAMPLER_ADDRESS_MODE_REPEAT;
+    // Clusters: the append shader maps r into the texture's height itself
+    // (repeated or mirrored tiles), so w only clamps.
+    sci.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
     VK_CHECK(vkCreateSampler(dev, &sci, nullptr, &smp));
     m.repeatSampler = UniqueSampler(dev, smp);
     sci.addressModeU = sci.addressModeV = VK_SAMPLER_ADDRESS_MODE_REPEAT;

@@ -72,6 +72,20 @@ Status parseAttributes(Ctx& c, const Json::Value& v, const std::string& path, Ha
     VKH_TRY(num("exponent", a.shading.exponent, {0.0, 10000.0}));
     VKH_TRY(num("densityScale", a.shading.densityScale, {0.0, 1000.0}));
     VKH_TRY(f.number("repeatLength", a.repeatLength, {0.0, 1e6, true}));
+    if (f.get("tiling")) {
+        std::string tiling;
+        VKH_TRY(f.string("tiling", tiling));
+        if (tiling == "mirror")
+            a.tiling = HairAttributes::Tiling::kMirror;
+        else if (tiling == "repeat")
+            a.tiling = HairAttributes::Tiling::kRepeat;
+        else if (tiling == "once")
+            a.tiling = HairAttributes::Tiling::kOnce;
+        else
+            return f.error(*f.get("tiling"), "field '" + f.fieldName("tiling") +
+                                                 "': expected \"mirror\", \"repeat\" or \"once\", got \"" +
+                                                 tiling + "\"");
+    }
     VKH_TRY(f.string("texture", a.texture));
     if (!a.texture.empty() && !c.scene.textures.count(a.texture))
         return f.error(*f.get("texture"), "field '" + f.fieldName("texture") +
@@ -457,6 +471,9 @@ Json::Value attributesJson(const HairAttributes& a) {
     j["exponent"] = a.shading.exponent;
     j["densityScale"] = a.shading.densityScale;
     j["repeatLength"] = a.repeatLength;
+    j["tiling"] = a.tiling == HairAttributes::Tiling::kMirror   ? "mirror"
+                  : a.tiling == HairAttributes::Tiling::kRepeat ? "repeat"
+                                                                 : "once";
     if (!a.texture.empty())
         j["texture"] = a.texture;
     return j;

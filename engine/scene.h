@@ -29,6 +29,10 @@ struct HairAttributes {
     Shading shading;
     std::string texture; // name in Scene::textures
     double repeatLength = 0.25; // world length of one texture tile along a cluster
+    // How tiles follow each other along a cluster (VKH_TILING_*): mirrored
+    // (default: no seams), repeated, or the texture once over the whole
+    // cluster as in thesis eq. 5.9 (r = u; repeatLength unused).
+    enum class Tiling { kOnce = 0, kRepeat = 1, kMirror = 2 } tiling = Tiling::kMirror;
 };
 
 struct TextureSource {

@@ -38,7 +38,7 @@ SliceVertex corner(ClusterRing r, float theta, float slabCells, vec3 slabNormal)
              radius * aspect * sin(theta) * r.binormal.xyz;
     v.world = vec4(p, slabCells);
     v.tex = vec4(cylinderTexCoord(theta), r.origin.w, r.params.x);
-    v.frameN = vec4(r.normal.xyz, 0.0);
+    v.frameN = vec4(r.normal.xyz, r.params.z);
     v.frameB = vec4(r.binormal.xyz, 0.0);
     v.slabNormal = vec4(slabNormal, 0.0);
     return v;

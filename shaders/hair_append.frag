@@ -46,18 +46,28 @@ layout(location = 3) in vec3 inFrameB;
 // The slice's slab: unit normal and thickness in cells, the same at every
 // corner of a slice, so flat (not interpolated, not renormalized).
 layout(location = 4) flat in vec4 inSlab;
-layout(location = 6) flat in uint inMaterial;
+layout(location = 6) flat in uint inMaterial; // material | VKH_TILING_* << 8
 
 void main() {
     // Explicit LOD: 3D textures have one level and no derivatives are needed.
-    vec4 texel = textureLod(volumeTex, inTex, 0.0);
+    // Along a cluster the texture tiles; mirrored tiles keep density
+    // continuous at every tile boundary, and their tangents are reflected.
+    uint tiling = inMaterial >> 8, material = inMaterial & 0xffu;
+    vec3 tc = inTex;
+    float tile = floor(tc.z), within = tc.z - tile;
+    bool mirrored = tiling == VKH_TILING_MIRROR && (int(tile) & 1) != 0;
+    if (tiling != VKH_TILING_ONCE)
+        tc.z = mirrored ? 1.0 - within : within;
+    vec4 texel = textureLod(volumeTex, tc, 0.0);
+    if (mirrored)
+        texel.z = -texel.z;
     float rho = texel.w;
     // Path length through this slice's slab, in cells: the slab is
     // inSlabCells thick along its normal, and the ray crosses it obliquely.
     vec3 ray = normalize(inWorld - u.eye.xyz);
     float cosRay = max(abs(dot(ray, inSlab.xyz)), 1e-3);
     float pathCells = inSlab.w / cosRay;
-    float alpha = 1.0 - exp(-u.materialColor[inMaterial].w * rho * pathCells);
+    float alpha = 1.0 - exp(-u.materialColor[material].w * rho * pathCells);
     bool keep = alpha > u.volume.y;
 
     if (!kCountFragments) {
@@ -119,6 +129,6 @@ void main() {
     uint next = uint(prev & 0xffffffffUL);
     if (next != VKH_LIST_END && !(depthBits < uint(prev >> 32)))
         unsorted[pixel] = 1u;
-    uint a16 = uint(round(clamp(alpha, 0.0, 1.0) * 65535.0)) | (inMaterial << 16);
+    uint a16 = uint(round(clamp(alpha, 0.0, 1.0) * 65535.0)) | (material << 16);
     nodes[index] = uvec4(packTangent(t), a16, depthBits, next);
 }

@@ -19,6 +19,6 @@ void main() {
     outFrameN = v.frameN.xyz;
     outFrameB = v.frameB.xyz;
     outSlab = vec4(normalize(v.slabNormal.xyz), v.world.w);
-    outMaterial = uint(v.tex.w);
+    outMaterial = uint(v.tex.w) | (uint(v.frameN.w) << 8); // material | tiling << 8
     gl_Position = u.viewProj * vec4(v.world.xyz, 1.0);
 }

@@ -432,3 +432,53 @@ TEST_F(Engine, MeshLevelsOfDetailOnlyWhenAskedAndCloseToTheFullMesh) {
     EXPECT_LT(d.failFraction, 0.03); // silhouette pixels only
     gRenderer->setMeshes({});
 }
+
+TEST_F(Engine, MirroredTilesReflectAtTheirBoundary) {
+    // A straight cluster across a nearly orthographic view, lit and seen
+    // symmetrically about x = 0 (two lights mirrored in x), with the texture tiled four times along it:
+    // x = 0 is the boundary between tiles 2 and 3 and the image's middle.
+    // Mirrored tiles make the image reflect there (continuous, no seam);
+    // repeated tiles do not.
+    auto sceneText = [](const char* tiling) {
+        return std::string(R"({
+      "format": "vkhair-scene",
+      "image": {"width": 256, "height": 64, "background": [0, 0, 0, 1]},
+      "camera": {"eye": [0, 0, 20], "target": [0, 0, 0], "fov": 2.5},
+      "lights": [{"type": "directional", "direction": [0.6, 0.3, 1], "color": [0.7, 0.7, 0.7]},
+                 {"type": "directional", "direction": [-0.6, 0.3, 1], "color": [0.7, 0.7, 0.7]}],
+      "textures": {"t": {"recipe": {"resolution": 32, "seed": 3, "seeds": [{"preset": "curly"}]}}},
+      "attributes": {"texture": "t", "densityScale": 2, "repeatLength": 0.3, "tiling": ")") +
+               tiling + R"("},
+      "nodes": [{"name": "hair", "clusters": [{"points": [[-0.6, 0, 0], [0.6, 0, 0]], "radius": 0.12}]}]})";
+    };
+    // (Under lights mirrored in x, Kajiya–Kay cannot tell a reflected tangent
+    // from an unreflected one, so this checks density and placement; the
+    // tangent reflection in hair_append.frag follows from the geometry.)
+    double reflection[2] = {0, 0};
+    const char* modes[2] = {"repeat", "mirror"};
+    for (int i = 0; i < 2; ++i) {
+        auto scene = parseScene(sceneText(modes[i]), "mem.json");
+        ASSERT_TRUE(scene) << scene.error().message;
+        auto ready = prepareScene(*scene, 1);
+        ASSERT_TRUE(ready) << ready.error().message;
+        gRenderer->setVolume(ready->texture);
+        gRenderer->setClusters(ready->rings);
+        gRenderer->setMeshes({});
+        RgbaImage img = gRenderer->render(ready->settings, VolumePlacement::standing(), nullptr);
+        // A tile is 0.3 of the image's 2·20·tan 1.25°·4 = 3.49 width: 22 columns.
+        const uint32_t mid = img.width / 2, tile = 20;
+        double sum = 0.0, lum = 0.0;
+        for (uint32_t y = 0; y < img.height; ++y)
+            for (uint32_t k = 0; k < tile; ++k) {
+                glm::vec4 a = img.at(mid + k, y), b = img.at(mid - 1 - k, y);
+                sum += std::abs((a.r + a.g + a.b) - (b.r + b.g + b.b));
+                lum += (a.r + a.g + a.b);
+            }
+        ASSERT_GT(lum, 0.0);
+        reflection[i] = sum / lum; // relative to the brightness there
+    }
+    gRenderer->setClusters({});
+    EXPECT_LT(reflection[1], 0.25 * reflection[0])
+        << "mirror " << reflection[1] << ", repeat " << reflection[0];
+    EXPECT_LT(reflection[1], 0.05);
+}

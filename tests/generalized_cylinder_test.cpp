@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "common/rng.h"
+#include "engine/cluster_geometry.h"
 #include "engine/generalized_cylinder.h"
 
 using namespace vkh;
@@ -187,5 +188,25 @@ TEST(ClusterSlicing, EvenInAngleFacingTheEye) {
             EXPECT_GE(t.y, 0.0);
             EXPECT_LE(t.y, 1.0);
         }
+    }
+}
+
+TEST(ClusterRings, TilingSetsTheTextureHeightCoordinate) {
+    // r runs arc length / repeat length along the cluster when tiled, and
+    // 0 → 1 once over the whole cluster as in thesis eq. 5.9 (r = u).
+    SceneCluster c;
+    c.shape.trajectory = {{0, 0, 0}, {1, 0, 0}};
+    c.shape.rootRadius = c.shape.tipRadius = 0.05;
+    c.attributes.repeatLength = 0.25;
+    for (auto tiling : {HairAttributes::Tiling::kMirror, HairAttributes::Tiling::kRepeat,
+                        HairAttributes::Tiling::kOnce}) {
+        c.attributes.tiling = tiling;
+        ClusterRings rings = buildClusterRings({c}, {0u}, 32u);
+        ASSERT_GE(rings.rings.size(), 2u);
+        const bool once = tiling == HairAttributes::Tiling::kOnce;
+        EXPECT_NEAR(rings.rings.front().origin.w, 0.0f, 1e-6f);
+        EXPECT_NEAR(rings.rings.back().origin.w, once ? 1.0f : 4.0f, 1e-4f);
+        for (const auto& r : rings.rings)
+            EXPECT_EQ(r.params.z, float(int(tiling)));
     }
 }

@@ -36,7 +36,7 @@ const char* kGood = R"({
              {"type": "point", "position": [0.5, 1, 0.5], "color": [0.3, 0.3, 0.3]}],
   "textures": {"curly": {"file": "curly.fzt"},
                "wavy": {"recipe": {"resolution": 32, "seeds": [{"preset": "wavy"}]}}},
-  "attributes": {"texture": "curly", "hairColor": [0.3, 0.2, 0.1]},
+  "attributes": {"texture": "curly", "hairColor": [0.3, 0.2, 0.1], "tiling": "repeat"},
   "nodes": [
     {"name": "head", "transform": {"translate": [0, 0.1, 0], "rotate": [30, 0, 1, 0]},
      "mesh": {"file": "assets/head.glb"},
@@ -71,6 +71,7 @@ TEST(Scene, ParsesHierarchyTransformsAndAttributes) {
     EXPECT_NEAR(c.attributes.shading.hairColor.r, 0.3f, 1e-6f);
     EXPECT_NEAR(c.attributes.shading.ks, 0.5f, 1e-6f);
     EXPECT_EQ(c.attributes.texture, "wavy");
+    EXPECT_EQ(c.attributes.tiling, HairAttributes::Tiling::kRepeat); // inherited from the root
     ASSERT_TRUE(s->textures.at("wavy").recipe.has_value());
     EXPECT_EQ(s->textures.at("wavy").recipe->resolution[0], 32u);
 }
@@ -84,6 +85,7 @@ TEST(Scene, RoundTrips) {
     EXPECT_EQ(jsonToCompactString(sceneToJson(*a)), jsonToCompactString(sceneToJson(*b)));
     ASSERT_EQ(b->clusters.size(), 1u);
     EXPECT_EQ(b->clusters[0].shape.trajectory, a->clusters[0].shape.trajectory);
+    EXPECT_EQ(b->clusters[0].attributes.tiling, HairAttributes::Tiling::kRepeat);
     EXPECT_EQ(b->camera.eye, a->camera.eye);
     ASSERT_EQ(b->meshes.size(), 1u);
     EXPECT_EQ(b->meshes[0].transform, a->meshes[0].transform); // rotation survives
@@ -117,6 +119,8 @@ TEST(Scene, EveryClassOfMalformedSceneNamesFileLineAndField) {
     expect(head + R"("nodes": [{"clusters": [{"points": [[0, 0, 0], [1, 0, 0]]}]}]})",
            "no texture for this cluster");
     expect(head + R"("nodes": [{"attributes": {"texture": "nope"}}]})", "no texture named 'nope'");
+    expect(head + R"("nodes": [{"attributes": {"tiling": "wrap"}}]})",
+           "field 'nodes[0].attributes.tiling': expected \"mirror\", \"repeat\" or \"once\"");
     expect(head + R"("nodes": [{"clusters": [{"points": [[0, 0, 0], [1, 0, 0]], "radius": -1, "attributes": {"texture": "c"}}]}]})",
            "radii must be > 0");
     expect(head + R"("nodes": [{"clusters": [{"points": [[0, 0, 0], [1, 0, 0]], "tension": 3, "attributes": {"texture": "c"}}]}]})",

@@ -67,7 +67,7 @@ struct FrameUniforms {
 struct SliceVertex {
     vec4 world;      // xyz world position, w = the slab's thickness in cells
     vec4 tex;        // xyz texture coordinate, w = material index
-    vec4 frameN;     // xyz world direction of texture +x (unit)
+    vec4 frameN;     // xyz world direction of texture +x (unit), w = VKH_TILING_*
     vec4 frameB;     // xyz world direction of texture +y (unit); +z is N × B
     vec4 slabNormal; // xyz unit normal of the slab this slice stands for
 };
@@ -77,8 +77,13 @@ struct ClusterRing {
     vec4 origin;   // xyz trajectory point, w = texture r (arc length / repeat length)
     vec4 normal;   // xyz contour axis of texture +x (twist applied), w = radius
     vec4 binormal; // xyz contour axis of texture +y, w = aspect (binormal / normal radius)
-    vec4 params;   // x material index, y texture resolution across (nx)
+    vec4 params;   // x material index, y texture resolution across (nx), z VKH_TILING_*
 };
+
+// How texture r (along a cluster) maps into the texture's height [0, 1].
+#define VKH_TILING_ONCE 0u   // r is already in [0, 1] (the bare box; thesis eq. 5.9: r = u)
+#define VKH_TILING_REPEAT 1u // fract(r): a seam at every tile
+#define VKH_TILING_MIRROR 2u // every other tile mirrored: continuous, no seam
 
 #define VKH_MAX_MESH_TEXTURES 8
 
