@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/check.h"
+
 namespace vkh {
 
 static_assert(int(HairAttributes::Tiling::kOnce) == VKH_TILING_ONCE);
@@ -11,6 +13,16 @@ static_assert(int(HairAttributes::Tiling::kMirror) == VKH_TILING_MIRROR);
 
 ClusterRings buildClusterRings(const std::vector<SceneCluster>& clusters,
                                const std::vector<uint32_t>& materials, uint32_t textureWidth) {
+    return buildClusterRings(clusters, materials, std::vector<uint32_t>(clusters.size(), 0u),
+                             {textureWidth});
+}
+
+ClusterRings buildClusterRings(const std::vector<SceneCluster>& clusters,
+                               const std::vector<uint32_t>& materials,
+                               const std::vector<uint32_t>& textures,
+                               const std::vector<uint32_t>& widths) {
+    VKH_ASSERT_EQ(materials.size(), clusters.size());
+    VKH_ASSERT_EQ(textures.size(), clusters.size());
     ClusterRings out;
     for (size_t ci = 0; ci < clusters.size(); ++ci) {
         const SceneCluster& c = clusters[ci];
@@ -32,8 +44,9 @@ ClusterRings buildClusterRings(const std::vector<SceneCluster>& clusters,
                                  float(once ? u : u * g.length() / c.attributes.repeatLength));
             r.normal = glm::vec4(glm::vec3(nrm), float(g.radiusAt(u)));
             r.binormal = glm::vec4(glm::vec3(bin), float(c.shape.aspect));
-            r.params = glm::vec4(float(materials[ci]), float(textureWidth),
-                                 float(int(c.attributes.tiling)), 0.0f);
+            VKH_ASSERT_LT(size_t(textures[ci]), widths.size());
+            r.params = glm::vec4(float(materials[ci]), float(widths[textures[ci]]),
+                                 float(int(c.attributes.tiling)), float(textures[ci]));
             out.rings.push_back(r);
             if (i > 0)
                 out.stretchFirstRing.push_back(first + uint32_t(i) - 1);

@@ -18,8 +18,13 @@ struct ClusterRings {
     std::vector<uint32_t> stretchFirstRing; // ring index of each stretch's first contour
 };
 
-// materials[i] is the material index of clusters[i]; textureWidth is the
-// texture's resolution across (nx).
+// materials[i] is the material index of clusters[i], textures[i] the index
+// of its fuzzy texture, whose resolution across (nx) is widths[textures[i]].
+ClusterRings buildClusterRings(const std::vector<SceneCluster>& clusters,
+                               const std::vector<uint32_t>& materials,
+                               const std::vector<uint32_t>& textures,
+                               const std::vector<uint32_t>& widths);
+// Every cluster with texture 0, textureWidth across.
 ClusterRings buildClusterRings(const std::vector<SceneCluster>& clusters,
                                const std::vector<uint32_t>& materials, uint32_t textureWidth);
 

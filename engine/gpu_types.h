@@ -7,7 +7,8 @@
 
 namespace vkh::gpu {
 static_assert(sizeof(FrameUniforms) == 4 * 64 + 2 * 16 + 2 * VKH_MAX_LIGHTS * 16 + 4 * 16 +
-                                            2 * VKH_MAX_MATERIALS * 16);
+                                            2 * VKH_MAX_MATERIALS * 16 +
+                                            VKH_MAX_HAIR_TEXTURES * 16 + 16);
 static_assert(offsetof(FrameUniforms, texToWorld) == 128);
 static_assert(offsetof(FrameUniforms, eye) == 256);
 static_assert(offsetof(FrameUniforms, forward) == 272);
@@ -20,6 +21,10 @@ static_assert(offsetof(FrameUniforms, boxMinD) == 336 + 32 * VKH_MAX_LIGHTS);
 static_assert(offsetof(FrameUniforms, materialColor) == 352 + 32 * VKH_MAX_LIGHTS);
 static_assert(offsetof(FrameUniforms, materialShading) ==
               352 + 32 * VKH_MAX_LIGHTS + 16 * VKH_MAX_MATERIALS);
+static_assert(offsetof(FrameUniforms, volumeSlot) ==
+              352 + 32 * VKH_MAX_LIGHTS + 32 * VKH_MAX_MATERIALS);
+static_assert(offsetof(FrameUniforms, volumeAtlas) ==
+              352 + 32 * VKH_MAX_LIGHTS + 32 * VKH_MAX_MATERIALS + 16 * VKH_MAX_HAIR_TEXTURES);
 static_assert(sizeof(SliceVertex) == 80 && offsetof(SliceVertex, tex) == 16 &&
               offsetof(SliceVertex, slabNormal) == 64);
 static_assert(sizeof(ClusterRing) == 64 && offsetof(ClusterRing, params) == 48);

@@ -265,7 +265,6 @@ struct HairRenderer::Impl {
         fillPipe;
     UniquePipeline resolvePipe[2], resolveSortPipe[2]; // [frame has point lights]
     VkDescriptorSet clusterSliceSet = VK_NULL_HANDLE, clusterAppendSet = VK_NULL_HANDLE;
-    UniqueSampler repeatSampler; // clusters: r tiles (mapped in the shader), clamped in w
     UniqueSampler meshSampler;   // mesh textures: linear, repeating
     Buffer rings, stretches, clusterVertices, clusterIndirect;
     uint32_t stretchCount = 0;
@@ -278,7 +277,11 @@ struct HairRenderer::Impl {
     UniqueQueryPool queries;
     UniqueQueryPool fragmentQuery; // fragment shader invocations of the append pass, if available
     Image density; // the baseline fill's texture
-    Image volume;  // RGBA16F: tangent xyz, density w — what the append pass samples
+    // RGBA16F atlas of every fuzzy texture: tangent xyz, density w — what the
+    // append pass samples; the bare box draws the first.
+    Image volume;
+    std::vector<glm::vec4> volumeSlots; // FrameUniforms::volumeSlot
+    glm::vec4 volumeAtlas{0.0f};
     std::array<uint32_t, 3> res{0, 0, 0};
     Buffer ubo, vertices, indirect, counters, nodes, readback, tileCounts;
     uint32_t tilesX = 0, tilesY = 0;
@@ -540,12 +543,8 @@ Result<std::unique_ptr<HairRenderer>> HairRenderer::create(Device& device) {
     VkSampler smp = VK_NULL_HANDLE;
     VK_CHECK(vkCreateSampler(dev, &sci, nullptr, &smp));
     m.sampler = UniqueSampler(dev, smp);
-    // Clusters: the append shader maps r into the texture's height itself
-    // (repeated or mirrored tiles), so w only clamps.
-    sci.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
-    VK_CHECK(vkCreateSampler(dev, &sci, nullptr, &smp));
-    m.repeatSampler = UniqueSampler(dev, smp);
-    sci.addressModeU = sci.addressModeV = VK_SAMPLER_ADDRESS_MODE_REPEAT;
+    // (Clusters use the same sampler: the append shader tiles r itself.)
+    sci.addressModeU = sci.addressModeV = sci.addressModeW = VK_SAMPLER_ADDRESS_MODE_REPEAT;
     VK_CHECK(vkCreateSampler(dev, &sci, nullptr, &smp));
     m.meshSampler = UniqueSampler(dev, smp);
 
@@ -584,29 +583,63 @@ Result<std::unique_ptr<HairRenderer>> HairRenderer::create(Device& device) {
 HairRenderer::HairRenderer(Device& d) : m_dev(d) {}
 HairRenderer::~HairRenderer() { m_dev.waitIdle(); }
 
-void HairRenderer::setVolume(const texelgen::FuzzyTexture& tex) {
-    Impl& m = *m_impl;
-    m_dev.waitIdle();
-    VkExtent3D ext{tex.nx, tex.ny, tex.nz};
-    const VkImageUsageFlags usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
-    m.density = Image::create(m_dev, VK_IMAGE_TYPE_3D, ext, VK_FORMAT_R16_SFLOAT, usage);
-    uploadImage(m_dev, m.density, tex.density.data(), tex.density.size() * 2);
-    // One texture for the append pass: a trilinear fetch is most of a hair
-    // fragment's cost on CPU drivers, and density and tangent are always
-    // fetched together. snorm8 tangents decode exactly as the sampler would
-    // (k / 127); halves keep them to 11 bits, below anything shading shows.
-    std::vector<uint16_t> packed(tex.density.size() * 4);
-    for (size_t i = 0; i < tex.density.size(); ++i) {
-        for (int c = 0; c < 3; ++c)
-            packed[4 * i + size_t(c)] =
-                glm::packHalf1x16(std::max(-1.0f, float(tex.tangent[i][size_t(c)]) / 127.0f));
-        packed[4 * i + 3] = tex.density[i];
+namespace {
+// The textures stacked in height in one RGBA16F atlas (tangent xyz, density
+// w), a texel of zeros around each; `slots` gets each one's place
+// (FrameUniforms::volumeSlot). Smaller textures sit in the low corner with
+// zeros beyond, which is the sampler's transparent border for them too.
+Image uploadAtlas(Device& dev, const std::vector<const texelgen::FuzzyTexture*>& textures,
+                  std::vector<glm::vec4>& slots, glm::vec4& inverseSize) {
+    uint32_t nx = 0, ny = 0, nz = 0;
+    for (const texelgen::FuzzyTexture* t : textures)
+        nx = std::max(nx, t->nx), ny = std::max(ny, t->ny), nz += t->nz + 2;
+    // snorm8 tangents decode exactly as the sampler would (k / 127); halves
+    // keep them to 11 bits, below anything shading shows.
+    std::vector<uint16_t> packed(size_t(nx) * ny * nz * 4, 0);
+    slots.clear();
+    uint32_t z0 = 0;
+    for (const texelgen::FuzzyTexture* t : textures) {
+        for (uint32_t z = 0; z < t->nz; ++z)
+            for (uint32_t y = 0; y < t->ny; ++y)
+                for (uint32_t x = 0; x < t->nx; ++x) {
+                    size_t src = (size_t(z) * t->ny + y) * t->nx + x;
+                    size_t dst = ((size_t(z0 + 1 + z) * ny + y) * nx + x) * 4;
+                    for (int c = 0; c < 3; ++c)
+                        packed[dst + size_t(c)] = glm::packHalf1x16(
+                            std::max(-1.0f, float(t->tangent[src][size_t(c)]) / 127.0f));
+                    packed[dst + 3] = t->density[src];
+                }
+        slots.push_back({float(t->nx) / float(nx), float(t->ny) / float(ny),
+                         float(z0 + 1) / float(nz), float(t->nz) / float(nz)});
+        z0 += t->nz + 2;
     }
-    m.volume = Image::create(m_dev, VK_IMAGE_TYPE_3D, ext, VK_FORMAT_R16G16B16A16_SFLOAT, usage);
-    uploadImage(m_dev, m.volume, packed.data(), packed.size() * 2);
-    m.res = {tex.nx, tex.ny, tex.nz};
+    inverseSize = glm::vec4(1.0f / float(nx), 1.0f / float(ny), 1.0f / float(nz), 0.0f);
+    Image atlas = Image::create(dev, VK_IMAGE_TYPE_3D, {nx, ny, nz},
+                                VK_FORMAT_R16G16B16A16_SFLOAT,
+                                VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
+    uploadImage(dev, atlas, packed.data(), packed.size() * 2);
+    return atlas;
+}
+} // namespace
+
+void HairRenderer::setVolume(const texelgen::FuzzyTexture& tex) { setVolumes({&tex}); }
+
+void HairRenderer::setVolumes(const std::vector<const texelgen::FuzzyTexture*>& textures) {
+    Impl& m = *m_impl;
+    VKH_ASSERT(!textures.empty());
+    VKH_ASSERT_LE(textures.size(), size_t(VKH_MAX_HAIR_TEXTURES));
+    m_dev.waitIdle();
+    const VkImageUsageFlags usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+    const texelgen::FuzzyTexture& first = *textures[0];
+    m.density = Image::create(m_dev, VK_IMAGE_TYPE_3D, {first.nx, first.ny, first.nz},
+                              VK_FORMAT_R16_SFLOAT, usage);
+    uploadImage(m_dev, m.density, first.density.data(), first.density.size() * 2);
+    m.volume = uploadAtlas(m_dev, textures, m.volumeSlots, m.volumeAtlas);
+    m.res = {first.nx, first.ny, first.nz};
     m.width = 0; // descriptors are rewritten on the next frame
 }
+
+
 
 void HairRenderer::setClusters(const ClusterRings& r) {
     Impl& m = *m_impl;
@@ -837,15 +870,13 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
         VkDescriptorBufferInfo strI{m.stretches.get(), 0, VK_WHOLE_SIZE};
         VkDescriptorBufferInfo cvI{m.clusterVertices.get(), 0, VK_WHOLE_SIZE};
         VkDescriptorBufferInfo ciI{m.clusterIndirect.get(), 0, VK_WHOLE_SIZE};
-        VkDescriptorImageInfo volR{m.repeatSampler.get(), m.volume.view(),
-                                   VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
         if (m.stretchCount > 0) {
             buf(m.clusterSliceSet, 0, ub, &uboI);
             buf(m.clusterSliceSet, 1, sb, &ringI);
             buf(m.clusterSliceSet, 2, sb, &strI);
             buf(m.clusterSliceSet, 3, sb, &cvI);
             buf(m.clusterSliceSet, 4, sb, &ciI);
-            appendWrites(m.clusterAppendSet, &volR, &cvI);
+            appendWrites(m.clusterAppendSet, &volI, &cvI);
         }
         vkUpdateDescriptorSets(dev, uint32_t(w.size()), w.data(), 0, nullptr);
     }
@@ -853,6 +884,9 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
     RenderSettings clamped = s;
     clamped.maxSlices = std::min(s.maxSlices, kVertexCapacitySlices);
     gpu::FrameUniforms u = makeFrameUniforms(clamped, placement, m.res, capacity);
+    for (size_t i = 0; i < m.volumeSlots.size(); ++i)
+        u.volumeSlot[i] = m.volumeSlots[i];
+    u.volumeAtlas = m.volumeAtlas;
     std::memcpy(m.ubo.mapped(), &u, sizeof u);
 
     FrameStats st;

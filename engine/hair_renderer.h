@@ -59,8 +59,11 @@ public:
     ~HairRenderer();
 
     void setVolume(const texelgen::FuzzyTexture& tex);
-    // Generalized-cylinder clusters to slice and draw (with the texture set by
-    // setVolume, repeating along each cluster). Empty: none.
+    // Several fuzzy textures (at most VKH_MAX_HAIR_TEXTURES); clusters pick
+    // theirs by index (ClusterRing::params.w), the bare box draws the first.
+    void setVolumes(const std::vector<const texelgen::FuzzyTexture*>& textures);
+    // Generalized-cylinder clusters to slice and draw (with the textures set
+    // by setVolumes, tiled along each cluster). Empty: none.
     void setClusters(const ClusterRings& rings);
     // Opaque meshes (world space) drawn before the hair, which they hide and
     // which hair is composited over. Empty: none.

@@ -1,6 +1,7 @@
 #include "engine/scene_setup.h"
 
 #include <cmath>
+#include <algorithm>
 #include <set>
 
 #include "engine/cluster_growth.h"
@@ -31,6 +32,20 @@ MeshPrimitive uvSphere(float radius, glm::vec4 color) {
     return p;
 }
 } // namespace
+
+std::vector<const texelgen::FuzzyTexture*> PreparedScene::texturePointers() const {
+    std::vector<const texelgen::FuzzyTexture*> p;
+    for (const auto& t : textures)
+        p.push_back(&t);
+    return p;
+}
+
+std::vector<uint32_t> PreparedScene::textureWidths() const {
+    std::vector<uint32_t> w;
+    for (const auto& t : textures)
+        w.push_back(t.nx);
+    return w;
+}
 
 Result<PreparedScene> prepareScene(const Scene& scene, int threads) {
     PreparedScene out;
@@ -78,27 +93,30 @@ Result<PreparedScene> prepareScene(const Scene& scene, int threads) {
     if (out.clusters.empty())
         return makeError(scene.file, ": the scene has no hair clusters");
 
-    // One fuzzy texture per scene for now (see docs/scene-format.md).
-    std::set<std::string> names;
-    for (const auto& c : out.clusters)
-        names.insert(c.attributes.texture);
-    if (names.size() > 1) {
-        std::string list;
-        for (const auto& n : names)
-            list += (list.empty() ? "" : ", ") + n;
-        return makeError(scene.file, ": clusters use several textures (", list,
-                         "); this version renders one texture per scene");
+    // Each texture the clusters use, once, in order of first use.
+    for (const auto& c : out.clusters) {
+        auto at = std::find(out.textureNames.begin(), out.textureNames.end(), c.attributes.texture);
+        if (at == out.textureNames.end()) {
+            if (out.textureNames.size() == VKH_MAX_HAIR_TEXTURES)
+                return makeError(scene.file, ": clusters use more than ", VKH_MAX_HAIR_TEXTURES,
+                                 " fuzzy textures");
+            out.textureNames.push_back(c.attributes.texture);
+            at = out.textureNames.end() - 1;
+        }
+        out.clusterTextures.push_back(uint32_t(at - out.textureNames.begin()));
     }
-    const TextureSource& src = scene.textures.at(*names.begin());
-    if (src.recipe) {
-        texelgen::BakeOptions o;
-        o.threads = threads;
-        out.texture = texelgen::bakeRecipe(*src.recipe, o).texture;
-    } else {
-        auto t = texelgen::readFzt(src.file);
-        if (!t)
-            return t.error();
-        out.texture = std::move(*t);
+    for (const std::string& name : out.textureNames) {
+        const TextureSource& src = scene.textures.at(name);
+        if (src.recipe) {
+            texelgen::BakeOptions o;
+            o.threads = threads;
+            out.textures.push_back(texelgen::bakeRecipe(*src.recipe, o).texture);
+        } else {
+            auto t = texelgen::readFzt(src.file);
+            if (!t)
+                return t.error();
+            out.textures.push_back(std::move(*t));
+        }
     }
 
     RenderSettings& s = out.settings;
@@ -128,7 +146,7 @@ Result<PreparedScene> prepareScene(const Scene& scene, int threads) {
         }
         materialOf.push_back(found);
     }
-    out.rings = buildClusterRings(out.clusters, materialOf, out.texture.nx);
+    out.rings = buildClusterRings(out.clusters, materialOf, out.clusterTextures, out.textureWidths());
     out.clusterMaterials = materialOf;
     return out;
 }

@@ -1,12 +1,12 @@
 #pragma once
-// Turns a parsed scene into what the renderer draws: its fuzzy texture
-// (loaded or baked from the inline recipe), the clusters (given and grown from
+// Turns a parsed scene into what the renderer draws: the fuzzy textures its
+// clusters use (loaded, or baked from inline recipes), the clusters (given and grown from
 // mesh regions or spheres), their materials, contour rings and the render
 // settings (image, camera, lights, background).
 //
 //   auto scene = loadScene(path);
 //   auto ready = prepareScene(*scene);            // Result<PreparedScene>
-//   renderer.setVolume(ready->texture);
+//   renderer.setVolumes(ready->texturePointers());
 //   renderer.setClusters(ready->rings);
 //   RgbaImage img = renderer.render(ready->settings, VolumePlacement::standing(), &stats);
 #include "engine/cluster_geometry.h"
@@ -17,13 +17,19 @@
 namespace vkh {
 
 struct PreparedScene {
-    texelgen::FuzzyTexture texture;
+    // In order of first use by a cluster; clusterTextures[i] indexes it.
+    std::vector<texelgen::FuzzyTexture> textures;
+    std::vector<std::string> textureNames;
+    std::vector<uint32_t> clusterTextures;
     std::vector<SceneCluster> clusters; // given and grown, in world space
     std::vector<MeshPrimitive> meshes;  // world space
     std::vector<MeshImage> meshImages;  // their base-colour textures
     ClusterRings rings;
     std::vector<uint32_t> clusterMaterials; // material index of each cluster
     RenderSettings settings;
+
+    std::vector<const texelgen::FuzzyTexture*> texturePointers() const;
+    std::vector<uint32_t> textureWidths() const;
 };
 
 Result<PreparedScene> prepareScene(const Scene& scene, int threads = 0);

@@ -197,7 +197,7 @@ int runViewer(const ViewerConfig& cfg) {
         return 1;
     }
     auto upload = [&](const ViewContent& c) {
-        (*renderer)->setVolume(c.texture);
+        (*renderer)->setVolumes(c.texturePointers());
         (*renderer)->setClusters(c.rings);
         (*renderer)->setMeshes(c.meshes, c.meshImages);
     };
@@ -276,14 +276,27 @@ int runViewer(const ViewerConfig& cfg) {
     // What the panel edits beyond `settings`: cluster shape and the texture's recipe.
     std::vector<SceneCluster> baseClusters = content->clusters;
     std::vector<uint32_t> clusterMaterials = content->clusterMaterials;
-    uint32_t textureWidth = content->texture.nx;
+    std::vector<uint32_t> clusterTextures = content->clusterTextures;
+    // The scene's textures as uploaded; a re-bake replaces the first.
+    std::vector<texelgen::FuzzyTexture> textures = content->textures;
+    auto textureWidths = [&] {
+        std::vector<uint32_t> w;
+        for (const auto& t : textures)
+            w.push_back(t.nx);
+        return w;
+    };
     float radiusScale = 1.0f, clusterTension = baseClusters.empty() ? 0.0f
                                                                      : float(baseClusters[0].shape.tension);
-    std::optional<texelgen::BakeRecipe> recipe;
-    if (auto prov = JsonDoc::parse(content->texture.provenance, "provenance"))
-        if (prov->root().isObject() && prov->root().isMember("recipe"))
-            if (auto r = texelgen::parseRecipeValue(*prov, prov->root()["recipe"], "recipe"))
-                recipe = *r;
+    // The first texture's recipe, from its provenance, for the panel to edit.
+    auto recipeOf = [](const texelgen::FuzzyTexture& t) {
+        std::optional<texelgen::BakeRecipe> r;
+        if (auto prov = JsonDoc::parse(t.provenance, "provenance"))
+            if (prov->root().isObject() && prov->root().isMember("recipe"))
+                if (auto parsed = texelgen::parseRecipeValue(*prov, prov->root()["recipe"], "recipe"))
+                    r = *parsed;
+        return r;
+    };
+    std::optional<texelgen::BakeRecipe> recipe = recipeOf(textures[0]);
     std::future<texelgen::FuzzyTexture> bakeJob;
     auto bakeStart = std::chrono::steady_clock::now();
     // Shared with the bake thread, which outlives nothing: the job is waited for on exit.
@@ -301,7 +314,8 @@ int runViewer(const ViewerConfig& cfg) {
             c.shape.tipRadius *= radiusScale;
             c.shape.tension = clusterTension;
         }
-        (*renderer)->setClusters(buildClusterRings(edited, clusterMaterials, textureWidth));
+        (*renderer)->setClusters(
+            buildClusterRings(edited, clusterMaterials, clusterTextures, textureWidths()));
         sceneDirty = true;
     };
     auto watched = mtime(cfg.watchFile);
@@ -424,9 +438,11 @@ int runViewer(const ViewerConfig& cfg) {
         // A finished bake swaps in between frames.
         if (bakeJob.valid() &&
             bakeJob.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
-            texelgen::FuzzyTexture t = bakeJob.get();
-            textureWidth = t.nx;
-            (*renderer)->setVolume(t);
+            textures[0] = bakeJob.get();
+            std::vector<const texelgen::FuzzyTexture*> all;
+            for (const auto& t : textures)
+                all.push_back(&t);
+            (*renderer)->setVolumes(all);
             sceneDirty = true;
             rebuildClusters();
         }
@@ -491,6 +507,14 @@ int runViewer(const ViewerConfig& cfg) {
                 Camera keep = settings.camera;
                 upload(*again);
                 sceneDirty = true;
+                // What the panel edits starts again from the reloaded scene.
+                baseClusters = again->clusters;
+                clusterMaterials = again->clusterMaterials;
+                clusterTextures = again->clusterTextures;
+                textures = again->textures;
+                recipe = recipeOf(textures[0]);
+                radiusScale = 1.0f;
+                clusterTension = baseClusters.empty() ? 0.0f : float(baseClusters[0].shape.tension);
                 settings = again->settings;
                 settings.camera = keep;
             }

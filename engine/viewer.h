@@ -25,10 +25,18 @@
 namespace vkh {
 
 struct ViewContent {
-    texelgen::FuzzyTexture texture;
+    std::vector<texelgen::FuzzyTexture> textures; // the panel's recipe edits the first
     ClusterRings rings;
     std::vector<SceneCluster> clusters;      // to rebuild rings when the panel edits them
     std::vector<uint32_t> clusterMaterials;
+    std::vector<uint32_t> clusterTextures;   // index into textures, per cluster
+
+    std::vector<const texelgen::FuzzyTexture*> texturePointers() const {
+        std::vector<const texelgen::FuzzyTexture*> p;
+        for (const auto& t : textures)
+            p.push_back(&t);
+        return p;
+    }
     std::vector<MeshPrimitive> meshes;
     std::vector<MeshImage> meshImages;
     RenderSettings settings;

@@ -261,7 +261,8 @@ Result<ViewContent> loadContent(const Settings& s, const RenderSettings& flags) 
         if (!merged)
             return merged.error();
         c.settings = *merged;
-        c.texture = std::move(ready->texture);
+        c.textures = std::move(ready->textures);
+        c.clusterTextures = std::move(ready->clusterTextures);
         c.rings = std::move(ready->rings);
         c.clusters = std::move(ready->clusters);
         c.clusterMaterials = std::move(ready->clusterMaterials);
@@ -272,7 +273,7 @@ Result<ViewContent> loadContent(const Settings& s, const RenderSettings& flags) 
     auto tex = texelgen::readFzt(s.fzt);
     if (!tex)
         return tex.error();
-    c.texture = std::move(*tex);
+    c.textures.push_back(std::move(*tex));
     c.settings = flags;
     return c;
 }
@@ -291,7 +292,7 @@ Result<Session> open(const Settings& s, RenderSettings* settings) {
     auto r = HairRenderer::create(**dev);
     if (!r)
         return r.error();
-    (*r)->setVolume(content->texture);
+    (*r)->setVolumes(content->texturePointers());
     (*r)->setClusters(content->rings);
     (*r)->setMeshes(content->meshes, content->meshImages);
     return Session{std::move(*dev), std::move(*r)};

@@ -39,7 +39,7 @@ SliceVertex corner(ClusterRing r, float theta, float slabCells, vec3 slabNormal)
     v.world = vec4(p, slabCells);
     v.tex = vec4(cylinderTexCoord(theta), r.origin.w, r.params.x);
     v.frameN = vec4(r.normal.xyz, r.params.z);
-    v.frameB = vec4(r.binormal.xyz, 0.0);
+    v.frameB = vec4(r.binormal.xyz, r.params.w);
     v.slabNormal = vec4(slabNormal, 0.0);
     return v;
 }

@@ -30,8 +30,10 @@ layout(constant_id = 1) const bool kCountOnly = false;
 layout(constant_id = 2) const bool kCountFragments = true;
 
 layout(set = 0, binding = 0) uniform Frame { FrameUniforms u; };
-// Tangent xyz (texture space) and density w, fetched once: a trilinear fetch
-// is most of a fragment's cost on CPU drivers.
+// Tangent xyz (texture space) and density w of every fuzzy texture, in one
+// atlas (u.volumeSlot): one fetch, whichever texture a slice uses. A trilinear
+// fetch is most of a fragment's cost on CPU drivers, and a branch per texture
+// would run every fetch there.
 layout(set = 0, binding = 1) uniform sampler3D volumeTex;
 layout(set = 0, binding = 2, std430) coherent buffer Heads { uint64_t heads[]; };
 layout(set = 0, binding = 3, std430) writeonly buffer Nodes { uvec4 nodes[]; };
@@ -46,19 +48,27 @@ layout(location = 3) in vec3 inFrameB;
 // The slice's slab: unit normal and thickness in cells, the same at every
 // corner of a slice, so flat (not interpolated, not renormalized).
 layout(location = 4) flat in vec4 inSlab;
-layout(location = 6) flat in uint inMaterial; // material | VKH_TILING_* << 8
+layout(location = 6) flat in uint inMaterial; // material | VKH_TILING_* << 8 | texture << 12
 
 void main() {
     // Explicit LOD: 3D textures have one level and no derivatives are needed.
     // Along a cluster the texture tiles; mirrored tiles keep density
     // continuous at every tile boundary, and their tangents are reflected.
-    uint tiling = inMaterial >> 8, material = inMaterial & 0xffu;
+    uint tiling = (inMaterial >> 8) & 0xfu, material = inMaterial & 0xffu;
+    uint volume = min(inMaterial >> 12, uint(VKH_MAX_HAIR_TEXTURES - 1));
     vec3 tc = inTex;
     float tile = floor(tc.z), within = tc.z - tile;
     bool mirrored = tiling == VKH_TILING_MIRROR && (int(tile) & 1) != 0;
     if (tiling != VKH_TILING_ONCE)
         tc.z = mirrored ? 1.0 - within : within;
-    vec4 texel = textureLod(volumeTex, tc, 0.0);
+    vec4 slot = u.volumeSlot[volume];
+    if (tiling != VKH_TILING_ONCE) {
+        // Tiles clamp to their texel centres (the neighbour in the atlas is
+        // the zero padding); the bare box keeps that border: it fades out.
+        float halfTexel = 0.5 * u.volumeAtlas.z / slot.w;
+        tc.z = clamp(tc.z, halfTexel, 1.0 - halfTexel);
+    }
+    vec4 texel = textureLod(volumeTex, vec3(tc.xy * slot.xy, slot.z + tc.z * slot.w), 0.0);
     if (mirrored)
         texel.z = -texel.z;
     float rho = texel.w;

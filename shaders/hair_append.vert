@@ -19,6 +19,7 @@ void main() {
     outFrameN = v.frameN.xyz;
     outFrameB = v.frameB.xyz;
     outSlab = vec4(normalize(v.slabNormal.xyz), v.world.w);
-    outMaterial = uint(v.tex.w) | (uint(v.frameN.w) << 8); // material | tiling << 8
+    // material | tiling << 8 | texture << 12
+    outMaterial = uint(v.tex.w) | (uint(v.frameN.w) << 8) | (uint(v.frameB.w) << 12);
     gl_Position = u.viewProj * vec4(v.world.xyz, 1.0);
 }

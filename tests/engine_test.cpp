@@ -211,7 +211,7 @@ TEST_F(Engine, MeshesHideHairBehindThemAndHairCompositesOverMeshes) {
     ASSERT_TRUE(scene) << scene.error().message;
     auto ready = prepareScene(*scene, 1);
     ASSERT_TRUE(ready) << ready.error().message;
-    gRenderer->setVolume(ready->texture);
+    gRenderer->setVolumes(ready->texturePointers());
     gRenderer->setClusters(ready->rings);
     FrameStats withMesh, without;
     gRenderer->setMeshes(ready->meshes, ready->meshImages);
@@ -253,7 +253,7 @@ TEST_F(Engine, ClusterSlicePassMatchesTheCpuGeometry) {
     ASSERT_TRUE(scene) << scene.error().message;
     auto ready = prepareScene(*scene, 1);
     ASSERT_TRUE(ready) << ready.error().message;
-    gRenderer->setVolume(ready->texture);
+    gRenderer->setVolumes(ready->texturePointers());
     gRenderer->setClusters(ready->rings);
     gRenderer->setMeshes({});
     RenderSettings s = ready->settings;
@@ -418,7 +418,7 @@ TEST_F(Engine, MeshLevelsOfDetailOnlyWhenAskedAndCloseToTheFullMesh) {
     ASSERT_TRUE(scene) << scene.error().message;
     auto ready = prepareScene(*scene, 1);
     ASSERT_TRUE(ready) << ready.error().message;
-    gRenderer->setVolume(ready->texture);
+    gRenderer->setVolumes(ready->texturePointers());
     gRenderer->setClusters({});
     gRenderer->setMeshes(ready->meshes, ready->meshImages);
     RenderSettings s = ready->settings;
@@ -461,7 +461,7 @@ TEST_F(Engine, MirroredTilesReflectAtTheirBoundary) {
         ASSERT_TRUE(scene) << scene.error().message;
         auto ready = prepareScene(*scene, 1);
         ASSERT_TRUE(ready) << ready.error().message;
-        gRenderer->setVolume(ready->texture);
+        gRenderer->setVolumes(ready->texturePointers());
         gRenderer->setClusters(ready->rings);
         gRenderer->setMeshes({});
         RgbaImage img = gRenderer->render(ready->settings, VolumePlacement::standing(), nullptr);
@@ -481,4 +481,58 @@ TEST_F(Engine, MirroredTilesReflectAtTheirBoundary) {
     EXPECT_LT(reflection[1], 0.25 * reflection[0])
         << "mirror " << reflection[1] << ", repeat " << reflection[0];
     EXPECT_LT(reflection[1], 0.05);
+}
+
+TEST_F(Engine, ClustersEachDrawTheirOwnFuzzyTexture) {
+    // Two clusters side by side with different textures (and resolutions:
+    // the smaller sits in a corner of the atlas). Each half of the image must
+    // equal that cluster rendered alone with its texture, and the textures
+    // must matter.
+    auto sceneText = [](const char* left, const char* right) {
+        std::string nodes;
+        if (left)
+            nodes += std::string(R"({"name": "l", "attributes": {"texture": ")") + left +
+                     R"("}, "clusters": [{"points": [[-0.5, -0.5, 0], [-0.5, 0.5, 0]], "radius": 0.2}]})";
+        if (right)
+            nodes += std::string(left ? ", " : "") + R"({"name": "r", "attributes": {"texture": ")" +
+                     right + R"("}, "clusters": [{"points": [[0.5, -0.5, 0], [0.5, 0.5, 0]], "radius": 0.2}]})";
+        return std::string(R"({
+      "format": "vkhair-scene",
+      "image": {"width": 96, "height": 64, "background": [0, 0, 0, 1]},
+      "camera": {"eye": [0, 0, 3], "target": [0, 0, 0], "fov": 30},
+      "lights": [{"type": "directional", "direction": [0.3, 0.5, 1], "color": [1, 1, 1]}],
+      "textures": {"curly": {"recipe": {"resolution": 32, "seed": 4, "seeds": [{"preset": "curly"}]}},
+                   "straight": {"recipe": {"resolution": 24, "seed": 4, "seeds": [{"preset": "straight"}]}}},
+      "attributes": {"densityScale": 2},
+      "nodes": [)") + nodes + "]}";
+    };
+    auto render = [&](const std::string& text, size_t* textures) {
+        auto scene = parseScene(text, "mem.json");
+        EXPECT_TRUE(scene) << scene.error().message;
+        auto ready = prepareScene(*scene, 1);
+        EXPECT_TRUE(ready) << ready.error().message;
+        if (textures)
+            *textures = ready->textures.size();
+        gRenderer->setVolumes(ready->texturePointers());
+        gRenderer->setClusters(ready->rings);
+        gRenderer->setMeshes({});
+        return gRenderer->render(ready->settings, VolumePlacement::standing(), nullptr);
+    };
+    size_t count = 0;
+    RgbaImage both = render(sceneText("curly", "straight"), &count);
+    EXPECT_EQ(count, 2u);
+    RgbaImage left = render(sceneText("curly", nullptr), nullptr);
+    RgbaImage right = render(sceneText(nullptr, "straight"), nullptr);
+    RgbaImage wrong = render(sceneText(nullptr, "curly"), nullptr);
+    gRenderer->setClusters({});
+    auto half = [](const RgbaImage& img, bool rightHalf) {
+        RgbaImage h(img.width / 2, img.height);
+        for (uint32_t y = 0; y < img.height; ++y)
+            for (uint32_t x = 0; x < h.width; ++x)
+                h.at(x, y) = img.at(x + (rightHalf ? h.width : 0), y);
+        return h;
+    };
+    EXPECT_LT(compareImages(half(both, false), half(left, false), 1e-3).maxError, 1e-3);
+    EXPECT_LT(compareImages(half(both, true), half(right, true), 1e-3).maxError, 1e-3);
+    EXPECT_GT(compareImages(half(both, true), half(wrong, true), 0.02).rmse, 0.01);
 }

@@ -20,6 +20,7 @@ using uint = uint32_t;
 
 #define VKH_MAX_LIGHTS 4
 #define VKH_MAX_MATERIALS 8
+#define VKH_MAX_HAIR_TEXTURES 8 // fuzzy textures one frame can use (clusters pick one each)
 #define VKH_SLICE_VERTICES 12 // a slice polygon has at most 6 corners: 4 triangles
 #define VKH_LIST_END 0xffffffffu
 #define VKH_EXACT_SORT_NODES 256 // lists up to this long are sorted exactly
@@ -56,6 +57,11 @@ struct FrameUniforms {
                       // w 1 = walk whole lists for statistics
     vec4 materialColor[VKH_MAX_MATERIALS];   // rgb linear albedo, w = density scale
     vec4 materialShading[VKH_MAX_MATERIALS]; // x ambient, y Kd, z Ks, w Phong exponent p
+    // The fuzzy textures share one 3D atlas, stacked in height with a texel
+    // of zeros around each: texture i's (s, t, r) in [0, 1]³ samples the atlas at
+    // (s·x, t·y, z + r·w) of volumeSlot[i]. Filled by the renderer.
+    vec4 volumeSlot[VKH_MAX_HAIR_TEXTURES];
+    vec4 volumeAtlas; // xyz 1 / atlas size in texels
 };
 
 // A list node (uvec4): x = world tangent as snorm 10:10:10 (2 bits spare),
@@ -68,7 +74,7 @@ struct SliceVertex {
     vec4 world;      // xyz world position, w = the slab's thickness in cells
     vec4 tex;        // xyz texture coordinate, w = material index
     vec4 frameN;     // xyz world direction of texture +x (unit), w = VKH_TILING_*
-    vec4 frameB;     // xyz world direction of texture +y (unit); +z is N × B
+    vec4 frameB;     // xyz world direction of texture +y (unit); +z is N × B; w = texture index
     vec4 slabNormal; // xyz unit normal of the slab this slice stands for
 };
 
@@ -77,7 +83,7 @@ struct ClusterRing {
     vec4 origin;   // xyz trajectory point, w = texture r (arc length / repeat length)
     vec4 normal;   // xyz contour axis of texture +x (twist applied), w = radius
     vec4 binormal; // xyz contour axis of texture +y, w = aspect (binormal / normal radius)
-    vec4 params;   // x material index, y texture resolution across (nx), z VKH_TILING_*
+    vec4 params;   // x material index, y texture resolution across (nx), z VKH_TILING_*, w texture index
 };
 
 // How texture r (along a cluster) maps into the texture's height [0, 1].
