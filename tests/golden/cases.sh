@@ -8,6 +8,7 @@ GOLDEN_CASES=(
   "fig7_1_straight|--preset straight --clusters 0 --resolution 64|--elevation 15"
   "fig7_2_curly|--preset curly --clusters 0 --resolution 64|"
   "fig7_3_clustered|--preset curly --resolution 64|"
+  "scene_fig7_4|@scenes/fig7_4.json|"
   "scene_fig7_6|@scenes/fig7_6.json|"
   "scene_fig7_7|@scenes/fig7_7.json|"
   "scene_fig7_8|@scenes/fig7_8.json|"
