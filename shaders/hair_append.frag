@@ -48,20 +48,20 @@ layout(location = 3) in vec3 inFrameB;
 // The slice's slab: unit normal and thickness in cells, the same at every
 // corner of a slice, so flat (not interpolated, not renormalized).
 layout(location = 4) flat in vec4 inSlab;
-layout(location = 6) flat in uint inMaterial; // material | VKH_TILING_* << 8 | texture << 12
+layout(location = 6) flat in uint inMaterial; // material | VKH_TILING_* << 8
+layout(location = 7) flat in vec4 inSlot;     // u.volumeSlot of that texture
 
 void main() {
     // Explicit LOD: 3D textures have one level and no derivatives are needed.
     // Along a cluster the texture tiles; mirrored tiles keep density
     // continuous at every tile boundary, and their tangents are reflected.
     uint tiling = (inMaterial >> 8) & 0xfu, material = inMaterial & 0xffu;
-    uint volume = min(inMaterial >> 12, uint(VKH_MAX_HAIR_TEXTURES - 1));
     vec3 tc = inTex;
     float tile = floor(tc.z), within = tc.z - tile;
     bool mirrored = tiling == VKH_TILING_MIRROR && (int(tile) & 1) != 0;
     if (tiling != VKH_TILING_ONCE)
         tc.z = mirrored ? 1.0 - within : within;
-    vec4 slot = u.volumeSlot[volume];
+    vec4 slot = inSlot;
     if (tiling != VKH_TILING_ONCE) {
         // Tiles clamp to their texel centres (the neighbour in the atlas is
         // the zero padding); the bare box keeps that border: it fades out.

@@ -11,6 +11,7 @@ layout(location = 2) out vec3 outFrameN;
 layout(location = 3) out vec3 outFrameB;
 layout(location = 4) flat out vec4 outSlab; // unit normal, thickness in cells
 layout(location = 6) flat out uint outMaterial;
+layout(location = 7) flat out vec4 outSlot; // the texture's place in the atlas (FrameUniforms::volumeSlot)
 
 void main() {
     SliceVertex v = vertices[gl_VertexIndex];
@@ -19,7 +20,9 @@ void main() {
     outFrameN = v.frameN.xyz;
     outFrameB = v.frameB.xyz;
     outSlab = vec4(normalize(v.slabNormal.xyz), v.world.w);
-    // material | tiling << 8 | texture << 12
-    outMaterial = uint(v.tex.w) | (uint(v.frameN.w) << 8) | (uint(v.frameB.w) << 12);
+    outMaterial = uint(v.tex.w) | (uint(v.frameN.w) << 8); // material | tiling << 8
+    // Looked up per vertex, not per fragment: flat varyings cost nothing to
+    // interpolate, a uniform array indexed per lane is a gather.
+    outSlot = u.volumeSlot[min(uint(v.frameB.w), uint(VKH_MAX_HAIR_TEXTURES - 1))];
     gl_Position = u.viewProj * vec4(v.world.xyz, 1.0);
 }
