@@ -287,7 +287,7 @@ int runViewer(const ViewerConfig& cfg) {
     };
     float radiusScale = 1.0f, clusterTension = baseClusters.empty() ? 0.0f
                                                                      : float(baseClusters[0].shape.tension);
-    // The first texture's recipe, from its provenance, for the panel to edit.
+    // A texture's recipe, from its provenance, for the panel to edit.
     auto recipeOf = [](const texelgen::FuzzyTexture& t) {
         std::optional<texelgen::BakeRecipe> r;
         if (auto prov = JsonDoc::parse(t.provenance, "provenance"))
@@ -296,6 +296,8 @@ int runViewer(const ViewerConfig& cfg) {
                     r = *parsed;
         return r;
     };
+    std::vector<std::string> textureNames = content->textureNames;
+    int editTexture = 0, bakingTexture = 0; // which texture the panel edits, and re-bakes
     std::optional<texelgen::BakeRecipe> recipe = recipeOf(textures[0]);
     std::future<texelgen::FuzzyTexture> bakeJob;
     auto bakeStart = std::chrono::steady_clock::now();
@@ -399,7 +401,25 @@ int runViewer(const ViewerConfig& cfg) {
             if (changed)
                 rebuildClusters();
         }
-        if (recipe && ImGui::CollapsingHeader("Fuzzy texture")) {
+        const bool textureOpen =
+            (recipe || textures.size() > 1) && ImGui::CollapsingHeader("Fuzzy texture");
+        if (textureOpen && textures.size() > 1) {
+            auto name = [&](int i) {
+                return size_t(i) < textureNames.size() ? textureNames[size_t(i)]
+                                                       : "texture " + std::to_string(i);
+            };
+            if (ImGui::BeginCombo("texture", name(editTexture).c_str())) {
+                for (int i = 0; i < int(textures.size()); ++i)
+                    if (ImGui::Selectable(name(i).c_str(), i == editTexture) && i != editTexture) {
+                        editTexture = i;
+                        recipe = recipeOf(textures[size_t(i)]);
+                    }
+                ImGui::EndCombo();
+            }
+            if (!recipe)
+                ImGui::TextUnformatted("(read from a file without a recipe: nothing to edit)");
+        }
+        if (textureOpen && recipe) {
             texelgen::SeedStrand& seed = recipe->seeds[0];
             float amp = float(seed.amplitude), freq = float(seed.frequency), ten = float(seed.tension);
             int clusters = int(recipe->clusters), res = int(recipe->resolution[0]);
@@ -427,6 +447,7 @@ int runViewer(const ViewerConfig& cfg) {
             } else if (ImGui::Button("Re-bake")) {
                 bakeStart = std::chrono::steady_clock::now();
                 bakeFraction->store(0.0f);
+                bakingTexture = editTexture;
                 bakeJob = std::async(std::launch::async, [r = *recipe, f = bakeFraction] {
                     texelgen::BakeOptions bo;
                     bo.threads = 1; // leave the other core to the renderer
@@ -438,7 +459,7 @@ int runViewer(const ViewerConfig& cfg) {
         // A finished bake swaps in between frames.
         if (bakeJob.valid() &&
             bakeJob.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
-            textures[0] = bakeJob.get();
+            textures[size_t(bakingTexture)] = bakeJob.get();
             std::vector<const texelgen::FuzzyTexture*> all;
             for (const auto& t : textures)
                 all.push_back(&t);
@@ -512,6 +533,8 @@ int runViewer(const ViewerConfig& cfg) {
                 clusterMaterials = again->clusterMaterials;
                 clusterTextures = again->clusterTextures;
                 textures = again->textures;
+                textureNames = again->textureNames;
+                editTexture = 0;
                 recipe = recipeOf(textures[0]);
                 radiusScale = 1.0f;
                 clusterTension = baseClusters.empty() ? 0.0f : float(baseClusters[0].shape.tension);

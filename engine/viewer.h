@@ -25,7 +25,8 @@
 namespace vkh {
 
 struct ViewContent {
-    std::vector<texelgen::FuzzyTexture> textures; // the panel's recipe edits the first
+    std::vector<texelgen::FuzzyTexture> textures; // the panel edits one at a time
+    std::vector<std::string> textureNames;        // the scene's names for them (may be empty)
     ClusterRings rings;
     std::vector<SceneCluster> clusters;      // to rebuild rings when the panel edits them
     std::vector<uint32_t> clusterMaterials;

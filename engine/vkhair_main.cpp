@@ -263,6 +263,7 @@ Result<ViewContent> loadContent(const Settings& s, const RenderSettings& flags) 
         c.settings = *merged;
         c.textures = std::move(ready->textures);
         c.clusterTextures = std::move(ready->clusterTextures);
+        c.textureNames = std::move(ready->textureNames);
         c.rings = std::move(ready->rings);
         c.clusters = std::move(ready->clusters);
         c.clusterMaterials = std::move(ready->clusterMaterials);
