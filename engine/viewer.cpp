@@ -332,7 +332,8 @@ int runViewer(const ViewerConfig& cfg) {
     // the overlay shows the free approximations unless asked.
     bool exactStats = false;
     auto t0 = std::chrono::steady_clock::now();
-    double fps = 0.0;
+    double fps = 0.0;             // loop iterations a second, rendered or not
+    double lastFrameSecs = 0.0;   // the last rendered frame, render to present
     bool wantShot = false, prevS = false, prevR = false, prevF = false;
     glm::vec3 lastEye = settings.camera.eye, lastTarget = settings.camera.target;
     auto lastMove = std::chrono::steady_clock::now() - std::chrono::seconds(1);
@@ -363,7 +364,10 @@ int runViewer(const ViewerConfig& cfg) {
         ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
         ImGui::SetNextWindowBgAlpha(0.8f);
         ImGui::Begin("vkhair", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
-        ImGui::Text("%.1f fps, GPU %.1f ms", fps, st.gpuMs);
+        // The view renders on change, so the rate that matters is that of a
+        // rendered frame, not of the loop.
+        ImGui::Text("%.1f fps (last frame %.0f ms), GPU %.1f ms",
+                    lastFrameSecs > 0.0 ? 1.0 / lastFrameSecs : 0.0, lastFrameSecs * 1e3, st.gpuMs);
         ImGui::Text("mesh %.1f  slice %.2f  count %.1f  append %.1f  resolve %.1f ms", st.meshMs,
                     st.sliceMs, st.countMs, st.appendMs, st.resolveMs);
         if (exactStats)
@@ -667,11 +671,14 @@ int runViewer(const ViewerConfig& cfg) {
             ++stillFrames, stillSecs += std::chrono::duration<double>(
                                             std::chrono::steady_clock::now() - now).count();
         idle = !rendered;
+        if (rendered)
+            lastFrameSecs = std::chrono::duration<double>(std::chrono::steady_clock::now() - now).count();
         char title[256];
         std::snprintf(title, sizeof title,
                       "vkhair view%s — %.1f fps, GPU %.1f ms (append %.1f, resolve %.1f), %llu frags, "
                       "longest list %u, %u bucket(s)",
-                      moving ? " (moving: 1/3 resolution)" : "", fps, st.gpuMs, st.appendMs, st.resolveMs, (unsigned long long)st.fragments,
+                      moving ? " (moving: 1/3 resolution)" : "",
+                      lastFrameSecs > 0.0 ? 1.0 / lastFrameSecs : 0.0, st.gpuMs, st.appendMs, st.resolveMs, (unsigned long long)st.fragments,
                       st.longestList, st.buckets);
         glfwSetWindowTitle(window, title);
         if (wantShot) {
