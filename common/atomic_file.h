@@ -6,16 +6,16 @@
 //   writeSomething(out.tempPath());          // any writer that takes a path
 //   VKH_TRY(out.commit());                   // rename; the destructor removes
 //                                            // the temp file if never committed
+#include "common/result.h"
+
 #include <cstdint>
 #include <span>
 #include <string>
 
-#include "common/result.h"
-
 namespace vkh {
 
 class AtomicOutput {
-public:
+  public:
     explicit AtomicOutput(std::string finalPath);
     ~AtomicOutput();
     AtomicOutput(const AtomicOutput&) = delete;
@@ -29,7 +29,7 @@ public:
     const std::string& finalPath() const { return m_final; }
     Status commit();
 
-private:
+  private:
     std::string m_final;
     std::string m_temp;
     bool m_done = false;

@@ -1,11 +1,11 @@
 #include "common/json_doc.h"
 
+#include "common/atomic_file.h"
+
 #include <cmath>
 #include <memory>
 #include <regex>
 #include <sstream>
-
-#include "common/atomic_file.h"
 
 namespace vkh {
 
@@ -56,20 +56,25 @@ std::string JsonDoc::whereOffset(ptrdiff_t off) const {
     return m_file + ":" + std::to_string(line) + ":" + std::to_string(off - lineStart + 1);
 }
 
-std::string JsonDoc::where(const Json::Value& v) const { return whereOffset(v.getOffsetStart()); }
+std::string JsonDoc::where(const Json::Value& v) const {
+    return whereOffset(v.getOffsetStart());
+}
 
 JsonFields::JsonFields(const JsonDoc& doc, const Json::Value& obj, std::string path)
-    : m_doc(doc), m_obj(obj), m_path(std::move(path)) {}
+    : m_doc(doc), m_obj(obj), m_path(std::move(path)) {
+}
 
 Status JsonFields::isObject() const {
     if (!m_obj.isObject()) {
         return error(m_obj, m_path.empty() ? std::string("expected a JSON object")
-                                            : "field '" + m_path + "': expected an object");
+                                           : "field '" + m_path + "': expected an object");
     }
     return {};
 }
 
-bool JsonFields::has(const char* key) const { return m_obj.isObject() && m_obj.isMember(key); }
+bool JsonFields::has(const char* key) const {
+    return m_obj.isObject() && m_obj.isMember(key);
+}
 
 const Json::Value* JsonFields::get(const char* key) {
     m_known.insert(key);
@@ -88,19 +93,26 @@ Error JsonFields::error(const Json::Value& at, const std::string& what) const {
 
 static const char* typeName(const Json::Value& v) {
     switch (v.type()) {
-    case Json::nullValue: return "null";
+    case Json::nullValue:
+        return "null";
     case Json::intValue:
     case Json::uintValue:
-    case Json::realValue: return "a number";
-    case Json::stringValue: return "a string";
-    case Json::booleanValue: return "a boolean";
-    case Json::arrayValue: return "an array";
-    case Json::objectValue: return "an object";
+    case Json::realValue:
+        return "a number";
+    case Json::stringValue:
+        return "a string";
+    case Json::booleanValue:
+        return "a boolean";
+    case Json::arrayValue:
+        return "an array";
+    case Json::objectValue:
+        return "an object";
     }
     return "?";
 }
 
-Result<double> jsonFiniteNumber(const JsonDoc& doc, const Json::Value& v, const std::string& field) {
+Result<double> jsonFiniteNumber(const JsonDoc& doc, const Json::Value& v,
+                                const std::string& field) {
     if (!v.isNumeric()) {
         return makeError(doc.where(v), ": field '", field, "': expected a number, got ",
                          typeName(v));
@@ -123,7 +135,8 @@ Status JsonFields::number(const char* key, double& out, NumberRange range) {
     if (low || *d > range.hi) {
         std::string rule;
         if (range.hi >= 1e300)
-            rule = std::string(range.loOpen ? "must be > " : "must be >= ") + formatNumber(range.lo);
+            rule =
+                std::string(range.loOpen ? "must be > " : "must be >= ") + formatNumber(range.lo);
         else
             rule = std::string("must be in ") + (range.loOpen ? "(" : "[") +
                    formatNumber(range.lo) + ", " + formatNumber(range.hi) + "]";
@@ -165,8 +178,8 @@ Status JsonFields::boolean(const char* key, bool& out) {
     if (!v)
         return {};
     if (!v->isBool())
-        return error(*v, "field '" + fieldName(key) + "': expected true or false, got " +
-                             typeName(*v));
+        return error(*v,
+                     "field '" + fieldName(key) + "': expected true or false, got " + typeName(*v));
     out = v->asBool();
     return {};
 }
@@ -180,8 +193,8 @@ Status JsonFields::rejectUnknown() const {
             std::string known;
             for (const auto& k : m_known)
                 known += (known.empty() ? "" : ", ") + k;
-            return error(*it, "unknown field '" + fieldName(name.c_str()) + "' (expected one of: " +
-                                  known + ")");
+            return error(*it, "unknown field '" + fieldName(name.c_str()) +
+                                  "' (expected one of: " + known + ")");
         }
     }
     return {};

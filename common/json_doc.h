@@ -9,18 +9,18 @@
 //   double tension = 0.5;
 //   VKH_TRY(f.number("tension", tension, {-1.0, 1.0}));
 //   VKH_TRY(f.rejectUnknown());                    // typos become errors
+#include "common/result.h"
+
 #include <json/json.h>
 #include <optional>
 #include <set>
 #include <string>
 #include <string_view>
 
-#include "common/result.h"
-
 namespace vkh {
 
 class JsonDoc {
-public:
+  public:
     static Result<JsonDoc> load(const std::string& path);
     static Result<JsonDoc> parse(std::string text, std::string fileName);
 
@@ -30,7 +30,7 @@ public:
     std::string where(const Json::Value& v) const;
     std::string whereOffset(ptrdiff_t byteOffset) const;
 
-private:
+  private:
     std::string m_file;
     std::string m_text;
     Json::Value m_root;
@@ -46,7 +46,7 @@ struct NumberRange {
 // leaves `out` unchanged when the key is absent (so it holds the default) and
 // records the key as known for rejectUnknown().
 class JsonFields {
-public:
+  public:
     // path is the dotted name of this object ("" for the root, "roots", ...).
     JsonFields(const JsonDoc& doc, const Json::Value& obj, std::string path);
 
@@ -66,7 +66,7 @@ public:
 
     Error error(const Json::Value& at, const std::string& what) const;
 
-private:
+  private:
     const JsonDoc& m_doc;
     const Json::Value& m_obj;
     std::string m_path;

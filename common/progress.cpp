@@ -8,9 +8,12 @@ namespace vkh {
 Progress::Progress(std::string label, uint64_t total, bool enabled, double quietSeconds)
     : m_label(std::move(label)), m_total(total), m_enabled(enabled), m_quiet(quietSeconds),
       m_tty(isatty(fileno(stderr)) != 0), m_start(std::chrono::steady_clock::now()),
-      m_lastPrint(m_start) {}
+      m_lastPrint(m_start) {
+}
 
-Progress::~Progress() { finish(); }
+Progress::~Progress() {
+    finish();
+}
 
 void Progress::advance(uint64_t n) {
     uint64_t done = m_done.fetch_add(n) + n;

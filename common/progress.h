@@ -15,13 +15,13 @@
 namespace vkh {
 
 class Progress {
-public:
+  public:
     Progress(std::string label, uint64_t total, bool enabled = true, double quietSeconds = 1.0);
     ~Progress();
     void advance(uint64_t n = 1);
     void finish();
 
-private:
+  private:
     void print(uint64_t done, bool final);
     std::string m_label;
     uint64_t m_total;

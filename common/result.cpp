@@ -15,10 +15,20 @@ std::string formatNumber(double v) {
     return buf;
 }
 
-void appendPiece(std::string& out, const std::string& s) { out += s; }
-void appendPiece(std::string& out, const char* s) { out += s; }
-void appendPiece(std::string& out, char c) { out += c; }
-void appendPiece(std::string& out, double v) { out += formatNumber(v); }
-void appendPiece(std::string& out, float v) { out += formatNumber(v); }
+void appendPiece(std::string& out, const std::string& s) {
+    out += s;
+}
+void appendPiece(std::string& out, const char* s) {
+    out += s;
+}
+void appendPiece(std::string& out, char c) {
+    out += c;
+}
+void appendPiece(std::string& out, double v) {
+    out += formatNumber(v);
+}
+void appendPiece(std::string& out, float v) {
+    out += formatNumber(v);
+}
 
 } // namespace vkh

@@ -22,7 +22,7 @@ struct Error {
 template <class... Args> Error makeError(Args&&... args);
 
 template <class T> class [[nodiscard]] Result {
-public:
+  public:
     Result(T value) : m_v(std::move(value)) {}
     Result(Error e) : m_v(std::move(e)) {}
     explicit operator bool() const { return m_v.index() == 0; }
@@ -36,19 +36,19 @@ public:
     const T* operator->() const { return &value(); }
     const Error& error() const { return std::get<1>(m_v); }
 
-private:
+  private:
     std::variant<T, Error> m_v;
 };
 
 template <> class [[nodiscard]] Result<void> {
-public:
+  public:
     Result() = default;
     Result(Error e) : m_err(std::move(e)), m_failed(true) {}
     explicit operator bool() const { return !m_failed; }
     bool ok() const { return !m_failed; }
     const Error& error() const { return m_err; }
 
-private:
+  private:
     Error m_err;
     bool m_failed = false;
 };
@@ -62,7 +62,7 @@ void appendPiece(std::string& out, char c);
 void appendPiece(std::string& out, double v);
 void appendPiece(std::string& out, float v);
 template <class I>
-    requires std::is_integral_v<I>
+requires std::is_integral_v<I>
 void appendPiece(std::string& out, I v) {
     out += std::to_string(v);
 }

@@ -11,7 +11,7 @@
 namespace vkh {
 
 class Pcg32 {
-public:
+  public:
     Pcg32(uint64_t seed, uint64_t stream) {
         m_inc = (stream << 1u) | 1u;
         m_state = 0;
@@ -43,7 +43,7 @@ public:
         }
     }
 
-private:
+  private:
     uint64_t m_state;
     uint64_t m_inc;
 };

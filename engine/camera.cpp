@@ -14,9 +14,13 @@ Camera Camera::orbit(glm::vec3 target, float azimuthDeg, float elevationDeg, flo
     return c;
 }
 
-glm::vec3 Camera::forward() const { return glm::normalize(target - eye); }
+glm::vec3 Camera::forward() const {
+    return glm::normalize(target - eye);
+}
 
-glm::mat4 Camera::view() const { return glm::lookAtRH(eye, target, up); }
+glm::mat4 Camera::view() const {
+    return glm::lookAtRH(eye, target, up);
+}
 
 glm::mat4 Camera::projection(float aspect) const {
     glm::mat4 p = glm::perspectiveRH_ZO(glm::radians(fovYDegrees), aspect, nearPlane, farPlane);

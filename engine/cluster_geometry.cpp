@@ -1,9 +1,9 @@
 #include "engine/cluster_geometry.h"
 
+#include "common/check.h"
+
 #include <algorithm>
 #include <cmath>
-
-#include "common/check.h"
 
 namespace vkh {
 

@@ -6,10 +6,10 @@
 //
 //   ClusterRings r = buildClusterRings(clusters, materialOf, 64);
 //   renderer.setClusters(r);
-#include <vector>
-
 #include "engine/gpu_types.h"
 #include "engine/scene.h"
+
+#include <vector>
 
 namespace vkh {
 

@@ -1,12 +1,12 @@
 #include "engine/cluster_growth.h"
 
+#include "common/rng.h"
+
 #include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_inverse.hpp>
 #include <numbers>
-
-#include "common/rng.h"
 
 namespace vkh {
 namespace {

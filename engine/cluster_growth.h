@@ -9,10 +9,10 @@
 // from the rule's seed.
 //
 //   std::vector<SceneCluster> c = growClusters(rule, &scalpInWorld);   // or nullptr for a sphere
-#include <vector>
-
 #include "engine/gltf_mesh.h"
 #include "engine/scene.h"
+
+#include <vector>
 
 namespace vkh {
 

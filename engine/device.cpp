@@ -1,11 +1,11 @@
 #include "engine/device.h"
 
+#include "engine/vk_check.h"
+
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-
-#include "engine/vk_check.h"
 
 namespace vkh {
 
@@ -95,7 +95,8 @@ Result<std::unique_ptr<Device>> Device::create(const DeviceOptions& options) {
     d->m_instance = *inst;
     d->m_validation = options.validation;
     if (options.validation) {
-        VkDebugUtilsMessengerCreateInfoEXT mi{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
+        VkDebugUtilsMessengerCreateInfoEXT mi{
+            VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
         mi.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT |
                              VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
         mi.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT |
@@ -141,8 +142,9 @@ Result<std::unique_ptr<Device>> Device::create(const DeviceOptions& options) {
     vkGetPhysicalDeviceMemoryProperties(d->m_physical, &d->m_memProps);
     d->m_name = d->m_props.deviceName;
     if (d->m_props.apiVersion < VK_API_VERSION_1_3)
-        return makeError(d->m_name, " supports Vulkan ", VK_API_VERSION_MAJOR(d->m_props.apiVersion),
-                         ".", VK_API_VERSION_MINOR(d->m_props.apiVersion), "; vkhair needs 1.3");
+        return makeError(d->m_name, " supports Vulkan ",
+                         VK_API_VERSION_MAJOR(d->m_props.apiVersion), ".",
+                         VK_API_VERSION_MINOR(d->m_props.apiVersion), "; vkhair needs 1.3");
 
     // Features we rely on.
     VkPhysicalDeviceVulkan13Features f13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
@@ -177,7 +179,8 @@ Result<std::unique_ptr<Device>> Device::create(const DeviceOptions& options) {
     vkGetPhysicalDeviceQueueFamilyProperties(d->m_physical, &nq, qs.data());
     int family = -1;
     for (uint32_t i = 0; i < nq; ++i)
-        if ((qs[i].queueFlags & VK_QUEUE_GRAPHICS_BIT) && (qs[i].queueFlags & VK_QUEUE_COMPUTE_BIT)) {
+        if ((qs[i].queueFlags & VK_QUEUE_GRAPHICS_BIT) &&
+            (qs[i].queueFlags & VK_QUEUE_COMPUTE_BIT)) {
             family = int(i);
             break;
         }
@@ -284,8 +287,12 @@ void Device::submitAndWait(VkCommandBuffer cmd) {
     vkFreeCommandBuffers(m_device, m_pool, 1, &cmd);
 }
 
-void Device::freeCommands(VkCommandBuffer cmd) { vkFreeCommandBuffers(m_device, m_pool, 1, &cmd); }
+void Device::freeCommands(VkCommandBuffer cmd) {
+    vkFreeCommandBuffers(m_device, m_pool, 1, &cmd);
+}
 
-void Device::waitIdle() const { VK_CHECK(vkDeviceWaitIdle(m_device)); }
+void Device::waitIdle() const {
+    VK_CHECK(vkDeviceWaitIdle(m_device));
+}
 
 } // namespace vkh

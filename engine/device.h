@@ -11,14 +11,14 @@
 //   VkCommandBuffer cmd = (*dev)->beginCommands();
 //   ...; (*dev)->submitAndWait(cmd);
 //   EXPECT_EQ((*dev)->validationMessages(), 0u);
+#include "common/result.h"
+#include "engine/vk_handles.h"
+
 #include <atomic>
 #include <memory>
 #include <string>
 #include <vector>
 #include <vulkan/vulkan.h>
-
-#include "common/result.h"
-#include "engine/vk_handles.h"
 
 namespace vkh {
 
@@ -41,7 +41,7 @@ struct DeviceInfo {
 };
 
 class Device {
-public:
+  public:
     static Result<std::unique_ptr<Device>> create(const DeviceOptions& options);
     static Result<std::vector<DeviceInfo>> list();
     ~Device();
@@ -76,7 +76,7 @@ public:
     void freeCommands(VkCommandBuffer cmd);
     void waitIdle() const;
 
-private:
+  private:
     Device() = default;
     static VKAPI_ATTR VkBool32 VKAPI_CALL onMessage(VkDebugUtilsMessageSeverityFlagBitsEXT,
                                                     VkDebugUtilsMessageTypeFlagsEXT,

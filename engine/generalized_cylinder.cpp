@@ -1,11 +1,11 @@
 #include "engine/generalized_cylinder.h"
 
+#include "common/check.h"
+
 #include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <numbers>
-
-#include "common/check.h"
 
 namespace vkh {
 namespace {
@@ -13,9 +13,10 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 
 glm::dvec3 anyPerpendicular(glm::dvec3 t) {
-    glm::dvec3 a = std::fabs(t.x) <= std::fabs(t.y) && std::fabs(t.x) <= std::fabs(t.z)
-                       ? glm::dvec3(1, 0, 0)
-                       : (std::fabs(t.y) <= std::fabs(t.z) ? glm::dvec3(0, 1, 0) : glm::dvec3(0, 0, 1));
+    glm::dvec3 a =
+        std::fabs(t.x) <= std::fabs(t.y) && std::fabs(t.x) <= std::fabs(t.z)
+            ? glm::dvec3(1, 0, 0)
+            : (std::fabs(t.y) <= std::fabs(t.z) ? glm::dvec3(0, 1, 0) : glm::dvec3(0, 0, 1));
     return glm::normalize(a - glm::dot(a, t) * t);
 }
 

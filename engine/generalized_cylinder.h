@@ -18,11 +18,11 @@
 //   Frame f = g.frameAt(0.5);                      // u in [0, 1] along the length
 //   glm::dvec3 p = g.surfacePoint(0.5, theta);     // eq. 5.4
 //   glm::dvec2 st = cylinderTexCoord(theta);       // eq. 5.9
+#include "texelgen/cardinal_spline.h"
+
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <vector>
-
-#include "texelgen/cardinal_spline.h"
 
 namespace vkh {
 
@@ -32,9 +32,9 @@ struct ClusterShape {
     std::vector<glm::dvec3> trajectory; // control points, root first
     double tension = 0.0;
     double rootRadius = 0.02;
-    double tipRadius = 0.02;  // radius varies linearly in arc length
-    double aspect = 1.0;      // ellipse: radius along the binormal / along the normal
-    double twist = 0.0;       // radians the contour turns from root to tip
+    double tipRadius = 0.02; // radius varies linearly in arc length
+    double aspect = 1.0;     // ellipse: radius along the binormal / along the normal
+    double twist = 0.0;      // radians the contour turns from root to tip
     FrameMethod frames = FrameMethod::kRotationMinimizing;
 };
 
@@ -46,7 +46,7 @@ struct Frame {
 };
 
 class GeneralizedCylinder {
-public:
+  public:
     explicit GeneralizedCylinder(ClusterShape shape, int samplesPerSegment = 32);
 
     const ClusterShape& shape() const { return m_shape; }
@@ -59,13 +59,13 @@ public:
     // The spline parameter at arc-length fraction u.
     double splineParameter(double u) const;
 
-private:
+  private:
     size_t locate(double u, double& f) const;
     ClusterShape m_shape;
     texelgen::CardinalSpline m_spline;
-    std::vector<double> m_param;   // spline parameter of each sample
-    std::vector<double> m_arc;     // arc length at each sample
-    std::vector<Frame> m_frames;   // frame at each sample
+    std::vector<double> m_param; // spline parameter of each sample
+    std::vector<double> m_arc;   // arc length at each sample
+    std::vector<Frame> m_frames; // frame at each sample
     double m_length = 0.0;
 };
 
@@ -79,9 +79,9 @@ glm::dvec2 cylinderTexCoord(double theta);
 // from the point nearest the eye. With K = clusterSliceCount(step) slices at
 // phi = (k + ½)·π/K, the slabs [k·π/K, (k+1)·π/K] cover the contour once.
 struct ClusterSlice {
-    double phi;             // angle from the nearest point on the contour
-    glm::dvec3 corner[4];   // u0 −phi, u0 +phi, u1 +phi, u1 −phi
-    glm::dvec3 tex[4];      // (s, t, r) per corner, r = arc length / repeat
+    double phi;           // angle from the nearest point on the contour
+    glm::dvec3 corner[4]; // u0 −phi, u0 +phi, u1 +phi, u1 −phi
+    glm::dvec3 tex[4];    // (s, t, r) per corner, r = arc length / repeat
 };
 
 int clusterSliceCount(double stepRadians);

@@ -31,7 +31,8 @@ bool readFloats(const tinygltf::Model& m, const tinygltf::Accessor& a, int n,
     return true;
 }
 
-bool readIndices(const tinygltf::Model& m, const tinygltf::Accessor& a, std::vector<uint32_t>& out) {
+bool readIndices(const tinygltf::Model& m, const tinygltf::Accessor& a,
+                 std::vector<uint32_t>& out) {
     if (a.bufferView < 0)
         return false;
     const auto& view = m.bufferViews[size_t(a.bufferView)];
@@ -49,7 +50,7 @@ bool readIndices(const tinygltf::Model& m, const tinygltf::Accessor& a, std::vec
     out.resize(a.count);
     for (size_t i = 0; i < a.count; ++i) {
         const uint8_t* p = buf.data.data() + base + stride * i;
-        out[i] = size == 4 ? uint32_t(p[0] | p[1] << 8 | p[2] << 16 | uint32_t(p[3]) << 24)
+        out[i] = size == 4   ? uint32_t(p[0] | p[1] << 8 | p[2] << 16 | uint32_t(p[3]) << 24)
                  : size == 2 ? uint32_t(p[0] | p[1] << 8)
                              : p[0];
     }
@@ -146,7 +147,8 @@ Result<LoadedMesh> loadGltf(const std::string& path) {
                     return;
                 }
                 for (size_t i = 0; i + 2 < f.size(); i += 3)
-                    mp.positions.push_back(glm::vec3(xf * glm::vec4(f[i], f[i + 1], f[i + 2], 1.0f)));
+                    mp.positions.push_back(
+                        glm::vec3(xf * glm::vec4(f[i], f[i + 1], f[i + 2], 1.0f)));
                 if (prim.indices >= 0) {
                     if (!readIndices(model, model.accessors[size_t(prim.indices)], mp.indices)) {
                         failure = where + ": unreadable indices";
@@ -166,12 +168,14 @@ Result<LoadedMesh> loadGltf(const std::string& path) {
                     readFloats(model, model.accessors[size_t(nrm->second)], 3, f) &&
                     f.size() == mp.positions.size() * 3) {
                     for (size_t i = 0; i + 2 < f.size(); i += 3)
-                        mp.normals.push_back(glm::normalize(nxf * glm::vec3(f[i], f[i + 1], f[i + 2])));
+                        mp.normals.push_back(
+                            glm::normalize(nxf * glm::vec3(f[i], f[i + 1], f[i + 2])));
                 } else {
                     // No normals: face normals accumulated on the vertices.
                     mp.normals.assign(mp.positions.size(), glm::vec3(0.0f));
                     for (size_t t = 0; t + 2 < mp.indices.size(); t += 3) {
-                        glm::vec3 a = mp.positions[mp.indices[t]], b = mp.positions[mp.indices[t + 1]],
+                        glm::vec3 a = mp.positions[mp.indices[t]],
+                                  b = mp.positions[mp.indices[t + 1]],
                                   c = mp.positions[mp.indices[t + 2]];
                         glm::vec3 n = glm::cross(b - a, c - a);
                         for (int k = 0; k < 3; ++k)
@@ -185,7 +189,8 @@ Result<LoadedMesh> loadGltf(const std::string& path) {
                     mp.material = mat.name;
                     const auto& c = mat.pbrMetallicRoughness.baseColorFactor;
                     if (c.size() == 4)
-                        mp.baseColor = glm::vec4(float(c[0]), float(c[1]), float(c[2]), float(c[3]));
+                        mp.baseColor =
+                            glm::vec4(float(c[0]), float(c[1]), float(c[2]), float(c[3]));
                     const auto& bt = mat.pbrMetallicRoughness.baseColorTexture;
                     auto uv = prim.attributes.find("TEXCOORD_" + std::to_string(bt.texCoord));
                     if (bt.index >= 0 && size_t(bt.index) < model.textures.size() &&

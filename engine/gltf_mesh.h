@@ -5,13 +5,13 @@
 //
 //   auto mesh = loadGltf("scenes/assets/head/head.glb");
 //   const MeshPrimitive* scalp = mesh->find("scalp");   // by material name
+#include "common/result.h"
+
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 #include <string>
 #include <vector>
-
-#include "common/result.h"
 
 namespace vkh {
 
@@ -25,8 +25,8 @@ struct MeshPrimitive {
     std::string mesh;     // glTF mesh name
     std::string material; // glTF material name
     glm::vec4 baseColor{1.0f};
-    int baseColorImage = -1;      // index into LoadedMesh::images, or −1
-    std::vector<glm::vec2> uvs;   // TEXCOORD_0, one per position when textured
+    int baseColorImage = -1;    // index into LoadedMesh::images, or −1
+    std::vector<glm::vec2> uvs; // TEXCOORD_0, one per position when textured
     std::vector<glm::vec3> positions;
     std::vector<glm::vec3> normals; // one per position (flat normals if the file has none)
     std::vector<uint32_t> indices;  // triangles

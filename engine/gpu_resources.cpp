@@ -1,8 +1,8 @@
 #include "engine/gpu_resources.h"
 
-#include <cstring>
-
 #include "engine/vk_check.h"
+
+#include <cstring>
 
 namespace vkh {
 
@@ -108,7 +108,8 @@ void uploadImage(Device& dev, const Image& image, const void* data, size_t bytes
     transitionImage(cmd, image.get(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
                     VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
                     VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                    VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                    VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT |
+                        VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                     VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
     dev.submitAndWait(cmd);
 }

@@ -6,11 +6,11 @@
 //   std::memcpy(ubo.mapped(), &u, sizeof u);
 //   Image vol = Image::create3D(dev, {64, 64, 64}, VK_FORMAT_R16_SFLOAT, usage);
 //   uploadImage(dev, vol, bytes.data(), bytes.size());   // staging copy, waits
-#include <cstddef>
-#include <vulkan/vulkan.h>
-
 #include "engine/device.h"
 #include "engine/vk_handles.h"
+
+#include <cstddef>
+#include <vulkan/vulkan.h>
 
 namespace vkh {
 
@@ -19,7 +19,7 @@ constexpr VkMemoryPropertyFlags kHostVisible =
 constexpr VkMemoryPropertyFlags kDeviceLocal = VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT;
 
 class Buffer {
-public:
+  public:
     Buffer() = default;
     static Buffer create(const Device& dev, VkDeviceSize size, VkBufferUsageFlags usage,
                          VkMemoryPropertyFlags memory);
@@ -27,7 +27,7 @@ public:
     VkDeviceSize size() const { return m_size; }
     void* mapped() const { return m_mapped; }
 
-private:
+  private:
     UniqueBuffer m_buffer;
     UniqueMemory m_memory;
     VkDeviceSize m_size = 0;
@@ -35,16 +35,17 @@ private:
 };
 
 class Image {
-public:
+  public:
     Image() = default;
     static Image create(const Device& dev, VkImageType type, VkExtent3D extent, VkFormat format,
-                        VkImageUsageFlags usage, VkImageAspectFlags aspect = VK_IMAGE_ASPECT_COLOR_BIT);
+                        VkImageUsageFlags usage,
+                        VkImageAspectFlags aspect = VK_IMAGE_ASPECT_COLOR_BIT);
     VkImage get() const { return m_image.get(); }
     VkImageView view() const { return m_view.get(); }
     VkExtent3D extent() const { return m_extent; }
     VkFormat format() const { return m_format; }
 
-private:
+  private:
     UniqueImage m_image;
     UniqueMemory m_memory;
     UniqueImageView m_view;

@@ -1,14 +1,14 @@
 #pragma once
 // The C++ side of shaders/shared/shared_types.h, with the layout checks that
 // keep it in step with std140/std430 on the GLSL side.
-#include <cstddef>
-
 #include "shared/shared_types.h"
+
+#include <cstddef>
 
 namespace vkh::gpu {
 static_assert(sizeof(FrameUniforms) == 4 * 64 + 2 * 16 + 2 * VKH_MAX_LIGHTS * 16 + 4 * 16 +
-                                            2 * VKH_MAX_MATERIALS * 16 +
-                                            VKH_MAX_HAIR_TEXTURES * 16 + 16);
+                                           2 * VKH_MAX_MATERIALS * 16 + VKH_MAX_HAIR_TEXTURES * 16 +
+                                           16);
 static_assert(offsetof(FrameUniforms, texToWorld) == 128);
 static_assert(offsetof(FrameUniforms, eye) == 256);
 static_assert(offsetof(FrameUniforms, forward) == 272);

@@ -1,5 +1,10 @@
 #include "engine/hair_renderer.h"
 
+#include "common/check.h"
+#include "engine/gpu_types.h"
+#include "engine/mesh_lod.h"
+#include "engine/vk_check.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -8,11 +13,6 @@
 #include <fstream>
 #include <glm/gtc/packing.hpp>
 #include <vector>
-
-#include "common/check.h"
-#include "engine/gpu_types.h"
-#include "engine/mesh_lod.h"
-#include "engine/vk_check.h"
 
 #ifndef VKHAIR_DEFAULT_SHADER_DIR
 #define VKHAIR_DEFAULT_SHADER_DIR "shaders"
@@ -85,8 +85,13 @@ UniquePipelineLayout makePipelineLayout(VkDevice dev, VkDescriptorSetLayout set,
 UniquePipeline makeCompute(VkDevice dev, VkPipelineLayout layout, VkShaderModule module,
                            const VkSpecializationInfo* spec = nullptr) {
     VkComputePipelineCreateInfo ci{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
-    ci.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0,
-                VK_SHADER_STAGE_COMPUTE_BIT, module, "main", spec};
+    ci.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
+                nullptr,
+                0,
+                VK_SHADER_STAGE_COMPUTE_BIT,
+                module,
+                "main",
+                spec};
     ci.layout = layout;
     VkPipeline p = VK_NULL_HANDLE;
     VK_CHECK(vkCreateComputePipelines(dev, VK_NULL_HANDLE, 1, &ci, nullptr, &p));
@@ -107,11 +112,12 @@ struct GraphicsDesc {
 
 UniquePipeline makeGraphics(VkDevice dev, const GraphicsDesc& d) {
     VkPipelineShaderStageCreateInfo stages[2] = {
-        {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_VERTEX_BIT,
-         d.vert, "main", nullptr},
+        {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0,
+         VK_SHADER_STAGE_VERTEX_BIT, d.vert, "main", nullptr},
         {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0,
          VK_SHADER_STAGE_FRAGMENT_BIT, d.frag, "main", d.fragSpec}};
-    VkPipelineVertexInputStateCreateInfo vi{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+    VkPipelineVertexInputStateCreateInfo vi{
+        VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
     VkVertexInputBindingDescription vb{0, sizeof(gpu::MeshVertex), VK_VERTEX_INPUT_RATE_VERTEX};
     VkVertexInputAttributeDescription va[2] = {
         {0, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(gpu::MeshVertex, position)},
@@ -136,7 +142,8 @@ UniquePipeline makeGraphics(VkDevice dev, const GraphicsDesc& d) {
     rs.cullMode = d.meshVertices ? VK_CULL_MODE_BACK_BIT : VK_CULL_MODE_NONE;
     rs.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
     rs.lineWidth = 1.0f;
-    VkPipelineMultisampleStateCreateInfo ms{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
+    VkPipelineMultisampleStateCreateInfo ms{
+        VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
     ms.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
     VkPipelineDepthStencilStateCreateInfo ds{
         VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
@@ -154,7 +161,8 @@ UniquePipeline makeGraphics(VkDevice dev, const GraphicsDesc& d) {
         att.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
         att.alphaBlendOp = VK_BLEND_OP_ADD;
     }
-    VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
+    VkPipelineColorBlendStateCreateInfo cb{
+        VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
     cb.attachmentCount = d.colorFormat != VK_FORMAT_UNDEFINED ? 1 : 0;
     cb.pAttachments = &att;
     VkDynamicState dyn[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
@@ -227,7 +235,8 @@ std::vector<Rect> planBuckets(const uint32_t* tiles, uint32_t tx, uint32_t ty, u
                 uint64_t run = 0;
                 while (x1 < tx && (x1 == x || run + tiles[y * tx + x1] <= budget))
                     run += tiles[y * tx + x1++];
-                out.push_back({x * T, y * T, std::min(width, x1 * T), std::min(height, (y + 1) * T)});
+                out.push_back(
+                    {x * T, y * T, std::min(width, x1 * T), std::min(height, (y + 1) * T)});
                 x = x1;
             }
             ++y;
@@ -244,8 +253,8 @@ std::vector<Rect> planBuckets(const uint32_t* tiles, uint32_t tx, uint32_t ty, u
 
 struct HairRenderer::Impl {
     VkDevice dev;
-    UniqueShaderModule sliceCs, clusterSliceCs, appendVs, appendFs, resolveCs, resolveSortCs, fillVs, fillFs,
-        meshVs, meshFs;
+    UniqueShaderModule sliceCs, clusterSliceCs, appendVs, appendFs, resolveCs, resolveSortCs,
+        fillVs, fillFs, meshVs, meshFs;
     UniqueDescriptorSetLayout meshSetLayout;
     UniquePipelineLayout meshLayout;
     UniquePipeline meshPipe;
@@ -261,22 +270,21 @@ struct HairRenderer::Impl {
     UniqueDescriptorSetLayout sliceSetLayout, clusterSliceSetLayout, appendSetLayout,
         resolveSetLayout, fillSetLayout;
     UniquePipelineLayout sliceLayout, clusterSliceLayout, appendLayout, resolveLayout, fillLayout;
-    UniquePipeline slicePipe, clusterSlicePipe, appendPipe, appendCountingPipe, countPipe,
-        fillPipe;
+    UniquePipeline slicePipe, clusterSlicePipe, appendPipe, appendCountingPipe, countPipe, fillPipe;
     UniquePipeline resolvePipe[2], resolveSortPipe[2]; // [frame has point lights]
     VkDescriptorSet clusterSliceSet = VK_NULL_HANDLE, clusterAppendSet = VK_NULL_HANDLE;
-    UniqueSampler meshSampler;   // mesh textures: linear, repeating
+    UniqueSampler meshSampler; // mesh textures: linear, repeating
     Buffer rings, stretches, clusterVertices, clusterIndirect;
     uint32_t stretchCount = 0;
-    std::vector<uint32_t> stretchFirst;    // as given
-    std::vector<glm::vec3> stretchMiddle;  // for ordering far to near each frame
+    std::vector<uint32_t> stretchFirst;   // as given
+    std::vector<glm::vec3> stretchMiddle; // for ordering far to near each frame
     UniqueDescriptorPool pool;
     VkDescriptorSet sliceSet = VK_NULL_HANDLE, appendSet = VK_NULL_HANDLE,
                     resolveSet = VK_NULL_HANDLE, fillSet = VK_NULL_HANDLE;
     UniqueSampler sampler;
     UniqueQueryPool queries;
     UniqueQueryPool fragmentQuery; // fragment shader invocations of the append pass, if available
-    Image density; // the baseline fill's texture
+    Image density;                 // the baseline fill's texture
     // RGBA16F atlas of every fuzzy texture: tangent xyz, density w — what the
     // append pass samples; the bare box draws the first.
     Image volume;
@@ -359,10 +367,10 @@ struct HairRenderer::Impl {
             }
         }
         vkCmdEndRendering(cmd);
-        transitionImage(cmd, under.get(), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                        VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                        VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
-                        VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+        transitionImage(
+            cmd, under.get(), VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_GENERAL,
+            VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+            VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
         memoryBarrier(cmd, VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
                       VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
                       VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT,
@@ -429,13 +437,18 @@ Result<std::unique_ptr<HairRenderer>> HairRenderer::create(Device& device) {
     // Tight per-pipeline layouts, every binding written (lavapipe crashes on an
     // unwritten sampler binding visible to compute).
     m.sliceSetLayout = makeSetLayout(dev, {{ub, cs}, {sb, cs}, {sb, cs}});
-    m.clusterSliceSetLayout = makeSetLayout(dev, {{ub, cs}, {sb, cs}, {sb, cs}, {sb, cs}, {sb, cs}});
-    m.appendSetLayout = makeSetLayout(
-        dev, {{ub, VK_SHADER_STAGE_VERTEX_BIT | fs}, {ci, fs}, {sb, fs}, {sb, fs}, {sb, fs},
-              {sb, VK_SHADER_STAGE_VERTEX_BIT}, {sb, fs}, {sb, fs}});
-    m.resolveSetLayout =
-        makeSetLayout(dev, {{ub, cs}, {sb, cs}, {sb, cs}, {sb, cs}, {si, cs}, {sb, cs}, {si, cs},
-                            {sb, cs}});
+    m.clusterSliceSetLayout =
+        makeSetLayout(dev, {{ub, cs}, {sb, cs}, {sb, cs}, {sb, cs}, {sb, cs}});
+    m.appendSetLayout = makeSetLayout(dev, {{ub, VK_SHADER_STAGE_VERTEX_BIT | fs},
+                                            {ci, fs},
+                                            {sb, fs},
+                                            {sb, fs},
+                                            {sb, fs},
+                                            {sb, VK_SHADER_STAGE_VERTEX_BIT},
+                                            {sb, fs},
+                                            {sb, fs}});
+    m.resolveSetLayout = makeSetLayout(
+        dev, {{ub, cs}, {sb, cs}, {sb, cs}, {sb, cs}, {si, cs}, {sb, cs}, {si, cs}, {sb, cs}});
     {
         // Binding 2 is an array of base-colour textures.
         VkDescriptorSetLayoutBinding b[3] = {
@@ -482,15 +495,20 @@ Result<std::unique_ptr<HairRenderer>> HairRenderer::create(Device& device) {
         m.resolveSortPipe[point] =
             makeCompute(dev, m.resolveLayout.get(), m.resolveSortCs.get(), &spec);
     }
-    VkBool32 specValues[3] = {
-        device.subgroupFragmentBallot() && device.isLavapipe() ? VK_TRUE : VK_FALSE, VK_FALSE,
-        VK_TRUE};
+    VkBool32 specValues[3] = {device.subgroupFragmentBallot() && device.isLavapipe() ? VK_TRUE
+                                                                                     : VK_FALSE,
+                              VK_FALSE, VK_TRUE};
     VkSpecializationMapEntry entries[3] = {{0, 0, sizeof(VkBool32)},
                                            {1, sizeof(VkBool32), sizeof(VkBool32)},
                                            {2, 2 * sizeof(VkBool32), sizeof(VkBool32)}};
     VkSpecializationInfo spec{3, entries, sizeof specValues, specValues};
-    GraphicsDesc gd{m.appendVs.get(), m.appendFs.get(), m.appendLayout.get(), &spec,
-                    VK_FORMAT_UNDEFINED, kDepthFormat, false};
+    GraphicsDesc gd{m.appendVs.get(),
+                    m.appendFs.get(),
+                    m.appendLayout.get(),
+                    &spec,
+                    VK_FORMAT_UNDEFINED,
+                    kDepthFormat,
+                    false};
     // Counting fragments in the shader is exact but costs an atomic each; with
     // pipeline statistics, frames that do not ask for full statistics skip it.
     m.appendCountingPipe = makeGraphics(dev, gd);
@@ -505,11 +523,17 @@ Result<std::unique_ptr<HairRenderer>> HairRenderer::create(Device& device) {
     // buckets err on the safe side) and leaves the depth image untouched.
     gd.depthTest = false;
     m.countPipe = makeGraphics(dev, gd);
-    GraphicsDesc fd{m.fillVs.get(), m.fillFs.get(), m.fillLayout.get(), nullptr,
-                    VK_FORMAT_R8G8B8A8_UNORM, VK_FORMAT_UNDEFINED, true};
+    GraphicsDesc fd{m.fillVs.get(),
+                    m.fillFs.get(),
+                    m.fillLayout.get(),
+                    nullptr,
+                    VK_FORMAT_R8G8B8A8_UNORM,
+                    VK_FORMAT_UNDEFINED,
+                    true};
     m.fillPipe = makeGraphics(dev, fd);
-    GraphicsDesc md{m.meshVs.get(), m.meshFs.get(), m.meshLayout.get(), nullptr,
-                    VK_FORMAT_R16G16B16A16_SFLOAT, kDepthFormat, false};
+    GraphicsDesc md{
+        m.meshVs.get(), m.meshFs.get(), m.meshLayout.get(), nullptr, VK_FORMAT_R16G16B16A16_SFLOAT,
+        kDepthFormat,   false};
     md.depthWrite = true;
     md.meshVertices = true;
     m.meshPipe = makeGraphics(dev, md);
@@ -522,8 +546,8 @@ Result<std::unique_ptr<HairRenderer>> HairRenderer::create(Device& device) {
     VkDescriptorPool pool = VK_NULL_HANDLE;
     VK_CHECK(vkCreateDescriptorPool(dev, &pci, nullptr, &pool));
     m.pool = UniqueDescriptorPool(dev, pool);
-    VkDescriptorSetLayout layouts[7] = {m.sliceSetLayout.get(),    m.appendSetLayout.get(),
-                                        m.resolveSetLayout.get(),  m.fillSetLayout.get(),
+    VkDescriptorSetLayout layouts[7] = {m.sliceSetLayout.get(),        m.appendSetLayout.get(),
+                                        m.resolveSetLayout.get(),      m.fillSetLayout.get(),
                                         m.clusterSliceSetLayout.get(), m.appendSetLayout.get(),
                                         m.meshSetLayout.get()};
     VkDescriptorSet sets[7];
@@ -538,7 +562,8 @@ Result<std::unique_ptr<HairRenderer>> HairRenderer::create(Device& device) {
     VkSamplerCreateInfo sci{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
     sci.magFilter = sci.minFilter = VK_FILTER_LINEAR;
     sci.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
-    sci.addressModeU = sci.addressModeV = sci.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER;
+    sci.addressModeU = sci.addressModeV = sci.addressModeW =
+        VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER;
     sci.borderColor = VK_BORDER_COLOR_FLOAT_TRANSPARENT_BLACK;
     VkSampler smp = VK_NULL_HANDLE;
     VK_CHECK(vkCreateSampler(dev, &sci, nullptr, &smp));
@@ -566,22 +591,25 @@ Result<std::unique_ptr<HairRenderer>> HairRenderer::create(Device& device) {
 
     m.ubo = Buffer::create(device, sizeof(gpu::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
                            kHostVisible);
-    m.vertices = Buffer::create(device,
-                                VkDeviceSize(kVertexCapacitySlices) * VKH_SLICE_VERTICES *
-                                    sizeof(gpu::SliceVertex),
-                                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, kDeviceLocal);
-    m.indirect = Buffer::create(device, 16,
-                                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT,
-                                kDeviceLocal);
-    m.counters = Buffer::create(device, VKH_COUNTER_COUNT * 4,
-                                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT |
-                                    VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT,
-                                kHostVisible);
+    m.vertices = Buffer::create(
+        device, VkDeviceSize(kVertexCapacitySlices) * VKH_SLICE_VERTICES * sizeof(gpu::SliceVertex),
+        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, kDeviceLocal);
+    m.indirect = Buffer::create(
+        device, 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT,
+        kDeviceLocal);
+    m.counters =
+        Buffer::create(device, VKH_COUNTER_COUNT * 4,
+                       VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT |
+                           VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT,
+                       kHostVisible);
     return r;
 }
 
-HairRenderer::HairRenderer(Device& d) : m_dev(d) {}
-HairRenderer::~HairRenderer() { m_dev.waitIdle(); }
+HairRenderer::HairRenderer(Device& d) : m_dev(d) {
+}
+HairRenderer::~HairRenderer() {
+    m_dev.waitIdle();
+}
 
 namespace {
 // The textures stacked in height in one RGBA16F atlas (tangent xyz, density
@@ -614,15 +642,16 @@ Image uploadAtlas(Device& dev, const std::vector<const texelgen::FuzzyTexture*>&
         z0 += t->nz + 2;
     }
     inverseSize = glm::vec4(1.0f / float(nx), 1.0f / float(ny), 1.0f / float(nz), 0.0f);
-    Image atlas = Image::create(dev, VK_IMAGE_TYPE_3D, {nx, ny, nz},
-                                VK_FORMAT_R16G16B16A16_SFLOAT,
+    Image atlas = Image::create(dev, VK_IMAGE_TYPE_3D, {nx, ny, nz}, VK_FORMAT_R16G16B16A16_SFLOAT,
                                 VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
     uploadImage(dev, atlas, packed.data(), packed.size() * 2);
     return atlas;
 }
 } // namespace
 
-void HairRenderer::setVolume(const texelgen::FuzzyTexture& tex) { setVolumes({&tex}); }
+void HairRenderer::setVolume(const texelgen::FuzzyTexture& tex) {
+    setVolumes({&tex});
+}
 
 void HairRenderer::setVolumes(const std::vector<const texelgen::FuzzyTexture*>& textures) {
     Impl& m = *m_impl;
@@ -638,8 +667,6 @@ void HairRenderer::setVolumes(const std::vector<const texelgen::FuzzyTexture*>& 
     m.res = {first.nx, first.ny, first.nz};
     m.width = 0; // descriptors are rewritten on the next frame
 }
-
-
 
 void HairRenderer::setClusters(const ClusterRings& r) {
     Impl& m = *m_impl;
@@ -657,16 +684,14 @@ void HairRenderer::setClusters(const ClusterRings& r) {
     m.stretchFirst = r.stretchFirstRing;
     m.stretchMiddle.clear();
     for (uint32_t first : r.stretchFirstRing)
-        m.stretchMiddle.push_back(0.5f * (glm::vec3(r.rings[first].origin) +
-                                          glm::vec3(r.rings[first + 1].origin)));
+        m.stretchMiddle.push_back(
+            0.5f * (glm::vec3(r.rings[first].origin) + glm::vec3(r.rings[first + 1].origin)));
     m.stretches = upload(r.stretchFirstRing.data(), r.stretchFirstRing.size() * 4);
     const VkDeviceSize perStretch = VkDeviceSize(clusterSliceCount(0.5 * 3.14159265358979 / 180.0));
     // Room for slices down to half a degree apart.
-    m.clusterVertices = Buffer::create(m_dev, VkDeviceSize(m.stretchCount) * perStretch * 6 *
-                                                  sizeof(gpu::SliceVertex),
-                                       VK_BUFFER_USAGE_STORAGE_BUFFER_BIT |
-                                           VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
-                                       kDeviceLocal);
+    m.clusterVertices = Buffer::create(
+        m_dev, VkDeviceSize(m.stretchCount) * perStretch * 6 * sizeof(gpu::SliceVertex),
+        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT, kDeviceLocal);
     m.clusterIndirect = Buffer::create(
         m_dev, 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT,
         kDeviceLocal);
@@ -717,18 +742,19 @@ void HairRenderer::setMeshes(const std::vector<MeshPrimitive>& meshes,
     }
     if (verts.empty())
         return;
-    m.meshVertices = Buffer::create(m_dev, verts.size() * sizeof(gpu::MeshVertex),
-                                    VK_BUFFER_USAGE_STORAGE_BUFFER_BIT |
-                                        VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
-                                    kHostVisible);
+    m.meshVertices = Buffer::create(
+        m_dev, verts.size() * sizeof(gpu::MeshVertex),
+        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, kHostVisible);
     std::memcpy(m.meshVertices.mapped(), verts.data(), verts.size() * sizeof(gpu::MeshVertex));
-    m.meshIndices = Buffer::create(m_dev, indices.size() * 4, VK_BUFFER_USAGE_INDEX_BUFFER_BIT,
-                                   kHostVisible);
+    m.meshIndices =
+        Buffer::create(m_dev, indices.size() * 4, VK_BUFFER_USAGE_INDEX_BUFFER_BIT, kHostVisible);
     std::memcpy(m.meshIndices.mapped(), indices.data(), indices.size() * 4);
     m.width = 0; // descriptors are rewritten on the next frame
 }
 
-VkImage HairRenderer::outputImage() const { return m_impl->output.get(); }
+VkImage HairRenderer::outputImage() const {
+    return m_impl->output.get();
+}
 
 RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& placement,
                                FrameStats* statsOut, bool readback) {
@@ -751,7 +777,8 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
         if (m.width != 0)
             m.swapTargets(m.spare);
         if (nodeBytes != m.nodeBytes)
-            m.nodes = Buffer::create(m_dev, nodeBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, kDeviceLocal);
+            m.nodes =
+                Buffer::create(m_dev, nodeBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, kDeviceLocal);
         if (reuse) {
             m.width = s.width, m.height = s.height, m.nodeBytes = nodeBytes;
         } else {
@@ -762,14 +789,17 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
             m.sortList = Buffer::create(m_dev, VkDeviceSize(s.width) * s.height * 4,
                                         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, kDeviceLocal);
             m.heads = Buffer::create(m_dev, VkDeviceSize(s.width) * s.height * 8,
-                                     VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                     VK_BUFFER_USAGE_STORAGE_BUFFER_BIT |
+                                         VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                                      kDeviceLocal);
             m.depth = Image::create(m_dev, VK_IMAGE_TYPE_2D, ext, kDepthFormat,
-                                    VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, VK_IMAGE_ASPECT_DEPTH_BIT);
+                                    VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
+                                    VK_IMAGE_ASPECT_DEPTH_BIT);
             m.output = Image::create(m_dev, VK_IMAGE_TYPE_2D, ext, VK_FORMAT_R32G32B32A32_SFLOAT,
                                      VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
-            m.under = Image::create(m_dev, VK_IMAGE_TYPE_2D, ext, VK_FORMAT_R16G16B16A16_SFLOAT,
-                                    VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT);
+            m.under =
+                Image::create(m_dev, VK_IMAGE_TYPE_2D, ext, VK_FORMAT_R16G16B16A16_SFLOAT,
+                              VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT);
             m.readback = Buffer::create(m_dev, VkDeviceSize(s.width) * s.height * 16,
                                         VK_BUFFER_USAGE_TRANSFER_DST_BIT, kHostVisible);
             m.tilesX = (s.width + VKH_COUNT_TILE - 1) / VKH_COUNT_TILE;
@@ -782,12 +812,13 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
             m.lastNodes = UINT64_MAX;
             VkCommandBuffer cmd = m_dev.beginCommands();
             transitionImage(cmd, m.output.get(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL,
-                                VK_PIPELINE_STAGE_2_NONE, 0, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
-                                VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT);
+                            VK_PIPELINE_STAGE_2_NONE, 0, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                            VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT);
             transitionImage(cmd, m.depth.get(), VK_IMAGE_LAYOUT_UNDEFINED,
                             VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, 0,
                             VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT,
-                            VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_IMAGE_ASPECT_DEPTH_BIT);
+                            VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+                            VK_IMAGE_ASPECT_DEPTH_BIT);
             m_dev.submitAndWait(cmd);
         }
 
@@ -856,8 +887,8 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
             buf(m.meshSet, 1, sb, &mvI);
             for (uint32_t i = 0; i < VKH_MAX_MESH_TEXTURES; ++i) {
                 const Image& im = m.meshTextures[i < m.meshTextures.size() ? i : 0];
-                texI.push_back({m.meshSampler.get(), im.view(),
-                                VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL});
+                texI.push_back(
+                    {m.meshSampler.get(), im.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL});
             }
             VkWriteDescriptorSet x{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
             x.dstSet = m.meshSet, x.dstBinding = 2, x.descriptorCount = VKH_MAX_MESH_TEXTURES;
@@ -896,8 +927,9 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
                                           0.0f, float(clamped.maxSlices)))
                     : 0;
     if (m.stretchCount > 0)
-        st.slices += m.stretchCount * uint32_t(clusterSliceCount(
-                         std::max(0.5, double(s.clusterSliceDegrees)) * 3.14159265358979 / 180.0));
+        st.slices += m.stretchCount *
+                     uint32_t(clusterSliceCount(std::max(0.5, double(s.clusterSliceDegrees)) *
+                                                3.14159265358979 / 180.0));
     const double tick = m_dev.timestampPeriodNs() * 1e-6;
     // Slices once per frame; then, unless the last frame at this size fitted
     // easily, a counting pre-pass that tells how many nodes each 32×32 tile
@@ -951,7 +983,8 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
             vkCmdFillBuffer(cmd, m.counters.get(), 0, VK_WHOLE_SIZE, 0);
             memoryBarrier(cmd, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                           VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                          VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+                          VK_ACCESS_2_SHADER_STORAGE_READ_BIT |
+                              VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
             m.recordAppend(cmd, m.countPipe.get(), {0, 0, s.width, s.height}, s, VKH_COUNT_SCALE);
             memoryBarrier(cmd, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
                           VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
@@ -973,8 +1006,8 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
     std::deque<Rect> todo;
     if (countFirst) {
         const uint32_t* tiles = static_cast<const uint32_t*>(m.tileCounts.mapped());
-        for (const Rect& r : planBuckets(tiles, m.tilesX, m.tilesY, s.width, s.height,
-                                         uint64_t(capacity) * 9 / 10))
+        for (const Rect& r :
+             planBuckets(tiles, m.tilesX, m.tilesY, s.width, s.height, uint64_t(capacity) * 9 / 10))
             todo.push_back(r);
     } else {
         todo.push_back({0, 0, s.width, s.height});
@@ -988,7 +1021,8 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
         vkCmdFillBuffer(cmd, m.heads.get(), 0, VK_WHOLE_SIZE, VKH_LIST_END);
         vkCmdFillBuffer(cmd, m.unsorted.get(), 0, VK_WHOLE_SIZE, 0);
         memoryBarrier(cmd, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                      VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                      VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT |
+                          VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                       VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
         timestamp(cmd, m.queries.get(), 2);
 
@@ -1006,20 +1040,21 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
                       VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
         timestamp(cmd, m.queries.get(), 3);
 
-        const bool pointLights = std::any_of(s.lights.begin(), s.lights.end(),
-                                             [](const Light& l) { return l.point; });
+        const bool pointLights =
+            std::any_of(s.lights.begin(), s.lights.end(), [](const Light& l) { return l.point; });
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m.resolvePipe[pointLights].get());
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m.resolveLayout.get(), 0, 1,
                                 &m.resolveSet, 0, nullptr);
         gpu::BucketRect br{glm::uvec4(r.x0, r.y0, r.x1, r.y1)};
-        vkCmdPushConstants(cmd, m.resolveLayout.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof br, &br);
+        vkCmdPushConstants(cmd, m.resolveLayout.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof br,
+                           &br);
         vkCmdDispatch(cmd, (r.x1 - r.x0 + 7) / 8, (r.y1 - r.y0 + 7) / 8, 1);
         // Then the pixels it queued for sorting, as many groups as it asked for.
-        memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                      VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                      VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                      VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT |
-                          VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+        memoryBarrier(
+            cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+            VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+            VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT |
+                VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE,
                           m.resolveSortPipe[pointLights].get());
         vkCmdDispatchIndirect(cmd, m.counters.get(), VKH_COUNTER_SORT_DISPATCH * 4);
@@ -1075,8 +1110,9 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
     if (!readback) {
         st.gpuMs = st.meshMs + st.sliceMs + st.countMs + st.appendMs + st.resolveMs;
         m.lastNodes = st.nodes;
-        st.wallMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall0)
-                        .count();
+        st.wallMs =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall0)
+                .count();
         if (statsOut)
             *statsOut = st;
         return {};
@@ -1126,7 +1162,8 @@ std::vector<gpu::SliceVertex> HairRenderer::readClusterVertices() {
     return out;
 }
 
-HairRenderer::BaselineFill HairRenderer::baselineFill(uint32_t width, uint32_t height, uint64_t fragments) {
+HairRenderer::BaselineFill HairRenderer::baselineFill(uint32_t width, uint32_t height,
+                                                      uint64_t fragments) {
     Impl& m = *m_impl;
     VKH_ASSERT(m.res[0] > 0 && m.width == width && m.height == height);
     if (!m.fillTarget.get() || m.fillTarget.extent().width != width ||

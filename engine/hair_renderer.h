@@ -17,10 +17,6 @@
 //   (*r)->setVolume(texture);
 //   FrameStats st;
 //   RgbaImage img = (*r)->render(settings, VolumePlacement::standing(), &st);
-#include <array>
-#include <memory>
-#include <string>
-
 #include "common/result.h"
 #include "engine/cluster_geometry.h"
 #include "engine/device.h"
@@ -29,6 +25,10 @@
 #include "engine/render_settings.h"
 #include "engine/rgba_image.h"
 #include "texelgen/fuzzy_texture.h"
+
+#include <array>
+#include <memory>
+#include <string>
 
 namespace vkh {
 
@@ -41,11 +41,11 @@ struct FrameStats {
     // The same from a pipeline-statistics query, free but approximate: it may
     // include helper invocations (lavapipe's does, ~10% more). 0 if unsupported.
     uint64_t fragmentInvocations = 0;
-    uint64_t nodes = 0;       // appended to lists (all buckets)
+    uint64_t nodes = 0; // appended to lists (all buckets)
     uint32_t longestList = 0;
-    uint64_t tailNodes = 0;   // nodes past the exact-sort limit
+    uint64_t tailNodes = 0;    // nodes past the exact-sort limit
     uint64_t sortedPixels = 0; // pixels whose lists arrived out of order and were sorted
-    uint32_t buckets = 0;     // 1 when everything fit at once
+    uint32_t buckets = 0;      // 1 when everything fit at once
     uint32_t overflowedPasses = 0;
     uint64_t nodeCapacity = 0;
     double meshMs = 0, sliceMs = 0, countMs = 0, appendMs = 0, resolveMs = 0; // GPU timestamps
@@ -54,7 +54,7 @@ struct FrameStats {
 };
 
 class HairRenderer {
-public:
+  public:
     static Result<std::unique_ptr<HairRenderer>> create(Device& device);
     ~HairRenderer();
 
@@ -90,7 +90,7 @@ public:
     };
     BaselineFill baselineFill(uint32_t width, uint32_t height, uint64_t fragments);
 
-private:
+  private:
     explicit HairRenderer(Device& d);
     struct Impl;
     Device& m_dev;

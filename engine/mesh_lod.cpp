@@ -59,8 +59,8 @@ size_t selectMeshLod(const MeshLodChain& lods, const Camera& camera, uint32_t im
                      float maxPixels) {
     if (maxPixels <= 0.0f || lods.levels.size() < 2 || imageHeight == 0)
         return 0;
-    float distance = std::max(glm::length(camera.eye - lods.center) - lods.radius,
-                              camera.nearPlane);
+    float distance =
+        std::max(glm::length(camera.eye - lods.center) - lods.radius, camera.nearPlane);
     float tanHalf = std::tan(glm::radians(camera.fovYDegrees) * 0.5f);
     float worldPerPixel = 2.0f * distance * tanHalf / float(imageHeight);
     size_t chosen = 0;

@@ -48,7 +48,8 @@ gpu::FrameUniforms makeFrameUniforms(const RenderSettings& s, const VolumePlacem
     uint32_t nl = uint32_t(std::min<size_t>(s.lights.size(), VKH_MAX_LIGHTS));
     for (uint32_t i = 0; i < nl; ++i) {
         const Light& l = s.lights[i];
-        u.lightVec[i] = glm::vec4(l.point ? l.vector : glm::normalize(l.vector), l.point ? 1.0f : 0.0f);
+        u.lightVec[i] =
+            glm::vec4(l.point ? l.vector : glm::normalize(l.vector), l.point ? 1.0f : 0.0f);
         u.lightColor[i] = glm::vec4(l.color, 0.0f);
     }
     glm::vec4 bg = s.background;
@@ -64,8 +65,8 @@ gpu::FrameUniforms makeFrameUniforms(const RenderSettings& s, const VolumePlacem
         dmin = std::min(dmin, d);
         dmax = std::max(dmax, d);
     }
-    u.boxMinD = glm::vec4(dmin, dmax, s.reverseSliceOrder ? 1.0f : 0.0f,
-                          s.fullListStats ? 1.0f : 0.0f);
+    u.boxMinD =
+        glm::vec4(dmin, dmax, s.reverseSliceOrder ? 1.0f : 0.0f, s.fullListStats ? 1.0f : 0.0f);
     return u;
 }
 

@@ -6,19 +6,19 @@
 //   RenderSettings s;  s.width = 256;  s.height = 256;
 //   s.camera = Camera::orbit({0, 0, 0}, 30, 20, 2.2f);
 //   gpu::FrameUniforms u = makeFrameUniforms(s, volumePlacement, {64, 64, 64});
+#include "engine/camera.h"
+#include "engine/gpu_types.h"
+
 #include <array>
 #include <cstdint>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 #include <vector>
 
-#include "engine/camera.h"
-#include "engine/gpu_types.h"
-
 namespace vkh {
 
 struct Light {
-    bool point = false;       // false: directional
+    bool point = false;                 // false: directional
     glm::vec3 vector{0.5f, 0.8f, 0.6f}; // direction to the light, or its position
     glm::vec3 color{1.0f, 1.0f, 1.0f};
     bool operator==(const Light&) const = default;
@@ -27,9 +27,9 @@ struct Light {
 struct Shading {
     glm::vec3 hairColor{0.55f, 0.36f, 0.2f}; // linear albedo
     float ambient = 0.12f;
-    float kd = 0.75f;     // Kajiya–Kay diffuse, eq. 6.1
-    float ks = 0.3f;      // Kajiya–Kay specular, eq. 6.2 (the thesis's k_a)
-    float exponent = 40.0f; // Phong exponent p
+    float kd = 0.75f;          // Kajiya–Kay diffuse, eq. 6.1
+    float ks = 0.3f;           // Kajiya–Kay specular, eq. 6.2 (the thesis's k_a)
+    float exponent = 40.0f;    // Phong exponent p
     float densityScale = 1.0f; // optical depth per unit density per cell crossed
     bool operator==(const Shading&) const = default;
 };
@@ -41,12 +41,12 @@ struct RenderSettings {
     Shading shading;                // material 0
     std::vector<Shading> materials; // materials 1 … (clusters refer to them by index)
     glm::vec4 background{0.0f, 0.0f, 0.0f, 0.0f}; // straight (not premultiplied) linear RGBA
-    float sliceSpacing = 1.0f;  // slices per cell crossed along the view, inverted: 1 = one per cell
+    float sliceSpacing = 1.0f; // slices per cell crossed along the view, inverted: 1 = one per cell
     float alphaCutoff = 1.0f / 1024.0f; // samples fainter than this are dropped
     uint32_t maxSlices = 4096;
     uint64_t nodePoolBytes = 64ull << 20; // per-pixel list node pool (16 bytes a node)
-    bool drawVolumeBox = true;        // the bare texture's unit cube (scenes draw clusters)
-    float clusterSliceDegrees = 5.0f; // contour angle between cluster slices (thesis: 4–5°)
+    bool drawVolumeBox = true;            // the bare texture's unit cube (scenes draw clusters)
+    float clusterSliceDegrees = 5.0f;     // contour angle between cluster slices (thesis: 4–5°)
     bool reverseSliceOrder = false; // testing: draw slices near to far (lists arrive unsorted)
     bool planBuckets = true; // counting pre-pass when needed; false: discover overflow by trying
     // Exact statistics (costs time): walk whole lists for the longest, and

@@ -1,12 +1,12 @@
 #include "engine/rgba_image.h"
 
+#include "common/atomic_file.h"
+
 #include <OpenImageIO/imageio.h>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <glm/vec3.hpp>
-
-#include "common/atomic_file.h"
 
 namespace vkh {
 

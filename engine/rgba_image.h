@@ -6,12 +6,12 @@
 //   RgbaImage img(256, 256);
 //   img.at(x, y) = {r, g, b, a};
 //   VKH_TRY(writeImage("out.png", img));
+#include "common/result.h"
+
 #include <cstdint>
 #include <glm/vec4.hpp>
 #include <string>
 #include <vector>
-
-#include "common/result.h"
 
 namespace vkh {
 

@@ -1,11 +1,11 @@
 #include "engine/scene.h"
 
+#include "common/atomic_file.h"
+#include "common/json_doc.h"
+
 #include <cmath>
 #include <filesystem>
 #include <glm/gtc/matrix_transform.hpp>
-
-#include "common/atomic_file.h"
-#include "common/json_doc.h"
 
 namespace vkh {
 namespace fs = std::filesystem;
@@ -82,9 +82,10 @@ Status parseAttributes(Ctx& c, const Json::Value& v, const std::string& path, Ha
         else if (tiling == "once")
             a.tiling = HairAttributes::Tiling::kOnce;
         else
-            return f.error(*f.get("tiling"), "field '" + f.fieldName("tiling") +
-                                                 "': expected \"mirror\", \"repeat\" or \"once\", got \"" +
-                                                 tiling + "\"");
+            return f.error(*f.get("tiling"),
+                           "field '" + f.fieldName("tiling") +
+                               "': expected \"mirror\", \"repeat\" or \"once\", got \"" + tiling +
+                               "\"");
     }
     VKH_TRY(f.string("texture", a.texture));
     if (!a.texture.empty() && !c.scene.textures.count(a.texture))
@@ -113,7 +114,8 @@ Result<glm::mat4> parseTransform(Ctx& c, const Json::Value& v, const std::string
     m = glm::translate(m, t);
     if (const Json::Value* r = f.get("rotate")) {
         if (!r->isArray() || r->size() != 4)
-            return f.error(*r, "field '" + f.fieldName("rotate") + "': expected [degrees, x, y, z]");
+            return f.error(*r,
+                           "field '" + f.fieldName("rotate") + "': expected [degrees, x, y, z]");
         double ang[4];
         for (Json::ArrayIndex i = 0; i < 4; ++i) {
             auto x = jsonFiniteNumber(c.doc, (*r)[i], f.fieldName("rotate"));
@@ -200,13 +202,15 @@ Status parseCluster(Ctx& c, const Json::Value& v, const std::string& path, const
         out.shape.frames = FrameMethod::kFrenet;
     else
         return f.error(*f.get("frames"), "field '" + f.fieldName("frames") +
-                                             "': expected \"rmf\" or \"frenet\", got \"" + frames + "\"");
+                                             "': expected \"rmf\" or \"frenet\", got \"" + frames +
+                                             "\"");
     if (const Json::Value* a = f.get("attributes"))
         VKH_TRY(parseAttributes(c, *a, f.fieldName("attributes"), out.attributes));
     VKH_TRY(f.rejectUnknown());
     if (out.attributes.texture.empty())
-        return f.error(v, "field '" + path + "': no texture for this cluster (set "
-                                             "'attributes.texture' here or on a parent node)");
+        return f.error(v, "field '" + path +
+                              "': no texture for this cluster (set "
+                              "'attributes.texture' here or on a parent node)");
     c.scene.clusters.push_back(std::move(out));
     return {};
 }
@@ -310,8 +314,8 @@ Status parseNode(Ctx& c, const Json::Value& v, const std::string& path, const gl
                                     "': give either a glTF 'file' or a 'sphere' radius");
         std::string ext = fs::path(mesh.file).extension().string();
         if (!mesh.file.empty() && ext != ".gltf" && ext != ".glb")
-            return mf.error(*mf.get("file"), "field '" + mf.fieldName("file") +
-                                                 "': expected a .gltf or .glb file");
+            return mf.error(*mf.get("file"),
+                            "field '" + mf.fieldName("file") + "': expected a .gltf or .glb file");
         VKH_TRY(mf.rejectUnknown());
         c.scene.meshes.push_back(mesh);
     }
@@ -319,8 +323,9 @@ Status parseNode(Ctx& c, const Json::Value& v, const std::string& path, const gl
         if (!cl->isArray())
             return f.error(*cl, "field '" + f.fieldName("clusters") + "': expected an array");
         for (Json::ArrayIndex i = 0; i < cl->size(); ++i)
-            VKH_TRY(parseCluster(c, (*cl)[i], f.fieldName("clusters") + "[" + std::to_string(i) + "]",
-                                 xf, attrs, name));
+            VKH_TRY(parseCluster(c, (*cl)[i],
+                                 f.fieldName("clusters") + "[" + std::to_string(i) + "]", xf, attrs,
+                                 name));
     }
     if (const Json::Value* g = f.get("grow"))
         VKH_TRY(parseGrow(c, *g, f.fieldName("grow"), xf, attrs, name));
@@ -328,8 +333,8 @@ Status parseNode(Ctx& c, const Json::Value& v, const std::string& path, const gl
         if (!ch->isArray())
             return f.error(*ch, "field '" + f.fieldName("children") + "': expected an array");
         for (Json::ArrayIndex i = 0; i < ch->size(); ++i)
-            VKH_TRY(parseNode(c, (*ch)[i], f.fieldName("children") + "[" + std::to_string(i) + "]", xf,
-                              attrs, depth + 1));
+            VKH_TRY(parseNode(c, (*ch)[i], f.fieldName("children") + "[" + std::to_string(i) + "]",
+                              xf, attrs, depth + 1));
     }
     return f.rejectUnknown();
 }
@@ -410,8 +415,8 @@ Result<Scene> parseScene(const std::string& text, const std::string& fileName) {
             Light l;
             l.point = type == "point";
             if (type != "point" && type != "directional")
-                return lf.error(*lf.get("type"), "field '" + lp +
-                                                     ".type': expected \"directional\" or \"point\"");
+                return lf.error(*lf.get("type"),
+                                "field '" + lp + ".type': expected \"directional\" or \"point\"");
             VKH_TRY(vec3Field(lf, l.point ? "position" : "direction", l.vector));
             VKH_TRY(vec3Field(lf, "color", l.color));
             VKH_TRY(lf.rejectUnknown());
@@ -473,7 +478,7 @@ Json::Value attributesJson(const HairAttributes& a) {
     j["repeatLength"] = a.repeatLength;
     j["tiling"] = a.tiling == HairAttributes::Tiling::kMirror   ? "mirror"
                   : a.tiling == HairAttributes::Tiling::kRepeat ? "repeat"
-                                                                 : "once";
+                                                                : "once";
     if (!a.texture.empty())
         j["texture"] = a.texture;
     return j;

@@ -10,6 +10,11 @@
 //   auto scene = loadScene("scenes/fig7_6.json");
 //   if (!scene) { report(scene.error()); }
 //   for (const SceneCluster& c : scene->clusters) ...
+#include "common/result.h"
+#include "engine/generalized_cylinder.h"
+#include "engine/render_settings.h"
+#include "texelgen/recipe.h"
+
 #include <glm/mat4x4.hpp>
 #include <json/value.h>
 #include <map>
@@ -17,17 +22,12 @@
 #include <string>
 #include <vector>
 
-#include "common/result.h"
-#include "engine/generalized_cylinder.h"
-#include "engine/render_settings.h"
-#include "texelgen/recipe.h"
-
 namespace vkh {
 
 // Inherited down the hierarchy; a node overrides what it names.
 struct HairAttributes {
     Shading shading;
-    std::string texture; // name in Scene::textures
+    std::string texture;        // name in Scene::textures
     double repeatLength = 0.25; // world length of one texture tile along a cluster
     // How tiles follow each other along a cluster (VKH_TILING_*): mirrored
     // (default: no seams), repeated, or the texture once over the whole
@@ -36,19 +36,19 @@ struct HairAttributes {
 };
 
 struct TextureSource {
-    std::string file;                       // a .fzt, absolute after parsing
+    std::string file;                           // a .fzt, absolute after parsing
     std::optional<texelgen::BakeRecipe> recipe; // or baked from this inline recipe
 };
 
 struct SceneCluster {
-    std::string node;    // owning node's name
-    ClusterShape shape;  // trajectory already in world space
+    std::string node;   // owning node's name
+    ClusterShape shape; // trajectory already in world space
     HairAttributes attributes;
 };
 
 struct SceneMesh {
     std::string node;
-    std::string file; // absolute path to .gltf/.glb; empty for a sphere
+    std::string file;          // absolute path to .gltf/.glb; empty for a sphere
     float sphereRadius = 0.0f; // a procedural sphere at the node's origin instead of a file
     glm::vec4 color{0.8f, 0.8f, 0.8f, 1.0f}; // the sphere's colour
     glm::mat4 transform{1.0f};
@@ -64,9 +64,9 @@ struct GrowRule {
     uint32_t count = 5;
     uint64_t seed = 1;
     double length = 0.3;
-    double gravity = 0.5;      // 0: straight along the normal; 1: hangs down
-    glm::vec3 comb{0.0f};      // world direction strands are combed towards
-    double curl = 0.0;         // sideways wave amplitude, as a fraction of the length
+    double gravity = 0.5; // 0: straight along the normal; 1: hangs down
+    glm::vec3 comb{0.0f}; // world direction strands are combed towards
+    double curl = 0.0;    // sideways wave amplitude, as a fraction of the length
     double rootRadius = 0.02, tipRadius = 0.01;
     glm::mat4 transform{1.0f};
     HairAttributes attributes;

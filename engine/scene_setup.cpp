@@ -1,13 +1,13 @@
 #include "engine/scene_setup.h"
 
-#include <cmath>
-#include <algorithm>
-#include <set>
-
 #include "engine/cluster_growth.h"
 #include "engine/gltf_mesh.h"
 #include "texelgen/baker.h"
 #include "texelgen/fzt_file.h"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
 
 namespace vkh {
 
@@ -146,7 +146,8 @@ Result<PreparedScene> prepareScene(const Scene& scene, int threads) {
         }
         materialOf.push_back(found);
     }
-    out.rings = buildClusterRings(out.clusters, materialOf, out.clusterTextures, out.textureWidths());
+    out.rings =
+        buildClusterRings(out.clusters, materialOf, out.clusterTextures, out.textureWidths());
     out.clusterMaterials = materialOf;
     return out;
 }

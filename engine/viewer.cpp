@@ -1,24 +1,23 @@
 #include "engine/viewer.h"
 
 #define GLFW_INCLUDE_VULKAN
-#include <GLFW/glfw3.h>
-#include <chrono>
-#include <future>
-#include <optional>
-#include <imgui.h>
-#include <imgui_impl_glfw.h>
-#include <imgui_impl_vulkan.h>
-#include <cmath>
-#include <cstdio>
-#include <filesystem>
-#include <glm/geometric.hpp>
-
+#include "common/json_doc.h"
 #include "engine/vk_check.h"
 #include "texelgen/baker.h"
 
+#include <GLFW/glfw3.h>
 #include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <future>
+#include <glm/geometric.hpp>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_vulkan.h>
 #include <memory>
-#include "common/json_doc.h"
+#include <optional>
 
 namespace vkh {
 namespace {
@@ -285,14 +284,15 @@ int runViewer(const ViewerConfig& cfg) {
             w.push_back(t.nx);
         return w;
     };
-    float radiusScale = 1.0f, clusterTension = baseClusters.empty() ? 0.0f
-                                                                     : float(baseClusters[0].shape.tension);
+    float radiusScale = 1.0f,
+          clusterTension = baseClusters.empty() ? 0.0f : float(baseClusters[0].shape.tension);
     // A texture's recipe, from its provenance, for the panel to edit.
     auto recipeOf = [](const texelgen::FuzzyTexture& t) {
         std::optional<texelgen::BakeRecipe> r;
         if (auto prov = JsonDoc::parse(t.provenance, "provenance"))
             if (prov->root().isObject() && prov->root().isMember("recipe"))
-                if (auto parsed = texelgen::parseRecipeValue(*prov, prov->root()["recipe"], "recipe"))
+                if (auto parsed =
+                        texelgen::parseRecipeValue(*prov, prov->root()["recipe"], "recipe"))
                     r = *parsed;
         return r;
     };
@@ -332,8 +332,8 @@ int runViewer(const ViewerConfig& cfg) {
     // the overlay shows the free approximations unless asked.
     bool exactStats = false;
     auto t0 = std::chrono::steady_clock::now();
-    double fps = 0.0;             // loop iterations a second, rendered or not
-    double lastFrameSecs = 0.0;   // the last rendered frame, render to present
+    double fps = 0.0;           // loop iterations a second, rendered or not
+    double lastFrameSecs = 0.0; // the last rendered frame, render to present
     bool wantShot = false, prevS = false, prevR = false, prevF = false;
     glm::vec3 lastEye = settings.camera.eye, lastTarget = settings.camera.target;
     auto lastMove = std::chrono::steady_clock::now() - std::chrono::seconds(1);
@@ -379,7 +379,8 @@ int runViewer(const ViewerConfig& cfg) {
                         (unsigned long long)st.fragmentInvocations, (unsigned long long)st.nodes,
                         st.longestList, st.buckets);
         ImGui::Checkbox("exact statistics (slower)", &exactStats);
-        if (ImGui::CollapsingHeader("Light", ImGuiTreeNodeFlags_DefaultOpen) && !settings.lights.empty()) {
+        if (ImGui::CollapsingHeader("Light", ImGuiTreeNodeFlags_DefaultOpen) &&
+            !settings.lights.empty()) {
             ImGui::SliderFloat3("direction", &settings.lights[0].vector.x, -1.0f, 1.0f);
             ImGui::ColorEdit3("colour", &settings.lights[0].color.x);
         }
@@ -396,8 +397,10 @@ int runViewer(const ViewerConfig& cfg) {
                     m = sh; // the panel edits all hair at once
         }
         if (ImGui::CollapsingHeader("Slicing")) {
-            ImGui::SliderFloat("cluster slice angle", &settings.clusterSliceDegrees, 1.0f, 15.0f, "%.1f deg");
-            ImGui::SliderFloat("box slice spacing", &settings.sliceSpacing, 0.25f, 4.0f, "%.2f cells");
+            ImGui::SliderFloat("cluster slice angle", &settings.clusterSliceDegrees, 1.0f, 15.0f,
+                               "%.1f deg");
+            ImGui::SliderFloat("box slice spacing", &settings.sliceSpacing, 0.25f, 4.0f,
+                               "%.2f cells");
         }
         if (!baseClusters.empty() && ImGui::CollapsingHeader("Clusters")) {
             bool changed = ImGui::SliderFloat("radius scale", &radiusScale, 0.3f, 3.0f);
@@ -425,7 +428,8 @@ int runViewer(const ViewerConfig& cfg) {
         }
         if (textureOpen && recipe) {
             texelgen::SeedStrand& seed = recipe->seeds[0];
-            float amp = float(seed.amplitude), freq = float(seed.frequency), ten = float(seed.tension);
+            float amp = float(seed.amplitude), freq = float(seed.frequency),
+                  ten = float(seed.tension);
             int clusters = int(recipe->clusters), res = int(recipe->resolution[0]);
             bool edit = false;
             if (!seed.preset.empty()) {
@@ -444,7 +448,9 @@ int runViewer(const ViewerConfig& cfg) {
             }
             bool baking = bakeJob.valid();
             if (baking) {
-                double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - bakeStart).count();
+                double secs =
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - bakeStart)
+                        .count();
                 float done = bakeFraction->load();
                 ImGui::ProgressBar(done, ImVec2(-1.0f, 0.0f));
                 ImGui::Text("baking in the background: %.0f%%, %.1f s", 100.0 * done, secs);
@@ -478,8 +484,9 @@ int runViewer(const ViewerConfig& cfg) {
         double x, y;
         glfwGetCursorPos(window, &x, &y);
         bool left = !uiMouse && glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
-        bool right = !uiMouse && (glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS ||
-                                  glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_MIDDLE) == GLFW_PRESS);
+        bool right =
+            !uiMouse && (glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS ||
+                         glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_MIDDLE) == GLFW_PRESS);
         if (uiMouse)
             input.wheel = 0.0;
         Camera& c = settings.camera;
@@ -487,7 +494,8 @@ int runViewer(const ViewerConfig& cfg) {
         float dist = glm::length(off);
         if (left && input.orbiting) {
             float az = std::atan2(off.x, off.z) - float(x - input.lastX) * 0.01f;
-            float el = std::asin(glm::clamp(off.y / dist, -1.0f, 1.0f)) + float(y - input.lastY) * 0.01f;
+            float el =
+                std::asin(glm::clamp(off.y / dist, -1.0f, 1.0f)) + float(y - input.lastY) * 0.01f;
             el = glm::clamp(el, -1.5f, 1.5f);
             c.eye = c.target + dist * glm::vec3(std::cos(el) * std::sin(az), std::sin(el),
                                                 std::cos(el) * std::cos(az));
@@ -495,7 +503,8 @@ int runViewer(const ViewerConfig& cfg) {
         if (right && input.panning) {
             glm::vec3 f = glm::normalize(-off), r = glm::normalize(glm::cross(f, c.up));
             glm::vec3 u = glm::cross(r, f);
-            glm::vec3 move = (-float(x - input.lastX) * r + float(y - input.lastY) * u) * dist * 0.002f;
+            glm::vec3 move =
+                (-float(x - input.lastX) * r + float(y - input.lastY) * u) * dist * 0.002f;
             c.eye += move;
             c.target += move;
         }
@@ -505,7 +514,8 @@ int runViewer(const ViewerConfig& cfg) {
         }
         input.orbiting = left, input.panning = right, input.lastX = x, input.lastY = y;
         // Scripted spin: the first frame shows the view as loaded, as for a user.
-        if (cfg.spinDegrees != 0.0f && frame >= 1 && (cfg.spinFrames < 0 || frame <= cfg.spinFrames)) {
+        if (cfg.spinDegrees != 0.0f && frame >= 1 &&
+            (cfg.spinFrames < 0 || frame <= cfg.spinFrames)) {
             glm::vec3 rel = c.eye - c.target;
             float ang = cfg.spinDegrees * 3.14159265f / 180.0f;
             float ca = std::cos(ang), sa = std::sin(ang);
@@ -574,7 +584,8 @@ int runViewer(const ViewerConfig& cfg) {
         {
             int fw = 0, fh = 0;
             glfwGetFramebufferSize(window, &fw, &fh);
-            if (fw > 0 && fh > 0 && (uint32_t(fw) != sc.extent.width || uint32_t(fh) != sc.extent.height))
+            if (fw > 0 && fh > 0 &&
+                (uint32_t(fw) != sc.extent.width || uint32_t(fh) != sc.extent.height))
                 recreate = true;
         }
         if (recreate) {
@@ -607,8 +618,9 @@ int runViewer(const ViewerConfig& cfg) {
                         VK_ACCESS_2_TRANSFER_WRITE_BIT);
         VkImage src = (*renderer)->outputImage();
         transitionImage(cmd, src, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                        VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                        VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
+                        VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                        VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_PIPELINE_STAGE_2_BLIT_BIT,
+                        VK_ACCESS_2_TRANSFER_READ_BIT);
         VkImageBlit blit{};
         blit.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
         blit.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
@@ -619,7 +631,8 @@ int runViewer(const ViewerConfig& cfg) {
                        div > 1 ? VK_FILTER_LINEAR : VK_FILTER_NEAREST);
         transitionImage(cmd, src, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_GENERAL,
                         VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
-                        VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+                        VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                        VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
         // The panel on top; the pass leaves the image ready to present.
         VkRenderPassBeginInfo rb{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
         rb.renderPass = uiPass;
@@ -655,9 +668,9 @@ int runViewer(const ViewerConfig& cfg) {
         } else if (refinePending) {
             refinePending = false;
             ++stops;
-            refineSecs = std::max(refineSecs, std::chrono::duration<double>(
-                                                  std::chrono::steady_clock::now() - lastMove)
-                                                  .count());
+            refineSecs = std::max(
+                refineSecs,
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - lastMove).count());
         }
         if (cfg.resizeWidth > 0 && frame == std::max(1, cfg.frames / 2))
             glfwSetWindowSize(window, int(cfg.resizeWidth), int(cfg.resizeHeight));
@@ -665,21 +678,25 @@ int runViewer(const ViewerConfig& cfg) {
         fps = frame / std::max(secs, 1e-6);
         // Rates of the frames that rendered (an unchanged view is only presented).
         if (rendered && moving)
-            ++movingFrames, movingSecs += std::chrono::duration<double>(
-                                              std::chrono::steady_clock::now() - now).count();
+            ++movingFrames,
+                movingSecs +=
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - now).count();
         else if (rendered)
-            ++stillFrames, stillSecs += std::chrono::duration<double>(
-                                            std::chrono::steady_clock::now() - now).count();
+            ++stillFrames,
+                stillSecs +=
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - now).count();
         idle = !rendered;
         if (rendered)
-            lastFrameSecs = std::chrono::duration<double>(std::chrono::steady_clock::now() - now).count();
+            lastFrameSecs =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - now).count();
         char title[256];
-        std::snprintf(title, sizeof title,
-                      "vkhair view%s — %.1f fps, GPU %.1f ms (append %.1f, resolve %.1f), %llu frags, "
-                      "longest list %u, %u bucket(s)",
-                      moving ? " (moving: 1/3 resolution)" : "",
-                      lastFrameSecs > 0.0 ? 1.0 / lastFrameSecs : 0.0, st.gpuMs, st.appendMs, st.resolveMs, (unsigned long long)st.fragments,
-                      st.longestList, st.buckets);
+        std::snprintf(
+            title, sizeof title,
+            "vkhair view%s — %.1f fps, GPU %.1f ms (append %.1f, resolve %.1f), %llu frags, "
+            "longest list %u, %u bucket(s)",
+            moving ? " (moving: 1/3 resolution)" : "",
+            lastFrameSecs > 0.0 ? 1.0 / lastFrameSecs : 0.0, st.gpuMs, st.appendMs, st.resolveMs,
+            (unsigned long long)st.fragments, st.longestList, st.buckets);
         glfwSetWindowTitle(window, title);
         if (wantShot) {
             wantShot = false;

@@ -16,11 +16,11 @@
 //
 //   ViewerConfig c; c.load = [&] { return prepareSomething(); };
 //   return runViewer(c);   // exit code; non-zero without a display
-#include <functional>
-#include <string>
-
 #include "engine/hair_renderer.h"
 #include "engine/scene.h"
+
+#include <functional>
+#include <string>
 
 namespace vkh {
 
@@ -28,9 +28,9 @@ struct ViewContent {
     std::vector<texelgen::FuzzyTexture> textures; // the panel edits one at a time
     std::vector<std::string> textureNames;        // the scene's names for them (may be empty)
     ClusterRings rings;
-    std::vector<SceneCluster> clusters;      // to rebuild rings when the panel edits them
+    std::vector<SceneCluster> clusters; // to rebuild rings when the panel edits them
     std::vector<uint32_t> clusterMaterials;
-    std::vector<uint32_t> clusterTextures;   // index into textures, per cluster
+    std::vector<uint32_t> clusterTextures; // index into textures, per cluster
 
     std::vector<const texelgen::FuzzyTexture*> texturePointers() const {
         std::vector<const texelgen::FuzzyTexture*> p;

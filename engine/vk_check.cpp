@@ -8,7 +8,8 @@ namespace vkh {
 const char* vkResultName(VkResult r) {
     switch (r) {
 #define VKH_CASE(x)                                                                                \
-    case x: return #x;
+    case x:                                                                                        \
+        return #x;
         VKH_CASE(VK_SUCCESS)
         VKH_CASE(VK_NOT_READY)
         VKH_CASE(VK_TIMEOUT)
@@ -38,7 +39,8 @@ const char* vkResultName(VkResult r) {
         VKH_CASE(VK_SUBOPTIMAL_KHR)
         VKH_CASE(VK_ERROR_OUT_OF_DATE_KHR)
 #undef VKH_CASE
-    default: return "VK_RESULT_UNKNOWN";
+    default:
+        return "VK_RESULT_UNKNOWN";
     }
 }
 

@@ -11,9 +11,8 @@
 
 namespace vkh {
 
-template <class T, void (*Destroy)(VkDevice, T, const VkAllocationCallbacks*)>
-class DeviceHandle {
-public:
+template <class T, void (*Destroy)(VkDevice, T, const VkAllocationCallbacks*)> class DeviceHandle {
+  public:
     DeviceHandle() = default;
     DeviceHandle(VkDevice device, T handle) : m_device(device), m_handle(handle) {}
     ~DeviceHandle() { reset(); }
@@ -37,7 +36,7 @@ public:
     T get() const { return m_handle; }
     explicit operator bool() const { return m_handle != VK_NULL_HANDLE; }
 
-private:
+  private:
     VkDevice m_device = VK_NULL_HANDLE;
     T m_handle = VK_NULL_HANDLE;
 };

@@ -2,16 +2,6 @@
 // calls the engine, returns an exit code.
 //   vkhair render --fzt curly.fzt -o curly.png --size 512x512
 //   vkhair bench  --fzt curly.fzt --size 256x256
-#include <CLI/CLI.hpp>
-#include <cmath>
-#include <glm/geometric.hpp>
-#include <glm/trigonometric.hpp>
-#include <cstdio>
-#include <iostream>
-#include <json/json.h>
-#include <set>
-#include <sstream>
-
 #include "common/json_doc.h"
 #include "engine/device.h"
 #include "engine/hair_renderer.h"
@@ -19,6 +9,16 @@
 #include "engine/viewer.h"
 #include "texelgen/fzt_file.h"
 #include "tools/reference/cpu_reference.h"
+
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdio>
+#include <glm/geometric.hpp>
+#include <glm/trigonometric.hpp>
+#include <iostream>
+#include <json/json.h>
+#include <set>
+#include <sstream>
 
 using namespace vkh;
 
@@ -112,8 +112,8 @@ Result<RenderSettings> toRenderSettings(const Settings& s) {
             auto c1 = spec.find(':');
             std::string kind = spec.substr(0, c1);
             if (c1 == std::string::npos || (kind != "dir" && kind != "point"))
-                return makeError("--light: expected dir:X,Y,Z[:R,G,B] or point:X,Y,Z[:R,G,B], got '",
-                                 spec, "'");
+                return makeError(
+                    "--light: expected dir:X,Y,Z[:R,G,B] or point:X,Y,Z[:R,G,B], got '", spec, "'");
             auto c2 = spec.find(':', c1 + 1);
             auto vec = vec3Flag("--light", spec.substr(c1 + 1, c2 - c1 - 1));
             if (!vec)
@@ -140,11 +140,16 @@ Result<RenderSettings> toRenderSettings(const Settings& s) {
             return c.error();
         r.shading.hairColor = *c;
     }
-    if (s.ambient >= 0) r.shading.ambient = s.ambient;
-    if (s.kd >= 0) r.shading.kd = s.kd;
-    if (s.ks >= 0) r.shading.ks = s.ks;
-    if (s.exponent >= 0) r.shading.exponent = s.exponent;
-    if (s.densityScale >= 0) r.shading.densityScale = s.densityScale;
+    if (s.ambient >= 0)
+        r.shading.ambient = s.ambient;
+    if (s.kd >= 0)
+        r.shading.kd = s.kd;
+    if (s.ks >= 0)
+        r.shading.ks = s.ks;
+    if (s.exponent >= 0)
+        r.shading.exponent = s.exponent;
+    if (s.densityScale >= 0)
+        r.shading.densityScale = s.densityScale;
     r.sliceSpacing = s.sliceSpacing;
     r.clusterSliceDegrees = s.sliceDegrees;
     r.alphaCutoff = s.alphaCutoff;
@@ -191,11 +196,12 @@ void printStats(const FrameStats& st, const RenderSettings& r, FILE* f) {
                  "%ux%u: %u slices, %llu fragments, %llu nodes, longest list %u, %llu pixels "
                  "sorted, %llu tail nodes, %u bucket(s)%s\n",
                  r.width, r.height, st.slices, (unsigned long long)st.fragments,
-                 (unsigned long long)st.nodes, st.longestList,
-                 (unsigned long long)st.sortedPixels, (unsigned long long)st.tailNodes,
-                 st.buckets, st.overflowedPasses ? " after overflow" : "");
+                 (unsigned long long)st.nodes, st.longestList, (unsigned long long)st.sortedPixels,
+                 (unsigned long long)st.tailNodes, st.buckets,
+                 st.overflowedPasses ? " after overflow" : "");
     std::fprintf(f,
-                 "GPU: mesh %.2f ms, slice %.2f ms, count %.2f ms, append %.2f ms, resolve %.2f ms, total %.2f ms; "
+                 "GPU: mesh %.2f ms, slice %.2f ms, count %.2f ms, append %.2f ms, resolve %.2f "
+                 "ms, total %.2f ms; "
                  "wall %.2f ms\n",
                  st.meshMs, st.sliceMs, st.countMs, st.appendMs, st.resolveMs, st.gpuMs, st.wallMs);
 }
@@ -220,8 +226,9 @@ Result<RenderSettings> sceneSettings(const Settings& s, RenderSettings scene) {
         float dist = glm::length(off);
         glm::vec3 target = given("--target") ? flags->camera.target : scene.camera.target;
         float az = given("--azimuth") ? s.azimuth : glm::degrees(std::atan2(off.x, off.z));
-        float el = given("--elevation") ? s.elevation
-                                        : glm::degrees(std::asin(glm::clamp(off.y / dist, -1.0f, 1.0f)));
+        float el = given("--elevation")
+                       ? s.elevation
+                       : glm::degrees(std::asin(glm::clamp(off.y / dist, -1.0f, 1.0f)));
         Camera c = Camera::orbit(target, az, el, given("--distance") ? s.distance : dist);
         r.camera.eye = c.eye, r.camera.target = c.target;
     }
@@ -481,13 +488,16 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     CLI::App* render = app.add_subcommand("render", "Render an image (PNG or EXR), headless");
     addCommon(render, s);
-    render->add_option("-o,--output", s.output, "Output image (.png: sRGB straight alpha; .exr: "
-                                                "linear premultiplied)")
+    render
+        ->add_option("-o,--output", s.output,
+                     "Output image (.png: sRGB straight alpha; .exr: "
+                     "linear premultiplied)")
         ->required();
     render->add_flag("--stats", s.stats, "Print fragments, nodes, lists, buckets and pass times");
-    render->add_option("--reference", s.reference,
-                       "Render on the CPU with the reference ray marcher instead: 'slices' samples "
-                       "at the GPU's slice planes, 'fine' every quarter cell")
+    render
+        ->add_option("--reference", s.reference,
+                     "Render on the CPU with the reference ray marcher instead: 'slices' samples "
+                     "at the GPU's slice planes, 'fine' every quarter cell")
         ->check(CLI::IsMember({"slices", "fine"}));
     CLI::App* bench = app.add_subcommand(
         "bench", "Time the hair passes and a textured alpha-fill baseline on the same device");

@@ -1,9 +1,9 @@
+#include "texelgen/baker.h"
+#include "texelgen/fzt_file.h"
+
 #include <atomic>
 #include <gtest/gtest.h>
 #include <thread>
-
-#include "texelgen/baker.h"
-#include "texelgen/fzt_file.h"
 
 using namespace vkh;
 using namespace vkh::texelgen;
@@ -31,7 +31,8 @@ TEST(Bake, DensityAccountsForEveryVisit) {
     BakeOptions o;
     auto res = bakeRecipe(r, o);
     EXPECT_GT(res.stats.strands, 500u);
-    EXPECT_NEAR(res.stats.depositedDensity, double(res.stats.visits) * r.opacity, 1e-6 * res.stats.depositedDensity);
+    EXPECT_NEAR(res.stats.depositedDensity, double(res.stats.visits) * r.opacity,
+                1e-6 * res.stats.depositedDensity);
     EXPECT_NEAR(res.stats.totalDensityExact, res.stats.depositedDensity,
                 1e-5 * res.stats.depositedDensity);
     // Each strand rises through the full height: at least nz visits.

@@ -1,8 +1,8 @@
-#include <gtest/gtest.h>
-#include <glm/geometric.hpp>
-
 #include "common/rng.h"
 #include "texelgen/cardinal_spline.h"
+
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
 
 using namespace vkh;
 using namespace vkh::texelgen;
@@ -36,7 +36,8 @@ TEST(CardinalSpline, PassesThroughControlPoints) {
         auto pts = randomPoints(rng, 7);
         CardinalSpline s(pts, t);
         for (size_t i = 0; i < pts.size(); ++i)
-            EXPECT_LT(glm::length(s.position(double(i)) - pts[i]), 1e-12) << "t=" << t << " i=" << i;
+            EXPECT_LT(glm::length(s.position(double(i)) - pts[i]), 1e-12)
+                << "t=" << t << " i=" << i;
     }
 }
 

@@ -1,9 +1,9 @@
+#include "common/rng.h"
+#include "texelgen/cubic_solver.h"
+
 #include <algorithm>
 #include <cmath>
 #include <gtest/gtest.h>
-
-#include "common/rng.h"
-#include "texelgen/cubic_solver.h"
 
 using namespace vkh;
 using namespace vkh::texelgen;

@@ -1,14 +1,14 @@
 // GPU renderer tests on lavapipe, validation layer always on: any validation
 // message fails the test that caused it.
-#include <filesystem>
-#include <fstream>
-#include <gtest/gtest.h>
-
-#include "engine/hair_renderer.h"
 #include "engine/generalized_cylinder.h"
+#include "engine/hair_renderer.h"
 #include "engine/scene_setup.h"
 #include "texelgen/baker.h"
 #include "tools/reference/cpu_reference.h"
+
+#include <filesystem>
+#include <fstream>
+#include <gtest/gtest.h>
 
 using namespace vkh;
 
@@ -40,7 +40,7 @@ std::string outDir() {
 }
 
 class Engine : public ::testing::Test {
-protected:
+  protected:
     static void SetUpTestSuite() {
         DeviceOptions o;
         o.validation = true;
@@ -146,7 +146,7 @@ TEST_F(Engine, ResolveOrdersKnownDepths) {
         }
     gRenderer->setVolume(t);
     RenderSettings s = smallFrame(64, 64);
-    s.camera = Camera::orbit({0, 0, 0}, 0.0f, 0.0f, 3.0f); // on +z, looking at −z
+    s.camera = Camera::orbit({0, 0, 0}, 0.0f, 0.0f, 3.0f);    // on +z, looking at −z
     s.lights = {Light{false, {0.0f, 1.0f, 0.0f}, {1, 1, 1}}}; // from above: lights x-hair only
     s.shading.ambient = 0.0f;
     s.shading.ks = 0.0f;
@@ -395,7 +395,7 @@ TEST_F(Engine, FragmentsCountedExactlyOnlyWhenAskedAndTheImageIsTheSame) {
     RgbaImage b = gRenderer->render(s, VolumePlacement::standing(), &fast);
     EXPECT_EQ(a.pixels, b.pixels);
     EXPECT_EQ(fast.nodes, exact.nodes);
-    ASSERT_GT(exact.fragments, exact.nodes); // empty samples are fragments, not nodes
+    ASSERT_GT(exact.fragments, exact.nodes);    // empty samples are fragments, not nodes
     ASSERT_TRUE(gDevice->pipelineStatistics()); // lavapipe has them
     EXPECT_EQ(fast.fragments, 0u);
     EXPECT_EQ(fast.fragmentInvocations, exact.fragmentInvocations);
@@ -435,10 +435,9 @@ TEST_F(Engine, MeshLevelsOfDetailOnlyWhenAskedAndCloseToTheFullMesh) {
 
 TEST_F(Engine, MirroredTilesReflectAtTheirBoundary) {
     // A straight cluster across a nearly orthographic view, lit and seen
-    // symmetrically about x = 0 (two lights mirrored in x), with the texture tiled four times along it:
-    // x = 0 is the boundary between tiles 2 and 3 and the image's middle.
-    // Mirrored tiles make the image reflect there (continuous, no seam);
-    // repeated tiles do not.
+    // symmetrically about x = 0 (two lights mirrored in x), with the texture tiled four times along
+    // it: x = 0 is the boundary between tiles 2 and 3 and the image's middle. Mirrored tiles make
+    // the image reflect there (continuous, no seam); repeated tiles do not.
     auto sceneText = [](const char* tiling) {
         return std::string(R"({
       "format": "vkhair-scene",
@@ -491,11 +490,14 @@ TEST_F(Engine, ClustersEachDrawTheirOwnFuzzyTexture) {
     auto sceneText = [](const char* left, const char* right) {
         std::string nodes;
         if (left)
-            nodes += std::string(R"({"name": "l", "attributes": {"texture": ")") + left +
-                     R"("}, "clusters": [{"points": [[-0.5, -0.5, 0], [-0.5, 0.5, 0]], "radius": 0.2}]})";
+            nodes +=
+                std::string(R"({"name": "l", "attributes": {"texture": ")") + left +
+                R"("}, "clusters": [{"points": [[-0.5, -0.5, 0], [-0.5, 0.5, 0]], "radius": 0.2}]})";
         if (right)
-            nodes += std::string(left ? ", " : "") + R"({"name": "r", "attributes": {"texture": ")" +
-                     right + R"("}, "clusters": [{"points": [[0.5, -0.5, 0], [0.5, 0.5, 0]], "radius": 0.2}]})";
+            nodes +=
+                std::string(left ? ", " : "") + R"({"name": "r", "attributes": {"texture": ")" +
+                right +
+                R"("}, "clusters": [{"points": [[0.5, -0.5, 0], [0.5, 0.5, 0]], "radius": 0.2}]})";
         return std::string(R"({
       "format": "vkhair-scene",
       "image": {"width": 96, "height": 64, "background": [0, 0, 0, 1]},
@@ -504,7 +506,8 @@ TEST_F(Engine, ClustersEachDrawTheirOwnFuzzyTexture) {
       "textures": {"curly": {"recipe": {"resolution": 32, "seed": 4, "seeds": [{"preset": "curly"}]}},
                    "straight": {"recipe": {"resolution": 24, "seed": 4, "seeds": [{"preset": "straight"}]}}},
       "attributes": {"densityScale": 2},
-      "nodes": [)") + nodes + "]}";
+      "nodes": [)") +
+               nodes + "]}";
     };
     auto render = [&](const std::string& text, size_t* textures) {
         auto scene = parseScene(text, "mem.json");
@@ -544,8 +547,9 @@ TEST(SceneSetup, MoreFuzzyTexturesThanTheAtlasHoldsIsAnError) {
         if (i > 0)
             textures.append(", "), nodes.append(", ");
         textures.append("\"").append(n).append(R"(": {"recipe": {"resolution": 16}})");
-        nodes.append(R"({"attributes": {"texture": ")").append(n).append(
-            R"("}, "clusters": [{"points": [[0, 0, 0], [0, 1, 0]]}]})");
+        nodes.append(R"({"attributes": {"texture": ")")
+            .append(n)
+            .append(R"("}, "clusters": [{"points": [[0, 0, 0], [0, 1, 0]]}]})");
     }
     auto scene = parseScene(R"({"format": "vkhair-scene", "textures": {)" + textures +
                                 R"(}, "nodes": [)" + nodes + "]}",

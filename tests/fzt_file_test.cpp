@@ -1,10 +1,10 @@
+#include "texelgen/baker.h"
+#include "texelgen/fzt_file.h"
+
 #include <cstring>
 #include <filesystem>
 #include <gtest/gtest.h>
 #include <zlib.h>
-
-#include "texelgen/baker.h"
-#include "texelgen/fzt_file.h"
 
 using namespace vkh;
 using namespace vkh::texelgen;
@@ -23,7 +23,9 @@ void put32(std::vector<uint8_t>& b, size_t off, uint32_t v) {
         b[off + size_t(i)] = uint8_t(v >> (8 * i));
 }
 // Re-signs the header so a deliberately wrong field reaches its own check.
-void resign(std::vector<uint8_t>& b) { put32(b, 60, uint32_t(crc32(0, b.data(), 60))); }
+void resign(std::vector<uint8_t>& b) {
+    put32(b, 60, uint32_t(crc32(0, b.data(), 60)));
+}
 std::string parseError(const std::vector<uint8_t>& b) {
     auto r = parseFzt(b.data(), b.size(), "t.fzt");
     return r ? std::string("(accepted)") : r.error().message;
@@ -72,8 +74,8 @@ TEST(FztFile, EveryClassOfCorruptionIsCaught) {
         EXPECT_EQ(e.rfind("t.fzt: byte ", 0), 0u) << e;
     };
     // Truncation anywhere: empty, inside the header, provenance, blocks.
-    for (size_t cut : {size_t(0), size_t(10), size_t(63), size_t(70), good.size() / 2,
-                       good.size() - 1}) {
+    for (size_t cut :
+         {size_t(0), size_t(10), size_t(63), size_t(70), good.size() / 2, good.size() - 1}) {
         std::vector<uint8_t> b(good.begin(), good.begin() + long(cut));
         std::string e = parseError(b);
         EXPECT_NE(e.find("truncated"), std::string::npos) << cut << ": " << e;

@@ -1,11 +1,11 @@
+#include "common/rng.h"
+#include "engine/cluster_geometry.h"
+#include "engine/generalized_cylinder.h"
+
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 #include <numbers>
-
-#include "common/rng.h"
-#include "engine/cluster_geometry.h"
-#include "engine/generalized_cylinder.h"
 
 using namespace vkh;
 
@@ -94,7 +94,8 @@ TEST(GeneralizedCylinder, DegenerateTrajectories) {
 TEST(GeneralizedCylinder, RotationMinimizingFrameDoesNotFlipAtInflections) {
     // An S curve: the Frenet normal points to the centre of curvature and so
     // flips sides at the inflection; the rotation-minimizing one does not.
-    std::vector<glm::dvec3> s{{0, 0, 0}, {0.3, -0.25, 0}, {0, -0.5, 0}, {-0.3, -0.75, 0}, {0, -1, 0}};
+    std::vector<glm::dvec3> s{
+        {0, 0, 0}, {0.3, -0.25, 0}, {0, -0.5, 0}, {-0.3, -0.75, 0}, {0, -1, 0}};
     GeneralizedCylinder rmf(shape(s));
     GeneralizedCylinder frenet(shape(s, FrameMethod::kFrenet));
     EXPECT_LT(worstNormalJump(rmf), 0.05);
@@ -130,7 +131,8 @@ TEST(CylinderMapping, MatchesEachCaseOfEquation59) {
     EXPECT_TRUE(eq(cylinderTexCoord(kPi / 2), {0.5, 1.0}));
     EXPECT_TRUE(eq(cylinderTexCoord(kPi), {0.0, 0.5}));
     EXPECT_TRUE(eq(cylinderTexCoord(3 * kPi / 2), {0.5, 0.0}));
-    EXPECT_TRUE(eq(cylinderTexCoord(15 * kPi / 8), {1.0, (15 * kPi / 8 - 7 * kPi / 4) / (kPi / 2)}));
+    EXPECT_TRUE(
+        eq(cylinderTexCoord(15 * kPi / 8), {1.0, (15 * kPi / 8 - 7 * kPi / 4) / (kPi / 2)}));
     // Corners.
     EXPECT_TRUE(eq(cylinderTexCoord(kPi / 4), {1.0, 1.0}));
     EXPECT_TRUE(eq(cylinderTexCoord(3 * kPi / 4), {0.0, 1.0}));

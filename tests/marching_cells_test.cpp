@@ -1,13 +1,13 @@
+#include "common/rng.h"
+#include "texelgen/marching_cells.h"
+#include "texelgen/recipe.h"
+#include "texelgen/texel_volume.h"
+
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 #include <map>
 #include <numbers>
 #include <set>
-
-#include "common/rng.h"
-#include "texelgen/marching_cells.h"
-#include "texelgen/recipe.h"
-#include "texelgen/texel_volume.h"
 
 using namespace vkh;
 using namespace vkh::texelgen;
@@ -180,11 +180,10 @@ TEST(MarchingCells, TangentsMatchTheDerivative) {
         const auto& t = tex.tangent[idx];
         glm::dvec3 got = glm::normalize(glm::dvec3{t[0] / 127.0, t[1] / 127.0, t[2] / 127.0});
         EXPECT_GT(std::fabs(glm::dot(got, d)), 0.999) << idx;
-        EXPECT_GE(t[2], 0); // canonical hemisphere
+        EXPECT_GE(t[2], 0);   // canonical hemisphere
         EXPECT_EQ(t[3], 127); // one direction: fully coherent
         EXPECT_NEAR(tex.densityAt(r.cell[0], r.cell[1], r.cell[2]), 0.5, 1e-3);
         ++checked;
     }
     EXPECT_GT(checked, 50);
 }
-

@@ -1,20 +1,24 @@
-#include <glm/geometric.hpp>
-#include <gtest/gtest.h>
-
 #include "engine/cluster_growth.h"
 #include "engine/gltf_mesh.h"
+
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
 
 using namespace vkh;
 
 namespace {
-std::string headPath() { return std::string(VKHAIR_SOURCE_DIR) + "/scenes/assets/head/head.glb"; }
+std::string headPath() {
+    return std::string(VKHAIR_SOURCE_DIR) + "/scenes/assets/head/head.glb";
+}
 
 // Distance from p to triangle (a, b, c).
 double pointTriangle(glm::dvec3 p, glm::dvec3 a, glm::dvec3 b, glm::dvec3 c) {
     glm::dvec3 n = glm::normalize(glm::cross(b - a, c - a));
     double d = glm::dot(p - a, n);
     glm::dvec3 q = p - d * n;
-    auto inside = [&](glm::dvec3 x, glm::dvec3 y) { return glm::dot(glm::cross(y - x, q - x), n) >= -1e-9; };
+    auto inside = [&](glm::dvec3 x, glm::dvec3 y) {
+        return glm::dot(glm::cross(y - x, q - x), n) >= -1e-9;
+    };
     if (inside(a, b) && inside(b, c) && inside(c, a))
         return std::fabs(d);
     auto seg = [&](glm::dvec3 x, glm::dvec3 y) {
@@ -70,9 +74,10 @@ TEST(ClusterGrowth, RootsOnTheScalpAlongNormalsReproducibly) {
         glm::dvec3 root = a[i].shape.trajectory[0];
         double best = 1e9;
         for (size_t t = 0; t + 2 < scalp->indices.size(); t += 3)
-            best = std::min(best, pointTriangle(root, glm::dvec3(scalp->positions[scalp->indices[t]]),
-                                                glm::dvec3(scalp->positions[scalp->indices[t + 1]]),
-                                                glm::dvec3(scalp->positions[scalp->indices[t + 2]])));
+            best =
+                std::min(best, pointTriangle(root, glm::dvec3(scalp->positions[scalp->indices[t]]),
+                                             glm::dvec3(scalp->positions[scalp->indices[t + 1]]),
+                                             glm::dvec3(scalp->positions[scalp->indices[t + 2]])));
         EXPECT_LT(best, 1e-5) << i; // on the scalp surface
         // The tips hang below the roots (gravity) and the length is about right.
         EXPECT_LT(a[i].shape.trajectory.back().y, root.y);
@@ -85,7 +90,8 @@ TEST(ClusterGrowth, RootsOnTheScalpAlongNormalsReproducibly) {
     double closest = 1e9;
     for (size_t i = 0; i < a.size(); ++i)
         for (size_t j = i + 1; j < a.size(); ++j)
-            closest = std::min(closest, glm::length(a[i].shape.trajectory[0] - a[j].shape.trajectory[0]));
+            closest =
+                std::min(closest, glm::length(a[i].shape.trajectory[0] - a[j].shape.trajectory[0]));
     EXPECT_GT(closest, 0.02);
     rule.seed = 4;
     EXPECT_NE(growClusters(rule, scalp)[0].shape.trajectory, a[0].shape.trajectory);

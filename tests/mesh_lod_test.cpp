@@ -1,5 +1,7 @@
 // Levels of detail (engine/mesh_lod.h) against the surface they simplify: a
 // unit sphere, whose distance from any point is known exactly.
+#include "engine/mesh_lod.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -7,8 +9,6 @@
 #include <glm/trigonometric.hpp>
 #include <gtest/gtest.h>
 #include <set>
-
-#include "engine/mesh_lod.h"
 
 using namespace vkh;
 
@@ -24,8 +24,10 @@ Sphere unitSphere(int rings, int segs) {
     s.positions.push_back({0, 1, 0});
     for (int i = 1; i < rings; ++i)
         for (int j = 0; j < segs; ++j) {
-            float th = 3.14159265f * float(i) / float(rings), ph = 6.2831853f * float(j) / float(segs);
-            s.positions.push_back({std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph)});
+            float th = 3.14159265f * float(i) / float(rings),
+                  ph = 6.2831853f * float(j) / float(segs);
+            s.positions.push_back(
+                {std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph)});
         }
     s.positions.push_back({0, -1, 0});
     auto at = [&](int i, int j) { return uint32_t(1 + (i - 1) * segs + (j % segs)); };
@@ -71,11 +73,12 @@ TEST(MeshLod, LevelZeroIsTheWholeMeshAndLevelsShrinkWithinTheirError) {
     float baseSag = 0.0f;
     for (size_t t = 0; t < s.indices.size(); t += 3) {
         glm::vec3 c = (s.positions[s.indices[t]] + s.positions[s.indices[t + 1]] +
-                       s.positions[s.indices[t + 2]]) / 3.0f;
+                       s.positions[s.indices[t + 2]]) /
+                      3.0f;
         baseSag = std::max(baseSag, 1.0f - glm::length(c));
     }
     for (size_t l = 1; l < lods.levels.size(); ++l) {
-        const MeshLodLevel& lv = lods.levels[l], &prev = lods.levels[l - 1];
+        const MeshLodLevel &lv = lods.levels[l], &prev = lods.levels[l - 1];
         SCOPED_TRACE(l);
         EXPECT_LE(lv.indexCount, prev.indexCount * 4 / 5);
         EXPECT_EQ(lv.indexCount % 3, 0u);
@@ -89,7 +92,8 @@ TEST(MeshLod, LevelZeroIsTheWholeMeshAndLevelsShrinkWithinTheirError) {
         for (uint32_t t = lv.firstIndex; t < lv.firstIndex + lv.indexCount; t += 3) {
             ASSERT_LT(lods.indices[t], s.positions.size());
             glm::vec3 c = (s.positions[lods.indices[t]] + s.positions[lods.indices[t + 1]] +
-                           s.positions[lods.indices[t + 2]]) / 3.0f;
+                           s.positions[lods.indices[t + 2]]) /
+                          3.0f;
             sag = std::max(sag, 1.0f - glm::length(c));
         }
         EXPECT_LE(sag, lv.error + baseSag) << "reported error " << lv.error;

@@ -1,8 +1,8 @@
-#include <cmath>
-#include <gtest/gtest.h>
-
 #include "common/rng.h"
 #include "texelgen/poisson_disk.h"
+
+#include <cmath>
+#include <gtest/gtest.h>
 
 using namespace vkh;
 using namespace vkh::texelgen;

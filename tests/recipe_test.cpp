@@ -1,8 +1,8 @@
-#include <cmath>
-#include <gtest/gtest.h>
-
 #include "texelgen/recipe.h"
 #include "texelgen/strand_growth.h"
+
+#include <cmath>
+#include <gtest/gtest.h>
 
 using namespace vkh;
 using namespace vkh::texelgen;
@@ -15,7 +15,8 @@ std::string errorOf(const std::string& text) {
 #define EXPECT_ERROR(text, needle)                                                                 \
     do {                                                                                           \
         std::string e_ = errorOf(text);                                                            \
-        EXPECT_NE(e_.find(needle), std::string::npos) << "wanted '" << (needle) << "', got: " << e_; \
+        EXPECT_NE(e_.find(needle), std::string::npos)                                              \
+            << "wanted '" << (needle) << "', got: " << e_;                                         \
     } while (0)
 } // namespace
 

@@ -1,10 +1,10 @@
+#include "common/json_doc.h"
+#include "engine/scene.h"
+
 #include <filesystem>
 #include <fstream>
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
-
-#include "common/json_doc.h"
-#include "engine/scene.h"
 
 using namespace vkh;
 namespace fs = std::filesystem;
@@ -98,7 +98,8 @@ TEST(Scene, EveryClassOfMalformedSceneNamesFileLineAndField) {
         EXPECT_NE(e.find(needle), std::string::npos) << "wanted '" << needle << "', got: " << e;
         EXPECT_NE(e.find("s.json:"), std::string::npos) << e;
     };
-    const std::string head = R"({"format": "vkhair-scene", "textures": {"c": {"file": "curly.fzt"}},)";
+    const std::string head =
+        R"({"format": "vkhair-scene", "textures": {"c": {"file": "curly.fzt"}},)";
     expect("{\n  \"format\": \"vkhair-scene\",\n  \"nodes\": [}\n", "s.json:3:");
     expect(R"({"format": "scene"})", "field 'format'");
     expect(R"({"format": "vkhair-scene", "version": 2})", "field 'version'");
@@ -114,17 +115,25 @@ TEST(Scene, EveryClassOfMalformedSceneNamesFileLineAndField) {
            "field 'nodes[0].mesh.file': mesh file 'assets/none.glb' not found");
     expect(head + R"("nodes": [{"transform": {"rotate": [90, 0, 0, 0]}}]})", "axis cannot be zero");
     expect(head + R"("nodes": [{"transform": {"scale": 0}}]})", "scale cannot be zero");
-    expect(head + R"("nodes": [{"clusters": [{"points": [[0, 0, 0]], "attributes": {"texture": "c"}}]}]})",
-           "field 'nodes[0].clusters[0].points': a trajectory needs at least two control points");
+    expect(
+        head +
+            R"("nodes": [{"clusters": [{"points": [[0, 0, 0]], "attributes": {"texture": "c"}}]}]})",
+        "field 'nodes[0].clusters[0].points': a trajectory needs at least two control points");
     expect(head + R"("nodes": [{"clusters": [{"points": [[0, 0, 0], [1, 0, 0]]}]}]})",
            "no texture for this cluster");
     expect(head + R"("nodes": [{"attributes": {"texture": "nope"}}]})", "no texture named 'nope'");
     expect(head + R"("nodes": [{"attributes": {"tiling": "wrap"}}]})",
            "field 'nodes[0].attributes.tiling': expected \"mirror\", \"repeat\" or \"once\"");
-    expect(head + R"("nodes": [{"clusters": [{"points": [[0, 0, 0], [1, 0, 0]], "radius": -1, "attributes": {"texture": "c"}}]}]})",
-           "radii must be > 0");
-    expect(head + R"("nodes": [{"clusters": [{"points": [[0, 0, 0], [1, 0, 0]], "tension": 3, "attributes": {"texture": "c"}}]}]})",
-           "field 'nodes[0].clusters[0].tension'");
-    expect(head + R"("nodes": [{"grow": {"count": 3, "attributes": {"texture": "c"}}}]})", "missing 'from'");
-    expect(head + R"("nodes": [{"children": [{"colour": 1}]}]})", "unknown field 'nodes[0].children[0].colour'");
+    expect(
+        head +
+            R"("nodes": [{"clusters": [{"points": [[0, 0, 0], [1, 0, 0]], "radius": -1, "attributes": {"texture": "c"}}]}]})",
+        "radii must be > 0");
+    expect(
+        head +
+            R"("nodes": [{"clusters": [{"points": [[0, 0, 0], [1, 0, 0]], "tension": 3, "attributes": {"texture": "c"}}]}]})",
+        "field 'nodes[0].clusters[0].tension'");
+    expect(head + R"("nodes": [{"grow": {"count": 3, "attributes": {"texture": "c"}}}]})",
+           "missing 'from'");
+    expect(head + R"("nodes": [{"children": [{"colour": 1}]}]})",
+           "unknown field 'nodes[0].children[0].colour'");
 }

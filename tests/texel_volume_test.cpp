@@ -1,8 +1,8 @@
-#include <cmath>
-#include <gtest/gtest.h>
-
 #include "common/rng.h"
 #include "texelgen/texel_volume.h"
+
+#include <cmath>
+#include <gtest/gtest.h>
 
 using namespace vkh;
 using namespace vkh::texelgen;
@@ -76,7 +76,8 @@ TEST(TexelVolume, PrincipalDirectionOfKnownTensors) {
     EXPECT_FALSE(principalDirection(zero, dir, coh));
     // A rotated rank-one tensor gives back its vector, sign canonicalised.
     const double v[3] = {-0.48, 0.6, -0.64};
-    const double r1[6] = {v[0] * v[0], v[1] * v[1], v[2] * v[2], v[0] * v[1], v[0] * v[2], v[1] * v[2]};
+    const double r1[6] = {v[0] * v[0], v[1] * v[1], v[2] * v[2],
+                          v[0] * v[1], v[0] * v[2], v[1] * v[2]};
     ASSERT_TRUE(principalDirection(r1, dir, coh));
     EXPECT_NEAR(dir[0], 0.48, 1e-9);
     EXPECT_NEAR(dir[1], -0.6, 1e-9);
@@ -98,7 +99,7 @@ TEST(TexelVolume, HalfFloatConversionRoundsToNearestEven) {
     EXPECT_EQ(floatToHalf(1.0f), 0x3c00);
     EXPECT_EQ(floatToHalf(65504.0f), 0x7bff);
     EXPECT_EQ(floatToHalf(1e6f), 0x7c00);
-    EXPECT_EQ(floatToHalf(5.9604645e-8f), 0x0001); // smallest subnormal
+    EXPECT_EQ(floatToHalf(5.9604645e-8f), 0x0001);         // smallest subnormal
     EXPECT_EQ(floatToHalf(1.0f + 1.0f / 2048.0f), 0x3c00); // tie to even
     EXPECT_EQ(floatToHalf(1.0f + 3.0f / 2048.0f), 0x3c02);
     for (uint32_t h = 0; h < 0x7c00; ++h)

@@ -1,13 +1,13 @@
 #include "texelgen/baker.h"
 
+#include "common/json_doc.h"
+#include "common/parallel.h"
+#include "common/progress.h"
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <thread>
-
-#include "common/parallel.h"
-#include "common/json_doc.h"
-#include "common/progress.h"
 
 namespace vkh::texelgen {
 namespace {

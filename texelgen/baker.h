@@ -6,14 +6,14 @@
 //   BakeOptions o; o.threads = 2;
 //   BakeResult r = bakeRecipe(recipe, o);      // grows strands first
 //   BakeResult s = bakeStrands(dims, strands, filter, provenanceJson, o);
-#include <atomic>
-#include <string>
-#include <vector>
-
 #include "texelgen/fuzzy_texture.h"
 #include "texelgen/recipe.h"
 #include "texelgen/strand_growth.h"
 #include "texelgen/texel_volume.h"
+
+#include <atomic>
+#include <string>
+#include <vector>
 
 namespace vkh::texelgen {
 

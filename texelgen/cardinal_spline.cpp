@@ -1,10 +1,10 @@
 #include "texelgen/cardinal_spline.h"
 
+#include "common/check.h"
+
 #include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
-
-#include "common/check.h"
 
 namespace vkh::texelgen {
 
@@ -79,8 +79,8 @@ glm::dvec3 CardinalSpline::unitTangent(double u) const {
 namespace {
 // 5-point Gauss–Legendre on [a, b].
 double gaussSpeed(const SplineSegment& s, double a, double b) {
-    static const double x[5] = {-0.9061798459386640, -0.5384693101056831, 0.0,
-                                0.5384693101056831, 0.9061798459386640};
+    static const double x[5] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831,
+                                0.9061798459386640};
     static const double w[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889,
                                 0.4786286704993665, 0.2369268850561891};
     double h = 0.5 * (b - a), m = 0.5 * (a + b), sum = 0.0;

@@ -15,10 +15,10 @@
 //   CardinalSpline s(points, 0.5);
 //   glm::dvec3 p = s.position(1.25), d = s.derivative(1.25);
 //   double len = s.arcLength();
+#include "texelgen/cubic_solver.h"
+
 #include <glm/vec3.hpp>
 #include <vector>
-
-#include "texelgen/cubic_solver.h"
 
 namespace vkh::texelgen {
 
@@ -38,7 +38,7 @@ struct SplineSegment {
 };
 
 class CardinalSpline {
-public:
+  public:
     CardinalSpline() = default;
     CardinalSpline(std::vector<glm::dvec3> points, double tension);
 
@@ -58,7 +58,7 @@ public:
     double segmentArcLength(int k) const;
     double arcLength() const;
 
-private:
+  private:
     int locate(double u, double& local) const;
     std::vector<glm::dvec3> m_points;
     double m_tension = 0.0;

@@ -13,9 +13,9 @@ constexpr double kEps = std::numeric_limits<double>::epsilon();
 // Stability", eq. 5.3, with a safety factor): |f| below the bound is zero.
 double evalWithBound(const Cubic& c, double u, double& bound) {
     double au = std::fabs(u);
-    bound = 8.0 * kEps *
-            (((std::fabs(c[3]) * au + std::fabs(c[2])) * au + std::fabs(c[1])) * au +
-             std::fabs(c[0]));
+    bound =
+        8.0 * kEps *
+        (((std::fabs(c[3]) * au + std::fabs(c[2])) * au + std::fabs(c[1])) * au + std::fabs(c[0]));
     return ((c[3] * u + c[2]) * u + c[1]) * u + c[0];
 }
 
@@ -80,7 +80,9 @@ double polishBracketed(const Cubic& c, double a, double b, double fa) {
 
 } // namespace
 
-double evalCubic(const Cubic& c, double u) { return ((c[3] * u + c[2]) * u + c[1]) * u + c[0]; }
+double evalCubic(const Cubic& c, double u) {
+    return ((c[3] * u + c[2]) * u + c[1]) * u + c[0];
+}
 
 int cubicRootsInInterval(const Cubic& c, double lo, double hi, double out[3]) {
     if (!(lo <= hi))

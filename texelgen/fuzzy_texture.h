@@ -16,7 +16,7 @@
 
 namespace vkh::texelgen {
 
-constexpr uint32_t kVkFormatR16Sfloat = 76;   // VK_FORMAT_R16_SFLOAT
+constexpr uint32_t kVkFormatR16Sfloat = 76;     // VK_FORMAT_R16_SFLOAT
 constexpr uint32_t kVkFormatR8G8B8A8Snorm = 38; // VK_FORMAT_R8G8B8A8_SNORM
 
 struct FuzzyTexture {

@@ -1,5 +1,11 @@
 // fzt-bake: bakes 3D fuzzy textures (.fzt) from seed strands. Parses flags into
 // Settings, calls the texelgen library, returns an exit code.
+#include "common/atomic_file.h"
+#include "common/json_doc.h"
+#include "texelgen/baker.h"
+#include "texelgen/fzt_file.h"
+#include "texelgen/preview.h"
+
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
@@ -7,12 +13,6 @@
 #include <iostream>
 #include <optional>
 #include <zlib.h>
-
-#include "common/atomic_file.h"
-#include "common/json_doc.h"
-#include "texelgen/baker.h"
-#include "texelgen/fzt_file.h"
-#include "texelgen/preview.h"
 
 using namespace vkh;
 using namespace vkh::texelgen;
@@ -155,9 +155,9 @@ int run(const Settings& s) {
     if (!s.recipePath.empty() && !s.preset.empty())
         return fail("give a recipe file or --preset, not both");
 
-    Result<BakeRecipe> recipe = s.recipePath.empty() ? presetRecipe(s.preset.empty() ? "curly"
-                                                                                     : s.preset)
-                                                     : loadRecipe(s.recipePath);
+    Result<BakeRecipe> recipe = s.recipePath.empty()
+                                    ? presetRecipe(s.preset.empty() ? "curly" : s.preset)
+                                    : loadRecipe(s.recipePath);
     if (!recipe)
         return fail(recipe.error().message);
     if (auto st = applyOverrides(s, *recipe); !st)
@@ -177,8 +177,8 @@ int run(const Settings& s) {
         Json::Value prov(Json::objectValue);
         prov["generator"] = "fzt-bake";
         prov["strandsFile"] = std::filesystem::path(s.strandsPath).filename().string();
-        prov["strandsCrc32"] = Json::UInt(
-            crc32(0, reinterpret_cast<const Bytef*>(text->data()), uInt(text->size())));
+        prov["strandsCrc32"] =
+            Json::UInt(crc32(0, reinterpret_cast<const Bytef*>(text->data()), uInt(text->size())));
         Json::Value res(Json::arrayValue);
         for (uint32_t n : recipe->resolution)
             res.append(n);
@@ -245,7 +245,8 @@ int main(int argc, char** argv) {
     std::string presets;
     for (const auto& p : presetNames())
         presets += (presets.empty() ? "" : ", ") + p;
-    app.add_option("--preset", s.preset, "Use a built-in seed strand: " + presets + " (default curly)")
+    app.add_option("--preset", s.preset,
+                   "Use a built-in seed strand: " + presets + " (default curly)")
         ->check(CLI::IsMember(presetNames()));
     app.add_option("--resolution", s.resolution, "Cells per axis: N or NXxNYxNZ, each 1..512");
     app.add_option("--seed", s.seed, "Random seed");

@@ -1,12 +1,12 @@
 #include "texelgen/fzt_file.h"
 
+#include "common/atomic_file.h"
+#include "texelgen/recipe.h"
+
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <zlib.h>
-
-#include "common/atomic_file.h"
-#include "texelgen/recipe.h"
 
 namespace vkh::texelgen {
 namespace {
@@ -49,7 +49,9 @@ uint64_t get64(const uint8_t* p) {
         v |= uint64_t(p[i]) << (8 * i);
     return v;
 }
-uint64_t align16(uint64_t v) { return (v + 15) & ~uint64_t(15); }
+uint64_t align16(uint64_t v) {
+    return (v + 15) & ~uint64_t(15);
+}
 
 uint32_t crc(const uint8_t* p, uint64_t n) {
     uLong c = crc32(0L, Z_NULL, 0);
@@ -131,9 +133,9 @@ Result<FuzzyTexture> parseFzt(const uint8_t* data, size_t size, const std::strin
     const uint32_t dims[3] = {t.nx, t.ny, t.nz};
     for (int a = 0; a < 3; ++a)
         if (dims[a] < 1 || dims[a] > kMaxResolution)
-            return fail(kOffNx + 4u * uint32_t(a),
-                        std::string("resolution ") + "xyz"[a] + " = " + std::to_string(dims[a]) +
-                            " is outside [1, 512]");
+            return fail(kOffNx + 4u * uint32_t(a), std::string("resolution ") + "xyz"[a] + " = " +
+                                                       std::to_string(dims[a]) +
+                                                       " is outside [1, 512]");
     if (uint32_t f = get32(data + kOffDensityFormat); f != kVkFormatR16Sfloat)
         return fail(kOffDensityFormat, "density format " + std::to_string(f) +
                                            " unsupported (expected 76, R16_SFLOAT)");
@@ -142,8 +144,8 @@ Result<FuzzyTexture> parseFzt(const uint8_t* data, size_t size, const std::strin
                                            " unsupported (expected 38, R8G8B8A8_SNORM)");
     uint32_t provBytes = get32(data + kOffProvenanceBytes);
     if (provBytes > kFztMaxProvenanceBytes)
-        return fail(kOffProvenanceBytes, "provenance size " + std::to_string(provBytes) +
-                                             " exceeds the 16 MiB limit");
+        return fail(kOffProvenanceBytes,
+                    "provenance size " + std::to_string(provBytes) + " exceeds the 16 MiB limit");
     FztLayout l = fztLayout(t.nx, t.ny, t.nz, provBytes);
     if (get64(data + kOffDensityOffset) != l.densityOffset)
         return fail(kOffDensityOffset, "density offset " +
@@ -154,7 +156,7 @@ Result<FuzzyTexture> parseFzt(const uint8_t* data, size_t size, const std::strin
                                            std::to_string(get64(data + kOffTangentOffset)) +
                                            ", expected " + std::to_string(l.tangentOffset));
     if (size < l.fileBytes) {
-        const char* part = size < l.densityOffset    ? "provenance"
+        const char* part = size < l.densityOffset   ? "provenance"
                            : size < l.tangentOffset ? "density block"
                                                     : "tangent block";
         return fail(size, "truncated in the " + std::string(part) + ": file has " +

@@ -11,12 +11,12 @@
 //
 //   VKH_TRY(writeFzt("out.fzt", tex));       // atomic
 //   auto t = readFzt("out.fzt");             // Result<FuzzyTexture>
+#include "common/result.h"
+#include "texelgen/fuzzy_texture.h"
+
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include "common/result.h"
-#include "texelgen/fuzzy_texture.h"
 
 namespace vkh::texelgen {
 

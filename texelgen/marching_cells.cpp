@@ -100,8 +100,8 @@ size_t marchStrand(const CardinalSpline& s, GridDims dims, float opacity,
                    std::vector<CellVisit>& out) {
     return marchImpl(s, dims, [&](const std::array<uint32_t, 3>& c, double u0, double u1) {
         glm::dvec3 t = s.unitTangent(0.5 * (u0 + u1));
-        out.push_back({dims.index(c[0], c[1], c[2]), opacity,
-                       {float(t.x), float(t.y), float(t.z)}});
+        out.push_back(
+            {dims.index(c[0], c[1], c[2]), opacity, {float(t.x), float(t.y), float(t.z)}});
     });
 }
 

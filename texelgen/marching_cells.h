@@ -14,11 +14,11 @@
 // [i/n, (i+1)/n); the far faces x = 1 etc. belong to no cell.
 //
 //   std::vector<CellRun> runs = marchCells(spline, {64, 64, 64});
+#include "texelgen/cardinal_spline.h"
+
 #include <array>
 #include <cstdint>
 #include <vector>
-
-#include "texelgen/cardinal_spline.h"
 
 namespace vkh::texelgen {
 

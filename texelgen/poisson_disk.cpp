@@ -1,11 +1,11 @@
 #include "texelgen/poisson_disk.h"
 
+#include "common/check.h"
+#include "common/rng.h"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-
-#include "common/check.h"
-#include "common/rng.h"
 
 namespace vkh::texelgen {
 namespace {
@@ -13,7 +13,7 @@ namespace {
 // Background grid with cells of size d/√2, so each cell holds at most one point
 // and a candidate only needs the 5×5 cells around it.
 class DiskGrid {
-public:
+  public:
     explicit DiskGrid(double d) : m_d2(d * d), m_cell(d / std::numbers::sqrt2) {
         m_n = std::max(1, static_cast<int>(std::ceil(1.0 / m_cell)));
         m_slots.assign(static_cast<size_t>(m_n) * static_cast<size_t>(m_n), -1);
@@ -43,7 +43,7 @@ public:
     int size() const { return m_n; }
     double cell() const { return m_cell; }
 
-private:
+  private:
     double m_d2, m_cell;
     int m_n;
     std::vector<int> m_slots;

@@ -1,11 +1,11 @@
 #include "texelgen/preview.h"
 
+#include "common/atomic_file.h"
+
 #include <OpenImageIO/imageio.h>
 #include <algorithm>
 #include <cmath>
 #include <vector>
-
-#include "common/atomic_file.h"
 
 namespace vkh::texelgen {
 
@@ -47,7 +47,8 @@ Status writePreview(const std::string& path, const FuzzyTexture& t, int axis) {
                 transmit *= 1.0 - alpha;
             }
             proj[size_t(b) * w + a] = sum;
-            maxSlice = std::max(maxSlice, double(halfToFloat(t.density[cellIndex(a, b, depth / 2)])));
+            maxSlice =
+                std::max(maxSlice, double(halfToFloat(t.density[cellIndex(a, b, depth / 2)])));
         }
     const uint32_t scale = std::max(1u, (256 + std::max(w, h) - 1) / std::max(w, h));
     const uint32_t gap = 4;
@@ -78,8 +79,8 @@ Status writePreview(const std::string& path, const FuzzyTexture& t, int axis) {
     if (!file)
         return makeError(path, ": cannot write images of this type: ", OIIO::geterror());
     OIIO::ImageSpec spec(int(W), int(H), 3, OIIO::TypeDesc::UINT8);
-    if (!file->open(out.tempPath(), spec) || !file->write_image(OIIO::TypeDesc::UINT8, img.data()) ||
-        !file->close())
+    if (!file->open(out.tempPath(), spec) ||
+        !file->write_image(OIIO::TypeDesc::UINT8, img.data()) || !file->close())
         return makeError(path, ": writing the preview failed: ", file->geterror());
     return out.commit();
 }

@@ -6,10 +6,10 @@
 // brightened by density. Panels are scaled up (nearest) to at least 256 px.
 //
 //   VKH_TRY(writePreview("x.png", texture, 1 /* project along y */));
-#include <string>
-
 #include "common/result.h"
 #include "texelgen/fuzzy_texture.h"
+
+#include <string>
 
 namespace vkh::texelgen {
 

@@ -1,11 +1,11 @@
 #include "texelgen/recipe.h"
 
-#include <cmath>
-#include <numbers>
-
 #include "common/atomic_file.h"
 #include "common/json_doc.h"
 #include "texelgen/cardinal_spline.h"
+
+#include <cmath>
+#include <numbers>
 
 namespace vkh::texelgen {
 
@@ -42,8 +42,7 @@ Status resolvePreset(SeedStrand& s) {
         int n = steps(s.frequency);
         for (int i = 0; i <= n; ++i) {
             double z = double(i) / n, a = twoPi * s.frequency * z;
-            s.points.push_back(
-                {s.amplitude * (std::cos(a) - 1.0), s.amplitude * std::sin(a), z});
+            s.points.push_back({s.amplitude * (std::cos(a) - 1.0), s.amplitude * std::sin(a), z});
         }
     } else if (s.preset == "zigzag") {
         int n = std::max(1, static_cast<int>(std::round(2.0 * s.frequency)));
@@ -90,8 +89,7 @@ Status validateRecipe(const BakeRecipe& r, const std::string& origin) {
     if (r.filter == FilterKind::kGaussian && !(r.sigma > 0.0 && r.sigma <= 4.0))
         return makeError(origin, ": sigma must be in (0, 4] cells, got ", r.sigma);
     if (!(r.roots.minDistance > 0.0 && r.roots.minDistance <= 1.0))
-        return makeError(origin, ": poisson distance must be in (0, 1], got ",
-                         r.roots.minDistance);
+        return makeError(origin, ": poisson distance must be in (0, 1], got ", r.roots.minDistance);
     if (r.roots.minDistance < 0.002)
         return makeError(origin, ": poisson distance ", r.roots.minDistance,
                          " is below the supported minimum 0.002 (over 250,000 roots)");
@@ -126,8 +124,9 @@ Status parseResolution(JsonFields& f, BakeRecipe& r) {
         return {};
     auto one = [&](const Json::Value& e, uint32_t& out) -> Status {
         if (!e.isIntegral() || e.asInt64() < 1 || e.asInt64() > kMaxResolution)
-            return f.error(e, "field '" + field + "': each entry must be an integer in [1, 512], got " +
-                                  (e.isNumeric() ? formatNumber(e.asDouble()) : e.toStyledString()));
+            return f.error(
+                e, "field '" + field + "': each entry must be an integer in [1, 512], got " +
+                       (e.isNumeric() ? formatNumber(e.asDouble()) : e.toStyledString()));
         out = static_cast<uint32_t>(e.asInt64());
         return {};
     };
@@ -145,8 +144,7 @@ Status parseResolution(JsonFields& f, BakeRecipe& r) {
     return {};
 }
 
-Status parseSeed(const JsonDoc& doc, const Json::Value& v, const std::string& path,
-                 SeedStrand& s) {
+Status parseSeed(const JsonDoc& doc, const Json::Value& v, const std::string& path, SeedStrand& s) {
     JsonFields f(doc, v, path);
     VKH_TRY(f.isObject());
     bool hasPoints = f.has("points");
@@ -177,7 +175,7 @@ Status parseSeed(const JsonDoc& doc, const Json::Value& v, const std::string& pa
 } // namespace
 
 Status parseControlPoints(const JsonDoc& doc, const Json::Value& v, const std::string& field,
-                   std::vector<glm::dvec3>& out) {
+                          std::vector<glm::dvec3>& out) {
     if (!v.isArray())
         return makeError(doc.where(v), ": field '", field, "': expected an array of [x, y, z]");
     if (v.size() < 2)
@@ -223,7 +221,9 @@ Result<BakeRecipe> parseRecipe(const std::string& text, const std::string& fileN
 Result<BakeRecipe> parseRecipeValue(const JsonDoc& docRef, const Json::Value& root,
                                     const std::string& prefix) {
     const JsonDoc* doc = &docRef;
-    auto join = [&](const std::string& name) { return prefix.empty() ? name : prefix + "." + name; };
+    auto join = [&](const std::string& name) {
+        return prefix.empty() ? name : prefix + "." + name;
+    };
     BakeRecipe r;
     JsonFields f(*doc, root, prefix);
     VKH_TRY(f.isObject());
@@ -239,7 +239,8 @@ Result<BakeRecipe> parseRecipeValue(const JsonDoc& docRef, const Json::Value& ro
     else if (filter == "none")
         r.filter = FilterKind::kNone;
     else
-        return f.error(*f.get("filter"), "field '" + join("filter") + "': expected \"gaussian\" or \"none\", got \"" +
+        return f.error(*f.get("filter"), "field '" + join("filter") +
+                                             "': expected \"gaussian\" or \"none\", got \"" +
                                              filter + "\"");
     VKH_TRY(f.number("sigma", r.sigma, {0.0, 4.0, true}));
 
@@ -254,9 +255,9 @@ Result<BakeRecipe> parseRecipeValue(const JsonDoc& docRef, const Json::Value& ro
         else if (mode == "maximal")
             r.roots.mode = PoissonMode::kMaximal;
         else
-            return rf.error(*rf.get("mode"),
-                            "field '" + join("roots.mode") + "': expected \"darts\" or \"maximal\", got \"" + mode +
-                                "\"");
+            return rf.error(*rf.get("mode"), "field '" + join("roots.mode") +
+                                                 "': expected \"darts\" or \"maximal\", got \"" +
+                                                 mode + "\"");
         int64_t darts = r.roots.darts;
         VKH_TRY(rf.integer("darts", darts, 1, 10'000'000));
         r.roots.darts = static_cast<uint32_t>(darts);
@@ -275,7 +276,8 @@ Result<BakeRecipe> parseRecipeValue(const JsonDoc& docRef, const Json::Value& ro
     }
     if (const Json::Value* sv = f.get("seeds")) {
         if (!sv->isArray() || sv->empty())
-            return f.error(*sv, "field '" + join("seeds") + "': expected a non-empty array of seed strands");
+            return f.error(*sv, "field '" + join("seeds") +
+                                    "': expected a non-empty array of seed strands");
         for (Json::ArrayIndex i = 0; i < sv->size(); ++i) {
             SeedStrand s;
             VKH_TRY(parseSeed(*doc, (*sv)[i], join("seeds[" + std::to_string(i) + "]"), s));
@@ -297,7 +299,9 @@ Result<BakeRecipe> loadRecipe(const std::string& path) {
     return parseRecipe(*text, path);
 }
 
-const char* filterName(FilterKind f) { return f == FilterKind::kNone ? "none" : "gaussian"; }
+const char* filterName(FilterKind f) {
+    return f == FilterKind::kNone ? "none" : "gaussian";
+}
 const char* poissonModeName(PoissonMode m) {
     return m == PoissonMode::kMaximal ? "maximal" : "darts";
 }

@@ -6,15 +6,15 @@
 //   auto r = loadRecipe("curly.json");          // or presetRecipe("curly")
 //   if (!r) { report(r.error()); }
 //   Json::Value provenance = recipeToJson(*r);  // canonical, with defaults
+#include "common/result.h"
+#include "texelgen/poisson_disk.h"
+
 #include <array>
 #include <cstdint>
 #include <glm/vec3.hpp>
 #include <json/value.h>
 #include <string>
 #include <vector>
-
-#include "common/result.h"
-#include "texelgen/poisson_disk.h"
 
 namespace vkh {
 class JsonDoc;

@@ -1,14 +1,14 @@
 #include "texelgen/strand_growth.h"
 
-#include <algorithm>
-#include <cmath>
-#include <limits>
-#include <numbers>
-
 #include "common/atomic_file.h"
 #include "common/json_doc.h"
 #include "common/rng.h"
 #include "texelgen/cardinal_spline.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
 
 namespace vkh::texelgen {
 
@@ -42,7 +42,8 @@ std::vector<Cluster> placeClusters(const BakeRecipe& r) {
         centres.push_back({rng.uniform(), rng.uniform()});
     Pcg32 angles(r.seed, 0xa9u);
     for (size_t k = 0; k < centres.size(); ++k)
-        out.push_back({centres[k], angles.uniform(0.0, 2.0 * std::numbers::pi), k % r.seeds.size()});
+        out.push_back(
+            {centres[k], angles.uniform(0.0, 2.0 * std::numbers::pi), k % r.seeds.size()});
     return out;
 }
 } // namespace

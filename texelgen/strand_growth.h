@@ -14,11 +14,11 @@
 //    seed (Fig. 7.2).
 //
 //   std::vector<Strand> s = growStrands(recipe);
-#include <string>
-#include <vector>
-
 #include "common/result.h"
 #include "texelgen/recipe.h"
+
+#include <string>
+#include <vector>
 
 namespace vkh::texelgen {
 

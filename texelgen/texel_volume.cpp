@@ -1,12 +1,12 @@
 #include "texelgen/texel_volume.h"
 
+#include "common/check.h"
+#include "common/parallel.h"
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <thread>
-
-#include "common/parallel.h"
-#include "common/check.h"
 
 namespace vkh::texelgen {
 
@@ -58,12 +58,13 @@ bool principalDirection(const double t[6], double dir[3], double& coherence) {
     for (double& c : v)
         c /= len;
     // Rayleigh quotient for the eigenvalue, robust even if not fully converged.
-    double lambda = v[0] * (xx * v[0] + xy * v[1] + xz * v[2]) + v[1] * (xy * v[0] + yy * v[1] + yz * v[2]) +
-             v[2] * (xz * v[0] + yz * v[1] + zz * v[2]);
+    double lambda = v[0] * (xx * v[0] + xy * v[1] + xz * v[2]) +
+                    v[1] * (xy * v[0] + yy * v[1] + yz * v[2]) +
+                    v[2] * (xz * v[0] + yz * v[1] + zz * v[2]);
     // Canonical sign: z >= 0, ties broken on y then x.
     constexpr double kTie = 1e-9;
-    bool flip = v[2] < -kTie || (std::fabs(v[2]) <= kTie && (v[1] < -kTie ||
-                                                             (std::fabs(v[1]) <= kTie && v[0] < 0.0)));
+    bool flip = v[2] < -kTie || (std::fabs(v[2]) <= kTie &&
+                                 (v[1] < -kTie || (std::fabs(v[1]) <= kTie && v[0] < 0.0)));
     for (int i = 0; i < 3; ++i)
         dir[i] = flip ? -v[i] : v[i];
     coherence = std::clamp((lambda / trace - 1.0 / 3.0) * 1.5, 0.0, 1.0);

@@ -18,11 +18,11 @@
 // z-1, z, z+1, each in strand order), whatever the thread count.
 //
 //   FuzzyTexture t = buildTexture(dims, visitsPerStrand, {FilterKind::kGaussian, 0.7}, 2);
-#include <vector>
-
 #include "texelgen/fuzzy_texture.h"
 #include "texelgen/marching_cells.h"
 #include "texelgen/recipe.h"
+
+#include <vector>
 
 namespace vkh::texelgen {
 
@@ -35,7 +35,6 @@ struct VolumeStats {
     double totalDensityExact = 0.0; // before rounding to half floats
     double depositedDensity = 0.0;  // Σ visit opacity (what the filter must preserve)
 };
-
 
 FuzzyTexture buildTexture(GridDims dims, const std::vector<std::vector<CellVisit>>& visits,
                           FilterSettings filter, int threads, VolumeStats* stats = nullptr,

@@ -1,9 +1,9 @@
 // Bake benchmarks (issue #2). Figures go to docs/BENCHMARKS.md:
 //   build/tests/benchmarks/texelgen_bench --benchmark_counters_tabular=true
+#include "texelgen/baker.h"
+
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
-
-#include "texelgen/baker.h"
 
 using namespace vkh::texelgen;
 

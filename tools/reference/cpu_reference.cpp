@@ -1,15 +1,14 @@
 #include "tools/reference/cpu_reference.h"
 
+#include "common/parallel.h"
+#include "shared/kajiya_kay.h"
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
 #include <thread>
-
-#include "common/parallel.h"
-
-#include "shared/kajiya_kay.h"
 
 namespace vkh {
 namespace {
@@ -68,15 +67,15 @@ RgbaImage renderReference(const texelgen::FuzzyTexture& tex, const RenderSetting
                               ? u.forward.w
                               : u.forward.w * stepCells / s.sliceSpacing;
     const float dmin = u.boxMinD.x, dmax = u.boxMinD.y;
-    const uint32_t slices = uint32_t(std::clamp(std::ceil((dmax - dmin) / spacing), 0.0f,
-                                                sampling == ReferenceSampling::kSlicePlanes
-                                                    ? float(s.maxSlices)
-                                                    : 1e9f));
+    const uint32_t slices = uint32_t(
+        std::clamp(std::ceil((dmax - dmin) / spacing), 0.0f,
+                   sampling == ReferenceSampling::kSlicePlanes ? float(s.maxSlices) : 1e9f));
     const glm::mat3 texRot(u.texToWorld);
     const float cellWorld = u.volume.z * u.volume.x;
     auto pixel = [&](uint32_t px, uint32_t py) {
         glm::vec2 ndc = (glm::vec2(float(px), float(py)) + 0.5f) /
-                            glm::vec2(float(s.width), float(s.height)) * 2.0f - 1.0f;
+                            glm::vec2(float(s.width), float(s.height)) * 2.0f -
+                        1.0f;
         glm::vec4 far = u.invViewProj * glm::vec4(ndc, 1.0f, 1.0f);
         glm::vec3 ray = glm::normalize(glm::vec3(far) / far.w - eye);
         float cosRay = std::max(glm::dot(ray, fwd), 1e-3f);
@@ -101,8 +100,10 @@ RgbaImage renderReference(const texelgen::FuzzyTexture& tex, const RenderSetting
             for (uint32_t l = 0; l < u.counts.x; ++l) {
                 glm::vec4 lv = u.lightVec[l];
                 glm::vec3 ld = lv.w > 0.5f ? glm::normalize(glm::vec3(lv) - p) : glm::vec3(lv);
-                glm::vec2 ds = gpu::kajiyaKay(t, ld, e, u.materialShading[0].y, u.materialShading[0].z, u.materialShading[0].w);
-                rgb += glm::vec3(u.lightColor[l]) * (glm::vec3(u.materialColor[0]) * ds.x + glm::vec3(ds.y));
+                glm::vec2 ds = gpu::kajiyaKay(t, ld, e, u.materialShading[0].y,
+                                              u.materialShading[0].z, u.materialShading[0].w);
+                rgb += glm::vec3(u.lightColor[l]) *
+                       (glm::vec3(u.materialColor[0]) * ds.x + glm::vec3(ds.y));
             }
             acc += (1.0f - acc.a) * glm::vec4(rgb * alpha, alpha);
         }

@@ -26,9 +26,9 @@ RgbaImage renderReference(const texelgen::FuzzyTexture& tex, const RenderSetting
 
 // Image differences, for golden and reference tests.
 struct ImageDiff {
-    double rmse = 0.0;          // over all channels, in [0, 1] units
-    double maxError = 0.0;      // largest channel difference
-    double failFraction = 0.0;  // pixels with any channel off by more than the threshold
+    double rmse = 0.0;         // over all channels, in [0, 1] units
+    double maxError = 0.0;     // largest channel difference
+    double failFraction = 0.0; // pixels with any channel off by more than the threshold
 };
 ImageDiff compareImages(const RgbaImage& a, const RgbaImage& b, double threshold);
 // |a - b| scaled up for viewing.

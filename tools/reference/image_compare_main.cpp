@@ -2,11 +2,11 @@
 // file, for golden tests. Exit 0 within tolerance, 1 outside (writing a diff
 // image), 2 on bad input.
 //   vkhair-compare ACTUAL.png REFERENCE.png --tolerance REF.tolerance.json --diff DIFF.png
-#include <CLI/CLI.hpp>
-#include <cstdio>
-
 #include "common/json_doc.h"
 #include "tools/reference/cpu_reference.h"
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
 
 using namespace vkh;
 
@@ -34,11 +34,16 @@ int main(int argc, char** argv) {
     double maxRmse = 0, maxError = 0, maxFail = 0, threshold = 0;
     std::string note;
     Status st = f.number("maxRmse", maxRmse, {0.0, 1.0});
-    if (st) st = f.number("maxError", maxError, {0.0, 1.0});
-    if (st) st = f.number("maxFailFraction", maxFail, {0.0, 1.0});
-    if (st) st = f.number("failThreshold", threshold, {0.0, 1.0});
-    if (st) st = f.string("note", note);
-    if (st) st = f.rejectUnknown();
+    if (st)
+        st = f.number("maxError", maxError, {0.0, 1.0});
+    if (st)
+        st = f.number("maxFailFraction", maxFail, {0.0, 1.0});
+    if (st)
+        st = f.number("failThreshold", threshold, {0.0, 1.0});
+    if (st)
+        st = f.string("note", note);
+    if (st)
+        st = f.rejectUnknown();
     if (!st) {
         std::fprintf(stderr, "vkhair-compare: %s\n", st.error().message.c_str());
         return 2;
