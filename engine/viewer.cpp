@@ -321,6 +321,9 @@ int runViewer(const ViewerConfig& cfg) {
         sceneDirty = true;
     };
     auto watched = mtime(cfg.watchFile);
+    if (!cfg.watchFile.empty())
+        std::fprintf(stderr, "vkhair view: watching %s (it reloads when it changes)\n",
+                     cfg.watchFile.c_str());
     int frame = 0, exitCode = 0, movingFrames = 0, stillFrames = 0;
     double movingSecs = 0.0, stillSecs = 0.0;
     // From the last frame that moved the camera to the first full-resolution
@@ -352,10 +355,11 @@ int runViewer(const ViewerConfig& cfg) {
     FrameStats st;
     bool recreate = false;
     while (!glfwWindowShouldClose(window)) {
-        // Idle (nothing changed last frame) and nobody scripting or baking:
-        // sleep until an event, or a tenth of a second for the file watch.
-        if (idle && cfg.frames == 0 && !bakeJob.valid())
-            glfwWaitEventsTimeout(0.1);
+        // Idle (nothing changed last frame) and not baking: sleep until an
+        // event, or a tenth of a second for the file watch — 5 ms in scripted
+        // runs, so that N frames also span some time.
+        if (idle && !bakeJob.valid())
+            glfwWaitEventsTimeout(cfg.frames > 0 ? 0.005 : 0.1);
         else
             glfwPollEvents();
         ImGui_ImplVulkan_NewFrame();
@@ -554,6 +558,8 @@ int runViewer(const ViewerConfig& cfg) {
                 clusterTension = baseClusters.empty() ? 0.0f : float(baseClusters[0].shape.tension);
                 settings = again->settings;
                 settings.camera = keep;
+                std::fprintf(stderr, "vkhair view: reloaded %s\n",
+                             cfg.watchFile.empty() ? "the scene" : cfg.watchFile.c_str());
             }
         }
 

@@ -46,4 +46,26 @@ cat >"$tmp/tol_spin.json" <<'TOL'
 TOL
 if "$compare" "$tmp/spun.png" "$tmp/render30.png" --tolerance "$tmp/tol_spin.json" >"$tmp/scmp"; then ok; else bad "spun screenshot differs: $(cat "$tmp/scmp")"; fi
 
+# The scene file reloads by itself when it changes: the edited scene is
+# rendered (the screenshot equals a render of the new file), and a broken edit
+# keeps the last good scene with a positioned error.
+cp "$scenes/fig7_6.json" "$tmp/live.json"
+reload_run() { # EDIT-COMMAND LOG SHOT
+  (xvfb-run -a -s "-screen 0 640x480x24" "$vkhair" view "$tmp/live.json" --size 160x120 \
+     --frames 600 --screenshot "$3" --validate 2>"$2") &
+  local pid=$!
+  # Edit only once the viewer watches the file (start-up may be slow on CI).
+  for _ in $(seq 300); do grep -q "watching" "$2" 2>/dev/null && break; sleep 0.1; done
+  sleep 0.3
+  eval "$1"
+  wait $pid
+}
+reload_run "sed -i 's/\"repeatLength\": 0.6/\"repeatLength\": 0.3/' \"\$tmp/live.json\"" "$tmp/live.log" "$tmp/live.png"
+"$vkhair" render "$tmp/live.json" --size 160x120 -o "$tmp/live_render.png" --validate
+if grep -q "vkhair view: reloaded" "$tmp/live.log" && grep -q "still: 2 frames" "$tmp/live.log"; then ok; else bad "no reload on change: $(cat "$tmp/live.log")"; fi
+if "$compare" "$tmp/live.png" "$tmp/live_render.png" --tolerance "$tmp/tol.json" >/dev/null; then ok; else bad "reloaded view differs from a render of the new file"; fi
+reload_run "echo '{ \"format\": ' > \"\$tmp/live.json\"" "$tmp/broken.log" "$tmp/kept.png"
+if grep -q "live.json:[0-9]*:[0-9]*: .*(keeping the last good scene)" "$tmp/broken.log"; then ok; else bad "broken edit: $(cat "$tmp/broken.log")"; fi
+if "$compare" "$tmp/kept.png" "$tmp/live_render.png" --tolerance "$tmp/tol.json" >/dev/null; then ok; else bad "broken edit did not keep the last good scene"; fi
+
 finish vkhair_view
