@@ -2,7 +2,8 @@
 // Append pass, fragment stage: density is opacity; empty samples leave before
 // any atomic; the rest push {tangent, alpha, depth} onto their pixel's linked
 // list (heads: 64 bits a pixel in a storage buffer — cheaper than image
-// atomics on CPU drivers). Shading waits for resolve, which only shades nodes that still show.
+// atomics on CPU drivers). Shading waits for resolve, which only shades
+// nodes that still show.
 // Early depth tests reject hair behind meshes before anything runs.
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_ballot : require
@@ -52,41 +53,40 @@ layout(location = 6) flat in uint inMaterial; // material | VKH_TILING_* << 8
 layout(location = 7) flat in vec4 inSlot;     // u.volumeSlot of that texture
 
 void main() {
-    // Explicit LOD: 3D textures have one level and no derivatives are needed.
+    uint tiling = (inMaterial >> 8) & 0xfu, material = inMaterial & 0xffu;
     // Along a cluster the texture tiles; mirrored tiles keep density
     // continuous at every tile boundary, and their tangents are reflected.
-    uint tiling = (inMaterial >> 8) & 0xfu, material = inMaterial & 0xffu;
+    // Tiles clamp to their texel centres (the neighbour in the atlas is the
+    // zero padding); the bare box keeps that border, so it fades out.
     vec3 tc = inTex;
     float tile = floor(tc.z), within = tc.z - tile;
     bool mirrored = tiling == VKH_TILING_MIRROR && (int(tile) & 1) != 0;
-    if (tiling != VKH_TILING_ONCE)
-        tc.z = mirrored ? 1.0 - within : within;
-    vec4 slot = inSlot;
     if (tiling != VKH_TILING_ONCE) {
-        // Tiles clamp to their texel centres (the neighbour in the atlas is
-        // the zero padding); the bare box keeps that border: it fades out.
-        float halfTexel = 0.5 * u.volumeAtlas.z / slot.w;
-        tc.z = clamp(tc.z, halfTexel, 1.0 - halfTexel);
+        float halfTexel = 0.5 * u.volumeAtlas.z / inSlot.w;
+        tc.z = clamp(mirrored ? 1.0 - within : within, halfTexel, 1.0 - halfTexel);
     }
-    vec4 texel = textureLod(volumeTex, vec3(tc.xy * slot.xy, slot.z + tc.z * slot.w), 0.0);
+    // Explicit LOD: 3D textures have one level and no derivatives are needed.
+    vec4 texel =
+        textureLod(volumeTex, vec3(tc.xy * inSlot.xy, inSlot.z + tc.z * inSlot.w), 0.0);
     if (mirrored)
         texel.z = -texel.z;
     float rho = texel.w;
-    // Path length through this slice's slab, in cells: the slab is
-    // inSlabCells thick along its normal, and the ray crosses it obliquely.
+    // Path length through this slice's slab, in cells: the slab is inSlab.w
+    // cells thick along its normal, and the ray crosses it obliquely.
     vec3 ray = normalize(inWorld - u.eye.xyz);
     float cosRay = max(abs(dot(ray, inSlab.xyz)), 1e-3);
     float pathCells = inSlab.w / cosRay;
     float alpha = 1.0 - exp(-u.materialColor[material].w * rho * pathCells);
     bool keep = alpha > u.volume.y;
 
-    if (!kCountFragments) {
-    } else if (kSubgroupAtomics) {
-        uint frags = subgroupAdd(1u);
-        if (subgroupElect())
-            atomicAdd(counters[VKH_COUNTER_FRAGMENTS], frags);
-    } else {
-        atomicAdd(counters[VKH_COUNTER_FRAGMENTS], 1u);
+    if (kCountFragments) {
+        if (kSubgroupAtomics) {
+            uint frags = subgroupAdd(1u);
+            if (subgroupElect())
+                atomicAdd(counters[VKH_COUNTER_FRAGMENTS], frags);
+        } else {
+            atomicAdd(counters[VKH_COUNTER_FRAGMENTS], 1u);
+        }
     }
     if (!keep)
         return;
