@@ -698,11 +698,13 @@ int runViewer(const ViewerConfig& cfg) {
         char title[256];
         std::snprintf(
             title, sizeof title,
-            "vkhair view%s — %.1f fps, GPU %.1f ms (append %.1f, resolve %.1f), %llu frags, "
-            "longest list %u, %u bucket(s)",
+            "vkhair view%s — %.1f fps, GPU %.1f ms (append %.1f, resolve %.1f), %s%llu frags, "
+            "longest %s %u, %u bucket(s)",
             moving ? " (moving: 1/3 resolution)" : "",
             lastFrameSecs > 0.0 ? 1.0 / lastFrameSecs : 0.0, st.gpuMs, st.appendMs, st.resolveMs,
-            (unsigned long long)st.fragments, st.longestList, st.buckets);
+            exactStats ? "" : "~",
+            (unsigned long long)(exactStats ? st.fragments : st.fragmentInvocations),
+            exactStats ? "list" : "walked", st.longestList, st.buckets);
         glfwSetWindowTitle(window, title);
         if (wantShot) {
             wantShot = false;
