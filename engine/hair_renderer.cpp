@@ -251,6 +251,10 @@ std::vector<Rect> planBuckets(const uint32_t* tiles, uint32_t tx, uint32_t ty, u
     return out;
 }
 
+// Pools with at least this many nodes a pixel skip the counting pre-pass on a
+// frame size's first frame.
+constexpr uint64_t kOptimisticNodesPerPixel = 16;
+
 struct HairRenderer::Impl {
     VkDevice dev;
     UniqueShaderModule sliceCs, clusterSliceCs, appendVs, appendFs, resolveCs, resolveSortCs,
@@ -933,8 +937,14 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
     const double tick = m_dev.timestampPeriodNs() * 1e-6;
     // Slices once per frame; then, unless the last frame at this size fitted
     // easily, a counting pre-pass that tells how many nodes each 32×32 tile
-    // will get, so buckets can be planned before anything is appended.
-    const bool countFirst = s.planBuckets && m.lastNodes > capacity / 2;
+    // will get, so buckets can be planned before anything is appended. With
+    // no frame at this size yet, a pool of 16 or more nodes a pixel is tried
+    // without counting (the scenes here need up to ~5 a pixel at 512²): a
+    // frame that overflows is still split and redrawn, only later.
+    const uint64_t pixels = uint64_t(s.width) * s.height;
+    const bool countFirst =
+        s.planBuckets && (m.lastNodes == UINT64_MAX ? capacity < kOptimisticNodesPerPixel * pixels
+                                                    : m.lastNodes > capacity / 2);
     {
         VkCommandBuffer cmd = m_dev.beginCommands();
         vkCmdResetQueryPool(cmd, m.queries.get(), 0, kQueries);
