@@ -69,9 +69,10 @@ UniqueDescriptorSetLayout makeSetLayout(VkDevice dev, std::initializer_list<Bind
     return UniqueDescriptorSetLayout(dev, l);
 }
 
-UniquePipelineLayout makePipelineLayout(VkDevice dev, VkDescriptorSetLayout set,
-                                        uint32_t pushBytes) {
-    VkPushConstantRange pc{VK_SHADER_STAGE_COMPUTE_BIT, 0, pushBytes};
+UniquePipelineLayout
+makePipelineLayout(VkDevice dev, VkDescriptorSetLayout set, uint32_t pushBytes,
+                   VkShaderStageFlags pushStages = VK_SHADER_STAGE_COMPUTE_BIT) {
+    VkPushConstantRange pc{pushStages, 0, pushBytes};
     VkPipelineLayoutCreateInfo ci{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
     ci.setLayoutCount = 1;
     ci.pSetLayouts = &set;
@@ -473,19 +474,9 @@ Result<std::unique_ptr<HairRenderer>> HairRenderer::create(Device& device) {
     m.appendLayout = makePipelineLayout(dev, m.appendSetLayout.get(), 0);
     m.resolveLayout = makePipelineLayout(dev, m.resolveSetLayout.get(), sizeof(gpu::BucketRect));
     m.fillLayout = makePipelineLayout(dev, m.fillSetLayout.get(), 0);
-    {
-        VkPushConstantRange pc{VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(gpu::MeshPush)};
-        // (the mesh pipeline's layout: one set, push constants for the colour)
-        VkDescriptorSetLayout l = m.meshSetLayout.get();
-        VkPipelineLayoutCreateInfo lci{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
-        lci.setLayoutCount = 1;
-        lci.pSetLayouts = &l;
-        lci.pushConstantRangeCount = 1;
-        lci.pPushConstantRanges = &pc;
-        VkPipelineLayout pl = VK_NULL_HANDLE;
-        VK_CHECK(vkCreatePipelineLayout(dev, &lci, nullptr, &pl));
-        m.meshLayout = UniquePipelineLayout(dev, pl);
-    }
+    // The mesh colour and texture slot are fragment push constants.
+    m.meshLayout = makePipelineLayout(dev, m.meshSetLayout.get(), sizeof(gpu::MeshPush),
+                                      VK_SHADER_STAGE_FRAGMENT_BIT);
 
     m.slicePipe = makeCompute(dev, m.sliceLayout.get(), m.sliceCs.get());
     m.clusterSlicePipe = makeCompute(dev, m.clusterSliceLayout.get(), m.clusterSliceCs.get());

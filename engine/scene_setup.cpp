@@ -33,14 +33,15 @@ MeshPrimitive uvSphere(float radius, glm::vec4 color) {
 }
 } // namespace
 
-std::vector<const texelgen::FuzzyTexture*> PreparedScene::texturePointers() const {
+std::vector<const texelgen::FuzzyTexture*>
+texturePointers(const std::vector<texelgen::FuzzyTexture>& textures) {
     std::vector<const texelgen::FuzzyTexture*> p;
     for (const auto& t : textures)
         p.push_back(&t);
     return p;
 }
 
-std::vector<uint32_t> PreparedScene::textureWidths() const {
+std::vector<uint32_t> textureWidths(const std::vector<texelgen::FuzzyTexture>& textures) {
     std::vector<uint32_t> w;
     for (const auto& t : textures)
         w.push_back(t.nx);
@@ -146,8 +147,8 @@ Result<PreparedScene> prepareScene(const Scene& scene, int threads) {
         }
         materialOf.push_back(found);
     }
-    out.rings =
-        buildClusterRings(out.clusters, materialOf, out.clusterTextures, out.textureWidths());
+    out.rings = buildClusterRings(out.clusters, materialOf, out.clusterTextures,
+                                  textureWidths(out.textures));
     out.clusterMaterials = materialOf;
     return out;
 }

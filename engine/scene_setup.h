@@ -6,7 +6,7 @@
 //
 //   auto scene = loadScene(path);
 //   auto ready = prepareScene(*scene);            // Result<PreparedScene>
-//   renderer.setVolumes(ready->texturePointers());
+//   renderer.setVolumes(texturePointers(ready->textures));
 //   renderer.setClusters(ready->rings);
 //   RgbaImage img = renderer.render(ready->settings, VolumePlacement::standing(), &stats);
 #include "engine/cluster_geometry.h"
@@ -27,10 +27,12 @@ struct PreparedScene {
     ClusterRings rings;
     std::vector<uint32_t> clusterMaterials; // material index of each cluster
     RenderSettings settings;
-
-    std::vector<const texelgen::FuzzyTexture*> texturePointers() const;
-    std::vector<uint32_t> textureWidths() const;
 };
+
+// What HairRenderer::setVolumes and buildClusterRings take of a texture list.
+std::vector<const texelgen::FuzzyTexture*>
+texturePointers(const std::vector<texelgen::FuzzyTexture>& textures);
+std::vector<uint32_t> textureWidths(const std::vector<texelgen::FuzzyTexture>& textures);
 
 Result<PreparedScene> prepareScene(const Scene& scene, int threads = 0);
 

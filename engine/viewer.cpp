@@ -1,5 +1,7 @@
 #include "engine/viewer.h"
 
+#include "engine/scene_setup.h"
+
 #define GLFW_INCLUDE_VULKAN
 #include "common/json_doc.h"
 #include "engine/vk_check.h"
@@ -196,7 +198,7 @@ int runViewer(const ViewerConfig& cfg) {
         return 1;
     }
     auto upload = [&](const ViewContent& c) {
-        (*renderer)->setVolumes(c.texturePointers());
+        (*renderer)->setVolumes(texturePointers(c.textures));
         (*renderer)->setClusters(c.rings);
         (*renderer)->setMeshes(c.meshes, c.meshImages);
     };
@@ -278,12 +280,6 @@ int runViewer(const ViewerConfig& cfg) {
     std::vector<uint32_t> clusterTextures = content->clusterTextures;
     // The scene's textures as uploaded; a re-bake replaces the first.
     std::vector<texelgen::FuzzyTexture> textures = content->textures;
-    auto textureWidths = [&] {
-        std::vector<uint32_t> w;
-        for (const auto& t : textures)
-            w.push_back(t.nx);
-        return w;
-    };
     float radiusScale = 1.0f,
           clusterTension = baseClusters.empty() ? 0.0f : float(baseClusters[0].shape.tension);
     // A texture's recipe, from its provenance, for the panel to edit.
@@ -317,7 +313,7 @@ int runViewer(const ViewerConfig& cfg) {
             c.shape.tension = clusterTension;
         }
         (*renderer)->setClusters(
-            buildClusterRings(edited, clusterMaterials, clusterTextures, textureWidths()));
+            buildClusterRings(edited, clusterMaterials, clusterTextures, textureWidths(textures)));
         sceneDirty = true;
     };
     auto watched = mtime(cfg.watchFile);
@@ -474,10 +470,7 @@ int runViewer(const ViewerConfig& cfg) {
         if (bakeJob.valid() &&
             bakeJob.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
             textures[size_t(bakingTexture)] = bakeJob.get();
-            std::vector<const texelgen::FuzzyTexture*> all;
-            for (const auto& t : textures)
-                all.push_back(&t);
-            (*renderer)->setVolumes(all);
+            (*renderer)->setVolumes(texturePointers(textures));
             sceneDirty = true;
             rebuildClusters();
         }

@@ -32,12 +32,6 @@ struct ViewContent {
     std::vector<uint32_t> clusterMaterials;
     std::vector<uint32_t> clusterTextures; // index into textures, per cluster
 
-    std::vector<const texelgen::FuzzyTexture*> texturePointers() const {
-        std::vector<const texelgen::FuzzyTexture*> p;
-        for (const auto& t : textures)
-            p.push_back(&t);
-        return p;
-    }
     std::vector<MeshPrimitive> meshes;
     std::vector<MeshImage> meshImages;
     RenderSettings settings;

@@ -300,7 +300,7 @@ Result<Session> open(const Settings& s, RenderSettings* settings) {
     auto r = HairRenderer::create(**dev);
     if (!r)
         return r.error();
-    (*r)->setVolumes(content->texturePointers());
+    (*r)->setVolumes(texturePointers(content->textures));
     (*r)->setClusters(content->rings);
     (*r)->setMeshes(content->meshes, content->meshImages);
     return Session{std::move(*dev), std::move(*r)};

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <gtest/gtest.h>
+#include <optional>
 
 using namespace vkh;
 
@@ -31,6 +32,26 @@ RenderSettings smallFrame(uint32_t w = 96, uint32_t h = 96) {
     s.height = h;
     s.background = {0.1f, 0.1f, 0.12f, 1.0f};
     return s;
+}
+
+// Parses and prepares an in-memory scene and hands all of it to the renderer
+// (textures, cluster rings, meshes). On failure the test fails and the result
+// is empty.
+std::optional<PreparedScene> loadIntoRenderer(const std::string& text) {
+    auto scene = parseScene(text, "mem.json");
+    if (!scene) {
+        ADD_FAILURE() << scene.error().message;
+        return std::nullopt;
+    }
+    auto ready = prepareScene(*scene, 1);
+    if (!ready) {
+        ADD_FAILURE() << ready.error().message;
+        return std::nullopt;
+    }
+    gRenderer->setVolumes(texturePointers(ready->textures));
+    gRenderer->setClusters(ready->rings);
+    gRenderer->setMeshes(ready->meshes, ready->meshImages);
+    return std::move(*ready);
 }
 
 std::string outDir() {
@@ -207,14 +228,9 @@ TEST_F(Engine, MeshesHideHairBehindThemAndHairCompositesOverMeshes) {
          "mesh": {"sphere": 0.3, "color": [0.9, 0.1, 0.1]}},
         {"name": "hair", "clusters": [{"points": [[-0.9, 0, -0.3], [0.9, 0, -0.3]], "radius": 0.2}]}
       ]})";
-    auto scene = parseScene(text, "mem.json");
-    ASSERT_TRUE(scene) << scene.error().message;
-    auto ready = prepareScene(*scene, 1);
-    ASSERT_TRUE(ready) << ready.error().message;
-    gRenderer->setVolumes(ready->texturePointers());
-    gRenderer->setClusters(ready->rings);
+    auto ready = loadIntoRenderer(text);
+    ASSERT_TRUE(ready);
     FrameStats withMesh, without;
-    gRenderer->setMeshes(ready->meshes, ready->meshImages);
     RgbaImage a = gRenderer->render(ready->settings, VolumePlacement::standing(), &withMesh);
     gRenderer->setMeshes({});
     RgbaImage b = gRenderer->render(ready->settings, VolumePlacement::standing(), &without);
@@ -249,13 +265,8 @@ TEST_F(Engine, ClusterSlicePassMatchesTheCpuGeometry) {
       "attributes": {"texture": "t", "repeatLength": 0.5},
       "nodes": [{"clusters": [{"points": [[0, 0.5, 0], [0.1, 0, 0.05], [0, -0.5, 0]], "radius": [0.15, 0.1]}]}]
     })";
-    auto scene = parseScene(text, "mem.json");
-    ASSERT_TRUE(scene) << scene.error().message;
-    auto ready = prepareScene(*scene, 1);
-    ASSERT_TRUE(ready) << ready.error().message;
-    gRenderer->setVolumes(ready->texturePointers());
-    gRenderer->setClusters(ready->rings);
-    gRenderer->setMeshes({});
+    auto ready = loadIntoRenderer(text);
+    ASSERT_TRUE(ready);
     RenderSettings s = ready->settings;
     gRenderer->render(s, VolumePlacement::standing(), nullptr);
     auto verts = gRenderer->readClusterVertices();
@@ -414,13 +425,8 @@ TEST_F(Engine, MeshLevelsOfDetailOnlyWhenAskedAndCloseToTheFullMesh) {
       "attributes": {"texture": "t"},
       "nodes": [{"name": "ball", "mesh": {"sphere": 0.8, "color": [0.9, 0.5, 0.2]}},
                 {"name": "offscreen", "clusters": [{"points": [[9, 9, 0], [10, 9, 0]], "radius": 0.1}]}]})";
-    auto scene = parseScene(text, "mem.json");
-    ASSERT_TRUE(scene) << scene.error().message;
-    auto ready = prepareScene(*scene, 1);
-    ASSERT_TRUE(ready) << ready.error().message;
-    gRenderer->setVolumes(ready->texturePointers());
-    gRenderer->setClusters({});
-    gRenderer->setMeshes(ready->meshes, ready->meshImages);
+    auto ready = loadIntoRenderer(text);
+    ASSERT_TRUE(ready);
     RenderSettings s = ready->settings;
     FrameStats full, coarse;
     RgbaImage a = gRenderer->render(s, VolumePlacement::standing(), &full);
@@ -456,13 +462,8 @@ TEST_F(Engine, MirroredTilesReflectAtTheirBoundary) {
     double reflection[2] = {0, 0};
     const char* modes[2] = {"repeat", "mirror"};
     for (int i = 0; i < 2; ++i) {
-        auto scene = parseScene(sceneText(modes[i]), "mem.json");
-        ASSERT_TRUE(scene) << scene.error().message;
-        auto ready = prepareScene(*scene, 1);
-        ASSERT_TRUE(ready) << ready.error().message;
-        gRenderer->setVolumes(ready->texturePointers());
-        gRenderer->setClusters(ready->rings);
-        gRenderer->setMeshes({});
+        auto ready = loadIntoRenderer(sceneText(modes[i]));
+        ASSERT_TRUE(ready);
         RgbaImage img = gRenderer->render(ready->settings, VolumePlacement::standing(), nullptr);
         // A tile is 0.3 of the image's 2·20·tan 1.25°·4 = 3.49 width: 22 columns.
         const uint32_t mid = img.width / 2, tile = 20;
@@ -510,15 +511,11 @@ TEST_F(Engine, ClustersEachDrawTheirOwnFuzzyTexture) {
                nodes + "]}";
     };
     auto render = [&](const std::string& text, size_t* textures) {
-        auto scene = parseScene(text, "mem.json");
-        EXPECT_TRUE(scene) << scene.error().message;
-        auto ready = prepareScene(*scene, 1);
-        EXPECT_TRUE(ready) << ready.error().message;
+        auto ready = loadIntoRenderer(text);
+        if (!ready)
+            return RgbaImage();
         if (textures)
             *textures = ready->textures.size();
-        gRenderer->setVolumes(ready->texturePointers());
-        gRenderer->setClusters(ready->rings);
-        gRenderer->setMeshes({});
         return gRenderer->render(ready->settings, VolumePlacement::standing(), nullptr);
     };
     size_t count = 0;
