@@ -1,14 +1,8 @@
 find_package(Vulkan REQUIRED)
 
-# Frame set-up, camera and image output: no Vulkan, shared with the CPU reference.
-add_library(vkhair_render_common STATIC camera.cpp generalized_cylinder.cpp render_settings.cpp
-            rgba_image.cpp scene.cpp gltf_mesh.cpp cluster_growth.cpp
-            cluster_geometry.cpp mesh_lod.cpp)
-target_include_directories(vkhair_render_common PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/shaders)
-target_link_libraries(vkhair_render_common PUBLIC vkhair_common vkhair_texelgen glm::glm
-                      PRIVATE vkhair_warnings PkgConfig::OIIO TinyGLTF::TinyGLTF meshoptimizer::meshoptimizer)
+add_subdirectory(scene)
 
-add_library(vkhair_engine STATIC device.cpp gpu_resources.cpp hair_renderer.cpp scene_setup.cpp
+add_library(vkhair_engine STATIC device.cpp gpu_resources.cpp hair_renderer.cpp
             vk_check.cpp)
 target_include_directories(vkhair_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vkhair_engine PUBLIC vkhair_render_common vkhair_texelgen Vulkan::Vulkan meshoptimizer::meshoptimizer

@@ -2,7 +2,7 @@
 
 #include "common/check.h"
 #include "engine/gpu_types.h"
-#include "engine/mesh_lod.h"
+#include "engine/scene/mesh_lod.h"
 #include "engine/vk_check.h"
 
 #include <algorithm>
@@ -270,6 +270,7 @@ struct HairRenderer::Impl {
         MeshLodChain lods; // indices are offset into meshIndices already
         glm::vec4 color;
         uint32_t textureSlot; // 0: none
+        bool hairRegion;      // marked for the coverage report
     };
     std::vector<MeshDraw> meshDraws;
     UniqueDescriptorSetLayout sliceSetLayout, clusterSliceSetLayout, appendSetLayout,
@@ -283,6 +284,9 @@ struct HairRenderer::Impl {
     uint32_t stretchCount = 0;
     std::vector<uint32_t> stretchFirst;   // as given
     std::vector<glm::vec3> stretchMiddle; // for ordering far to near each frame
+    std::vector<float> stretchRadius;     // widest contour radius, for the level of detail
+    uint32_t clusterSlices = 0;           // slices the last frame's clusters were cut into
+    std::vector<glm::uvec4> stretchPlan;  // per sorted stretch: ring, first slot, slices
     UniqueDescriptorPool pool;
     VkDescriptorSet sliceSet = VK_NULL_HANDLE, appendSet = VK_NULL_HANDLE,
                     resolveSet = VK_NULL_HANDLE, fillSet = VK_NULL_HANDLE;
@@ -363,7 +367,7 @@ struct HairRenderer::Impl {
             VkDeviceSize zero = 0;
             vkCmdBindVertexBuffers(cmd, 0, 1, &vbuf, &zero);
             for (const MeshDraw& d : meshDraws) {
-                gpu::MeshPush pc{d.color, glm::uvec4(d.textureSlot, 0, 0, 0)};
+                gpu::MeshPush pc{d.color, glm::uvec4(d.textureSlot, d.hairRegion ? 1u : 0u, 0, 0)};
                 vkCmdPushConstants(cmd, meshLayout.get(), VK_SHADER_STAGE_FRAGMENT_BIT, 0,
                                    sizeof pc, &pc);
                 const MeshLodLevel& lv =
@@ -416,6 +420,41 @@ struct HairRenderer::Impl {
             vkCmdDrawIndirect(cmd, clusterIndirect.get(), 0, 1, 16);
         }
         vkCmdEndRendering(cmd);
+    }
+
+    // Orders the stretches far to near (near to far when testing), so that
+    // most pixels' lists arrive sorted and resolve can take its fast path,
+    // and gives each its slices and their slots (stretchPlan, clusterSlices).
+    void planStretches(const RenderSettings& s, float slicePixels) {
+        std::vector<uint32_t> order(stretchCount);
+        std::vector<float> dist(stretchCount);
+        for (uint32_t i = 0; i < stretchCount; ++i) {
+            order[i] = i;
+            dist[i] = glm::dot(stretchMiddle[i] - s.camera.eye, s.camera.forward());
+        }
+        std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+            return s.reverseSliceOrder ? dist[a] < dist[b] : dist[a] > dist[b];
+        });
+        double step = std::max(0.5, double(s.clusterSliceDegrees)) * 3.14159265358979 / 180.0;
+        const uint32_t k = uint32_t(clusterSliceCount(step));
+        // Level of detail: a stretch D pixels across gets ⌈D / pixels⌉
+        // slices (4 at least, k at most), packed one after another.
+        const double pixelsPerWorld =
+            0.5 * s.height / std::tan(0.5 * glm::radians(double(s.camera.fovYDegrees)));
+        stretchPlan.assign(stretchCount, glm::uvec4(0));
+        glm::uvec4* dst = stretchPlan.data();
+        uint32_t slots = 0;
+        for (uint32_t i = 0; i < stretchCount; ++i) {
+            uint32_t used = k;
+            if (slicePixels > 0.0f && dist[order[i]] > 1e-4f) {
+                double px = 2.0 * stretchRadius[order[i]] * pixelsPerWorld / dist[order[i]];
+                used = std::clamp(uint32_t(std::ceil(px / slicePixels)),
+                                  std::min(4u, k), k);
+            }
+            dst[i] = glm::uvec4(stretchFirst[order[i]], slots, used, 0u);
+            slots += used;
+        }
+        clusterSlices = slots;
     }
 };
 
@@ -678,15 +717,17 @@ void HairRenderer::setClusters(const ClusterRings& r) {
     m.rings = upload(r.rings.data(), r.rings.size() * sizeof(gpu::ClusterRing));
     m.stretchFirst = r.stretchFirstRing;
     m.stretchMiddle.clear();
-    for (uint32_t first : r.stretchFirstRing)
-        m.stretchMiddle.push_back(
-            0.5f * (glm::vec3(r.rings[first].origin) + glm::vec3(r.rings[first + 1].origin)));
-    m.stretches = upload(r.stretchFirstRing.data(), r.stretchFirstRing.size() * 4);
-    const VkDeviceSize perStretch = VkDeviceSize(clusterSliceCount(0.5 * 3.14159265358979 / 180.0));
-    // Room for slices down to half a degree apart.
-    m.clusterVertices = Buffer::create(
-        m_dev, VkDeviceSize(m.stretchCount) * perStretch * 6 * sizeof(gpu::SliceVertex),
-        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT, kDeviceLocal);
+    m.stretchRadius.clear();
+    for (uint32_t first : r.stretchFirstRing) {
+        const gpu::ClusterRing &a = r.rings[first], &b = r.rings[first + 1];
+        m.stretchMiddle.push_back(0.5f * (glm::vec3(a.origin) + glm::vec3(b.origin)));
+        m.stretchRadius.push_back(std::max(a.normal.w * std::max(1.0f, a.binormal.w),
+                                           b.normal.w * std::max(1.0f, b.binormal.w)));
+    }
+    // Per stretch, rewritten each frame: first ring, first slice slot, slices.
+    std::vector<glm::uvec4> stretches(m.stretchCount, glm::uvec4(0));
+    m.stretches = upload(stretches.data(), stretches.size() * sizeof(glm::uvec4));
+    m.clusterVertices = {}; // sized by the first frame's slices (render)
     m.clusterIndirect = Buffer::create(
         m_dev, 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT,
         kDeviceLocal);
@@ -725,7 +766,7 @@ void HairRenderer::setMeshes(const std::vector<MeshPrimitive>& meshes,
             verts.push_back({glm::vec4(p.positions[i], uv.x), glm::vec4(p.normals[i], uv.y)});
         }
         Impl::MeshDraw d{buildMeshLods(p.positions, p.indices), p.baseColor,
-                         textured ? slotOf[size_t(p.baseColorImage)] : 0u};
+                         textured ? slotOf[size_t(p.baseColorImage)] : 0u, p.hairRegion};
         if (d.lods.levels.empty())
             continue;
         for (MeshLodLevel& lv : d.lods.levels)
@@ -762,6 +803,27 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
         std::min<uint64_t>(m_dev.properties().limits.maxStorageBufferRange, 1ull << 31));
     const uint32_t capacity = uint32_t(nodeBytes / gpu::kNodeBytes);
 
+    if (m.stretchCount > 0) {
+        // The cluster slices this frame needs decide the vertex buffer's
+        // size; past one storage binding's range, the level of detail
+        // coarsens until they fit.
+        const VkDeviceSize maxBytes = m_dev.properties().limits.maxStorageBufferRange;
+        const VkDeviceSize perSlice = 6 * sizeof(gpu::SliceVertex);
+        float pixels = s.clusterSlicePixels;
+        m.planStretches(s, pixels);
+        while (VkDeviceSize(m.clusterSlices) * perSlice > maxBytes) {
+            pixels = pixels > 0.0f ? pixels * 1.5f : 1.0f;
+            m.planStretches(s, pixels);
+        }
+        const VkDeviceSize need = std::max<VkDeviceSize>(perSlice, VkDeviceSize(m.clusterSlices) * perSlice);
+        if (!m.clusterVertices.get() || m.clusterVertices.size() < need) {
+            m_dev.waitIdle();
+            m.clusterVertices = Buffer::create(
+                m_dev, std::min(maxBytes, need + need / 4),
+                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT, kDeviceLocal);
+            m.width = 0; // descriptors are rewritten below
+        }
+    }
     if (s.width != m.width || s.height != m.height || nodeBytes != m.nodeBytes) {
         m_dev.waitIdle();
         VkExtent3D ext{s.width, s.height, 1};
@@ -921,10 +983,6 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
                     ? uint32_t(std::clamp(std::ceil((u.boxMinD.y - u.boxMinD.x) / u.forward.w),
                                           0.0f, float(clamped.maxSlices)))
                     : 0;
-    if (m.stretchCount > 0)
-        st.slices += m.stretchCount *
-                     uint32_t(clusterSliceCount(std::max(0.5, double(s.clusterSliceDegrees)) *
-                                                3.14159265358979 / 180.0));
     const double tick = m_dev.timestampPeriodNs() * 1e-6;
     // Slices once per frame; then, unless the last frame at this size fitted
     // easily, a counting pre-pass that tells how many nodes each 32×32 tile
@@ -947,31 +1005,19 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
                                 &m.sliceSet, 0, nullptr);
         vkCmdDispatch(cmd, 8, 1, 1);
         if (m.stretchCount > 0) {
-            // Stretches far to near (near to far when testing), so that most
-            // pixels' lists arrive sorted and resolve can take its fast path.
-            std::vector<uint32_t> order(m.stretchCount);
-            std::vector<float> dist(m.stretchCount);
-            for (uint32_t i = 0; i < m.stretchCount; ++i) {
-                order[i] = i;
-                dist[i] = glm::dot(m.stretchMiddle[i] - s.camera.eye, s.camera.forward());
-            }
-            std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
-                return s.reverseSliceOrder ? dist[a] < dist[b] : dist[a] > dist[b];
-            });
-            auto* dst = static_cast<uint32_t*>(m.stretches.mapped());
-            for (uint32_t i = 0; i < m.stretchCount; ++i)
-                dst[i] = m.stretchFirst[order[i]];
-            double step = std::max(0.5, double(s.clusterSliceDegrees)) * 3.14159265358979 / 180.0;
-            int k = clusterSliceCount(step);
+            const uint32_t slots = m.clusterSlices;
+            st.slices += slots;
+            std::memcpy(m.stretches.mapped(), m.stretchPlan.data(),
+                        m.stretchPlan.size() * sizeof(glm::uvec4));
             gpu::ClusterSlicePush pc{};
-            pc.counts = glm::uvec4(m.stretchCount, uint32_t(k), s.reverseSliceOrder ? 1u : 0u, 0u);
-            pc.step = glm::vec4(float(3.14159265358979 / k), 0.0f, 0.0f, 0.0f);
+            pc.counts = glm::uvec4(m.stretchCount, slots, s.reverseSliceOrder ? 1u : 0u, 0u);
+            pc.step = glm::vec4(0.0f);
             vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m.clusterSlicePipe.get());
             vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m.clusterSliceLayout.get(),
                                     0, 1, &m.clusterSliceSet, 0, nullptr);
             vkCmdPushConstants(cmd, m.clusterSliceLayout.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0,
                                sizeof pc, &pc);
-            uint32_t groups = std::min(1024u, (m.stretchCount * uint32_t(k) + 63) / 64);
+            uint32_t groups = std::min(1024u, (m.stretchCount + 63) / 64);
             vkCmdDispatch(cmd, groups, 1, 1);
         }
         memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
@@ -1106,6 +1152,8 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
         st.longestList = std::max(st.longestList, c[VKH_COUNTER_MAX_LIST]);
         st.tailNodes += c[VKH_COUNTER_TAIL];
         st.sortedPixels += c[VKH_COUNTER_UNSORTED];
+        st.regionPixels += c[VKH_COUNTER_REGION_PIXELS];
+        st.regionBarePixels += c[VKH_COUNTER_REGION_BARE];
     }
 
     if (!readback) {

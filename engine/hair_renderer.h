@@ -18,12 +18,12 @@
 //   FrameStats st;
 //   RgbaImage img = (*r)->render(settings, VolumePlacement::standing(), &st);
 #include "common/result.h"
-#include "engine/cluster_geometry.h"
+#include "engine/scene/cluster_geometry.h"
 #include "engine/device.h"
-#include "engine/gltf_mesh.h"
+#include "engine/scene/gltf_mesh.h"
 #include "engine/gpu_resources.h"
-#include "engine/render_settings.h"
-#include "engine/rgba_image.h"
+#include "engine/scene/render_settings.h"
+#include "engine/scene/rgba_image.h"
 #include "texelgen/fuzzy_texture.h"
 
 #include <array>
@@ -46,6 +46,10 @@ struct FrameStats {
     uint64_t tailNodes = 0;    // nodes past the exact-sort limit
     uint64_t sortedPixels = 0; // pixels whose lists arrived out of order and were sorted
     uint32_t buckets = 0;      // 1 when everything fit at once
+    // Coverage report: pixels where a mesh region hair grows from is the
+    // nearest mesh, and those of them under hair of opacity < 0.5.
+    uint64_t regionPixels = 0, regionBarePixels = 0;
+    double bareFraction() const { return regionPixels ? double(regionBarePixels) / double(regionPixels) : 0.0; }
     uint32_t overflowedPasses = 0;
     uint64_t nodeCapacity = 0;
     double meshMs = 0, sliceMs = 0, countMs = 0, appendMs = 0, resolveMs = 0; // GPU timestamps

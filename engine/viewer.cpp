@@ -1,6 +1,6 @@
 #include "engine/viewer.h"
 
-#include "engine/scene_setup.h"
+#include "engine/scene/scene_setup.h"
 
 #define GLFW_INCLUDE_VULKAN
 #include "common/json_doc.h"
@@ -310,6 +310,8 @@ int runViewer(const ViewerConfig& cfg) {
         for (auto& c : edited) {
             c.shape.rootRadius *= radiusScale;
             c.shape.tipRadius *= radiusScale;
+            for (auto& k : c.shape.radiusProfile)
+                k.y *= radiusScale;
             c.shape.tension = clusterTension;
         }
         (*renderer)->setClusters(

@@ -17,7 +17,7 @@
 //   ViewerConfig c; c.load = [&] { return prepareSomething(); };
 //   return runViewer(c);   // exit code; non-zero without a display
 #include "engine/hair_renderer.h"
-#include "engine/scene.h"
+#include "engine/scene/scene.h"
 
 #include <functional>
 #include <string>

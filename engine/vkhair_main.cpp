@@ -5,7 +5,7 @@
 #include "common/json_doc.h"
 #include "engine/device.h"
 #include "engine/hair_renderer.h"
-#include "engine/scene_setup.h"
+#include "engine/scene/scene_setup.h"
 #include "engine/viewer.h"
 #include "texelgen/fzt_file.h"
 #include "tools/reference/cpu_reference.h"
@@ -50,6 +50,7 @@ struct Settings {
     std::string resizeTo;
     std::string screenshot;
     float sliceDegrees = 5.0f;
+    float slicePixels = 2.0f;
     std::string reference; // "", "slices" or "fine"
 };
 
@@ -152,6 +153,7 @@ Result<RenderSettings> toRenderSettings(const Settings& s) {
         r.shading.densityScale = s.densityScale;
     r.sliceSpacing = s.sliceSpacing;
     r.clusterSliceDegrees = s.sliceDegrees;
+    r.clusterSlicePixels = s.slicePixels;
     r.alphaCutoff = s.alphaCutoff;
     r.meshLodPixels = s.meshLodPixels;
     r.nodePoolBytes = uint64_t(s.nodePoolMiB * 1024.0 * 1024.0);
@@ -188,6 +190,11 @@ Json::Value statsJson(const FrameStats& st, const RenderSettings& r) {
     j["resolveMs"] = st.resolveMs;
     j["gpuMs"] = st.gpuMs;
     j["wallMs"] = st.wallMs;
+    if (st.regionPixels) {
+        j["regionPixels"] = Json::UInt64(st.regionPixels);
+        j["regionBarePixels"] = Json::UInt64(st.regionBarePixels);
+        j["regionBareFraction"] = st.bareFraction();
+    }
     return j;
 }
 
@@ -204,6 +211,9 @@ void printStats(const FrameStats& st, const RenderSettings& r, FILE* f) {
                  "ms, total %.2f ms; "
                  "wall %.2f ms\n",
                  st.meshMs, st.sliceMs, st.countMs, st.appendMs, st.resolveMs, st.gpuMs, st.wallMs);
+    if (st.regionPixels)
+        std::fprintf(f, "coverage: %.1f%% of %llu visible hair-region pixels under hair of opacity < 0.5\n",
+                     100.0 * st.bareFraction(), (unsigned long long)st.regionPixels);
 }
 
 struct Session {
@@ -248,6 +258,28 @@ Result<RenderSettings> sceneSettings(const Settings& s, RenderSettings scene) {
     r.nodePoolBytes = flags->nodePoolBytes;
     if (given("--slice-degrees"))
         r.clusterSliceDegrees = flags->clusterSliceDegrees;
+    r.clusterSlicePixels = flags->clusterSlicePixels;
+    // Shading flags override every hair material of the scene (each field on
+    // its own; what is not given keeps the scene's value).
+    for (Shading* m : [&] {
+             std::vector<Shading*> all{&r.shading};
+             for (Shading& x : r.materials)
+                 all.push_back(&x);
+             return all;
+         }()) {
+        if (given("--hair-color"))
+            m->hairColor = flags->shading.hairColor;
+        if (given("--ambient"))
+            m->ambient = flags->shading.ambient;
+        if (given("--kd"))
+            m->kd = flags->shading.kd;
+        if (given("--ks"))
+            m->ks = flags->shading.ks;
+        if (given("--exponent"))
+            m->exponent = flags->shading.exponent;
+        if (given("--density-scale"))
+            m->densityScale = flags->shading.densityScale;
+    }
     return r;
 }
 
@@ -432,6 +464,11 @@ int runBench(const Settings& s) {
 void addCommon(CLI::App* c, Settings& s) {
     c->add_option("scene", s.scene, "Scene file (.json, docs/scene-format.md)");
     c->add_option("--fzt", s.fzt, "Render a bare fuzzy texture (.fzt) standing on the origin");
+    c->add_option("--cluster-slice-pixels", s.slicePixels,
+                  "Cluster level of detail: at most one slice per this many pixels of a "
+                  "cluster's width on screen (0 = every --slice-degrees step, as the thesis)")
+        ->check(CLI::Range(0.0, 64.0))
+        ->capture_default_str();
     c->add_option("--slice-degrees", s.sliceDegrees,
                   "Contour angle between cluster slices, degrees (default 5)")
         ->check(CLI::Range(0.5, 45.0));
@@ -449,7 +486,7 @@ void addCommon(CLI::App* c, Settings& s) {
     c->add_option("--light", s.lights,
                   "A light, repeatable, up to 4: dir:X,Y,Z[:R,G,B] (direction to the light) or "
                   "point:X,Y,Z[:R,G,B]; replaces the default key and fill lights");
-    c->add_option("--hair-color", s.hairColor, "Hair albedo R,G,B, linear (default 0.55,0.36,0.2)");
+    c->add_option("--hair-color", s.hairColor, "Hair albedo R,G,B, linear (default 0.55,0.36,0.2; given, it overrides every hair material of a scene, as the other shading flags do)");
     c->add_option("--ambient", s.ambient, "Ambient term (default 0.12)");
     c->add_option("--kd", s.kd, "Kajiya-Kay diffuse coefficient Kd (default 0.75)");
     c->add_option("--ks", s.ks, "Kajiya-Kay specular coefficient (default 0.3)");

@@ -13,7 +13,8 @@
 layout(local_size_x = 64) in;
 layout(set = 0, binding = 0) uniform Frame { FrameUniforms u; };
 layout(set = 0, binding = 1, std430) readonly buffer Rings { ClusterRing rings[]; };
-layout(set = 0, binding = 2, std430) readonly buffer Stretches { uint stretchRing[]; };
+// Per stretch: x first ring, y first slice slot, z slices (chosen by the engine).
+layout(set = 0, binding = 2, std430) readonly buffer Stretches { uvec4 stretches[]; };
 layout(set = 0, binding = 3, std430) writeonly buffer Vertices { SliceVertex vertices[]; };
 layout(set = 0, binding = 4, std430) writeonly buffer Indirect { uint indirect[4]; };
 layout(push_constant) uniform Push { ClusterSlicePush pc; };
@@ -45,17 +46,19 @@ SliceVertex corner(ClusterRing r, float theta, float slabCells, vec3 slabNormal)
 }
 
 void main() {
-    uint perStretch = pc.counts.y;
-    uint total = pc.counts.x * perStretch;
     if (gl_GlobalInvocationID.x == 0u) {
-        indirect[0] = total * 6u;
+        indirect[0] = pc.counts.y * 6u;
         indirect[1] = 1u;
         indirect[2] = 0u;
         indirect[3] = 0u;
     }
-    for (uint i = gl_GlobalInvocationID.x; i < total; i += gl_NumWorkGroups.x * 64u) {
-        uint s = i / perStretch, k = i % perStretch;
-        ClusterRing a = rings[stretchRing[s]], b = rings[stretchRing[s] + 1u];
+    // One invocation a stretch, sorted far to near by the engine, which also
+    // chose how many slices each gets (level of detail: a contour D pixels
+    // across needs about D / 2 of them, not the full angle step's) and where
+    // they go: slots are packed, so unused slices cost nothing.
+    for (uint s = gl_GlobalInvocationID.x; s < pc.counts.x; s += gl_NumWorkGroups.x * 64u) {
+        uvec4 st = stretches[s];
+        ClusterRing a = rings[st.x], b = rings[st.x + 1u];
         vec3 mid = 0.5 * (a.origin.xyz + b.origin.xyz);
         vec3 n = normalize(a.normal.xyz + b.normal.xyz);
         vec3 bn = normalize(a.binormal.xyz + b.binormal.xyz);
@@ -63,26 +66,29 @@ void main() {
         float ex = dot(toEye, n), ey = dot(toEye, bn);
         float aspect = 0.5 * (a.binormal.w + b.binormal.w);
         float nearest = atan(ey / aspect, ex);
-        float step = pc.step.x;
-        float phi = (float(k) + 0.5) * step;
-        // The slab between contour angles k·step and (k+1)·step is
-        // (nx/2)(cos k·step − cos (k+1)·step) cells thick along the
-        // projected eye direction (a texture cell is 2R/nx across).
-        float slabCells = 0.5 * a.params.y * (cos(float(k) * step) - cos(min(float(k + 1u) * step, kPi)));
+        const uint used = st.z;
+        const float step = kPi / float(used);
         vec3 slabNormal = normalize(ex * n + ey * bn);
-        SliceVertex c0 = corner(a, nearest - phi, slabCells, slabNormal);
-        SliceVertex c1 = corner(a, nearest + phi, slabCells, slabNormal);
-        SliceVertex c2 = corner(b, nearest + phi, slabCells, slabNormal);
-        SliceVertex c3 = corner(b, nearest - phi, slabCells, slabNormal);
-        // Far slices first within a stretch (lists then arrive near to far),
-        // or near first when testing the general resolve path.
-        uint kk = pc.counts.z == 1u ? k : perStretch - 1u - k;
-        uint base = (s * perStretch + kk) * 6u;
-        vertices[base + 0u] = c0;
-        vertices[base + 1u] = c1;
-        vertices[base + 2u] = c2;
-        vertices[base + 3u] = c0;
-        vertices[base + 4u] = c2;
-        vertices[base + 5u] = c3;
+        for (uint k = 0u; k < used; ++k) {
+            float phi = (float(k) + 0.5) * step;
+            // The slab between contour angles k·step and (k+1)·step is
+            // (nx/2)(cos k·step − cos (k+1)·step) cells thick along the
+            // projected eye direction (a texture cell is 2R/nx across).
+            float slabCells = 0.5 * a.params.y * (cos(float(k) * step) - cos(min(float(k + 1u) * step, kPi)));
+            SliceVertex c0 = corner(a, nearest - phi, slabCells, slabNormal);
+            SliceVertex c1 = corner(a, nearest + phi, slabCells, slabNormal);
+            SliceVertex c2 = corner(b, nearest + phi, slabCells, slabNormal);
+            SliceVertex c3 = corner(b, nearest - phi, slabCells, slabNormal);
+            // Far slices first within a stretch (lists then arrive near to far),
+            // or near first when testing the general resolve path.
+            uint kk = pc.counts.z == 1u ? k : used - 1u - k;
+            uint base = (st.y + kk) * 6u;
+            vertices[base + 0u] = c0;
+            vertices[base + 1u] = c1;
+            vertices[base + 2u] = c2;
+            vertices[base + 3u] = c0;
+            vertices[base + 4u] = c2;
+            vertices[base + 5u] = c3;
+        }
     }
 }

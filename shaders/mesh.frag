@@ -27,5 +27,5 @@ void main() {
     vec3 base = pc.baseColor.rgb;
     if (pc.texture.x > 0u) // sRGB texture views decode to linear here
         base *= texture(baseColorTex[pc.texture.x], inUv).rgb;
-    outColor = vec4(base * light, 1.0);
+    outColor = vec4(base * light, pc.texture.y != 0u ? VKH_REGION_ALPHA : 1.0);
 }

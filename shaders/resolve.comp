@@ -49,7 +49,7 @@ void main() {
             front += (1.0 - front.a) * shade(node, ndc, e);
         ++count;
     }
-    imageStore(outImage, ivec2(p), front + (1.0 - front.a) * imageLoad(under, ivec2(p)));
+    imageStore(outImage, ivec2(p), front + (1.0 - front.a) * underHair(p, front.a));
     if (count > 0u) {
         atomicMax(counters[VKH_COUNTER_MAX_LIST], count);
         atomicAdd(counters[VKH_COUNTER_RESOLVED], count);

@@ -35,6 +35,20 @@ vec3 pixelEye(vec3 ndc) {
     return normalize(u.eye.xyz - farPoint.xyz / farPoint.w);
 }
 
+// What lies under the hair at p (meshes over the background), with the
+// coverage report's count: region pixels, and those whose hair (opacity
+// hairAlpha) leaves them less than half covered.
+vec4 underHair(uvec2 p, float hairAlpha) {
+    vec4 below = imageLoad(under, ivec2(p));
+    if (below.a > 0.5 * (1.0 + VKH_REGION_ALPHA)) {
+        below.a = 1.0;
+        atomicAdd(counters[VKH_COUNTER_REGION_PIXELS], 1u);
+        if (hairAlpha < 0.5)
+            atomicAdd(counters[VKH_COUNTER_REGION_BARE], 1u);
+    }
+    return below;
+}
+
 // The node's position is rebuilt only for point lights.
 vec4 shade(uvec4 node, vec3 pixelNdc, vec3 e) {
     float alpha = float(node.y & 0xffffu) / 65535.0;

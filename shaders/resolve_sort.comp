@@ -107,7 +107,7 @@ void main() {
     }
     if (total > n)
         atomicAdd(counters[VKH_COUNTER_TAIL], total - n);
-    acc += (1.0 - acc.a) * imageLoad(under, ivec2(p));
+    acc += (1.0 - acc.a) * underHair(p, acc.a);
     imageStore(outImage, ivec2(p), acc);
     if (total > 0u) {
         atomicMax(counters[VKH_COUNTER_MAX_LIST], total);

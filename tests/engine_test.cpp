@@ -1,8 +1,8 @@
 // GPU renderer tests on lavapipe, validation layer always on: any validation
 // message fails the test that caused it.
-#include "engine/generalized_cylinder.h"
+#include "engine/scene/generalized_cylinder.h"
 #include "engine/hair_renderer.h"
-#include "engine/scene_setup.h"
+#include "engine/scene/scene_setup.h"
 #include "texelgen/baker.h"
 #include "tools/reference/cpu_reference.h"
 
@@ -256,7 +256,7 @@ TEST_F(Engine, MeshesHideHairBehindThemAndHairCompositesOverMeshes) {
 
 TEST_F(Engine, ClusterSlicePassMatchesTheCpuGeometry) {
     // One straight, untwisted cluster: the GPU's chords must be the CPU's
-    // (engine/generalized_cylinder.h sliceStretch) for every stretch.
+    // (engine/scene/generalized_cylinder.h sliceStretch) for every stretch.
     const char* text = R"({
       "format": "vkhair-scene",
       "image": {"width": 64, "height": 64},
@@ -268,6 +268,7 @@ TEST_F(Engine, ClusterSlicePassMatchesTheCpuGeometry) {
     auto ready = loadIntoRenderer(text);
     ASSERT_TRUE(ready);
     RenderSettings s = ready->settings;
+    s.clusterSlicePixels = 0.0f; // every slice, as sliceStretch makes them
     gRenderer->render(s, VolumePlacement::standing(), nullptr);
     auto verts = gRenderer->readClusterVertices();
     GeneralizedCylinder g(ready->clusters[0].shape);

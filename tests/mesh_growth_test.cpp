@@ -1,5 +1,10 @@
-#include "engine/cluster_growth.h"
-#include "engine/gltf_mesh.h"
+#include "engine/scene/cluster_growth.h"
+#include "engine/scene/gltf_mesh.h"
+#include "engine/scene/mesh_distance.h"
+#include "engine/scene/generalized_cylinder.h"
+#include "common/rng.h"
+
+#include <cmath>
 
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
@@ -57,56 +62,261 @@ TEST(Gltf, BadFilesGiveClearErrors) {
     EXPECT_NE(bad.error().message.find("not a readable glTF"), std::string::npos);
 }
 
-TEST(ClusterGrowth, RootsOnTheScalpAlongNormalsReproducibly) {
-    auto m = loadGltf(headPath());
-    ASSERT_TRUE(m);
-    const MeshPrimitive* scalp = m->find("scalp");
-    GrowRule rule;
-    rule.count = 12;
-    rule.seed = 3;
-    rule.length = 0.3;
-    rule.gravity = 0.8;
-    auto a = growClusters(rule, scalp);
-    auto b = growClusters(rule, scalp);
-    ASSERT_EQ(a.size(), 12u);
-    for (size_t i = 0; i < a.size(); ++i) {
-        EXPECT_EQ(a[i].shape.trajectory, b[i].shape.trajectory);
-        glm::dvec3 root = a[i].shape.trajectory[0];
-        double best = 1e9;
-        for (size_t t = 0; t + 2 < scalp->indices.size(); t += 3)
-            best =
-                std::min(best, pointTriangle(root, glm::dvec3(scalp->positions[scalp->indices[t]]),
-                                             glm::dvec3(scalp->positions[scalp->indices[t + 1]]),
-                                             glm::dvec3(scalp->positions[scalp->indices[t + 2]])));
-        EXPECT_LT(best, 1e-5) << i; // on the scalp surface
-        // The tips hang below the roots (gravity) and the length is about right.
-        EXPECT_LT(a[i].shape.trajectory.back().y, root.y);
-        double len = 0.0;
-        for (size_t k = 1; k < a[i].shape.trajectory.size(); ++k)
-            len += glm::length(a[i].shape.trajectory[k] - a[i].shape.trajectory[k - 1]);
-        EXPECT_NEAR(len, 0.3, 0.05);
+namespace {
+// A unit cube [-h, h]^3 as 12 triangles, outward winding.
+MeshPrimitive cube(double h) {
+    MeshPrimitive m;
+    for (int i = 0; i < 8; ++i)
+        m.positions.push_back(glm::vec3(float(i & 1 ? h : -h), float(i & 2 ? h : -h), float(i & 4 ? h : -h)));
+    for (const glm::vec3& v : m.positions)
+        m.normals.push_back(glm::normalize(v)); // outward, as a file would say
+    m.indices = {0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4,
+                 2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6, 1, 3, 5, 3, 7, 5};
+    return m;
+}
+// A UV sphere of `rings` × 2·rings quads.
+MeshPrimitive sphereMesh(double r, int rings) {
+    MeshPrimitive p;
+    const int segs = 2 * rings;
+    for (int i = 0; i <= rings; ++i)
+        for (int j = 0; j <= segs; ++j) {
+            double th = 3.14159265358979 * i / rings, ph = 6.28318530717959 * j / segs;
+            glm::dvec3 n(std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph));
+            p.positions.push_back(glm::vec3(r * n));
+            p.normals.push_back(glm::vec3(n));
+        }
+    for (int i = 0; i < rings; ++i)
+        for (int j = 0; j < segs; ++j) {
+            uint32_t a = uint32_t(i * (segs + 1) + j), b = a + uint32_t(segs + 1);
+            p.indices.insert(p.indices.end(), {a, b, a + 1, a + 1, b, b + 1});
+        }
+    return p;
+}
+double boxSdf(glm::dvec3 p, double h) {
+    glm::dvec3 q = glm::abs(p) - glm::dvec3(h);
+    return glm::length(glm::max(q, glm::dvec3(0.0))) + std::min(std::max(q.x, std::max(q.y, q.z)), 0.0);
+}
+} // namespace
+
+TEST(MeshDistance, MatchesAnAnalyticBoxExactly) {
+    auto d = MeshDistance::build({cube(0.5)});
+    ASSERT_TRUE(d) << d.error().message;
+    Pcg32 rng(7, 1);
+    for (int i = 0; i < 2000; ++i) {
+        glm::dvec3 p(rng.uniform(-1.5, 1.5), rng.uniform(-1.5, 1.5), rng.uniform(-1.5, 1.5));
+        SurfacePoint s = (*d)->closest(p);
+        ASSERT_NEAR(s.distance, boxSdf(p, 0.5), 1e-6) << p.x << " " << p.y << " " << p.z;
+        EXPECT_NEAR(glm::length(s.normal), 1.0, 1e-9);
     }
-    // Spread: best-candidate roots keep apart.
-    double closest = 1e9;
-    for (size_t i = 0; i < a.size(); ++i)
-        for (size_t j = i + 1; j < a.size(); ++j)
-            closest =
-                std::min(closest, glm::length(a[i].shape.trajectory[0] - a[j].shape.trajectory[0]));
-    EXPECT_GT(closest, 0.02);
-    rule.seed = 4;
-    EXPECT_NE(growClusters(rule, scalp)[0].shape.trajectory, a[0].shape.trajectory);
 }
 
-TEST(ClusterGrowth, FromASphereLeaveAlongTheNormal) {
+TEST(MeshDistance, MatchesAnAnalyticSphereToItsTessellation) {
+    // 64 rings: chords sag at most r(1 − cos(π/128)) ≈ 1.5e-4 r.
+    auto d = MeshDistance::build({sphereMesh(0.5, 64)});
+    ASSERT_TRUE(d);
+    SphereObstacle exact(glm::dvec3(0.0), 0.5);
+    Pcg32 rng(8, 1);
+    for (int i = 0; i < 2000; ++i) {
+        glm::dvec3 p(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+        SurfacePoint a = (*d)->closest(p), b = exact.closest(p);
+        // Quads' diagonals sag by r·(1 − cos(√2·π/128)) ≈ 3.0e-4 at r = 0.5.
+        ASSERT_NEAR(a.distance, b.distance, 3.1e-4);
+        if (std::fabs(b.distance) > 0.01)
+            EXPECT_GT(glm::dot(a.normal, b.normal), 0.999);
+    }
+}
+
+TEST(MeshDistance, MatchesBruteForceOverTheHead) {
+    auto m = loadGltf(headPath());
+    ASSERT_TRUE(m);
+    auto d = MeshDistance::build(m->primitives);
+    ASSERT_TRUE(d);
+    const MeshPrimitive* skin = m->find("skin");
+    Pcg32 rng(9, 1);
+    glm::dvec3 lo(m->boundsMin()), hi(m->boundsMax());
+    for (int i = 0; i < 60; ++i) {
+        glm::dvec3 p(rng.uniform(lo.x, hi.x), rng.uniform(lo.y, hi.y), rng.uniform(lo.z, hi.z));
+        double best = 1e9;
+        for (const MeshPrimitive& prim : m->primitives)
+            for (size_t t = 0; t + 2 < prim.indices.size(); t += 3)
+                best = std::min(best, pointTriangle(p, glm::dvec3(prim.positions[prim.indices[t]]),
+                                                    glm::dvec3(prim.positions[prim.indices[t + 1]]),
+                                                    glm::dvec3(prim.positions[prim.indices[t + 2]])));
+        ASSERT_NEAR(std::fabs((*d)->closest(p).distance), best, 1e-6);
+    }
+    // Sign: 3 mm along and against the surface normal of random skin points.
+    RegionSampler sampler(*skin);
+    int wrong = 0;
+    for (int i = 0; i < 500; ++i) {
+        glm::dvec3 p, n;
+        sampler.sample(rng.uniform(), rng.uniform(), rng.uniform(), p, n);
+        if (p.z > 0.09 && p.y < 0.78)
+            continue; // the face: eyelids, eye sockets and lips fold into each other
+        wrong += (*d)->closest(p + 0.003 * n).distance <= 0.0;
+        wrong += (*d)->closest(p - 0.003 * n).distance >= 0.0;
+    }
+    // Ears are under 6 mm thick in places.
+    EXPECT_LE(wrong, 4) << "of up to 1000 signs";
+}
+
+TEST(MeshDistance, EmptyMeshIsAnError) {
+    auto d = MeshDistance::build({});
+    ASSERT_FALSE(d);
+    EXPECT_NE(d.error().message.find("no triangles"), std::string::npos);
+}
+
+namespace {
+struct Head {
+    LoadedMesh mesh;
+    std::shared_ptr<const MeshDistance> distance;
+    const MeshPrimitive* scalp;
+};
+const Head& head() {
+    static Head h = [] {
+        Head x;
+        x.mesh = *loadGltf(headPath());
+        x.distance = *MeshDistance::build(x.mesh.primitives);
+        x.scalp = x.mesh.find("scalp");
+        return x;
+    }();
+    return h;
+}
+// The least signed distance over a cluster's volume: its axis and contour
+// sampled densely (64 along, 24 around, and half-way in).
+double leastClearance(const ClusterShape& shape, const Obstacle& o) {
+    GeneralizedCylinder g(shape);
+    double least = 1e9;
+    for (int i = 0; i <= 64; ++i)
+        for (int k = 0; k < 24; ++k) {
+            double u = i / 64.0, th = 6.28318530717959 * k / 24;
+            glm::dvec3 c = g.frameAt(u).origin, s = g.surfacePoint(u, th);
+            least = std::min({least, o.closest(s).distance, o.closest(0.5 * (c + s)).distance});
+        }
+    return least;
+}
+std::vector<GrowRule> styles() {
+    GrowRule plain;
+    plain.count = 40, plain.length = 0.3, plain.gravity = 0.8, plain.seed = 3;
+    GrowRule parted = plain;
+    parted.parting = true, parted.partingNormal = {1, 0, 0}, parted.flatten = 2.5, parted.curl = 0.05;
+    parted.comb = {0, 0, -0.3}, parted.count = 12;
+    GrowRule curly = plain;
+    curly.count = 80, curly.length = 0.12, curly.gravity = 0.3, curly.curl = 0.1, curly.curlWaves = 3;
+    curly.clump = 0.4;
+    GrowRule pony = plain;
+    pony.tie.enabled = true, pony.tie.point = {0, 0.74, -0.13}, pony.tie.radius = 0.02;
+    pony.comb = {0, 0, -1}, pony.gravity = 0.3;
+    GrowRule braid = pony;
+    braid.tie.braid = true;
+    return {plain, parted, curly, pony, braid};
+}
+} // namespace
+
+TEST(ClusterGrowth, NothingEntersTheHeadForAnyStyleOrSeed) {
+    const Head& h = head();
+    int style = 0;
+    for (GrowRule rule : styles()) {
+        for (uint64_t seed : {1u, 2u, 3u}) {
+            rule.seed = seed;
+            auto grown = growClusters(rule, h.scalp, *h.distance, 2);
+            ASSERT_TRUE(grown) << grown.error().message;
+            ASSERT_EQ(grown->size(), rule.count);
+            for (size_t i = 0; i < grown->size(); ++i)
+                // Nothing enters the head: the gap is 2 mm, enforced to 1.5 mm at
+                // control points and half-way between them; between those
+                // samples we allow 1.5 mm of it to go.
+                ASSERT_GT(leastClearance((*grown)[i].shape, *h.distance), 0.0005)
+                    << "style " << style << " seed " << seed << " cluster " << i;
+        }
+        ++style;
+    }
+}
+
+TEST(ClusterGrowth, RootsLieOnTheScalpAndTileIt) {
+    const Head& h = head();
+    GrowRule rule;
+    rule.count = 60, rule.seed = 5, rule.length = 0.2, rule.gravity = 0.8;
+    auto a = growClusters(rule, h.scalp, *h.distance, 2);
+    auto b = growClusters(rule, h.scalp, *h.distance, 1);
+    ASSERT_TRUE(a && b);
+    std::vector<glm::dvec3> roots;
+    for (size_t i = 0; i < a->size(); ++i) {
+        EXPECT_EQ((*a)[i].shape.trajectory, (*b)[i].shape.trajectory); // any thread count
+        ASSERT_TRUE((*a)[i].root);
+        glm::dvec3 root = *(*a)[i].root;
+        double best = 1e9;
+        for (size_t t = 0; t + 2 < h.scalp->indices.size(); t += 3)
+            best = std::min(best, pointTriangle(root, glm::dvec3(h.scalp->positions[h.scalp->indices[t]]),
+                                                glm::dvec3(h.scalp->positions[h.scalp->indices[t + 1]]),
+                                                glm::dvec3(h.scalp->positions[h.scalp->indices[t + 2]])));
+        EXPECT_LT(best, 1e-5) << i;
+        roots.push_back(root);
+    }
+    // Footprints (the root cross-section's radius across the surface) cover
+    // ≥ 98% of the scalp's area, probed by fresh area-weighted points.
+    const double wide = (*a)[0].shape.rootRadius * (*a)[0].shape.aspect;
+    RegionSampler sampler(*h.scalp);
+    Pcg32 rng(1234, 5);
+    int covered = 0;
+    const int probes = 4000;
+    for (int i = 0; i < probes; ++i) {
+        glm::dvec3 p, n;
+        sampler.sample(rng.uniform(), rng.uniform(), rng.uniform(), p, n);
+        double best = 1e9;
+        for (glm::dvec3 r : roots)
+            best = std::min(best, glm::length(p - r));
+        covered += best <= wide;
+    }
+    EXPECT_GE(covered, int(0.98 * probes));
+    // ...with footprints about the hexagonal spacing, not giant disks.
+    const double hex = std::sqrt(2.0 * sampler.area() / (std::sqrt(3.0) * rule.count));
+    EXPECT_LT(wide, 1.6 * hex);
+    // Poisson: no two roots closer than half the hexagonal spacing.
+    for (size_t i = 0; i < roots.size(); ++i)
+        for (size_t j = i + 1; j < roots.size(); ++j)
+            EXPECT_GT(glm::length(roots[i] - roots[j]), 0.5 * hex);
+    rule.seed = 6;
+    EXPECT_NE((*growClusters(rule, h.scalp, *h.distance))[0].shape.trajectory, (*a)[0].shape.trajectory);
+}
+
+TEST(ClusterGrowth, LongHairHangsBelowItsRootsAtAboutItsLength) {
+    const Head& h = head();
+    GrowRule rule;
+    rule.count = 20, rule.seed = 3, rule.length = 0.3, rule.gravity = 0.9;
+    auto a = growClusters(rule, h.scalp, *h.distance);
+    ASSERT_TRUE(a);
+    for (const SceneCluster& c : *a) {
+        EXPECT_LT(c.shape.trajectory.back().y, c.root->y - 0.1);
+        double len = 0.0;
+        for (size_t k = 1; k < c.shape.trajectory.size(); ++k)
+            len += glm::length(c.shape.trajectory[k] - c.shape.trajectory[k - 1]);
+        EXPECT_NEAR(len, 0.3, 0.06);
+    }
+}
+
+TEST(ClusterGrowth, APonytailMeetsAtItsTie) {
+    const Head& h = head();
+    GrowRule rule = styles()[3];
+    auto a = growClusters(rule, h.scalp, *h.distance);
+    ASSERT_TRUE(a);
+    for (const SceneCluster& c : *a) {
+        double nearest = 1e9;
+        for (glm::dvec3 p : c.shape.trajectory)
+            nearest = std::min(nearest, glm::length(p - glm::dvec3(rule.tie.point)));
+        EXPECT_LT(nearest, 2.0 * rule.tie.radius);
+    }
+}
+
+TEST(ClusterGrowth, FromASphereStaysOutOfIt) {
     GrowRule rule;
     rule.sphereCenter = {0, 1, 0};
     rule.sphereRadius = 0.5f;
-    rule.count = 20;
-    rule.gravity = 0.0;
-    for (const auto& c : growClusters(rule, nullptr)) {
-        glm::dvec3 root = c.shape.trajectory[0];
-        EXPECT_NEAR(glm::length(root - glm::dvec3(0, 1, 0)), 0.5, 1e-9);
-        glm::dvec3 out = glm::normalize(c.shape.trajectory[1] - root);
-        EXPECT_GT(glm::dot(out, glm::normalize(root - glm::dvec3(0, 1, 0))), 0.99);
+    rule.count = 30, rule.gravity = 0.4, rule.length = 0.5;
+    SphereObstacle sphere(glm::dvec3(0, 1, 0), 0.5);
+    auto a = growClusters(rule, nullptr, sphere);
+    ASSERT_TRUE(a);
+    for (const auto& c : *a) {
+        EXPECT_NEAR(glm::length(*c.root - glm::dvec3(0, 1, 0)), 0.5, 1e-9);
+        EXPECT_GT(leastClearance(c.shape, sphere), 0.0005);
     }
 }

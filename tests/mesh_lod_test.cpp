@@ -1,6 +1,6 @@
-// Levels of detail (engine/mesh_lod.h) against the surface they simplify: a
+// Levels of detail (engine/scene/mesh_lod.h) against the surface they simplify: a
 // unit sphere, whose distance from any point is known exactly.
-#include "engine/mesh_lod.h"
+#include "engine/scene/mesh_lod.h"
 
 #include <algorithm>
 #include <array>

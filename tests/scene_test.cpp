@@ -1,5 +1,5 @@
 #include "common/json_doc.h"
-#include "engine/scene.h"
+#include "engine/scene/scene.h"
 
 #include <filesystem>
 #include <fstream>

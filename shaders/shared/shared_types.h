@@ -32,6 +32,8 @@ using uint = uint32_t;
 #define VKH_COUNTER_RESOLVED 3   // nodes read by resolve
 #define VKH_COUNTER_TAIL 4       // nodes beyond the exact-sort limit (approximated)
 #define VKH_COUNTER_UNSORTED 5   // pixels whose lists resolve had to sort
+#define VKH_COUNTER_REGION_PIXELS 6 // pixels where a hair-growing mesh region is the nearest mesh
+#define VKH_COUNTER_REGION_BARE 7   // ...of those, covered by hair of opacity < 0.5
 // VkDispatchIndirectCommand of the sorting resolve pass (x, y, z), 16-byte aligned.
 #define VKH_COUNTER_SORT_DISPATCH 8
 #define VKH_COUNTER_COUNT 12
@@ -101,12 +103,19 @@ struct MeshVertex {
 
 struct MeshPush {
     vec4 baseColor; // linear RGBA factor
-    uvec4 texture;  // x: base-colour texture slot (0: none; slot 0 is a white texel)
+    uvec4 texture;  // x: base-colour texture slot (0: none; slot 0 is a white texel),
+                    // y: 1 = hair grows from this mesh (marked in the mesh image, see
+                    //    VKH_REGION_ALPHA)
 };
 
+// The mesh pass writes this alpha (instead of 1) where a hair-growing region
+// is the nearest mesh; resolve counts those pixels for the coverage report and
+// composites them as opaque.
+#define VKH_REGION_ALPHA 2.0
+
 struct ClusterSlicePush {
-    uvec4 counts; // x stretches, y slices per stretch, z 1 = near to far (testing)
-    vec4 step;    // x slice angle step (radians)
+    uvec4 counts; // x stretches, y slices in all, z 1 = near to far (testing)
+    vec4 step;    // unused
 };
 
 // Region of the frame a bucket covers, in pixels: [x0, x1) × [y0, y1).

@@ -1,3 +1,8 @@
 find_package(benchmark REQUIRED)
 add_executable(texelgen_bench texelgen_bench.cpp)
 target_link_libraries(texelgen_bench PRIVATE vkhair_texelgen benchmark::benchmark vkhair_warnings)
+
+# Cluster growth on the head: distance structure built, and cached.
+add_executable(growth_bench growth_bench.cpp)
+target_link_libraries(growth_bench PRIVATE vkhair_render_common benchmark::benchmark vkhair_warnings)
+target_compile_definitions(growth_bench PRIVATE VKHAIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -16,5 +16,7 @@ GOLDEN_CASES=(
   "scene_fig7_10|@scenes/fig7_10.json|"
   "scene_curly|@scenes/curly.json|"
   "scene_straight|@scenes/straight.json|"
+  "scene_bob|@scenes/bob.json|"
+  "scene_ponytail|@scenes/ponytail.json|"
 )
 # Scene images take their size and background from the scene (256², grey).

@@ -9,9 +9,9 @@
 //   renderer.setVolumes(texturePointers(ready->textures));
 //   renderer.setClusters(ready->rings);
 //   RgbaImage img = renderer.render(ready->settings, VolumePlacement::standing(), &stats);
-#include "engine/cluster_geometry.h"
-#include "engine/gltf_mesh.h"
-#include "engine/scene.h"
+#include "engine/scene/cluster_geometry.h"
+#include "engine/scene/gltf_mesh.h"
+#include "engine/scene/scene.h"
 #include "texelgen/fuzzy_texture.h"
 
 namespace vkh {

@@ -36,6 +36,15 @@ struct ClusterShape {
     double aspect = 1.0;     // ellipse: radius along the binormal / along the normal
     double twist = 0.0;      // radians the contour turns from root to tip
     FrameMethod frames = FrameMethod::kRotationMinimizing;
+    // Optional radius profile: (u, radius) pairs, u ascending in [0, 1],
+    // linear between them; when given it replaces rootRadius → tipRadius
+    // (a ponytail narrows at its tie and widens below).
+    std::vector<glm::dvec2> radiusProfile;
+    // Optional: the root frame's normal (texture +x, the axis the radius is
+    // measured along), made perpendicular to the tangent. Growth sets it to the
+    // head's normal so a flattened cluster (aspect > 1) lies flat on the head.
+    // Zero: the Frenet normal or any perpendicular.
+    glm::dvec3 startNormal{0.0};
 };
 
 struct Frame {

@@ -1,4 +1,4 @@
-#include "engine/rgba_image.h"
+#include "engine/scene/rgba_image.h"
 
 #include "common/atomic_file.h"
 

@@ -11,8 +11,8 @@
 //   if (!scene) { report(scene.error()); }
 //   for (const SceneCluster& c : scene->clusters) ...
 #include "common/result.h"
-#include "engine/generalized_cylinder.h"
-#include "engine/render_settings.h"
+#include "engine/scene/generalized_cylinder.h"
+#include "engine/scene/render_settings.h"
 #include "texelgen/recipe.h"
 
 #include <glm/mat4x4.hpp>
@@ -44,6 +44,9 @@ struct SceneCluster {
     std::string node;   // owning node's name
     ClusterShape shape; // trajectory already in world space
     HairAttributes attributes;
+    // Grown clusters: the point of the region the cluster grows from (its
+    // trajectory starts just off it, clear of the surface); given ones: none.
+    std::optional<glm::dvec3> root;
 };
 
 struct SceneMesh {
@@ -54,7 +57,20 @@ struct SceneMesh {
     glm::mat4 transform{1.0f};
 };
 
-// Clusters grown from a mesh region or a sphere (thesis §5.5).
+// Clusters grown from a mesh region or a sphere (thesis §5.5), lying on the
+// head (docs/scene-format.md, "grow"): roots spread over the region, paths
+// that follow the surface at an offset while gravity holds them on it and
+// fall free below, never entering the obstacle (the whole mesh or sphere).
+struct GrowTie {
+    bool enabled = false;
+    glm::vec3 point{0.0f}; // world point the clusters are gathered at
+    double radius = 0.02;  // radius of the gathered bundle at the tie
+    double at = 0.4;       // fraction of each cluster's length spent reaching the tie
+    double spread = 1.5;   // the bundle's radius at the tips, as a multiple of `radius`
+    bool braid = false;    // below the tie: three plaits twisting round each other
+    double braidTurns = 3; // full crossings of each plait over the hanging length
+};
+
 struct GrowRule {
     std::string node;
     std::string mesh;     // node name of a mesh, or "" for a sphere
@@ -64,12 +80,30 @@ struct GrowRule {
     uint32_t count = 5;
     uint64_t seed = 1;
     double length = 0.3;
-    double gravity = 0.5; // 0: straight along the normal; 1: hangs down
-    glm::vec3 comb{0.0f}; // world direction strands are combed towards
+    double gravity = 0.5; // 0: combed along the surface, no pull; 1: falls as soon as it can
+    glm::vec3 comb{0.0f}; // world direction strands are combed towards (along the surface)
     double curl = 0.0;    // sideways wave amplitude, as a fraction of the length
-    double rootRadius = 0.02, tipRadius = 0.01;
+    double curlWaves = 1.5; // waves over the length
+    // Cross-section across the surface at root and tip; 0 = from the count, so
+    // that the roots' footprints cover the region.
+    double rootRadius = 0.0, tipRadius = 0.0;
+    double tipScale = 0.6; // tip radius / root radius when the radius comes from the count
+    double flatten = 1.0;  // width across the surface / thickness off it (≥ 1)
+    double lift = 0.15;    // how steeply a cluster leaves its root (0 along the surface, 1 at 45°)
+    double gap = 0.002;    // clearance kept between a cluster's volume and the obstacle
+    double backstep = 0.7; // the cluster starts this many root radii behind its root
+    double clump = 0.0;    // 0..1: tips drawn towards their neighbours' mean
+    // Parting plane (world): hair is combed away from it on both sides.
+    bool parting = false;
+    glm::vec3 partingPoint{0.0f}, partingNormal{1.0f, 0.0f, 0.0f};
+    double partingWeight = 1.0; // strength of the push away from the parting
+    // Roots only where the region lies inside this world box (all when empty).
+    bool within = false;
+    glm::vec3 withinMin{0.0f}, withinMax{0.0f};
+    GrowTie tie;
     glm::mat4 transform{1.0f};
     HairAttributes attributes;
+    std::string where; // file:line:col of the rule, for errors found while growing
 };
 
 struct Scene {

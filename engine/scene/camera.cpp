@@ -1,4 +1,4 @@
-#include "engine/camera.h"
+#include "engine/scene/camera.h"
 
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>

@@ -1,7 +1,8 @@
-#include "engine/scene_setup.h"
+#include "engine/scene/scene_setup.h"
 
-#include "engine/cluster_growth.h"
-#include "engine/gltf_mesh.h"
+#include "engine/scene/cluster_growth.h"
+#include "engine/scene/gltf_mesh.h"
+#include "engine/scene/mesh_distance.h"
 #include "texelgen/baker.h"
 #include "texelgen/fzt_file.h"
 
@@ -51,9 +52,15 @@ std::vector<uint32_t> textureWidths(const std::vector<texelgen::FuzzyTexture>& t
 Result<PreparedScene> prepareScene(const Scene& scene, int threads) {
     PreparedScene out;
     out.clusters = scene.clusters;
-    for (const SceneMesh& m : scene.meshes) {
+    // Each scene mesh's primitives, in world space, as a range of out.meshes.
+    std::vector<std::pair<size_t, size_t>> meshRange;
+    std::vector<LoadedMesh> loadedMeshes(scene.meshes.size());
+    for (size_t mi = 0; mi < scene.meshes.size(); ++mi) {
+        const SceneMesh& m = scene.meshes[mi];
+        const size_t first = out.meshes.size();
         if (m.file.empty()) {
             out.meshes.push_back(transformed(uvSphere(m.sphereRadius, m.color), m.transform));
+            meshRange.push_back({first, out.meshes.size()});
             continue;
         }
         auto loaded = loadGltf(m.file);
@@ -66,30 +73,55 @@ Result<PreparedScene> prepareScene(const Scene& scene, int threads) {
             if (p.baseColorImage >= 0)
                 out.meshes.back().baseColorImage = imageBase + p.baseColorImage;
         }
+        meshRange.push_back({first, out.meshes.size()});
+        loadedMeshes[mi] = std::move(*loaded);
     }
     for (const GrowRule& g : scene.growth) {
         if (g.mesh.empty()) {
-            auto grown = growClusters(g, nullptr);
-            out.clusters.insert(out.clusters.end(), grown.begin(), grown.end());
+            SphereObstacle sphere(glm::dvec3(g.sphereCenter), g.sphereRadius);
+            auto grown = growClusters(g, nullptr, sphere, threads);
+            if (!grown)
+                return grown.error();
+            out.clusters.insert(out.clusters.end(), grown->begin(), grown->end());
             continue;
         }
-        const SceneMesh* mesh = nullptr;
-        for (const SceneMesh& m : scene.meshes)
-            if (m.node == g.mesh)
-                mesh = &m;
-        if (!mesh)
-            return makeError(scene.file, ": node '", g.node, "' grows from mesh '", g.mesh,
+        size_t mi = scene.meshes.size();
+        for (size_t i = 0; i < scene.meshes.size(); ++i)
+            if (scene.meshes[i].node == g.mesh)
+                mi = i;
+        if (mi == scene.meshes.size())
+            return makeError(g.where, ": node '", g.node, "' grows from mesh '", g.mesh,
                              "', but no node of that name has a mesh");
-        auto loaded = loadGltf(mesh->file);
-        if (!loaded)
-            return loaded.error();
-        const MeshPrimitive* region = loaded->find(g.material);
-        if (!region)
-            return makeError(scene.file, ": node '", g.node, "' grows from material '", g.material,
-                             "', which ", mesh->file, " does not have");
-        MeshPrimitive world = transformed(*region, mesh->transform);
-        auto grown = growClusters(g, &world);
-        out.clusters.insert(out.clusters.end(), grown.begin(), grown.end());
+        const SceneMesh& mesh = scene.meshes[mi];
+        auto [first, last] = meshRange[mi];
+        std::vector<MeshPrimitive> world(out.meshes.begin() + long(first), out.meshes.begin() + long(last));
+        // The region: a primitive whose material (or mesh) has the name.
+        size_t region = last;
+        for (size_t i = first; i < last; ++i)
+            if (out.meshes[i].material == g.material || (region == last && out.meshes[i].mesh == g.material))
+                region = i;
+        if (region == last) {
+            std::string names;
+            for (size_t i = first; i < last; ++i)
+                names += (names.empty() ? "'" : ", '") + out.meshes[i].material + "'";
+            return makeError(g.where, ": node '", g.node, "' grows from material '", g.material, "', which ",
+                             mesh.file.empty() ? std::string("a sphere mesh") : mesh.file,
+                             " does not have (it has ", names.empty() ? std::string("none") : names, ")");
+        }
+        if (out.meshes[region].triangles() == 0)
+            return makeError(g.where, ": material '", g.material, "' has no triangles to grow from");
+        out.meshes[region].hairRegion = true;
+        std::string key = mesh.file + (mesh.file.empty() ? "sphere:" + std::to_string(mesh.sphereRadius) : "");
+        for (int c = 0; c < 4; ++c)
+            for (int r = 0; r < 4; ++r)
+                key += " " + std::to_string(mesh.transform[c][r]);
+        auto obstacle = MeshDistance::cached(key, world);
+        if (!obstacle)
+            return makeError(g.where, ": ", obstacle.error().message);
+        auto grown = growClusters(g, &out.meshes[region], **obstacle, threads);
+        if (!grown)
+            return grown.error();
+        out.clusters.insert(out.clusters.end(), grown->begin(), grown->end());
     }
     if (out.clusters.empty())
         return makeError(scene.file, ": the scene has no hair clusters");

@@ -1,4 +1,4 @@
-#include "engine/scene.h"
+#include "engine/scene/scene.h"
 
 #include "common/atomic_file.h"
 #include "common/json_doc.h"
@@ -249,10 +249,41 @@ Status parseGrow(Ctx& c, const Json::Value& v, const std::string& path, const gl
     VKH_TRY(f.integer("seed", seed, 0, INT64_MAX));
     g.count = uint32_t(count);
     g.seed = uint64_t(seed);
+    g.where = c.doc.where(v);
+    // Lengths are in the node's units: scaled to world like cluster radii.
+    const double scale = std::cbrt(std::fabs(glm::determinant(glm::mat3(xf))));
+    g.sphereCenter = glm::vec3(xf * glm::vec4(g.sphereCenter, 1.0f));
+    g.sphereRadius *= float(scale);
+    auto point = [&](JsonFields& ff, const char* key, glm::vec3& out) -> Status {
+        VKH_TRY(vec3Field(ff, key, out));
+        out = glm::vec3(xf * glm::vec4(out, 1.0f));
+        return {};
+    };
+    auto direction = [&](JsonFields& ff, const char* key, glm::vec3& out, bool unit) -> Status {
+        if (!ff.get(key))
+            return {};
+        glm::vec3 d(0.0f);
+        VKH_TRY(vec3Field(ff, key, d));
+        if (unit && glm::length(d) < 1e-9f)
+            return ff.error(*ff.get(key), "field '" + ff.fieldName(key) + "': the direction cannot be zero");
+        out = glm::mat3(xf) * d;
+        if (unit)
+            out = glm::normalize(out);
+        return {};
+    };
     VKH_TRY(f.number("length", g.length, {0.0, 1e6, true}));
+    g.length *= scale;
     VKH_TRY(f.number("gravity", g.gravity, {0.0, 1.0}));
-    VKH_TRY(vec3Field(f, "comb", g.comb));
+    VKH_TRY(direction(f, "comb", g.comb, false));
     VKH_TRY(f.number("curl", g.curl, {0.0, 1.0}));
+    VKH_TRY(f.number("curlWaves", g.curlWaves, {0.0, 100.0}));
+    VKH_TRY(f.number("flatten", g.flatten, {1.0, 20.0}));
+    VKH_TRY(f.number("lift", g.lift, {0.0, 10.0}));
+    VKH_TRY(f.number("gap", g.gap, {0.0, 1.0}));
+    g.gap *= scale;
+    VKH_TRY(f.number("clump", g.clump, {0.0, 1.0}));
+    VKH_TRY(f.number("backstep", g.backstep, {0.0, 3.0}));
+    VKH_TRY(f.number("tipScale", g.tipScale, {0.0, 10.0, true}));
     if (const Json::Value* r = f.get("radius")) {
         if (!r->isArray() || r->size() != 2)
             return f.error(*r, "field '" + f.fieldName("radius") + "': expected [root, tip]");
@@ -264,7 +295,47 @@ Status parseGrow(Ctx& c, const Json::Value& v, const std::string& path, const gl
             return b.error();
         if (!(*a > 0 && *b > 0))
             return f.error(*r, "field '" + f.fieldName("radius") + "': radii must be > 0");
-        g.rootRadius = *a, g.tipRadius = *b;
+        g.rootRadius = *a * scale, g.tipRadius = *b * scale;
+    }
+    if (const Json::Value* pv = f.get("parting")) {
+        JsonFields pf(c.doc, *pv, f.fieldName("parting"));
+        VKH_TRY(pf.isObject());
+        g.parting = true;
+        VKH_TRY(point(pf, "point", g.partingPoint));
+        VKH_TRY(direction(pf, "normal", g.partingNormal, true));
+        VKH_TRY(pf.number("weight", g.partingWeight, {0.0, 100.0}));
+        VKH_TRY(pf.rejectUnknown());
+    }
+    if (const Json::Value* wv = f.get("within")) {
+        JsonFields wf(c.doc, *wv, f.fieldName("within"));
+        VKH_TRY(wf.isObject());
+        g.within = true;
+        VKH_TRY(point(wf, "min", g.withinMin));
+        VKH_TRY(point(wf, "max", g.withinMax));
+        glm::vec3 lo = glm::min(g.withinMin, g.withinMax), hi = glm::max(g.withinMin, g.withinMax);
+        g.withinMin = lo, g.withinMax = hi;
+        VKH_TRY(wf.rejectUnknown());
+    }
+    if (const Json::Value* tv = f.get("tie")) {
+        JsonFields tf(c.doc, *tv, f.fieldName("tie"));
+        VKH_TRY(tf.isObject());
+        g.tie.enabled = true;
+        if (!tf.get("point"))
+            return tf.error(*tv, "field '" + f.fieldName("tie") + "': missing 'point' (where the clusters are gathered)");
+        VKH_TRY(point(tf, "point", g.tie.point));
+        VKH_TRY(tf.number("radius", g.tie.radius, {0.0, 1e6, true}));
+        g.tie.radius *= scale;
+        VKH_TRY(tf.number("at", g.tie.at, {0.0, 0.95}));
+        VKH_TRY(tf.number("spread", g.tie.spread, {0.1, 20.0}));
+        std::string style = "ponytail";
+        VKH_TRY(tf.string("style", style));
+        if (style == "braid")
+            g.tie.braid = true;
+        else if (style != "ponytail")
+            return tf.error(*tf.get("style"), "field '" + tf.fieldName("style") +
+                                                   "': expected \"ponytail\" or \"braid\", got \"" + style + "\"");
+        VKH_TRY(tf.number("turns", g.tie.braidTurns, {0.0, 100.0}));
+        VKH_TRY(tf.rejectUnknown());
     }
     if (const Json::Value* a = f.get("attributes"))
         VKH_TRY(parseAttributes(c, *a, f.fieldName("attributes"), g.attributes));
@@ -327,8 +398,15 @@ Status parseNode(Ctx& c, const Json::Value& v, const std::string& path, const gl
                                  f.fieldName("clusters") + "[" + std::to_string(i) + "]", xf, attrs,
                                  name));
     }
-    if (const Json::Value* g = f.get("grow"))
-        VKH_TRY(parseGrow(c, *g, f.fieldName("grow"), xf, attrs, name));
+    if (const Json::Value* g = f.get("grow")) {
+        if (g->isArray()) {
+            for (Json::ArrayIndex i = 0; i < g->size(); ++i)
+                VKH_TRY(parseGrow(c, (*g)[i], f.fieldName("grow") + "[" + std::to_string(i) + "]",
+                                  xf, attrs, name));
+        } else {
+            VKH_TRY(parseGrow(c, *g, f.fieldName("grow"), xf, attrs, name));
+        }
+    }
     if (const Json::Value* ch = f.get("children")) {
         if (!ch->isArray())
             return f.error(*ch, "field '" + f.fieldName("children") + "': expected an array");

@@ -1,4 +1,4 @@
-#include "engine/mesh_lod.h"
+#include "engine/scene/mesh_lod.h"
 
 #include <algorithm>
 #include <cmath>

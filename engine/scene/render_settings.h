@@ -6,7 +6,7 @@
 //   RenderSettings s;  s.width = 256;  s.height = 256;
 //   s.camera = Camera::orbit({0, 0, 0}, 30, 20, 2.2f);
 //   gpu::FrameUniforms u = makeFrameUniforms(s, volumePlacement, {64, 64, 64});
-#include "engine/camera.h"
+#include "engine/scene/camera.h"
 #include "engine/gpu_types.h"
 
 #include <array>
@@ -47,6 +47,10 @@ struct RenderSettings {
     uint64_t nodePoolBytes = 64ull << 20; // per-pixel list node pool (16 bytes a node)
     bool drawVolumeBox = true;            // the bare texture's unit cube (scenes draw clusters)
     float clusterSliceDegrees = 5.0f;     // contour angle between cluster slices (thesis: 4–5°)
+    // Level of detail: a stretch whose contour is D pixels across on screen
+    // gets at most ⌈D / clusterSlicePixels⌉ slices (at least 4), thicker so
+    // the opacity is the same; 0 = always the full angle step (the thesis).
+    float clusterSlicePixels = 2.0f;
     bool reverseSliceOrder = false; // testing: draw slices near to far (lists arrive unsorted)
     bool planBuckets = true; // counting pre-pass when needed; false: discover overflow by trying
     // Exact statistics (costs time): walk whole lists for the longest, and
@@ -57,7 +61,7 @@ struct RenderSettings {
     // of the append pass on lavapipe.
     bool fragmentQuery = true;
     // Meshes may be drawn at a coarser level of detail whose error is at most
-    // this many pixels (engine/mesh_lod.h); 0: always the full mesh.
+    // this many pixels (engine/scene/mesh_lod.h); 0: always the full mesh.
     float meshLodPixels = 0.0f;
     bool operator==(const RenderSettings&) const = default; // (the viewer renders on change)
 };

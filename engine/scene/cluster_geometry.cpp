@@ -1,4 +1,4 @@
-#include "engine/cluster_geometry.h"
+#include "engine/scene/cluster_geometry.h"
 
 #include "common/check.h"
 

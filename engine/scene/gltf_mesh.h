@@ -30,6 +30,7 @@ struct MeshPrimitive {
     std::vector<glm::vec3> positions;
     std::vector<glm::vec3> normals; // one per position (flat normals if the file has none)
     std::vector<uint32_t> indices;  // triangles
+    bool hairRegion = false;        // hair grows from it: the coverage report's region
     size_t triangles() const { return indices.size() / 3; }
 };
 

@@ -1,4 +1,4 @@
-#include "engine/render_settings.h"
+#include "engine/scene/render_settings.h"
 
 #include <algorithm>
 #include <cmath>

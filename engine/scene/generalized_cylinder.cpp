@@ -1,4 +1,4 @@
-#include "engine/generalized_cylinder.h"
+#include "engine/scene/generalized_cylinder.h"
 
 #include "common/check.h"
 
@@ -56,7 +56,10 @@ GeneralizedCylinder::GeneralizedCylinder(ClusterShape shape, int samplesPerSegme
                 // perpendicular again (or any perpendicular at the start).
                 nrm = m_frames.empty() ? anyPerpendicular(f.tangent) : m_frames.back().normal;
         } else if (m_frames.empty()) {
-            if (!frenetNormal(m_spline.derivative(p), m_spline.secondDerivative(p), nrm))
+            glm::dvec3 given = m_shape.startNormal - glm::dot(m_shape.startNormal, f.tangent) * f.tangent;
+            if (glm::length(given) > 1e-9)
+                nrm = given;
+            else if (!frenetNormal(m_spline.derivative(p), m_spline.secondDerivative(p), nrm))
                 nrm = anyPerpendicular(f.tangent);
         } else {
             // Double reflection: reflect the previous frame in the bisecting
@@ -117,6 +120,17 @@ Frame GeneralizedCylinder::frameAt(double u) const {
 
 double GeneralizedCylinder::radiusAt(double u) const {
     u = std::clamp(u, 0.0, 1.0);
+    const auto& prof = m_shape.radiusProfile;
+    if (!prof.empty()) {
+        if (u <= prof.front().x)
+            return prof.front().y;
+        for (size_t i = 1; i < prof.size(); ++i)
+            if (u <= prof[i].x) {
+                double w = prof[i].x > prof[i - 1].x ? (u - prof[i - 1].x) / (prof[i].x - prof[i - 1].x) : 1.0;
+                return prof[i - 1].y + w * (prof[i].y - prof[i - 1].y);
+            }
+        return prof.back().y;
+    }
     return m_shape.rootRadius + (m_shape.tipRadius - m_shape.rootRadius) * u;
 }
 

@@ -1,4 +1,4 @@
-#include "engine/gltf_mesh.h"
+#include "engine/scene/gltf_mesh.h"
 
 #include <algorithm>
 #include <filesystem>

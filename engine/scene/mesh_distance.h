@@ -1,0 +1,93 @@
+#pragma once
+// Signed distance to a triangle mesh, exact: the closest point comes from an
+// Embree BVH point query (Debian's libembree-dev) and the sign from the
+// angle-weighted pseudo-normal of the closest feature — face, edge or vertex
+// (Bærentzen & Aanæs 2005). Why not a voxel SDF (OpenVDB meshToLevelSet): its
+// sign comes from flood-filling the narrow band, which leaks through open
+// boundaries such as the head's neck cut and eye holes, and its accuracy is
+// one voxel; the pseudo-normal sign is a local test, right for every point
+// whose closest feature lies on a closed part of the surface, and a query is
+// a few microseconds. A point whose closest feature is an open boundary edge
+// or vertex lies beyond where the surface ends: outside. Vertices are welded by position first, so UV seams do
+// not open the surface. Used by cluster growth (hair that lies on the head)
+// and meant for draping.
+//
+//   auto head = MeshDistance::build(worldPrimitives);        // Result<shared_ptr>
+//   SurfacePoint s = (*head)->closest({0, 0.9, 0.1});
+//   if (s.distance < 0) { /* inside */ }
+//   auto again = MeshDistance::cached(key, worldPrimitives);  // built once per key
+#include "common/result.h"
+#include "engine/scene/gltf_mesh.h"
+
+#include <glm/vec3.hpp>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace vkh {
+
+struct SurfacePoint {
+    glm::dvec3 point;  // closest point on the surface
+    glm::dvec3 normal; // outward unit normal there (the pseudo-normal)
+    double distance;   // signed: negative inside
+};
+
+// Anything cluster growth can lie on and must stay out of.
+class Obstacle {
+  public:
+    virtual ~Obstacle() = default;
+    virtual SurfacePoint closest(glm::dvec3 p) const = 0;
+};
+
+class SphereObstacle final : public Obstacle {
+  public:
+    SphereObstacle(glm::dvec3 centre, double radius) : m_centre(centre), m_radius(radius) {}
+    SurfacePoint closest(glm::dvec3 p) const override;
+
+  private:
+    glm::dvec3 m_centre;
+    double m_radius;
+};
+
+class MeshDistance final : public Obstacle {
+  public:
+    // Every primitive's triangles, in the space queries are made in. An empty
+    // mesh is an error.
+    static Result<std::shared_ptr<const MeshDistance>>
+    build(const std::vector<MeshPrimitive>& primitives);
+    // The same, built once per `key` in this process (e.g. file + transform)
+    // and shared afterwards: growth re-run by the viewer reuses it.
+    static Result<std::shared_ptr<const MeshDistance>>
+    cached(const std::string& key, const std::vector<MeshPrimitive>& primitives);
+    ~MeshDistance() override;
+    MeshDistance(const MeshDistance&) = delete;
+    MeshDistance& operator=(const MeshDistance&) = delete;
+
+    SurfacePoint closest(glm::dvec3 p) const override;
+    size_t triangleCount() const { return m_tris.size(); }
+
+    // Closest point on triangle (a, b, c) to p; `feature` says which part is
+    // closest: 0 the face, 1–3 edge ab, bc, ca, 4–6 vertex a, b, c. Exposed for
+    // tests (brute force over all triangles).
+    static glm::dvec3 closestOnTriangle(glm::dvec3 p, glm::dvec3 a, glm::dvec3 b, glm::dvec3 c,
+                                        int& feature);
+
+  private:
+    MeshDistance() = default;
+    struct Tri {
+        uint32_t v[3];
+        uint32_t edge[3]; // ab, bc, ca into m_edgeNormal
+    };
+    friend struct MeshDistanceQuery;
+    std::vector<glm::dvec3> m_vertices;
+    std::vector<glm::dvec3> m_vertexNormal; // angle-weighted
+    std::vector<glm::dvec3> m_edgeNormal;   // sum of the adjacent faces' unit normals
+    std::vector<glm::dvec3> m_faceNormal;
+    std::vector<uint8_t> m_edgeOpen, m_vertexOpen; // on a boundary (one face)
+    std::vector<Tri> m_tris;
+    std::vector<float> m_embreeVertices; // x, y, z, pad (Embree reads 16 bytes)
+    void* m_device = nullptr;            // RTCDevice
+    void* m_scene = nullptr;             // RTCScene
+};
+
+} // namespace vkh
