@@ -21,6 +21,7 @@ gtest_discover_tests(cluster_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(engine_tests engine_test.cpp)
 target_link_libraries(engine_tests PRIVATE vkhair_engine vkhair_reference GTest::gtest_main vkhair_warnings)
+target_compile_definitions(engine_tests PRIVATE VKHAIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Lavapipe only, so golden images do not depend on which GPU a machine has.
 set(VKHAIR_TEST_ENV
   "VK_ICD_FILENAMES=/usr/share/vulkan/icd.d/lvp_icd.x86_64.json"

@@ -559,3 +559,55 @@ TEST(SceneSetup, MoreFuzzyTexturesThanTheAtlasHoldsIsAnError) {
               std::string::npos)
         << ready.error().message;
 }
+
+// The coverage report against a computation of its own from four images:
+// the scalp white or black under the same hair (C, D) and without hair
+// (A, B). Where A ≠ B the scalp is the nearest mesh; there the hair's
+// transmittance is (C − D) / (A − B), and "bare" means it is above 0.5.
+TEST_F(Engine, CoverageReportMatchesAnIndependentCount) {
+    const std::string head = std::string(VKHAIR_SOURCE_DIR) + "/scenes/assets/head/head.glb";
+    std::string text = R"({
+      "format": "vkhair-scene",
+      "image": {"width": 96, "height": 96, "background": [0, 0, 0, 1]},
+      "camera": {"orbit": {"target": [0, 0.72, 0.0], "azimuth": 20, "elevation": 40, "distance": 0.6}},
+      "textures": {"t": {"recipe": {"resolution": 16, "roots": {"poissonDistance": 0.2}}}},
+      "attributes": {"texture": "t", "repeatLength": 0.1},
+      "nodes": [{"name": "head", "mesh": {"file": ")" + head + R"("},
+                 "grow": {"from": {"mesh": "head", "material": "scalp"}, "count": 12, "seed": 2,
+                          "length": 0.15, "gravity": 0.8}}]
+    })";
+    auto ready = loadIntoRenderer(text);
+    ASSERT_TRUE(ready);
+    FrameStats st;
+    gRenderer->render(ready->settings, VolumePlacement::standing(), &st);
+    ASSERT_GT(st.regionPixels, 200u);
+    auto recoloured = [&](float scalp) {
+        std::vector<MeshPrimitive> m = ready->meshes;
+        for (MeshPrimitive& p : m) {
+            p.baseColor = glm::vec4(p.hairRegion ? scalp : 0.0f, 0.0f, 0.0f, 1.0f);
+            p.baseColorImage = -1;
+            p.hairRegion = false;
+        }
+        return m;
+    };
+    auto image = [&](float scalp, bool hair) {
+        gRenderer->setMeshes(recoloured(scalp));
+        gRenderer->setClusters(hair ? ready->rings : ClusterRings{});
+        return gRenderer->render(ready->settings, VolumePlacement::standing(), nullptr);
+    };
+    RgbaImage a = image(1, false), b = image(0, false), c = image(1, true), d = image(0, true);
+    uint64_t region = 0, bare = 0;
+    for (size_t i = 0; i < a.pixels.size(); ++i) {
+        float under = a.pixels[i].r - b.pixels[i].r;
+        if (under <= 1e-4f)
+            continue;
+        ++region;
+        bare += (c.pixels[i].r - d.pixels[i].r) / under > 0.5f;
+    }
+    EXPECT_EQ(st.regionPixels, region);
+    EXPECT_NEAR(double(st.regionBarePixels), double(bare), 0.01 * double(region));
+    EXPECT_GT(bare, 0u); // 12 clusters leave some of the scalp bare here
+    EXPECT_LT(bare, region);
+    gRenderer->setMeshes({});
+    gRenderer->setClusters({});
+}

@@ -41,6 +41,14 @@ if "$vkhair" render "$scenes/fig7_6.json" -o "$tmp/scene.png" --size 64x64 --val
 "$vkhair" render "$scenes/fig7_6.json" -o "$tmp/same.png" --size 64x64 --azimuth 0 --elevation 10 --validate
 "$vkhair" render "$scenes/fig7_6.json" -o "$tmp/turned.png" --size 64x64 --azimuth 90 --validate
 if cmp -s "$tmp/own.png" "$tmp/same.png" && ! cmp -s "$tmp/own.png" "$tmp/turned.png"; then ok; else bad "orbit flags on a scene"; fi
+# Shading flags override a scene's materials: a green --hair-color makes the
+# hair green (the scene's is brown), and naming the scene's own values changes nothing.
+"$vkhair" render "$scenes/fig7_6.json" -o "$tmp/green.exr" --size 64x64 --hair-color 0,1,0 --validate
+"$vkhair" render "$scenes/fig7_6.json" -o "$tmp/own.exr" --size 64x64 --validate
+# Mean green minus mean red of an image.
+green_minus_red() { oiiotool "$1" --printstats | awk '/Stats Avg/ {print $4 - $3}'; }
+if awk -v g="$(green_minus_red "$tmp/green.exr")" -v o="$(green_minus_red "$tmp/own.exr")" \
+     'BEGIN { exit !(g > 0 && o < 0) }'; then ok; else bad "--hair-color on a scene"; fi
 printf '{\n  "format": "vkhair-scene",\n  "nodes": [\n    {"clusters": [{"points": [[0, 0, 0]]}]}\n  ]\n}\n' >"$tmp/bad_scene.json"
 expect_fail scene-points "bad_scene.json:4:" render "$tmp/bad_scene.json" -o "$tmp/out/x.png"
 printf '{"format": "vkhair-scene", "nodes": [{"mesh": {"file": "nowhere.glb"}}]}' >"$tmp/missing_asset.json"
