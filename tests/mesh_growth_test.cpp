@@ -121,8 +121,9 @@ TEST(MeshDistance, MatchesAnAnalyticSphereToItsTessellation) {
         SurfacePoint a = (*d)->closest(p), b = exact.closest(p);
         // Quads' diagonals sag by r·(1 − cos(√2·π/128)) ≈ 3.0e-4 at r = 0.5.
         ASSERT_NEAR(a.distance, b.distance, 3.1e-4);
-        if (std::fabs(b.distance) > 0.01)
+        if (std::fabs(b.distance) > 0.01) {
             EXPECT_GT(glm::dot(a.normal, b.normal), 0.999);
+        }
     }
 }
 
