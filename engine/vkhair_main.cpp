@@ -50,7 +50,7 @@ struct Settings {
     std::string resizeTo;
     std::string screenshot;
     float sliceDegrees = 5.0f;
-    float slicePixels = 2.0f;
+    float slicePixels = 4.0f;
     std::string reference; // "", "slices" or "fine"
 };
 

@@ -28,8 +28,11 @@ ClusterRings buildClusterRings(const std::vector<SceneCluster>& clusters,
         const SceneCluster& c = clusters[ci];
         GeneralizedCylinder g(c.shape);
         // Contours about half a radius apart: fine enough that chords of
-        // neighbouring contours follow the trajectory's bends.
-        double meanRadius = 0.5 * (c.shape.rootRadius + c.shape.tipRadius);
+        // neighbouring contours follow the trajectory's bends. The widest
+        // radius of an ellipse sets the scale (a flattened cluster is as
+        // wide as a round one of that radius).
+        double meanRadius =
+            0.5 * (c.shape.rootRadius + c.shape.tipRadius) * std::max(1.0, c.shape.aspect);
         int n = std::clamp(int(std::ceil(g.length() / (0.5 * meanRadius))), 8, 512);
         uint32_t first = uint32_t(out.rings.size());
         for (int i = 0; i <= n; ++i) {

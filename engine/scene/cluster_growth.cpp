@@ -18,7 +18,7 @@ namespace vkh {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-constexpr int kSteps = 20;        // path points after the root (a tie adds its own)
+constexpr int kSteps = 20;          // path points after the root (a tie adds its own)
 constexpr int kContourSamples = 24; // contour angles checked for clearance
 const glm::dvec3 kDown(0.0, -1.0, 0.0);
 
@@ -360,7 +360,10 @@ Result<std::vector<SceneCluster>> growClusters(const GrowRule& rule, const MeshP
                 path = marchPath(ctx, r, step, 4 * kSteps, thick);
                 const glm::dvec3 tie(rule.tie.point);
                 const size_t preTie = path.size();
-                glm::dvec3 axisDir = safeNormalize(glm::dvec3(rule.comb) * 0.3 + kDown, kDown);
+                // The tail leaves the tie along the comb and bends down
+                // under its weight: axis(t) = tie + tail·(back·0.35·(1 − (1 − t)²) + down·t).
+                glm::dvec3 back = safeNormalize(tangential(glm::dvec3(rule.comb), kDown), glm::dvec3(0.0));
+                glm::dvec3 axisDir = safeNormalize(0.35 * back + kDown, kDown);
                 glm::dvec3 ax = perpendicular(axisDir), ay = glm::cross(axisDir, ax);
                 const double tail = rule.length * (1.0 - rule.tie.at);
                 const int tailSteps = kSteps;
@@ -379,7 +382,7 @@ Result<std::vector<SceneCluster>> growClusters(const GrowRule& rule, const MeshP
                         o = rule.tie.radius * (std::sin(phi) * ax + 0.5 * std::sin(2.0 * phi) * ay) +
                             0.4 * spread * rr * (std::cos(ga) * ax + std::sin(ga) * ay);
                     }
-                    path.push_back(tie + axisDir * (tail * t) + o);
+                    path.push_back(tie + tail * (back * (0.35 * (1.0 - (1.0 - t) * (1.0 - t))) + kDown * t) + o);
                 }
                 // Thin at the tie, widening to the spread at the tips.
                 std::vector<double> u = arcFractions(path);

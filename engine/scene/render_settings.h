@@ -50,7 +50,7 @@ struct RenderSettings {
     // Level of detail: a stretch whose contour is D pixels across on screen
     // gets at most ⌈D / clusterSlicePixels⌉ slices (at least 4), thicker so
     // the opacity is the same; 0 = always the full angle step (the thesis).
-    float clusterSlicePixels = 2.0f;
+    float clusterSlicePixels = 4.0f;
     bool reverseSliceOrder = false; // testing: draw slices near to far (lists arrive unsorted)
     bool planBuckets = true; // counting pre-pass when needed; false: discover overflow by trying
     // Exact statistics (costs time): walk whole lists for the longest, and
