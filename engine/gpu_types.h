@@ -27,7 +27,7 @@ static_assert(offsetof(FrameUniforms, volumeAtlas) ==
               352 + 32 * VKH_MAX_LIGHTS + 32 * VKH_MAX_MATERIALS + 16 * VKH_MAX_HAIR_TEXTURES);
 static_assert(sizeof(SliceVertex) == 80 && offsetof(SliceVertex, tex) == 16 &&
               offsetof(SliceVertex, slabNormal) == 64);
-static_assert(sizeof(ClusterRing) == 64 && offsetof(ClusterRing, params) == 48);
+static_assert(sizeof(ClusterRing) == 80 && offsetof(ClusterRing, shape) == 64);
 static_assert(sizeof(ClusterSlicePush) == 32);
 static_assert(sizeof(MeshVertex) == 32 && sizeof(MeshPush) == 32);
 static_assert(sizeof(BucketRect) == 16);

@@ -20,6 +20,15 @@
 
 namespace vkh {
 
+uint32_t clusterSlicePieces(const gpu::ClusterRing& a, const gpu::ClusterRing& b) {
+    // Enough pieces that each one's sag (the whole sag / pieces²) is under a
+    // quarter of the thickness, the size of the texture's own detail.
+    const float wide = std::max(a.normal.w * a.binormal.w, b.normal.w * b.binormal.w);
+    const float sag = 0.5f * std::max(std::fabs(a.shape.x), std::fabs(b.shape.x)) * wide * wide;
+    const float thick = std::max(1e-6f, std::min(a.normal.w, b.normal.w));
+    return std::clamp(uint32_t(std::ceil(std::sqrt(2.0f * sag / thick) - 1e-3f)), 1u, 8u);
+}
+
 std::string shaderDirectory() {
     if (const char* env = std::getenv("VKHAIR_SHADER_DIR"))
         return env;
@@ -285,7 +294,9 @@ struct HairRenderer::Impl {
     std::vector<uint32_t> stretchFirst;   // as given
     std::vector<glm::vec3> stretchMiddle; // for ordering far to near each frame
     std::vector<float> stretchRadius;     // widest contour radius, for the level of detail
+    std::vector<uint32_t> stretchPieces;  // pieces across each slice (more where contours bend)
     uint32_t clusterSlices = 0;           // slices the last frame's clusters were cut into
+    uint32_t clusterSlots = 0;            // quads they make (a bent slice is several)
     std::vector<glm::uvec4> stretchPlan;  // per sorted stretch: ring, first slot, slices
     UniqueDescriptorPool pool;
     VkDescriptorSet sliceSet = VK_NULL_HANDLE, appendSet = VK_NULL_HANDLE,
@@ -443,7 +454,7 @@ struct HairRenderer::Impl {
             0.5 * s.height / std::tan(0.5 * glm::radians(double(s.camera.fovYDegrees)));
         stretchPlan.assign(stretchCount, glm::uvec4(0));
         glm::uvec4* dst = stretchPlan.data();
-        uint32_t slots = 0;
+        uint32_t slots = 0, slices = 0;
         for (uint32_t i = 0; i < stretchCount; ++i) {
             uint32_t used = k;
             if (slicePixels > 0.0f && dist[order[i]] > 1e-4f) {
@@ -451,10 +462,13 @@ struct HairRenderer::Impl {
                 used = std::clamp(uint32_t(std::ceil(px / slicePixels)),
                                   std::min(4u, k), k);
             }
-            dst[i] = glm::uvec4(stretchFirst[order[i]], slots, used, 0u);
-            slots += used;
+            const uint32_t pieces = stretchPieces[order[i]];
+            dst[i] = glm::uvec4(stretchFirst[order[i]], slots, used, pieces);
+            slots += used * pieces;
+            slices += used;
         }
-        clusterSlices = slots;
+        clusterSlots = slots;
+        clusterSlices = slices;
     }
 };
 
@@ -718,11 +732,13 @@ void HairRenderer::setClusters(const ClusterRings& r) {
     m.stretchFirst = r.stretchFirstRing;
     m.stretchMiddle.clear();
     m.stretchRadius.clear();
+    m.stretchPieces.clear();
     for (uint32_t first : r.stretchFirstRing) {
         const gpu::ClusterRing &a = r.rings[first], &b = r.rings[first + 1];
         m.stretchMiddle.push_back(0.5f * (glm::vec3(a.origin) + glm::vec3(b.origin)));
-        m.stretchRadius.push_back(std::max(a.normal.w * std::max(1.0f, a.binormal.w),
-                                           b.normal.w * std::max(1.0f, b.binormal.w)));
+        const float wide = std::max(a.normal.w * a.binormal.w, b.normal.w * b.binormal.w);
+        m.stretchRadius.push_back(std::max(wide, std::max(a.normal.w, b.normal.w)));
+        m.stretchPieces.push_back(clusterSlicePieces(a, b));
     }
     // Per stretch, rewritten each frame: first ring, first slice slot, slices.
     std::vector<glm::uvec4> stretches(m.stretchCount, glm::uvec4(0));
@@ -811,11 +827,11 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
         const VkDeviceSize perSlice = 6 * sizeof(gpu::SliceVertex);
         float pixels = s.clusterSlicePixels;
         m.planStretches(s, pixels);
-        while (VkDeviceSize(m.clusterSlices) * perSlice > maxBytes) {
+        while (VkDeviceSize(m.clusterSlots) * perSlice > maxBytes) {
             pixels = pixels > 0.0f ? pixels * 1.5f : 1.0f;
             m.planStretches(s, pixels);
         }
-        const VkDeviceSize need = std::max<VkDeviceSize>(perSlice, VkDeviceSize(m.clusterSlices) * perSlice);
+        const VkDeviceSize need = std::max<VkDeviceSize>(perSlice, VkDeviceSize(m.clusterSlots) * perSlice);
         if (!m.clusterVertices.get() || m.clusterVertices.size() < need) {
             m_dev.waitIdle();
             m.clusterVertices = Buffer::create(
@@ -1005,8 +1021,8 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
                                 &m.sliceSet, 0, nullptr);
         vkCmdDispatch(cmd, 8, 1, 1);
         if (m.stretchCount > 0) {
-            const uint32_t slots = m.clusterSlices;
-            st.slices += slots;
+            const uint32_t slots = m.clusterSlots;
+            st.slices += m.clusterSlices;
             std::memcpy(m.stretches.mapped(), m.stretchPlan.data(),
                         m.stretchPlan.size() * sizeof(glm::uvec4));
             gpu::ClusterSlicePush pc{};

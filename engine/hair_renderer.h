@@ -101,6 +101,10 @@ class HairRenderer {
     std::unique_ptr<Impl> m_impl;
 };
 
+// How many pieces each slice of the stretch between rings a and b is cut into
+// across, so that a bent contour's slices follow the bend (1 unbent).
+uint32_t clusterSlicePieces(const gpu::ClusterRing& a, const gpu::ClusterRing& b);
+
 // Directory with the compiled shaders: $VKHAIR_SHADER_DIR, else the build's.
 std::string shaderDirectory();
 

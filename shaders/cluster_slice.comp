@@ -13,7 +13,7 @@
 layout(local_size_x = 64) in;
 layout(set = 0, binding = 0) uniform Frame { FrameUniforms u; };
 layout(set = 0, binding = 1, std430) readonly buffer Rings { ClusterRing rings[]; };
-// Per stretch: x first ring, y first slice slot, z slices (chosen by the engine).
+// Per stretch: x first ring, y first slot, z slices, w pieces a slice (chosen by the engine).
 layout(set = 0, binding = 2, std430) readonly buffer Stretches { uvec4 stretches[]; };
 layout(set = 0, binding = 3, std430) writeonly buffer Vertices { SliceVertex vertices[]; };
 layout(set = 0, binding = 4, std430) writeonly buffer Indirect { uint indirect[4]; };
@@ -32,16 +32,35 @@ vec2 cylinderTexCoord(float theta) {
     return vec2((th - 5.0 * kPi / 4.0) / q, 0.0);
 }
 
-SliceVertex corner(ClusterRing r, float theta, float slabCells, vec3 slabNormal) {
+// A point on ring r's contour plane in its own coordinates: x along the
+// normal, y along the binormal; a bent ring moves it towards −normal by
+// bend·y²/2 (ClusterShape::bend).
+vec3 ringPoint(ClusterRing r, vec2 xy) {
+    float x = xy.x - 0.5 * r.shape.x * xy.y * xy.y;
+    return r.origin.xyz + x * r.normal.xyz + xy.y * r.binormal.xyz;
+}
+
+vec2 contourXY(ClusterRing r, float theta) {
+    return vec2(r.normal.w * cos(theta), r.normal.w * r.binormal.w * sin(theta));
+}
+
+// The vertex of ring r at fraction w along the chord between contour angles
+// th0 and th1: position and texture coordinate interpolated across the flat
+// chord, then the position bent with the ring.
+SliceVertex chordVertex(ClusterRing r, float th0, float th1, float w, float slabCells, vec3 slabNormal) {
     SliceVertex v;
-    float radius = r.normal.w, aspect = r.binormal.w;
-    vec3 p = r.origin.xyz + radius * cos(theta) * r.normal.xyz +
-             radius * aspect * sin(theta) * r.binormal.xyz;
-    v.world = vec4(p, slabCells);
-    v.tex = vec4(cylinderTexCoord(theta), r.origin.w, r.params.x);
+    vec2 xy = mix(contourXY(r, th0), contourXY(r, th1), w);
+    v.world = vec4(ringPoint(r, xy), slabCells);
+    v.tex = vec4(mix(cylinderTexCoord(th0), cylinderTexCoord(th1), w), r.origin.w, r.params.x);
     v.frameN = vec4(r.normal.xyz, r.params.z);
     v.frameB = vec4(r.binormal.xyz, r.params.w);
     v.slabNormal = vec4(slabNormal, 0.0);
+    if (r.shape.x != 0.0) {
+        // The bend shears the slab: its normal (nx, ny) becomes (nx, ny + bend·y·nx).
+        vec2 ln = vec2(dot(slabNormal, r.normal.xyz), dot(slabNormal, r.binormal.xyz));
+        ln.y += r.shape.x * xy.y * ln.x;
+        v.slabNormal.xyz = normalize(ln.x * r.normal.xyz + ln.y * r.binormal.xyz);
+    }
     return v;
 }
 
@@ -54,7 +73,7 @@ void main() {
     }
     // One invocation a stretch, sorted far to near by the engine, which also
     // chose how many slices each gets (level of detail: a contour D pixels
-    // across needs about D / 2 of them, not the full angle step's) and where
+    // across needs about D / 4 of them, not the full angle step's) and where
     // they go: slots are packed, so unused slices cost nothing.
     for (uint s = gl_GlobalInvocationID.x; s < pc.counts.x; s += gl_NumWorkGroups.x * 64u) {
         uvec4 st = stretches[s];
@@ -75,20 +94,26 @@ void main() {
             // (nx/2)(cos k·step − cos (k+1)·step) cells thick along the
             // projected eye direction (a texture cell is 2R/nx across).
             float slabCells = 0.5 * a.params.y * (cos(float(k) * step) - cos(min(float(k + 1u) * step, kPi)));
-            SliceVertex c0 = corner(a, nearest - phi, slabCells, slabNormal);
-            SliceVertex c1 = corner(a, nearest + phi, slabCells, slabNormal);
-            SliceVertex c2 = corner(b, nearest + phi, slabCells, slabNormal);
-            SliceVertex c3 = corner(b, nearest - phi, slabCells, slabNormal);
             // Far slices first within a stretch (lists then arrive near to far),
-            // or near first when testing the general resolve path.
+            // or near first when testing the general resolve path. A bent
+            // stretch cuts each slice into st.w pieces across.
             uint kk = pc.counts.z == 1u ? k : used - 1u - k;
-            uint base = (st.y + kk) * 6u;
-            vertices[base + 0u] = c0;
-            vertices[base + 1u] = c1;
-            vertices[base + 2u] = c2;
-            vertices[base + 3u] = c0;
-            vertices[base + 4u] = c2;
-            vertices[base + 5u] = c3;
+            const uint pieces = st.w;
+            for (uint j = 0u; j < pieces; ++j) {
+                float w0 = float(j) / float(pieces), w1 = float(j + 1u) / float(pieces);
+                float t0 = nearest - phi, t1 = nearest + phi;
+                SliceVertex c0 = chordVertex(a, t0, t1, w0, slabCells, slabNormal);
+                SliceVertex c1 = chordVertex(a, t0, t1, w1, slabCells, slabNormal);
+                SliceVertex c2 = chordVertex(b, t0, t1, w1, slabCells, slabNormal);
+                SliceVertex c3 = chordVertex(b, t0, t1, w0, slabCells, slabNormal);
+                uint base = (st.y + kk * pieces + j) * 6u;
+                vertices[base + 0u] = c0;
+                vertices[base + 1u] = c1;
+                vertices[base + 2u] = c2;
+                vertices[base + 3u] = c0;
+                vertices[base + 4u] = c2;
+                vertices[base + 5u] = c3;
+            }
         }
     }
 }

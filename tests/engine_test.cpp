@@ -611,3 +611,63 @@ TEST_F(Engine, CoverageReportMatchesAnIndependentCount) {
     gRenderer->setMeshes({});
     gRenderer->setClusters({});
 }
+
+// A bent cluster (wide axis curved, as growth lays one round the head): every
+// GPU slice, cut into pieces across, starts and ends on the CPU's bent
+// contour at the same points and texture coordinates as sliceStretch says.
+TEST_F(Engine, BentClusterSlicesFollowTheBentContour) {
+    const char* text = R"({
+      "format": "vkhair-scene",
+      "image": {"width": 64, "height": 64},
+      "camera": {"eye": [1.2, 0.9, 1.6], "target": [0, 0, 0]},
+      "textures": {"t": {"recipe": {"resolution": 16, "roots": {"poissonDistance": 0.2}}}},
+      "attributes": {"texture": "t", "repeatLength": 0.5},
+      "nodes": [{"clusters": [{"points": [[0, 0.5, 0], [0.05, 0, 0.02], [0, -0.5, 0]],
+                               "radius": 0.05, "aspect": 4, "bend": 5}]}]
+    })";
+    auto ready = loadIntoRenderer(text);
+    ASSERT_TRUE(ready);
+    RenderSettings s = ready->settings;
+    s.clusterSlicePixels = 0.0f;
+    FrameStats st;
+    gRenderer->render(s, VolumePlacement::standing(), &st);
+    EXPECT_GT(st.nodes, 0u);
+    auto verts = gRenderer->readClusterVertices();
+    GeneralizedCylinder g(ready->clusters[0].shape);
+    const auto& rings = ready->rings;
+    const uint32_t stretches = uint32_t(rings.stretchFirstRing.size());
+    const double step = s.clusterSliceDegrees * 3.14159265358979 / 180.0;
+    const uint32_t k = uint32_t(clusterSliceCount(step));
+    std::vector<glm::dvec3> cpu;
+    for (uint32_t i = 0; i < stretches; ++i)
+        for (const ClusterSlice& cs : sliceStretch(g, double(i) / stretches, double(i + 1) / stretches,
+                                                   glm::dvec3(s.camera.eye), step, 0.5))
+            cpu.insert(cpu.end(), {cs.corner[0], cs.corner[1]});
+    auto nearest = [&](glm::dvec3 p) {
+        double best = 1e9;
+        for (glm::dvec3 c : cpu)
+            best = std::min(best, glm::length(c - p));
+        return best;
+    };
+    // Slots: stretches sorted far to near, each k slices of P pieces; the
+    // same P for every stretch of this uniform cluster.
+    const uint32_t pieces = clusterSlicePieces(rings.rings[0], rings.rings[1]);
+    ASSERT_GT(pieces, 1u); // the bend is strong enough to need pieces
+    ASSERT_GE(verts.size(), size_t(stretches) * k * pieces * 6);
+    double worst = 0.0, sagSeen = 0.0;
+    for (uint32_t q = 0; q < stretches * k; ++q) {
+        const gpu::SliceVertex* first = &verts[size_t(q) * pieces * 6];
+        const gpu::SliceVertex* last = first + size_t(pieces - 1) * 6;
+        glm::dvec3 a(first[0].world), b(last[1].world);
+        worst = std::max({worst, nearest(a), nearest(b)});
+        // Mid-chord, the bent slice leaves the straight chord.
+        glm::dvec3 mid(first[size_t(pieces / 2) * 6].world);
+        glm::dvec3 ab = b - a;
+        double t = glm::dot(mid - a, ab) / std::max(1e-12, glm::dot(ab, ab));
+        sagSeen = std::max(sagSeen, glm::length(mid - (a + t * ab)));
+    }
+    EXPECT_LT(worst, 2e-3); // world units; the cluster is 0.4 wide
+    // The widest chord sags by bend·(aspect·r)²/2 = 5·0.2²/2 = 0.1 at its middle.
+    EXPECT_GT(sagSeen, 0.05);
+    gRenderer->setClusters({});
+}

@@ -212,3 +212,24 @@ TEST(ClusterRings, TilingSetsTheTextureHeightCoordinate) {
             EXPECT_EQ(r.params.z, float(int(tiling)));
     }
 }
+
+TEST(GeneralizedCylinder, BendCurvesTheWideAxisTowardsMinusNormal) {
+    ClusterShape c;
+    c.trajectory = {{0, 0, 0}, {0, -0.5, 0}, {0, -1, 0}};
+    c.rootRadius = c.tipRadius = 0.02;
+    c.aspect = 3.0;
+    c.startNormal = {1, 0, 0};
+    ClusterShape bent = c;
+    bent.bend = 8.0;
+    GeneralizedCylinder flat(c), curved(bent);
+    for (double th : {0.0, 0.4, 1.0, 1.5707963267949, 2.5, 3.14159265358979, 4.0, 5.5}) {
+        Frame f = flat.frameAt(0.5);
+        glm::dvec3 p = flat.surfacePoint(0.5, th), q = curved.surfacePoint(0.5, th);
+        double y = glm::dot(p - f.origin, f.binormal);
+        // The same point moved along −normal by bend·y²/2, nothing else.
+        EXPECT_NEAR(glm::dot(q - p, f.normal), -0.5 * 8.0 * y * y, 1e-12) << th;
+        EXPECT_NEAR(glm::length((q - p) - glm::dot(q - p, f.normal) * f.normal), 0.0, 1e-12);
+    }
+    // The frame follows the given start normal.
+    EXPECT_NEAR(glm::dot(curved.frameAt(0.0).normal, glm::dvec3(1, 0, 0)), 1.0, 1e-9);
+}

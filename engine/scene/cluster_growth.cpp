@@ -84,6 +84,60 @@ std::vector<Root> poissonRoots(const std::vector<Root>& pool, uint32_t count, do
     return roots;
 }
 
+// Roots along the parting, as hair is laid by hand (thesis §5.5): the
+// region's points within a band either side of the parting plane, ordered
+// along it, taken at even spacing, alternately left and right of it.
+// `length` gets the parting's length over the region.
+Result<std::vector<Root>> partingRoots(const GrowRule& rule, const std::vector<Root>& pool,
+                                       double& length) {
+    const glm::dvec3 pn = glm::normalize(glm::dvec3(rule.partingNormal)), pp(rule.partingPoint);
+    glm::dvec3 centre(0.0);
+    for (const Root& r : pool)
+        centre += r.position;
+    centre /= double(pool.size());
+    glm::dvec3 ax = perpendicular(pn), ay = glm::cross(pn, ax);
+    // Order along the parting: by angle round the region's centre in the plane.
+    std::vector<std::pair<double, Root>> side[2];
+    double width = 0.004;
+    while ((side[0].size() < 8 || side[1].size() < 8) && width < 0.1) {
+        side[0].clear(), side[1].clear();
+        for (const Root& r : pool) {
+            double off = glm::dot(r.position - pp, pn);
+            if (std::fabs(off) < width) {
+                glm::dvec3 d = r.position - centre;
+                side[off < 0.0].push_back({std::atan2(glm::dot(d, ay), glm::dot(d, ax)), r});
+            }
+        }
+        width *= 2.0;
+    }
+    if (side[0].empty() || side[1].empty())
+        return makeError(rule.where, ": the parting plane does not cross the region (no roots along it)");
+    std::vector<Root> roots;
+    length = 0.0;
+    for (auto& band : side) {
+        std::sort(band.begin(), band.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+        // The band may wrap round ±π: start after its widest angular gap.
+        size_t start = 0;
+        double gap = -1.0;
+        for (size_t i = 0; i < band.size(); ++i) {
+            double next = i + 1 < band.size() ? band[i + 1].first : band[0].first + 2.0 * kPi;
+            if (next - band[i].first > gap)
+                gap = next - band[i].first, start = (i + 1) % band.size();
+        }
+        std::rotate(band.begin(), band.begin() + long(start), band.end());
+        double l = 0.0;
+        for (size_t i = 1; i < band.size(); ++i)
+            l += glm::length(band[i].second.position - band[i - 1].second.position);
+        length = std::max(length, l);
+    }
+    for (uint32_t k = 0; k < rule.count; ++k) {
+        const auto& band = side[k % 2];
+        const uint32_t onSide = (rule.count + 1 - k % 2) / 2, j = k / 2;
+        roots.push_back(band[std::min(band.size() - 1, size_t((j + 0.5) / onSide * double(band.size())))].second);
+    }
+    return roots;
+}
+
 // The distance within which 99% of the region's points have a root.
 double coveringRadius(const std::vector<Root>& roots, const std::vector<Root>& probes) {
     std::vector<double> nearest;
@@ -306,13 +360,25 @@ Result<std::vector<SceneCluster>> growClusters(const GrowRule& rule, const MeshP
         return makeError(rule.where, ": too little of the region lies inside 'within' (",
                          pool.size(), " of ", tries, " samples)");
     const double area = fullArea * double(pool.size()) / double(tries);
-    std::vector<Root> roots = poissonRoots(pool, rule.count, area);
+    std::vector<Root> roots;
+    double partingLength = 0.0;
+    if (rule.partingRoots) {
+        auto along = partingRoots(rule, pool, partingLength);
+        if (!along)
+            return along.error();
+        roots = std::move(*along);
+    } else {
+        roots = poissonRoots(pool, rule.count, area);
+    }
     std::vector<Root> probes(pool.begin(), pool.begin() + std::min<size_t>(pool.size(), 3000));
 
     const double flatten = std::max(1.0, rule.flatten);
     double rootWide = rule.rootRadius, tipWide = rule.tipRadius;
     if (rootWide <= 0.0) {
-        rootWide = coveringRadius(roots, probes);
+        // Along a parting, each side's clusters share its length, overlapping
+        // a little; over the region, the roots' covering radius.
+        const double perSide = std::ceil(rule.count / 2.0);
+        rootWide = rule.partingRoots ? 0.6 * partingLength / perSide : coveringRadius(roots, probes);
         tipWide = rootWide * rule.tipScale;
     }
     std::vector<double> phases(roots.size());
@@ -392,6 +458,22 @@ Result<std::vector<SceneCluster>> growClusters(const GrowRule& rule, const MeshP
                                          {1.0, tiedWide * rule.tie.spread / flatten}};
                 c.shape.rootRadius = rootWide / flatten;
                 c.shape.tipRadius = tiedWide * rule.tie.spread / flatten;
+            }
+            // Wrap: the wide axis bends with the head across the cluster,
+            // measured at the root from the surface's drop at ±wide along it
+            // (a sphere of radius R drops wide²/2R there), and eased by the
+            // centre's offset from the surface.
+            if (rule.wrap > 0.0 && flatten > 1.0 && path.size() > 1) {
+                glm::dvec3 d = safeNormalize(path[1] - path[0], perpendicular(r.normal));
+                glm::dvec3 side = safeNormalize(glm::cross(d, r.normal), perpendicular(r.normal));
+                double drop = 0.0;
+                for (double sgn : {-1.0, 1.0}) {
+                    SurfacePoint s = obstacle.closest(r.position + sgn * rootWide * side);
+                    drop += -glm::dot(s.point - r.position, r.normal) * 0.5;
+                }
+                double kappa = std::max(0.0, 2.0 * drop / (rootWide * rootWide));
+                double offset = rootWide / flatten + rule.gap;
+                c.shape.bend = std::min(rule.wrap * kappa / (1.0 + kappa * offset), 1.5 / rootWide);
             }
             c.shape.trajectory = std::move(path);
         }

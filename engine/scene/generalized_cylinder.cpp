@@ -138,7 +138,15 @@ glm::dvec3 GeneralizedCylinder::surfacePoint(double u, double theta) const {
     Frame f = frameAt(u);
     double a = theta + m_shape.twist * std::clamp(u, 0.0, 1.0);
     double r = radiusAt(u);
-    return f.origin + r * std::cos(a) * f.normal + r * m_shape.aspect * std::sin(a) * f.binormal;
+    if (m_shape.bend == 0.0)
+        return f.origin + r * std::cos(a) * f.normal + r * m_shape.aspect * std::sin(a) * f.binormal;
+    // Bent: the contour lies in the twisted frame, as the rings carry it, and
+    // its wide axis curves towards −normal.
+    double tw = a - theta;
+    glm::dvec3 n = std::cos(tw) * f.normal + std::sin(tw) * f.binormal;
+    glm::dvec3 b = -std::sin(tw) * f.normal + std::cos(tw) * f.binormal;
+    double x = r * std::cos(theta), y = r * m_shape.aspect * std::sin(theta);
+    return f.origin + (x - 0.5 * m_shape.bend * y * y) * n + y * b;
 }
 
 glm::dvec2 cylinderTexCoord(double theta) {

@@ -35,6 +35,10 @@ struct ClusterShape {
     double tipRadius = 0.02; // radius varies linearly in arc length
     double aspect = 1.0;     // ellipse: radius along the binormal / along the normal
     double twist = 0.0;      // radians the contour turns from root to tip
+    // Curvature (1/length) of the contour's wide axis, bending it towards
+    // −normal: a contour point (x, y) along (normal, binormal) moves to
+    // (x − bend·y²/2, y), so a wide cluster wraps round the head it lies on.
+    double bend = 0.0;
     FrameMethod frames = FrameMethod::kRotationMinimizing;
     // Optional radius profile: (u, radius) pairs, u ascending in [0, 1],
     // linear between them; when given it replaces rootRadius → tipRadius

@@ -191,6 +191,8 @@ Status parseCluster(Ctx& c, const Json::Value& v, const std::string& path, const
         out.shape.tipRadius *= scale;
     }
     VKH_TRY(f.number("aspect", out.shape.aspect, {0.0, 100.0, true}));
+    VKH_TRY(f.number("bend", out.shape.bend, {-1e6, 1e6}));
+    out.shape.bend /= std::cbrt(std::fabs(glm::determinant(glm::mat3(xf)))); // a curvature: 1/length
     double twistDeg = 0.0;
     VKH_TRY(f.number("twist", twistDeg, {-36000.0, 36000.0}));
     out.shape.twist = twistDeg * 3.14159265358979323846 / 180.0;
@@ -278,6 +280,7 @@ Status parseGrow(Ctx& c, const Json::Value& v, const std::string& path, const gl
     VKH_TRY(f.number("curl", g.curl, {0.0, 1.0}));
     VKH_TRY(f.number("curlWaves", g.curlWaves, {0.0, 100.0}));
     VKH_TRY(f.number("flatten", g.flatten, {1.0, 20.0}));
+    VKH_TRY(f.number("wrap", g.wrap, {0.0, 1.0}));
     VKH_TRY(f.number("lift", g.lift, {0.0, 10.0}));
     VKH_TRY(f.number("gap", g.gap, {0.0, 1.0}));
     g.gap *= scale;
@@ -304,6 +307,7 @@ Status parseGrow(Ctx& c, const Json::Value& v, const std::string& path, const gl
         VKH_TRY(point(pf, "point", g.partingPoint));
         VKH_TRY(direction(pf, "normal", g.partingNormal, true));
         VKH_TRY(pf.number("weight", g.partingWeight, {0.0, 100.0}));
+        VKH_TRY(pf.boolean("roots", g.partingRoots));
         VKH_TRY(pf.rejectUnknown());
     }
     if (const Json::Value* wv = f.get("within")) {
@@ -624,6 +628,7 @@ Json::Value sceneToJson(const Scene& s) {
         r.append(c.shape.rootRadius), r.append(c.shape.tipRadius);
         cl["radius"] = r;
         cl["aspect"] = c.shape.aspect;
+        cl["bend"] = c.shape.bend;
         cl["twist"] = c.shape.twist * 180.0 / 3.14159265358979323846;
         cl["frames"] = c.shape.frames == FrameMethod::kFrenet ? "frenet" : "rmf";
         cl["attributes"] = attributesJson(c.attributes);

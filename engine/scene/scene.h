@@ -89,6 +89,7 @@ struct GrowRule {
     double rootRadius = 0.0, tipRadius = 0.0;
     double tipScale = 0.6; // tip radius / root radius when the radius comes from the count
     double flatten = 1.0;  // width across the surface / thickness off it (≥ 1)
+    double wrap = 1.0;     // 0..1: how far the wide axis bends to follow the head's curvature
     double lift = 0.15;    // how steeply a cluster leaves its root (0 along the surface, 1 at 45°)
     double gap = 0.002;    // clearance kept between a cluster's volume and the obstacle
     double backstep = 0.7; // the cluster starts this many root radii behind its root
@@ -97,6 +98,7 @@ struct GrowRule {
     bool parting = false;
     glm::vec3 partingPoint{0.0f}, partingNormal{1.0f, 0.0f, 0.0f};
     double partingWeight = 1.0; // strength of the push away from the parting
+    bool partingRoots = false;  // roots along the parting, evenly spaced, instead of over the region
     // Roots only where the region lies inside this world box (all when empty).
     bool within = false;
     glm::vec3 withinMin{0.0f}, withinMax{0.0f};

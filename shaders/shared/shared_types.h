@@ -86,6 +86,7 @@ struct ClusterRing {
     vec4 normal;   // xyz contour axis of texture +x (twist applied), w = radius
     vec4 binormal; // xyz contour axis of texture +y, w = aspect (binormal / normal radius)
     vec4 params;   // x material index, y texture resolution across (nx), z VKH_TILING_*, w texture index
+    vec4 shape;    // x bend: curvature of the wide axis towards −normal (ClusterShape::bend)
 };
 
 // How texture r (along a cluster) maps into the texture's height [0, 1].
