@@ -286,7 +286,12 @@ struct HairRenderer::Impl {
         resolveSetLayout, fillSetLayout;
     UniquePipelineLayout sliceLayout, clusterSliceLayout, appendLayout, resolveLayout, fillLayout;
     UniquePipeline slicePipe, clusterSlicePipe, appendPipe, appendCountingPipe, countPipe, fillPipe;
-    UniquePipeline resolvePipe[2], resolveSortPipe[2]; // [frame has point lights]
+    UniquePipeline resolvePipe[2][2], resolveSortPipe[2][2]; // [point lights][shadows]
+    Image shadowVolume;     // RGBA16F light through hair (ShadowVolume), 1³ white when none
+    glm::mat4 worldToShadow{1.0f};
+    bool hasShadowVolume = false;
+    int shadowLight[2] = {-1, -1}; // the lights the volume's x and y channels shadow
+    UniqueSampler shadowSampler;   // linear, white outside the grid
     VkDescriptorSet clusterSliceSet = VK_NULL_HANDLE, clusterAppendSet = VK_NULL_HANDLE;
     UniqueSampler meshSampler; // mesh textures: linear, repeating
     Buffer rings, stretches, clusterVertices, clusterIndirect;
@@ -505,16 +510,24 @@ Result<std::unique_ptr<HairRenderer>> HairRenderer::create(Device& device) {
                                             {sb, VK_SHADER_STAGE_VERTEX_BIT},
                                             {sb, fs},
                                             {sb, fs}});
-    m.resolveSetLayout = makeSetLayout(
-        dev, {{ub, cs}, {sb, cs}, {sb, cs}, {sb, cs}, {si, cs}, {sb, cs}, {si, cs}, {sb, cs}});
+    m.resolveSetLayout = makeSetLayout(dev, {{ub, cs},
+                                             {sb, cs},
+                                             {sb, cs},
+                                             {sb, cs},
+                                             {si, cs},
+                                             {sb, cs},
+                                             {si, cs},
+                                             {sb, cs},
+                                             {ci, cs}}); // 8: the shadow volume
     {
         // Binding 2 is an array of base-colour textures.
-        VkDescriptorSetLayoutBinding b[3] = {
+        VkDescriptorSetLayoutBinding b[4] = {
             {0, ub, 1, VK_SHADER_STAGE_VERTEX_BIT | fs, nullptr},
             {1, sb, 1, VK_SHADER_STAGE_VERTEX_BIT, nullptr}, // unused since vertex input
-            {2, ci, VKH_MAX_MESH_TEXTURES, fs, nullptr}};
+            {2, ci, VKH_MAX_MESH_TEXTURES, fs, nullptr},
+            {3, ci, 1, fs, nullptr}}; // the shadow volume
         VkDescriptorSetLayoutCreateInfo lci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-        lci.bindingCount = 3;
+        lci.bindingCount = 4;
         lci.pBindings = b;
         VkDescriptorSetLayout l = VK_NULL_HANDLE;
         VK_CHECK(vkCreateDescriptorSetLayout(dev, &lci, nullptr, &l));
@@ -535,14 +548,18 @@ Result<std::unique_ptr<HairRenderer>> HairRenderer::create(Device& device) {
     m.clusterSlicePipe = makeCompute(dev, m.clusterSliceLayout.get(), m.clusterSliceCs.get());
     // Resolve without and with point lights: CPU drivers run both sides of
     // a branch, so code for lights the frame does not have is not free.
-    for (int point = 0; point < 2; ++point) {
-        VkBool32 value = point ? VK_TRUE : VK_FALSE;
-        VkSpecializationMapEntry entry{0, 0, sizeof value};
-        VkSpecializationInfo spec{1, &entry, sizeof value, &value};
-        m.resolvePipe[point] = makeCompute(dev, m.resolveLayout.get(), m.resolveCs.get(), &spec);
-        m.resolveSortPipe[point] =
-            makeCompute(dev, m.resolveLayout.get(), m.resolveSortCs.get(), &spec);
-    }
+    // The same for shadows (one more texture fetch and a position per node).
+    for (int point = 0; point < 2; ++point)
+        for (int shadows = 0; shadows < 2; ++shadows) {
+            VkBool32 values[2] = {point ? VK_TRUE : VK_FALSE, shadows ? VK_TRUE : VK_FALSE};
+            VkSpecializationMapEntry entries[2] = {{0, 0, sizeof(VkBool32)},
+                                                   {1, sizeof(VkBool32), sizeof(VkBool32)}};
+            VkSpecializationInfo spec{2, entries, sizeof values, values};
+            m.resolvePipe[point][shadows] =
+                makeCompute(dev, m.resolveLayout.get(), m.resolveCs.get(), &spec);
+            m.resolveSortPipe[point][shadows] =
+                makeCompute(dev, m.resolveLayout.get(), m.resolveSortCs.get(), &spec);
+        }
     VkBool32 specValues[3] = {device.subgroupFragmentBallot() && device.isLavapipe() ? VK_TRUE
                                                                                      : VK_FALSE,
                               VK_FALSE, VK_TRUE};
@@ -586,7 +603,7 @@ Result<std::unique_ptr<HairRenderer>> HairRenderer::create(Device& device) {
     md.meshVertices = true;
     m.meshPipe = makeGraphics(dev, md);
 
-    VkDescriptorPoolSize sizes[4] = {{ub, 8}, {sb, 36}, {si, 8}, {ci, 8 + VKH_MAX_MESH_TEXTURES}};
+    VkDescriptorPoolSize sizes[4] = {{ub, 8}, {sb, 36}, {si, 8}, {ci, 10 + VKH_MAX_MESH_TEXTURES}};
     VkDescriptorPoolCreateInfo pci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
     pci.maxSets = 7;
     pci.poolSizeCount = 4;
@@ -620,6 +637,13 @@ Result<std::unique_ptr<HairRenderer>> HairRenderer::create(Device& device) {
     sci.addressModeU = sci.addressModeV = sci.addressModeW = VK_SAMPLER_ADDRESS_MODE_REPEAT;
     VK_CHECK(vkCreateSampler(dev, &sci, nullptr, &smp));
     m.meshSampler = UniqueSampler(dev, smp);
+    // Light through hair: fully lit outside the grid; a white voxel until a
+    // volume is given, so the binding is always written.
+    sci.addressModeU = sci.addressModeV = sci.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER;
+    sci.borderColor = VK_BORDER_COLOR_FLOAT_OPAQUE_WHITE;
+    VK_CHECK(vkCreateSampler(dev, &sci, nullptr, &smp));
+    m.shadowSampler = UniqueSampler(dev, smp);
+    r->setShadowVolume(nullptr);
 
     VkQueryPoolCreateInfo qci{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
     qci.queryType = VK_QUERY_TYPE_TIMESTAMP;
@@ -804,6 +828,33 @@ void HairRenderer::setMeshes(const std::vector<MeshPrimitive>& meshes,
     m.width = 0; // descriptors are rewritten on the next frame
 }
 
+void HairRenderer::setShadowVolume(const ShadowVolume* v, const std::vector<Light>& lights) {
+    Impl& m = *m_impl;
+    m_dev.waitIdle();
+    m.hasShadowVolume = v && !v->empty();
+    std::vector<uint16_t> texels;
+    VkExtent3D ext{1, 1, 1};
+    if (m.hasShadowVolume) {
+        ext = {v->nx, v->ny, v->nz};
+        texels.reserve(v->light.size() * 4);
+        for (const glm::vec4& t : v->light)
+            for (int c = 0; c < 4; ++c)
+                texels.push_back(texelgen::floatToHalf(t[c]));
+        m.worldToShadow = v->worldToGrid();
+        // The volume shadows the first two directional lights, in order.
+        m.shadowLight[0] = m.shadowLight[1] = -1;
+        for (int i = 0, ch = 0; i < int(lights.size()) && ch < 2; ++i)
+            if (!lights[size_t(i)].point)
+                m.shadowLight[ch++] = i;
+    } else {
+        texels.assign(4, texelgen::floatToHalf(1.0f));
+    }
+    m.shadowVolume = Image::create(m_dev, VK_IMAGE_TYPE_3D, ext, VK_FORMAT_R16G16B16A16_SFLOAT,
+                                   VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
+    uploadImage(m_dev, m.shadowVolume, texels.data(), texels.size() * 2);
+    m.width = 0; // descriptors are rewritten on the next frame
+}
+
 VkImage HairRenderer::outputImage() const {
     return m_impl->output.get();
 }
@@ -953,6 +1004,10 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
         buf(m.resolveSet, 5, sb, &unsI);
         img(m.resolveSet, 6, si, &underI);
         buf(m.resolveSet, 7, sb, &sortI);
+        VkDescriptorImageInfo shadowI{m.shadowSampler.get(), m.shadowVolume.view(),
+                                      VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+        img(m.resolveSet, 8, ci, &shadowI);
+        img(m.meshSet, 3, ci, &shadowI);
         buf(m.meshSet, 0, ub, &uboI);
         VkDescriptorBufferInfo mvI{m.meshVertices.get(), 0, VK_WHOLE_SIZE};
         std::vector<VkDescriptorImageInfo> texI;
@@ -991,6 +1046,9 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
     for (size_t i = 0; i < m.volumeSlots.size(); ++i)
         u.volumeSlot[i] = m.volumeSlots[i];
     u.volumeAtlas = m.volumeAtlas;
+    const bool shadowsOn = s.shadows && m.hasShadowVolume;
+    u.worldToShadow = m.worldToShadow;
+    u.shadow = glm::vec4(shadowsOn ? 1.0f : 0.0f, float(m.shadowLight[0]), float(m.shadowLight[1]), 1.0f);
     std::memcpy(m.ubo.mapped(), &u, sizeof u);
 
     FrameStats st;
@@ -1105,7 +1163,7 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
 
         const bool pointLights =
             std::any_of(s.lights.begin(), s.lights.end(), [](const Light& l) { return l.point; });
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m.resolvePipe[pointLights].get());
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m.resolvePipe[pointLights][shadowsOn].get());
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m.resolveLayout.get(), 0, 1,
                                 &m.resolveSet, 0, nullptr);
         gpu::BucketRect br{glm::uvec4(r.x0, r.y0, r.x1, r.y1)};
@@ -1119,7 +1177,7 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
             VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT |
                 VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE,
-                          m.resolveSortPipe[pointLights].get());
+                          m.resolveSortPipe[pointLights][shadowsOn].get());
         vkCmdDispatchIndirect(cmd, m.counters.get(), VKH_COUNTER_SORT_DISPATCH * 4);
         memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                       VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,

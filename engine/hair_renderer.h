@@ -24,6 +24,7 @@
 #include "engine/gpu_resources.h"
 #include "engine/scene/render_settings.h"
 #include "engine/scene/rgba_image.h"
+#include "engine/scene/shadow_volume.h"
 #include "texelgen/fuzzy_texture.h"
 
 #include <array>
@@ -74,6 +75,9 @@ class HairRenderer {
     // Base-colour textures are `images` (at most VKH_MAX_MESH_TEXTURES).
     void setMeshes(const std::vector<MeshPrimitive>& meshes,
                    const std::vector<MeshImage>& images = {});
+    // Light through hair (engine/scene/shadow_volume.h) for the lights it was
+    // built for; nullptr: none. Applied in frames with RenderSettings::shadows.
+    void setShadowVolume(const ShadowVolume* volume, const std::vector<Light>& lights = {});
     // readback = false leaves the frame on the GPU only (outputImage(), in
     // VK_IMAGE_LAYOUT_GENERAL) and returns an empty image: the viewer's path.
     RgbaImage render(const RenderSettings& s, const VolumePlacement& placement, FrameStats* stats,

@@ -201,6 +201,7 @@ int runViewer(const ViewerConfig& cfg) {
         (*renderer)->setVolumes(texturePointers(c.textures));
         (*renderer)->setClusters(c.rings);
         (*renderer)->setMeshes(c.meshes, c.meshImages);
+        (*renderer)->setShadowVolume(&c.shadows, c.settings.lights);
     };
     upload(*content);
     RenderSettings settings = content->settings;
@@ -293,6 +294,30 @@ int runViewer(const ViewerConfig& cfg) {
         return r;
     };
     std::vector<std::string> textureNames = content->textureNames;
+    // Light through hair is rebuilt (on the CPU) when the lights change, once
+    // the panel lets go of the slider.
+    std::vector<Light> shadowLights = content->settings.lights;
+    bool haveShadows = !content->shadows.empty();
+    std::vector<MeshPrimitive> shadowMeshes = content->meshes;
+    std::string meshKey = content->meshKey;
+    auto rebuildShadows = [&] {
+        std::vector<const Obstacle*> obstacles;
+        std::shared_ptr<const MeshDistance> dist;
+        if (!shadowMeshes.empty())
+            if (auto d = MeshDistance::cached("all:" + meshKey, shadowMeshes))
+                dist = *d, obstacles.push_back(dist.get());
+        ShadowOptions o;
+        o.resolution = settings.shadowResolution;
+        for (const MeshPrimitive& m : shadowMeshes)
+            for (const glm::vec3& p : m.positions)
+                o.receiversMin = glm::min(o.receiversMin, glm::dvec3(p)),
+                o.receiversMax = glm::max(o.receiversMax, glm::dvec3(p));
+        ShadowVolume v = buildShadowVolume(baseClusters, clusterTextures, clusterMaterials, textures,
+                                           settings.materials, obstacles, settings.lights, o);
+        (*renderer)->setShadowVolume(&v, settings.lights);
+        shadowLights = settings.lights;
+        haveShadows = true;
+    };
     int editTexture = 0, bakingTexture = 0; // which texture the panel edits, and re-bakes
     std::optional<texelgen::BakeRecipe> recipe = recipeOf(textures[0]);
     std::future<texelgen::FuzzyTexture> bakeJob;
@@ -385,6 +410,7 @@ int runViewer(const ViewerConfig& cfg) {
             !settings.lights.empty()) {
             ImGui::SliderFloat3("direction", &settings.lights[0].vector.x, -1.0f, 1.0f);
             ImGui::ColorEdit3("colour", &settings.lights[0].color.x);
+            ImGui::Checkbox("shadows (light through hair)", &settings.shadows);
         }
         if (ImGui::CollapsingHeader("Hair shading", ImGuiTreeNodeFlags_DefaultOpen)) {
             Shading& sh = settings.shading;
@@ -553,6 +579,10 @@ int runViewer(const ViewerConfig& cfg) {
                 clusterTension = baseClusters.empty() ? 0.0f : float(baseClusters[0].shape.tension);
                 settings = again->settings;
                 settings.camera = keep;
+                shadowLights = again->settings.lights;
+                haveShadows = !again->shadows.empty();
+                shadowMeshes = again->meshes;
+                meshKey = again->meshKey;
                 std::fprintf(stderr, "vkhair view: reloaded %s\n",
                              cfg.watchFile.empty() ? "the scene" : cfg.watchFile.c_str());
             }
@@ -575,6 +605,11 @@ int runViewer(const ViewerConfig& cfg) {
         // they equal `vkhair render`.
         settings.meshLodPixels = moving ? kMovingMeshLodPixels : 0.0f;
         settings.fullListStats = exactStats;
+        if (settings.shadows && !baseClusters.empty() &&
+            (!haveShadows || !(settings.lights == shadowLights)) && !ImGui::IsAnyItemActive()) {
+            rebuildShadows();
+            sceneDirty = true;
+        }
         const bool rendered = sceneDirty || !lastRendered || !(settings == *lastRendered);
         if (rendered) {
             (*renderer)->render(settings, VolumePlacement::standing(), &st, false);

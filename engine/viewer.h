@@ -35,6 +35,8 @@ struct ViewContent {
     std::vector<MeshPrimitive> meshes;
     std::vector<MeshImage> meshImages;
     RenderSettings settings;
+    ShadowVolume shadows; // light through hair for settings.lights (empty: none)
+    std::string meshKey;  // PreparedScene::meshKey, to rebuild the shadows when lights change
 };
 
 struct ViewerConfig {

@@ -51,6 +51,8 @@ struct Settings {
     std::string screenshot;
     float sliceDegrees = 5.0f;
     float slicePixels = 4.0f;
+    std::string shadows = "on";
+    uint32_t shadowResolution = 64;
     std::string reference; // "", "slices" or "fine"
 };
 
@@ -154,6 +156,8 @@ Result<RenderSettings> toRenderSettings(const Settings& s) {
     r.sliceSpacing = s.sliceSpacing;
     r.clusterSliceDegrees = s.sliceDegrees;
     r.clusterSlicePixels = s.slicePixels;
+    r.shadows = s.shadows == "on";
+    r.shadowResolution = s.shadowResolution;
     r.alphaCutoff = s.alphaCutoff;
     r.meshLodPixels = s.meshLodPixels;
     r.nodePoolBytes = uint64_t(s.nodePoolMiB * 1024.0 * 1024.0);
@@ -259,6 +263,10 @@ Result<RenderSettings> sceneSettings(const Settings& s, RenderSettings scene) {
     if (given("--slice-degrees"))
         r.clusterSliceDegrees = flags->clusterSliceDegrees;
     r.clusterSlicePixels = flags->clusterSlicePixels;
+    if (given("--shadows"))
+        r.shadows = flags->shadows;
+    if (given("--shadow-resolution"))
+        r.shadowResolution = flags->shadowResolution;
     // Shading flags override every hair material of the scene (each field on
     // its own; what is not given keeps the scene's value).
     for (Shading* m : [&] {
@@ -300,12 +308,18 @@ Result<ViewContent> loadContent(const Settings& s, const RenderSettings& flags) 
         if (!merged)
             return merged.error();
         c.settings = *merged;
+        if (c.settings.shadows) {
+            ShadowOptions o;
+            o.resolution = c.settings.shadowResolution;
+            c.shadows = sceneShadowVolume(*ready, c.settings.lights, o);
+        }
         c.textures = std::move(ready->textures);
         c.clusterTextures = std::move(ready->clusterTextures);
         c.textureNames = std::move(ready->textureNames);
         c.rings = std::move(ready->rings);
         c.clusters = std::move(ready->clusters);
         c.clusterMaterials = std::move(ready->clusterMaterials);
+        c.meshKey = ready->meshKey;
         c.meshes = std::move(ready->meshes);
         c.meshImages = std::move(ready->meshImages);
         return c;
@@ -335,6 +349,7 @@ Result<Session> open(const Settings& s, RenderSettings* settings) {
     (*r)->setVolumes(texturePointers(content->textures));
     (*r)->setClusters(content->rings);
     (*r)->setMeshes(content->meshes, content->meshImages);
+    (*r)->setShadowVolume(&content->shadows, settings->lights);
     return Session{std::move(*dev), std::move(*r)};
 }
 
@@ -464,6 +479,16 @@ int runBench(const Settings& s) {
 void addCommon(CLI::App* c, Settings& s) {
     c->add_option("scene", s.scene, "Scene file (.json, docs/scene-format.md)");
     c->add_option("--fzt", s.fzt, "Render a bare fuzzy texture (.fzt) standing on the origin");
+    c->add_option("--shadows", s.shadows,
+                  "Light through hair: self-shadowing, hair shadowing meshes and meshes hair, "
+                  "and ambient occlusion, from a density grid (scene files only; overrides a "
+                  "scene's \"shadows\")")
+        ->check(CLI::IsMember({"on", "off"}))
+        ->capture_default_str();
+    c->add_option("--shadow-resolution", s.shadowResolution,
+                  "Voxels along the shadow grid's longest side (memory: n³ × 8 bytes at most)")
+        ->check(CLI::Range(8u, 256u))
+        ->capture_default_str();
     c->add_option("--cluster-slice-pixels", s.slicePixels,
                   "Cluster level of detail: at most one slice per this many pixels of a "
                   "cluster's width on screen (0 = every --slice-degrees step, as the thesis)")

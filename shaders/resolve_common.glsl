@@ -16,8 +16,13 @@ layout(set = 0, binding = 6, rgba16f) uniform readonly image2D under; // meshes 
 // Pixels (x | y << 16) whose lists need sorting, for resolve_sort.comp.
 layout(set = 0, binding = 7, std430) coherent buffer SortList { uint sortList[]; };
 layout(push_constant) uniform Push { BucketRect bucket; };
-// Whether any light is a point light (one pipeline each).
+// Light through hair (engine/scene/shadow_volume.h): x, y transmittance to
+// the lights u.shadow.y, u.shadow.z; z ambient visibility.
+layout(set = 0, binding = 8) uniform sampler3D shadowVolume;
+// Whether any light is a point light, and whether shadows are on (one
+// pipeline each: CPU drivers run both sides of a branch).
 layout(constant_id = 0) const bool kPointLights = false;
+layout(constant_id = 1) const bool kShadows = false;
 
 // Depths are non-negative floats: their bit patterns order like them.
 bool farther(uvec4 a, uvec4 b) {
@@ -53,7 +58,7 @@ vec4 underHair(uvec2 p, float hairAlpha) {
 vec4 shade(uvec4 node, vec3 pixelNdc, vec3 e) {
     float alpha = float(node.y & 0xffffu) / 65535.0;
     vec3 pos = vec3(0.0);
-    if (kPointLights) {
+    if (kPointLights || kShadows) {
         vec4 w = u.invViewProj * vec4(pixelNdc.xy, uintBitsToFloat(node.z), 1.0);
         pos = w.xyz / w.w;
     }
@@ -61,12 +66,16 @@ vec4 shade(uvec4 node, vec3 pixelNdc, vec3 e) {
     uint m = min(node.y >> 16, uint(VKH_MAX_MATERIALS - 1));
     vec3 albedo = u.materialColor[m].rgb;
     vec4 sh = u.materialShading[m];
-    vec3 rgb = albedo * sh.x;
+    vec4 light = vec4(1.0);
+    if (kShadows)
+        light = texture(shadowVolume, (u.worldToShadow * vec4(pos, 1.0)).xyz);
+    vec3 rgb = albedo * sh.x * light.z;
     for (uint i = 0; i < u.counts.x; ++i) {
         vec4 lv = u.lightVec[i];
         vec3 l = kPointLights && lv.w > 0.5 ? normalize(lv.xyz - pos) : lv.xyz;
         vec2 ds = kajiyaKay(t, l, e, sh.y, sh.z, sh.w);
-        rgb += u.lightColor[i].rgb * (albedo * ds.x + vec3(ds.y));
+        float through = int(i) == int(u.shadow.y) ? light.x : int(i) == int(u.shadow.z) ? light.y : 1.0;
+        rgb += u.lightColor[i].rgb * through * (albedo * ds.x + vec3(ds.y));
     }
     return vec4(rgb * alpha, alpha);
 }

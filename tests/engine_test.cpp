@@ -671,3 +671,52 @@ TEST_F(Engine, BentClusterSlicesFollowTheBentContour) {
     EXPECT_GT(sagSeen, 0.05);
     gRenderer->setClusters({});
 }
+
+// Light through hair: a sphere behind a lock (from the light) receives the
+// lock's shadow where the lock stands between them, and is lit as before
+// elsewhere; the lock itself is darker on its far side.
+TEST_F(Engine, ASphereBehindALockReceivesItsShadow) {
+    const char* text = R"({
+      "format": "vkhair-scene",
+      "image": {"width": 96, "height": 96, "background": [0, 0, 0, 1]},
+      "camera": {"eye": [1.5, 0, 1.5], "target": [0, 0, 0.2], "fov": 40},
+      "lights": [{"type": "directional", "direction": [0, 0, 1], "color": [1, 1, 1]}],
+      "textures": {"t": {"recipe": {"resolution": 32, "seed": 3, "seeds": [{"preset": "straight"}]}}},
+      "attributes": {"texture": "t", "repeatLength": 0.5, "densityScale": 4},
+      "nodes": [{"name": "ball", "mesh": {"sphere": 0.3, "color": [1, 1, 1]}},
+                {"clusters": [{"points": [[0, 0.45, 0.55], [0, 0, 0.55], [0, -0.45, 0.55]], "radius": 0.08}]}]
+    })";
+    auto ready = loadIntoRenderer(text);
+    ASSERT_TRUE(ready);
+    RenderSettings s = ready->settings;
+    ShadowVolume vol = sceneShadowVolume(*ready, s.lights);
+    ASSERT_FALSE(vol.empty());
+    RgbaImage off = gRenderer->render(s, VolumePlacement::standing(), nullptr);
+    gRenderer->setShadowVolume(&vol, s.lights);
+    RgbaImage on = gRenderer->render(s, VolumePlacement::standing(), nullptr);
+    s.shadows = false;
+    RgbaImage offAgain = gRenderer->render(s, VolumePlacement::standing(), nullptr);
+    EXPECT_EQ(offAgain.pixels, off.pixels); // shadows off is exactly the old image
+    // Sphere pixels: what a render of the sphere alone covers.
+    gRenderer->setClusters({});
+    gRenderer->setShadowVolume(nullptr);
+    s.shadows = true;
+    RgbaImage ball = gRenderer->render(s, VolumePlacement::standing(), nullptr);
+    size_t sphere = 0, shadowed = 0, lit = 0;
+    for (size_t i = 0; i < ball.pixels.size(); ++i) {
+        // Lit sphere pixels (more than the 0.15 ambient) with no hair over them.
+        if (ball.pixels[i].r < 0.3f || std::fabs(off.pixels[i].r - ball.pixels[i].r) > 1e-4f)
+            continue;
+        ++sphere;
+        float ratio = on.pixels[i].r / off.pixels[i].r;
+        shadowed += ratio < 0.5f;
+        lit += ratio > 0.98f;
+    }
+    ASSERT_GT(sphere, 300u);
+    // The lock's shadow is a band across the lit side; the rest is as lit as before.
+    EXPECT_GT(shadowed, sphere / 20) << sphere;
+    EXPECT_GT(lit, sphere / 4) << sphere;
+    gRenderer->setShadowVolume(nullptr);
+    gRenderer->setClusters({});
+    gRenderer->setMeshes({});
+}

@@ -51,6 +51,10 @@ struct RenderSettings {
     // gets at most ⌈D / clusterSlicePixels⌉ slices (at least 4), thicker so
     // the opacity is the same; 0 = always the full angle step (the thesis).
     float clusterSlicePixels = 4.0f;
+    // Light through hair: used when the renderer holds a shadow volume
+    // (HairRenderer::setShadowVolume) and this is on.
+    bool shadows = true;
+    uint32_t shadowResolution = 64; // voxels along the shadow grid's longest side
     bool reverseSliceOrder = false; // testing: draw slices near to far (lists arrive unsorted)
     bool planBuckets = true; // counting pre-pass when needed; false: discover overflow by trying
     // Exact statistics (costs time): walk whole lists for the longest, and

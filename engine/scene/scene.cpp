@@ -507,6 +507,15 @@ Result<Scene> parseScene(const std::string& text, const std::string& fileName) {
     } else {
         scene.lights = RenderSettings{}.lights;
     }
+    if (const Json::Value* sv = f.get("shadows")) {
+        JsonFields sf(*doc, *sv, "shadows");
+        VKH_TRY(sf.isObject());
+        VKH_TRY(sf.boolean("enabled", scene.shadows));
+        int64_t res = scene.shadowResolution;
+        VKH_TRY(sf.integer("resolution", res, 8, 256));
+        scene.shadowResolution = uint32_t(res);
+        VKH_TRY(sf.rejectUnknown());
+    }
     if (const Json::Value* tx = f.get("textures")) {
         if (!tx->isObject())
             return f.error(*tx, "field 'textures': expected an object of named textures");

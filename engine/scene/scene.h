@@ -114,6 +114,8 @@ struct Scene {
     glm::vec4 background{0.0f};
     Camera camera;
     std::vector<Light> lights;
+    bool shadows = true;             // light through hair (shadow_volume.h)
+    uint32_t shadowResolution = 64;  // voxels along the shadow grid's longest side
     std::map<std::string, TextureSource> textures;
     std::vector<SceneCluster> clusters;
     std::vector<SceneMesh> meshes;

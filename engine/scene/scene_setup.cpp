@@ -32,7 +32,33 @@ MeshPrimitive uvSphere(float radius, glm::vec4 color) {
         }
     return p;
 }
+// Names a scene mesh: its file (or sphere) and transform.
+std::string meshKey(const SceneMesh& mesh) {
+    std::string key = mesh.file + (mesh.file.empty() ? "sphere:" + std::to_string(mesh.sphereRadius) : "");
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r)
+            key += " " + std::to_string(mesh.transform[c][r]);
+    return key;
+}
 } // namespace
+
+ShadowVolume sceneShadowVolume(const PreparedScene& scene, const std::vector<Light>& lights,
+                               const ShadowOptions& options) {
+    std::shared_ptr<const MeshDistance> meshes;
+    if (!scene.meshes.empty())
+        if (auto d = MeshDistance::cached("all:" + scene.meshKey, scene.meshes))
+            meshes = *d;
+    std::vector<const Obstacle*> obstacles;
+    if (meshes)
+        obstacles.push_back(meshes.get());
+    ShadowOptions o = options;
+    for (const MeshPrimitive& m : scene.meshes)
+        for (const glm::vec3& p : m.positions)
+            o.receiversMin = glm::min(o.receiversMin, glm::dvec3(p)),
+            o.receiversMax = glm::max(o.receiversMax, glm::dvec3(p));
+    return buildShadowVolume(scene.clusters, scene.clusterTextures, scene.clusterMaterials,
+                             scene.textures, scene.settings.materials, obstacles, lights, o);
+}
 
 std::vector<const texelgen::FuzzyTexture*>
 texturePointers(const std::vector<texelgen::FuzzyTexture>& textures) {
@@ -76,6 +102,8 @@ Result<PreparedScene> prepareScene(const Scene& scene, int threads) {
         meshRange.push_back({first, out.meshes.size()});
         loadedMeshes[mi] = std::move(*loaded);
     }
+    for (const SceneMesh& m : scene.meshes)
+        out.meshKey += meshKey(m) + ";";
     for (const GrowRule& g : scene.growth) {
         if (g.mesh.empty()) {
             SphereObstacle sphere(glm::dvec3(g.sphereCenter), g.sphereRadius);
@@ -111,10 +139,7 @@ Result<PreparedScene> prepareScene(const Scene& scene, int threads) {
         if (out.meshes[region].triangles() == 0)
             return makeError(g.where, ": material '", g.material, "' has no triangles to grow from");
         out.meshes[region].hairRegion = true;
-        std::string key = mesh.file + (mesh.file.empty() ? "sphere:" + std::to_string(mesh.sphereRadius) : "");
-        for (int c = 0; c < 4; ++c)
-            for (int r = 0; r < 4; ++r)
-                key += " " + std::to_string(mesh.transform[c][r]);
+        std::string key = meshKey(mesh);
         auto obstacle = MeshDistance::cached(key, world);
         if (!obstacle)
             return makeError(g.where, ": ", obstacle.error().message);
@@ -157,6 +182,8 @@ Result<PreparedScene> prepareScene(const Scene& scene, int threads) {
     s.height = scene.height;
     s.camera = scene.camera;
     s.lights = scene.lights;
+    s.shadows = scene.shadows;
+    s.shadowResolution = scene.shadowResolution;
     s.background = scene.background;
     s.drawVolumeBox = false;
     // Materials: each distinct set of hair attributes once, from index 1.

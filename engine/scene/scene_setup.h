@@ -12,6 +12,7 @@
 #include "engine/scene/cluster_geometry.h"
 #include "engine/scene/gltf_mesh.h"
 #include "engine/scene/scene.h"
+#include "engine/scene/shadow_volume.h"
 #include "texelgen/fuzzy_texture.h"
 
 namespace vkh {
@@ -27,7 +28,14 @@ struct PreparedScene {
     ClusterRings rings;
     std::vector<uint32_t> clusterMaterials; // material index of each cluster
     RenderSettings settings;
+    std::string meshKey; // names the meshes (files, transforms): a cache key for their distance
 };
+
+// Light through hair for this scene under `lights` (shadow_volume.h): its
+// clusters, their textures and materials, its meshes as obstacles (their
+// distance built once per process and cached).
+ShadowVolume sceneShadowVolume(const PreparedScene& scene, const std::vector<Light>& lights,
+                               const ShadowOptions& options = {});
 
 // What HairRenderer::setVolumes and buildClusterRings take of a texture list.
 std::vector<const texelgen::FuzzyTexture*>

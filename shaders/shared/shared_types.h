@@ -64,6 +64,11 @@ struct FrameUniforms {
     // (s·x, t·y, z + r·w) of volumeSlot[i]. Filled by the renderer.
     vec4 volumeSlot[VKH_MAX_HAIR_TEXTURES];
     vec4 volumeAtlas; // xyz 1 / atlas size in texels
+    // Light through hair (engine/scene/shadow_volume.h): world to the shadow
+    // grid's [0, 1]³, and x 1 = shadows on, y / z the light shadowed by the
+    // grid's channel x / y (−1: none), w the ambient visibility's weight.
+    mat4 worldToShadow;
+    vec4 shadow;
 };
 
 // A list node (uvec4): x = world tangent as snorm 10:10:10 (2 bits spare),

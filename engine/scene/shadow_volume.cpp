@@ -1,0 +1,236 @@
+#include "engine/scene/shadow_volume.h"
+
+#include "common/parallel.h"
+#include "engine/scene/generalized_cylinder.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <numbers>
+#include <thread>
+
+namespace vkh {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+int threadCount(int t) { return t > 0 ? t : int(std::max(1u, std::thread::hardware_concurrency())); }
+
+// Optical depth of a march from p along unit d, stepping one voxel, until it
+// leaves the grid, reaches `reach`, or (with solids) enters a mesh.
+double opticalDepth(const ShadowVolume& v, glm::dvec3 p, glm::dvec3 d, double reach, bool solids) {
+    const double step = v.voxel;
+    double tau = 0.0;
+    // From a voxel on: a voxel's own density would shadow the surface strands it
+    // holds (the bias deep shadow maps need too).
+    for (double s = 1.0 * step; s <= reach; s += step) {
+        glm::dvec3 q = p + d * s;
+        glm::dvec3 g = (q - v.origin) / v.voxel;
+        if (g.x < 0 || g.y < 0 || g.z < 0 || g.x >= v.nx || g.y >= v.ny || g.z >= v.nz)
+            break;
+        if (solids && v.solid[v.index(uint32_t(g.x), uint32_t(g.y), uint32_t(g.z))])
+            return 1e9;
+        tau += v.sigmaAt(q) * step;
+    }
+    return tau;
+}
+
+} // namespace
+
+glm::mat4 ShadowVolume::worldToGrid() const {
+    glm::dvec3 size = voxel * glm::dvec3(nx, ny, nz);
+    glm::mat4 m = glm::scale(glm::mat4(1.0f), glm::vec3(1.0 / size));
+    return glm::translate(m, glm::vec3(-origin));
+}
+
+double ShadowVolume::sigmaAt(glm::dvec3 p) const {
+    glm::dvec3 g = (p - origin) / voxel - 0.5;
+    glm::dvec3 f = glm::floor(g);
+    glm::dvec3 w = g - f;
+    double out = 0.0;
+    for (int c = 0; c < 8; ++c) {
+        int64_t i = int64_t(f.x) + (c & 1), j = int64_t(f.y) + ((c >> 1) & 1), k = int64_t(f.z) + (c >> 2);
+        if (i < 0 || j < 0 || k < 0 || i >= nx || j >= ny || k >= nz)
+            continue;
+        double wt = (c & 1 ? w.x : 1 - w.x) * ((c >> 1) & 1 ? w.y : 1 - w.y) * (c >> 2 ? w.z : 1 - w.z);
+        out += wt * sigma[index(uint32_t(i), uint32_t(j), uint32_t(k))];
+    }
+    return out;
+}
+
+ShadowVolume buildShadowVolume(const std::vector<SceneCluster>& clusters,
+                               const std::vector<uint32_t>& clusterTextures,
+                               const std::vector<uint32_t>& clusterMaterials,
+                               const std::vector<texelgen::FuzzyTexture>& textures,
+                               const std::vector<Shading>& materials,
+                               const std::vector<const Obstacle*>& obstacles,
+                               const std::vector<Light>& lights, const ShadowOptions& options) {
+    ShadowVolume v;
+    if (clusters.empty())
+        return v;
+    std::vector<GeneralizedCylinder> cyl;
+    glm::dvec3 lo(1e30), hi(-1e30);
+    for (const SceneCluster& c : clusters) {
+        cyl.emplace_back(c.shape);
+        const GeneralizedCylinder& g = cyl.back();
+        for (int i = 0; i <= 32; ++i)
+            for (int k = 0; k < 8; ++k) {
+                glm::dvec3 p = g.surfacePoint(i / 32.0, 2.0 * kPi * k / 8);
+                lo = glm::min(lo, p), hi = glm::max(hi, p);
+            }
+    }
+    lo = glm::min(lo, options.receiversMin), hi = glm::max(hi, options.receiversMax);
+    const uint32_t res = std::max(8u, options.resolution);
+    glm::dvec3 extent = hi - lo;
+    v.voxel = std::max({extent.x, extent.y, extent.z, 1e-6}) / double(res - 4);
+    v.origin = lo - 2.0 * v.voxel;
+    v.nx = std::min(res, uint32_t(std::ceil(extent.x / v.voxel)) + 4);
+    v.ny = std::min(res, uint32_t(std::ceil(extent.y / v.voxel)) + 4);
+    v.nz = std::min(res, uint32_t(std::ceil(extent.z / v.voxel)) + 4);
+    const size_t n = size_t(v.nx) * v.ny * v.nz;
+    v.sigma.assign(n, 0.0f);
+    v.solid.assign(n, 0);
+    v.light.assign(n, glm::vec4(1.0f));
+
+    // Splat: points spread over each cross-section every half voxel along
+    // the cluster, each carrying σ times its share of the volume,
+    // trilinearly into the grid.
+    std::vector<double> meanDensity;
+    for (const auto& t : textures) {
+        texelgen::TextureStats st = texelgen::computeStats(t);
+        meanDensity.push_back(st.cells ? st.totalDensity / double(st.cells) : 0.0);
+    }
+    std::vector<double> acc(n, 0.0);
+    for (size_t ci = 0; ci < clusters.size(); ++ci) {
+        const GeneralizedCylinder& g = cyl[ci];
+        const ClusterShape& s = clusters[ci].shape;
+        const uint32_t tex = clusterTextures[ci];
+        const uint32_t mat = clusterMaterials[ci];
+        const double scale = mat >= 1 && mat <= materials.size() ? materials[mat - 1].densityScale : 1.0;
+        const double nxTex = textures[tex].nx;
+        const int steps = std::max(2, int(std::ceil(g.length() / (0.5 * v.voxel))));
+        const double du = 1.0 / steps;
+        for (int i = 0; i < steps; ++i) {
+            const double u = (i + 0.5) * du;
+            const double r = g.radiusAt(u);
+            if (!(r > 0.0))
+                continue;
+            // Optical depth per length: densityScale · ρ per texture cell,
+            // a cell 2r·√aspect / nx across.
+            const double sigma = scale * meanDensity[tex] * nxTex / (2.0 * r * std::sqrt(s.aspect));
+            const double sliceVolume = kPi * r * r * s.aspect * du * g.length();
+            const glm::dvec3 c = g.frameAt(u).origin;
+            // Rings about half a voxel apart, each with points about half a
+            // voxel apart along it, weighted by the ring's share of the area.
+            const double wide = r * std::max(1.0, s.aspect);
+            const int rings = std::max(1, int(std::ceil(wide / (0.5 * v.voxel))));
+            for (int ring = 0; ring < rings; ++ring) {
+                const double f = (ring + 0.5) / rings;
+                const int around = std::max(4, int(std::ceil(2.0 * kPi * f * wide / (0.5 * v.voxel))));
+                const double dV = sliceVolume * (double(2 * ring + 1) / double(rings * rings)) / around;
+                for (int a = 0; a < around; ++a) {
+                    const double th = 2.0 * kPi * (a + 0.5 * (ring & 1)) / around;
+                    glm::dvec3 p = c + f * (g.surfacePoint(u, th) - c);
+                    glm::dvec3 q = (p - v.origin) / v.voxel - 0.5;
+                    glm::dvec3 fl = glm::floor(q), w = q - fl;
+                    for (int k = 0; k < 8; ++k) {
+                        int64_t x = int64_t(fl.x) + (k & 1), y = int64_t(fl.y) + ((k >> 1) & 1),
+                                z = int64_t(fl.z) + (k >> 2);
+                        if (x < 0 || y < 0 || z < 0 || x >= v.nx || y >= v.ny || z >= v.nz)
+                            continue;
+                        double wt = (k & 1 ? w.x : 1 - w.x) * ((k >> 1) & 1 ? w.y : 1 - w.y) *
+                                    (k >> 2 ? w.z : 1 - w.z);
+                        acc[v.index(uint32_t(x), uint32_t(y), uint32_t(z))] += wt * sigma * dV;
+                    }
+                }
+            }
+        }
+    }
+    const double voxelVolume = v.voxel * v.voxel * v.voxel;
+    for (size_t i = 0; i < n; ++i)
+        v.sigma[i] = float(acc[i] / voxelVolume);
+
+    // Solids: blocks of 4³ voxels settled by one query at their centre when
+    // the surface is farther than the block's half-diagonal.
+    const int kBlock = 4;
+    const uint32_t bx = (v.nx + kBlock - 1) / kBlock, by = (v.ny + kBlock - 1) / kBlock,
+                   bz = (v.nz + kBlock - 1) / kBlock;
+    auto distanceAt = [&](glm::dvec3 p) {
+        double d = 1e30;
+        for (const Obstacle* o : obstacles)
+            d = std::min(d, o->closest(p).distance);
+        return d;
+    };
+    const int threads = threadCount(options.threads);
+    if (!obstacles.empty()) {
+        std::atomic<size_t> next{0};
+        runOnThreads(threads, [&] {
+            for (size_t b; (b = next++) < size_t(bx) * by * bz;) {
+                uint32_t i0 = uint32_t(b % bx) * kBlock, j0 = uint32_t(b / bx % by) * kBlock,
+                         k0 = uint32_t(b / (size_t(bx) * by)) * kBlock;
+                glm::dvec3 centre = v.origin + v.voxel * (glm::dvec3(i0, j0, k0) + 0.5 * kBlock);
+                double d = distanceAt(centre);
+                const bool settled = std::fabs(d) > 0.5 * std::sqrt(3.0) * kBlock * v.voxel;
+                for (uint32_t k = k0; k < std::min(k0 + kBlock, v.nz); ++k)
+                    for (uint32_t j = j0; j < std::min(j0 + kBlock, v.ny); ++j)
+                        for (uint32_t i = i0; i < std::min(i0 + kBlock, v.nx); ++i) {
+                            bool inside = settled ? d < 0.0
+                                                  : distanceAt(v.origin + v.voxel * (glm::dvec3(i, j, k) + 0.5)) < 0.0;
+                            v.solid[v.index(i, j, k)] = inside;
+                        }
+            }
+        });
+    }
+
+    // Transmittance and ambient visibility, where something can ask for it:
+    // voxels with hair in or beside them, or next to a mesh surface.
+    std::vector<glm::dvec3> dirs;
+    for (const Light& l : lights)
+        if (!l.point && dirs.size() < 2 && glm::length(l.vector) > 0.0f)
+            dirs.push_back(glm::normalize(glm::dvec3(l.vector)));
+    std::vector<glm::dvec3> around;
+    for (int a = 0; a < 6; ++a) {
+        double phi = 2.0 * kPi * a / 6.0;
+        around.push_back(glm::normalize(glm::dvec3(std::cos(phi), 0.5, std::sin(phi))));
+    }
+    around.push_back({0, 1, 0});
+    around.push_back(glm::normalize(glm::dvec3(0.3, 1, -0.3)));
+    const double far = v.voxel * double(v.nx + v.ny + v.nz);
+    auto needed = [&](uint32_t i, uint32_t j, uint32_t k) {
+        for (int dk = -1; dk <= 1; ++dk)
+            for (int dj = -1; dj <= 1; ++dj)
+                for (int di = -1; di <= 1; ++di) {
+                    int64_t x = int64_t(i) + di, y = int64_t(j) + dj, z = int64_t(k) + dk;
+                    if (x < 0 || y < 0 || z < 0 || x >= v.nx || y >= v.ny || z >= v.nz)
+                        continue;
+                    size_t q = v.index(uint32_t(x), uint32_t(y), uint32_t(z));
+                    if (v.sigma[q] > 0.0f || v.solid[q] != v.solid[v.index(i, j, k)])
+                        return true;
+                }
+        return false;
+    };
+    std::atomic<size_t> next{0};
+    runOnThreads(threads, [&] {
+        for (size_t q; (q = next++) < n;) {
+            uint32_t i = uint32_t(q % v.nx), j = uint32_t(q / v.nx % v.ny), k = uint32_t(q / (size_t(v.nx) * v.ny));
+            if (!needed(i, j, k))
+                continue;
+            glm::dvec3 p = v.origin + v.voxel * (glm::dvec3(i, j, k) + 0.5);
+            glm::vec4 out(1.0f);
+            for (size_t l = 0; l < dirs.size(); ++l)
+                out[int(l)] = float(std::exp(-opticalDepth(v, p, dirs[l], far, true)));
+            double vis = 0.0;
+            for (glm::dvec3 d : around)
+                vis += std::exp(-opticalDepth(v, p, d, options.ambientReach, false));
+            out.z = float(vis / double(around.size()));
+            if (!dirs.empty())
+                out.w = float(std::exp(-opticalDepth(v, p, dirs[0], far, false)));
+            v.light[q] = out;
+        }
+    });
+    return v;
+}
+
+} // namespace vkh

@@ -1,0 +1,73 @@
+#pragma once
+// Light through hair, from a coarse world-space density grid (no Vulkan).
+//
+// The clusters' volumes are splatted into a grid over the hair's bounds as
+// an extinction coefficient σ (optical depth per unit length): each
+// cluster's fuzzy texture's mean density, as the append pass turns density
+// into opacity (densityScale · ρ per texture cell crossed), spread over its
+// generalized cylinder. Meshes (the head) are opaque voxels, from the signed
+// distance. For every voxel the transmittance towards each of the first two
+// directional lights is marched through the grid, T = exp(−∫σ ds), and an
+// ambient visibility is averaged over eight directions of the upper sphere
+// within a short distance (the inside of a thick lock is darker than its
+// surface under the fill light too). The renderer samples the result, one
+// trilinear RGBA fetch per shaded node: x light 0 and y light 1 (through
+// hair and meshes), z ambient visibility (hair only), w light 0 through hair
+// only (what meshes receive: their own shading already faces away).
+//
+// Why a grid and not opacity/deep opacity maps from the light: on lavapipe
+// every slice rasterized again from the light costs as much as the camera's
+// (triangle set-up dominates), and a map needs a fetch per node anyway; the
+// grid is built on the CPU in tens of milliseconds, is one fetch, bounded
+// (resolution³ × 8 bytes: 2 MiB at 64³) and gives the ambient term for free.
+// What it misses: shadow detail finer than a voxel (within one lock).
+//
+//   ShadowVolume v = buildShadowVolume(clusters, textures, materials, obstacles, lights, {});
+//   glm::vec4 t = v.at(i, j, k);   // transmittances, ambient visibility
+#include "engine/scene/mesh_distance.h"
+#include "engine/scene/render_settings.h"
+#include "engine/scene/scene.h"
+#include "texelgen/fuzzy_texture.h"
+
+#include <glm/mat4x4.hpp>
+#include <vector>
+
+namespace vkh {
+
+struct ShadowOptions {
+    uint32_t resolution = 64;    // voxels along the longest side
+    // What else must lie inside the grid to receive the hair's shadow (the
+    // meshes' bounds); the grid always covers the hair.
+    glm::dvec3 receiversMin{1e30}, receiversMax{-1e30};
+    double ambientReach = 0.05;  // world length the ambient visibility looks along
+    int threads = 0;             // 0: all cores
+};
+
+struct ShadowVolume {
+    uint32_t nx = 0, ny = 0, nz = 0;
+    glm::dvec3 origin{0.0}; // world position of the grid's corner
+    double voxel = 1.0;     // world size of a voxel (cubic)
+    std::vector<float> sigma;      // extinction per voxel (world units⁻¹), hair only
+    std::vector<uint8_t> solid;    // 1 where a mesh fills the voxel centre
+    std::vector<glm::vec4> light;  // per voxel: see the header comment
+    bool empty() const { return nx == 0; }
+    size_t index(uint32_t i, uint32_t j, uint32_t k) const { return i + size_t(nx) * (j + size_t(ny) * k); }
+    const glm::vec4& at(uint32_t i, uint32_t j, uint32_t k) const { return light[index(i, j, k)]; }
+    // World to [0, 1]³ texture coordinates of the grid (voxel centres at (i + ½)/n).
+    glm::mat4 worldToGrid() const;
+    // Trilinear σ at a world point (0 outside), for marching.
+    double sigmaAt(glm::dvec3 p) const;
+};
+
+// clusters with their texture index and material index (materials[m - 1] is
+// a cluster's shading, as RenderSettings::materials); obstacles are the
+// meshes light cannot pass. Directional lights only (the first two).
+ShadowVolume buildShadowVolume(const std::vector<SceneCluster>& clusters,
+                               const std::vector<uint32_t>& clusterTextures,
+                               const std::vector<uint32_t>& clusterMaterials,
+                               const std::vector<texelgen::FuzzyTexture>& textures,
+                               const std::vector<Shading>& materials,
+                               const std::vector<const Obstacle*>& obstacles,
+                               const std::vector<Light>& lights, const ShadowOptions& options);
+
+} // namespace vkh
