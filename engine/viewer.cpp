@@ -301,19 +301,11 @@ int runViewer(const ViewerConfig& cfg) {
     std::vector<MeshPrimitive> shadowMeshes = content->meshes;
     std::string meshKey = content->meshKey;
     auto rebuildShadows = [&] {
-        std::vector<const Obstacle*> obstacles;
-        std::shared_ptr<const MeshDistance> dist;
-        if (!shadowMeshes.empty())
-            if (auto d = MeshDistance::cached("all:" + meshKey, shadowMeshes))
-                dist = *d, obstacles.push_back(dist.get());
-        ShadowOptions o;
-        o.resolution = settings.shadowResolution;
-        for (const MeshPrimitive& m : shadowMeshes)
-            for (const glm::vec3& p : m.positions)
-                o.receiversMin = glm::min(o.receiversMin, glm::dvec3(p)),
-                o.receiversMax = glm::max(o.receiversMax, glm::dvec3(p));
-        ShadowVolume v = buildShadowVolume(baseClusters, clusterTextures, clusterMaterials, textures,
-                                           settings.materials, obstacles, settings.lights, o);
+        ShadowOptions opts;
+        opts.resolution = settings.shadowResolution;
+        ShadowVolume v = shadowVolumeFor(baseClusters, clusterTextures, clusterMaterials, textures,
+                                         settings.materials, shadowMeshes, meshKey, settings.lights,
+                                         opts);
         (*renderer)->setShadowVolume(&v, settings.lights);
         shadowLights = settings.lights;
         haveShadows = true;

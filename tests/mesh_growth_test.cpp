@@ -160,6 +160,21 @@ TEST(MeshDistance, MatchesBruteForceOverTheHead) {
     EXPECT_LE(wrong, 4) << "of up to 1000 signs";
 }
 
+TEST(MeshDistance, ABoundedSearchAgreesWithinItsReach) {
+    auto d = MeshDistance::build({sphereMesh(0.5, 32)});
+    ASSERT_TRUE(d);
+    Pcg32 rng(10, 1);
+    for (int i = 0; i < 500; ++i) {
+        glm::dvec3 p(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+        SurfacePoint full = (*d)->closest(p), near = (*d)->closestWithin(p, 0.1);
+        if (std::fabs(full.distance) <= 0.1) {
+            EXPECT_NEAR(near.distance, full.distance, 1e-9);
+        } else {
+            EXPECT_EQ(near.distance, 0.1); // farther than the reach, inside or out
+        }
+    }
+}
+
 TEST(MeshDistance, EmptyMeshIsAnError) {
     auto d = MeshDistance::build({});
     ASSERT_FALSE(d);

@@ -256,9 +256,14 @@ void clearObstacle(ClusterShape& shape, const Obstacle& obstacle, double gap) {
             SurfacePoint centre = obstacle.closest(fr.origin);
             double worst = centre.distance;
             glm::dvec3 worstNormal = centre.normal;
+            // A contour point inside the obstacle is within its distance from
+            // the centre (≤ 1.25·wide with the bend) of the surface, which
+            // lies between them: a search within 1.3·wide + gap sees every
+            // point that matters.
             if (centre.distance < wide + gap)
                 for (int k = 0; k < kContourSamples; ++k) {
-                    SurfacePoint s = obstacle.closest(g.surfacePoint(ui, 2.0 * kPi * k / kContourSamples));
+                    SurfacePoint s = obstacle.closestWithin(
+                        g.surfacePoint(ui, 2.0 * kPi * k / kContourSamples), 1.3 * wide + gap);
                     if (s.distance < worst)
                         worst = s.distance, worstNormal = s.normal;
                 }

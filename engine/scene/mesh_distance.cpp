@@ -54,6 +54,7 @@ struct MeshDistanceQuery {
     glm::dvec3 point{0.0};
     uint32_t tri = 0;
     int feature = 0;
+    bool found = false;
 
     static bool visit(RTCPointQueryFunctionArguments* args) {
         auto* q = static_cast<MeshDistanceQuery*>(args->userPtr);
@@ -64,7 +65,7 @@ struct MeshDistanceQuery {
         double d = glm::length(q->p - c);
         if (d >= q->best)
             return false;
-        q->best = d, q->point = c, q->tri = args->primID, q->feature = feature;
+        q->best = d, q->point = c, q->tri = args->primID, q->feature = feature, q->found = true;
         // Slightly larger than d: the BVH's bounds are floats.
         args->query->radius = float(d * (1.0 + 1e-5) + 1e-7);
         return true;
@@ -202,14 +203,26 @@ MeshDistance::~MeshDistance() {
 }
 
 SurfacePoint MeshDistance::closest(glm::dvec3 p) const {
-    MeshDistanceQuery q{this, p};
+    return query(p, std::numeric_limits<float>::infinity());
+}
+
+SurfacePoint MeshDistance::closestWithin(glm::dvec3 p, double reach) const {
+    // A bounded search sphere prunes most of the BVH.
+    SurfacePoint s = query(p, float(reach * (1.0 + 1e-5)));
+    return std::isinf(s.distance) ? SurfacePoint{p, glm::dvec3(0, 1, 0), reach} : s;
+}
+
+SurfacePoint MeshDistance::query(glm::dvec3 p, float radius) const {
+    MeshDistanceQuery q{this, p, double(radius)}; // only closer triangles count
     RTCPointQuery query;
     query.x = float(p.x), query.y = float(p.y), query.z = float(p.z);
-    query.radius = std::numeric_limits<float>::infinity();
+    query.radius = radius;
     query.time = 0.0f;
     RTCPointQueryContext context;
     rtcInitPointQueryContext(&context);
     rtcPointQuery(static_cast<RTCScene>(m_scene), &query, &context, &MeshDistanceQuery::visit, &q);
+    if (!q.found)
+        return {p, glm::dvec3(0, 1, 0), std::numeric_limits<double>::infinity()}; // none within
     const Tri& t = m_tris[q.tri];
     glm::dvec3 pseudo = q.feature == 0   ? m_faceNormal[q.tri]
                         : q.feature <= 3 ? m_edgeNormal[t.edge[q.feature - 1]]

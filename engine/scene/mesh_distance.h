@@ -19,6 +19,7 @@
 #include "common/result.h"
 #include "engine/scene/gltf_mesh.h"
 
+#include <cmath>
 #include <glm/vec3.hpp>
 #include <memory>
 #include <string>
@@ -37,6 +38,13 @@ class Obstacle {
   public:
     virtual ~Obstacle() = default;
     virtual SurfacePoint closest(glm::dvec3 p) const = 0;
+    // The same, looking only within `reach` of p: a point farther than that
+    // from the surface (outside or inside) reports distance = reach and its
+    // own position. Cheaper where only nearness matters.
+    virtual SurfacePoint closestWithin(glm::dvec3 p, double reach) const {
+        SurfacePoint s = closest(p);
+        return std::fabs(s.distance) <= reach ? s : SurfacePoint{p, s.normal, reach};
+    }
 };
 
 class SphereObstacle final : public Obstacle {
@@ -64,6 +72,7 @@ class MeshDistance final : public Obstacle {
     MeshDistance& operator=(const MeshDistance&) = delete;
 
     SurfacePoint closest(glm::dvec3 p) const override;
+    SurfacePoint closestWithin(glm::dvec3 p, double reach) const override;
     size_t triangleCount() const { return m_tris.size(); }
 
     // Closest point on triangle (a, b, c) to p; `feature` says which part is
@@ -74,6 +83,7 @@ class MeshDistance final : public Obstacle {
 
   private:
     MeshDistance() = default;
+    SurfacePoint query(glm::dvec3 p, float radius) const;
     struct Tri {
         uint32_t v[3];
         uint32_t edge[3]; // ab, bc, ca into m_edgeNormal

@@ -34,30 +34,47 @@ MeshPrimitive uvSphere(float radius, glm::vec4 color) {
 }
 // Names a scene mesh: its file (or sphere) and transform.
 std::string meshKey(const SceneMesh& mesh) {
-    std::string key = mesh.file + (mesh.file.empty() ? "sphere:" + std::to_string(mesh.sphereRadius) : "");
+    std::string key = mesh.file;
+    if (mesh.file.empty()) {
+        key += "sphere:";
+        key += std::to_string(mesh.sphereRadius);
+    }
     for (int c = 0; c < 4; ++c)
         for (int r = 0; r < 4; ++r)
-            key += " " + std::to_string(mesh.transform[c][r]);
+            key += ' ', key += std::to_string(mesh.transform[c][r]);
     return key;
 }
 } // namespace
 
-ShadowVolume sceneShadowVolume(const PreparedScene& scene, const std::vector<Light>& lights,
-                               const ShadowOptions& options) {
-    std::shared_ptr<const MeshDistance> meshes;
-    if (!scene.meshes.empty())
-        if (auto d = MeshDistance::cached("all:" + scene.meshKey, scene.meshes))
-            meshes = *d;
+ShadowVolume shadowVolumeFor(const std::vector<SceneCluster>& clusters,
+                             const std::vector<uint32_t>& clusterTextures,
+                             const std::vector<uint32_t>& clusterMaterials,
+                             const std::vector<texelgen::FuzzyTexture>& textures,
+                             const std::vector<Shading>& materials,
+                             const std::vector<MeshPrimitive>& meshes, const std::string& meshKey,
+                             const std::vector<Light>& lights, const ShadowOptions& options) {
+    std::shared_ptr<const MeshDistance> distance;
+    if (!meshes.empty())
+        if (auto built = MeshDistance::cached("all:" + meshKey, meshes))
+            distance = *built;
     std::vector<const Obstacle*> obstacles;
-    if (meshes)
-        obstacles.push_back(meshes.get());
+    if (distance)
+        obstacles.push_back(distance.get());
+    // The grid covers the meshes too, so they receive the hair's shadow.
     ShadowOptions o = options;
-    for (const MeshPrimitive& m : scene.meshes)
+    for (const MeshPrimitive& m : meshes)
         for (const glm::vec3& p : m.positions)
             o.receiversMin = glm::min(o.receiversMin, glm::dvec3(p)),
             o.receiversMax = glm::max(o.receiversMax, glm::dvec3(p));
-    return buildShadowVolume(scene.clusters, scene.clusterTextures, scene.clusterMaterials,
-                             scene.textures, scene.settings.materials, obstacles, lights, o);
+    return buildShadowVolume(clusters, clusterTextures, clusterMaterials, textures, materials,
+                             obstacles, lights, o);
+}
+
+ShadowVolume sceneShadowVolume(const PreparedScene& scene, const std::vector<Light>& lights,
+                               const ShadowOptions& options) {
+    return shadowVolumeFor(scene.clusters, scene.clusterTextures, scene.clusterMaterials,
+                           scene.textures, scene.settings.materials, scene.meshes, scene.meshKey,
+                           lights, options);
 }
 
 std::vector<const texelgen::FuzzyTexture*>

@@ -36,6 +36,14 @@ struct PreparedScene {
 // distance built once per process and cached).
 ShadowVolume sceneShadowVolume(const PreparedScene& scene, const std::vector<Light>& lights,
                                const ShadowOptions& options = {});
+// The same from the pieces (the viewer keeps them apart to edit them).
+ShadowVolume shadowVolumeFor(const std::vector<SceneCluster>& clusters,
+                             const std::vector<uint32_t>& clusterTextures,
+                             const std::vector<uint32_t>& clusterMaterials,
+                             const std::vector<texelgen::FuzzyTexture>& textures,
+                             const std::vector<Shading>& materials,
+                             const std::vector<MeshPrimitive>& meshes, const std::string& meshKey,
+                             const std::vector<Light>& lights, const ShadowOptions& options);
 
 // What HairRenderer::setVolumes and buildClusterRings take of a texture list.
 std::vector<const texelgen::FuzzyTexture*>
