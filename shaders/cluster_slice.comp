@@ -54,7 +54,7 @@ SliceVertex chordVertex(ClusterRing r, float th0, float th1, float w, float slab
     v.tex = vec4(mix(cylinderTexCoord(th0), cylinderTexCoord(th1), w), r.origin.w, r.params.x);
     v.frameN = vec4(r.normal.xyz, r.params.z);
     v.frameB = vec4(r.binormal.xyz, r.params.w);
-    v.slabNormal = vec4(slabNormal, 0.0);
+    v.slabNormal = vec4(slabNormal, 1.0 + r.shape.y);
     if (r.shape.x != 0.0) {
         // The bend shears the slab: its normal (nx, ny) becomes (nx, ny + bend·y·nx).
         vec2 ln = vec2(dot(slabNormal, r.normal.xyz), dot(slabNormal, r.binormal.xyz));

@@ -49,6 +49,7 @@ layout(location = 3) in vec3 inFrameB;
 // The slice's slab: unit normal and thickness in cells, the same at every
 // corner of a slice, so flat (not interpolated, not renormalized).
 layout(location = 4) flat in vec4 inSlab;
+layout(location = 5) in float inAlong;         // 1 + u along a cluster, 0 for the box
 layout(location = 6) flat in uint inMaterial; // material | VKH_TILING_* << 8
 layout(location = 7) flat in vec4 inSlot;     // u.volumeSlot of that texture
 
@@ -71,6 +72,14 @@ void main() {
     if (mirrored)
         texel.z = -texel.z;
     float rho = texel.w;
+    if (inAlong > 0.5) {
+        // Clusters end in tips, not cut-offs, and their volume's edge is
+        // fuzzy: density fades over the last 15% of the length and the
+        // outer 12% of the cross-section (the texture square's border).
+        vec2 edge = abs(inTex.xy - 0.5) * 2.0;
+        rho *= (1.0 - smoothstep(0.85, 1.0, inAlong - 1.0)) *
+               (1.0 - smoothstep(0.88, 1.0, max(edge.x, edge.y)));
+    }
     // Path length through this slice's slab, in cells: the slab is inSlab.w
     // cells thick along its normal, and the ray crosses it obliquely.
     vec3 ray = normalize(inWorld - u.eye.xyz);

@@ -10,6 +10,7 @@ layout(location = 1) out vec3 outWorld;
 layout(location = 2) out vec3 outFrameN;
 layout(location = 3) out vec3 outFrameB;
 layout(location = 4) flat out vec4 outSlab; // unit normal, thickness in cells
+layout(location = 5) out float outAlong;    // 1 + u along a cluster, 0 for the box
 layout(location = 6) flat out uint outMaterial;
 layout(location = 7) flat out vec4 outSlot; // the texture's place in the atlas (FrameUniforms::volumeSlot)
 
@@ -20,6 +21,7 @@ void main() {
     outFrameN = v.frameN.xyz;
     outFrameB = v.frameB.xyz;
     outSlab = vec4(normalize(v.slabNormal.xyz), v.world.w);
+    outAlong = v.slabNormal.w;
     outMaterial = uint(v.tex.w) | (uint(v.frameN.w) << 8); // material | tiling << 8
     // Looked up per vertex, not per fragment: flat varyings cost nothing to
     // interpolate, a uniform array indexed per lane is a gather.

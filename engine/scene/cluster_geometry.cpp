@@ -50,7 +50,7 @@ ClusterRings buildClusterRings(const std::vector<SceneCluster>& clusters,
             VKH_ASSERT_LT(size_t(textures[ci]), widths.size());
             r.params = glm::vec4(float(materials[ci]), float(widths[textures[ci]]),
                                  float(int(c.attributes.tiling)), float(textures[ci]));
-            r.shape = glm::vec4(float(c.shape.bend), 0.0f, 0.0f, 0.0f);
+            r.shape = glm::vec4(float(c.shape.bend), float(u), 0.0f, 0.0f);
             out.rings.push_back(r);
             if (i > 0)
                 out.stretchFirstRing.push_back(first + uint32_t(i) - 1);
