@@ -7,7 +7,7 @@
 
 namespace vkh::gpu {
 static_assert(sizeof(FrameUniforms) == 4 * 64 + 2 * 16 + 2 * VKH_MAX_LIGHTS * 16 + 4 * 16 +
-                                           2 * VKH_MAX_MATERIALS * 16 + VKH_MAX_HAIR_TEXTURES * 16 +
+                                           3 * VKH_MAX_MATERIALS * 16 + VKH_MAX_HAIR_TEXTURES * 16 +
                                            16 + 64 + 16);
 static_assert(offsetof(FrameUniforms, texToWorld) == 128);
 static_assert(offsetof(FrameUniforms, eye) == 256);
@@ -22,9 +22,9 @@ static_assert(offsetof(FrameUniforms, materialColor) == 352 + 32 * VKH_MAX_LIGHT
 static_assert(offsetof(FrameUniforms, materialShading) ==
               352 + 32 * VKH_MAX_LIGHTS + 16 * VKH_MAX_MATERIALS);
 static_assert(offsetof(FrameUniforms, volumeSlot) ==
-              352 + 32 * VKH_MAX_LIGHTS + 32 * VKH_MAX_MATERIALS);
+              352 + 32 * VKH_MAX_LIGHTS + 48 * VKH_MAX_MATERIALS);
 static_assert(offsetof(FrameUniforms, volumeAtlas) ==
-              352 + 32 * VKH_MAX_LIGHTS + 32 * VKH_MAX_MATERIALS + 16 * VKH_MAX_HAIR_TEXTURES);
+              352 + 32 * VKH_MAX_LIGHTS + 48 * VKH_MAX_MATERIALS + 16 * VKH_MAX_HAIR_TEXTURES);
 static_assert(sizeof(SliceVertex) == 80 && offsetof(SliceVertex, tex) == 16 &&
               offsetof(SliceVertex, slabNormal) == 64);
 static_assert(sizeof(ClusterRing) == 80 && offsetof(ClusterRing, shape) == 64);

@@ -36,6 +36,8 @@ struct Settings {
     std::vector<std::string> lights;
     std::string hairColor;
     float ambient = -1, kd = -1, ks = -1, exponent = -1, densityScale = -1;
+    std::string hairModel;
+    float lobeShift = -7.0f, lobeWidth = 8.0f, transmission = 0.5f;
     float sliceSpacing = 1.0f;
     float alphaCutoff = 1.0f / 1024.0f;
     float meshLodPixels = 0.0f;
@@ -153,6 +155,11 @@ Result<RenderSettings> toRenderSettings(const Settings& s) {
         r.shading.exponent = s.exponent;
     if (s.densityScale >= 0)
         r.shading.densityScale = s.densityScale;
+    if (!s.hairModel.empty())
+        r.shading.model = s.hairModel == "lobes" ? Shading::Model::kLobes : Shading::Model::kKajiyaKay;
+    r.shading.lobeShiftDegrees = s.lobeShift;
+    r.shading.lobeWidthDegrees = s.lobeWidth;
+    r.shading.transmission = s.transmission;
     r.sliceSpacing = s.sliceSpacing;
     r.clusterSliceDegrees = s.sliceDegrees;
     r.clusterSlicePixels = s.slicePixels;
@@ -287,6 +294,14 @@ Result<RenderSettings> sceneSettings(const Settings& s, RenderSettings scene) {
             m->exponent = flags->shading.exponent;
         if (given("--density-scale"))
             m->densityScale = flags->shading.densityScale;
+        if (given("--hair-model"))
+            m->model = flags->shading.model;
+        if (given("--lobe-shift"))
+            m->lobeShiftDegrees = flags->shading.lobeShiftDegrees;
+        if (given("--lobe-width"))
+            m->lobeWidthDegrees = flags->shading.lobeWidthDegrees;
+        if (given("--transmission"))
+            m->transmission = flags->shading.transmission;
     }
     return r;
 }
@@ -516,6 +531,19 @@ void addCommon(CLI::App* c, Settings& s) {
     c->add_option("--kd", s.kd, "Kajiya-Kay diffuse coefficient Kd (default 0.75)");
     c->add_option("--ks", s.ks, "Kajiya-Kay specular coefficient (default 0.3)");
     c->add_option("--exponent", s.exponent, "Kajiya-Kay Phong exponent p (default 40)");
+    c->add_option("--hair-model", s.hairModel,
+                  "Hair shading: kajiya-kay (thesis eq. 6.1-6.2) or lobes (R, TRT, TT after "
+                  "Marschner et al.; default kajiya-kay, a scene's \"model\" otherwise)")
+        ->check(CLI::IsMember({"kajiya-kay", "lobes"}));
+    c->add_option("--lobe-shift", s.lobeShift, "Lobes: R highlight shift towards the root, degrees")
+        ->check(CLI::Range(-45.0, 45.0))
+        ->capture_default_str();
+    c->add_option("--lobe-width", s.lobeWidth, "Lobes: R highlight width, degrees")
+        ->check(CLI::Range(0.5, 60.0))
+        ->capture_default_str();
+    c->add_option("--transmission", s.transmission, "Lobes: TT strength (light from behind)")
+        ->check(CLI::Range(0.0, 10.0))
+        ->capture_default_str();
     c->add_option("--density-scale", s.densityScale,
                   "Optical depth per unit density per cell crossed (default 1)");
     c->add_option("--slice-spacing", s.sliceSpacing,

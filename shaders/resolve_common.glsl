@@ -73,9 +73,8 @@ vec4 shade(uvec4 node, vec3 pixelNdc, vec3 e) {
     for (uint i = 0; i < u.counts.x; ++i) {
         vec4 lv = u.lightVec[i];
         vec3 l = kPointLights && lv.w > 0.5 ? normalize(lv.xyz - pos) : lv.xyz;
-        vec2 ds = kajiyaKay(t, l, e, sh.y, sh.z, sh.w);
         float through = int(i) == int(u.shadow.y) ? light.x : int(i) == int(u.shadow.z) ? light.y : 1.0;
-        rgb += u.lightColor[i].rgb * through * (albedo * ds.x + vec3(ds.y));
+        rgb += u.lightColor[i].rgb * through * hairResponse(t, l, e, albedo, sh, u.materialLobes[m]);
     }
     return vec4(rgb * alpha, alpha);
 }

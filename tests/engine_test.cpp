@@ -110,6 +110,30 @@ TEST_F(Engine, MatchesCpuReference) {
     EXPECT_GT(covered, cpu.pixels.size() / 5);
 }
 
+// The lobe model (R, TRT, TT) through the same comparison, lit from the
+// front and from behind so that every lobe shows.
+TEST_F(Engine, MatchesCpuReferenceWithHairLobes) {
+    auto tex = bake("curly", 6);
+    gRenderer->setVolume(tex);
+    RenderSettings s = smallFrame(128, 128);
+    s.shading.model = Shading::Model::kLobes;
+    s.shading.ks = 0.5f;
+    s.shading.transmission = 1.0f;
+    Light back;
+    back.vector = {-0.3f, 0.4f, -1.0f};
+    back.color = {0.8f, 0.8f, 0.9f};
+    s.lights.push_back(back);
+    RgbaImage gpu = gRenderer->render(s, VolumePlacement::standing(), nullptr);
+    RgbaImage cpu = renderReference(tex, s, VolumePlacement::standing());
+    ImageDiff d = compareImages(gpu, cpu, 0.03);
+    EXPECT_LT(d.rmse, 0.01);
+    EXPECT_LT(d.failFraction, 0.01);
+    // ...and the model changes the image (it is used at all).
+    s.shading.model = Shading::Model::kKajiyaKay;
+    RgbaImage kk = gRenderer->render(s, VolumePlacement::standing(), nullptr);
+    EXPECT_GT(compareImages(gpu, kk, 0.03).rmse, 0.005);
+}
+
 TEST_F(Engine, MatchesCpuReferenceWithAPointLight) {
     // Point lights take their own resolve pipeline (positions rebuilt from
     // depth); a warm point light close to the volume, beside a dim fill.

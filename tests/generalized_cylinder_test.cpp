@@ -233,3 +233,4 @@ TEST(GeneralizedCylinder, BendCurvesTheWideAxisTowardsMinusNormal) {
     // The frame follows the given start normal.
     EXPECT_NEAR(glm::dot(curved.frameAt(0.0).normal, glm::dvec3(1, 0, 0)), 1.0, 1e-9);
 }
+

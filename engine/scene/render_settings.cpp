@@ -44,6 +44,8 @@ gpu::FrameUniforms makeFrameUniforms(const RenderSettings& s, const VolumePlacem
         const Shading& m = i == 0 || i > s.materials.size() ? s.shading : s.materials[i - 1];
         u.materialColor[i] = glm::vec4(m.hairColor, m.densityScale);
         u.materialShading[i] = glm::vec4(m.ambient, m.kd, m.ks, m.exponent);
+        u.materialLobes[i] = glm::vec4(float(int(m.model)), glm::radians(m.lobeShiftDegrees),
+                                       glm::radians(m.lobeWidthDegrees), m.transmission);
     }
     uint32_t nl = uint32_t(std::min<size_t>(s.lights.size(), VKH_MAX_LIGHTS));
     for (uint32_t i = 0; i < nl; ++i) {

@@ -31,6 +31,13 @@ struct Shading {
     float ks = 0.3f;           // Kajiya–Kay specular, eq. 6.2 (the thesis's k_a)
     float exponent = 40.0f;    // Phong exponent p
     float densityScale = 1.0f; // optical depth per unit density per cell crossed
+    // The hair model: Kajiya–Kay (thesis eq. 6.1–6.2), or separate R, TRT and
+    // TT lobes (shaders/shared/kajiya_kay.h, hairResponse) where Ks is the R
+    // strength, the TRT lobe 0.6·Ks tinted by the albedo.
+    enum class Model { kKajiyaKay = 0, kLobes = 1 } model = Model::kKajiyaKay;
+    float lobeShiftDegrees = -7.0f; // α: the R highlight's shift towards the root
+    float lobeWidthDegrees = 8.0f;  // β: its longitudinal width
+    float transmission = 0.5f;      // TT strength (light from behind the hair)
     bool operator==(const Shading&) const = default;
 };
 

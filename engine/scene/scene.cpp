@@ -71,6 +71,21 @@ Status parseAttributes(Ctx& c, const Json::Value& v, const std::string& path, Ha
     VKH_TRY(num("ks", a.shading.ks, {0.0, 10.0}));
     VKH_TRY(num("exponent", a.shading.exponent, {0.0, 10000.0}));
     VKH_TRY(num("densityScale", a.shading.densityScale, {0.0, 1000.0}));
+    VKH_TRY(num("lobeShift", a.shading.lobeShiftDegrees, {-45.0, 45.0}));
+    VKH_TRY(num("lobeWidth", a.shading.lobeWidthDegrees, {0.5, 60.0}));
+    VKH_TRY(num("transmission", a.shading.transmission, {0.0, 10.0}));
+    if (f.get("model")) {
+        std::string model;
+        VKH_TRY(f.string("model", model));
+        if (model == "lobes")
+            a.shading.model = Shading::Model::kLobes;
+        else if (model == "kajiya-kay")
+            a.shading.model = Shading::Model::kKajiyaKay;
+        else
+            return f.error(*f.get("model"), "field '" + f.fieldName("model") +
+                                                "': expected \"kajiya-kay\" or \"lobes\", got \"" +
+                                                model + "\"");
+    }
     VKH_TRY(f.number("repeatLength", a.repeatLength, {0.0, 1e6, true}));
     if (f.get("tiling")) {
         std::string tiling;
@@ -566,6 +581,10 @@ Json::Value attributesJson(const HairAttributes& a) {
     j["ks"] = a.shading.ks;
     j["exponent"] = a.shading.exponent;
     j["densityScale"] = a.shading.densityScale;
+    j["model"] = a.shading.model == Shading::Model::kLobes ? "lobes" : "kajiya-kay";
+    j["lobeShift"] = a.shading.lobeShiftDegrees;
+    j["lobeWidth"] = a.shading.lobeWidthDegrees;
+    j["transmission"] = a.shading.transmission;
     j["repeatLength"] = a.repeatLength;
     j["tiling"] = a.tiling == HairAttributes::Tiling::kMirror   ? "mirror"
                   : a.tiling == HairAttributes::Tiling::kRepeat ? "repeat"

@@ -210,8 +210,7 @@ Result<PreparedScene> prepareScene(const Scene& scene, int threads) {
         uint32_t found = 0;
         for (size_t i = 0; i < s.materials.size(); ++i) {
             const Shading& o = s.materials[i];
-            if (o.hairColor == sh.hairColor && o.ambient == sh.ambient && o.kd == sh.kd &&
-                o.ks == sh.ks && o.exponent == sh.exponent && o.densityScale == sh.densityScale)
+            if (o == sh)
                 found = uint32_t(i + 1);
         }
         if (!found) {

@@ -10,17 +10,24 @@
 #define VKHAIR_KAJIYA_KAY_H
 
 #ifdef __cplusplus
+#include <glm/exponential.hpp>
 #include <glm/geometric.hpp>
+#include <glm/trigonometric.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 #define VKH_INLINE inline
 namespace vkh::gpu {
+using glm::asin;
+using glm::clamp;
 using glm::dot;
+using glm::exp;
 using glm::max;
 using glm::pow;
 using glm::sqrt;
 using vec2 = glm::vec2;
 using vec3 = glm::vec3;
+using vec4 = glm::vec4;
 #else
 #define VKH_INLINE
 #endif
@@ -33,6 +40,40 @@ VKH_INLINE vec2 kajiyaKay(vec3 t, vec3 l, vec3 e, float kd, float ks, float p) {
     float sinTE = sqrt(max(0.0f, 1.0f - te * te));
     float cone = max(0.0f, sinTL * sinTE - tl * te);
     return vec2(kd * sinTL, ks * pow(cone, p));
+}
+
+// A hair model with separate lobes, in the practical form of Scheuermann
+// (2004) after Marschner et al. (2003), longitudinal angles θ = asin(t·x)
+// measured from the normal plane, t pointing root to tip:
+//   R   (reflection, white)       Ks · M(θl + θe − α, β) · |cos(φ/2)|
+//   TRT (internal reflection,     0.6·Ks · albedo · M(θl + θe + 1.5α, 2β)
+//        tinted, shifted tipwards)
+//   TT  (transmission, for back   tt · albedo · M(θl + θe + α/2, β/2) · sin^20(φ/2)
+//        light)
+// with M(x, w) = exp(−x²/2w²) and φ the azimuth between l and e round the
+// strand; α is negative (the R highlight moves towards the root), β its
+// width. Diffuse is Kajiya–Kay's, Kd·sin(t,l)·albedo. lobes = (model, α, β,
+// tt) with model 0 for Kajiya–Kay (sh = ambient, Kd, Ks, p). Returns what
+// the light's colour is multiplied by.
+VKH_INLINE vec3 hairResponse(vec3 t, vec3 l, vec3 e, vec3 albedo, vec4 sh, vec4 lobes) {
+    if (lobes.x < 0.5) {
+        vec2 ds = kajiyaKay(t, l, e, sh.y, sh.z, sh.w);
+        return albedo * ds.x + vec3(ds.y);
+    }
+    float tl = clamp(dot(t, l), -1.0f, 1.0f), te = clamp(dot(t, e), -1.0f, 1.0f);
+    float h = asin(tl) + asin(te); // 0 on the mirror cone
+    float sinTL = sqrt(max(0.0f, 1.0f - tl * tl));
+    vec3 lp = l - tl * t, ep = e - te * t;
+    float cosPhi = dot(lp, ep) / sqrt(max(1e-12f, dot(lp, lp) * dot(ep, ep)));
+    float a = lobes.y, b = max(lobes.z, 1e-3f);
+    float xr = h - a, xtrt = h + 1.5f * a, xtt = h + 0.5f * a;
+    float mR = exp(-xr * xr / (2.0f * b * b));
+    float mTRT = exp(-xtrt * xtrt / (8.0f * b * b));
+    float mTT = exp(-xtt * xtt / (0.5f * b * b));
+    float nR = sqrt(max(0.0f, 0.5f + 0.5f * cosPhi));
+    float nTT = pow(max(0.0f, 0.5f - 0.5f * cosPhi), 10.0f);
+    return albedo * (sh.y * sinTL) + vec3(sh.z * mR * nR) + albedo * (0.6f * sh.z * mTRT) +
+           albedo * (lobes.w * mTT * nTT);
 }
 
 #ifdef __cplusplus

@@ -59,6 +59,9 @@ struct FrameUniforms {
                       // w 1 = walk whole lists for statistics
     vec4 materialColor[VKH_MAX_MATERIALS];   // rgb linear albedo, w = density scale
     vec4 materialShading[VKH_MAX_MATERIALS]; // x ambient, y Kd, z Ks, w Phong exponent p
+    // x model (0 Kajiya–Kay, 1 R/TRT/TT lobes), y R shift α, z R width β (radians),
+    // w TT strength (shared/kajiya_kay.h, hairResponse)
+    vec4 materialLobes[VKH_MAX_MATERIALS];
     // The fuzzy textures share one 3D atlas, stacked in height with a texel
     // of zeros around each: texture i's (s, t, r) in [0, 1]³ samples the atlas at
     // (s·x, t·y, z + r·w) of volumeSlot[i]. Filled by the renderer.

@@ -100,10 +100,9 @@ RgbaImage renderReference(const texelgen::FuzzyTexture& tex, const RenderSetting
             for (uint32_t l = 0; l < u.counts.x; ++l) {
                 glm::vec4 lv = u.lightVec[l];
                 glm::vec3 ld = lv.w > 0.5f ? glm::normalize(glm::vec3(lv) - p) : glm::vec3(lv);
-                glm::vec2 ds = gpu::kajiyaKay(t, ld, e, u.materialShading[0].y,
-                                              u.materialShading[0].z, u.materialShading[0].w);
                 rgb += glm::vec3(u.lightColor[l]) *
-                       (glm::vec3(u.materialColor[0]) * ds.x + glm::vec3(ds.y));
+                       gpu::hairResponse(t, ld, e, glm::vec3(u.materialColor[0]),
+                                         u.materialShading[0], u.materialLobes[0]);
             }
             acc += (1.0f - acc.a) * glm::vec4(rgb * alpha, alpha);
         }

@@ -1,0 +1,76 @@
+#include "common/rng.h"
+#include "shared/kajiya_kay.h"
+
+#include <cmath>
+#include <glm/geometric.hpp>
+#include <glm/trigonometric.hpp>
+#include <gtest/gtest.h>
+
+using namespace vkh;
+
+namespace {
+// A straight strand along +y lit and seen in the x-y plane: the response's
+// longitudinal angles are then exactly the given ones.
+glm::vec3 dirAt(double thetaDegrees, double side) {
+    double th = glm::radians(thetaDegrees);
+    return glm::vec3(float(side * std::cos(th)), float(std::sin(th)), 0.0f);
+}
+} // namespace
+
+// The lobes put their highlights where the equations say: R at
+// θl + θe = α, TRT at −1.5α; TT only for light from behind; Kajiya–Kay is
+// the model-0 case exactly.
+TEST(HairLobes, HighlightsWhereTheShiftsPutThem) {
+    const glm::vec3 t(0, 1, 0);
+    const glm::vec3 white(1.0f);
+    const float alpha = glm::radians(-7.0f), beta = glm::radians(5.0f);
+    // R only: no diffuse, no TRT weight beyond 0.6·Ks (albedo 0 removes it).
+    gpu::vec4 sh(0.0f, 0.0f, 1.0f, 40.0f), lobes(1.0f, alpha, beta, 0.0f);
+    const double thetaL = 30.0;
+    double bestR = -1e9, bestRAt = 0, bestTRT = -1e9, bestTRTAt = 0;
+    for (double te = -89.0; te <= 89.0; te += 0.05) {
+        glm::vec3 l = dirAt(thetaL, 1.0), e = dirAt(te, 1.0); // same side: φ = 0
+        float r = gpu::hairResponse(t, l, e, glm::vec3(0.0f), sh, lobes).x;
+        float trt = gpu::hairResponse(t, l, e, white, sh, lobes).x - r;
+        if (r > bestR)
+            bestR = r, bestRAt = te;
+        if (trt > bestTRT)
+            bestTRT = trt, bestTRTAt = te;
+    }
+    EXPECT_NEAR(bestRAt, glm::degrees(alpha) - thetaL, 0.1);
+    EXPECT_NEAR(bestTRTAt, -1.5 * glm::degrees(alpha) - thetaL, 0.1);
+    EXPECT_NEAR(bestR, 1.0, 1e-4);   // Ks · M(0) · cos(0)
+    EXPECT_NEAR(bestTRT, 0.6, 1e-3); // 0.6·Ks, tinted by albedo 1
+    // TT: light from behind (φ = π) transmits, from the eye's side it does not.
+    gpu::vec4 tt(1.0f, alpha, beta, 1.0f), none(0.0f, 0.0f, 0.0f, 0.0f);
+    glm::vec3 l = dirAt(20.0, -1.0);
+    float behind = gpu::hairResponse(t, l, dirAt(-20.0 + 3.5, 1.0), white, none, tt).x;
+    float front = gpu::hairResponse(t, dirAt(20.0, 1.0), dirAt(-20.0 + 3.5, 1.0), white, none, tt).x;
+    EXPECT_GT(behind, 0.9f);
+    EXPECT_LT(front, 1e-4f);
+    // Model 0 is Kajiya–Kay.
+    glm::vec3 a(0.3f, 0.2f, 0.1f);
+    gpu::vec4 kk(0.1f, 0.7f, 0.3f, 40.0f);
+    glm::vec3 l2 = glm::normalize(glm::vec3(0.3f, 0.5f, 0.8f)), e2 = glm::normalize(glm::vec3(-0.2f, 0.1f, 1.0f));
+    glm::vec2 ds = gpu::kajiyaKay(t, l2, e2, 0.7f, 0.3f, 40.0f);
+    glm::vec3 want = a * ds.x + glm::vec3(ds.y);
+    glm::vec3 got = gpu::hairResponse(t, l2, e2, a, kk, gpu::vec4(0.0f));
+    EXPECT_NEAR(glm::length(got - want), 0.0f, 1e-6f);
+}
+
+// Energy: with albedo 1 and a unit light nothing exceeds the sum of the
+// lobes' peaks, Kd + Ks + 0.6·Ks + tt.
+TEST(HairLobes, BoundedByTheLobesPeaks) {
+    gpu::vec4 sh(0.0f, 0.8f, 0.5f, 40.0f), lobes(1.0f, glm::radians(-7.0f), glm::radians(8.0f), 0.7f);
+    const float bound = 0.8f + 0.5f + 0.3f + 0.7f;
+    Pcg32 rng(3, 4);
+    auto unit = [&] {
+        glm::vec3 v(float(rng.uniform(-1, 1)), float(rng.uniform(-1, 1)), float(rng.uniform(-1, 1)));
+        return glm::normalize(v);
+    };
+    for (int i = 0; i < 20000; ++i) {
+        glm::vec3 r = gpu::hairResponse(unit(), unit(), unit(), glm::vec3(1.0f), sh, lobes);
+        ASSERT_LE(r.x, bound + 1e-5f);
+        ASSERT_GE(r.x, 0.0f);
+    }
+}
