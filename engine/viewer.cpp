@@ -412,6 +412,16 @@ int runViewer(const ViewerConfig& cfg) {
             changed |= ImGui::SliderFloat("Ks", &sh.ks, 0.0f, 2.0f);
             changed |= ImGui::SliderFloat("exponent p", &sh.exponent, 1.0f, 200.0f);
             changed |= ImGui::SliderFloat("density scale", &sh.densityScale, 0.05f, 8.0f);
+            int model = int(sh.model);
+            if (ImGui::Combo("model", &model, "Kajiya-Kay\0lobes (R, TRT, TT)\0")) {
+                sh.model = Shading::Model(model);
+                changed = true;
+            }
+            if (sh.model == Shading::Model::kLobes) {
+                changed |= ImGui::SliderFloat("lobe shift (deg)", &sh.lobeShiftDegrees, -20.0f, 20.0f);
+                changed |= ImGui::SliderFloat("lobe width (deg)", &sh.lobeWidthDegrees, 1.0f, 30.0f);
+                changed |= ImGui::SliderFloat("transmission", &sh.transmission, 0.0f, 3.0f);
+            }
             if (changed)
                 for (auto& m : settings.materials)
                     m = sh; // the panel edits all hair at once
