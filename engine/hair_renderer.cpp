@@ -300,6 +300,7 @@ struct HairRenderer::Impl {
     std::vector<glm::vec3> stretchMiddle; // for ordering far to near each frame
     std::vector<float> stretchRadius;     // widest contour radius, for the level of detail
     std::vector<uint32_t> stretchPieces;  // pieces across each slice (more where contours bend)
+    std::vector<uint32_t> stretchCluster; // which cluster each stretch belongs to
     uint32_t clusterSlices = 0;           // slices the last frame's clusters were cut into
     uint32_t clusterSlots = 0;            // quads they make (a bent slice is several)
     std::vector<glm::uvec4> stretchPlan;  // per sorted stretch: ring, first slot, slices
@@ -457,16 +458,23 @@ struct HairRenderer::Impl {
         // slices (4 at least, k at most), packed one after another.
         const double pixelsPerWorld =
             0.5 * s.height / std::tan(0.5 * glm::radians(double(s.camera.fovYDegrees)));
+        // One count a cluster (its stretches' largest), so that neighbouring
+        // stretches' slices meet at their shared ring.
+        std::vector<uint32_t> clusterUsed(stretchCluster.empty() ? 0 : stretchCluster.back() + 1, 0);
+        for (uint32_t i = 0; i < stretchCount; ++i) {
+            uint32_t used = k;
+            if (slicePixels > 0.0f && dist[i] > 1e-4f) {
+                double px = 2.0 * stretchRadius[i] * pixelsPerWorld / dist[i];
+                used = std::clamp(uint32_t(std::ceil(px / slicePixels)), std::min(4u, k), k);
+            }
+            uint32_t& c = clusterUsed[stretchCluster[i]];
+            c = std::max(c, used);
+        }
         stretchPlan.assign(stretchCount, glm::uvec4(0));
         glm::uvec4* dst = stretchPlan.data();
         uint32_t slots = 0, slices = 0;
         for (uint32_t i = 0; i < stretchCount; ++i) {
-            uint32_t used = k;
-            if (slicePixels > 0.0f && dist[order[i]] > 1e-4f) {
-                double px = 2.0 * stretchRadius[order[i]] * pixelsPerWorld / dist[order[i]];
-                used = std::clamp(uint32_t(std::ceil(px / slicePixels)),
-                                  std::min(4u, k), k);
-            }
+            const uint32_t used = clusterUsed[stretchCluster[order[i]]];
             const uint32_t pieces = stretchPieces[order[i]];
             dst[i] = glm::uvec4(stretchFirst[order[i]], slots, used, pieces);
             slots += used * pieces;
@@ -757,7 +765,11 @@ void HairRenderer::setClusters(const ClusterRings& r) {
     m.stretchMiddle.clear();
     m.stretchRadius.clear();
     m.stretchPieces.clear();
+    m.stretchCluster.clear();
     for (uint32_t first : r.stretchFirstRing) {
+        // A cluster's stretches are consecutive and share their rings.
+        const bool continues = !m.stretchCluster.empty() && first == m.stretchFirst[m.stretchCluster.size() - 1] + 1;
+        m.stretchCluster.push_back(m.stretchCluster.empty() ? 0 : m.stretchCluster.back() + (continues ? 0 : 1));
         const gpu::ClusterRing &a = r.rings[first], &b = r.rings[first + 1];
         m.stretchMiddle.push_back(0.5f * (glm::vec3(a.origin) + glm::vec3(b.origin)));
         const float wide = std::max(a.normal.w * a.binormal.w, b.normal.w * b.binormal.w);

@@ -64,6 +64,12 @@ SliceVertex chordVertex(ClusterRing r, float th0, float th1, float w, float slab
     return v;
 }
 
+// The contour angle nearest the eye on ring r (in the ring's own frame).
+float nearestAngle(ClusterRing r) {
+    vec3 toEye = u.eye.xyz - r.origin.xyz;
+    return atan(dot(toEye, r.binormal.xyz) / r.binormal.w, dot(toEye, r.normal.xyz));
+}
+
 void main() {
     if (gl_GlobalInvocationID.x == 0u) {
         indirect[0] = pc.counts.y * 6u;
@@ -84,7 +90,11 @@ void main() {
         vec3 toEye = u.eye.xyz - mid;
         float ex = dot(toEye, n), ey = dot(toEye, bn);
         float aspect = 0.5 * (a.binormal.w + b.binormal.w);
-        float nearest = atan(ey / aspect, ex);
+        // Each ring's chords are placed by that ring's own nearest angle, so a
+        // stretch's slices meet the next stretch's exactly at the ring they
+        // share: the volume is continuous along the cluster (no shingles).
+        float nearestA = nearestAngle(a), nearestB = nearestAngle(b);
+        nearestB = nearestA + (mod(nearestB - nearestA + kPi, 2.0 * kPi) - kPi);
         const uint used = st.z;
         const float step = kPi / float(used);
         vec3 slabNormal = normalize(ex * n + ey * bn);
@@ -101,11 +111,11 @@ void main() {
             const uint pieces = st.w;
             for (uint j = 0u; j < pieces; ++j) {
                 float w0 = float(j) / float(pieces), w1 = float(j + 1u) / float(pieces);
-                float t0 = nearest - phi, t1 = nearest + phi;
-                SliceVertex c0 = chordVertex(a, t0, t1, w0, slabCells, slabNormal);
-                SliceVertex c1 = chordVertex(a, t0, t1, w1, slabCells, slabNormal);
-                SliceVertex c2 = chordVertex(b, t0, t1, w1, slabCells, slabNormal);
-                SliceVertex c3 = chordVertex(b, t0, t1, w0, slabCells, slabNormal);
+                float a0 = nearestA - phi, a1 = nearestA + phi, b0 = nearestB - phi, b1 = nearestB + phi;
+                SliceVertex c0 = chordVertex(a, a0, a1, w0, slabCells, slabNormal);
+                SliceVertex c1 = chordVertex(a, a0, a1, w1, slabCells, slabNormal);
+                SliceVertex c2 = chordVertex(b, b0, b1, w1, slabCells, slabNormal);
+                SliceVertex c3 = chordVertex(b, b0, b1, w0, slabCells, slabNormal);
                 uint base = (st.y + kk * pieces + j) * 6u;
                 vertices[base + 0u] = c0;
                 vertices[base + 1u] = c1;

@@ -234,3 +234,29 @@ TEST(GeneralizedCylinder, BendCurvesTheWideAxisTowardsMinusNormal) {
     EXPECT_NEAR(glm::dot(curved.frameAt(0.0).normal, glm::dvec3(1, 0, 0)), 1.0, 1e-9);
 }
 
+
+// Slab continuity: a stretch's slices end exactly where the next stretch's
+// begin (each contour's chords come from that contour's own nearest angle),
+// so the sliced volume has no step at ring boundaries. The GPU slices are
+// checked against sliceStretch in engine_test.
+TEST(ClusterSlicing, NeighbouringStretchesMeetAtTheirSharedContour) {
+    ClusterShape c;
+    c.trajectory = {{0, 0.5, 0}, {0.2, 0.1, 0.1}, {-0.1, -0.3, 0.05}, {0, -0.6, 0}};
+    c.rootRadius = 0.08, c.tipRadius = 0.04;
+    GeneralizedCylinder g(c);
+    const glm::dvec3 eye(1.5, 0.4, 1.2);
+    const double step = 5.0 * std::numbers::pi / 180.0;
+    const int n = 24;
+    double worst = 0.0;
+    for (int i = 0; i + 1 < n; ++i) {
+        auto a = sliceStretch(g, double(i) / n, double(i + 1) / n, eye, step, 0.3);
+        auto b = sliceStretch(g, double(i + 1) / n, double(i + 2) / n, eye, step, 0.3);
+        ASSERT_EQ(a.size(), b.size());
+        for (size_t k = 0; k < a.size(); ++k) {
+            worst = std::max(worst, glm::length(a[k].corner[3] - b[k].corner[0]));
+            worst = std::max(worst, glm::length(a[k].corner[2] - b[k].corner[1]));
+            worst = std::max(worst, glm::length(a[k].tex[2] - b[k].tex[1]));
+        }
+    }
+    EXPECT_LT(worst, 1e-9);
+}

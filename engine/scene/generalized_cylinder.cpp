@@ -169,13 +169,17 @@ std::vector<ClusterSlice> sliceStretch(const GeneralizedCylinder& g, double u0, 
                                        glm::dvec3 eye, double stepRadians, double repeatLength) {
     VKH_ASSERT(stepRadians > 0.0 && repeatLength > 0.0);
     std::vector<ClusterSlice> out;
-    const double um = 0.5 * (u0 + u1);
-    Frame mid = g.frameAt(um);
-    // Angle of the contour point nearest the eye, in the middle frame; the
-    // same chord angles are used on both contours so slices stay planar.
-    glm::dvec3 toEye = eye - mid.origin;
-    double ex = glm::dot(toEye, mid.normal), ey = glm::dot(toEye, mid.binormal);
-    double nearest = std::atan2(ey / g.shape().aspect, ex) - g.shape().twist * um;
+    // Angle of the contour point nearest the eye on each contour (material
+    // angle), so that neighbouring stretches meet exactly at the contour
+    // they share; the second unwrapped to within π of the first.
+    auto nearestAt = [&](double u) {
+        Frame f = g.frameAt(u);
+        glm::dvec3 toEye = eye - f.origin;
+        double ex = glm::dot(toEye, f.normal), ey = glm::dot(toEye, f.binormal);
+        return std::atan2(ey / g.shape().aspect, ex) - g.shape().twist * u;
+    };
+    double nearest[2] = {nearestAt(u0), nearestAt(u1)};
+    nearest[1] = nearest[0] + std::remainder(nearest[1] - nearest[0], 2.0 * kPi);
     const int steps = clusterSliceCount(stepRadians);
     const double step = kPi / steps;
     for (int k = 0; k < steps; ++k) {
@@ -185,7 +189,7 @@ std::vector<ClusterSlice> sliceStretch(const GeneralizedCylinder& g, double u0, 
         double angles[4][2] = {{0, -1}, {0, +1}, {1, +1}, {1, -1}};
         for (int c = 0; c < 4; ++c) {
             double u = us[int(angles[c][0])];
-            double theta = nearest + angles[c][1] * s.phi;
+            double theta = nearest[int(angles[c][0])] + angles[c][1] * s.phi;
             s.corner[c] = g.surfacePoint(u, theta);
             glm::dvec2 st = cylinderTexCoord(theta); // the material angle: texture twists too
             s.tex[c] = {st.x, st.y, u * g.length() / repeatLength};
