@@ -30,7 +30,7 @@ set(VKHAIR_TEST_ENV
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${VKHAIR_TEST_ENV}")
 
 foreach(golden fig7_1_straight fig7_2_curly fig7_3_clustered scene_fig7_4 scene_fig7_6 scene_fig7_7
-               scene_fig7_8 scene_fig7_9 scene_fig7_10 scene_curly scene_straight scene_bob scene_ponytail)
+               scene_fig7_8 scene_fig7_9 scene_fig7_10 scene_curly scene_straight scene_bob scene_ponytail scene_braid)
   add_test(NAME golden_${golden}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/golden/run_golden.sh ${golden}
             $<TARGET_FILE:fzt-bake> $<TARGET_FILE:vkhair> $<TARGET_FILE:vkhair-compare>

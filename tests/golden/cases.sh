@@ -18,5 +18,6 @@ GOLDEN_CASES=(
   "scene_straight|@scenes/straight.json|"
   "scene_bob|@scenes/bob.json|"
   "scene_ponytail|@scenes/ponytail.json|"
+  "scene_braid|@scenes/braid.json|"
 )
 # Scene images take their size and background from the scene (256², grey).
