@@ -34,6 +34,14 @@ find_package(meshoptimizer REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 pkg_check_modules(JSONCPP REQUIRED IMPORTED_TARGET jsoncpp)
 
+# The revision --version reports (as of configuring).
+execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                OUTPUT_VARIABLE VKHAIR_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT VKHAIR_GIT_REVISION)
+  set(VKHAIR_GIT_REVISION unknown)
+endif()
+set(VKHAIR_VERSION_STRING "${PROJECT_VERSION} (git ${VKHAIR_GIT_REVISION})")
+
 add_subdirectory(common)
 add_subdirectory(texelgen)
 add_subdirectory(shaders)

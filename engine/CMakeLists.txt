@@ -25,5 +25,6 @@ target_link_libraries(vkhair_viewer PUBLIC vkhair_engine PRIVATE vkhair_imgui_ba
                       vkhair_warnings)
 
 add_executable(vkhair vkhair_main.cpp)
+target_compile_definitions(vkhair PRIVATE VKHAIR_VERSION="${VKHAIR_VERSION_STRING}")
 target_link_libraries(vkhair PRIVATE vkhair_engine vkhair_viewer vkhair_reference CLI11::CLI11
                       vkhair_warnings)

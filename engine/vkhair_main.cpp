@@ -574,7 +574,18 @@ void addCommon(CLI::App* c, Settings& s) {
 
 int main(int argc, char** argv) {
     Settings s;
-    CLI::App app{"vkhair: render hair made of 3D fuzzy textures with Vulkan", "vkhair"};
+    CLI::App app{"vkhair: render hair made of 3D fuzzy textures with Vulkan.\n"
+                 "Exit status: 0 success, 1 bad input or failed work, 2 bad usage.",
+                 "vkhair"};
+    app.set_version_flag("--version", [] {
+        std::string v = "vkhair " VKHAIR_VERSION;
+        if (auto l = Device::list(); l && !l->empty())
+            for (const auto& d : *l)
+                v += "\nVulkan device " + std::to_string(d.index) + ": " + d.name;
+        else
+            v += "\nno Vulkan device";
+        return v;
+    });
     app.require_subcommand(1);
     CLI::App* render = app.add_subcommand("render", "Render an image (PNG or EXR), headless");
     addCommon(render, s);
@@ -616,7 +627,7 @@ int main(int argc, char** argv) {
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-        return app.exit(e);
+        return app.exit(e) == 0 ? 0 : 2; // --help, --version: 0; bad usage: 2
     }
     for (CLI::App* sub : {render, bench, view})
         for (const CLI::Option* opt : sub->get_options())

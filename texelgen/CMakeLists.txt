@@ -16,4 +16,5 @@ target_link_libraries(vkhair_texelgen
   PRIVATE vkhair_warnings ZLIB::ZLIB PkgConfig::OIIO Threads::Threads)
 
 add_executable(fzt-bake fzt_bake_main.cpp)
+target_compile_definitions(fzt-bake PRIVATE VKHAIR_VERSION="${VKHAIR_VERSION_STRING}")
 target_link_libraries(fzt-bake PRIVATE vkhair_texelgen CLI11::CLI11 ZLIB::ZLIB vkhair_warnings)

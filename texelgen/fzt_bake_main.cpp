@@ -238,8 +238,10 @@ int main(int argc, char** argv) {
                  "  fzt-bake RECIPE.json -o OUT.fzt\n"
                  "  fzt-bake --preset curly -o OUT.fzt --preview OUT.png\n"
                  "  fzt-bake --info OUT.fzt [--json]\n"
-                 "Recipe format: docs/recipe-format.md; file format: docs/fzt-format.md.",
+                 "Recipe format: docs/recipe-format.md; file format: docs/fzt-format.md.\n"
+                 "Exit status: 0 success, 1 bad input or failed work, 2 bad usage.",
                  "fzt-bake"};
+    app.set_version_flag("--version", std::string("fzt-bake ") + VKHAIR_VERSION);
     app.add_option("recipe", s.recipePath, "Bake recipe (JSON)")->check(CLI::ExistingFile);
     app.add_option("-o,--output", s.output, "Write the fuzzy texture here (.fzt)");
     std::string presets;
@@ -280,7 +282,7 @@ int main(int argc, char** argv) {
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-        return app.exit(e);
+        return app.exit(e) == 0 ? 0 : 2; // --help, --version: 0; bad usage: 2
     }
     return run(s);
 }

@@ -10,6 +10,8 @@ expect_fail() { expect_fail_with "$bake" "$@"; }
 
 # Help on every mode.
 if "$bake" --help | grep -q -- "--poisson-distance"; then ok; else bad "--help"; fi
+if "$bake" --version | grep -q '^fzt-bake [0-9]'; then ok; else bad "--version"; fi
+"$bake" --no-such-flag >/dev/null 2>&1; [ $? -eq 2 ] && ok || bad "usage error exits 2"
 
 # A bake with preview and strands, then --info both ways.
 if "$bake" "$data/good_small.json" -o "$tmp/a.fzt" --preview "$tmp/a.png" \

@@ -34,6 +34,10 @@ expect_fail device "no Vulkan device matches" render --fzt "$tmp/w.fzt" -o "$tmp
 
 # Scenes: one renders; broken ones fail with file:line:col and leave nothing.
 scenes=$(cd "$(dirname "$0")/../../scenes" && pwd)
+# --version names the version and the device; bad usage exits 2, bad input 1.
+if "$vkhair" --version | grep -q '^vkhair [0-9]' && "$vkhair" --version | grep -q 'Vulkan device'; then ok; else bad "--version"; fi
+"$vkhair" render --no-such-flag >/dev/null 2>&1; [ $? -eq 2 ] && ok || bad "usage error exits 2"
+"$vkhair" render "$tmp/none.json" -o "$tmp/x.png" >/dev/null 2>&1; [ $? -eq 1 ] && ok || bad "bad input exits 1"
 if "$vkhair" render "$scenes/fig7_6.json" -o "$tmp/scene.png" --size 64x64 --validate && [ -s "$tmp/scene.png" ]; then ok; else bad "scene render"; fi
 # Orbit flags move the scene's camera and keep what they do not name: naming
 # the scene's own azimuth and elevation changes nothing.
