@@ -260,7 +260,7 @@ void clearObstacle(ClusterShape& shape, const Obstacle& obstacle, double gap) {
             // the centre (≤ 1.25·wide with the bend) of the surface, which
             // lies between them: a search within 1.3·wide + gap sees every
             // point that matters.
-            if (centre.distance < wide + gap)
+            if (centre.distance < 1.3 * wide + gap)
                 for (int k = 0; k < kContourSamples; ++k) {
                     SurfacePoint s = obstacle.closestWithin(
                         g.surfacePoint(ui, 2.0 * kPi * k / kContourSamples), 1.3 * wide + gap);
