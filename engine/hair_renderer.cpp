@@ -856,7 +856,8 @@ void HairRenderer::setShadowVolume(const ShadowVolume* v, const std::vector<Ligh
         // The volume shadows the first two directional lights, in order.
         m.shadowLight[0] = m.shadowLight[1] = -1;
         for (int i = 0, ch = 0; i < int(lights.size()) && ch < 2; ++i)
-            if (!lights[size_t(i)].point)
+            if (!lights[size_t(i)].point && lights[size_t(i)].shadow &&
+                glm::length(lights[size_t(i)].vector) > 0.0f)
                 m.shadowLight[ch++] = i;
     } else {
         texels.assign(4, texelgen::floatToHalf(1.0f));

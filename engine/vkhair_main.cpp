@@ -112,8 +112,13 @@ Result<RenderSettings> toRenderSettings(const Settings& s) {
         return makeError("--eye: the eye must differ from the target");
     if (!s.lights.empty()) {
         r.lights.clear();
-        for (const std::string& spec : s.lights) {
-            // kind:x,y,z[:r,g,b]
+        for (std::string spec : s.lights) {
+            // kind:x,y,z[:r,g,b][:noshadow]
+            const std::string noShadow = ":noshadow";
+            const bool unshadowed = spec.size() > noShadow.size() &&
+                                    spec.compare(spec.size() - noShadow.size(), noShadow.size(), noShadow) == 0;
+            if (unshadowed)
+                spec.resize(spec.size() - noShadow.size());
             auto c1 = spec.find(':');
             std::string kind = spec.substr(0, c1);
             if (c1 == std::string::npos || (kind != "dir" && kind != "point"))
@@ -126,6 +131,7 @@ Result<RenderSettings> toRenderSettings(const Settings& s) {
             Light l;
             l.point = kind == "point";
             l.vector = *vec;
+            l.shadow = !unshadowed;
             if (!l.point && glm::length(l.vector) < 1e-6f)
                 return makeError("--light: a direction cannot be zero");
             if (c2 != std::string::npos) {
@@ -524,11 +530,12 @@ void addCommon(CLI::App* c, Settings& s) {
     c->add_option("--up", s.up, "Camera up vector X,Y,Z")->capture_default_str();
     c->add_option("--fov", s.fov, "Vertical field of view, degrees")->capture_default_str();
     c->add_option("--light", s.lights,
-                  "A light, repeatable, up to 4: dir:X,Y,Z[:R,G,B] (direction to the light) or "
+                  "A light, repeatable, up to 4: dir:X,Y,Z[:R,G,B][:noshadow] (direction to the light; "
+                  "the first two shadowed ones are shadowed by hair and meshes) or "
                   "point:X,Y,Z[:R,G,B]; replaces the default key and fill lights");
     c->add_option("--hair-color", s.hairColor, "Hair albedo R,G,B, linear (default 0.55,0.36,0.2; given, it overrides every hair material of a scene, as the other shading flags do)");
     c->add_option("--ambient", s.ambient, "Ambient term (default 0.12)");
-    c->add_option("--kd", s.kd, "Kajiya-Kay diffuse coefficient Kd (default 0.75)");
+    c->add_option("--kd", s.kd, "Kajiya-Kay diffuse coefficient Kd (default 0.88: with the ambient 0.12 a lit strand returns its albedo)");
     c->add_option("--ks", s.ks, "Kajiya-Kay specular coefficient (default 0.3)");
     c->add_option("--exponent", s.exponent, "Kajiya-Kay Phong exponent p (default 40)");
     c->add_option("--hair-model", s.hairModel,

@@ -740,7 +740,50 @@ TEST_F(Engine, ASphereBehindALockReceivesItsShadow) {
     // The lock's shadow is a band across the lit side; the rest is as lit as before.
     EXPECT_GT(shadowed, sphere / 20) << sphere;
     EXPECT_GT(lit, sphere / 4) << sphere;
+    // A light marked unshadowed casts no shadow (only the ambient term dims).
+    std::vector<Light> unshadowed = s.lights;
+    unshadowed[0].shadow = false;
+    RenderSettings su = s;
+    su.lights = unshadowed;
+    ShadowVolume none = sceneShadowVolume(*ready, unshadowed);
+    gRenderer->setClusters(ready->rings);
+    gRenderer->setShadowVolume(&none, unshadowed);
+    RgbaImage noShadow = gRenderer->render(su, VolumePlacement::standing(), nullptr);
+    size_t darkened = 0;
+    for (size_t i = 0; i < ball.pixels.size(); ++i)
+        if (ball.pixels[i].r >= 0.3f && std::fabs(off.pixels[i].r - ball.pixels[i].r) <= 1e-4f)
+            darkened += noShadow.pixels[i].r / off.pixels[i].r < 0.5f;
+    EXPECT_EQ(darkened, 0u);
     gRenderer->setShadowVolume(nullptr);
     gRenderer->setClusters({});
     gRenderer->setMeshes({});
+}
+
+// Colour means what it says: an opaque straight lock across a white key
+// light, seen from the light, specular off, unshadowed, averages to its
+// hairColor (ambient + Kd = 1 by default).
+TEST_F(Engine, ALockUnderAWhiteKeyLightAveragesToItsColour) {
+    const char* text = R"({
+      "format": "vkhair-scene",
+      "image": {"width": 96, "height": 96, "background": [0, 0, 0, 0]},
+      "camera": {"eye": [0, 0, 2], "target": [0, 0, 0], "fov": 30},
+      "lights": [{"type": "directional", "direction": [0, 0, 1], "color": [1, 1, 1]}],
+      "textures": {"t": {"recipe": {"resolution": 32, "seed": 3, "seeds": [{"preset": "straight"}]}}},
+      "attributes": {"texture": "t", "repeatLength": 0.5, "hairColor": [0.3, 0.18, 0.08], "ks": 0,
+                     "densityScale": 6},
+      "nodes": [{"clusters": [{"points": [[0, 0.4, 0], [0, 0, 0], [0, -0.4, 0]], "radius": 0.12}]}]
+    })";
+    auto ready = loadIntoRenderer(text);
+    ASSERT_TRUE(ready);
+    RgbaImage img = gRenderer->render(ready->settings, VolumePlacement::standing(), nullptr);
+    glm::dvec3 sum(0.0);
+    size_t n = 0;
+    for (const glm::vec4& p : img.pixels)
+        if (p.a > 0.98f) // premultiplied: colour / alpha is the hair's own
+            sum += glm::dvec3(glm::vec3(p) / p.a), ++n;
+    ASSERT_GT(n, 500u);
+    glm::dvec3 mean = sum / double(n), want(0.3, 0.18, 0.08);
+    for (int c = 0; c < 3; ++c)
+        EXPECT_NEAR(mean[c], want[c], 0.04 * want[c]) << c;
+    gRenderer->setClusters({});
 }

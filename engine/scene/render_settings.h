@@ -21,13 +21,17 @@ struct Light {
     bool point = false;                 // false: directional
     glm::vec3 vector{0.5f, 0.8f, 0.6f}; // direction to the light, or its position
     glm::vec3 color{1.0f, 1.0f, 1.0f};
+    bool shadow = true; // a directional light: shadowed by hair and meshes (the first two)
     bool operator==(const Light&) const = default;
 };
 
 struct Shading {
     glm::vec3 hairColor{0.55f, 0.36f, 0.2f}; // linear albedo
     float ambient = 0.12f;
-    float kd = 0.75f;          // Kajiya–Kay diffuse, eq. 6.1
+    // hairColor is the albedo: a strand across a unit white light, seen from
+    // the light, unshadowed, returns ambient + Kd = 1 times it (the defaults
+    // add to 1), so a lock under a white key light averages to its colour.
+    float kd = 0.88f;          // Kajiya–Kay diffuse, eq. 6.1
     float ks = 0.3f;           // Kajiya–Kay specular, eq. 6.2 (the thesis's k_a)
     float exponent = 40.0f;    // Phong exponent p
     float densityScale = 1.0f; // optical depth per unit density per cell crossed

@@ -516,6 +516,7 @@ Result<Scene> parseScene(const std::string& text, const std::string& fileName) {
                                 "field '" + lp + ".type': expected \"directional\" or \"point\"");
             VKH_TRY(vec3Field(lf, l.point ? "position" : "direction", l.vector));
             VKH_TRY(vec3Field(lf, "color", l.color));
+            VKH_TRY(lf.boolean("shadow", l.shadow));
             VKH_TRY(lf.rejectUnknown());
             scene.lights.push_back(l);
         }
@@ -615,6 +616,7 @@ Json::Value sceneToJson(const Scene& s) {
         lj["type"] = l.point ? "point" : "directional";
         lj[l.point ? "position" : "direction"] = vec(glm::dvec3(l.vector));
         lj["color"] = vec(glm::dvec3(l.color));
+        lj["shadow"] = l.shadow;
         lights.append(lj);
     }
     j["lights"] = lights;

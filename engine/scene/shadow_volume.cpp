@@ -188,7 +188,7 @@ ShadowVolume buildShadowVolume(const std::vector<SceneCluster>& clusters,
     // voxels with hair in or beside them, or next to a mesh surface.
     std::vector<glm::dvec3> dirs;
     for (const Light& l : lights)
-        if (!l.point && dirs.size() < 2 && glm::length(l.vector) > 0.0f)
+        if (!l.point && l.shadow && dirs.size() < 2 && glm::length(l.vector) > 0.0f)
             dirs.push_back(glm::normalize(glm::dvec3(l.vector)));
     std::vector<glm::dvec3> around;
     for (int a = 0; a < 6; ++a) {

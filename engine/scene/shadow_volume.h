@@ -61,7 +61,7 @@ struct ShadowVolume {
 
 // clusters with their texture index and material index (materials[m - 1] is
 // a cluster's shading, as RenderSettings::materials); obstacles are the
-// meshes light cannot pass. Directional lights only (the first two).
+// meshes light cannot pass. Directional lights only: the first two with Light::shadow.
 ShadowVolume buildShadowVolume(const std::vector<SceneCluster>& clusters,
                                const std::vector<uint32_t>& clusterTextures,
                                const std::vector<uint32_t>& clusterMaterials,
