@@ -853,12 +853,8 @@ void HairRenderer::setShadowVolume(const ShadowVolume* v, const std::vector<Ligh
             for (int c = 0; c < 4; ++c)
                 texels.push_back(texelgen::floatToHalf(t[c]));
         m.worldToShadow = v->worldToGrid();
-        // The volume shadows the first two directional lights, in order.
-        m.shadowLight[0] = m.shadowLight[1] = -1;
-        for (int i = 0, ch = 0; i < int(lights.size()) && ch < 2; ++i)
-            if (!lights[size_t(i)].point && lights[size_t(i)].shadow &&
-                glm::length(lights[size_t(i)].vector) > 0.0f)
-                m.shadowLight[ch++] = i;
+        std::array<int, 2> ch = shadowedLights(lights);
+        m.shadowLight[0] = ch[0], m.shadowLight[1] = ch[1];
     } else {
         texels.assign(4, texelgen::floatToHalf(1.0f));
     }

@@ -350,6 +350,12 @@ Result<ViewContent> loadContent(const Settings& s, const RenderSettings& flags) 
         return tex.error();
     c.textures.push_back(std::move(*tex));
     c.settings = flags;
+    if (c.settings.shadows) {
+        ShadowOptions o;
+        o.resolution = c.settings.shadowResolution;
+        c.shadows = buildTextureShadowVolume(c.textures[0], VolumePlacement::standing().texToWorld,
+                                             c.settings.shading.densityScale, c.settings.lights, o);
+    }
     return c;
 }
 
@@ -392,9 +398,17 @@ int runRender(const Settings& s) {
         auto tex = texelgen::readFzt(s.fzt);
         if (!tex)
             return fail(tex.error().message);
+        ShadowVolume shadows;
+        if (rs->shadows) {
+            ShadowOptions o;
+            o.resolution = rs->shadowResolution;
+            shadows = buildTextureShadowVolume(*tex, VolumePlacement::standing().texToWorld,
+                                               rs->shading.densityScale, rs->lights, o);
+        }
         RgbaImage img = renderReference(*tex, *rs, VolumePlacement::standing(),
                                         s.reference == "fine" ? ReferenceSampling::kFineSteps
-                                                              : ReferenceSampling::kSlicePlanes);
+                                                              : ReferenceSampling::kSlicePlanes,
+                                        0.25f, 0, &shadows);
         if (auto w = writeImage(s.output, img); !w)
             return fail(w.error().message);
         return 0;

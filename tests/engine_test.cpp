@@ -110,6 +110,33 @@ TEST_F(Engine, MatchesCpuReference) {
     EXPECT_GT(covered, cpu.pixels.size() / 5);
 }
 
+// Light through hair in both renderers: the GPU's fetch of the shadow grid
+// and the reference's trilinear lookup of the same grid agree.
+TEST_F(Engine, MatchesCpuReferenceWithShadows) {
+    auto tex = bake("curly", 6);
+    gRenderer->setVolume(tex);
+    RenderSettings s = smallFrame(128, 128);
+    ShadowOptions o;
+    o.resolution = 48;
+    ShadowVolume vol = buildTextureShadowVolume(tex, VolumePlacement::standing().texToWorld,
+                                                s.shading.densityScale, s.lights, o);
+    gRenderer->setShadowVolume(&vol, s.lights);
+    RgbaImage gpu = gRenderer->render(s, VolumePlacement::standing(), nullptr);
+    RgbaImage cpu = renderReference(tex, s, VolumePlacement::standing(),
+                                    ReferenceSampling::kSlicePlanes, 0.25f, 0, &vol);
+    ImageDiff d = compareImages(gpu, cpu, 0.03);
+    EXPECT_LT(d.rmse, 0.01);
+    EXPECT_LT(d.failFraction, 0.01);
+    // The shadows darken the image (they are applied at all).
+    s.shadows = false;
+    RgbaImage lit = renderReference(tex, s, VolumePlacement::standing());
+    double sumShadowed = 0, sumLit = 0;
+    for (size_t i = 0; i < cpu.pixels.size(); ++i)
+        sumShadowed += cpu.pixels[i].r, sumLit += lit.pixels[i].r;
+    EXPECT_LT(sumShadowed, 0.9 * sumLit);
+    gRenderer->setShadowVolume(nullptr);
+}
+
 // The lobe model (R, TRT, TT) through the same comparison, lit from the
 // front and from behind so that every lobe shows.
 TEST_F(Engine, MatchesCpuReferenceWithHairLobes) {

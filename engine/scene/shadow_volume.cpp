@@ -39,6 +39,91 @@ double opticalDepth(const ShadowVolume& v, glm::dvec3 p, glm::dvec3 d, double re
 
 } // namespace
 
+// Solids, transmittance to the shadowed lights and ambient visibility of a
+// grid whose σ is filled.
+static void lightVolume(ShadowVolume& v, const std::vector<const Obstacle*>& obstacles,
+                 const std::vector<Light>& lights, const ShadowOptions& options) {
+    const size_t n = v.light.size();
+    // Solids: blocks of 4³ voxels settled by one query at their centre when
+    // the surface is farther than the block's half-diagonal.
+    const int kBlock = 4;
+    const uint32_t bx = (v.nx + kBlock - 1) / kBlock, by = (v.ny + kBlock - 1) / kBlock,
+                   bz = (v.nz + kBlock - 1) / kBlock;
+    auto distanceAt = [&](glm::dvec3 p) {
+        double d = 1e30;
+        for (const Obstacle* o : obstacles)
+            d = std::min(d, o->closest(p).distance);
+        return d;
+    };
+    const int threads = threadCount(options.threads);
+    if (!obstacles.empty()) {
+        std::atomic<size_t> next{0};
+        runOnThreads(threads, [&] {
+            for (size_t b; (b = next++) < size_t(bx) * by * bz;) {
+                uint32_t i0 = uint32_t(b % bx) * kBlock, j0 = uint32_t(b / bx % by) * kBlock,
+                         k0 = uint32_t(b / (size_t(bx) * by)) * kBlock;
+                glm::dvec3 centre = v.origin + v.voxel * (glm::dvec3(i0, j0, k0) + 0.5 * kBlock);
+                double d = distanceAt(centre);
+                const bool settled = std::fabs(d) > 0.5 * std::sqrt(3.0) * kBlock * v.voxel;
+                for (uint32_t k = k0; k < std::min(k0 + kBlock, v.nz); ++k)
+                    for (uint32_t j = j0; j < std::min(j0 + kBlock, v.ny); ++j)
+                        for (uint32_t i = i0; i < std::min(i0 + kBlock, v.nx); ++i) {
+                            bool inside = settled ? d < 0.0
+                                                  : distanceAt(v.origin + v.voxel * (glm::dvec3(i, j, k) + 0.5)) < 0.0;
+                            v.solid[v.index(i, j, k)] = inside;
+                        }
+            }
+        });
+    }
+
+    // Transmittance and ambient visibility, where something can ask for it:
+    // voxels with hair in or beside them, or next to a mesh surface.
+    std::vector<glm::dvec3> dirs;
+    for (int li : shadowedLights(lights))
+        if (li >= 0)
+            dirs.push_back(glm::normalize(glm::dvec3(lights[size_t(li)].vector)));
+    std::vector<glm::dvec3> around;
+    for (int a = 0; a < 6; ++a) {
+        double phi = 2.0 * kPi * a / 6.0;
+        around.push_back(glm::normalize(glm::dvec3(std::cos(phi), 0.5, std::sin(phi))));
+    }
+    around.push_back({0, 1, 0});
+    around.push_back(glm::normalize(glm::dvec3(0.3, 1, -0.3)));
+    const double far = v.voxel * double(v.nx + v.ny + v.nz);
+    auto needed = [&](uint32_t i, uint32_t j, uint32_t k) {
+        for (int dk = -1; dk <= 1; ++dk)
+            for (int dj = -1; dj <= 1; ++dj)
+                for (int di = -1; di <= 1; ++di) {
+                    int64_t x = int64_t(i) + di, y = int64_t(j) + dj, z = int64_t(k) + dk;
+                    if (x < 0 || y < 0 || z < 0 || x >= v.nx || y >= v.ny || z >= v.nz)
+                        continue;
+                    size_t q = v.index(uint32_t(x), uint32_t(y), uint32_t(z));
+                    if (v.sigma[q] > 0.0f || v.solid[q] != v.solid[v.index(i, j, k)])
+                        return true;
+                }
+        return false;
+    };
+    std::atomic<size_t> next{0};
+    runOnThreads(threads, [&] {
+        for (size_t q; (q = next++) < n;) {
+            uint32_t i = uint32_t(q % v.nx), j = uint32_t(q / v.nx % v.ny), k = uint32_t(q / (size_t(v.nx) * v.ny));
+            if (!needed(i, j, k))
+                continue;
+            glm::dvec3 p = v.origin + v.voxel * (glm::dvec3(i, j, k) + 0.5);
+            glm::vec4 out(1.0f);
+            for (size_t l = 0; l < dirs.size(); ++l)
+                out[int(l)] = float(std::exp(-opticalDepth(v, p, dirs[l], far, true)));
+            double vis = 0.0;
+            for (glm::dvec3 d : around)
+                vis += std::exp(-opticalDepth(v, p, d, options.ambientReach, false));
+            out.z = float(vis / double(around.size()));
+            if (!dirs.empty())
+                out.w = float(std::exp(-opticalDepth(v, p, dirs[0], far, false)));
+            v.light[q] = out;
+        }
+    });
+}
+
 glm::mat4 ShadowVolume::worldToGrid() const {
     glm::dvec3 size = voxel * glm::dvec3(nx, ny, nz);
     glm::mat4 m = glm::scale(glm::mat4(1.0f), glm::vec3(1.0 / size));
@@ -152,85 +237,83 @@ ShadowVolume buildShadowVolume(const std::vector<SceneCluster>& clusters,
     for (size_t i = 0; i < n; ++i)
         v.sigma[i] = float(acc[i] / voxelVolume);
 
-    // Solids: blocks of 4³ voxels settled by one query at their centre when
-    // the surface is farther than the block's half-diagonal.
-    const int kBlock = 4;
-    const uint32_t bx = (v.nx + kBlock - 1) / kBlock, by = (v.ny + kBlock - 1) / kBlock,
-                   bz = (v.nz + kBlock - 1) / kBlock;
-    auto distanceAt = [&](glm::dvec3 p) {
-        double d = 1e30;
-        for (const Obstacle* o : obstacles)
-            d = std::min(d, o->closest(p).distance);
-        return d;
-    };
-    const int threads = threadCount(options.threads);
-    if (!obstacles.empty()) {
-        std::atomic<size_t> next{0};
-        runOnThreads(threads, [&] {
-            for (size_t b; (b = next++) < size_t(bx) * by * bz;) {
-                uint32_t i0 = uint32_t(b % bx) * kBlock, j0 = uint32_t(b / bx % by) * kBlock,
-                         k0 = uint32_t(b / (size_t(bx) * by)) * kBlock;
-                glm::dvec3 centre = v.origin + v.voxel * (glm::dvec3(i0, j0, k0) + 0.5 * kBlock);
-                double d = distanceAt(centre);
-                const bool settled = std::fabs(d) > 0.5 * std::sqrt(3.0) * kBlock * v.voxel;
-                for (uint32_t k = k0; k < std::min(k0 + kBlock, v.nz); ++k)
-                    for (uint32_t j = j0; j < std::min(j0 + kBlock, v.ny); ++j)
-                        for (uint32_t i = i0; i < std::min(i0 + kBlock, v.nx); ++i) {
-                            bool inside = settled ? d < 0.0
-                                                  : distanceAt(v.origin + v.voxel * (glm::dvec3(i, j, k) + 0.5)) < 0.0;
-                            v.solid[v.index(i, j, k)] = inside;
-                        }
-            }
-        });
-    }
-
-    // Transmittance and ambient visibility, where something can ask for it:
-    // voxels with hair in or beside them, or next to a mesh surface.
-    std::vector<glm::dvec3> dirs;
-    for (const Light& l : lights)
-        if (!l.point && l.shadow && dirs.size() < 2 && glm::length(l.vector) > 0.0f)
-            dirs.push_back(glm::normalize(glm::dvec3(l.vector)));
-    std::vector<glm::dvec3> around;
-    for (int a = 0; a < 6; ++a) {
-        double phi = 2.0 * kPi * a / 6.0;
-        around.push_back(glm::normalize(glm::dvec3(std::cos(phi), 0.5, std::sin(phi))));
-    }
-    around.push_back({0, 1, 0});
-    around.push_back(glm::normalize(glm::dvec3(0.3, 1, -0.3)));
-    const double far = v.voxel * double(v.nx + v.ny + v.nz);
-    auto needed = [&](uint32_t i, uint32_t j, uint32_t k) {
-        for (int dk = -1; dk <= 1; ++dk)
-            for (int dj = -1; dj <= 1; ++dj)
-                for (int di = -1; di <= 1; ++di) {
-                    int64_t x = int64_t(i) + di, y = int64_t(j) + dj, z = int64_t(k) + dk;
-                    if (x < 0 || y < 0 || z < 0 || x >= v.nx || y >= v.ny || z >= v.nz)
-                        continue;
-                    size_t q = v.index(uint32_t(x), uint32_t(y), uint32_t(z));
-                    if (v.sigma[q] > 0.0f || v.solid[q] != v.solid[v.index(i, j, k)])
-                        return true;
-                }
-        return false;
-    };
-    std::atomic<size_t> next{0};
-    runOnThreads(threads, [&] {
-        for (size_t q; (q = next++) < n;) {
-            uint32_t i = uint32_t(q % v.nx), j = uint32_t(q / v.nx % v.ny), k = uint32_t(q / (size_t(v.nx) * v.ny));
-            if (!needed(i, j, k))
-                continue;
-            glm::dvec3 p = v.origin + v.voxel * (glm::dvec3(i, j, k) + 0.5);
-            glm::vec4 out(1.0f);
-            for (size_t l = 0; l < dirs.size(); ++l)
-                out[int(l)] = float(std::exp(-opticalDepth(v, p, dirs[l], far, true)));
-            double vis = 0.0;
-            for (glm::dvec3 d : around)
-                vis += std::exp(-opticalDepth(v, p, d, options.ambientReach, false));
-            out.z = float(vis / double(around.size()));
-            if (!dirs.empty())
-                out.w = float(std::exp(-opticalDepth(v, p, dirs[0], far, false)));
-            v.light[q] = out;
-        }
-    });
+    lightVolume(v, obstacles, lights, options);
     return v;
+}
+
+ShadowVolume buildTextureShadowVolume(const texelgen::FuzzyTexture& tex, const glm::mat4& texToWorld,
+                                      float densityScale, const std::vector<Light>& lights,
+                                      const ShadowOptions& options) {
+    ShadowVolume v;
+    if (tex.cells() == 0)
+        return v;
+    glm::dvec3 lo(1e30), hi(-1e30);
+    for (int c = 0; c < 8; ++c) {
+        glm::dvec3 p(texToWorld * glm::vec4(float(c & 1), float((c >> 1) & 1), float(c >> 2), 1.0f));
+        lo = glm::min(lo, p), hi = glm::max(hi, p);
+    }
+    const uint32_t res = std::max(8u, options.resolution);
+    glm::dvec3 extent = hi - lo;
+    v.voxel = std::max({extent.x, extent.y, extent.z, 1e-9}) / double(res - 4);
+    v.origin = lo - 2.0 * v.voxel;
+    v.nx = std::min(res, uint32_t(std::ceil(extent.x / v.voxel)) + 4);
+    v.ny = std::min(res, uint32_t(std::ceil(extent.y / v.voxel)) + 4);
+    v.nz = std::min(res, uint32_t(std::ceil(extent.z / v.voxel)) + 4);
+    const size_t n = size_t(v.nx) * v.ny * v.nz;
+    v.sigma.assign(n, 0.0f);
+    v.solid.assign(n, 0);
+    v.light.assign(n, glm::vec4(1.0f));
+    // σ = densityScale · ρ per texture cell crossed, as the append pass
+    // integrates it: ρ (trilinear, zero outside) over the world cell size.
+    const glm::mat4 worldToTex = glm::inverse(texToWorld);
+    const double cellWorld = std::cbrt(std::fabs(glm::determinant(glm::mat3(texToWorld))) /
+                                       double(tex.cells()));
+    auto rho = [&](glm::dvec3 c) {
+        glm::dvec3 g = c * glm::dvec3(tex.nx, tex.ny, tex.nz) - 0.5;
+        glm::dvec3 f = glm::floor(g), w = g - f;
+        double out = 0.0;
+        for (int k = 0; k < 8; ++k) {
+            int64_t x = int64_t(f.x) + (k & 1), y = int64_t(f.y) + ((k >> 1) & 1), z = int64_t(f.z) + (k >> 2);
+            if (x < 0 || y < 0 || z < 0 || x >= tex.nx || y >= tex.ny || z >= tex.nz)
+                continue;
+            double wt = (k & 1 ? w.x : 1 - w.x) * ((k >> 1) & 1 ? w.y : 1 - w.y) * (k >> 2 ? w.z : 1 - w.z);
+            out += wt * tex.densityAt(uint32_t(x), uint32_t(y), uint32_t(z));
+        }
+        return out;
+    };
+    for (uint32_t k = 0; k < v.nz; ++k)
+        for (uint32_t j = 0; j < v.ny; ++j)
+            for (uint32_t i = 0; i < v.nx; ++i) {
+                glm::dvec3 p = v.origin + v.voxel * (glm::dvec3(i, j, k) + 0.5);
+                glm::dvec3 c(worldToTex * glm::vec4(glm::vec3(p), 1.0f));
+                v.sigma[v.index(i, j, k)] = float(densityScale * rho(c) / cellWorld);
+            }
+    lightVolume(v, {}, lights, options);
+    return v;
+}
+
+glm::vec4 ShadowVolume::lightAt(glm::dvec3 p) const {
+    glm::dvec3 g = (p - origin) / voxel - 0.5;
+    glm::dvec3 f = glm::floor(g);
+    glm::dvec3 w = g - f;
+    glm::dvec4 out(0.0);
+    for (int c = 0; c < 8; ++c) {
+        int64_t i = int64_t(f.x) + (c & 1), j = int64_t(f.y) + ((c >> 1) & 1), k = int64_t(f.z) + (c >> 2);
+        double wt = (c & 1 ? w.x : 1 - w.x) * ((c >> 1) & 1 ? w.y : 1 - w.y) * (c >> 2 ? w.z : 1 - w.z);
+        bool inside = i >= 0 && j >= 0 && k >= 0 && i < nx && j < ny && k < nz;
+        out += wt * (inside ? glm::dvec4(light[index(uint32_t(i), uint32_t(j), uint32_t(k))]) : glm::dvec4(1.0));
+    }
+    return glm::vec4(out);
+}
+
+std::array<int, 2> shadowedLights(const std::vector<Light>& lights) {
+    std::array<int, 2> out{-1, -1};
+    for (int i = 0, ch = 0; i < int(lights.size()) && ch < 2; ++i) {
+        const Light& l = lights[size_t(i)];
+        if (!l.point && l.shadow && glm::length(l.vector) > 0.0f)
+            out[size_t(ch++)] = i;
+    }
+    return out;
 }
 
 } // namespace vkh

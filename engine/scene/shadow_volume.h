@@ -29,6 +29,7 @@
 #include "engine/scene/scene.h"
 #include "texelgen/fuzzy_texture.h"
 
+#include <array>
 #include <glm/mat4x4.hpp>
 #include <vector>
 
@@ -57,7 +58,20 @@ struct ShadowVolume {
     glm::mat4 worldToGrid() const;
     // Trilinear σ at a world point (0 outside), for marching.
     double sigmaAt(glm::dvec3 p) const;
+    // Trilinear light factors at a world point (1 outside), as the GPU samples them.
+    glm::vec4 lightAt(glm::dvec3 p) const;
 };
+
+// Which lights the grid's x and y channels stand for: the first two
+// directional lights with Light::shadow (−1: none). The renderer and the CPU
+// reference both use it.
+std::array<int, 2> shadowedLights(const std::vector<Light>& lights);
+
+// The same for a bare fuzzy texture's box (texToWorld: the unit cube to
+// world), from its own density rather than a mean.
+ShadowVolume buildTextureShadowVolume(const texelgen::FuzzyTexture& texture, const glm::mat4& texToWorld,
+                                      float densityScale, const std::vector<Light>& lights,
+                                      const ShadowOptions& options);
 
 // clusters with their texture index and material index (materials[m - 1] is
 // a cluster's shading, as RenderSettings::materials); obstacles are the

@@ -58,7 +58,9 @@ struct Sampler {
 
 RgbaImage renderReference(const texelgen::FuzzyTexture& tex, const RenderSettings& s,
                           const VolumePlacement& placement, ReferenceSampling sampling,
-                          float stepCells, int threads) {
+                          float stepCells, int threads, const ShadowVolume* shadows) {
+    const bool shadowed = shadows && !shadows->empty() && s.shadows;
+    const std::array<int, 2> shadowLight = shadowedLights(s.lights);
     const gpu::FrameUniforms u = makeFrameUniforms(s, placement, {tex.nx, tex.ny, tex.nz}, 0);
     Sampler smp(tex);
     RgbaImage img(s.width, s.height);
@@ -96,11 +98,15 @@ RgbaImage renderReference(const texelgen::FuzzyTexture& tex, const RenderSetting
             float len = glm::length(t);
             t = len > 1e-6f ? t / len : glm::vec3(0, 1, 0);
             glm::vec3 e = glm::normalize(eye - p);
-            glm::vec3 rgb = glm::vec3(u.materialColor[0]) * u.materialShading[0].x;
+            const glm::vec4 vis = shadowed ? shadows->lightAt(glm::dvec3(p)) : glm::vec4(1.0f);
+            glm::vec3 rgb = glm::vec3(u.materialColor[0]) * u.materialShading[0].x * vis.z;
             for (uint32_t l = 0; l < u.counts.x; ++l) {
                 glm::vec4 lv = u.lightVec[l];
                 glm::vec3 ld = lv.w > 0.5f ? glm::normalize(glm::vec3(lv) - p) : glm::vec3(lv);
-                rgb += glm::vec3(u.lightColor[l]) *
+                const float through = int(l) == shadowLight[0]   ? vis.x
+                                      : int(l) == shadowLight[1] ? vis.y
+                                                                 : 1.0f;
+                rgb += glm::vec3(u.lightColor[l]) * through *
                        gpu::hairResponse(t, ld, e, glm::vec3(u.materialColor[0]),
                                          u.materialShading[0], u.materialLobes[0]);
             }

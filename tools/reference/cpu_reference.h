@@ -13,16 +13,20 @@
 //   RgbaImage ref = renderReference(texture, settings, VolumePlacement::standing());
 #include "engine/scene/render_settings.h"
 #include "engine/scene/rgba_image.h"
+#include "engine/scene/shadow_volume.h"
 #include "texelgen/fuzzy_texture.h"
 
 namespace vkh {
 
 enum class ReferenceSampling { kSlicePlanes, kFineSteps };
 
+// `shadows`: light through hair (shadow_volume.h) applied as the GPU does,
+// when given and RenderSettings::shadows is on.
 RgbaImage renderReference(const texelgen::FuzzyTexture& tex, const RenderSettings& s,
                           const VolumePlacement& placement,
                           ReferenceSampling sampling = ReferenceSampling::kSlicePlanes,
-                          float stepCells = 0.25f, int threads = 0);
+                          float stepCells = 0.25f, int threads = 0,
+                          const ShadowVolume* shadows = nullptr);
 
 // Image differences, for golden and reference tests.
 struct ImageDiff {
