@@ -712,9 +712,12 @@ Image uploadAtlas(Device& dev, const std::vector<const texelgen::FuzzyTexture*>&
                 for (uint32_t x = 0; x < t->nx; ++x) {
                     size_t src = (size_t(z) * t->ny + y) * t->nx + x;
                     size_t dst = ((size_t(z0 + 1 + z) * ny + y) * nx + x) * 4;
+                    // The tangent scaled by its coherence (w): filtered, its
+                    // length still says how parallel the hair is there.
+                    const float coherence = std::max(0.0f, float(t->tangent[src][3]) / 127.0f);
                     for (int c = 0; c < 3; ++c)
                         packed[dst + size_t(c)] = glm::packHalf1x16(
-                            std::max(-1.0f, float(t->tangent[src][size_t(c)]) / 127.0f));
+                            coherence * std::max(-1.0f, float(t->tangent[src][size_t(c)]) / 127.0f));
                     packed[dst + 3] = t->density[src];
                 }
         slots.push_back({float(t->nx) / float(nx), float(t->ny) / float(ny),

@@ -122,6 +122,9 @@ void main() {
     vec3 tt = texel.xyz;
     vec3 t = tt.x * n + tt.y * b + tt.z * cross(n, b);
     float len2 = dot(t, t);
+    // The frame is orthonormal, so |t| is the texture's coherence (tangents
+    // are stored scaled by it, and filtering shortens diverging ones).
+    float coherence = sqrt(len2);
     t = len2 > 1e-12 ? t * inversesqrt(len2) : vec3(0.0, 1.0, 0.0);
 
     uint index;
@@ -149,5 +152,5 @@ void main() {
     if (next != VKH_LIST_END && !(depthBits < uint(prev >> 32)))
         unsorted[pixel] = 1u;
     uint a16 = uint(round(clamp(alpha, 0.0, 1.0) * 65535.0)) | (material << 16);
-    nodes[index] = uvec4(packTangent(t), a16, depthBits, next);
+    nodes[index] = uvec4(packTangent(t) | packCoherence(coherence), a16, depthBits, next);
 }

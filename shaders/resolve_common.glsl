@@ -66,6 +66,7 @@ vec4 shade(uvec4 node, vec3 pixelNdc, vec3 e) {
     uint m = min(node.y >> 16, uint(VKH_MAX_MATERIALS - 1));
     vec3 albedo = u.materialColor[m].rgb;
     vec4 sh = u.materialShading[m];
+    vec4 lobes = coherentLobes(u.materialLobes[m], unpackCoherence(node.x));
     vec4 light = vec4(1.0);
     if (kShadows)
         light = texture(shadowVolume, (u.worldToShadow * vec4(pos, 1.0)).xyz);
@@ -74,7 +75,7 @@ vec4 shade(uvec4 node, vec3 pixelNdc, vec3 e) {
         vec4 lv = u.lightVec[i];
         vec3 l = kPointLights && lv.w > 0.5 ? normalize(lv.xyz - pos) : lv.xyz;
         float through = int(i) == int(u.shadow.y) ? light.x : int(i) == int(u.shadow.z) ? light.y : 1.0;
-        rgb += u.lightColor[i].rgb * through * hairResponse(t, l, e, albedo, sh, u.materialLobes[m]);
+        rgb += u.lightColor[i].rgb * through * hairResponse(t, l, e, albedo, sh, lobes);
     }
     return vec4(rgb * alpha, alpha);
 }

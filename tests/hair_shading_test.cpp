@@ -74,3 +74,18 @@ TEST(HairLobes, BoundedByTheLobesPeaks) {
         ASSERT_GE(r.x, 0.0f);
     }
 }
+
+// Where the texture's directions spread (low coherence) the lobes widen:
+// the same R peak, spread over more angles.
+TEST(HairLobes, WidenWhereDirectionsSpread) {
+    const gpu::vec4 lobes(1.0f, glm::radians(-7.0f), glm::radians(6.0f), 0.0f);
+    EXPECT_EQ(gpu::coherentLobes(lobes, 1.0f).z, lobes.z);
+    EXPECT_NEAR(gpu::coherentLobes(lobes, 0.0f).z, 3.0f * lobes.z, 1e-7f);
+    const glm::vec3 t(0, 1, 0), l = dirAt(30.0, 1.0), e = dirAt(-30.0 - 7.0 + 12.0, 1.0);
+    const gpu::vec4 sh(0.0f, 0.0f, 1.0f, 40.0f);
+    // 12° off the peak: a narrow lobe has almost nothing there, a wide one much more.
+    float narrow = gpu::hairResponse(t, l, e, glm::vec3(0.0f), sh, gpu::coherentLobes(lobes, 1.0f)).x;
+    float wide = gpu::hairResponse(t, l, e, glm::vec3(0.0f), sh, gpu::coherentLobes(lobes, 0.0f)).x;
+    EXPECT_LT(narrow, 0.2f);
+    EXPECT_GT(wide, 0.7f);
+}

@@ -76,6 +76,13 @@ VKH_INLINE vec3 hairResponse(vec3 t, vec3 l, vec3 e, vec3 albedo, vec4 sh, vec4 
            albedo * (lobes.w * mTT * nTT);
 }
 
+// The lobes widen where the hair's directions spread: β grows to 3β as the
+// texture's coherence c (0..1; nodes carry it in thirds) falls to 0. Model 0
+// (Kajiya–Kay) ignores β.
+VKH_INLINE vec4 coherentLobes(vec4 lobes, float c) {
+    return vec4(lobes.x, lobes.y, lobes.z * (3.0f - 2.0f * c), lobes.w);
+}
+
 #ifdef __cplusplus
 } // namespace vkh::gpu
 #endif

@@ -45,10 +45,13 @@ struct Sampler {
             return density[t.index(uint32_t(x), uint32_t(y), uint32_t(z))];
         });
     }
+    // Scaled by the coherence, as the GPU's atlas holds it: the filtered
+    // vector's length is the coherence there.
     glm::vec3 tangent(glm::vec3 c) const {
         return trilinear(c, [&](int x, int y, int z) {
             const auto& q = t.tangent[t.index(uint32_t(x), uint32_t(y), uint32_t(z))];
-            return glm::vec3(std::max(q[0] / 127.0f, -1.0f), std::max(q[1] / 127.0f, -1.0f),
+            return std::max(0.0f, q[3] / 127.0f) *
+                   glm::vec3(std::max(q[0] / 127.0f, -1.0f), std::max(q[1] / 127.0f, -1.0f),
                              std::max(q[2] / 127.0f, -1.0f));
         });
     }
@@ -94,7 +97,11 @@ RgbaImage renderReference(const texelgen::FuzzyTexture& tex, const RenderSetting
             float alpha = 1.0f - std::exp(-u.materialColor[0].w * smp.rho(c) * pathCells);
             if (!(alpha > u.volume.y))
                 continue;
-            glm::vec3 t = texRot * smp.tangent(c);
+            const glm::vec3 tt = smp.tangent(c);
+            // In thirds, as the GPU's nodes carry it.
+            const float coherence = std::round(std::min(1.0f, glm::length(tt)) * 3.0f) / 3.0f;
+            const glm::vec4 lobes = gpu::coherentLobes(u.materialLobes[0], coherence);
+            glm::vec3 t = texRot * tt;
             float len = glm::length(t);
             t = len > 1e-6f ? t / len : glm::vec3(0, 1, 0);
             glm::vec3 e = glm::normalize(eye - p);
@@ -108,7 +115,7 @@ RgbaImage renderReference(const texelgen::FuzzyTexture& tex, const RenderSetting
                                                                  : 1.0f;
                 rgb += glm::vec3(u.lightColor[l]) * through *
                        gpu::hairResponse(t, ld, e, glm::vec3(u.materialColor[0]),
-                                         u.materialShading[0], u.materialLobes[0]);
+                                         u.materialShading[0], lobes);
             }
             acc += (1.0f - acc.a) * glm::vec4(rgb * alpha, alpha);
         }
