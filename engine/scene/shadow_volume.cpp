@@ -37,6 +37,22 @@ double opticalDepth(const ShadowVolume& v, glm::dvec3 p, glm::dvec3 d, double re
     return tau;
 }
 
+// Cubic voxels over [lo, hi] with two voxels of margin, `resolution` along
+// the longest side; nothing in them, fully lit.
+void allocateGrid(ShadowVolume& v, glm::dvec3 lo, glm::dvec3 hi, uint32_t resolution) {
+    const uint32_t res = std::max(8u, resolution);
+    glm::dvec3 extent = hi - lo;
+    v.voxel = std::max({extent.x, extent.y, extent.z, 1e-9}) / double(res - 4);
+    v.origin = lo - 2.0 * v.voxel;
+    v.nx = std::min(res, uint32_t(std::ceil(extent.x / v.voxel)) + 4);
+    v.ny = std::min(res, uint32_t(std::ceil(extent.y / v.voxel)) + 4);
+    v.nz = std::min(res, uint32_t(std::ceil(extent.z / v.voxel)) + 4);
+    const size_t n = size_t(v.nx) * v.ny * v.nz;
+    v.sigma.assign(n, 0.0f);
+    v.solid.assign(n, 0);
+    v.light.assign(n, glm::vec4(1.0f));
+}
+
 } // namespace
 
 // Solids, transmittance to the shadowed lights and ambient visibility of a
@@ -167,17 +183,8 @@ ShadowVolume buildShadowVolume(const std::vector<SceneCluster>& clusters,
             }
     }
     lo = glm::min(lo, options.receiversMin), hi = glm::max(hi, options.receiversMax);
-    const uint32_t res = std::max(8u, options.resolution);
-    glm::dvec3 extent = hi - lo;
-    v.voxel = std::max({extent.x, extent.y, extent.z, 1e-6}) / double(res - 4);
-    v.origin = lo - 2.0 * v.voxel;
-    v.nx = std::min(res, uint32_t(std::ceil(extent.x / v.voxel)) + 4);
-    v.ny = std::min(res, uint32_t(std::ceil(extent.y / v.voxel)) + 4);
-    v.nz = std::min(res, uint32_t(std::ceil(extent.z / v.voxel)) + 4);
-    const size_t n = size_t(v.nx) * v.ny * v.nz;
-    v.sigma.assign(n, 0.0f);
-    v.solid.assign(n, 0);
-    v.light.assign(n, glm::vec4(1.0f));
+    allocateGrid(v, lo, hi, options.resolution);
+    const size_t n = v.light.size();
 
     // Splat: points spread over each cross-section every half voxel along
     // the cluster, each carrying σ times its share of the volume,
@@ -252,17 +259,7 @@ ShadowVolume buildTextureShadowVolume(const texelgen::FuzzyTexture& tex, const g
         glm::dvec3 p(texToWorld * glm::vec4(float(c & 1), float((c >> 1) & 1), float(c >> 2), 1.0f));
         lo = glm::min(lo, p), hi = glm::max(hi, p);
     }
-    const uint32_t res = std::max(8u, options.resolution);
-    glm::dvec3 extent = hi - lo;
-    v.voxel = std::max({extent.x, extent.y, extent.z, 1e-9}) / double(res - 4);
-    v.origin = lo - 2.0 * v.voxel;
-    v.nx = std::min(res, uint32_t(std::ceil(extent.x / v.voxel)) + 4);
-    v.ny = std::min(res, uint32_t(std::ceil(extent.y / v.voxel)) + 4);
-    v.nz = std::min(res, uint32_t(std::ceil(extent.z / v.voxel)) + 4);
-    const size_t n = size_t(v.nx) * v.ny * v.nz;
-    v.sigma.assign(n, 0.0f);
-    v.solid.assign(n, 0);
-    v.light.assign(n, glm::vec4(1.0f));
+    allocateGrid(v, lo, hi, options.resolution);
     // σ = densityScale · ρ per texture cell crossed, as the append pass
     // integrates it: ρ (trilinear, zero outside) over the world cell size.
     const glm::mat4 worldToTex = glm::inverse(texToWorld);
