@@ -458,18 +458,25 @@ struct HairRenderer::Impl {
         // slices (4 at least, k at most), packed one after another.
         const double pixelsPerWorld =
             0.5 * s.height / std::tan(0.5 * glm::radians(double(s.camera.fovYDegrees)));
-        // One count a cluster (its stretches' largest), so that neighbouring
-        // stretches' slices meet at their shared ring.
-        std::vector<uint32_t> clusterUsed(stretchCluster.empty() ? 0 : stretchCluster.back() + 1, 0);
+        // One count a cluster (its stretches' mean, rounded up), so that
+        // neighbouring stretches' slices meet at their shared ring; the mean
+        // rather than the largest, so a long cluster's far end does not pay
+        // for its near one.
+        const size_t clusters = stretchCluster.empty() ? 0 : stretchCluster.back() + 1;
+        std::vector<uint32_t> clusterSum(clusters, 0), clusterStretches(clusters, 0);
         for (uint32_t i = 0; i < stretchCount; ++i) {
             uint32_t used = k;
             if (slicePixels > 0.0f && dist[i] > 1e-4f) {
                 double px = 2.0 * stretchRadius[i] * pixelsPerWorld / dist[i];
                 used = std::clamp(uint32_t(std::ceil(px / slicePixels)), std::min(4u, k), k);
             }
-            uint32_t& c = clusterUsed[stretchCluster[i]];
-            c = std::max(c, used);
+            clusterSum[stretchCluster[i]] += used;
+            ++clusterStretches[stretchCluster[i]];
         }
+        std::vector<uint32_t> clusterUsed(clusters, k);
+        for (size_t c = 0; c < clusters; ++c)
+            if (clusterStretches[c] > 0)
+                clusterUsed[c] = (clusterSum[c] + clusterStretches[c] - 1) / clusterStretches[c];
         stretchPlan.assign(stretchCount, glm::uvec4(0));
         glm::uvec4* dst = stretchPlan.data();
         uint32_t slots = 0, slices = 0;
