@@ -38,7 +38,7 @@
 namespace vkh {
 
 // `region` in world space (nullptr: the rule's sphere); `obstacle` is what
-// the hair must stay out of (the whole mesh, or the sphere).
+// the hair must stay out of (the scene's meshes, or the sphere).
 Result<std::vector<SceneCluster>> growClusters(const GrowRule& rule, const MeshPrimitive* region,
                                                const Obstacle& obstacle, int threads = 0);
 

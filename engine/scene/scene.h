@@ -60,7 +60,7 @@ struct SceneMesh {
 // Clusters grown from a mesh region or a sphere (thesis §5.5), lying on the
 // head (docs/scene-format.md, "grow"): roots spread over the region, paths
 // that follow the surface at an offset while gravity holds them on it and
-// fall free below, never entering the obstacle (the whole mesh or sphere).
+// fall free below, never entering the obstacle (the scene's meshes, or the sphere).
 struct GrowTie {
     bool enabled = false;
     glm::vec3 point{0.0f}; // world point the clusters are gathered at

@@ -32,6 +32,13 @@ MeshPrimitive uvSphere(float radius, glm::vec4 color) {
         }
     return p;
 }
+// The distance to all of a scene's meshes (world space), built once per
+// process for their key.
+Result<std::shared_ptr<const MeshDistance>> sceneMeshDistance(const std::vector<MeshPrimitive>& meshes,
+                                                             const std::string& meshKey) {
+    return MeshDistance::cached("all:" + meshKey, meshes);
+}
+
 // Names a scene mesh: its file (or sphere) and transform.
 std::string meshKey(const SceneMesh& mesh) {
     std::string key = mesh.file;
@@ -55,7 +62,7 @@ ShadowVolume shadowVolumeFor(const std::vector<SceneCluster>& clusters,
                              const std::vector<Light>& lights, const ShadowOptions& options) {
     std::shared_ptr<const MeshDistance> distance;
     if (!meshes.empty())
-        if (auto built = MeshDistance::cached("all:" + meshKey, meshes))
+        if (auto built = sceneMeshDistance(meshes, meshKey))
             distance = *built;
     std::vector<const Obstacle*> obstacles;
     if (distance)
@@ -139,7 +146,6 @@ Result<PreparedScene> prepareScene(const Scene& scene, int threads) {
                              "', but no node of that name has a mesh");
         const SceneMesh& mesh = scene.meshes[mi];
         auto [first, last] = meshRange[mi];
-        std::vector<MeshPrimitive> world(out.meshes.begin() + long(first), out.meshes.begin() + long(last));
         // The region: a primitive whose material (or mesh) has the name.
         size_t region = last;
         for (size_t i = first; i < last; ++i)
@@ -156,8 +162,9 @@ Result<PreparedScene> prepareScene(const Scene& scene, int threads) {
         if (out.meshes[region].triangles() == 0)
             return makeError(g.where, ": material '", g.material, "' has no triangles to grow from");
         out.meshes[region].hairRegion = true;
-        std::string key = meshKey(mesh);
-        auto obstacle = MeshDistance::cached(key, world);
+        // Hair stays out of every mesh of the scene: the same distance the
+        // shadows use, so it is built once.
+        auto obstacle = sceneMeshDistance(out.meshes, out.meshKey);
         if (!obstacle)
             return makeError(g.where, ": ", obstacle.error().message);
         auto grown = growClusters(g, &out.meshes[region], **obstacle, threads);
