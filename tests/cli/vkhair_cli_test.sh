@@ -55,6 +55,26 @@ if awk -v g="$(green_minus_red "$tmp/green.exr")" -v o="$(green_minus_red "$tmp/
      'BEGIN { exit !(g > 0 && o < 0) }'; then ok; else bad "--hair-color on a scene"; fi
 printf '{\n  "format": "vkhair-scene",\n  "nodes": [\n    {"clusters": [{"points": [[0, 0, 0]]}]}\n  ]\n}\n' >"$tmp/bad_scene.json"
 expect_fail scene-points "bad_scene.json:4:" render "$tmp/bad_scene.json" -o "$tmp/out/x.png"
+# The grow, shading and shadow fields refuse bad values with their position
+# (line 5 holds the field; errors found while growing name the rule, line 4),
+# exit non-zero and write nothing.
+head="$scenes/assets/head/head.glb"
+bad_grow() { # NAME NEEDLE GROW-FIELDS [ATTRIBUTES]
+  printf '{"format": "vkhair-scene", "textures": {"t": {"recipe": {"resolution": 16}}},\n "attributes": {"texture": "t"%s},\n "nodes": [{"name": "head", "mesh": {"file": "%s"},\n  "grow": {"from": {"mesh": "head", "material": "scalp"},\n   %s}}]}\n' \
+    "${4:-}" "$head" "$3" >"$tmp/$1.json"
+  expect_fail "$1" "$2" render "$tmp/$1.json" -o "$tmp/out/x.png"
+}
+bad_grow grow-flatten "grow-flatten.json:5:" '"flatten": 0.5'
+bad_grow grow-wrap "grow-wrap.json:5:" '"wrap": 2'
+bad_grow grow-tie "grow-tie.json:5:" '"tie": {"radius": 0.02}'
+bad_grow grow-tie-style "grow-tie-style.json:5:" '"tie": {"point": [0, 0.7, -0.1], "style": "bun"}'
+bad_grow grow-within "grow-within.json:4:" '"within": {"min": [5, 5, 5], "max": [6, 6, 6]}'
+bad_grow grow-parting "grow-parting.json:4:" '"parting": {"normal": [1, 0, 0], "point": [5, 0, 0], "roots": true}'
+bad_grow grow-comb "grow-comb.json:5:" '"parting": {"normal": [0, 0, 0]}'
+bad_grow shading-model "shading-model.json:2:" '"count": 3' ', "model": "marschner"'
+printf '{"format": "vkhair-scene", "shadows": {"resolution": 4},\n "nodes": []}\n' >"$tmp/shadow-res.json"
+expect_fail shadow-res "shadow-res.json:1:" render "$tmp/shadow-res.json" -o "$tmp/out/x.png"
+expect_fail light-flag "--light" render "$scenes/fig7_6.json" -o "$tmp/out/x.png" --light dir:0,0,0:noshadow
 printf '{"format": "vkhair-scene", "nodes": [{"mesh": {"file": "nowhere.glb"}}]}' >"$tmp/missing_asset.json"
 expect_fail scene-asset "mesh file 'nowhere.glb' not found" render "$tmp/missing_asset.json" -o "$tmp/out/x.png"
 printf '{"format": "vkhair-scene", "nodes": [{"name": "x"}]}' >"$tmp/empty.json"
