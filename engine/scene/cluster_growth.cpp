@@ -154,7 +154,7 @@ double coveringRadius(const std::vector<Root>& roots, const std::vector<Root>& p
 struct PathContext {
     const GrowRule& rule;
     const Obstacle& obstacle;
-    double rootWide, tipWide; // radius across the surface
+    double rootWide; // root radius across the surface (for the back-step)
 };
 
 // Where the comb, the parting and the tie push a path at p, where the
@@ -390,7 +390,7 @@ Result<std::vector<SceneCluster>> growClusters(const GrowRule& rule, const MeshP
     for (double& ph : phases)
         ph = rng.uniform(0.0, 2.0 * kPi);
 
-    const PathContext ctx{rule, obstacle, rootWide, tipWide};
+    const PathContext ctx{rule, obstacle, rootWide};
     const double step = rule.length / kSteps;
     const size_t n = roots.size();
     std::vector<SceneCluster> out(n);
