@@ -46,7 +46,7 @@ add_subdirectory(common)
 add_subdirectory(texelgen)
 add_subdirectory(shaders)
 add_subdirectory(engine)
-add_subdirectory(tools/reference)
+add_subdirectory(tools/compare)
 
 if(VKHAIR_BUILD_TESTS)
   enable_testing()

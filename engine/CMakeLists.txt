@@ -1,9 +1,16 @@
 find_package(Vulkan REQUIRED)
 
 add_subdirectory(scene)
+add_subdirectory(reference)
 
-add_library(vkhair_engine STATIC device.cpp gpu_resources.cpp hair_renderer.cpp
-            vk_check.cpp)
+# The Vulkan side: vk/ (device, resources, pipelines, timers) and hair/ (the
+# renderer and its passes).
+add_library(vkhair_engine STATIC
+  vk/device.cpp vk/gpu_resources.cpp vk/gpu_timer.cpp vk/pipeline.cpp vk/vk_check.cpp
+  hair/append_pass.cpp hair/bucket_plan.cpp hair/cluster_lod.cpp hair/frame_stats.cpp
+  hair/frame_targets.cpp hair/hair_renderer.cpp hair/hair_textures.cpp hair/mesh_pass.cpp
+  hair/resolve_pass.cpp hair/slice_passes.cpp
+  bench/baseline_fill.cpp)
 target_include_directories(vkhair_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vkhair_engine PUBLIC vkhair_render_common vkhair_texelgen Vulkan::Vulkan meshoptimizer::meshoptimizer
                       PRIVATE vkhair_warnings)

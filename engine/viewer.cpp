@@ -4,7 +4,8 @@
 
 #define GLFW_INCLUDE_VULKAN
 #include "common/json_doc.h"
-#include "engine/vk_check.h"
+#include "engine/vk/gpu_resources.h"
+#include "engine/vk/vk_check.h"
 #include "texelgen/baker.h"
 
 #include <GLFW/glfw3.h>
@@ -197,13 +198,7 @@ int runViewer(const ViewerConfig& cfg) {
         std::fprintf(stderr, "vkhair: %s\n", renderer.error().message.c_str());
         return 1;
     }
-    auto upload = [&](const ViewContent& c) {
-        (*renderer)->setVolumes(texturePointers(c.textures));
-        (*renderer)->setClusters(c.rings);
-        (*renderer)->setMeshes(c.meshes, c.meshImages);
-        (*renderer)->setShadowVolume(&c.shadows, c.settings.lights);
-    };
-    upload(*content);
+    (*renderer)->setScene(*content);
     RenderSettings settings = content->settings;
     if (!settings.materials.empty())
         settings.shading = settings.materials[0]; // the panel starts from the scene's hair
@@ -567,7 +562,7 @@ int runViewer(const ViewerConfig& cfg) {
                              again.error().message.c_str());
             } else {
                 Camera keep = settings.camera;
-                upload(*again);
+                (*renderer)->setScene(*again);
                 sceneDirty = true;
                 // What the panel edits starts again from the reloaded scene.
                 baseClusters = again->clusters;

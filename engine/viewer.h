@@ -16,7 +16,7 @@
 //
 //   ViewerConfig c; c.load = [&] { return prepareSomething(); };
 //   return runViewer(c);   // exit code; non-zero without a display
-#include "engine/hair_renderer.h"
+#include "engine/hair/hair_renderer.h"
 #include "engine/scene/scene.h"
 
 #include <functional>
@@ -24,23 +24,8 @@
 
 namespace vkh {
 
-struct ViewContent {
-    std::vector<texelgen::FuzzyTexture> textures; // the panel edits one at a time
-    std::vector<std::string> textureNames;        // the scene's names for them (may be empty)
-    ClusterRings rings;
-    std::vector<SceneCluster> clusters; // to rebuild rings when the panel edits them
-    std::vector<uint32_t> clusterMaterials;
-    std::vector<uint32_t> clusterTextures; // index into textures, per cluster
-
-    std::vector<MeshPrimitive> meshes;
-    std::vector<MeshImage> meshImages;
-    RenderSettings settings;
-    ShadowVolume shadows; // light through hair for settings.lights (empty: none)
-    std::string meshKey;  // PreparedScene::meshKey, to rebuild the shadows when lights change
-};
-
 struct ViewerConfig {
-    std::function<Result<ViewContent>()> load;
+    std::function<Result<PreparedScene>()> load; // its settings and shadows made
     std::string watchFile;  // reload when its modification time changes ("" = none)
     int frames = 0;         // > 0: exit after this many frames
     std::string screenshot; // written at the end of a scripted run, and on S

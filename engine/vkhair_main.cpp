@@ -3,12 +3,13 @@
 //   vkhair render --fzt curly.fzt -o curly.png --size 512x512
 //   vkhair bench  --fzt curly.fzt --size 256x256
 #include "common/json_doc.h"
-#include "engine/device.h"
-#include "engine/hair_renderer.h"
+#include "engine/bench/baseline_fill.h"
+#include "engine/vk/device.h"
+#include "engine/hair/hair_renderer.h"
 #include "engine/scene/scene_setup.h"
 #include "engine/viewer.h"
 #include "texelgen/fzt_file.h"
-#include "tools/reference/cpu_reference.h"
+#include "engine/reference/cpu_reference.h"
 
 #include <CLI/CLI.hpp>
 #include <cmath>
@@ -185,57 +186,17 @@ Result<RenderSettings> toRenderSettings(const Settings& s) {
     return r;
 }
 
-Json::Value statsJson(const FrameStats& st, const RenderSettings& r) {
-    Json::Value j(Json::objectValue);
-    j["width"] = r.width;
-    j["height"] = r.height;
-    j["slices"] = st.slices;
-    j["fragments"] = Json::UInt64(st.fragments);
-    j["fragmentInvocations"] = Json::UInt64(st.fragmentInvocations);
-    j["nodes"] = Json::UInt64(st.nodes);
-    j["longestList"] = st.longestList;
-    j["tailNodes"] = Json::UInt64(st.tailNodes);
-    j["sortedPixels"] = Json::UInt64(st.sortedPixels);
-    j["buckets"] = st.buckets;
-    j["overflowedPasses"] = st.overflowedPasses;
-    j["nodeCapacity"] = Json::UInt64(st.nodeCapacity);
-    j["nodePoolBytesPerPixel"] = double(st.nodeCapacity) * 16.0 / (double(r.width) * r.height);
-    j["meshMs"] = st.meshMs;
-    j["sliceMs"] = st.sliceMs;
-    j["countMs"] = st.countMs;
-    j["appendMs"] = st.appendMs;
-    j["resolveMs"] = st.resolveMs;
-    j["gpuMs"] = st.gpuMs;
-    j["wallMs"] = st.wallMs;
-    if (st.regionPixels) {
-        j["regionPixels"] = Json::UInt64(st.regionPixels);
-        j["regionBarePixels"] = Json::UInt64(st.regionBarePixels);
-        j["regionBareFraction"] = st.bareFraction();
-    }
-    return j;
-}
-
 void printStats(const FrameStats& st, const RenderSettings& r, FILE* f) {
-    std::fprintf(f,
-                 "%ux%u: %u slices, %llu fragments, %llu nodes, longest list %u, %llu pixels "
-                 "sorted, %llu tail nodes, %u bucket(s)%s\n",
-                 r.width, r.height, st.slices, (unsigned long long)st.fragments,
-                 (unsigned long long)st.nodes, st.longestList, (unsigned long long)st.sortedPixels,
-                 (unsigned long long)st.tailNodes, st.buckets,
-                 st.overflowedPasses ? " after overflow" : "");
-    std::fprintf(f,
-                 "GPU: mesh %.2f ms, slice %.2f ms, count %.2f ms, append %.2f ms, resolve %.2f "
-                 "ms, total %.2f ms; "
-                 "wall %.2f ms\n",
-                 st.meshMs, st.sliceMs, st.countMs, st.appendMs, st.resolveMs, st.gpuMs, st.wallMs);
+    std::fprintf(f, "%s\n%s\n", describeCounts(st, r.width, r.height).c_str(),
+                 describeTimes(st).c_str());
     if (st.regionPixels)
-        std::fprintf(f, "coverage: %.1f%% of %llu visible hair-region pixels under hair of opacity < 0.5\n",
-                     100.0 * st.bareFraction(), (unsigned long long)st.regionPixels);
+        std::fprintf(f, "%s\n", describeCoverage(st).c_str());
 }
 
 struct Session {
     std::unique_ptr<Device> device;
     std::unique_ptr<HairRenderer> renderer;
+    texelgen::FuzzyTexture firstTexture; // the benchmark's fill baseline samples it
 };
 
 // Scene values first, then whatever the command line names explicitly.
@@ -313,11 +274,10 @@ Result<RenderSettings> sceneSettings(const Settings& s, RenderSettings scene) {
 }
 
 // What to draw: a scene (its settings merged with the flags) or a bare texture.
-Result<ViewContent> loadContent(const Settings& s, const RenderSettings& flags) {
+Result<PreparedScene> loadContent(const Settings& s, const RenderSettings& flags) {
     if (s.fzt.empty() == s.scene.empty())
         return makeError("give a scene file (SCENE.json) or a fuzzy texture (--fzt FILE.fzt), "
                          "one of the two (see --help)");
-    ViewContent c;
     if (!s.scene.empty()) {
         auto scene = loadScene(s.scene);
         if (!scene)
@@ -328,23 +288,15 @@ Result<ViewContent> loadContent(const Settings& s, const RenderSettings& flags) 
         auto merged = sceneSettings(s, ready->settings);
         if (!merged)
             return merged.error();
-        c.settings = *merged;
-        if (c.settings.shadows) {
+        ready->settings = *merged;
+        if (ready->settings.shadows) {
             ShadowOptions o;
-            o.resolution = c.settings.shadowResolution;
-            c.shadows = sceneShadowVolume(*ready, c.settings.lights, o);
+            o.resolution = ready->settings.shadowResolution;
+            ready->shadows = sceneShadowVolume(*ready, ready->settings.lights, o);
         }
-        c.textures = std::move(ready->textures);
-        c.clusterTextures = std::move(ready->clusterTextures);
-        c.textureNames = std::move(ready->textureNames);
-        c.rings = std::move(ready->rings);
-        c.clusters = std::move(ready->clusters);
-        c.clusterMaterials = std::move(ready->clusterMaterials);
-        c.meshKey = ready->meshKey;
-        c.meshes = std::move(ready->meshes);
-        c.meshImages = std::move(ready->meshImages);
-        return c;
+        return std::move(*ready);
     }
+    PreparedScene c;
     auto tex = texelgen::readFzt(s.fzt);
     if (!tex)
         return tex.error();
@@ -373,11 +325,8 @@ Result<Session> open(const Settings& s, RenderSettings* settings) {
     auto r = HairRenderer::create(**dev);
     if (!r)
         return r.error();
-    (*r)->setVolumes(texturePointers(content->textures));
-    (*r)->setClusters(content->rings);
-    (*r)->setMeshes(content->meshes, content->meshImages);
-    (*r)->setShadowVolume(&content->shadows, settings->lights);
-    return Session{std::move(*dev), std::move(*r)};
+    (*r)->setScene(*content);
+    return Session{std::move(*dev), std::move(*r), std::move(content->textures[0])};
 }
 
 int fail(const std::string& msg) {
@@ -421,7 +370,7 @@ int runRender(const Settings& s) {
     if (auto w = writeImage(s.output, img); !w)
         return fail(w.error().message);
     if (s.json)
-        std::cout << jsonToPrettyString(statsJson(st, *rs)) << "\n";
+        std::cout << jsonToPrettyString(statsJson(st, rs->width, rs->height)) << "\n";
     else if (s.stats)
         printStats(st, *rs, stdout);
     if (s.validate && session->device->validationMessages() > 0)
@@ -479,16 +428,19 @@ int runBench(const Settings& s) {
     best.wallMs = wallBest;
     best.longestList = full.longestList;
     best.fragments = full.fragments;
+    auto fill = BaselineFill::create(*session->device, session->firstTexture);
+    if (!fill)
+        return fail(fill.error().message);
     double baseMs = 1e30;
     uint64_t baseFrags = 0;
     for (int i = 0; i < std::max(1, s.repeat); ++i) {
-        auto b = session->renderer->baselineFill(rs->width, rs->height, best.fragments);
+        auto b = (*fill)->run(rs->width, rs->height, best.fragments);
         baseMs = std::min(baseMs, b.ms);
         baseFrags = b.fragments;
     }
     double hairRate = double(best.fragments) / (best.gpuMs * 1e-3);
     double baseRate = double(baseFrags) / (baseMs * 1e-3);
-    Json::Value j = statsJson(best, *rs);
+    Json::Value j = statsJson(best, rs->width, rs->height);
     j["device"] = session->device->name();
     j["hairFragmentsPerSecond"] = hairRate;
     j["baselineFragments"] = Json::UInt64(baseFrags);
@@ -504,9 +456,10 @@ int runBench(const Settings& s) {
                     "fragments/s (%llu in %.2f ms); ratio %.2f\n",
                     hairRate * 1e-6, baseRate * 1e-6, (unsigned long long)baseFrags, baseMs,
                     hairRate / baseRate);
-        std::printf("node pool: %.1f bytes per pixel (%llu nodes of 16 bytes)\n",
-                    double(best.nodeCapacity) * 16.0 / (double(rs->width) * rs->height),
-                    (unsigned long long)best.nodeCapacity);
+        std::printf("node pool: %.1f bytes per pixel (%llu nodes of %zu bytes)\n",
+                    double(best.nodeCapacity) * double(gpu::kNodeBytes) /
+                        (double(rs->width) * rs->height),
+                    (unsigned long long)best.nodeCapacity, gpu::kNodeBytes);
     }
     return 0;
 }

@@ -1,6 +1,8 @@
 #version 460
 // Baseline for the benchmark: a textured, alpha-blended fragment (premultiplied).
-layout(set = 0, binding = 0) uniform sampler3D densityTex;
+#extension GL_GOOGLE_include_directive : require
+#include "shared/bindings.h"
+layout(set = 0, binding = VKH_BASELINE_DENSITY) uniform sampler3D densityTex;
 layout(location = 0) in vec3 inTex;
 layout(location = 0) out vec4 outColor;
 void main() {

@@ -8,15 +8,16 @@
 // contour frame for the tangents. engine/generalized_cylinder.h holds the same
 // geometry on the CPU (sliceStretch), which the tests compare against.
 #extension GL_GOOGLE_include_directive : require
+#include "shared/bindings.h"
 #include "shared/shared_types.h"
 
 layout(local_size_x = 64) in;
-layout(set = 0, binding = 0) uniform Frame { FrameUniforms u; };
-layout(set = 0, binding = 1, std430) readonly buffer Rings { ClusterRing rings[]; };
+layout(set = 0, binding = VKH_CLUSTER_SLICE_FRAME) uniform Frame { FrameUniforms u; };
+layout(set = 0, binding = VKH_CLUSTER_SLICE_RINGS, std430) readonly buffer Rings { ClusterRing rings[]; };
 // Per stretch: x first ring, y first slot, z slices, w pieces a slice (chosen by the engine).
-layout(set = 0, binding = 2, std430) readonly buffer Stretches { uvec4 stretches[]; };
-layout(set = 0, binding = 3, std430) writeonly buffer Vertices { SliceVertex vertices[]; };
-layout(set = 0, binding = 4, std430) writeonly buffer Indirect { uint indirect[4]; };
+layout(set = 0, binding = VKH_CLUSTER_SLICE_STRETCHES, std430) readonly buffer Stretches { uvec4 stretches[]; };
+layout(set = 0, binding = VKH_CLUSTER_SLICE_VERTICES, std430) writeonly buffer Vertices { SliceVertex vertices[]; };
+layout(set = 0, binding = VKH_CLUSTER_SLICE_INDIRECT, std430) writeonly buffer Indirect { uint indirect[4]; };
 layout(push_constant) uniform Push { ClusterSlicePush pc; };
 
 const float kPi = 3.14159265358979;

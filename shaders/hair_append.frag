@@ -11,6 +11,7 @@
 #extension GL_KHR_shader_subgroup_vote : require
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
 #extension GL_EXT_shader_atomic_int64 : require
+#include "shared/bindings.h"
 #include "shared/shared_types.h"
 #include "shared/node_packing.h"
 
@@ -30,17 +31,17 @@ layout(constant_id = 1) const bool kCountOnly = false;
 // subgroup, cost a third of this pass on lavapipe.
 layout(constant_id = 2) const bool kCountFragments = true;
 
-layout(set = 0, binding = 0) uniform Frame { FrameUniforms u; };
+layout(set = 0, binding = VKH_APPEND_FRAME) uniform Frame { FrameUniforms u; };
 // Tangent xyz (texture space) and density w of every fuzzy texture, in one
 // atlas (u.volumeSlot): one fetch, whichever texture a slice uses. A trilinear
 // fetch is most of a fragment's cost on CPU drivers, and a branch per texture
 // would run every fetch there.
-layout(set = 0, binding = 1) uniform sampler3D volumeTex;
-layout(set = 0, binding = 2, std430) coherent buffer Heads { uint64_t heads[]; };
-layout(set = 0, binding = 3, std430) writeonly buffer Nodes { uvec4 nodes[]; };
-layout(set = 0, binding = 4, std430) coherent buffer Counters { uint counters[]; };
-layout(set = 0, binding = 6, std430) coherent buffer TileCounts { uint tileCounts[]; };
-layout(set = 0, binding = 7, std430) writeonly buffer Unsorted { uint unsorted[]; };
+layout(set = 0, binding = VKH_APPEND_VOLUME) uniform sampler3D volumeTex;
+layout(set = 0, binding = VKH_APPEND_HEADS, std430) coherent buffer Heads { uint64_t heads[]; };
+layout(set = 0, binding = VKH_APPEND_NODES, std430) writeonly buffer Nodes { uvec4 nodes[]; };
+layout(set = 0, binding = VKH_APPEND_COUNTERS, std430) coherent buffer Counters { uint counters[]; };
+layout(set = 0, binding = VKH_APPEND_TILE_COUNTS, std430) coherent buffer TileCounts { uint tileCounts[]; };
+layout(set = 0, binding = VKH_APPEND_UNSORTED, std430) writeonly buffer Unsorted { uint unsorted[]; };
 
 layout(location = 0) in vec3 inTex;
 layout(location = 1) in vec3 inWorld;

@@ -1,10 +1,11 @@
 #version 460
 // Append pass, vertex stage: pulls slice vertices written by slice.comp.
 #extension GL_GOOGLE_include_directive : require
+#include "shared/bindings.h"
 #include "shared/shared_types.h"
 
-layout(set = 0, binding = 0) uniform Frame { FrameUniforms u; };
-layout(set = 0, binding = 5, std430) readonly buffer Vertices { SliceVertex vertices[]; };
+layout(set = 0, binding = VKH_APPEND_FRAME) uniform Frame { FrameUniforms u; };
+layout(set = 0, binding = VKH_APPEND_VERTICES, std430) readonly buffer Vertices { SliceVertex vertices[]; };
 layout(location = 0) out vec3 outTex;
 layout(location = 1) out vec3 outWorld;
 layout(location = 2) out vec3 outFrameN;

@@ -3,13 +3,14 @@
 // scene's lights), opaque, with depth — hair behind it is rejected by the
 // append pass's early depth test, and resolve lays hair over this image.
 #extension GL_GOOGLE_include_directive : require
+#include "shared/bindings.h"
 #include "shared/shared_types.h"
 
-layout(set = 0, binding = 0) uniform Frame { FrameUniforms u; };
-layout(set = 0, binding = 2) uniform sampler2D baseColorTex[VKH_MAX_MESH_TEXTURES];
+layout(set = 0, binding = VKH_MESH_FRAME) uniform Frame { FrameUniforms u; };
+layout(set = 0, binding = VKH_MESH_TEXTURES) uniform sampler2D baseColorTex[VKH_MAX_MESH_TEXTURES];
 // Light through hair: w is the transmittance through hair alone to the light
 // u.shadow.y (a mesh's own shading already faces away from it), z ambient.
-layout(set = 0, binding = 3) uniform sampler3D shadowVolume;
+layout(set = 0, binding = VKH_MESH_SHADOW) uniform sampler3D shadowVolume;
 layout(push_constant) uniform Push { MeshPush pc; };
 layout(location = 0) in vec3 inNormal;
 layout(location = 1) in vec3 inWorld;

@@ -1,9 +1,10 @@
 #version 460
 // Mesh pass (thesis §6.1.2): glTF meshes, already in world space.
 #extension GL_GOOGLE_include_directive : require
+#include "shared/bindings.h"
 #include "shared/shared_types.h"
 
-layout(set = 0, binding = 0) uniform Frame { FrameUniforms u; };
+layout(set = 0, binding = VKH_MESH_FRAME) uniform Frame { FrameUniforms u; };
 // Vertex attributes rather than pulling from a buffer: lavapipe fetches them
 // through its fixed vertex path, measurably faster for a 50 k-triangle head.
 layout(location = 0) in vec4 inPosition; // MeshVertex.position

@@ -2,23 +2,24 @@
 // order and Kajiya–Kay shading of a node.
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
+#include "shared/bindings.h"
 #include "shared/shared_types.h"
 #include "shared/kajiya_kay.h"
 #include "shared/node_packing.h"
 
-layout(set = 0, binding = 0) uniform Frame { FrameUniforms u; };
-layout(set = 0, binding = 1, std430) readonly buffer Heads { uint64_t heads[]; };
-layout(set = 0, binding = 2, std430) readonly buffer Nodes { uvec4 nodes[]; };
-layout(set = 0, binding = 3, std430) coherent buffer Counters { uint counters[]; };
-layout(set = 0, binding = 4, rgba32f) uniform writeonly image2D outImage;
-layout(set = 0, binding = 5, std430) readonly buffer Unsorted { uint unsorted[]; };
-layout(set = 0, binding = 6, rgba16f) uniform readonly image2D under; // meshes over background
+layout(set = 0, binding = VKH_RESOLVE_FRAME) uniform Frame { FrameUniforms u; };
+layout(set = 0, binding = VKH_RESOLVE_HEADS, std430) readonly buffer Heads { uint64_t heads[]; };
+layout(set = 0, binding = VKH_RESOLVE_NODES, std430) readonly buffer Nodes { uvec4 nodes[]; };
+layout(set = 0, binding = VKH_RESOLVE_COUNTERS, std430) coherent buffer Counters { uint counters[]; };
+layout(set = 0, binding = VKH_RESOLVE_OUTPUT, rgba32f) uniform writeonly image2D outImage;
+layout(set = 0, binding = VKH_RESOLVE_UNSORTED, std430) readonly buffer Unsorted { uint unsorted[]; };
+layout(set = 0, binding = VKH_RESOLVE_UNDER, rgba16f) uniform readonly image2D under; // meshes over background
 // Pixels (x | y << 16) whose lists need sorting, for resolve_sort.comp.
-layout(set = 0, binding = 7, std430) coherent buffer SortList { uint sortList[]; };
+layout(set = 0, binding = VKH_RESOLVE_SORT_LIST, std430) coherent buffer SortList { uint sortList[]; };
 layout(push_constant) uniform Push { BucketRect bucket; };
 // Light through hair (engine/scene/shadow_volume.h): x, y transmittance to
 // the lights u.shadow.y, u.shadow.z; z ambient visibility.
-layout(set = 0, binding = 8) uniform sampler3D shadowVolume;
+layout(set = 0, binding = VKH_RESOLVE_SHADOW) uniform sampler3D shadowVolume;
 // Whether any light is a point light, and whether shadows are on (one
 // pipeline each: CPU drivers run both sides of a branch).
 layout(constant_id = 0) const bool kPointLights = false;

@@ -4,12 +4,13 @@
 // resolution along the view, and writes each slice polygon as up to four
 // triangles with 3D texture coordinates, plus the indirect draw arguments.
 #extension GL_GOOGLE_include_directive : require
+#include "shared/bindings.h"
 #include "shared/shared_types.h"
 
 layout(local_size_x = 64) in;
-layout(set = 0, binding = 0) uniform Frame { FrameUniforms u; };
-layout(set = 0, binding = 1, std430) writeonly buffer Vertices { SliceVertex vertices[]; };
-layout(set = 0, binding = 2, std430) writeonly buffer Indirect { uint indirect[4]; };
+layout(set = 0, binding = VKH_BOX_SLICE_FRAME) uniform Frame { FrameUniforms u; };
+layout(set = 0, binding = VKH_BOX_SLICE_VERTICES, std430) writeonly buffer Vertices { SliceVertex vertices[]; };
+layout(set = 0, binding = VKH_BOX_SLICE_INDIRECT, std430) writeonly buffer Indirect { uint indirect[4]; };
 
 const ivec2 kEdges[12] = ivec2[](ivec2(0, 1), ivec2(2, 3), ivec2(4, 5), ivec2(6, 7),
                                  ivec2(0, 2), ivec2(1, 3), ivec2(4, 6), ivec2(5, 7),

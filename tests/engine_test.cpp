@@ -1,10 +1,11 @@
 // GPU renderer tests on lavapipe, validation layer always on: any validation
 // message fails the test that caused it.
 #include "engine/scene/generalized_cylinder.h"
-#include "engine/hair_renderer.h"
+#include "engine/hair/cluster_lod.h"
+#include "engine/hair/hair_renderer.h"
 #include "engine/scene/scene_setup.h"
 #include "texelgen/baker.h"
-#include "tools/reference/cpu_reference.h"
+#include "engine/reference/cpu_reference.h"
 
 #include <filesystem>
 #include <fstream>
@@ -325,7 +326,7 @@ TEST_F(Engine, ClusterSlicePassMatchesTheCpuGeometry) {
     GeneralizedCylinder g(ready->clusters[0].shape);
     const uint32_t stretches = uint32_t(ready->rings.stretchFirstRing.size());
     const double step = s.clusterSliceDegrees * 3.14159265358979 / 180.0;
-    const uint32_t k = uint32_t(clusterSliceCount(step));
+    const uint32_t k = clusterSlicesForDegrees(s.clusterSliceDegrees);
     ASSERT_GE(verts.size(), size_t(stretches) * k * 6);
     double worst = 0.0, worstTex = 0.0;
     // Slot order: stretches sorted far to near, slices far to near within
@@ -688,7 +689,7 @@ TEST_F(Engine, BentClusterSlicesFollowTheBentContour) {
     const auto& rings = ready->rings;
     const uint32_t stretches = uint32_t(rings.stretchFirstRing.size());
     const double step = s.clusterSliceDegrees * 3.14159265358979 / 180.0;
-    const uint32_t k = uint32_t(clusterSliceCount(step));
+    const uint32_t k = clusterSlicesForDegrees(s.clusterSliceDegrees);
     std::vector<glm::dvec3> cpu;
     for (uint32_t i = 0; i < stretches; ++i)
         for (const ClusterSlice& cs : sliceStretch(g, double(i) / stretches, double(i + 1) / stretches,

@@ -6,7 +6,7 @@
 //
 //   ClusterRings r = buildClusterRings(clusters, materialOf, 64);
 //   renderer.setClusters(r);
-#include "engine/gpu_types.h"
+#include "engine/vk/gpu_types.h"
 #include "engine/scene/scene.h"
 
 #include <vector>

@@ -7,7 +7,7 @@
 //   s.camera = Camera::orbit({0, 0, 0}, 30, 20, 2.2f);
 //   gpu::FrameUniforms u = makeFrameUniforms(s, volumePlacement, {64, 64, 64});
 #include "engine/scene/camera.h"
-#include "engine/gpu_types.h"
+#include "engine/vk/gpu_types.h"
 
 #include <array>
 #include <cstdint>

@@ -29,6 +29,9 @@ struct PreparedScene {
     std::vector<uint32_t> clusterMaterials; // material index of each cluster
     RenderSettings settings;
     std::string meshKey; // names the meshes (files, transforms): a cache key for their distance
+    // Light through hair for settings.lights, when asked for (sceneShadowVolume;
+    // empty: none).
+    ShadowVolume shadows;
 };
 
 // Light through hair for this scene under `lights` (shadow_volume.h): its

@@ -1,4 +1,4 @@
-#include "tools/reference/cpu_reference.h"
+#include "engine/reference/cpu_reference.h"
 
 #include "common/parallel.h"
 #include "shared/kajiya_kay.h"

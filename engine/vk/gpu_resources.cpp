@@ -1,6 +1,6 @@
-#include "engine/gpu_resources.h"
+#include "engine/vk/gpu_resources.h"
 
-#include "engine/vk_check.h"
+#include "engine/vk/vk_check.h"
 
 #include <cstring>
 

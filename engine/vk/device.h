@@ -12,7 +12,7 @@
 //   ...; (*dev)->submitAndWait(cmd);
 //   EXPECT_EQ((*dev)->validationMessages(), 0u);
 #include "common/result.h"
-#include "engine/vk_handles.h"
+#include "engine/vk/vk_handles.h"
 
 #include <atomic>
 #include <memory>

@@ -1,6 +1,6 @@
-#include "engine/device.h"
+#include "engine/vk/device.h"
 
-#include "engine/vk_check.h"
+#include "engine/vk/vk_check.h"
 
 #include <algorithm>
 #include <cstdio>

@@ -3,7 +3,7 @@
 // image), 2 on bad input.
 //   vkhair-compare ACTUAL.png REFERENCE.png --tolerance REF.tolerance.json --diff DIFF.png
 #include "common/json_doc.h"
-#include "tools/reference/cpu_reference.h"
+#include "engine/reference/cpu_reference.h"
 
 #include <CLI/CLI.hpp>
 #include <cstdio>

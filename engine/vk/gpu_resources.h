@@ -6,8 +6,8 @@
 //   std::memcpy(ubo.mapped(), &u, sizeof u);
 //   Image vol = Image::create3D(dev, {64, 64, 64}, VK_FORMAT_R16_SFLOAT, usage);
 //   uploadImage(dev, vol, bytes.data(), bytes.size());   // staging copy, waits
-#include "engine/device.h"
-#include "engine/vk_handles.h"
+#include "engine/vk/device.h"
+#include "engine/vk/vk_handles.h"
 
 #include <cstddef>
 #include <vulkan/vulkan.h>

@@ -1,0 +1,120 @@
+#include "engine/hair/append_pass.h"
+
+#include "shared/bindings.h"
+#include "shared/shared_types.h"
+
+#include <algorithm>
+
+namespace vkh {
+
+Result<AppendPass> AppendPass::create(Device& device) {
+    VkDevice dev = device.device();
+    AppendPass p;
+    auto vs = loadShader(dev, "hair_append.vert");
+    if (!vs)
+        return vs.error();
+    auto fs = loadShader(dev, "hair_append.frag");
+    if (!fs)
+        return fs.error();
+    p.m_vs = std::move(*vs), p.m_fs = std::move(*fs);
+    const auto v = VK_SHADER_STAGE_VERTEX_BIT, f = VK_SHADER_STAGE_FRAGMENT_BIT;
+    const auto sb = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    p.m_setLayout = DescriptorLayout::create(
+        dev,
+        {{VKH_APPEND_FRAME, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, v | f},
+         {VKH_APPEND_VOLUME, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, f},
+         {VKH_APPEND_HEADS, sb, f},
+         {VKH_APPEND_NODES, sb, f},
+         {VKH_APPEND_COUNTERS, sb, f},
+         {VKH_APPEND_VERTICES, sb, v},
+         {VKH_APPEND_TILE_COUNTS, sb, f},
+         {VKH_APPEND_UNSORTED, sb, f}},
+        2);
+    p.m_boxSet = p.m_setLayout.allocate();
+    p.m_clusterSet = p.m_setLayout.allocate();
+    p.m_layout = makePipelineLayout(dev, p.m_setLayout.get(), 0);
+    // Specialization: 0 subgroup ballots (lavapipe), 1 counting pre-pass,
+    // 2 count every fragment exactly.
+    const bool ballot = device.subgroupFragmentBallot() && device.isLavapipe();
+    GraphicsDesc gd;
+    gd.vert = p.m_vs.get(), gd.frag = p.m_fs.get(), gd.layout = p.m_layout.get();
+    gd.depthFormat = kDepthFormat;
+    // Counting fragments in the shader is exact but costs an atomic each; with
+    // pipeline statistics, frames that do not ask for full statistics skip it.
+    BoolSpecialization counting{ballot, false, true};
+    gd.fragSpec = counting.info();
+    p.m_appendCountingPipe = makeGraphics(dev, gd);
+    if (device.pipelineStatistics()) {
+        BoolSpecialization plain{ballot, false, false};
+        gd.fragSpec = plain.info();
+        p.m_appendPipe = makeGraphics(dev, gd);
+    }
+    // The count runs at a quarter of the resolution, where the mesh depth
+    // does not line up: it counts without depth tests (an overestimate, so
+    // buckets err on the safe side) and leaves the depth image untouched.
+    BoolSpecialization count{ballot, true, true};
+    gd.fragSpec = count.info();
+    gd.depthTest = false;
+    p.m_countPipe = makeGraphics(dev, gd);
+    return p;
+}
+
+void AppendPass::writeDescriptors(DescriptorWrites& w, const FrameInputs& in,
+                                  VkBuffer boxVertices, VkBuffer clusterVertices) const {
+    // The box and the clusters share the layout; they differ in the vertices.
+    auto write = [&](VkDescriptorSet set, VkBuffer vertices) {
+        const auto sb = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+        w.buffer(set, VKH_APPEND_FRAME, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, in.frameUniforms);
+        w.image(set, VKH_APPEND_VOLUME, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, in.volume,
+                VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, in.volumeSampler);
+        w.buffer(set, VKH_APPEND_HEADS, sb, in.targets->heads.get());
+        w.buffer(set, VKH_APPEND_NODES, sb, in.nodes);
+        w.buffer(set, VKH_APPEND_COUNTERS, sb, in.counters);
+        w.buffer(set, VKH_APPEND_VERTICES, sb, vertices);
+        w.buffer(set, VKH_APPEND_TILE_COUNTS, sb, in.targets->tileCounts.get());
+        w.buffer(set, VKH_APPEND_UNSORTED, sb, in.targets->unsorted.get());
+    };
+    write(m_boxSet, boxVertices);
+    if (clusterVertices != VK_NULL_HANDLE)
+        write(m_clusterSet, clusterVertices);
+}
+
+void AppendPass::record(VkCommandBuffer cmd, Mode mode, PixelRect r, const RenderSettings& s,
+                        const FrameTargets& t, Draws draws) const {
+    const uint32_t scale = mode == Mode::kCount ? VKH_COUNT_SCALE : 1;
+    VkRenderingAttachmentInfo da{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    da.imageView = t.depth.view();
+    da.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+    // The mesh pass's depth: hair behind meshes fails the early test (and
+    // the counting pass must leave it as it is).
+    da.loadOp = VK_ATTACHMENT_LOAD_OP_LOAD;
+    da.storeOp = scale == 1 ? VK_ATTACHMENT_STORE_OP_STORE : VK_ATTACHMENT_STORE_OP_NONE;
+    da.clearValue.depthStencil = {1.0f, 0};
+    VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
+    ri.renderArea = {{0, 0}, {s.width, s.height}};
+    ri.layerCount = 1;
+    ri.pDepthAttachment = &da;
+    vkCmdBeginRendering(cmd, &ri);
+    VkViewport vp{0, 0, float(s.width) / float(scale), float(s.height) / float(scale), 0, 1};
+    VkRect2D sc{{int32_t(r.x0 / scale), int32_t(r.y0 / scale)},
+                {std::max(1u, (r.x1 - r.x0) / scale), std::max(1u, (r.y1 - r.y0) / scale)}};
+    vkCmdSetViewport(cmd, 0, 1, &vp);
+    vkCmdSetScissor(cmd, 0, 1, &sc);
+    const VkPipeline pipe = mode == Mode::kCount            ? m_countPipe.get()
+                            : mode == Mode::kAppendCounting ? m_appendCountingPipe.get()
+                                                            : m_appendPipe.get();
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipe);
+    if (draws.boxIndirect != VK_NULL_HANDLE) {
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m_layout.get(), 0, 1,
+                                &m_boxSet, 0, nullptr);
+        vkCmdDrawIndirect(cmd, draws.boxIndirect, 0, 1, 16);
+    }
+    if (draws.clusterIndirect != VK_NULL_HANDLE) {
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m_layout.get(), 0, 1,
+                                &m_clusterSet, 0, nullptr);
+        vkCmdDrawIndirect(cmd, draws.clusterIndirect, 0, 1, 16);
+    }
+    vkCmdEndRendering(cmd);
+}
+
+} // namespace vkh

@@ -1,0 +1,50 @@
+#pragma once
+// Append pass (raster, thesis §6.1–6.2): the slices' fragments sample the
+// fuzzy-texture atlas; density is opacity, empty samples leave first, and the
+// rest go into per-pixel linked lists (atomic counter, a depth-tagged 64-bit
+// head per pixel, one node pool) — unshaded: resolve shades only what shows.
+// The same shaders at a quarter of the resolution are the counting pre-pass,
+// which only counts the nodes each VKH_COUNT_TILE² tile will get.
+//
+//   auto append = AppendPass::create(device);
+//   append->writeDescriptors(writes, inputs, box.vertices(), clusters.vertices());
+//   append->record(cmd, AppendPass::Mode::kAppend, bucket, settings, targets, draws);
+#include "common/result.h"
+#include "engine/hair/bucket_plan.h"
+#include "engine/hair/frame_targets.h"
+#include "engine/scene/render_settings.h"
+#include "engine/vk/pipeline.h"
+
+namespace vkh {
+
+class AppendPass {
+  public:
+    enum class Mode {
+        kAppend,         // lists; fragments counted by a pipeline-statistics query
+        kAppendCounting, // lists, and every fragment counted exactly (an atomic each)
+        kCount,          // the counting pre-pass: tile counts only, no depth test
+    };
+    // What to draw: the box's slices and/or the clusters' (indirect draws).
+    struct Draws {
+        VkBuffer boxIndirect = VK_NULL_HANDLE;     // null: no box
+        VkBuffer clusterIndirect = VK_NULL_HANDLE; // null: no clusters
+    };
+    static Result<AppendPass> create(Device& dev);
+    // Without pipeline statistics every frame counts fragments exactly.
+    bool hasUncountedPipeline() const { return bool(m_appendPipe); }
+    // clusterVertices null: no clusters.
+    void writeDescriptors(DescriptorWrites& w, const FrameInputs& in, VkBuffer boxVertices,
+                          VkBuffer clusterVertices) const;
+    // Within `r`. kCount draws at 1/VKH_COUNT_SCALE of the resolution.
+    void record(VkCommandBuffer cmd, Mode mode, PixelRect r, const RenderSettings& s,
+                const FrameTargets& t, Draws draws) const;
+
+  private:
+    UniqueShaderModule m_vs, m_fs;
+    DescriptorLayout m_setLayout; // two sets: the box and the clusters
+    UniquePipelineLayout m_layout;
+    UniquePipeline m_appendPipe, m_appendCountingPipe, m_countPipe;
+    VkDescriptorSet m_boxSet = VK_NULL_HANDLE, m_clusterSet = VK_NULL_HANDLE;
+};
+
+} // namespace vkh

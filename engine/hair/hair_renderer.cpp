@@ -1,0 +1,410 @@
+#include "engine/hair/hair_renderer.h"
+
+#include "common/check.h"
+#include "engine/hair/append_pass.h"
+#include "engine/hair/bucket_plan.h"
+#include "engine/hair/frame_targets.h"
+#include "engine/hair/hair_textures.h"
+#include "engine/hair/mesh_pass.h"
+#include "engine/hair/resolve_pass.h"
+#include "engine/hair/slice_passes.h"
+#include "engine/vk/gpu_timer.h"
+#include "engine/vk/vk_check.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <deque>
+
+namespace vkh {
+
+namespace {
+
+// Pools with at least this many nodes a pixel skip the counting pre-pass on a
+// frame size's first frame (the scenes here need up to ~5 a pixel at 512²).
+constexpr uint64_t kOptimisticNodesPerPixel = 16;
+
+UniqueSampler makeSampler(VkDevice dev, VkBorderColor border) {
+    VkSamplerCreateInfo sci{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+    sci.magFilter = sci.minFilter = VK_FILTER_LINEAR;
+    sci.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+    sci.addressModeU = sci.addressModeV = sci.addressModeW =
+        VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER;
+    sci.borderColor = border;
+    VkSampler smp = VK_NULL_HANDLE;
+    VK_CHECK(vkCreateSampler(dev, &sci, nullptr, &smp));
+    return UniqueSampler(dev, smp);
+}
+
+} // namespace
+
+struct HairRenderer::Impl {
+    Device& dev;
+    MeshPass mesh;
+    BoxSlicePass box;
+    ClusterSlicePass clusters;
+    AppendPass append;
+    ResolvePass resolve;
+    GpuTimer timer;
+    UniqueQueryPool fragmentQuery; // fragment shader invocations of the append pass, if available
+
+    VolumeAtlas atlas;
+    ShadowTexture shadow;
+    // The atlas: transparent outside (clusters tile along r in the shader);
+    // light through hair: fully lit outside the grid.
+    UniqueSampler volumeSampler, shadowSampler;
+
+    Buffer frameUniforms, counters, nodes;
+    uint64_t nodeBytes = 0;
+    FrameTargets targets;
+    // The previous size's: the viewer alternates between two sizes (moving
+    // and still), and switching back then costs no allocation, no first touch
+    // of fresh memory and no counting pass.
+    FrameTargets spare;
+    bool descriptorsStale = true;
+
+    void sceneChanged() {
+        descriptorsStale = true;
+        targets.lastNodes = spare.lastNodes = UINT64_MAX;
+    }
+
+    // The node pool and the targets for this frame's size; true if any changed.
+    bool ensureTargets(const RenderSettings& s, uint64_t bytes) {
+        bool changed = false;
+        if (bytes != nodeBytes) {
+            dev.waitIdle();
+            nodes = Buffer::create(dev, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, kDeviceLocal);
+            nodeBytes = bytes;
+            changed = true;
+        }
+        if (s.width != targets.width || s.height != targets.height) {
+            dev.waitIdle();
+            std::swap(targets, spare);
+            if (s.width != targets.width || s.height != targets.height)
+                targets = FrameTargets::create(dev, s.width, s.height);
+            changed = true;
+        }
+        return changed;
+    }
+
+    void writeDescriptors() {
+        const FrameInputs in{frameUniforms.get(), nodes.get(),          counters.get(),
+                             &targets,            atlas.image.view(),   volumeSampler.get(),
+                             shadow.image.view(), shadowSampler.get()};
+        DescriptorWrites w;
+        mesh.writeDescriptors(w, in);
+        box.writeDescriptors(w, in);
+        clusters.writeDescriptors(w, in);
+        append.writeDescriptors(w, in, box.vertices(),
+                                clusters.empty() ? VK_NULL_HANDLE : clusters.vertices());
+        resolve.writeDescriptors(w, in);
+        w.submit(dev.device());
+        descriptorsStale = false;
+    }
+
+    gpu::FrameUniforms uniforms(const RenderSettings& s, const VolumePlacement& placement,
+                                uint32_t capacity, bool shadowsOn) const {
+        RenderSettings clamped = s;
+        clamped.maxSlices = std::min(s.maxSlices, BoxSlicePass::kMaxSlices);
+        gpu::FrameUniforms u = makeFrameUniforms(clamped, placement, atlas.firstResolution, capacity);
+        for (size_t i = 0; i < atlas.slots.size(); ++i)
+            u.volumeSlot[i] = atlas.slots[i];
+        u.volumeAtlas = atlas.inverseSize;
+        u.worldToShadow = shadow.worldToGrid;
+        u.shadow = glm::vec4(shadowsOn ? 1.0f : 0.0f, float(shadow.lights[0]),
+                             float(shadow.lights[1]), 1.0f);
+        return u;
+    }
+
+    AppendPass::Draws draws(const RenderSettings& s) const {
+        return {s.drawVolumeBox ? box.indirect() : VK_NULL_HANDLE,
+                clusters.empty() ? VK_NULL_HANDLE : clusters.indirect()};
+    }
+
+    // Mesh, slice and (if countFirst) the counting pre-pass: one submission.
+    void drawGeometry(const RenderSettings& s, glm::vec4 background, bool countFirst) {
+        VkCommandBuffer cmd = dev.beginCommands();
+        timer.begin(cmd);
+        mesh.record(cmd, targets, s, background);
+        timer.stamp(cmd, "mesh");
+        box.record(cmd);
+        clusters.record(cmd, s);
+        memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                      VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                      VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT,
+                      VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+        timer.stamp(cmd, "slice");
+        if (countFirst) {
+            vkCmdFillBuffer(cmd, targets.tileCounts.get(), 0, VK_WHOLE_SIZE, 0);
+            vkCmdFillBuffer(cmd, counters.get(), 0, VK_WHOLE_SIZE, 0);
+            memoryBarrier(cmd, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                          VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                          VK_ACCESS_2_SHADER_STORAGE_READ_BIT |
+                              VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+            append.record(cmd, AppendPass::Mode::kCount, {0, 0, s.width, s.height}, s, targets,
+                          draws(s));
+            memoryBarrier(cmd, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                          VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
+                          VK_ACCESS_2_HOST_READ_BIT);
+        }
+        timer.stamp(cmd, "count");
+        dev.submitAndWait(cmd);
+        timer.collect();
+    }
+
+    // Append and resolve within one bucket; returns the nodes it needed
+    // (more than `capacity`: its image is incomplete and it must be split).
+    uint64_t drawBucket(const RenderSettings& s, PixelRect r, bool shadowsOn, FrameStats& st) {
+        VkCommandBuffer cmd = dev.beginCommands();
+        timer.begin(cmd);
+        vkCmdFillBuffer(cmd, counters.get(), 0, VK_WHOLE_SIZE, 0);
+        vkCmdFillBuffer(cmd, targets.heads.get(), 0, VK_WHOLE_SIZE, VKH_LIST_END);
+        vkCmdFillBuffer(cmd, targets.unsorted.get(), 0, VK_WHOLE_SIZE, 0);
+        memoryBarrier(cmd, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                      VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT |
+                          VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                      VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+        timer.stamp(cmd, "clear");
+        const bool query = fragmentQuery && s.fragmentQuery;
+        if (query) {
+            vkCmdResetQueryPool(cmd, fragmentQuery.get(), 0, 1);
+            vkCmdBeginQuery(cmd, fragmentQuery.get(), 0, 0);
+        }
+        const bool exactFragments = s.fullListStats || !append.hasUncountedPipeline();
+        append.record(cmd, exactFragments ? AppendPass::Mode::kAppendCounting
+                                          : AppendPass::Mode::kAppend,
+                      r, s, targets, draws(s));
+        if (query)
+            vkCmdEndQuery(cmd, fragmentQuery.get(), 0);
+        memoryBarrier(cmd, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                      VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                      VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+        timer.stamp(cmd, "append");
+        const bool pointLights =
+            std::any_of(s.lights.begin(), s.lights.end(), [](const Light& l) { return l.point; });
+        resolve.record(cmd, r, pointLights, shadowsOn, counters.get());
+        memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                      VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                      VK_PIPELINE_STAGE_2_HOST_BIT | VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                      VK_ACCESS_2_HOST_READ_BIT | VK_ACCESS_2_MEMORY_READ_BIT);
+        timer.stamp(cmd, "resolve");
+        dev.submitAndWait(cmd);
+        timer.collect();
+
+        const uint32_t* c = static_cast<const uint32_t*>(counters.mapped());
+        const uint64_t needed = c[VKH_COUNTER_NODES];
+        if (needed > st.nodeCapacity && r.area() > 1)
+            return needed; // redone in parts: nothing of it counts
+        ++st.buckets;
+        if (query) {
+            uint64_t invocations = 0;
+            VK_CHECK(vkGetQueryPoolResults(dev.device(), fragmentQuery.get(), 0, 1,
+                                           sizeof invocations, &invocations, sizeof invocations,
+                                           VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+            st.fragmentInvocations += invocations;
+        }
+        if (exactFragments)
+            st.fragments += c[VKH_COUNTER_FRAGMENTS];
+        st.nodes += std::min<uint64_t>(needed, st.nodeCapacity);
+        st.longestList = std::max(st.longestList, c[VKH_COUNTER_MAX_LIST]);
+        st.tailNodes += c[VKH_COUNTER_TAIL];
+        st.sortedPixels += c[VKH_COUNTER_UNSORTED];
+        st.regionPixels += c[VKH_COUNTER_REGION_PIXELS];
+        st.regionBarePixels += c[VKH_COUNTER_REGION_BARE];
+        return needed;
+    }
+
+    RgbaImage readOutput() {
+        VkCommandBuffer cmd = dev.beginCommands();
+        VkBufferImageCopy region{};
+        region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        region.imageExtent = {targets.width, targets.height, 1};
+        VkImage out = targets.output.get();
+        transitionImage(cmd, out, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                        VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                        VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
+                        VK_ACCESS_2_TRANSFER_READ_BIT);
+        vkCmdCopyImageToBuffer(cmd, out, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                               targets.readback.get(), 1, &region);
+        transitionImage(cmd, out, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_GENERAL,
+                        VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
+                        VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                        VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+        memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                      VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
+        dev.submitAndWait(cmd);
+        RgbaImage img(targets.width, targets.height);
+        std::memcpy(img.pixels.data(), targets.readback.mapped(), img.pixels.size() * 16);
+        return img;
+    }
+};
+
+Result<std::unique_ptr<HairRenderer>> HairRenderer::create(Device& device) {
+    auto mesh = MeshPass::create(device);
+    if (!mesh)
+        return mesh.error();
+    auto box = BoxSlicePass::create(device);
+    if (!box)
+        return box.error();
+    auto clusters = ClusterSlicePass::create(device);
+    if (!clusters)
+        return clusters.error();
+    auto append = AppendPass::create(device);
+    if (!append)
+        return append.error();
+    auto resolve = ResolvePass::create(device);
+    if (!resolve)
+        return resolve.error();
+    std::unique_ptr<HairRenderer> r(new HairRenderer(device));
+    VkDevice dev = device.device();
+    r->m_impl.reset(new Impl{device, std::move(*mesh), std::move(*box), std::move(*clusters),
+                             std::move(*append), std::move(*resolve), GpuTimer(device)});
+    Impl& m = *r->m_impl;
+    if (device.pipelineStatistics()) {
+        VkQueryPoolCreateInfo sqi{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+        sqi.queryType = VK_QUERY_TYPE_PIPELINE_STATISTICS;
+        sqi.queryCount = 1;
+        sqi.pipelineStatistics = VK_QUERY_PIPELINE_STATISTIC_FRAGMENT_SHADER_INVOCATIONS_BIT;
+        VkQueryPool sp = VK_NULL_HANDLE;
+        VK_CHECK(vkCreateQueryPool(dev, &sqi, nullptr, &sp));
+        m.fragmentQuery = UniqueQueryPool(dev, sp);
+    }
+    m.volumeSampler = makeSampler(dev, VK_BORDER_COLOR_FLOAT_TRANSPARENT_BLACK);
+    m.shadowSampler = makeSampler(dev, VK_BORDER_COLOR_FLOAT_OPAQUE_WHITE);
+    r->setShadowVolume(nullptr);
+    m.frameUniforms = Buffer::create(device, sizeof(gpu::FrameUniforms),
+                                     VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, kHostVisible);
+    m.counters =
+        Buffer::create(device, VKH_COUNTER_COUNT * 4,
+                       VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT |
+                           VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT,
+                       kHostVisible);
+    return r;
+}
+
+HairRenderer::HairRenderer(Device& d) : m_dev(d) {
+}
+HairRenderer::~HairRenderer() {
+    m_dev.waitIdle();
+}
+
+void HairRenderer::setScene(const PreparedScene& scene) {
+    setVolumes(texturePointers(scene.textures));
+    setClusters(scene.rings);
+    setMeshes(scene.meshes, scene.meshImages);
+    setShadowVolume(&scene.shadows, scene.settings.lights);
+}
+
+void HairRenderer::setVolume(const texelgen::FuzzyTexture& tex) {
+    setVolumes({&tex});
+}
+
+void HairRenderer::setVolumes(const std::vector<const texelgen::FuzzyTexture*>& textures) {
+    VKH_ASSERT(!textures.empty());
+    VKH_ASSERT_LE(textures.size(), size_t(VKH_MAX_HAIR_TEXTURES));
+    m_dev.waitIdle();
+    m_impl->atlas = uploadVolumeAtlas(m_dev, textures);
+    m_impl->sceneChanged();
+}
+
+void HairRenderer::setClusters(const ClusterRings& rings) {
+    m_impl->clusters.setClusters(m_dev, rings);
+    m_impl->sceneChanged();
+}
+
+void HairRenderer::setMeshes(const std::vector<MeshPrimitive>& meshes,
+                             const std::vector<MeshImage>& images) {
+    m_impl->mesh.setMeshes(m_dev, meshes, images);
+    m_impl->sceneChanged();
+}
+
+void HairRenderer::setShadowVolume(const ShadowVolume* v, const std::vector<Light>& lights) {
+    m_dev.waitIdle();
+    m_impl->shadow = uploadShadowTexture(m_dev, v, lights);
+    m_impl->sceneChanged();
+}
+
+VkImage HairRenderer::outputImage() const {
+    return m_impl->targets.output.get();
+}
+
+std::vector<gpu::SliceVertex> HairRenderer::readClusterVertices() {
+    return m_impl->clusters.readVertices(m_dev);
+}
+
+RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& placement,
+                               FrameStats* statsOut, bool readback) {
+    const auto wall0 = std::chrono::steady_clock::now();
+    Impl& m = *m_impl;
+    VKH_ASSERT(m.atlas.firstResolution[0] > 0); // setVolumes first
+    const uint64_t nodeBytes = std::min<uint64_t>(
+        std::max<uint64_t>(s.nodePoolBytes, 1u << 16),
+        std::min<uint64_t>(m_dev.properties().limits.maxStorageBufferRange, 1ull << 31));
+    FrameStats st;
+    st.nodeCapacity = nodeBytes / gpu::kNodeBytes;
+
+    // Resources for this frame: cluster slices planned, targets sized.
+    bool rewrite = m.clusters.prepare(m_dev, s);
+    rewrite |= m.ensureTargets(s, nodeBytes);
+    if (rewrite || m.descriptorsStale)
+        m.writeDescriptors();
+    const bool shadowsOn = s.shadows && m.shadow.present;
+    const gpu::FrameUniforms u =
+        m.uniforms(s, placement, uint32_t(st.nodeCapacity), shadowsOn);
+    std::memcpy(m.frameUniforms.mapped(), &u, sizeof u);
+    st.slices = m.clusters.slices();
+    if (s.drawVolumeBox)
+        st.slices += uint32_t(std::clamp(std::ceil((u.boxMinD.y - u.boxMinD.x) / u.forward.w),
+                                         0.0f, float(std::min(s.maxSlices, BoxSlicePass::kMaxSlices))));
+
+    // Mesh, slice, and — unless the last frame at this size fitted easily —
+    // the counting pre-pass that tells how many nodes each tile will get, so
+    // that buckets are planned before anything is appended. With no frame at
+    // this size yet, a large pool is tried without counting: a frame that
+    // overflows is still split and redrawn, only later.
+    const uint64_t pixels = uint64_t(s.width) * s.height;
+    const uint64_t lastNodes = m.targets.lastNodes;
+    const bool countFirst =
+        s.planBuckets && (lastNodes == UINT64_MAX ? st.nodeCapacity < kOptimisticNodesPerPixel * pixels
+                                                  : lastNodes > st.nodeCapacity / 2);
+    m.timer.clear();
+    m.drawGeometry(s, u.background, countFirst);
+
+    // Append and resolve, bucket by bucket.
+    std::deque<PixelRect> todo;
+    if (countFirst)
+        for (const PixelRect& r :
+             planBuckets(static_cast<const uint32_t*>(m.targets.tileCounts.mapped()),
+                         m.targets.tilesX, m.targets.tilesY, s.width, s.height,
+                         st.nodeCapacity * 9 / 10))
+            todo.push_back(r);
+    else
+        todo.push_back({0, 0, s.width, s.height});
+    while (!todo.empty()) {
+        const PixelRect r = todo.front();
+        todo.pop_front();
+        const uint64_t needed = m.drawBucket(s, r, shadowsOn, st);
+        if (needed > st.nodeCapacity && r.area() > 1) {
+            ++st.overflowedPasses;
+            for (const PixelRect& part : splitOverflow(r, needed, st.nodeCapacity))
+                todo.push_back(part);
+        }
+    }
+
+    st.meshMs = m.timer.ms("mesh");
+    st.sliceMs = m.timer.ms("slice");
+    st.countMs = m.timer.ms("count");
+    st.appendMs = m.timer.ms("append");
+    st.resolveMs = m.timer.ms("resolve");
+    st.gpuMs = st.meshMs + st.sliceMs + st.countMs + st.appendMs + st.resolveMs;
+    m.targets.lastNodes = st.nodes;
+    RgbaImage img = readback ? m.readOutput() : RgbaImage{};
+    st.wallMs =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall0).count();
+    if (statsOut)
+        *statsOut = st;
+    return img;
+}
+
+} // namespace vkh

@@ -1,0 +1,77 @@
+#pragma once
+// The hair renderer: a frame is the passes of thesis §6.1–6.2 on today's GPUs,
+// in this order (one file each, this folder's README):
+//   mesh     opaque meshes over the background, with depth   (mesh_pass.h)
+//   slice    view-facing slices through the texture's box and the clusters
+//                                                            (slice_passes.h)
+//   count    optional pre-pass: nodes per tile, to plan buckets (append_pass.h)
+//   append   fragments into per-pixel linked lists            (append_pass.h)
+//   resolve  lists sorted, shaded and composited over the meshes (resolve_pass.h)
+// Memory is bounded by the node pool: the frame is cut into screen buckets
+// that fit (bucket_plan.h, thesis §7.4); a bucket that still overflows (the
+// counter says so) is split and redone, until every fragment has fit.
+//
+//   auto r = HairRenderer::create(device);            // Result
+//   (*r)->setScene(prepared);                         // or setVolumes/setClusters/...
+//   FrameStats st;
+//   RgbaImage img = (*r)->render(settings, VolumePlacement::standing(), &st);
+#include "common/result.h"
+#include "engine/hair/frame_stats.h"
+#include "engine/scene/cluster_geometry.h"
+#include "engine/scene/gltf_mesh.h"
+#include "engine/scene/render_settings.h"
+#include "engine/scene/rgba_image.h"
+#include "engine/scene/scene_setup.h"
+#include "engine/scene/shadow_volume.h"
+#include "engine/vk/device.h"
+#include "engine/vk/gpu_types.h"
+#include "texelgen/fuzzy_texture.h"
+
+#include <memory>
+#include <vector>
+
+namespace vkh {
+
+class HairRenderer {
+  public:
+    static Result<std::unique_ptr<HairRenderer>> create(Device& device);
+    ~HairRenderer();
+
+    // Everything a prepared scene draws: its textures, clusters, meshes and
+    // light through hair (for its settings' lights).
+    void setScene(const PreparedScene& scene);
+    void setVolume(const texelgen::FuzzyTexture& tex);
+    // Several fuzzy textures (at most VKH_MAX_HAIR_TEXTURES); clusters pick
+    // theirs by index (ClusterRing::params.w), the bare box draws the first.
+    void setVolumes(const std::vector<const texelgen::FuzzyTexture*>& textures);
+    // Generalized-cylinder clusters to slice and draw (with the textures set
+    // by setVolumes, tiled along each cluster). Empty: none.
+    void setClusters(const ClusterRings& rings);
+    // Opaque meshes (world space) drawn before the hair, which they hide and
+    // which hair is composited over. Base-colour textures are `images` (at
+    // most VKH_MAX_MESH_TEXTURES). Empty: none.
+    void setMeshes(const std::vector<MeshPrimitive>& meshes,
+                   const std::vector<MeshImage>& images = {});
+    // Light through hair (engine/scene/shadow_volume.h) for the lights it was
+    // built for; nullptr: none. Applied in frames with RenderSettings::shadows.
+    void setShadowVolume(const ShadowVolume* volume, const std::vector<Light>& lights = {});
+
+    // readback = false leaves the frame on the GPU only (outputImage(), in
+    // VK_IMAGE_LAYOUT_GENERAL) and returns an empty image: the viewer's path.
+    RgbaImage render(const RenderSettings& s, const VolumePlacement& placement, FrameStats* stats,
+                     bool readback = true);
+    // The last frame: premultiplied linear RGBA32F, layout GENERAL.
+    VkImage outputImage() const;
+
+    // Testing: the cluster slice vertices the last frame generated, in
+    // stretch-major order as the compute pass wrote them.
+    std::vector<gpu::SliceVertex> readClusterVertices();
+
+  private:
+    explicit HairRenderer(Device& d);
+    struct Impl;
+    Device& m_dev;
+    std::unique_ptr<Impl> m_impl;
+};
+
+} // namespace vkh
