@@ -1,0 +1,139 @@
+// What the renderer plans on the CPU: screen buckets, overflow splits and the
+// cluster level of detail, checked against direct counts.
+#include "engine/hair/bucket_plan.h"
+#include "engine/hair/cluster_lod.h"
+#include "shared/shared_types.h"
+
+#include <gtest/gtest.h>
+#include <random>
+
+using namespace vkh;
+
+namespace {
+
+// Every pixel of the frame in exactly one rectangle.
+void expectTiles(const std::vector<PixelRect>& rects, PixelRect frame) {
+    std::vector<int> hits(size_t(frame.x1 - frame.x0) * (frame.y1 - frame.y0), 0);
+    for (const PixelRect& r : rects) {
+        ASSERT_LT(r.x0, r.x1);
+        ASSERT_LT(r.y0, r.y1);
+        ASSERT_GE(r.x0, frame.x0);
+        ASSERT_LE(r.x1, frame.x1);
+        ASSERT_GE(r.y0, frame.y0);
+        ASSERT_LE(r.y1, frame.y1);
+        for (uint32_t y = r.y0; y < r.y1; ++y)
+            for (uint32_t x = r.x0; x < r.x1; ++x)
+                ++hits[size_t(y - frame.y0) * (frame.x1 - frame.x0) + (x - frame.x0)];
+    }
+    for (size_t i = 0; i < hits.size(); ++i)
+        ASSERT_EQ(hits[i], 1) << "pixel " << i;
+}
+
+uint64_t tileSum(const std::vector<uint32_t>& tiles, uint32_t tx, const PixelRect& r) {
+    constexpr uint32_t T = VKH_COUNT_TILE;
+    uint64_t sum = 0;
+    for (uint32_t y = r.y0 / T; y < (r.y1 + T - 1) / T; ++y)
+        for (uint32_t x = r.x0 / T; x < (r.x1 + T - 1) / T; ++x)
+            sum += tiles[y * tx + x];
+    return sum;
+}
+
+} // namespace
+
+TEST(BucketPlan, EverythingFitsInOneBucket) {
+    std::vector<uint32_t> tiles(4 * 3, 10);
+    auto b = planBuckets(tiles.data(), 4, 3, 100, 70, 120);
+    ASSERT_EQ(b.size(), 1u);
+    EXPECT_EQ(b[0], (PixelRect{0, 0, 100, 70}));
+}
+
+TEST(BucketPlan, BucketsTileTheFrameAndKeepTheirBudget) {
+    std::mt19937 gen(7);
+    auto rng = [&] { return uint32_t(gen()); };
+    for (int trial = 0; trial < 50; ++trial) {
+        const uint32_t w = 1 + rng() % 300, h = 1 + rng() % 300;
+        const uint32_t tx = (w + VKH_COUNT_TILE - 1) / VKH_COUNT_TILE,
+                       ty = (h + VKH_COUNT_TILE - 1) / VKH_COUNT_TILE;
+        std::vector<uint32_t> tiles(tx * ty);
+        for (uint32_t& t : tiles)
+            t = rng() % 4 == 0 ? 0 : rng() % 1000; // empty tiles too
+        const uint64_t budget = 200 + rng() % 3000;
+        auto b = planBuckets(tiles.data(), tx, ty, w, h, budget);
+        expectTiles(b, {0, 0, w, h});
+        for (const PixelRect& r : b) {
+            const bool oneTile = r.x1 - r.x0 <= VKH_COUNT_TILE && r.y1 - r.y0 <= VKH_COUNT_TILE;
+            if (!oneTile) {
+                EXPECT_LE(tileSum(tiles, tx, r), budget) << "trial " << trial;
+            }
+        }
+    }
+}
+
+TEST(BucketPlan, OverflowSplitsTileTheBucketIntoEnoughParts) {
+    const PixelRect r{32, 64, 232, 164}; // 200 × 100
+    for (uint64_t needed : {1001ull, 2500ull, 9999ull, 100000ull}) {
+        auto parts = splitOverflow(r, needed, 1000);
+        expectTiles(parts, r);
+        const uint64_t want = std::max<uint64_t>(2, (needed * 5 / 4 + 999) / 1000);
+        EXPECT_GE(parts.size(), std::min<uint64_t>(want, r.area())) << needed;
+        // About square in pixels: no part more than 4× as wide as tall or v.v.
+        for (const PixelRect& p : parts) {
+            const double aspect = double(p.x1 - p.x0) / double(p.y1 - p.y0);
+            EXPECT_LT(aspect, 4.0);
+            EXPECT_GT(aspect, 0.25);
+        }
+    }
+    // A one-pixel-wide strip still splits, along its length.
+    auto strip = splitOverflow({5, 0, 6, 40}, 3000, 1000);
+    expectTiles(strip, {5, 0, 6, 40});
+    EXPECT_GE(strip.size(), 2u);
+}
+
+TEST(ClusterLod, SlicesForDegreesIsHalfATurnOverTheStep) {
+    EXPECT_EQ(clusterSlicesForDegrees(5.0f), 36u);
+    EXPECT_EQ(clusterSlicesForDegrees(45.0f), 4u);
+    EXPECT_EQ(clusterSlicesForDegrees(0.1f), 360u); // clamped to 0.5°
+}
+
+TEST(ClusterLod, StretchesFarToNearWithFewerSlicesWhenSmallOnScreen) {
+    // Two clusters of two stretches each along the view axis, one near, one far.
+    ClusterRings rings;
+    auto ring = [](float z) {
+        gpu::ClusterRing r{};
+        r.origin = glm::vec4(0, 0, z, 0);
+        r.normal = glm::vec4(1, 0, 0, 0.05f);
+        r.binormal = glm::vec4(0, 1, 0, 1.0f);
+        return r;
+    };
+    for (float z : {0.0f, -0.1f, -0.2f})
+        rings.rings.push_back(ring(z));
+    for (float z : {-10.0f, -10.1f, -10.2f})
+        rings.rings.push_back(ring(z));
+    rings.stretchFirstRing = {0, 1, 3, 4};
+    ClusterStretches st = ClusterStretches::from(rings);
+    EXPECT_EQ(st.cluster, (std::vector<uint32_t>{0, 0, 1, 1}));
+    RenderSettings s;
+    s.camera.eye = {0, 0, 1};
+    s.camera.target = {0, 0, 0};
+    s.width = s.height = 256;
+    StretchPlan full = planStretches(st, s, 0.0f);
+    const uint32_t k = clusterSlicesForDegrees(s.clusterSliceDegrees);
+    EXPECT_EQ(full.slices, 4 * k);
+    // Far to near: the far cluster's stretches (rings 4, 3) come first.
+    EXPECT_EQ(full.perStretch[0].x, 4u);
+    EXPECT_EQ(full.perStretch[1].x, 3u);
+    EXPECT_EQ(full.perStretch[3].x, 0u);
+    // Slots are packed one after another.
+    for (size_t i = 1; i < full.perStretch.size(); ++i)
+        EXPECT_EQ(full.perStretch[i].y, full.perStretch[i - 1].y +
+                                            full.perStretch[i - 1].z * full.perStretch[i - 1].w);
+    // At 4 pixels a slice: the far cluster (0.1 wide, ~11 units away: ~3 px)
+    // gets the minimum of 4, the near one (~1 unit: ~35 px) about 9.
+    StretchPlan lod = planStretches(st, s, 4.0f);
+    EXPECT_EQ(lod.perStretch[0].z, 4u);
+    EXPECT_EQ(lod.perStretch[1].z, 4u);
+    EXPECT_GT(lod.perStretch[3].z, 4u);
+    EXPECT_LT(lod.perStretch[3].z, k);
+    // One count per cluster: its stretches agree.
+    EXPECT_EQ(lod.perStretch[2].z, lod.perStretch[3].z);
+}
