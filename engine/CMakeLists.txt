@@ -32,7 +32,9 @@ add_library(vkhair_imgui_backends STATIC ${IMGUI_BACKENDS}/imgui_impl_glfw.cpp
 target_include_directories(vkhair_imgui_backends PUBLIC /usr/include/imgui/backends)
 target_link_libraries(vkhair_imgui_backends PUBLIC PkgConfig::IMGUI glfw Vulkan::Vulkan)
 
-add_library(vkhair_viewer STATIC viewer.cpp)
+add_library(vkhair_viewer STATIC viewer/viewer.cpp viewer/window.cpp viewer/swapchain.cpp
+            viewer/ui_layer.cpp viewer/presenter.cpp viewer/orbit_control.cpp viewer/panel.cpp
+            viewer/scene_editor.cpp)
 target_link_libraries(vkhair_viewer PUBLIC vkhair_engine PRIVATE vkhair_imgui_backends glfw
                       vkhair_warnings)
 

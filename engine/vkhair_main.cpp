@@ -7,7 +7,7 @@
 #include "engine/vk/device.h"
 #include "engine/hair/hair_renderer.h"
 #include "engine/scene/scene_setup.h"
-#include "engine/viewer.h"
+#include "engine/viewer/viewer.h"
 #include "texelgen/fzt_file.h"
 #include "engine/reference/cpu_reference.h"
 

@@ -54,5 +54,42 @@ using UniqueDescriptorPool = DeviceHandle<VkDescriptorPool, vkDestroyDescriptorP
 using UniqueQueryPool = DeviceHandle<VkQueryPool, vkDestroyQueryPool>;
 using UniqueCommandPool = DeviceHandle<VkCommandPool, vkDestroyCommandPool>;
 using UniqueFence = DeviceHandle<VkFence, vkDestroyFence>;
+using UniqueSemaphore = DeviceHandle<VkSemaphore, vkDestroySemaphore>;
+using UniqueRenderPass = DeviceHandle<VkRenderPass, vkDestroyRenderPass>;
+using UniqueFramebuffer = DeviceHandle<VkFramebuffer, vkDestroyFramebuffer>;
+using UniqueSwapchain = DeviceHandle<VkSwapchainKHR, vkDestroySwapchainKHR>;
+
+// The same for objects owned by the instance (a window's surface).
+template <class T, void (*Destroy)(VkInstance, T, const VkAllocationCallbacks*)>
+class InstanceHandle {
+  public:
+    InstanceHandle() = default;
+    InstanceHandle(VkInstance instance, T handle) : m_instance(instance), m_handle(handle) {}
+    ~InstanceHandle() { reset(); }
+    InstanceHandle(const InstanceHandle&) = delete;
+    InstanceHandle& operator=(const InstanceHandle&) = delete;
+    InstanceHandle(InstanceHandle&& o) noexcept
+        : m_instance(o.m_instance), m_handle(std::exchange(o.m_handle, VK_NULL_HANDLE)) {}
+    InstanceHandle& operator=(InstanceHandle&& o) noexcept {
+        if (this != &o) {
+            reset();
+            m_instance = o.m_instance;
+            m_handle = std::exchange(o.m_handle, VK_NULL_HANDLE);
+        }
+        return *this;
+    }
+    void reset() {
+        if (m_handle != VK_NULL_HANDLE)
+            Destroy(m_instance, m_handle, nullptr);
+        m_handle = VK_NULL_HANDLE;
+    }
+    T get() const { return m_handle; }
+
+  private:
+    VkInstance m_instance = VK_NULL_HANDLE;
+    T m_handle = VK_NULL_HANDLE;
+};
+
+using UniqueSurface = InstanceHandle<VkSurfaceKHR, vkDestroySurfaceKHR>;
 
 } // namespace vkh

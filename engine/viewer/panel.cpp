@@ -1,0 +1,134 @@
+#include "engine/viewer/panel.h"
+
+#include <imgui.h>
+
+namespace vkh {
+
+namespace {
+
+void statistics(const PanelStats& p, bool& exactStats) {
+    const FrameStats& st = p.frame;
+    // The view renders on change, so the rate that matters is that of a
+    // rendered frame, not of the loop.
+    ImGui::Text("%.1f fps (last frame %.0f ms), GPU %.1f ms",
+                p.lastFrameSecs > 0.0 ? 1.0 / p.lastFrameSecs : 0.0, p.lastFrameSecs * 1e3,
+                st.gpuMs);
+    ImGui::Text("mesh %.1f  slice %.2f  count %.1f  append %.1f  resolve %.1f ms", st.meshMs,
+                st.sliceMs, st.countMs, st.appendMs, st.resolveMs);
+    ImGui::TextUnformatted(describeBrief(st, exactStats).c_str());
+    ImGui::Checkbox("exact statistics (slower)", &exactStats);
+}
+
+void light(RenderSettings& s) {
+    if (ImGui::CollapsingHeader("Light", ImGuiTreeNodeFlags_DefaultOpen) && !s.lights.empty()) {
+        ImGui::SliderFloat3("direction", &s.lights[0].vector.x, -1.0f, 1.0f);
+        ImGui::ColorEdit3("colour", &s.lights[0].color.x);
+        ImGui::Checkbox("shadows (light through hair)", &s.shadows);
+    }
+}
+
+void shading(RenderSettings& s) {
+    if (!ImGui::CollapsingHeader("Hair shading", ImGuiTreeNodeFlags_DefaultOpen))
+        return;
+    Shading& sh = s.shading;
+    bool changed = ImGui::ColorEdit3("hair colour", &sh.hairColor.x);
+    changed |= ImGui::SliderFloat("ambient", &sh.ambient, 0.0f, 1.0f);
+    changed |= ImGui::SliderFloat("Kd", &sh.kd, 0.0f, 2.0f);
+    changed |= ImGui::SliderFloat("Ks", &sh.ks, 0.0f, 2.0f);
+    changed |= ImGui::SliderFloat("exponent p", &sh.exponent, 1.0f, 200.0f);
+    changed |= ImGui::SliderFloat("density scale", &sh.densityScale, 0.05f, 8.0f);
+    int model = int(sh.model);
+    if (ImGui::Combo("model", &model, "Kajiya-Kay\0lobes (R, TRT, TT)\0")) {
+        sh.model = Shading::Model(model);
+        changed = true;
+    }
+    if (sh.model == Shading::Model::kLobes) {
+        changed |= ImGui::SliderFloat("lobe shift (deg)", &sh.lobeShiftDegrees, -20.0f, 20.0f);
+        changed |= ImGui::SliderFloat("lobe width (deg)", &sh.lobeWidthDegrees, 1.0f, 30.0f);
+        changed |= ImGui::SliderFloat("transmission", &sh.transmission, 0.0f, 3.0f);
+    }
+    if (changed)
+        for (auto& m : s.materials)
+            m = sh; // the panel edits all hair at once
+}
+
+bool clusters(SceneEditor& ed) {
+    if (!ed.hasClusters() || !ImGui::CollapsingHeader("Clusters"))
+        return false;
+    bool changed = ImGui::SliderFloat("radius scale", &ed.radiusScale, 0.3f, 3.0f);
+    changed |= ImGui::SliderFloat("tension", &ed.clusterTension, -1.0f, 1.0f);
+    if (changed)
+        ed.rebuildClusters();
+    return changed;
+}
+
+void texture(SceneEditor& ed) {
+    if (!(ed.recipe || ed.textureCount() > 1) || !ImGui::CollapsingHeader("Fuzzy texture"))
+        return;
+    if (ed.textureCount() > 1) {
+        if (ImGui::BeginCombo("texture", ed.textureName(ed.editTexture()).c_str())) {
+            for (int i = 0; i < int(ed.textureCount()); ++i)
+                if (ImGui::Selectable(ed.textureName(i).c_str(), i == ed.editTexture()) &&
+                    i != ed.editTexture())
+                    ed.selectTexture(i);
+            ImGui::EndCombo();
+        }
+        if (!ed.recipe)
+            ImGui::TextUnformatted("(read from a file without a recipe: nothing to edit)");
+    }
+    if (!ed.recipe)
+        return;
+    texelgen::BakeRecipe& recipe = *ed.recipe;
+    texelgen::SeedStrand& seed = recipe.seeds[0];
+    float amp = float(seed.amplitude), freq = float(seed.frequency), ten = float(seed.tension);
+    int count = int(recipe.clusters), res = int(recipe.resolution[0]);
+    bool edit = false;
+    if (!seed.preset.empty()) {
+        edit |= ImGui::SliderFloat("curl amplitude", &amp, 0.0f, 0.3f);
+        edit |= ImGui::SliderFloat("curl frequency", &freq, 0.0f, 8.0f);
+    }
+    edit |= ImGui::SliderFloat("strand tension", &ten, -1.0f, 1.0f);
+    edit |= ImGui::SliderInt("clusters", &count, 0, 32);
+    edit |= ImGui::SliderInt("resolution", &res, 16, 128);
+    if (edit) {
+        seed.amplitude = amp, seed.frequency = freq, seed.tension = ten;
+        if (!seed.preset.empty())
+            (void)texelgen::resolvePreset(seed);
+        recipe.clusters = uint32_t(count);
+        recipe.resolution = {uint32_t(res), uint32_t(res), uint32_t(res)};
+    }
+    if (ed.baking()) {
+        ImGui::ProgressBar(ed.bakeFraction(), ImVec2(-1.0f, 0.0f));
+        ImGui::Text("baking in the background: %.0f%%, %.1f s", 100.0 * ed.bakeFraction(),
+                    ed.bakeSeconds());
+    } else if (ImGui::Button("Re-bake")) {
+        ed.startBake();
+    }
+}
+
+} // namespace
+
+PanelResult drawPanel(RenderSettings& settings, SceneEditor& editor, const PanelStats& stats,
+                      bool& exactStats) {
+    PanelResult r;
+    ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowBgAlpha(0.8f);
+    ImGui::Begin("vkhair", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
+    statistics(stats, exactStats);
+    light(settings);
+    shading(settings);
+    if (ImGui::CollapsingHeader("Slicing")) {
+        ImGui::SliderFloat("cluster slice angle", &settings.clusterSliceDegrees, 1.0f, 15.0f,
+                           "%.1f deg");
+        ImGui::SliderFloat("box slice spacing", &settings.sliceSpacing, 0.25f, 4.0f,
+                           "%.2f cells");
+    }
+    r.sceneChanged |= clusters(editor);
+    texture(editor);
+    // A finished bake swaps in between frames.
+    r.sceneChanged |= editor.pollBake();
+    ImGui::End();
+    return r;
+}
+
+} // namespace vkh

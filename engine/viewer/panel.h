@@ -1,0 +1,27 @@
+#pragma once
+// The viewer's panel (Dear ImGui): statistics, the first light, hair shading
+// (every hair material at once), slicing, cluster radius and tension, and the
+// fuzzy texture's recipe with a background re-bake.
+//
+//   ui.newFrame();
+//   PanelResult p = drawPanel(settings, editor, {stats, lastFrameSecs}, exactStats);
+//   if (p.sceneChanged) redraw();
+#include "engine/hair/frame_stats.h"
+#include "engine/scene/render_settings.h"
+#include "engine/viewer/scene_editor.h"
+
+namespace vkh {
+
+struct PanelStats {
+    const FrameStats& frame;
+    double lastFrameSecs; // the last rendered frame, render to present
+};
+
+struct PanelResult {
+    bool sceneChanged = false; // what the renderer holds changed (clusters, textures)
+};
+
+PanelResult drawPanel(RenderSettings& settings, SceneEditor& editor, const PanelStats& stats,
+                      bool& exactStats);
+
+} // namespace vkh

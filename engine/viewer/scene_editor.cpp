@@ -1,0 +1,114 @@
+#include "engine/viewer/scene_editor.h"
+
+#include "common/json_doc.h"
+#include "texelgen/baker.h"
+
+namespace vkh {
+
+namespace {
+// A texture's recipe, from its provenance, for the panel to edit.
+std::optional<texelgen::BakeRecipe> recipeOf(const texelgen::FuzzyTexture& t) {
+    std::optional<texelgen::BakeRecipe> r;
+    if (auto prov = JsonDoc::parse(t.provenance, "provenance"))
+        if (prov->root().isObject() && prov->root().isMember("recipe"))
+            if (auto parsed = texelgen::parseRecipeValue(*prov, prov->root()["recipe"], "recipe"))
+                r = *parsed;
+    return r;
+}
+} // namespace
+
+SceneEditor::SceneEditor(HairRenderer& renderer, PreparedScene scene)
+    : m_renderer(renderer), m_scene(std::move(scene)) {
+    m_renderer.setScene(m_scene);
+    startOver();
+}
+
+SceneEditor::~SceneEditor() {
+    if (m_bake.valid())
+        m_bake.wait();
+}
+
+void SceneEditor::reload(PreparedScene scene) {
+    m_scene = std::move(scene);
+    m_renderer.setScene(m_scene);
+    startOver();
+}
+
+void SceneEditor::startOver() {
+    m_editTexture = 0;
+    recipe = recipeOf(m_scene.textures[0]);
+    radiusScale = 1.0f;
+    clusterTension = m_scene.clusters.empty() ? 0.0f : float(m_scene.clusters[0].shape.tension);
+    m_shadowLights = m_scene.settings.lights;
+    m_haveShadows = !m_scene.shadows.empty();
+}
+
+void SceneEditor::rebuildClusters() {
+    if (m_scene.clusters.empty())
+        return;
+    std::vector<SceneCluster> edited = m_scene.clusters;
+    for (auto& c : edited) {
+        c.shape.rootRadius *= radiusScale;
+        c.shape.tipRadius *= radiusScale;
+        for (auto& k : c.shape.radiusProfile)
+            k.y *= radiusScale;
+        c.shape.tension = clusterTension;
+    }
+    m_renderer.setClusters(buildClusterRings(edited, m_scene.clusterMaterials,
+                                             m_scene.clusterTextures,
+                                             textureWidths(m_scene.textures)));
+}
+
+std::string SceneEditor::textureName(int i) const {
+    return size_t(i) < m_scene.textureNames.size() ? m_scene.textureNames[size_t(i)]
+                                                   : "texture " + std::to_string(i);
+}
+
+void SceneEditor::selectTexture(int i) {
+    m_editTexture = i;
+    recipe = recipeOf(m_scene.textures[size_t(i)]);
+}
+
+void SceneEditor::startBake() {
+    if (!recipe || m_bake.valid())
+        return;
+    m_bakeStart = std::chrono::steady_clock::now();
+    m_fraction->store(0.0f);
+    m_bakingTexture = m_editTexture;
+    m_bake = std::async(std::launch::async, [r = *recipe, f = m_fraction] {
+        texelgen::BakeOptions bo;
+        bo.threads = 1; // leave the other core to the renderer
+        bo.fraction = f.get();
+        return texelgen::bakeRecipe(r, bo).texture;
+    });
+}
+
+double SceneEditor::bakeSeconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - m_bakeStart).count();
+}
+
+bool SceneEditor::pollBake() {
+    if (!m_bake.valid() || m_bake.wait_for(std::chrono::seconds(0)) != std::future_status::ready)
+        return false;
+    m_scene.textures[size_t(m_bakingTexture)] = m_bake.get();
+    m_renderer.setVolumes(texturePointers(m_scene.textures));
+    rebuildClusters();
+    return true;
+}
+
+bool SceneEditor::updateShadows(const RenderSettings& s, bool now) {
+    if (!s.shadows || m_scene.clusters.empty() || !now ||
+        (m_haveShadows && s.lights == m_shadowLights))
+        return false;
+    ShadowOptions opts;
+    opts.resolution = s.shadowResolution;
+    ShadowVolume v = shadowVolumeFor(m_scene.clusters, m_scene.clusterTextures,
+                                     m_scene.clusterMaterials, m_scene.textures, s.materials,
+                                     m_scene.meshes, m_scene.meshKey, s.lights, opts);
+    m_renderer.setShadowVolume(&v, s.lights);
+    m_shadowLights = s.lights;
+    m_haveShadows = true;
+    return true;
+}
+
+} // namespace vkh

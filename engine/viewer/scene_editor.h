@@ -1,0 +1,65 @@
+#pragma once
+// What the viewer's panel edits beyond the render settings, and how edits
+// reach the renderer: cluster radius and tension (rings rebuilt), a fuzzy
+// texture's recipe (re-baked on a background thread, swapped in when done),
+// and light through hair (rebuilt on the CPU when the lights change).
+//
+//   SceneEditor ed(renderer, std::move(prepared));      // uploads it
+//   ed.radiusScale = 1.5f; ed.rebuildClusters();
+//   if (ed.pollBake()) redraw();                         // each frame
+#include "engine/hair/hair_renderer.h"
+#include "texelgen/recipe.h"
+
+#include <atomic>
+#include <chrono>
+#include <future>
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace vkh {
+
+class SceneEditor {
+  public:
+    SceneEditor(HairRenderer& renderer, PreparedScene scene);
+    ~SceneEditor(); // waits for a bake in flight
+    // A reloaded scene: every edit starts again from it.
+    void reload(PreparedScene scene);
+    const PreparedScene& scene() const { return m_scene; }
+    bool hasClusters() const { return !m_scene.clusters.empty(); }
+
+    float radiusScale = 1.0f, clusterTension = 0.0f;
+    void rebuildClusters();
+
+    // Fuzzy textures: the one the panel edits and its recipe (none for a
+    // file baked without one).
+    size_t textureCount() const { return m_scene.textures.size(); }
+    std::string textureName(int i) const;
+    int editTexture() const { return m_editTexture; }
+    void selectTexture(int i);
+    std::optional<texelgen::BakeRecipe> recipe;
+    void startBake();
+    bool baking() const { return m_bake.valid(); }
+    float bakeFraction() const { return m_fraction->load(); }
+    double bakeSeconds() const;
+    // A finished bake swapped in: true (the view must be redrawn).
+    bool pollBake();
+
+    // Light through hair for `s.lights` if they changed since it was built
+    // (and `now`: not while a slider is held); true if rebuilt.
+    bool updateShadows(const RenderSettings& s, bool now);
+
+  private:
+    void startOver();
+    HairRenderer& m_renderer;
+    PreparedScene m_scene;
+    std::vector<Light> m_shadowLights; // what the shadows were built for
+    bool m_haveShadows = false;
+    int m_editTexture = 0, m_bakingTexture = 0;
+    std::future<texelgen::FuzzyTexture> m_bake;
+    std::chrono::steady_clock::time_point m_bakeStart;
+    // Shared with the bake thread, which is waited for before this goes.
+    std::shared_ptr<std::atomic<float>> m_fraction = std::make_shared<std::atomic<float>>(0.0f);
+};
+
+} // namespace vkh

@@ -1,0 +1,313 @@
+// The window loop of `vkhair view`: input, panel, render on change, present.
+// The parts are files of their own: window.h, swapchain.h, ui_layer.h,
+// presenter.h (what reaches the screen), orbit_control.h (the camera),
+// panel.h and scene_editor.h (what the panel edits).
+#include "engine/viewer/viewer.h"
+
+#include "engine/viewer/orbit_control.h"
+#include "engine/viewer/panel.h"
+#include "engine/viewer/presenter.h"
+#include "engine/viewer/scene_editor.h"
+#include "engine/viewer/window.h"
+
+#include <GLFW/glfw3.h>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <imgui.h>
+#include <optional>
+
+namespace vkh {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t) {
+    return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+// While moving, meshes may be this coarse (pixels of error at the reduced
+// resolution); still frames use the full mesh, so they equal `vkhair render`.
+constexpr float kMovingMeshLodPixels = 1.0f;
+// Moving until the camera has held still this long: long enough to bridge
+// frames without input during a drag.
+constexpr double kStillSeconds = 0.1;
+// Frames render at 1/kMovingDivisor of the window while the camera moves.
+constexpr uint32_t kMovingDivisor = 3;
+
+std::filesystem::file_time_type mtime(const std::string& f) {
+    std::error_code ec;
+    return f.empty() ? std::filesystem::file_time_type{} : std::filesystem::last_write_time(f, ec);
+}
+
+// A key that went down since the last frame.
+struct KeyEdge {
+    int key;
+    bool down = false;
+    bool pressed(GLFWwindow* w) {
+        const bool now = glfwGetKey(w, key) == GLFW_PRESS;
+        const bool edge = now && !down;
+        down = now;
+        return edge;
+    }
+};
+
+// Rates of rendered frames (an unchanged view is only presented again) and
+// how long the full-resolution frame takes after the camera stops.
+struct FrameClock {
+    Clock::time_point start = Clock::now();
+    int frames = 0, movingFrames = 0, stillFrames = 0, stops = 0;
+    double movingSecs = 0, stillSecs = 0, refineSecs = 0, lastFrameSecs = 0;
+    bool refinePending = false;
+    void presented(bool rendered, bool moving, Clock::time_point frameStart,
+                   Clock::time_point lastMove) {
+        ++frames;
+        if (moving) {
+            refinePending = true;
+        } else if (refinePending) {
+            refinePending = false;
+            ++stops;
+            refineSecs = std::max(refineSecs, secondsSince(lastMove));
+        }
+        if (!rendered)
+            return;
+        lastFrameSecs = secondsSince(frameStart);
+        (moving ? movingFrames : stillFrames) += 1;
+        (moving ? movingSecs : stillSecs) += lastFrameSecs;
+    }
+    void report() const {
+        std::fprintf(stderr,
+                     "vkhair view: %d frames, %.1f fps (rendered — moving: %d frames at %.1f fps, "
+                     "a third of the resolution; still: %d frames at %.1f fps; the rest "
+                     "unchanged, presented again)\n",
+                     frames, frames / std::max(secondsSince(start), 1e-6), movingFrames,
+                     movingFrames / std::max(movingSecs, 1e-9), stillFrames,
+                     stillFrames / std::max(stillSecs, 1e-9));
+        if (stops > 0)
+            std::fprintf(stderr,
+                         "vkhair view: full resolution %.3f s after the camera stopped (worst of "
+                         "%d stop(s))\n",
+                         refineSecs, stops);
+    }
+};
+
+class Viewer {
+  public:
+    Viewer(const ViewerConfig& cfg, Device& dev, HairRenderer& renderer, const Window& window,
+           PreparedScene scene)
+        : m_cfg(cfg), m_dev(dev), m_renderer(renderer), m_window(window),
+          m_orbit(window.get()), // before the panel, which chains to its scroll callback
+          m_presenter(dev, window), m_settings(scene.settings),
+          m_editor(renderer, std::move(scene)), m_home(m_settings.camera),
+          m_watched(mtime(cfg.watchFile)) {
+        m_lastEye = m_settings.camera.eye, m_lastTarget = m_settings.camera.target;
+        if (!m_settings.materials.empty())
+            m_settings.shading = m_settings.materials[0]; // the panel starts from the scene's hair
+        if (!cfg.watchFile.empty())
+            std::fprintf(stderr, "vkhair view: watching %s (it reloads when it changes)\n",
+                         cfg.watchFile.c_str());
+    }
+
+    int run() {
+        int exitCode = 0;
+        while (!glfwWindowShouldClose(m_window.get())) {
+            // Idle (nothing changed last frame) and not baking: sleep until an
+            // event, or a tenth of a second for the file watch — 5 ms in
+            // scripted runs, so that N frames also span some time.
+            if (m_idle && !m_editor.baking())
+                glfwWaitEventsTimeout(m_cfg.frames > 0 ? 0.005 : 0.1);
+            else
+                glfwPollEvents();
+            m_presenter.ui().newFrame();
+            m_sceneDirty |=
+                drawPanel(m_settings, m_editor, {m_stats, m_clock.lastFrameSecs}, m_exactStats)
+                    .sceneChanged;
+            ImGui::Render();
+            steer();
+            const Clock::time_point frameStart = Clock::now();
+            const bool moving = updateMotion(frameStart);
+            const bool rendered = renderIfChanged();
+            if (!m_presenter.present(m_renderer.outputImage(), {m_settings.width, m_settings.height},
+                                     moving))
+                continue; // the swapchain was remade: render at the new size
+            m_clock.presented(rendered, moving, frameStart, m_lastMove);
+            m_idle = !rendered;
+            if (m_cfg.resizeWidth > 0 && m_clock.frames == std::max(1, m_cfg.frames / 2))
+                glfwSetWindowSize(m_window.get(), int(m_cfg.resizeWidth), int(m_cfg.resizeHeight));
+            setTitle(moving);
+            if (m_wantShot) {
+                m_wantShot = false;
+                screenshot(m_cfg.screenshot.empty() ? "vkhair-screenshot.png" : m_cfg.screenshot);
+            }
+            if (m_cfg.frames > 0 && m_clock.frames >= m_cfg.frames) {
+                if (!m_cfg.screenshot.empty() && !screenshot(m_cfg.screenshot))
+                    exitCode = 1;
+                m_clock.report();
+                break;
+            }
+        }
+        m_dev.waitIdle();
+        return exitCode;
+    }
+
+  private:
+    // Camera (mouse, scripted spin), keys (F home, S screenshot, R reload)
+    // and the watched file.
+    void steer() {
+        Camera& c = m_settings.camera;
+        m_orbit.update(c, ImGui::GetIO().WantCaptureMouse);
+        // Scripted spin: the first frame shows the view as loaded, as for a user.
+        if (m_cfg.spinDegrees != 0.0f && m_clock.frames >= 1 &&
+            (m_cfg.spinFrames < 0 || m_clock.frames <= m_cfg.spinFrames))
+            OrbitControl::spin(c, m_cfg.spinDegrees);
+        GLFWwindow* w = m_window.get();
+        const bool shot = m_keyS.pressed(w), reload = m_keyR.pressed(w);
+        if (m_keyF.pressed(w))
+            m_settings.camera = m_home;
+        m_wantShot = m_wantShot || shot;
+        bool changed = reload;
+        if (!m_cfg.watchFile.empty() && mtime(m_cfg.watchFile) != m_watched) {
+            m_watched = mtime(m_cfg.watchFile);
+            changed = true;
+        }
+        if (changed)
+            reloadScene();
+    }
+
+    void reloadScene() {
+        auto again = m_cfg.load();
+        if (!again) {
+            std::fprintf(stderr, "vkhair: %s (keeping the last good scene)\n",
+                         again.error().message.c_str());
+            return;
+        }
+        const Camera keep = m_settings.camera;
+        m_settings = again->settings;
+        m_settings.camera = keep;
+        m_editor.reload(std::move(*again));
+        m_sceneDirty = true;
+        std::fprintf(stderr, "vkhair view: reloaded %s\n",
+                     m_cfg.watchFile.empty() ? "the scene" : m_cfg.watchFile.c_str());
+    }
+
+    // Frame size and mesh detail for this frame: reduced while the camera moves.
+    bool updateMotion(Clock::time_point now) {
+        const Camera& c = m_settings.camera;
+        if (c.eye != m_lastEye || c.target != m_lastTarget)
+            m_lastMove = now;
+        m_lastEye = c.eye, m_lastTarget = c.target;
+        const bool moving = std::chrono::duration<double>(now - m_lastMove).count() < kStillSeconds;
+        const uint32_t div = moving ? kMovingDivisor : 1u;
+        m_settings.width = std::max(1u, m_presenter.extent().width / div);
+        m_settings.height = std::max(1u, m_presenter.extent().height / div);
+        m_settings.meshLodPixels = moving ? kMovingMeshLodPixels : 0.0f;
+        m_settings.fullListStats = m_exactStats;
+        return moving;
+    }
+
+    // Frames are rendered only when something changed (settings, or what the
+    // renderer holds); otherwise the last image is presented again.
+    bool renderIfChanged() {
+        if (m_editor.updateShadows(m_settings, !ImGui::IsAnyItemActive()))
+            m_sceneDirty = true;
+        const bool render = m_sceneDirty || !m_lastRendered || !(m_settings == *m_lastRendered);
+        if (render) {
+            m_renderer.render(m_settings, VolumePlacement::standing(), &m_stats, false);
+            m_lastRendered = m_settings;
+            m_sceneDirty = false;
+        }
+        return render;
+    }
+
+    void setTitle(bool moving) {
+        char title[320];
+        std::snprintf(title, sizeof title,
+                      "vkhair view%s — %.1f fps, GPU %.1f ms (append %.1f, resolve %.1f), %s",
+                      moving ? " (moving: 1/3 resolution)" : "",
+                      m_clock.lastFrameSecs > 0.0 ? 1.0 / m_clock.lastFrameSecs : 0.0,
+                      m_stats.gpuMs, m_stats.appendMs, m_stats.resolveMs,
+                      describeBrief(m_stats, m_exactStats).c_str());
+        glfwSetWindowTitle(m_window.get(), title);
+    }
+
+    // The image `vkhair render` writes for this view: full mesh, full size.
+    bool screenshot(const std::string& path) {
+        RenderSettings shot = m_settings;
+        shot.width = m_presenter.extent().width, shot.height = m_presenter.extent().height;
+        shot.meshLodPixels = 0.0f;
+        RgbaImage img = m_renderer.render(shot, VolumePlacement::standing(), nullptr, true);
+        if (auto w = writeImage(path, img); !w) {
+            std::fprintf(stderr, "vkhair: %s\n", w.error().message.c_str());
+            return false;
+        }
+        std::fprintf(stderr, "vkhair view: wrote %s\n", path.c_str());
+        return true;
+    }
+
+    const ViewerConfig& m_cfg;
+    Device& m_dev;
+    HairRenderer& m_renderer;
+    const Window& m_window;
+    OrbitControl m_orbit;
+    Presenter m_presenter;
+    RenderSettings m_settings;
+    SceneEditor m_editor;
+    const Camera m_home;
+    std::filesystem::file_time_type m_watched;
+    KeyEdge m_keyS{GLFW_KEY_S}, m_keyR{GLFW_KEY_R}, m_keyF{GLFW_KEY_F};
+    bool m_wantShot = false, m_sceneDirty = true, m_idle = false, m_exactStats = false;
+    std::optional<RenderSettings> m_lastRendered;
+    FrameStats m_stats;
+    FrameClock m_clock;
+    glm::vec3 m_lastEye{0.0f}, m_lastTarget{0.0f};
+    Clock::time_point m_lastMove = Clock::now() - std::chrono::seconds(1);
+};
+
+} // namespace
+
+int runViewer(const ViewerConfig& cfg) {
+    auto glfw = GlfwSession::open();
+    if (!glfw) {
+        std::fprintf(stderr, "%s\n", glfw.error().message.c_str());
+        return 1;
+    }
+    auto content = cfg.load();
+    if (!content) {
+        std::fprintf(stderr, "vkhair: %s\n", content.error().message.c_str());
+        return 1;
+    }
+    DeviceOptions o;
+    o.validation = cfg.validate;
+    o.select = cfg.device;
+    o.swapchain = true;
+    o.instanceExtensions = GlfwSession::instanceExtensions();
+    auto dev = Device::create(o);
+    if (!dev) {
+        std::fprintf(stderr, "vkhair: %s\n", dev.error().message.c_str());
+        return 1;
+    }
+    auto renderer = HairRenderer::create(**dev);
+    if (!renderer) {
+        std::fprintf(stderr, "vkhair: %s\n", renderer.error().message.c_str());
+        return 1;
+    }
+    auto window = Window::create(**dev, content->settings.width, content->settings.height,
+                                 "vkhair view");
+    if (!window) {
+        std::fprintf(stderr, "%s\n", window.error().message.c_str());
+        return 1;
+    }
+    int code = 0;
+    {
+        Viewer v(cfg, **dev, **renderer, **window, std::move(*content));
+        code = v.run();
+    }
+    window->reset();
+    renderer->reset();
+    if (cfg.validate && (*dev)->validationMessages() > 0) {
+        std::fprintf(stderr, "vkhair view: %u validation messages\n", (*dev)->validationMessages());
+        return 1;
+    }
+    return code;
+}
+
+} // namespace vkh
