@@ -29,8 +29,20 @@ set(VKHAIR_TEST_ENV
   "VKHAIR_SHADER_DIR=${VKHAIR_SHADER_DIR}")
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${VKHAIR_TEST_ENV}")
 
-foreach(golden fig7_1_straight fig7_2_curly fig7_3_clustered scene_fig7_4 scene_fig7_6 scene_fig7_7
-               scene_fig7_8 scene_fig7_9 scene_fig7_10 scene_curly scene_straight scene_bob scene_ponytail scene_braid)
+# The cases are listed once, in golden/cases.sh (the test script and the
+# update script source it): each "NAME|..." entry becomes a test.
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/golden/cases.sh golden_lines REGEX "^  \"[a-z0-9_]+\\|")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/golden/cases.sh)
+set(golden_names)
+foreach(line ${golden_lines})
+  string(REGEX REPLACE "^  \"([a-z0-9_]+)\\|.*" "\\1" name "${line}")
+  list(APPEND golden_names ${name})
+endforeach()
+list(LENGTH golden_names golden_count)
+if(golden_count LESS 10)
+  message(FATAL_ERROR "tests/golden/cases.sh: found ${golden_count} golden cases; is the list's format changed?")
+endif()
+foreach(golden ${golden_names})
   add_test(NAME golden_${golden}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/golden/run_golden.sh ${golden}
             $<TARGET_FILE:fzt-bake> $<TARGET_FILE:vkhair> $<TARGET_FILE:vkhair-compare>

@@ -125,8 +125,8 @@ TEST(ClusterLod, StretchesFarToNearWithFewerSlicesWhenSmallOnScreen) {
     EXPECT_EQ(full.perStretch[3].x, 0u);
     // Slots are packed one after another.
     for (size_t i = 1; i < full.perStretch.size(); ++i)
-        EXPECT_EQ(full.perStretch[i].y, full.perStretch[i - 1].y +
-                                            full.perStretch[i - 1].z * full.perStretch[i - 1].w);
+        EXPECT_EQ(full.perStretch[i].y,
+                  full.perStretch[i - 1].y + full.perStretch[i - 1].z * full.perStretch[i - 1].w);
     // At 4 pixels a slice: the far cluster (0.1 wide, ~11 units away: ~3 px)
     // gets the minimum of 4, the near one (~1 unit: ~35 px) about 9.
     StretchPlan lod = planStretches(st, s, 4.0f);

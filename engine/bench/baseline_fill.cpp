@@ -37,9 +37,9 @@ Result<std::unique_ptr<BaselineFill>> BaselineFill::create(Device& device,
     VkSampler smp = VK_NULL_HANDLE;
     VK_CHECK(vkCreateSampler(dev, &sci, nullptr, &smp));
     f->m_sampler = UniqueSampler(dev, smp);
-    f->m_density = Image::create(device, VK_IMAGE_TYPE_3D, {tex.nx, tex.ny, tex.nz},
-                                 VK_FORMAT_R16_SFLOAT,
-                                 VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
+    f->m_density =
+        Image::create(device, VK_IMAGE_TYPE_3D, {tex.nx, tex.ny, tex.nz}, VK_FORMAT_R16_SFLOAT,
+                      VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
     uploadImage(device, f->m_density, tex.density.data(), tex.density.size() * 2);
     DescriptorWrites w;
     w.image(f->m_set, VKH_BASELINE_DENSITY, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,

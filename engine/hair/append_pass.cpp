@@ -19,17 +19,17 @@ Result<AppendPass> AppendPass::create(Device& device) {
     p.m_vs = std::move(*vs), p.m_fs = std::move(*fs);
     const auto v = VK_SHADER_STAGE_VERTEX_BIT, f = VK_SHADER_STAGE_FRAGMENT_BIT;
     const auto sb = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    p.m_setLayout = DescriptorLayout::create(
-        dev,
-        {{VKH_APPEND_FRAME, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, v | f},
-         {VKH_APPEND_VOLUME, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, f},
-         {VKH_APPEND_HEADS, sb, f},
-         {VKH_APPEND_NODES, sb, f},
-         {VKH_APPEND_COUNTERS, sb, f},
-         {VKH_APPEND_VERTICES, sb, v},
-         {VKH_APPEND_TILE_COUNTS, sb, f},
-         {VKH_APPEND_UNSORTED, sb, f}},
-        2);
+    p.m_setLayout =
+        DescriptorLayout::create(dev,
+                                 {{VKH_APPEND_FRAME, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, v | f},
+                                  {VKH_APPEND_VOLUME, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, f},
+                                  {VKH_APPEND_HEADS, sb, f},
+                                  {VKH_APPEND_NODES, sb, f},
+                                  {VKH_APPEND_COUNTERS, sb, f},
+                                  {VKH_APPEND_VERTICES, sb, v},
+                                  {VKH_APPEND_TILE_COUNTS, sb, f},
+                                  {VKH_APPEND_UNSORTED, sb, f}},
+                                 2);
     p.m_boxSet = p.m_setLayout.allocate();
     p.m_clusterSet = p.m_setLayout.allocate();
     p.m_layout = makePipelineLayout(dev, p.m_setLayout.get(), 0);
@@ -59,8 +59,8 @@ Result<AppendPass> AppendPass::create(Device& device) {
     return p;
 }
 
-void AppendPass::writeDescriptors(DescriptorWrites& w, const FrameInputs& in,
-                                  VkBuffer boxVertices, VkBuffer clusterVertices) const {
+void AppendPass::writeDescriptors(DescriptorWrites& w, const FrameInputs& in, VkBuffer boxVertices,
+                                  VkBuffer clusterVertices) const {
     // The box and the clusters share the layout; they differ in the vertices.
     auto write = [&](VkDescriptorSet set, VkBuffer vertices) {
         const auto sb = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;

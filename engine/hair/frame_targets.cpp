@@ -9,9 +9,9 @@ FrameTargets FrameTargets::create(Device& dev, uint32_t width, uint32_t height) 
     t.width = width, t.height = height;
     const VkDeviceSize pixels = VkDeviceSize(width) * height;
     const VkExtent3D ext{width, height, 1};
-    t.unsorted = Buffer::create(dev, pixels * 4,
-                                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                                kDeviceLocal);
+    t.unsorted = Buffer::create(
+        dev, pixels * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+        kDeviceLocal);
     t.sortList = Buffer::create(dev, pixels * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, kDeviceLocal);
     t.heads = Buffer::create(dev, pixels * 8,
                              VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
@@ -25,10 +25,9 @@ FrameTargets FrameTargets::create(Device& dev, uint32_t width, uint32_t height) 
     t.readback = Buffer::create(dev, pixels * 16, VK_BUFFER_USAGE_TRANSFER_DST_BIT, kHostVisible);
     t.tilesX = (width + VKH_COUNT_TILE - 1) / VKH_COUNT_TILE;
     t.tilesY = (height + VKH_COUNT_TILE - 1) / VKH_COUNT_TILE;
-    t.tileCounts = Buffer::create(dev, VkDeviceSize(t.tilesX) * t.tilesY * 4,
-                                  VK_BUFFER_USAGE_STORAGE_BUFFER_BIT |
-                                      VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                                  kHostVisible);
+    t.tileCounts = Buffer::create(
+        dev, VkDeviceSize(t.tilesX) * t.tilesY * 4,
+        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, kHostVisible);
     VkCommandBuffer cmd = dev.beginCommands();
     transitionImage(cmd, t.output.get(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL,
                     VK_PIPELINE_STAGE_2_NONE, 0, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,

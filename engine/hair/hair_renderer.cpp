@@ -89,9 +89,9 @@ struct HairRenderer::Impl {
     }
 
     void writeDescriptors() {
-        const FrameInputs in{frameUniforms.get(), nodes.get(),          counters.get(),
-                             &targets,            atlas.image.view(),   volumeSampler.get(),
-                             shadow.image.view(), shadowSampler.get()};
+        const FrameInputs in{
+            frameUniforms.get(), nodes.get(),         counters.get(),      &targets,
+            atlas.image.view(),  volumeSampler.get(), shadow.image.view(), shadowSampler.get()};
         DescriptorWrites w;
         mesh.writeDescriptors(w, in);
         box.writeDescriptors(w, in);
@@ -107,7 +107,8 @@ struct HairRenderer::Impl {
                                 uint32_t capacity, bool shadowsOn) const {
         RenderSettings clamped = s;
         clamped.maxSlices = std::min(s.maxSlices, BoxSlicePass::kMaxSlices);
-        gpu::FrameUniforms u = makeFrameUniforms(clamped, placement, atlas.firstResolution, capacity);
+        gpu::FrameUniforms u =
+            makeFrameUniforms(clamped, placement, atlas.firstResolution, capacity);
         for (size_t i = 0; i < atlas.slots.size(); ++i)
             u.volumeSlot[i] = atlas.slots[i];
         u.volumeAtlas = atlas.inverseSize;
@@ -172,9 +173,9 @@ struct HairRenderer::Impl {
             vkCmdBeginQuery(cmd, fragmentQuery.get(), 0, 0);
         }
         const bool exactFragments = s.fullListStats || !append.hasUncountedPipeline();
-        append.record(cmd, exactFragments ? AppendPass::Mode::kAppendCounting
-                                          : AppendPass::Mode::kAppend,
-                      r, s, targets, draws(s));
+        append.record(
+            cmd, exactFragments ? AppendPass::Mode::kAppendCounting : AppendPass::Mode::kAppend, r,
+            s, targets, draws(s));
         if (query)
             vkCmdEndQuery(cmd, fragmentQuery.get(), 0);
         memoryBarrier(cmd, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
@@ -350,13 +351,12 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
     if (rewrite || m.descriptorsStale)
         m.writeDescriptors();
     const bool shadowsOn = s.shadows && m.shadow.present;
-    const gpu::FrameUniforms u =
-        m.uniforms(s, placement, uint32_t(st.nodeCapacity), shadowsOn);
+    const gpu::FrameUniforms u = m.uniforms(s, placement, uint32_t(st.nodeCapacity), shadowsOn);
     std::memcpy(m.frameUniforms.mapped(), &u, sizeof u);
     st.slices = m.clusters.slices();
     if (s.drawVolumeBox)
-        st.slices += uint32_t(std::clamp(std::ceil((u.boxMinD.y - u.boxMinD.x) / u.forward.w),
-                                         0.0f, float(std::min(s.maxSlices, BoxSlicePass::kMaxSlices))));
+        st.slices += uint32_t(std::clamp(std::ceil((u.boxMinD.y - u.boxMinD.x) / u.forward.w), 0.0f,
+                                         float(std::min(s.maxSlices, BoxSlicePass::kMaxSlices))));
 
     // Mesh, slice, and — unless the last frame at this size fitted easily —
     // the counting pre-pass that tells how many nodes each tile will get, so
@@ -366,18 +366,18 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
     const uint64_t pixels = uint64_t(s.width) * s.height;
     const uint64_t lastNodes = m.targets.lastNodes;
     const bool countFirst =
-        s.planBuckets && (lastNodes == UINT64_MAX ? st.nodeCapacity < kOptimisticNodesPerPixel * pixels
-                                                  : lastNodes > st.nodeCapacity / 2);
+        s.planBuckets &&
+        (lastNodes == UINT64_MAX ? st.nodeCapacity < kOptimisticNodesPerPixel * pixels
+                                 : lastNodes > st.nodeCapacity / 2);
     m.timer.clear();
     m.drawGeometry(s, u.background, countFirst);
 
     // Append and resolve, bucket by bucket.
     std::deque<PixelRect> todo;
     if (countFirst)
-        for (const PixelRect& r :
-             planBuckets(static_cast<const uint32_t*>(m.targets.tileCounts.mapped()),
-                         m.targets.tilesX, m.targets.tilesY, s.width, s.height,
-                         st.nodeCapacity * 9 / 10))
+        for (const PixelRect& r : planBuckets(
+                 static_cast<const uint32_t*>(m.targets.tileCounts.mapped()), m.targets.tilesX,
+                 m.targets.tilesY, s.width, s.height, st.nodeCapacity * 9 / 10))
             todo.push_back(r);
     else
         todo.push_back({0, 0, s.width, s.height});

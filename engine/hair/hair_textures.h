@@ -19,18 +19,19 @@ namespace vkh {
 
 struct VolumeAtlas {
     Image image;
-    std::vector<glm::vec4> slots;  // FrameUniforms::volumeSlot
-    glm::vec4 inverseSize{0.0f};   // FrameUniforms::volumeAtlas
+    std::vector<glm::vec4> slots;                     // FrameUniforms::volumeSlot
+    glm::vec4 inverseSize{0.0f};                      // FrameUniforms::volumeAtlas
     std::array<uint32_t, 3> firstResolution{0, 0, 0}; // the first texture's (the bare box)
 };
 
 // A texel of zeros around each texture; smaller textures sit in the low
 // corner with zeros beyond, which is the sampler's transparent border for
 // them too.
-VolumeAtlas uploadVolumeAtlas(Device& dev, const std::vector<const texelgen::FuzzyTexture*>& textures);
+VolumeAtlas uploadVolumeAtlas(Device& dev,
+                              const std::vector<const texelgen::FuzzyTexture*>& textures);
 
 struct ShadowTexture {
-    Image image;               // RGBA16F; one white voxel when there is no volume
+    Image image; // RGBA16F; one white voxel when there is no volume
     glm::mat4 worldToGrid{1.0f};
     bool present = false;
     std::array<int, 2> lights{-1, -1}; // the lights the x and y channels shadow

@@ -21,9 +21,10 @@ Result<MeshPass> MeshPass::create(Device& device) {
     const auto frag = VK_SHADER_STAGE_FRAGMENT_BIT;
     const auto sampled = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
     p.m_setLayout = DescriptorLayout::create(
-        dev, {{VKH_MESH_FRAME, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_VERTEX_BIT | frag},
-              {VKH_MESH_TEXTURES, sampled, frag, VKH_MAX_MESH_TEXTURES},
-              {VKH_MESH_SHADOW, sampled, frag}});
+        dev,
+        {{VKH_MESH_FRAME, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_VERTEX_BIT | frag},
+         {VKH_MESH_TEXTURES, sampled, frag, VKH_MAX_MESH_TEXTURES},
+         {VKH_MESH_SHADOW, sampled, frag}});
     p.m_set = p.m_setLayout.allocate();
     // The mesh colour and texture slot are fragment push constants.
     p.m_layout = makePipelineLayout(dev, p.m_setLayout.get(), sizeof(gpu::MeshPush), frag);
@@ -106,11 +107,10 @@ void MeshPass::writeDescriptors(DescriptorWrites& w, const FrameInputs& in) cons
 
 void MeshPass::record(VkCommandBuffer cmd, const FrameTargets& t, const RenderSettings& s,
                       glm::vec4 background) const {
-    transitionImage(cmd, t.under.get(), VK_IMAGE_LAYOUT_UNDEFINED,
-                    VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                    VK_ACCESS_2_SHADER_STORAGE_READ_BIT,
-                    VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                    VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+    transitionImage(
+        cmd, t.under.get(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+        VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT,
+        VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
     VkRenderingAttachmentInfo ca{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
     ca.imageView = t.under.view();
     ca.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;

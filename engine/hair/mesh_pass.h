@@ -33,10 +33,10 @@ class MeshPass {
 
   private:
     struct Draw {
-        MeshLodChain lods;     // indices are offset into m_indices already
+        MeshLodChain lods; // indices are offset into m_indices already
         glm::vec4 color;
-        uint32_t textureSlot;  // 0: none
-        bool hairRegion;       // marked for the coverage report
+        uint32_t textureSlot; // 0: none
+        bool hairRegion;      // marked for the coverage report
     };
     UniqueShaderModule m_vs, m_fs;
     DescriptorLayout m_setLayout;

@@ -32,7 +32,8 @@ Result<ResolvePass> ResolvePass::create(Device& device) {
     for (int point = 0; point < 2; ++point)
         for (int shadows = 0; shadows < 2; ++shadows) {
             BoolSpecialization spec{point != 0, shadows != 0};
-            p.m_pipe[point][shadows] = makeCompute(dev, p.m_layout.get(), p.m_cs.get(), spec.info());
+            p.m_pipe[point][shadows] =
+                makeCompute(dev, p.m_layout.get(), p.m_cs.get(), spec.info());
             p.m_sortPipe[point][shadows] =
                 makeCompute(dev, p.m_layout.get(), p.m_sortCs.get(), spec.info());
         }

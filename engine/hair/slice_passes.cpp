@@ -17,10 +17,10 @@ Result<BoxSlicePass> BoxSlicePass::create(Device& device) {
     p.m_cs = std::move(*cs);
     const auto c = VK_SHADER_STAGE_COMPUTE_BIT;
     const auto sb = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    p.m_setLayout = DescriptorLayout::create(
-        dev, {{VKH_BOX_SLICE_FRAME, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, c},
-              {VKH_BOX_SLICE_VERTICES, sb, c},
-              {VKH_BOX_SLICE_INDIRECT, sb, c}});
+    p.m_setLayout =
+        DescriptorLayout::create(dev, {{VKH_BOX_SLICE_FRAME, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, c},
+                                       {VKH_BOX_SLICE_VERTICES, sb, c},
+                                       {VKH_BOX_SLICE_INDIRECT, sb, c}});
     p.m_set = p.m_setLayout.allocate();
     p.m_layout = makePipelineLayout(dev, p.m_setLayout.get(), 0);
     p.m_pipe = makeCompute(dev, p.m_layout.get(), p.m_cs.get());

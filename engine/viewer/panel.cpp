@@ -120,8 +120,7 @@ PanelResult drawPanel(RenderSettings& settings, SceneEditor& editor, const Panel
     if (ImGui::CollapsingHeader("Slicing")) {
         ImGui::SliderFloat("cluster slice angle", &settings.clusterSliceDegrees, 1.0f, 15.0f,
                            "%.1f deg");
-        ImGui::SliderFloat("box slice spacing", &settings.sliceSpacing, 0.25f, 4.0f,
-                           "%.2f cells");
+        ImGui::SliderFloat("box slice spacing", &settings.sliceSpacing, 0.25f, 4.0f, "%.2f cells");
     }
     r.sceneChanged |= clusters(editor);
     texture(editor);

@@ -126,8 +126,8 @@ class Viewer {
             const Clock::time_point frameStart = Clock::now();
             const bool moving = updateMotion(frameStart);
             const bool rendered = renderIfChanged();
-            if (!m_presenter.present(m_renderer.outputImage(), {m_settings.width, m_settings.height},
-                                     moving))
+            if (!m_presenter.present(m_renderer.outputImage(),
+                                     {m_settings.width, m_settings.height}, moving))
                 continue; // the swapchain was remade: render at the new size
             m_clock.presented(rendered, moving, frameStart, m_lastMove);
             m_idle = !rendered;
@@ -290,8 +290,8 @@ int runViewer(const ViewerConfig& cfg) {
         std::fprintf(stderr, "vkhair: %s\n", renderer.error().message.c_str());
         return 1;
     }
-    auto window = Window::create(**dev, content->settings.width, content->settings.height,
-                                 "vkhair view");
+    auto window =
+        Window::create(**dev, content->settings.width, content->settings.height, "vkhair view");
     if (!window) {
         std::fprintf(stderr, "%s\n", window.error().message.c_str());
         return 1;

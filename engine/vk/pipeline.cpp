@@ -83,8 +83,8 @@ VkDescriptorSet DescriptorLayout::allocate() {
     return set;
 }
 
-UniquePipelineLayout makePipelineLayout(VkDevice dev, VkDescriptorSetLayout set,
-                                        uint32_t pushBytes, VkShaderStageFlags pushStages) {
+UniquePipelineLayout makePipelineLayout(VkDevice dev, VkDescriptorSetLayout set, uint32_t pushBytes,
+                                        VkShaderStageFlags pushStages) {
     VkPushConstantRange pc{pushStages, 0, pushBytes};
     VkPipelineLayoutCreateInfo ci{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
     ci.setLayoutCount = 1;
@@ -98,8 +98,8 @@ UniquePipelineLayout makePipelineLayout(VkDevice dev, VkDescriptorSetLayout set,
 
 BoolSpecialization::BoolSpecialization(std::initializer_list<bool> values) {
     for (bool v : values) {
-        m_entries.push_back({uint32_t(m_values.size()), uint32_t(m_values.size() * sizeof(VkBool32)),
-                             sizeof(VkBool32)});
+        m_entries.push_back({uint32_t(m_values.size()),
+                             uint32_t(m_values.size() * sizeof(VkBool32)), sizeof(VkBool32)});
         m_values.push_back(v ? VK_TRUE : VK_FALSE);
     }
     m_info = {uint32_t(m_entries.size()), m_entries.data(), m_values.size() * sizeof(VkBool32),

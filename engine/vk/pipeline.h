@@ -51,9 +51,9 @@ class DescriptorLayout {
     UniqueDescriptorPool m_pool;
 };
 
-UniquePipelineLayout makePipelineLayout(VkDevice dev, VkDescriptorSetLayout set,
-                                        uint32_t pushBytes,
-                                        VkShaderStageFlags pushStages = VK_SHADER_STAGE_COMPUTE_BIT);
+UniquePipelineLayout
+makePipelineLayout(VkDevice dev, VkDescriptorSetLayout set, uint32_t pushBytes,
+                   VkShaderStageFlags pushStages = VK_SHADER_STAGE_COMPUTE_BIT);
 
 // Boolean specialization constants 0, 1, ... in order.
 struct BoolSpecialization {

@@ -82,4 +82,13 @@ expect_fail scene-empty "no hair clusters" render "$tmp/empty.json" -o "$tmp/out
 expect_fail scene-missing "no such file" render "$tmp/none.json" -o "$tmp/out/x.png"
 expect_fail both "one of the two" render "$scenes/fig7_6.json" --fzt "$tmp/w.fzt" -o "$tmp/out/x.png"
 
+# Numbers that are not numbers, and an up vector that cannot orient the view.
+for flag in --azimuth --kd --slice-spacing --density-scale; do
+  expect_fail "nan$flag" "$flag: must be a finite number" render --fzt "$tmp/w.fzt" -o "$tmp/out/x.png" --size 16x16 $flag nan
+done
+expect_fail inf "--elevation: must be a finite number" render --fzt "$tmp/w.fzt" -o "$tmp/out/x.png" --size 16x16 --elevation inf
+expect_fail up-zero "--up: must not be zero" render --fzt "$tmp/w.fzt" -o "$tmp/out/x.png" --size 16x16 --up 0,0,0
+expect_fail up-parallel "along the view direction" render --fzt "$tmp/w.fzt" -o "$tmp/out/x.png" --size 16x16 --elevation 90
+expect_fail resize "--resize-to: expected WxH" view --fzt "$tmp/w.fzt" --resize-to 10
+
 finish vkhair_cli

@@ -1,0 +1,70 @@
+#pragma once
+// The flags `vkhair render`, `bench` and `view` share, parsed by CLI11 into
+// RenderFlags, then checked and turned into RenderSettings (errors name the
+// flag and the value), merged over a scene's own settings (what is given
+// overrides), and the content to draw loaded: a scene or a bare texture.
+//
+//   RenderFlags f;  addRenderOptions(app.add_subcommand("render", ...), f);
+//   app.parse(argc, argv);  f.given = namesOfGivenOptions(...);
+//   auto settings = toRenderSettings(f);               // Result
+//   auto content = loadContent(f, *settings);          // Result<PreparedScene>
+#include "common/result.h"
+#include "engine/scene/render_settings.h"
+#include "engine/scene/scene_setup.h"
+
+#include <set>
+#include <string>
+#include <vector>
+
+namespace CLI {
+class App;
+}
+
+namespace vkh {
+
+struct RenderFlags {
+    std::string scene;
+    std::string fzt;
+    std::set<std::string> given; // flags given on the command line (they override a scene)
+    std::string output;
+    std::string size = "512x512";
+    float azimuth = 30.0f, elevation = 20.0f, distance = 2.2f;
+    std::string eye, target = "0,0,0", up = "0,1,0";
+    float fov = 40.0f;
+    std::vector<std::string> lights;
+    std::string hairColor;
+    float ambient = -1, kd = -1, ks = -1, exponent = -1, densityScale = -1;
+    std::string hairModel;
+    float lobeShift = -7.0f, lobeWidth = 8.0f, transmission = 0.5f;
+    float sliceSpacing = 1.0f;
+    float alphaCutoff = 1.0f / 1024.0f;
+    float meshLodPixels = 0.0f;
+    double nodePoolMiB = 64;
+    std::string background = "transparent";
+    bool stats = false, json = false, validate = false;
+    std::string device;
+    int repeat = 5;
+    int frames = 0;
+    float spin = 0.0f;
+    int spinFrames = -1;
+    std::string resizeTo;
+    std::string screenshot;
+    float sliceDegrees = 5.0f;
+    float slicePixels = 4.0f;
+    std::string shadows = "on";
+    uint32_t shadowResolution = 64;
+    std::string reference; // "", "slices" or "fine"
+};
+
+// "WxH", each side in 1..16384.
+Result<std::pair<uint32_t, uint32_t>> parseSize(const std::string& flag, const std::string& text);
+
+void addRenderOptions(CLI::App* command, RenderFlags& flags);
+Result<RenderSettings> toRenderSettings(const RenderFlags& flags);
+// Scene values first, then whatever the command line names explicitly.
+Result<RenderSettings> mergeSceneSettings(const RenderFlags& flags, RenderSettings scene);
+// A scene (its settings merged with the flags) or a bare texture, with its
+// light through hair when the settings ask for it.
+Result<PreparedScene> loadContent(const RenderFlags& flags, const RenderSettings& settings);
+
+} // namespace vkh

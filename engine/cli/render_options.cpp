@@ -1,0 +1,92 @@
+#include "engine/cli/render_flags.h"
+
+#include <CLI/CLI.hpp>
+
+namespace vkh {
+
+void addRenderOptions(CLI::App* c, RenderFlags& s) {
+    c->add_option("scene", s.scene, "Scene file (.json, docs/scene-format.md)");
+    c->add_option("--fzt", s.fzt, "Render a bare fuzzy texture (.fzt) standing on the origin");
+    c->add_option("--shadows", s.shadows,
+                  "Light through hair: self-shadowing, hair shadowing meshes and meshes hair, "
+                  "and ambient occlusion, from a density grid (scene files only; overrides a "
+                  "scene's \"shadows\")")
+        ->check(CLI::IsMember({"on", "off"}))
+        ->capture_default_str();
+    c->add_option("--shadow-resolution", s.shadowResolution,
+                  "Voxels along the shadow grid's longest side (memory: n³ × 8 bytes at most)")
+        ->check(CLI::Range(8u, 256u))
+        ->capture_default_str();
+    c->add_option("--cluster-slice-pixels", s.slicePixels,
+                  "Cluster level of detail: at most one slice per this many pixels of a "
+                  "cluster's width on screen (0 = every --slice-degrees step, as the thesis)")
+        ->check(CLI::Range(0.0, 64.0))
+        ->capture_default_str();
+    c->add_option("--slice-degrees", s.sliceDegrees,
+                  "Contour angle between cluster slices, degrees (default 5)")
+        ->check(CLI::Range(0.5, 45.0));
+    c->add_option("--size", s.size, "Image size WxH")->capture_default_str();
+    c->add_option("--azimuth", s.azimuth, "Camera orbit: degrees about +Y from +Z")
+        ->capture_default_str();
+    c->add_option("--elevation", s.elevation, "Camera orbit: degrees above the ground plane")
+        ->capture_default_str();
+    c->add_option("--distance", s.distance, "Camera orbit: distance from the target")
+        ->capture_default_str();
+    c->add_option("--target", s.target, "Camera target X,Y,Z")->capture_default_str();
+    c->add_option("--eye", s.eye, "Camera position X,Y,Z (overrides the orbit)");
+    c->add_option("--up", s.up, "Camera up vector X,Y,Z")->capture_default_str();
+    c->add_option("--fov", s.fov, "Vertical field of view, degrees")->capture_default_str();
+    c->add_option(
+        "--light", s.lights,
+        "A light, repeatable, up to 4: dir:X,Y,Z[:R,G,B][:noshadow] (direction to the light; "
+        "the first two shadowed ones are shadowed by hair and meshes) or "
+        "point:X,Y,Z[:R,G,B]; replaces the default key and fill lights");
+    c->add_option("--hair-color", s.hairColor,
+                  "Hair albedo R,G,B, linear (default 0.55,0.36,0.2; given, it overrides every "
+                  "hair material of a scene, as the other shading flags do)");
+    c->add_option("--ambient", s.ambient, "Ambient term (default 0.12)");
+    c->add_option("--kd", s.kd,
+                  "Kajiya-Kay diffuse coefficient Kd (default 0.88: with the ambient 0.12 a lit "
+                  "strand returns its albedo)");
+    c->add_option("--ks", s.ks, "Kajiya-Kay specular coefficient (default 0.3)");
+    c->add_option("--exponent", s.exponent, "Kajiya-Kay Phong exponent p (default 40)");
+    c->add_option("--hair-model", s.hairModel,
+                  "Hair shading: kajiya-kay (thesis eq. 6.1-6.2) or lobes (R, TRT, TT after "
+                  "Marschner et al.; default kajiya-kay, a scene's \"model\" otherwise)")
+        ->check(CLI::IsMember({"kajiya-kay", "lobes"}));
+    c->add_option("--lobe-shift", s.lobeShift, "Lobes: R highlight shift towards the root, degrees")
+        ->check(CLI::Range(-45.0, 45.0))
+        ->capture_default_str();
+    c->add_option("--lobe-width", s.lobeWidth, "Lobes: R highlight width, degrees")
+        ->check(CLI::Range(0.5, 60.0))
+        ->capture_default_str();
+    c->add_option("--transmission", s.transmission, "Lobes: TT strength (light from behind)")
+        ->check(CLI::Range(0.0, 10.0))
+        ->capture_default_str();
+    c->add_option("--density-scale", s.densityScale,
+                  "Optical depth per unit density per cell crossed (default 1)");
+    c->add_option("--slice-spacing", s.sliceSpacing,
+                  "Slice spacing in cells crossed along the view (1 = one slice per cell)")
+        ->check(CLI::Range(0.05, 16.0))
+        ->capture_default_str();
+    c->add_option("--alpha-cutoff", s.alphaCutoff, "Samples fainter than this are dropped")
+        ->check(CLI::Range(0.0, 0.5));
+    c->add_option("--mesh-lod-pixels", s.meshLodPixels,
+                  "Draw meshes at the coarsest level of detail whose error is at most this many "
+                  "pixels (0: always the full mesh)")
+        ->check(CLI::Range(0.0, 64.0))
+        ->capture_default_str();
+    c->add_option("--node-pool-mib", s.nodePoolMiB,
+                  "Per-pixel list node pool, MiB; frames that need more are rendered in buckets")
+        ->check(CLI::Range(0.0625, 2048.0))
+        ->capture_default_str();
+    c->add_option("--background", s.background, "R,G,B,A (linear, straight) or 'transparent'")
+        ->capture_default_str();
+    c->add_flag("--validate", s.validate, "Enable the Vulkan validation layer");
+    c->add_option("--device", s.device,
+                  "Vulkan device: index or part of its name (default: $VKHAIR_DEVICE, then the "
+                  "first discrete GPU)");
+    c->add_flag("--json", s.json, "Print statistics as JSON");
+}
+
+} // namespace vkh
