@@ -12,6 +12,22 @@ endif()
 option(VKHAIR_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
 option(VKHAIR_BUILD_TESTS "Build the unit tests" ON)
 option(VKHAIR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(VKHAIR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(VKHAIR_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang; implies VKHAIR_SANITIZE)" OFF)
+
+if(VKHAIR_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "VKHAIR_FUZZ needs clang: configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  set(VKHAIR_SANITIZE ON)
+  # Coverage feedback everywhere; only the harnesses link libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(VKHAIR_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 add_library(vkhair_warnings INTERFACE)
 target_compile_options(vkhair_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
@@ -47,6 +63,10 @@ add_subdirectory(texelgen)
 add_subdirectory(shaders)
 add_subdirectory(engine)
 add_subdirectory(tools/compare)
+
+if(VKHAIR_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(VKHAIR_BUILD_TESTS)
   enable_testing()

@@ -23,10 +23,19 @@ Result<JsonDoc> JsonDoc::parse(std::string text, std::string fileName) {
     Json::CharReaderBuilder builder;
     Json::CharReaderBuilder::strictMode(&builder.settings_);
     builder["allowComments"] = true; // recipes are hand-written; comments help
+    builder["stackLimit"] = kJsonMaxDepth;
     std::unique_ptr<Json::CharReader> reader(builder.newCharReader());
     std::string errs;
     const char* b = doc.m_text.data();
-    if (!reader->parse(b, b + doc.m_text.size(), &doc.m_root, &errs)) {
+    bool parsed = false;
+    try {
+        parsed = reader->parse(b, b + doc.m_text.size(), &doc.m_root, &errs);
+    } catch (const std::exception&) {
+        // jsoncpp throws when the nesting passes stackLimit.
+        return makeError(doc.m_file, ": invalid JSON: nested more than ", kJsonMaxDepth,
+                         " levels deep");
+    }
+    if (!parsed) {
         // jsoncpp formats "* Line L, Column C\n  Message"; keep only the first
         // error and restate it in the file:line:col form used everywhere else.
         std::smatch m;
@@ -154,6 +163,9 @@ Status JsonFields::integer(const char* key, int64_t& out, int64_t lo, int64_t hi
         return error(*v, "field '" + fieldName(key) + "': expected an integer, got " +
                              (v->isNumeric() ? formatNumber(v->asDouble()) : typeName(*v)));
     }
+    if (!v->isInt64()) // integral, but past the 64-bit range
+        return error(*v, "field '" + fieldName(key) + "': must be in [" + std::to_string(lo) +
+                             ", " + std::to_string(hi) + "], got " + formatNumber(v->asDouble()));
     int64_t i = v->asInt64();
     if (i < lo || i > hi) {
         return error(*v, "field '" + fieldName(key) + "': must be in [" + std::to_string(lo) +

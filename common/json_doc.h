@@ -36,6 +36,23 @@ class JsonDoc {
     Json::Value m_root;
 };
 
+// Runs `parse` (which walks a JsonDoc's values) so that no exception from
+// jsoncpp — a value used as a type it is not — escapes: it becomes an Error
+// naming the file. Every reader's entry point goes through it.
+//
+//   return guardJson(path, [&]() -> Result<Scene> { return parseSceneValues(doc); });
+template <class F> auto guardJson(const std::string& file, F&& parse) -> decltype(parse()) {
+    try {
+        return parse();
+    } catch (const std::exception& e) {
+        return makeError(file, ": malformed input (", e.what(), ")");
+    }
+}
+
+// How deeply JSON arrays and objects may nest (deeper is an error, not a
+// stack overflow); vkhair's own files need fewer than 10 levels.
+constexpr int kJsonMaxDepth = 256;
+
 struct NumberRange {
     double lo = -1e300;
     double hi = 1e300;

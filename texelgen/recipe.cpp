@@ -123,7 +123,7 @@ Status parseResolution(JsonFields& f, BakeRecipe& r) {
     if (!v)
         return {};
     auto one = [&](const Json::Value& e, uint32_t& out) -> Status {
-        if (!e.isIntegral() || e.asInt64() < 1 || e.asInt64() > kMaxResolution)
+        if (!e.isIntegral() || !e.isInt64() || e.asInt64() < 1 || e.asInt64() > kMaxResolution)
             return f.error(
                 e, "field '" + field + "': each entry must be an integer in [1, 512], got " +
                        (e.isNumeric() ? formatNumber(e.asDouble()) : e.toStyledString()));
@@ -215,7 +215,7 @@ Result<BakeRecipe> parseRecipe(const std::string& text, const std::string& fileN
     auto doc = JsonDoc::parse(text, fileName);
     if (!doc)
         return doc.error();
-    return parseRecipeValue(*doc, doc->root(), "");
+    return guardJson(fileName, [&] { return parseRecipeValue(*doc, doc->root(), ""); });
 }
 
 Result<BakeRecipe> parseRecipeValue(const JsonDoc& docRef, const Json::Value& root,

@@ -106,11 +106,30 @@ std::vector<Strand> growStrands(const BakeRecipe& r, GrowthStats* stats) {
     return strands;
 }
 
+namespace {
+Result<std::vector<Strand>> strandsFrom(const JsonDoc* doc, double defaultTension,
+                                        double defaultOpacity);
+}
+
 Result<std::vector<Strand>> loadStrands(const std::string& path, double defaultTension,
                                         double defaultOpacity) {
-    auto doc = JsonDoc::load(path);
+    auto text = readFileText(path);
+    if (!text)
+        return text.error();
+    return parseStrands(*text, path, defaultTension, defaultOpacity);
+}
+
+Result<std::vector<Strand>> parseStrands(const std::string& text, const std::string& name,
+                                         double defaultTension, double defaultOpacity) {
+    auto doc = JsonDoc::parse(text, name);
     if (!doc)
         return doc.error();
+    return guardJson(name, [&] { return strandsFrom(&*doc, defaultTension, defaultOpacity); });
+}
+
+namespace {
+Result<std::vector<Strand>> strandsFrom(const JsonDoc* doc, double defaultTension,
+                                        double defaultOpacity) {
     JsonFields top(*doc, doc->root(), "");
     VKH_TRY(top.isObject());
     std::string format;
@@ -145,6 +164,7 @@ Result<std::vector<Strand>> loadStrands(const std::string& path, double defaultT
     }
     return out;
 }
+} // namespace
 
 Status saveStrands(const std::string& path, const std::vector<Strand>& strands) {
     Json::Value j(Json::objectValue);

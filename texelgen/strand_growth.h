@@ -39,6 +39,9 @@ std::vector<Strand> growStrands(const BakeRecipe& r, GrowthStats* stats = nullpt
 // writes and --strands reads. Missing tension/opacity take the defaults given.
 Result<std::vector<Strand>> loadStrands(const std::string& path, double defaultTension,
                                         double defaultOpacity);
+// The same from text (`name` for messages).
+Result<std::vector<Strand>> parseStrands(const std::string& text, const std::string& name,
+                                         double defaultTension, double defaultOpacity);
 Status saveStrands(const std::string& path, const std::vector<Strand>& strands);
 
 } // namespace vkh::texelgen

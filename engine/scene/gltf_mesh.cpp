@@ -2,59 +2,112 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <functional>
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_inverse.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
 #include <glm/mat4x4.hpp>
+#include <cmath>
+#include <cstring>
+#include <optional>
 #include <tiny_gltf.h>
 
 namespace vkh {
 namespace {
 
-// Reads accessor element i as `n` floats (or integer indices), honouring the
-// buffer view's stride; false if the accessor is out of its buffer.
-bool readFloats(const tinygltf::Model& m, const tinygltf::Accessor& a, int n,
-                std::vector<float>& out) {
-    if (a.bufferView < 0 || a.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT)
-        return false;
-    const auto& view = m.bufferViews[size_t(a.bufferView)];
-    const auto& buf = m.buffers[size_t(view.buffer)];
-    size_t stride = view.byteStride ? view.byteStride : size_t(n) * 4;
-    size_t base = view.byteOffset + a.byteOffset;
-    if (a.count > 0 && base + stride * (a.count - 1) + size_t(n) * 4 > buf.data.size())
-        return false;
-    out.resize(a.count * size_t(n));
-    for (size_t i = 0; i < a.count; ++i)
-        std::memcpy(&out[i * size_t(n)], buf.data.data() + base + stride * i, size_t(n) * 4);
-    return true;
+// Every index and range in the file is checked before use: glTF files are
+// input, and tinygltf checks little of what its arrays point at.
+template <class T> const T* at(const std::vector<T>& v, int i) {
+    return i >= 0 && size_t(i) < v.size() ? &v[size_t(i)] : nullptr;
 }
 
-bool readIndices(const tinygltf::Model& m, const tinygltf::Accessor& a,
-                 std::vector<uint32_t>& out) {
-    if (a.bufferView < 0)
-        return false;
-    const auto& view = m.bufferViews[size_t(a.bufferView)];
-    const auto& buf = m.buffers[size_t(view.buffer)];
-    size_t size = a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT     ? 4
-                  : a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2
-                  : a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE  ? 1
-                                                                              : 0;
-    if (!size)
-        return false;
-    size_t stride = view.byteStride ? view.byteStride : size;
-    size_t base = view.byteOffset + a.byteOffset;
-    if (a.count > 0 && base + stride * (a.count - 1) + size > buf.data.size())
-        return false;
-    out.resize(a.count);
-    for (size_t i = 0; i < a.count; ++i) {
-        const uint8_t* p = buf.data.data() + base + stride * i;
+// The bytes of accessor `a` as `count` elements of `elementBytes`, `stride`
+// apart, all inside its buffer view and buffer; an error says what is out.
+struct AccessorBytes {
+    const uint8_t* base = nullptr;
+    size_t stride = 0, count = 0;
+};
+
+Result<AccessorBytes> accessorBytes(const tinygltf::Model& m, int index, int type,
+                                    size_t elementBytes, const char* what) {
+    const tinygltf::Accessor* a = at(m.accessors, index);
+    if (!a)
+        return makeError(what, ": accessor ", index, " does not exist (the file has ",
+                         m.accessors.size(), ")");
+    if (a->sparse.isSparse)
+        return makeError(what, ": accessor ", index, " is sparse, which is not supported");
+    if (a->type != type)
+        return makeError(what, ": accessor ", index, " has the wrong type (", a->type, ")");
+    const tinygltf::BufferView* view = at(m.bufferViews, a->bufferView);
+    if (!view)
+        return makeError(what, ": accessor ", index, " names buffer view ", a->bufferView,
+                         ", which does not exist");
+    const tinygltf::Buffer* buf = at(m.buffers, view->buffer);
+    if (!buf)
+        return makeError(what, ": buffer view ", a->bufferView, " names buffer ", view->buffer,
+                         ", which does not exist");
+    // In 64 bits, each term bounded first, so that nothing wraps.
+    const uint64_t bufSize = buf->data.size();
+    if (view->byteOffset > bufSize || view->byteLength > bufSize - view->byteOffset)
+        return makeError(what, ": buffer view ", a->bufferView, " (offset ", view->byteOffset,
+                         ", length ", view->byteLength, ") lies outside its buffer of ", bufSize,
+                         " bytes");
+    const uint64_t stride = view->byteStride ? view->byteStride : elementBytes;
+    if (stride < elementBytes || stride > 252)
+        return makeError(what, ": buffer view ", a->bufferView, " has byte stride ", stride,
+                         " for elements of ", elementBytes, " bytes");
+    const uint64_t count = a->count;
+    if (count > view->byteLength) // every element takes at least a byte
+        return makeError(what, ": accessor ", index, " claims ", count,
+                         " elements, more than its buffer view holds");
+    if (count > 0 && (a->byteOffset > view->byteLength ||
+                      (count - 1) * stride + elementBytes > view->byteLength - a->byteOffset))
+        return makeError(what, ": accessor ", index, " (", count, " elements from byte ",
+                         a->byteOffset, ") runs past the end of buffer view ", a->bufferView);
+    return AccessorBytes{buf->data.data() + view->byteOffset + a->byteOffset, size_t(stride),
+                         size_t(count)};
+}
+
+// Accessor `index` as float vectors of `n` components (n = 2 or 3).
+Result<std::vector<float>> readFloats(const tinygltf::Model& m, int index, int n,
+                                      const char* what) {
+    const tinygltf::Accessor* a = at(m.accessors, index);
+    if (a && a->componentType != TINYGLTF_COMPONENT_TYPE_FLOAT)
+        return makeError(what, ": accessor ", index, " is not float");
+    auto bytes = accessorBytes(m, index, n == 2 ? TINYGLTF_TYPE_VEC2 : TINYGLTF_TYPE_VEC3,
+                               size_t(n) * 4, what);
+    if (!bytes)
+        return bytes.error();
+    std::vector<float> out(bytes->count * size_t(n));
+    for (size_t i = 0; i < bytes->count; ++i)
+        std::memcpy(&out[i * size_t(n)], bytes->base + bytes->stride * i, size_t(n) * 4);
+    for (float v : out)
+        if (!std::isfinite(v))
+            return makeError(what, ": accessor ", index, " holds a value that is not finite");
+    return out;
+}
+
+Result<std::vector<uint32_t>> readIndices(const tinygltf::Model& m, int index) {
+    const tinygltf::Accessor* a = at(m.accessors, index);
+    const int type = a ? a->componentType : -1;
+    const size_t size = type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT     ? 4
+                        : type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2
+                        : type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE  ? 1
+                                                                         : 0;
+    if (a && !size)
+        return makeError("indices: accessor ", index, " is not unsigned byte, short or int");
+    auto bytes = accessorBytes(m, index, TINYGLTF_TYPE_SCALAR, std::max<size_t>(size, 1),
+                               "indices");
+    if (!bytes)
+        return bytes.error();
+    std::vector<uint32_t> out(bytes->count);
+    for (size_t i = 0; i < bytes->count; ++i) {
+        const uint8_t* p = bytes->base + bytes->stride * i;
         out[i] = size == 4   ? uint32_t(p[0] | p[1] << 8 | p[2] << 16 | uint32_t(p[3]) << 24)
                  : size == 2 ? uint32_t(p[0] | p[1] << 8)
                              : p[0];
     }
-    return true;
+    return out;
 }
 
 glm::mat4 nodeMatrix(const tinygltf::Node& n) {
@@ -104,6 +157,118 @@ glm::vec3 LoadedMesh::boundsMax() const {
     return hi;
 }
 
+namespace {
+
+// One triangle primitive in world space (transform `xf`, normals by `nxf`).
+Result<MeshPrimitive> readPrimitive(const tinygltf::Model& model, const tinygltf::Mesh& mesh,
+                                    const tinygltf::Primitive& prim, const glm::mat4& xf) {
+    if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1)
+        return makeError("only triangle primitives are supported (mode ", prim.mode, ")");
+    auto pos = prim.attributes.find("POSITION");
+    if (pos == prim.attributes.end())
+        return makeError("has no POSITION attribute");
+    MeshPrimitive mp;
+    mp.mesh = mesh.name;
+    auto f = readFloats(model, pos->second, 3, "POSITION");
+    if (!f)
+        return f.error();
+    for (size_t i = 0; i + 2 < f->size(); i += 3) {
+        const glm::vec3 p = glm::vec3(xf * glm::vec4((*f)[i], (*f)[i + 1], (*f)[i + 2], 1.0f));
+        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+            return makeError("a vertex is not finite after its node's transform");
+        mp.positions.push_back(p);
+    }
+    if (prim.indices >= 0) {
+        auto idx = readIndices(model, prim.indices);
+        if (!idx)
+            return idx.error();
+        mp.indices = std::move(*idx);
+    } else {
+        for (uint32_t i = 0; i < mp.positions.size(); ++i)
+            mp.indices.push_back(i);
+    }
+    if (mp.indices.size() % 3 != 0)
+        return makeError(mp.indices.size(), " indices, not a whole number of triangles");
+    for (uint32_t idx : mp.indices)
+        if (idx >= mp.positions.size())
+            return makeError("index ", idx, " out of range (", mp.positions.size(), " vertices)");
+    const glm::mat3 nxf = glm::inverseTranspose(glm::mat3(xf));
+    auto nrm = prim.attributes.find("NORMAL");
+    std::optional<std::vector<float>> normals;
+    if (nrm != prim.attributes.end()) {
+        auto n = readFloats(model, nrm->second, 3, "NORMAL");
+        if (!n)
+            return n.error();
+        if (n->size() == mp.positions.size() * 3)
+            normals = std::move(*n);
+    }
+    if (normals) {
+        for (size_t i = 0; i + 2 < normals->size(); i += 3) {
+            glm::vec3 n = nxf * glm::vec3((*normals)[i], (*normals)[i + 1], (*normals)[i + 2]);
+            mp.normals.push_back(glm::length(n) > 0.0f ? glm::normalize(n) : glm::vec3(0, 1, 0));
+        }
+    } else {
+        // No normals: face normals accumulated on the vertices.
+        mp.normals.assign(mp.positions.size(), glm::vec3(0.0f));
+        for (size_t t = 0; t + 2 < mp.indices.size(); t += 3) {
+            glm::vec3 a = mp.positions[mp.indices[t]], b = mp.positions[mp.indices[t + 1]],
+                      c = mp.positions[mp.indices[t + 2]];
+            glm::vec3 n = glm::cross(b - a, c - a);
+            for (int k = 0; k < 3; ++k)
+                mp.normals[mp.indices[t + size_t(k)]] += n;
+        }
+        for (auto& n : mp.normals)
+            n = glm::length(n) > 0.0f ? glm::normalize(n) : glm::vec3(0, 1, 0);
+    }
+    if (const tinygltf::Material* mat = at(model.materials, prim.material)) {
+        mp.material = mat->name;
+        const auto& c = mat->pbrMetallicRoughness.baseColorFactor;
+        if (c.size() == 4)
+            mp.baseColor = glm::vec4(float(c[0]), float(c[1]), float(c[2]), float(c[3]));
+        const auto& bt = mat->pbrMetallicRoughness.baseColorTexture;
+        auto uv = prim.attributes.find("TEXCOORD_" + std::to_string(bt.texCoord));
+        if (const tinygltf::Texture* tex = at(model.textures, bt.index);
+            tex && uv != prim.attributes.end()) {
+            auto uvs = readFloats(model, uv->second, 2, "TEXCOORD");
+            if (!uvs)
+                return uvs.error();
+            if (uvs->size() == mp.positions.size() * 2) {
+                const tinygltf::Image* im = at(model.images, tex->source);
+                if (!im || im->image.empty())
+                    return makeError("base colour texture ", bt.index, " has no decodable image");
+                for (size_t i = 0; i + 1 < uvs->size(); i += 2)
+                    mp.uvs.push_back({(*uvs)[i], (*uvs)[i + 1]});
+                mp.baseColorImage = tex->source;
+            }
+        }
+    }
+    return mp;
+}
+
+// Decoded 8-bit images as RGBA; others (and any whose size disagrees with its
+// pixels) stay empty, so meshes using them draw untextured.
+MeshImage rgbaImage(const tinygltf::Image& im) {
+    MeshImage mi;
+    const uint64_t pixels = uint64_t(std::max(im.width, 0)) * uint64_t(std::max(im.height, 0));
+    if (im.image.empty() || im.component < 3 || im.component > 4 || im.bits != 8 ||
+        pixels * uint64_t(im.component) != im.image.size())
+        return mi;
+    mi.width = uint32_t(im.width);
+    mi.height = uint32_t(im.height);
+    mi.rgba.resize(size_t(pixels) * 4);
+    for (size_t p = 0; p < pixels; ++p)
+        for (int ch = 0; ch < 4; ++ch)
+            mi.rgba[p * 4 + size_t(ch)] =
+                ch < im.component ? im.image[p * size_t(im.component) + size_t(ch)] : 255;
+    return mi;
+}
+
+} // namespace
+
+namespace {
+Result<LoadedMesh> meshFromModel(const tinygltf::Model& model, const std::string& path);
+}
+
 Result<LoadedMesh> loadGltf(const std::string& path) {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec))
@@ -111,136 +276,93 @@ Result<LoadedMesh> loadGltf(const std::string& path) {
     tinygltf::TinyGLTF loader;
     tinygltf::Model model;
     std::string err, warn;
-    std::string ext = std::filesystem::path(path).extension().string();
-    bool ok = ext == ".glb" ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
-                            : loader.LoadASCIIFromFile(&model, &err, &warn, path);
+    const std::string ext = std::filesystem::path(path).extension().string();
+    bool ok = false;
+    try {
+        ok = ext == ".glb" ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
+                           : loader.LoadASCIIFromFile(&model, &err, &warn, path);
+    } catch (const std::exception& e) {
+        return makeError(path, ": not a readable glTF 2.0 file: ", e.what());
+    }
     if (!ok)
         return makeError(path, ": not a readable glTF 2.0 file: ", err.empty() ? warn : err);
+    return meshFromModel(model, path);
+}
+
+Result<LoadedMesh> parseGlb(const uint8_t* data, size_t size, const std::string& name) {
+    tinygltf::TinyGLTF loader;
+    tinygltf::Model model;
+    std::string err, warn;
+    bool ok = false;
+    try {
+        // No base directory: a .glb from memory may not name other files.
+        ok = loader.LoadBinaryFromMemory(&model, &err, &warn, data, unsigned(std::min<size_t>(size, UINT32_MAX)), "");
+    } catch (const std::exception& e) {
+        return makeError(name, ": not a readable glTF 2.0 file: ", e.what());
+    }
+    if (!ok)
+        return makeError(name, ": not a readable glTF 2.0 file: ", err.empty() ? warn : err);
+    return meshFromModel(model, name);
+}
+
+namespace {
+Result<LoadedMesh> meshFromModel(const tinygltf::Model& model, const std::string& path) {
     LoadedMesh out;
     out.file = path;
-    std::string failure;
-    std::function<void(int, glm::mat4)> visit = [&](int nodeIndex, glm::mat4 parent) {
-        if (!failure.empty() || nodeIndex < 0 || size_t(nodeIndex) >= model.nodes.size())
-            return;
-        const tinygltf::Node& node = model.nodes[size_t(nodeIndex)];
-        glm::mat4 xf = parent * nodeMatrix(node);
-        if (node.mesh >= 0 && size_t(node.mesh) < model.meshes.size()) {
-            const tinygltf::Mesh& mesh = model.meshes[size_t(node.mesh)];
-            glm::mat3 nxf = glm::inverseTranspose(glm::mat3(xf));
-            for (size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
-                const tinygltf::Primitive& prim = mesh.primitives[pi];
-                std::string where = "mesh '" + mesh.name + "' primitive " + std::to_string(pi);
-                if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1) {
-                    failure = where + ": only triangle primitives are supported";
-                    return;
-                }
-                auto pos = prim.attributes.find("POSITION");
-                if (pos == prim.attributes.end()) {
-                    failure = where + ": has no POSITION attribute";
-                    return;
-                }
-                MeshPrimitive mp;
-                mp.mesh = mesh.name;
-                std::vector<float> f;
-                if (!readFloats(model, model.accessors[size_t(pos->second)], 3, f)) {
-                    failure = where + ": POSITION is not float VEC3 inside its buffer";
-                    return;
-                }
-                for (size_t i = 0; i + 2 < f.size(); i += 3)
-                    mp.positions.push_back(
-                        glm::vec3(xf * glm::vec4(f[i], f[i + 1], f[i + 2], 1.0f)));
-                if (prim.indices >= 0) {
-                    if (!readIndices(model, model.accessors[size_t(prim.indices)], mp.indices)) {
-                        failure = where + ": unreadable indices";
-                        return;
-                    }
-                } else {
-                    for (uint32_t i = 0; i < mp.positions.size(); ++i)
-                        mp.indices.push_back(i);
-                }
-                for (uint32_t idx : mp.indices)
-                    if (idx >= mp.positions.size()) {
-                        failure = where + ": index " + std::to_string(idx) + " out of range";
-                        return;
-                    }
-                auto nrm = prim.attributes.find("NORMAL");
-                if (nrm != prim.attributes.end() &&
-                    readFloats(model, model.accessors[size_t(nrm->second)], 3, f) &&
-                    f.size() == mp.positions.size() * 3) {
-                    for (size_t i = 0; i + 2 < f.size(); i += 3)
-                        mp.normals.push_back(
-                            glm::normalize(nxf * glm::vec3(f[i], f[i + 1], f[i + 2])));
-                } else {
-                    // No normals: face normals accumulated on the vertices.
-                    mp.normals.assign(mp.positions.size(), glm::vec3(0.0f));
-                    for (size_t t = 0; t + 2 < mp.indices.size(); t += 3) {
-                        glm::vec3 a = mp.positions[mp.indices[t]],
-                                  b = mp.positions[mp.indices[t + 1]],
-                                  c = mp.positions[mp.indices[t + 2]];
-                        glm::vec3 n = glm::cross(b - a, c - a);
-                        for (int k = 0; k < 3; ++k)
-                            mp.normals[mp.indices[t + size_t(k)]] += n;
-                    }
-                    for (auto& n : mp.normals)
-                        n = glm::length(n) > 0.0f ? glm::normalize(n) : glm::vec3(0, 1, 0);
-                }
-                if (prim.material >= 0 && size_t(prim.material) < model.materials.size()) {
-                    const auto& mat = model.materials[size_t(prim.material)];
-                    mp.material = mat.name;
-                    const auto& c = mat.pbrMetallicRoughness.baseColorFactor;
-                    if (c.size() == 4)
-                        mp.baseColor =
-                            glm::vec4(float(c[0]), float(c[1]), float(c[2]), float(c[3]));
-                    const auto& bt = mat.pbrMetallicRoughness.baseColorTexture;
-                    auto uv = prim.attributes.find("TEXCOORD_" + std::to_string(bt.texCoord));
-                    if (bt.index >= 0 && size_t(bt.index) < model.textures.size() &&
-                        uv != prim.attributes.end() &&
-                        readFloats(model, model.accessors[size_t(uv->second)], 2, f) &&
-                        f.size() == mp.positions.size() * 2) {
-                        int src = model.textures[size_t(bt.index)].source;
-                        if (src < 0 || size_t(src) >= model.images.size() ||
-                            model.images[size_t(src)].image.empty()) {
-                            failure = where + ": base colour texture " + std::to_string(bt.index) +
-                                      " has no decodable image";
-                            return;
-                        }
-                        for (size_t i = 0; i + 1 < f.size(); i += 2)
-                            mp.uvs.push_back({f[i], f[i + 1]});
-                        mp.baseColorImage = src;
-                    }
-                }
-                out.primitives.push_back(std::move(mp));
+    // The node graph walked without recursion: each node once (glTF nodes
+    // have one parent), so a cycle or a shared child is an error, not a
+    // stack overflow or an exponential walk.
+    std::vector<uint8_t> seen(model.nodes.size(), 0);
+    std::vector<std::pair<int, glm::mat4>> stack;
+    const tinygltf::Scene* scene = at(model.scenes, model.defaultScene >= 0 ? model.defaultScene : 0);
+    if (scene) {
+        for (auto it = scene->nodes.rbegin(); it != scene->nodes.rend(); ++it)
+            stack.push_back({*it, glm::mat4(1.0f)});
+    } else {
+        // No scene: the nodes no other node names as a child are the roots.
+        std::vector<uint8_t> isChild(model.nodes.size(), 0);
+        for (const tinygltf::Node& n : model.nodes)
+            for (int c : n.children)
+                if (at(model.nodes, c))
+                    isChild[size_t(c)] = 1;
+        for (size_t n = model.nodes.size(); n-- > 0;)
+            if (!isChild[n])
+                stack.push_back({int(n), glm::mat4(1.0f)});
+    }
+    while (!stack.empty()) {
+        auto [index, parent] = stack.back();
+        stack.pop_back();
+        const tinygltf::Node* node = at(model.nodes, index);
+        if (!node)
+            return makeError(path, ": node ", index, " does not exist (the file has ",
+                             model.nodes.size(), ")");
+        if (seen[size_t(index)])
+            return makeError(path, ": node ", index,
+                             " is reached twice: the node hierarchy has a cycle or a shared child");
+        seen[size_t(index)] = 1;
+        const glm::mat4 xf = parent * nodeMatrix(*node);
+        if (const tinygltf::Mesh* mesh = at(model.meshes, node->mesh)) {
+            const float det = glm::determinant(glm::mat3(xf));
+            if (!std::isfinite(det) || std::fabs(det) < 1e-12f)
+                return makeError(path, ": node ", index, " ('", node->name,
+                                 "'): its transform is degenerate or not finite");
+            for (size_t pi = 0; pi < mesh->primitives.size(); ++pi) {
+                auto mp = readPrimitive(model, *mesh, mesh->primitives[pi], xf);
+                if (!mp)
+                    return makeError(path, ": mesh '", mesh->name, "' primitive ", pi, ": ",
+                                     mp.error().message);
+                out.primitives.push_back(std::move(*mp));
             }
         }
-        for (int child : node.children)
-            visit(child, xf);
-    };
-    int sceneIndex = model.defaultScene >= 0 ? model.defaultScene : 0;
-    if (size_t(sceneIndex) < model.scenes.size()) {
-        for (int n : model.scenes[size_t(sceneIndex)].nodes)
-            visit(n, glm::mat4(1.0f));
-    } else {
-        for (size_t n = 0; n < model.nodes.size(); ++n)
-            visit(int(n), glm::mat4(1.0f));
+        for (auto it = node->children.rbegin(); it != node->children.rend(); ++it)
+            stack.push_back({*it, xf});
     }
-    if (!failure.empty())
-        return makeError(path, ": ", failure);
-    for (const tinygltf::Image& im : model.images) {
-        MeshImage mi;
-        if (!im.image.empty() && im.component >= 3 && im.bits == 8) {
-            mi.width = uint32_t(im.width);
-            mi.height = uint32_t(im.height);
-            mi.rgba.resize(size_t(im.width) * size_t(im.height) * 4);
-            for (size_t p = 0; p < size_t(im.width) * size_t(im.height); ++p)
-                for (int ch = 0; ch < 4; ++ch)
-                    mi.rgba[p * 4 + size_t(ch)] =
-                        ch < im.component ? im.image[p * size_t(im.component) + size_t(ch)] : 255;
-        }
-        out.images.push_back(std::move(mi));
-    }
+    for (const tinygltf::Image& im : model.images)
+        out.images.push_back(rgbaImage(im));
     if (out.primitives.empty())
         return makeError(path, ": the file holds no triangle meshes");
     return out;
 }
+} // namespace
 
 } // namespace vkh

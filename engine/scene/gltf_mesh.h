@@ -44,5 +44,7 @@ struct LoadedMesh {
 };
 
 Result<LoadedMesh> loadGltf(const std::string& path);
+// A .glb held in memory (`name` for messages); it may not refer to other files.
+Result<LoadedMesh> parseGlb(const uint8_t* data, size_t size, const std::string& name);
 
 } // namespace vkh

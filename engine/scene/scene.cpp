@@ -438,14 +438,23 @@ Status parseNode(Ctx& c, const Json::Value& v, const std::string& path, const gl
 
 } // namespace
 
+namespace {
+Result<Scene> parseSceneValues(const JsonDoc* doc);
+}
+
 Result<Scene> parseScene(const std::string& text, const std::string& fileName) {
     auto doc = JsonDoc::parse(text, fileName);
     if (!doc)
         return doc.error();
+    return guardJson(fileName, [&] { return parseSceneValues(&*doc); });
+}
+
+namespace {
+Result<Scene> parseSceneValues(const JsonDoc* doc) {
     Scene scene;
-    scene.file = fileName;
+    scene.file = doc->fileName();
     scene.source = doc->root();
-    Ctx c{*doc, fs::path(fileName).parent_path(), scene};
+    Ctx c{*doc, fs::path(doc->fileName()).parent_path(), scene};
     JsonFields f(*doc, doc->root(), "");
     VKH_TRY(f.isObject());
     std::string format;
@@ -567,6 +576,7 @@ Result<Scene> parseScene(const std::string& text, const std::string& fileName) {
     VKH_TRY(f.rejectUnknown());
     return scene;
 }
+} // namespace
 
 namespace {
 Json::Value vec(glm::dvec3 v) {

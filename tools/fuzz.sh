@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# Runs one libFuzzer harness for a while, from a seed corpus of the repo's own
+# files. Findings (crash-*, leak-*, timeout-*) land in build-fuzz/findings/NAME/.
+#   tools/fuzz.sh NAME SECONDS        NAME: scene | recipe | gltf | fzt
+# Builds build-fuzz/ with clang (-DVKHAIR_FUZZ=ON) first if needed.
+set -euo pipefail
+name=${1:?usage: tools/fuzz.sh scene|recipe|gltf|fzt SECONDS} secs=${2:-600}
+root=$(cd "$(dirname "$0")/.." && pwd)
+build=${VKHAIR_FUZZ_BUILD:-$root/build-fuzz}
+case $name in scene|recipe|gltf|fzt) ;; *) echo "tools/fuzz.sh: no harness '$name'" >&2; exit 2;; esac
+if [ ! -f "$build/build.ninja" ]; then
+  cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_CXX_COMPILER=clang++ -DVKHAIR_FUZZ=ON -DVKHAIR_BUILD_TESTS=OFF \
+    -DVKHAIR_BUILD_BENCHMARKS=OFF >/dev/null
+fi
+ninja -C "$build" "fuzz_$name" >/dev/null
+
+corpus=$build/corpus/$name findings=$build/findings/$name
+mkdir -p "$corpus" "$findings"
+case $name in
+  scene) cp "$root"/scenes/*.json "$corpus/" ;;
+  recipe) # the first byte picks the parser: even = recipe, odd = strand file
+    python3 - "$root" "$corpus" <<'PY'
+import json, glob, os, sys
+root, out = sys.argv[1], sys.argv[2]
+for path in glob.glob(os.path.join(root, "scenes", "*.json")):
+    try:
+        scene = json.load(open(path))
+    except ValueError:  # scenes may hold comments, which recipes allow too
+        continue
+    for name, t in scene.get("textures", {}).items():
+        if "recipe" in t:
+            open(os.path.join(out, "r-%s-%s.json" % (os.path.basename(path), name)), "w").write(
+                "R" + json.dumps(t["recipe"], indent=1))
+PY
+    for f in "$root"/tests/data/*.json; do
+      [ -f "$f" ] || continue
+      { printf 'R'; cat "$f"; } >"$corpus/r-$(basename "$f")"
+      { printf 'S'; cat "$f"; } >"$corpus/s-$(basename "$f")"
+    done ;;
+  gltf) python3 "$root/tools/fuzz_seed_glb.py" "$corpus/tetrahedron.glb" ;;
+  fzt) # small bakes from the normal build, if there is one
+    bake=${VKHAIR_BAKE:-$root/build/texelgen/fzt-bake}
+    if [ -x "$bake" ]; then
+      "$bake" --preset curly --resolution 12 -o "$corpus/curly12.fzt" -q
+      "$bake" --preset straight --clusters 0 --resolution 8 -o "$corpus/straight8.fzt" -q
+    fi ;;
+esac
+# -rss_limit_mb: an input of a few KB must not need more; -max_len keeps runs fast.
+"$build/fuzz/fuzz_$name" "$corpus" -max_total_time="$secs" -max_len=65536 \
+  -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 -artifact_prefix="$findings/" 2>&1 |
+  tee "$build/fuzz-$name.log" | grep -E "^#[0-9]+ +(DONE|INITED)|stat::|ERROR|SUMMARY|Test unit written" || true
+echo "tools/fuzz.sh: $name: findings in $findings: $(ls "$findings" | wc -l)"
