@@ -9,7 +9,7 @@
 layout(set = 0, binding = VKH_MESH_FRAME) uniform Frame { FrameUniforms u; };
 layout(set = 0, binding = VKH_MESH_TEXTURES) uniform sampler2D baseColorTex[VKH_MAX_MESH_TEXTURES];
 // Light through hair: w is the transmittance through hair alone to the light
-// u.shadow.y (a mesh's own shading already faces away from it), z ambient.
+// u.shadowLights.x (a mesh's own shading already faces away from it), z ambient.
 layout(set = 0, binding = VKH_MESH_SHADOW) uniform sampler3D shadowVolume;
 layout(push_constant) uniform Push { MeshPush pc; };
 layout(location = 0) in vec3 inNormal;
@@ -23,13 +23,13 @@ void main() {
     if (dot(n, toEye) < 0.0)
         n = -n; // two-sided: the crop leaves open edges
     vec4 through = vec4(1.0);
-    if (u.shadow.x > 0.5)
+    if ((u.flags.x & VKH_FRAME_SHADOWS) != 0u)
         through = texture(shadowVolume, (u.worldToShadow * vec4(inWorld, 1.0)).xyz);
     vec3 light = vec3(0.15) * through.z;
     for (uint i = 0; i < u.counts.x; ++i) {
         vec4 lv = u.lightVec[i];
         vec3 l = lv.w > 0.5 ? normalize(lv.xyz - inWorld) : lv.xyz;
-        float t = int(i) == int(u.shadow.y) ? through.w : 1.0;
+        float t = int(i) == u.shadowLights.x ? through.w : 1.0;
         light += u.lightColor[i].rgb * t * max(dot(n, l), 0.0);
     }
     vec3 base = pc.baseColor.rgb;

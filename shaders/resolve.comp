@@ -36,7 +36,7 @@ void main() {
     }
     vec3 ndc = pixelNdc(p);
     vec3 e = pixelEye(ndc);
-    const bool fullStats = u.boxMinD.w > 0.5;
+    const bool fullStats = (u.flags.x & VKH_FRAME_FULL_STATS) != 0u;
     uint cap = u.counts.y;
     vec4 front = vec4(0.0);
     uint count = 0u;

@@ -18,7 +18,7 @@ layout(set = 0, binding = VKH_RESOLVE_UNDER, rgba16f) uniform readonly image2D u
 layout(set = 0, binding = VKH_RESOLVE_SORT_LIST, std430) coherent buffer SortList { uint sortList[]; };
 layout(push_constant) uniform Push { BucketRect bucket; };
 // Light through hair (engine/scene/shadow_volume.h): x, y transmittance to
-// the lights u.shadow.y, u.shadow.z; z ambient visibility.
+// the lights u.shadowLights.x, .y; z ambient visibility.
 layout(set = 0, binding = VKH_RESOLVE_SHADOW) uniform sampler3D shadowVolume;
 // Whether any light is a point light, and whether shadows are on (one
 // pipeline each: CPU drivers run both sides of a branch).
@@ -75,7 +75,7 @@ vec4 shade(uvec4 node, vec3 pixelNdc, vec3 e) {
     for (uint i = 0; i < u.counts.x; ++i) {
         vec4 lv = u.lightVec[i];
         vec3 l = kPointLights && lv.w > 0.5 ? normalize(lv.xyz - pos) : lv.xyz;
-        float through = int(i) == int(u.shadow.y) ? light.x : int(i) == int(u.shadow.z) ? light.y : 1.0;
+        float through = int(i) == u.shadowLights.x ? light.x : int(i) == u.shadowLights.y ? light.y : 1.0;
         rgb += u.lightColor[i].rgb * through * hairResponse(t, l, e, albedo, sh, lobes);
     }
     return vec4(rgb * alpha, alpha);

@@ -19,7 +19,7 @@ const ivec2 kEdges[12] = ivec2[](ivec2(0, 1), ivec2(2, 3), ivec2(4, 5), ivec2(6,
 vec3 corner(int i) { return vec3(i & 1, (i >> 1) & 1, (i >> 2) & 1); }
 
 void main() {
-    float dmin = u.boxMinD.x, dmax = u.boxMinD.y;
+    float dmin = u.boxRange.x, dmax = u.boxRange.y;
     float spacing = u.forward.w;
     uint maxSlices = uint(u.volume.w);
     uint count = uint(clamp(ceil((dmax - dmin) / spacing), 0.0, float(maxSlices)));
@@ -69,7 +69,7 @@ void main() {
         // Slices are drawn far to near, so each pixel's list (newest first)
         // usually arrives sorted near to far; near to far when asked (a test
         // of resolve's general sorting path).
-        uint slot = u.boxMinD.z > 0.5 ? s : count - 1u - s;
+        uint slot = (u.flags.x & VKH_FRAME_NEAR_TO_FAR) != 0u ? s : count - 1u - s;
         uint base = slot * VKH_SLICE_VERTICES;
         // Each slice stands for a slab `spacing` thick along the view.
         float slabCells = spacing / (u.volume.z * u.volume.x);

@@ -27,6 +27,11 @@ set(VKHAIR_TEST_ENV
   "VK_ICD_FILENAMES=/usr/share/vulkan/icd.d/lvp_icd.x86_64.json"
   "MESA_VK_IGNORE_CONFORMANCE_WARNING=1"
   "VKHAIR_SHADER_DIR=${VKHAIR_SHADER_DIR}")
+if(VKHAIR_SANITIZE)
+  # Leaks inside the Vulkan driver stack only (tools/lsan.supp says which).
+  list(APPEND VKHAIR_TEST_ENV "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tools/lsan.supp:print_suppressions=0"
+       "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1" "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+endif()
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${VKHAIR_TEST_ENV}")
 
 # The cases are listed once, in golden/cases.sh (the test script and the

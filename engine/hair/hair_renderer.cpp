@@ -113,8 +113,9 @@ struct HairRenderer::Impl {
             u.volumeSlot[i] = atlas.slots[i];
         u.volumeAtlas = atlas.inverseSize;
         u.worldToShadow = shadow.worldToGrid;
-        u.shadow = glm::vec4(shadowsOn ? 1.0f : 0.0f, float(shadow.lights[0]),
-                             float(shadow.lights[1]), 1.0f);
+        if (shadowsOn)
+            u.flags.x |= VKH_FRAME_SHADOWS;
+        u.shadowLights = glm::ivec4(shadow.lights[0], shadow.lights[1], -1, -1);
         return u;
     }
 
@@ -355,7 +356,7 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
     std::memcpy(m.frameUniforms.mapped(), &u, sizeof u);
     st.slices = m.clusters.slices();
     if (s.drawVolumeBox)
-        st.slices += uint32_t(std::clamp(std::ceil((u.boxMinD.y - u.boxMinD.x) / u.forward.w), 0.0f,
+        st.slices += uint32_t(std::clamp(std::ceil((u.boxRange.y - u.boxRange.x) / u.forward.w), 0.0f,
                                          float(std::min(s.maxSlices, BoxSlicePass::kMaxSlices))));
 
     // Mesh, slice, and — unless the last frame at this size fitted easily —

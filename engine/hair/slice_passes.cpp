@@ -128,7 +128,6 @@ void ClusterSlicePass::record(VkCommandBuffer cmd, const RenderSettings& s) cons
         return;
     gpu::ClusterSlicePush pc{};
     pc.counts = glm::uvec4(m_stretches.size(), m_plan.slots, s.reverseSliceOrder ? 1u : 0u, 0u);
-    pc.step = glm::vec4(0.0f);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m_pipe.get());
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m_layout.get(), 0, 1, &m_set, 0,
                             nullptr);

@@ -71,7 +71,7 @@ RgbaImage renderReference(const texelgen::FuzzyTexture& tex, const RenderSetting
     const float spacing = sampling == ReferenceSampling::kSlicePlanes
                               ? u.forward.w
                               : u.forward.w * stepCells / s.sliceSpacing;
-    const float dmin = u.boxMinD.x, dmax = u.boxMinD.y;
+    const float dmin = u.boxRange.x, dmax = u.boxRange.y;
     const uint32_t slices = uint32_t(
         std::clamp(std::ceil((dmax - dmin) / spacing), 0.0f,
                    sampling == ReferenceSampling::kSlicePlanes ? float(s.maxSlices) : 1e9f));

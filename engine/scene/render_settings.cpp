@@ -67,8 +67,11 @@ gpu::FrameUniforms makeFrameUniforms(const RenderSettings& s, const VolumePlacem
         dmin = std::min(dmin, d);
         dmax = std::max(dmax, d);
     }
-    u.boxMinD =
-        glm::vec4(dmin, dmax, s.reverseSliceOrder ? 1.0f : 0.0f, s.fullListStats ? 1.0f : 0.0f);
+    u.boxRange = glm::vec4(dmin, dmax, 0.0f, 0.0f);
+    u.flags = glm::uvec4((s.reverseSliceOrder ? VKH_FRAME_NEAR_TO_FAR : 0u) |
+                             (s.fullListStats ? VKH_FRAME_FULL_STATS : 0u),
+                         0u, 0u, 0u);
+    u.shadowLights = glm::ivec4(-1, -1, -1, -1);
     return u;
 }
 

@@ -15,6 +15,7 @@ namespace vkh::gpu {
 using vec4 = glm::vec4;
 using uvec4 = glm::uvec4;
 using mat4 = glm::mat4;
+using ivec4 = glm::ivec4;
 using uint = uint32_t;
 #endif
 
@@ -54,9 +55,8 @@ struct FrameUniforms {
     uvec4 counts;     // x lights, y node capacity, z width, w height
     vec4 volume;      // x cell size (texture units, geometric mean), y alpha cut-off,
                       // z texture-to-world scale, w max slices
-    vec4 boxMinD;     // x nearest, y farthest corner distance along forward,
-                      // z 1 = draw slices near to far (testing),
-                      // w 1 = walk whole lists for statistics
+    vec4 boxRange;    // x nearest, y farthest corner of the texture's box along forward
+    uvec4 flags;      // x: VKH_FRAME_* bits
     vec4 materialColor[VKH_MAX_MATERIALS];   // rgb linear albedo, w = density scale
     vec4 materialShading[VKH_MAX_MATERIALS]; // x ambient, y Kd, z Ks, w Phong exponent p
     // x model (0 Kajiya–Kay, 1 R/TRT/TT lobes), y R shift α, z R width β (radians),
@@ -67,12 +67,17 @@ struct FrameUniforms {
     // (s·x, t·y, z + r·w) of volumeSlot[i]. Filled by the renderer.
     vec4 volumeSlot[VKH_MAX_HAIR_TEXTURES];
     vec4 volumeAtlas; // xyz 1 / atlas size in texels
-    // Light through hair (engine/scene/shadow_volume.h): world to the shadow
-    // grid's [0, 1]³, and x 1 = shadows on, y / z the light shadowed by the
-    // grid's channel x / y (−1: none), w the ambient visibility's weight.
+    // Light through hair (engine/scene/shadow_volume.h), when VKH_FRAME_SHADOWS:
+    // world to the shadow grid's [0, 1]³, and the lights the grid's channels
+    // x and y shadow (−1: none).
     mat4 worldToShadow;
-    vec4 shadow;
+    ivec4 shadowLights;
 };
+
+// FrameUniforms::flags.x
+#define VKH_FRAME_NEAR_TO_FAR 1u // box slices drawn near to far (testing the sort)
+#define VKH_FRAME_FULL_STATS 2u  // resolve walks whole lists for exact statistics
+#define VKH_FRAME_SHADOWS 4u     // light through hair applied
 
 // A list node (uvec4): x = world tangent as snorm 10:10:10 (2 bits spare),
 // y = alpha as unorm16 | material index << 16, z = depth bits, w = next.
@@ -126,7 +131,6 @@ struct MeshPush {
 
 struct ClusterSlicePush {
     uvec4 counts; // x stretches, y slices in all, z 1 = near to far (testing)
-    vec4 step;    // unused
 };
 
 // Region of the frame a bucket covers, in pixels: [x0, x1) × [y0, y1).
