@@ -89,11 +89,22 @@ Result<std::vector<DeviceInfo>> Device::list() {
 
 Result<std::unique_ptr<Device>> Device::create(const DeviceOptions& options) {
     std::unique_ptr<Device> d(new Device());
+    for (auto step : {&Device::createInstance, &Device::choosePhysical})
+        if (auto ok = (d.get()->*step)(options); !ok)
+            return ok.error();
+    if (auto ok = d->checkFeatures(); !ok)
+        return ok.error();
+    if (auto ok = d->createLogical(options); !ok)
+        return ok.error();
+    return d;
+}
+
+Result<void> Device::createInstance(const DeviceOptions& options) {
     auto inst = makeInstance(options.validation, options.instanceExtensions);
     if (!inst)
         return inst.error();
-    d->m_instance = *inst;
-    d->m_validation = options.validation;
+    m_instance.reset(*inst);
+    m_validation = options.validation;
     if (options.validation) {
         VkDebugUtilsMessengerCreateInfoEXT mi{
             VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
@@ -103,13 +114,21 @@ Result<std::unique_ptr<Device>> Device::create(const DeviceOptions& options) {
                          VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
                          VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT;
         mi.pfnUserCallback = &Device::onMessage;
-        mi.pUserData = d.get();
+        mi.pUserData = this;
         auto create = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
-            vkGetInstanceProcAddr(d->m_instance, "vkCreateDebugUtilsMessengerEXT"));
-        VK_CHECK(create(d->m_instance, &mi, nullptr, &d->m_messenger));
+            vkGetInstanceProcAddr(m_instance.get(), "vkCreateDebugUtilsMessengerEXT"));
+        VkDebugUtilsMessengerEXT messenger = VK_NULL_HANDLE;
+        VK_CHECK(create(m_instance.get(), &mi, nullptr, &messenger));
+        m_messenger = UniqueDebugMessenger(m_instance.get(), messenger);
     }
 
-    auto devs = physicalDevices(d->m_instance);
+    return {};
+}
+
+// The device VKHAIR_DEVICE or options.select names, else the first discrete
+// GPU, else the first.
+Result<void> Device::choosePhysical(const DeviceOptions& options) {
+    auto devs = physicalDevices(m_instance.get());
     if (devs.empty())
         return makeError("no Vulkan device found (apt-get install mesa-vulkan-drivers gives the "
                          "lavapipe CPU driver)");
@@ -137,46 +156,49 @@ Result<std::unique_ptr<Device>> Device::create(const DeviceOptions& options) {
         return makeError("no Vulkan device matches '", select, "' (devices: ", names, ")");
     if (chosen < 0)
         chosen = 0;
-    d->m_physical = devs[size_t(chosen)];
-    vkGetPhysicalDeviceProperties(d->m_physical, &d->m_props);
-    vkGetPhysicalDeviceMemoryProperties(d->m_physical, &d->m_memProps);
-    d->m_name = d->m_props.deviceName;
-    if (d->m_props.apiVersion < VK_API_VERSION_1_3)
-        return makeError(d->m_name, " supports Vulkan ",
-                         VK_API_VERSION_MAJOR(d->m_props.apiVersion), ".",
-                         VK_API_VERSION_MINOR(d->m_props.apiVersion), "; vkhair needs 1.3");
+    m_physical = devs[size_t(chosen)];
+    vkGetPhysicalDeviceProperties(m_physical, &m_props);
+    vkGetPhysicalDeviceMemoryProperties(m_physical, &m_memProps);
+    m_name = m_props.deviceName;
+    if (m_props.apiVersion < VK_API_VERSION_1_3)
+        return makeError(m_name, " supports Vulkan ",
+                         VK_API_VERSION_MAJOR(m_props.apiVersion), ".",
+                         VK_API_VERSION_MINOR(m_props.apiVersion), "; vkhair needs 1.3");
 
-    // Features we rely on.
+    return {};
+}
+
+Result<void> Device::checkFeatures() {
     VkPhysicalDeviceVulkan13Features f13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
     VkPhysicalDeviceVulkan12Features f12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
     f12.pNext = &f13;
     VkPhysicalDeviceFeatures2 f2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
     f2.pNext = &f12;
-    vkGetPhysicalDeviceFeatures2(d->m_physical, &f2);
+    vkGetPhysicalDeviceFeatures2(m_physical, &f2);
     if (!f2.features.fragmentStoresAndAtomics)
-        return makeError(d->m_name, " lacks fragmentStoresAndAtomics, needed for per-pixel lists");
+        return makeError(m_name, " lacks fragmentStoresAndAtomics, needed for per-pixel lists");
     if (!f2.features.shaderInt64 || !f12.shaderBufferInt64Atomics)
-        return makeError(d->m_name, " lacks 64-bit integers or 64-bit buffer atomics (list heads "
+        return makeError(m_name, " lacks 64-bit integers or 64-bit buffer atomics (list heads "
                                     "hold a depth and an index)");
     if (!f13.dynamicRendering || !f13.synchronization2 || !f13.maintenance4)
-        return makeError(d->m_name, " lacks dynamicRendering, synchronization2 or maintenance4");
+        return makeError(m_name, " lacks dynamicRendering, synchronization2 or maintenance4");
 
     VkPhysicalDeviceVulkan11Properties p11{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_1_PROPERTIES};
     VkPhysicalDeviceVulkan12Properties p12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_PROPERTIES};
     p11.pNext = &p12;
     VkPhysicalDeviceProperties2 p2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
     p2.pNext = &p11;
-    vkGetPhysicalDeviceProperties2(d->m_physical, &p2);
-    d->m_subgroupFragment = (p11.subgroupSupportedStages & VK_SHADER_STAGE_FRAGMENT_BIT) &&
+    vkGetPhysicalDeviceProperties2(m_physical, &p2);
+    m_subgroupFragment = (p11.subgroupSupportedStages & VK_SHADER_STAGE_FRAGMENT_BIT) &&
                             (p11.subgroupSupportedOperations & VK_SUBGROUP_FEATURE_BALLOT_BIT) &&
                             (p11.subgroupSupportedOperations & VK_SUBGROUP_FEATURE_ARITHMETIC_BIT);
-    d->m_lavapipe = p12.driverID == VK_DRIVER_ID_MESA_LLVMPIPE;
-    d->m_pipelineStatistics = f2.features.pipelineStatisticsQuery == VK_TRUE;
+    m_lavapipe = p12.driverID == VK_DRIVER_ID_MESA_LLVMPIPE;
+    m_pipelineStatistics = f2.features.pipelineStatisticsQuery == VK_TRUE;
 
     uint32_t nq = 0;
-    vkGetPhysicalDeviceQueueFamilyProperties(d->m_physical, &nq, nullptr);
+    vkGetPhysicalDeviceQueueFamilyProperties(m_physical, &nq, nullptr);
     std::vector<VkQueueFamilyProperties> qs(nq);
-    vkGetPhysicalDeviceQueueFamilyProperties(d->m_physical, &nq, qs.data());
+    vkGetPhysicalDeviceQueueFamilyProperties(m_physical, &nq, qs.data());
     int family = -1;
     for (uint32_t i = 0; i < nq; ++i)
         if ((qs[i].queueFlags & VK_QUEUE_GRAPHICS_BIT) &&
@@ -185,14 +207,18 @@ Result<std::unique_ptr<Device>> Device::create(const DeviceOptions& options) {
             break;
         }
     if (family < 0)
-        return makeError(d->m_name, " has no queue that does both graphics and compute");
-    d->m_queueFamily = uint32_t(family);
+        return makeError(m_name, " has no queue that does both graphics and compute");
+    m_queueFamily = uint32_t(family);
     if (qs[size_t(family)].timestampValidBits > 0)
-        d->m_timestampNs = d->m_props.limits.timestampPeriod;
+        m_timestampNs = m_props.limits.timestampPeriod;
 
+    return {};
+}
+
+Result<void> Device::createLogical(const DeviceOptions& options) {
     float prio = 1.0f;
     VkDeviceQueueCreateInfo qci{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
-    qci.queueFamilyIndex = d->m_queueFamily;
+    qci.queueFamilyIndex = m_queueFamily;
     qci.queueCount = 1;
     qci.pQueuePriorities = &prio;
     VkPhysicalDeviceVulkan13Features e13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
@@ -206,7 +232,7 @@ Result<std::unique_ptr<Device>> Device::create(const DeviceOptions& options) {
     e2.pNext = &e12;
     e2.features.fragmentStoresAndAtomics = VK_TRUE;
     e2.features.shaderInt64 = VK_TRUE;
-    e2.features.pipelineStatisticsQuery = d->m_pipelineStatistics ? VK_TRUE : VK_FALSE;
+    e2.features.pipelineStatisticsQuery = m_pipelineStatistics ? VK_TRUE : VK_FALSE;
     VkDeviceCreateInfo dci{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
     dci.pNext = &e2;
     dci.queueCreateInfoCount = 1;
@@ -216,34 +242,30 @@ Result<std::unique_ptr<Device>> Device::create(const DeviceOptions& options) {
         dci.enabledExtensionCount = 1;
         dci.ppEnabledExtensionNames = &swapchainExt;
     }
-    VkResult r = vkCreateDevice(d->m_physical, &dci, nullptr, &d->m_device);
+    VkDevice device = VK_NULL_HANDLE;
+    VkResult r = vkCreateDevice(m_physical, &dci, nullptr, &device);
     if (r != VK_SUCCESS)
-        return makeError("cannot create a device on ", d->m_name, ": ", vkResultName(r));
-    vkGetDeviceQueue(d->m_device, d->m_queueFamily, 0, &d->m_queue);
+        return makeError("cannot create a device on ", m_name, ": ", vkResultName(r));
+    m_device.reset(device);
+    vkGetDeviceQueue(device, m_queueFamily, 0, &m_queue);
 
     VkCommandPoolCreateInfo pci{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
     pci.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
-    pci.queueFamilyIndex = d->m_queueFamily;
-    VK_CHECK(vkCreateCommandPool(d->m_device, &pci, nullptr, &d->m_pool));
+    pci.queueFamilyIndex = m_queueFamily;
+    VkCommandPool pool = VK_NULL_HANDLE;
+    VK_CHECK(vkCreateCommandPool(device, &pci, nullptr, &pool));
+    m_pool = UniqueCommandPool(device, pool);
     VkFenceCreateInfo fci{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-    VK_CHECK(vkCreateFence(d->m_device, &fci, nullptr, &d->m_fence));
-    return d;
+    VkFence fence = VK_NULL_HANDLE;
+    VK_CHECK(vkCreateFence(device, &fci, nullptr, &fence));
+    m_fence = UniqueFence(device, fence);
+    return {};
 }
 
 Device::~Device() {
-    if (m_device) {
-        vkDeviceWaitIdle(m_device);
-        vkDestroyFence(m_device, m_fence, nullptr);
-        vkDestroyCommandPool(m_device, m_pool, nullptr);
-        vkDestroyDevice(m_device, nullptr);
-    }
-    if (m_messenger) {
-        auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
-            vkGetInstanceProcAddr(m_instance, "vkDestroyDebugUtilsMessengerEXT"));
-        destroy(m_instance, m_messenger, nullptr);
-    }
-    if (m_instance)
-        vkDestroyInstance(m_instance, nullptr);
+    // Members go in reverse order once the GPU is done.
+    if (m_device)
+        vkDeviceWaitIdle(m_device.get());
 }
 
 uint32_t Device::memoryType(uint32_t typeBits, VkMemoryPropertyFlags want) const {
@@ -259,17 +281,17 @@ UniqueMemory Device::allocate(VkMemoryRequirements req, VkMemoryPropertyFlags wa
     ai.allocationSize = req.size;
     ai.memoryTypeIndex = memoryType(req.memoryTypeBits, want);
     VkDeviceMemory mem = VK_NULL_HANDLE;
-    VK_CHECK(vkAllocateMemory(m_device, &ai, nullptr, &mem));
-    return UniqueMemory(m_device, mem);
+    VK_CHECK(vkAllocateMemory(m_device.get(), &ai, nullptr, &mem));
+    return UniqueMemory(m_device.get(), mem);
 }
 
 VkCommandBuffer Device::beginCommands() {
     VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-    ai.commandPool = m_pool;
+    ai.commandPool = m_pool.get();
     ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
     ai.commandBufferCount = 1;
     VkCommandBuffer cmd = VK_NULL_HANDLE;
-    VK_CHECK(vkAllocateCommandBuffers(m_device, &ai, &cmd));
+    VK_CHECK(vkAllocateCommandBuffers(m_device.get(), &ai, &cmd));
     VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
     bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
     VK_CHECK(vkBeginCommandBuffer(cmd, &bi));
@@ -281,18 +303,19 @@ void Device::submitAndWait(VkCommandBuffer cmd) {
     VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
     si.commandBufferCount = 1;
     si.pCommandBuffers = &cmd;
-    VK_CHECK(vkQueueSubmit(m_queue, 1, &si, m_fence));
-    VK_CHECK(vkWaitForFences(m_device, 1, &m_fence, VK_TRUE, UINT64_MAX));
-    VK_CHECK(vkResetFences(m_device, 1, &m_fence));
-    vkFreeCommandBuffers(m_device, m_pool, 1, &cmd);
+    VkFence fence = m_fence.get();
+    VK_CHECK(vkQueueSubmit(m_queue, 1, &si, fence));
+    VK_CHECK(vkWaitForFences(m_device.get(), 1, &fence, VK_TRUE, UINT64_MAX));
+    VK_CHECK(vkResetFences(m_device.get(), 1, &fence));
+    vkFreeCommandBuffers(m_device.get(), m_pool.get(), 1, &cmd);
 }
 
 void Device::freeCommands(VkCommandBuffer cmd) {
-    vkFreeCommandBuffers(m_device, m_pool, 1, &cmd);
+    vkFreeCommandBuffers(m_device.get(), m_pool.get(), 1, &cmd);
 }
 
 void Device::waitIdle() const {
-    VK_CHECK(vkDeviceWaitIdle(m_device));
+    VK_CHECK(vkDeviceWaitIdle(m_device.get()));
 }
 
 } // namespace vkh

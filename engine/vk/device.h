@@ -2,8 +2,8 @@
 // The one Vulkan context of vkhair: instance, optional validation with a
 // message counter, device selection, one graphics+compute queue, command
 // submission, memory allocation and timestamp support. Serves the headless
-// renderer, the tests and (later) the viewer; the window system is optional
-// and not needed here.
+// renderer, the tests and the viewer (which asks for a swapchain and the
+// window system's instance extensions).
 //
 //   DeviceOptions o; o.validation = true;           // tests always do this
 //   auto dev = Device::create(o);                   // Result<std::unique_ptr<Device>>
@@ -48,9 +48,9 @@ class Device {
     Device(const Device&) = delete;
     Device& operator=(const Device&) = delete;
 
-    VkInstance instance() const { return m_instance; }
+    VkInstance instance() const { return m_instance.get(); }
     VkPhysicalDevice physical() const { return m_physical; }
-    VkDevice device() const { return m_device; }
+    VkDevice device() const { return m_device.get(); }
     VkQueue queue() const { return m_queue; }
     uint32_t queueFamily() const { return m_queueFamily; }
     const VkPhysicalDeviceProperties& properties() const { return m_props; }
@@ -78,14 +78,21 @@ class Device {
 
   private:
     Device() = default;
+    // The steps of create().
+    Result<void> createInstance(const DeviceOptions& options);
+    Result<void> choosePhysical(const DeviceOptions& options);
+    Result<void> checkFeatures();
+    Result<void> createLogical(const DeviceOptions& options);
     static VKAPI_ATTR VkBool32 VKAPI_CALL onMessage(VkDebugUtilsMessageSeverityFlagBitsEXT,
                                                     VkDebugUtilsMessageTypeFlagsEXT,
                                                     const VkDebugUtilsMessengerCallbackDataEXT*,
                                                     void*);
-    VkInstance m_instance = VK_NULL_HANDLE;
-    VkDebugUtilsMessengerEXT m_messenger = VK_NULL_HANDLE;
+    // Declared in creation order: destroyed in reverse, the device's objects
+    // before the device, the device before the instance.
+    UniqueInstance m_instance;
+    UniqueDebugMessenger m_messenger;
     VkPhysicalDevice m_physical = VK_NULL_HANDLE;
-    VkDevice m_device = VK_NULL_HANDLE;
+    UniqueDevice m_device;
     VkQueue m_queue = VK_NULL_HANDLE;
     uint32_t m_queueFamily = 0;
     VkPhysicalDeviceProperties m_props{};
@@ -97,8 +104,8 @@ class Device {
     bool m_validation = false;
     double m_timestampNs = 0.0;
     std::atomic<uint32_t> m_messages{0};
-    VkCommandPool m_pool = VK_NULL_HANDLE;
-    VkFence m_fence = VK_NULL_HANDLE;
+    UniqueCommandPool m_pool;
+    UniqueFence m_fence;
 };
 
 } // namespace vkh

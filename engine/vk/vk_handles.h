@@ -92,4 +92,57 @@ class InstanceHandle {
 
 using UniqueSurface = InstanceHandle<VkSurfaceKHR, vkDestroySurfaceKHR>;
 
+// And for the instance and the device themselves.
+template <class T, void (*Destroy)(T, const VkAllocationCallbacks*)> class RootHandle {
+  public:
+    RootHandle() = default;
+    explicit RootHandle(T handle) : m_handle(handle) {}
+    ~RootHandle() {
+        if (m_handle != VK_NULL_HANDLE)
+            Destroy(m_handle, nullptr);
+    }
+    RootHandle(const RootHandle&) = delete;
+    RootHandle& operator=(const RootHandle&) = delete;
+    void reset(T handle) {
+        if (m_handle != VK_NULL_HANDLE)
+            Destroy(m_handle, nullptr);
+        m_handle = handle;
+    }
+    T get() const { return m_handle; }
+    explicit operator bool() const { return m_handle != VK_NULL_HANDLE; }
+
+  private:
+    T m_handle = VK_NULL_HANDLE;
+};
+
+using UniqueInstance = RootHandle<VkInstance, vkDestroyInstance>;
+using UniqueDevice = RootHandle<VkDevice, vkDestroyDevice>;
+
+// The validation messenger, whose destroy function is an extension's.
+class UniqueDebugMessenger {
+  public:
+    UniqueDebugMessenger() = default;
+    UniqueDebugMessenger(VkInstance instance, VkDebugUtilsMessengerEXT handle)
+        : m_instance(instance), m_handle(handle) {}
+    ~UniqueDebugMessenger() {
+        if (m_handle == VK_NULL_HANDLE)
+            return;
+        auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
+            vkGetInstanceProcAddr(m_instance, "vkDestroyDebugUtilsMessengerEXT"));
+        if (destroy)
+            destroy(m_instance, m_handle, nullptr);
+    }
+    UniqueDebugMessenger(const UniqueDebugMessenger&) = delete;
+    UniqueDebugMessenger& operator=(const UniqueDebugMessenger&) = delete;
+    UniqueDebugMessenger& operator=(UniqueDebugMessenger&& o) noexcept {
+        std::swap(m_instance, o.m_instance);
+        std::swap(m_handle, o.m_handle);
+        return *this;
+    }
+
+  private:
+    VkInstance m_instance = VK_NULL_HANDLE;
+    VkDebugUtilsMessengerEXT m_handle = VK_NULL_HANDLE;
+};
+
 } // namespace vkh
