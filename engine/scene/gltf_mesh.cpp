@@ -1,14 +1,14 @@
 #include "engine/scene/gltf_mesh.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_inverse.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
 #include <glm/mat4x4.hpp>
-#include <cmath>
-#include <cstring>
 #include <optional>
 #include <tiny_gltf.h>
 
@@ -96,8 +96,8 @@ Result<std::vector<uint32_t>> readIndices(const tinygltf::Model& m, int index) {
                                                                          : 0;
     if (a && !size)
         return makeError("indices: accessor ", index, " is not unsigned byte, short or int");
-    auto bytes = accessorBytes(m, index, TINYGLTF_TYPE_SCALAR, std::max<size_t>(size, 1),
-                               "indices");
+    auto bytes =
+        accessorBytes(m, index, TINYGLTF_TYPE_SCALAR, std::max<size_t>(size, 1), "indices");
     if (!bytes)
         return bytes.error();
     std::vector<uint32_t> out(bytes->count);
@@ -296,7 +296,8 @@ Result<LoadedMesh> parseGlb(const uint8_t* data, size_t size, const std::string&
     bool ok = false;
     try {
         // No base directory: a .glb from memory may not name other files.
-        ok = loader.LoadBinaryFromMemory(&model, &err, &warn, data, unsigned(std::min<size_t>(size, UINT32_MAX)), "");
+        ok = loader.LoadBinaryFromMemory(&model, &err, &warn, data,
+                                         unsigned(std::min<size_t>(size, UINT32_MAX)), "");
     } catch (const std::exception& e) {
         return makeError(name, ": not a readable glTF 2.0 file: ", e.what());
     }
@@ -314,7 +315,8 @@ Result<LoadedMesh> meshFromModel(const tinygltf::Model& model, const std::string
     // stack overflow or an exponential walk.
     std::vector<uint8_t> seen(model.nodes.size(), 0);
     std::vector<std::pair<int, glm::mat4>> stack;
-    const tinygltf::Scene* scene = at(model.scenes, model.defaultScene >= 0 ? model.defaultScene : 0);
+    const tinygltf::Scene* scene =
+        at(model.scenes, model.defaultScene >= 0 ? model.defaultScene : 0);
     if (scene) {
         for (auto it = scene->nodes.rbegin(); it != scene->nodes.rend(); ++it)
             stack.push_back({*it, glm::mat4(1.0f)});

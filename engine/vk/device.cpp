@@ -161,8 +161,7 @@ Result<void> Device::choosePhysical(const DeviceOptions& options) {
     vkGetPhysicalDeviceMemoryProperties(m_physical, &m_memProps);
     m_name = m_props.deviceName;
     if (m_props.apiVersion < VK_API_VERSION_1_3)
-        return makeError(m_name, " supports Vulkan ",
-                         VK_API_VERSION_MAJOR(m_props.apiVersion), ".",
+        return makeError(m_name, " supports Vulkan ", VK_API_VERSION_MAJOR(m_props.apiVersion), ".",
                          VK_API_VERSION_MINOR(m_props.apiVersion), "; vkhair needs 1.3");
 
     return {};
@@ -179,7 +178,7 @@ Result<void> Device::checkFeatures() {
         return makeError(m_name, " lacks fragmentStoresAndAtomics, needed for per-pixel lists");
     if (!f2.features.shaderInt64 || !f12.shaderBufferInt64Atomics)
         return makeError(m_name, " lacks 64-bit integers or 64-bit buffer atomics (list heads "
-                                    "hold a depth and an index)");
+                                 "hold a depth and an index)");
     if (!f13.dynamicRendering || !f13.synchronization2 || !f13.maintenance4)
         return makeError(m_name, " lacks dynamicRendering, synchronization2 or maintenance4");
 
@@ -190,8 +189,8 @@ Result<void> Device::checkFeatures() {
     p2.pNext = &p11;
     vkGetPhysicalDeviceProperties2(m_physical, &p2);
     m_subgroupFragment = (p11.subgroupSupportedStages & VK_SHADER_STAGE_FRAGMENT_BIT) &&
-                            (p11.subgroupSupportedOperations & VK_SUBGROUP_FEATURE_BALLOT_BIT) &&
-                            (p11.subgroupSupportedOperations & VK_SUBGROUP_FEATURE_ARITHMETIC_BIT);
+                         (p11.subgroupSupportedOperations & VK_SUBGROUP_FEATURE_BALLOT_BIT) &&
+                         (p11.subgroupSupportedOperations & VK_SUBGROUP_FEATURE_ARITHMETIC_BIT);
     m_lavapipe = p12.driverID == VK_DRIVER_ID_MESA_LLVMPIPE;
     m_pipelineStatistics = f2.features.pipelineStatisticsQuery == VK_TRUE;
 
