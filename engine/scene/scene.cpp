@@ -2,6 +2,7 @@
 
 #include "common/atomic_file.h"
 #include "common/json_doc.h"
+#include "engine/scene/scene_parse.h"
 
 #include <cmath>
 #include <filesystem>
@@ -10,13 +11,7 @@
 namespace vkh {
 namespace fs = std::filesystem;
 
-namespace {
-
-struct Ctx {
-    const JsonDoc& doc;
-    fs::path dir;
-    Scene& scene;
-};
+namespace scene_parse {
 
 Result<glm::dvec3> vec3At(const JsonDoc& doc, const Json::Value& v, const std::string& field) {
     if (!v.isArray() || v.size() != 3)
@@ -108,6 +103,11 @@ Status parseAttributes(Ctx& c, const Json::Value& v, const std::string& path, Ha
                                               "': no texture named '" + a.texture + "'");
     return f.rejectUnknown();
 }
+
+} // namespace scene_parse
+
+namespace {
+using namespace scene_parse;
 
 Result<glm::mat4> parseTransform(Ctx& c, const Json::Value& v, const std::string& path) {
     JsonFields f(c.doc, v, path);
@@ -207,7 +207,8 @@ Status parseCluster(Ctx& c, const Json::Value& v, const std::string& path, const
     }
     VKH_TRY(f.number("aspect", out.shape.aspect, {0.0, 100.0, true}));
     VKH_TRY(f.number("bend", out.shape.bend, {-1e6, 1e6}));
-    out.shape.bend /= std::cbrt(std::fabs(glm::determinant(glm::mat3(xf)))); // a curvature: 1/length
+    out.shape.bend /=
+        std::cbrt(std::fabs(glm::determinant(glm::mat3(xf)))); // a curvature: 1/length
     double twistDeg = 0.0;
     VKH_TRY(f.number("twist", twistDeg, {-36000.0, 36000.0}));
     out.shape.twist = twistDeg * 3.14159265358979323846 / 180.0;
@@ -229,139 +230,6 @@ Status parseCluster(Ctx& c, const Json::Value& v, const std::string& path, const
                               "': no texture for this cluster (set "
                               "'attributes.texture' here or on a parent node)");
     c.scene.clusters.push_back(std::move(out));
-    return {};
-}
-
-Status parseGrow(Ctx& c, const Json::Value& v, const std::string& path, const glm::mat4& xf,
-                 const HairAttributes& inherited, const std::string& node) {
-    JsonFields f(c.doc, v, path);
-    VKH_TRY(f.isObject());
-    GrowRule g;
-    g.node = node;
-    g.transform = xf;
-    g.attributes = inherited;
-    if (const Json::Value* from = f.get("from")) {
-        JsonFields ff(c.doc, *from, f.fieldName("from"));
-        VKH_TRY(ff.isObject());
-        VKH_TRY(ff.string("mesh", g.mesh));
-        VKH_TRY(ff.string("material", g.material));
-        if (const Json::Value* sp = ff.get("sphere")) {
-            JsonFields sf(c.doc, *sp, ff.fieldName("sphere"));
-            VKH_TRY(sf.isObject());
-            VKH_TRY(vec3Field(sf, "center", g.sphereCenter));
-            double r = 0.0;
-            VKH_TRY(sf.number("radius", r, {0.0, 1e6, true}));
-            g.sphereRadius = float(r);
-            VKH_TRY(sf.rejectUnknown());
-        }
-        VKH_TRY(ff.rejectUnknown());
-        if (g.mesh.empty() == (g.sphereRadius == 0.0f))
-            return ff.error(*from, "field '" + f.fieldName("from") +
-                                       "': give either a 'mesh' (and 'material') or a 'sphere'");
-    } else {
-        return f.error(v, "field '" + path + "': missing 'from' (a mesh region or a sphere)");
-    }
-    int64_t count = g.count, seed = 1;
-    VKH_TRY(f.integer("count", count, 1, 4096));
-    VKH_TRY(f.integer("seed", seed, 0, INT64_MAX));
-    g.count = uint32_t(count);
-    g.seed = uint64_t(seed);
-    g.where = c.doc.where(v);
-    // Lengths are in the node's units: scaled to world like cluster radii.
-    const double scale = std::cbrt(std::fabs(glm::determinant(glm::mat3(xf))));
-    g.sphereCenter = glm::vec3(xf * glm::vec4(g.sphereCenter, 1.0f));
-    g.sphereRadius *= float(scale);
-    auto point = [&](JsonFields& ff, const char* key, glm::vec3& out) -> Status {
-        VKH_TRY(vec3Field(ff, key, out));
-        out = glm::vec3(xf * glm::vec4(out, 1.0f));
-        return {};
-    };
-    auto direction = [&](JsonFields& ff, const char* key, glm::vec3& out, bool unit) -> Status {
-        if (!ff.get(key))
-            return {};
-        glm::vec3 d(0.0f);
-        VKH_TRY(vec3Field(ff, key, d));
-        if (unit && glm::length(d) < 1e-9f)
-            return ff.error(*ff.get(key), "field '" + ff.fieldName(key) + "': the direction cannot be zero");
-        out = glm::mat3(xf) * d;
-        if (unit)
-            out = glm::normalize(out);
-        return {};
-    };
-    VKH_TRY(f.number("length", g.length, {0.0, 1e6, true}));
-    g.length *= scale;
-    VKH_TRY(f.number("gravity", g.gravity, {0.0, 1.0}));
-    VKH_TRY(direction(f, "comb", g.comb, false));
-    VKH_TRY(f.number("curl", g.curl, {0.0, 1.0}));
-    VKH_TRY(f.number("curlWaves", g.curlWaves, {0.0, 100.0}));
-    VKH_TRY(f.number("flatten", g.flatten, {1.0, 20.0}));
-    VKH_TRY(f.number("wrap", g.wrap, {0.0, 1.0}));
-    VKH_TRY(f.number("lift", g.lift, {0.0, 10.0}));
-    VKH_TRY(f.number("gap", g.gap, {0.0, 1.0}));
-    g.gap *= scale;
-    VKH_TRY(f.number("clump", g.clump, {0.0, 1.0}));
-    VKH_TRY(f.number("backstep", g.backstep, {0.0, 3.0}));
-    VKH_TRY(f.number("tipScale", g.tipScale, {0.0, 10.0, true}));
-    if (const Json::Value* r = f.get("radius")) {
-        if (!r->isArray() || r->size() != 2)
-            return f.error(*r, "field '" + f.fieldName("radius") + "': expected [root, tip]");
-        auto a = jsonFiniteNumber(c.doc, (*r)[0], f.fieldName("radius"));
-        auto b = jsonFiniteNumber(c.doc, (*r)[1], f.fieldName("radius"));
-        if (!a)
-            return a.error();
-        if (!b)
-            return b.error();
-        if (!(*a > 0 && *b > 0))
-            return f.error(*r, "field '" + f.fieldName("radius") + "': radii must be > 0");
-        g.rootRadius = *a * scale, g.tipRadius = *b * scale;
-    }
-    if (const Json::Value* pv = f.get("parting")) {
-        JsonFields pf(c.doc, *pv, f.fieldName("parting"));
-        VKH_TRY(pf.isObject());
-        g.parting = true;
-        VKH_TRY(point(pf, "point", g.partingPoint));
-        VKH_TRY(direction(pf, "normal", g.partingNormal, true));
-        VKH_TRY(pf.number("weight", g.partingWeight, {0.0, 100.0}));
-        VKH_TRY(pf.boolean("roots", g.partingRoots));
-        VKH_TRY(pf.rejectUnknown());
-    }
-    if (const Json::Value* wv = f.get("within")) {
-        JsonFields wf(c.doc, *wv, f.fieldName("within"));
-        VKH_TRY(wf.isObject());
-        g.within = true;
-        VKH_TRY(point(wf, "min", g.withinMin));
-        VKH_TRY(point(wf, "max", g.withinMax));
-        glm::vec3 lo = glm::min(g.withinMin, g.withinMax), hi = glm::max(g.withinMin, g.withinMax);
-        g.withinMin = lo, g.withinMax = hi;
-        VKH_TRY(wf.rejectUnknown());
-    }
-    if (const Json::Value* tv = f.get("tie")) {
-        JsonFields tf(c.doc, *tv, f.fieldName("tie"));
-        VKH_TRY(tf.isObject());
-        g.tie.enabled = true;
-        if (!tf.get("point"))
-            return tf.error(*tv, "field '" + f.fieldName("tie") + "': missing 'point' (where the clusters are gathered)");
-        VKH_TRY(point(tf, "point", g.tie.point));
-        VKH_TRY(tf.number("radius", g.tie.radius, {0.0, 1e6, true}));
-        g.tie.radius *= scale;
-        VKH_TRY(tf.number("at", g.tie.at, {0.0, 0.95}));
-        VKH_TRY(tf.number("spread", g.tie.spread, {0.1, 20.0}));
-        std::string style = "ponytail";
-        VKH_TRY(tf.string("style", style));
-        if (style == "braid")
-            g.tie.braid = true;
-        else if (style != "ponytail")
-            return tf.error(*tf.get("style"), "field '" + tf.fieldName("style") +
-                                                   "': expected \"ponytail\" or \"braid\", got \"" + style + "\"");
-        VKH_TRY(tf.number("turns", g.tie.braidTurns, {0.0, 100.0}));
-        VKH_TRY(tf.rejectUnknown());
-    }
-    if (const Json::Value* a = f.get("attributes"))
-        VKH_TRY(parseAttributes(c, *a, f.fieldName("attributes"), g.attributes));
-    VKH_TRY(f.rejectUnknown());
-    if (g.attributes.texture.empty())
-        return f.error(v, "field '" + path + "': no texture for the grown clusters");
-    c.scene.growth.push_back(std::move(g));
     return {};
 }
 
@@ -577,107 +445,6 @@ Result<Scene> parseSceneValues(const JsonDoc* doc) {
     return scene;
 }
 } // namespace
-
-namespace {
-Json::Value vec(glm::dvec3 v) {
-    Json::Value a(Json::arrayValue);
-    a.append(v.x), a.append(v.y), a.append(v.z);
-    return a;
-}
-Json::Value attributesJson(const HairAttributes& a) {
-    Json::Value j(Json::objectValue);
-    j["hairColor"] = vec(glm::dvec3(a.shading.hairColor));
-    j["ambient"] = a.shading.ambient;
-    j["kd"] = a.shading.kd;
-    j["ks"] = a.shading.ks;
-    j["exponent"] = a.shading.exponent;
-    j["densityScale"] = a.shading.densityScale;
-    j["model"] = a.shading.model == Shading::Model::kLobes ? "lobes" : "kajiya-kay";
-    j["lobeShift"] = a.shading.lobeShiftDegrees;
-    j["lobeWidth"] = a.shading.lobeWidthDegrees;
-    j["transmission"] = a.shading.transmission;
-    j["repeatLength"] = a.repeatLength;
-    j["tiling"] = a.tiling == HairAttributes::Tiling::kMirror   ? "mirror"
-                  : a.tiling == HairAttributes::Tiling::kRepeat ? "repeat"
-                                                                : "once";
-    if (!a.texture.empty())
-        j["texture"] = a.texture;
-    return j;
-}
-} // namespace
-
-Json::Value sceneToJson(const Scene& s) {
-    Json::Value j(Json::objectValue);
-    j["format"] = "vkhair-scene";
-    j["version"] = 1;
-    j["image"]["width"] = s.width;
-    j["image"]["height"] = s.height;
-    Json::Value bg(Json::arrayValue);
-    for (int i = 0; i < 4; ++i)
-        bg.append(s.background[i]);
-    j["image"]["background"] = bg;
-    j["camera"]["eye"] = vec(glm::dvec3(s.camera.eye));
-    j["camera"]["target"] = vec(glm::dvec3(s.camera.target));
-    j["camera"]["up"] = vec(glm::dvec3(s.camera.up));
-    j["camera"]["fov"] = s.camera.fovYDegrees;
-    Json::Value lights(Json::arrayValue);
-    for (const Light& l : s.lights) {
-        Json::Value lj(Json::objectValue);
-        lj["type"] = l.point ? "point" : "directional";
-        lj[l.point ? "position" : "direction"] = vec(glm::dvec3(l.vector));
-        lj["color"] = vec(glm::dvec3(l.color));
-        lj["shadow"] = l.shadow;
-        lights.append(lj);
-    }
-    j["lights"] = lights;
-    Json::Value tex(Json::objectValue);
-    for (const auto& [name, src] : s.textures) {
-        if (src.recipe)
-            tex[name]["recipe"] = texelgen::recipeToJson(*src.recipe);
-        else
-            tex[name]["file"] = src.file;
-    }
-    j["textures"] = tex;
-    Json::Value nodes(Json::arrayValue);
-    for (const SceneMesh& m : s.meshes) {
-        Json::Value n(Json::objectValue);
-        n["name"] = m.node;
-        if (m.file.empty()) {
-            n["mesh"]["sphere"] = m.sphereRadius;
-            n["mesh"]["color"] = vec(glm::dvec3(glm::vec3(m.color)));
-        } else {
-            n["mesh"]["file"] = m.file;
-        }
-        Json::Value mat(Json::arrayValue);
-        for (int col = 0; col < 4; ++col)
-            for (int row = 0; row < 4; ++row)
-                mat.append(m.transform[col][row]);
-        n["transform"]["matrix"] = mat;
-        nodes.append(n);
-    }
-    for (const SceneCluster& c : s.clusters) {
-        Json::Value n(Json::objectValue);
-        n["name"] = c.node;
-        Json::Value cl(Json::objectValue);
-        Json::Value pts(Json::arrayValue);
-        for (const auto& p : c.shape.trajectory)
-            pts.append(vec(p));
-        cl["points"] = pts;
-        cl["tension"] = c.shape.tension;
-        Json::Value r(Json::arrayValue);
-        r.append(c.shape.rootRadius), r.append(c.shape.tipRadius);
-        cl["radius"] = r;
-        cl["aspect"] = c.shape.aspect;
-        cl["bend"] = c.shape.bend;
-        cl["twist"] = c.shape.twist * 180.0 / 3.14159265358979323846;
-        cl["frames"] = c.shape.frames == FrameMethod::kFrenet ? "frenet" : "rmf";
-        cl["attributes"] = attributesJson(c.attributes);
-        n["clusters"].append(cl);
-        nodes.append(n);
-    }
-    j["nodes"] = nodes;
-    return j;
-}
 
 Result<Scene> loadScene(const std::string& path) {
     auto text = readFileText(path);

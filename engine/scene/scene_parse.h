@@ -1,0 +1,28 @@
+#pragma once
+// The scene parser's shared pieces (internal to engine/scene): the context a
+// node is parsed in and the field readers the parts use. scene.cpp parses
+// nodes, clusters and meshes; scene_grow.cpp the grow rules.
+#include "common/json_doc.h"
+#include "engine/scene/scene.h"
+
+#include <filesystem>
+#include <glm/mat4x4.hpp>
+
+namespace vkh::scene_parse {
+
+struct Ctx {
+    const JsonDoc& doc;
+    std::filesystem::path dir; // relative asset paths start here
+    Scene& scene;
+};
+
+Result<glm::dvec3> vec3At(const JsonDoc& doc, const Json::Value& v, const std::string& field);
+Status vec3Field(JsonFields& f, const char* key, glm::vec3& out);
+Status pathField(Ctx& c, JsonFields& f, const char* key, std::string& out, const char* what);
+Status parseAttributes(Ctx& c, const Json::Value& v, const std::string& path, HairAttributes& a);
+// A node's "grow" rule (one of them, if it holds an array), in the node's
+// transform `xf`, appended to c.scene.growth.
+Status parseGrow(Ctx& c, const Json::Value& v, const std::string& path, const glm::mat4& xf,
+                 const HairAttributes& inherited, const std::string& node);
+
+} // namespace vkh::scene_parse

@@ -1,0 +1,107 @@
+#include "common/json_doc.h"
+#include "engine/scene/scene.h"
+
+namespace vkh {
+
+namespace {
+Json::Value vec(glm::dvec3 v) {
+    Json::Value a(Json::arrayValue);
+    a.append(v.x), a.append(v.y), a.append(v.z);
+    return a;
+}
+Json::Value attributesJson(const HairAttributes& a) {
+    Json::Value j(Json::objectValue);
+    j["hairColor"] = vec(glm::dvec3(a.shading.hairColor));
+    j["ambient"] = a.shading.ambient;
+    j["kd"] = a.shading.kd;
+    j["ks"] = a.shading.ks;
+    j["exponent"] = a.shading.exponent;
+    j["densityScale"] = a.shading.densityScale;
+    j["model"] = a.shading.model == Shading::Model::kLobes ? "lobes" : "kajiya-kay";
+    j["lobeShift"] = a.shading.lobeShiftDegrees;
+    j["lobeWidth"] = a.shading.lobeWidthDegrees;
+    j["transmission"] = a.shading.transmission;
+    j["repeatLength"] = a.repeatLength;
+    j["tiling"] = a.tiling == HairAttributes::Tiling::kMirror   ? "mirror"
+                  : a.tiling == HairAttributes::Tiling::kRepeat ? "repeat"
+                                                                : "once";
+    if (!a.texture.empty())
+        j["texture"] = a.texture;
+    return j;
+}
+} // namespace
+
+Json::Value sceneToJson(const Scene& s) {
+    Json::Value j(Json::objectValue);
+    j["format"] = "vkhair-scene";
+    j["version"] = 1;
+    j["image"]["width"] = s.width;
+    j["image"]["height"] = s.height;
+    Json::Value bg(Json::arrayValue);
+    for (int i = 0; i < 4; ++i)
+        bg.append(s.background[i]);
+    j["image"]["background"] = bg;
+    j["camera"]["eye"] = vec(glm::dvec3(s.camera.eye));
+    j["camera"]["target"] = vec(glm::dvec3(s.camera.target));
+    j["camera"]["up"] = vec(glm::dvec3(s.camera.up));
+    j["camera"]["fov"] = s.camera.fovYDegrees;
+    Json::Value lights(Json::arrayValue);
+    for (const Light& l : s.lights) {
+        Json::Value lj(Json::objectValue);
+        lj["type"] = l.point ? "point" : "directional";
+        lj[l.point ? "position" : "direction"] = vec(glm::dvec3(l.vector));
+        lj["color"] = vec(glm::dvec3(l.color));
+        lj["shadow"] = l.shadow;
+        lights.append(lj);
+    }
+    j["lights"] = lights;
+    Json::Value tex(Json::objectValue);
+    for (const auto& [name, src] : s.textures) {
+        if (src.recipe)
+            tex[name]["recipe"] = texelgen::recipeToJson(*src.recipe);
+        else
+            tex[name]["file"] = src.file;
+    }
+    j["textures"] = tex;
+    Json::Value nodes(Json::arrayValue);
+    for (const SceneMesh& m : s.meshes) {
+        Json::Value n(Json::objectValue);
+        n["name"] = m.node;
+        if (m.file.empty()) {
+            n["mesh"]["sphere"] = m.sphereRadius;
+            n["mesh"]["color"] = vec(glm::dvec3(glm::vec3(m.color)));
+        } else {
+            n["mesh"]["file"] = m.file;
+        }
+        Json::Value mat(Json::arrayValue);
+        for (int col = 0; col < 4; ++col)
+            for (int row = 0; row < 4; ++row)
+                mat.append(m.transform[col][row]);
+        n["transform"]["matrix"] = mat;
+        nodes.append(n);
+    }
+    for (const SceneCluster& c : s.clusters) {
+        Json::Value n(Json::objectValue);
+        n["name"] = c.node;
+        Json::Value cl(Json::objectValue);
+        Json::Value pts(Json::arrayValue);
+        for (const auto& p : c.shape.trajectory)
+            pts.append(vec(p));
+        cl["points"] = pts;
+        cl["tension"] = c.shape.tension;
+        Json::Value r(Json::arrayValue);
+        r.append(c.shape.rootRadius), r.append(c.shape.tipRadius);
+        cl["radius"] = r;
+        cl["aspect"] = c.shape.aspect;
+        cl["bend"] = c.shape.bend;
+        cl["twist"] = c.shape.twist * 180.0 / 3.14159265358979323846;
+        cl["frames"] = c.shape.frames == FrameMethod::kFrenet ? "frenet" : "rmf";
+        cl["attributes"] = attributesJson(c.attributes);
+        n["clusters"].append(cl);
+        nodes.append(n);
+    }
+    j["nodes"] = nodes;
+    return j;
+}
+
+} // namespace vkh
