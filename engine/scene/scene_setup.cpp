@@ -99,18 +99,18 @@ std::vector<uint32_t> textureWidths(const std::vector<texelgen::FuzzyTexture>& t
     return w;
 }
 
-Result<PreparedScene> prepareScene(const Scene& scene, int threads) {
-    PreparedScene out;
-    out.clusters = scene.clusters;
-    // Each scene mesh's primitives, in world space, as a range of out.meshes.
-    std::vector<std::pair<size_t, size_t>> meshRange;
-    std::vector<LoadedMesh> loadedMeshes(scene.meshes.size());
-    for (size_t mi = 0; mi < scene.meshes.size(); ++mi) {
-        const SceneMesh& m = scene.meshes[mi];
+namespace {
+
+// Each scene mesh's primitives, in world space, as a range of out.meshes.
+using MeshRanges = std::vector<std::pair<size_t, size_t>>;
+
+Result<MeshRanges> loadMeshes(const Scene& scene, PreparedScene& out) {
+    MeshRanges ranges;
+    for (const SceneMesh& m : scene.meshes) {
         const size_t first = out.meshes.size();
         if (m.file.empty()) {
             out.meshes.push_back(transformed(uvSphere(m.sphereRadius, m.color), m.transform));
-            meshRange.push_back({first, out.meshes.size()});
+            ranges.push_back({first, out.meshes.size()});
             continue;
         }
         auto loaded = loadGltf(m.file);
@@ -123,11 +123,51 @@ Result<PreparedScene> prepareScene(const Scene& scene, int threads) {
             if (p.baseColorImage >= 0)
                 out.meshes.back().baseColorImage = imageBase + p.baseColorImage;
         }
-        meshRange.push_back({first, out.meshes.size()});
-        loadedMeshes[mi] = std::move(*loaded);
+        ranges.push_back({first, out.meshes.size()});
     }
     for (const SceneMesh& m : scene.meshes)
         out.meshKey += meshKey(m) + ";";
+    return ranges;
+}
+
+// The primitive of out.meshes a rule grows from: its mesh node's primitive
+// whose material (or mesh) has the rule's name.
+Result<size_t> growthRegion(const Scene& scene, const MeshRanges& ranges, const PreparedScene& out,
+                            const GrowRule& g) {
+    size_t mi = scene.meshes.size();
+    for (size_t i = 0; i < scene.meshes.size(); ++i)
+        if (scene.meshes[i].node == g.mesh)
+            mi = i;
+    if (mi == scene.meshes.size()) {
+        std::string names;
+        for (const SceneMesh& m : scene.meshes)
+            names += (names.empty() ? "'" : ", '") + m.node + "'";
+        return makeError(g.where, ": node '", g.node, "' grows from mesh '", g.mesh,
+                         "', but no node of that name has a mesh (",
+                         names.empty() ? std::string("there are none") : "meshes: " + names, ")");
+    }
+    const SceneMesh& mesh = scene.meshes[mi];
+    auto [first, last] = ranges[mi];
+    size_t region = last;
+    for (size_t i = first; i < last; ++i)
+        if (out.meshes[i].material == g.material ||
+            (region == last && out.meshes[i].mesh == g.material))
+            region = i;
+    if (region == last) {
+        std::string names;
+        for (size_t i = first; i < last; ++i)
+            names += (names.empty() ? "'" : ", '") + out.meshes[i].material + "'";
+        return makeError(g.where, ": node '", g.node, "' grows from material '", g.material,
+                         "', which ", mesh.file.empty() ? std::string("a sphere mesh") : mesh.file,
+                         " does not have (it has ", names.empty() ? std::string("none") : names,
+                         ")");
+    }
+    if (out.meshes[region].triangles() == 0)
+        return makeError(g.where, ": material '", g.material, "' has no triangles to grow from");
+    return region;
+}
+
+Status growAll(const Scene& scene, const MeshRanges& ranges, PreparedScene& out, int threads) {
     for (const GrowRule& g : scene.growth) {
         if (g.mesh.empty()) {
             SphereObstacle sphere(glm::dvec3(g.sphereCenter), g.sphereRadius);
@@ -137,45 +177,25 @@ Result<PreparedScene> prepareScene(const Scene& scene, int threads) {
             out.clusters.insert(out.clusters.end(), grown->begin(), grown->end());
             continue;
         }
-        size_t mi = scene.meshes.size();
-        for (size_t i = 0; i < scene.meshes.size(); ++i)
-            if (scene.meshes[i].node == g.mesh)
-                mi = i;
-        if (mi == scene.meshes.size())
-            return makeError(g.where, ": node '", g.node, "' grows from mesh '", g.mesh,
-                             "', but no node of that name has a mesh");
-        const SceneMesh& mesh = scene.meshes[mi];
-        auto [first, last] = meshRange[mi];
-        // The region: a primitive whose material (or mesh) has the name.
-        size_t region = last;
-        for (size_t i = first; i < last; ++i)
-            if (out.meshes[i].material == g.material || (region == last && out.meshes[i].mesh == g.material))
-                region = i;
-        if (region == last) {
-            std::string names;
-            for (size_t i = first; i < last; ++i)
-                names += (names.empty() ? "'" : ", '") + out.meshes[i].material + "'";
-            return makeError(g.where, ": node '", g.node, "' grows from material '", g.material, "', which ",
-                             mesh.file.empty() ? std::string("a sphere mesh") : mesh.file,
-                             " does not have (it has ", names.empty() ? std::string("none") : names, ")");
-        }
-        if (out.meshes[region].triangles() == 0)
-            return makeError(g.where, ": material '", g.material, "' has no triangles to grow from");
-        out.meshes[region].hairRegion = true;
+        auto region = growthRegion(scene, ranges, out, g);
+        if (!region)
+            return region.error();
+        out.meshes[*region].hairRegion = true;
         // Hair stays out of every mesh of the scene: the same distance the
         // shadows use, so it is built once.
         auto obstacle = sceneMeshDistance(out.meshes, out.meshKey);
         if (!obstacle)
             return makeError(g.where, ": ", obstacle.error().message);
-        auto grown = growClusters(g, &out.meshes[region], **obstacle, threads);
+        auto grown = growClusters(g, &out.meshes[*region], **obstacle, threads);
         if (!grown)
             return grown.error();
         out.clusters.insert(out.clusters.end(), grown->begin(), grown->end());
     }
-    if (out.clusters.empty())
-        return makeError(scene.file, ": the scene has no hair clusters");
+    return {};
+}
 
-    // Each texture the clusters use, once, in order of first use.
+// Each texture the clusters use, once, in order of first use: baked or read.
+Status gatherTextures(const Scene& scene, PreparedScene& out, int threads) {
     for (const auto& c : out.clusters) {
         auto at = std::find(out.textureNames.begin(), out.textureNames.end(), c.attributes.texture);
         if (at == out.textureNames.end()) {
@@ -188,19 +208,64 @@ Result<PreparedScene> prepareScene(const Scene& scene, int threads) {
         out.clusterTextures.push_back(uint32_t(at - out.textureNames.begin()));
     }
     for (const std::string& name : out.textureNames) {
-        const TextureSource& src = scene.textures.at(name);
-        if (src.recipe) {
+        auto src = scene.textures.find(name);
+        if (src == scene.textures.end()) {
+            std::string names;
+            for (const auto& [n, t] : scene.textures)
+                names += (names.empty() ? "'" : ", '") + n + "'";
+            return makeError(scene.file, ": no texture named '", name, "' (",
+                             names.empty() ? std::string("the scene has none") : "it has " + names,
+                             ")");
+        }
+        if (src->second.recipe) {
             texelgen::BakeOptions o;
             o.threads = threads;
-            out.textures.push_back(texelgen::bakeRecipe(*src.recipe, o).texture);
+            out.textures.push_back(texelgen::bakeRecipe(*src->second.recipe, o).texture);
         } else {
-            auto t = texelgen::readFzt(src.file);
+            auto t = texelgen::readFzt(src->second.file);
             if (!t)
                 return t.error();
             out.textures.push_back(std::move(*t));
         }
     }
+    return {};
+}
 
+// Materials: each distinct set of hair attributes once, from index 1; the
+// index of each cluster's.
+Result<std::vector<uint32_t>> assignMaterials(const Scene& scene, PreparedScene& out) {
+    std::vector<Shading>& materials = out.settings.materials;
+    std::vector<uint32_t> materialOf;
+    for (const auto& c : out.clusters) {
+        const Shading& sh = c.attributes.shading;
+        uint32_t found = 0;
+        for (size_t i = 0; i < materials.size(); ++i)
+            if (materials[i] == sh)
+                found = uint32_t(i + 1);
+        if (!found) {
+            if (materials.size() + 1 >= VKH_MAX_MATERIALS)
+                return makeError(scene.file, ": more than ", VKH_MAX_MATERIALS - 1,
+                                 " different hair materials");
+            materials.push_back(sh);
+            found = uint32_t(materials.size());
+        }
+        materialOf.push_back(found);
+    }
+    return materialOf;
+}
+
+} // namespace
+
+Result<PreparedScene> prepareScene(const Scene& scene, int threads) {
+    PreparedScene out;
+    out.clusters = scene.clusters;
+    auto ranges = loadMeshes(scene, out);
+    if (!ranges)
+        return ranges.error();
+    VKH_TRY(growAll(scene, *ranges, out, threads));
+    if (out.clusters.empty())
+        return makeError(scene.file, ": the scene has no hair clusters");
+    VKH_TRY(gatherTextures(scene, out, threads));
     RenderSettings& s = out.settings;
     s.width = scene.width;
     s.height = scene.height;
@@ -210,28 +275,12 @@ Result<PreparedScene> prepareScene(const Scene& scene, int threads) {
     s.shadowResolution = scene.shadowResolution;
     s.background = scene.background;
     s.drawVolumeBox = false;
-    // Materials: each distinct set of hair attributes once, from index 1.
-    std::vector<uint32_t> materialOf;
-    for (const auto& c : out.clusters) {
-        const Shading& sh = c.attributes.shading;
-        uint32_t found = 0;
-        for (size_t i = 0; i < s.materials.size(); ++i) {
-            const Shading& o = s.materials[i];
-            if (o == sh)
-                found = uint32_t(i + 1);
-        }
-        if (!found) {
-            if (s.materials.size() + 1 >= VKH_MAX_MATERIALS)
-                return makeError(scene.file, ": more than ", VKH_MAX_MATERIALS - 1,
-                                 " different hair materials");
-            s.materials.push_back(sh);
-            found = uint32_t(s.materials.size());
-        }
-        materialOf.push_back(found);
-    }
-    out.rings = buildClusterRings(out.clusters, materialOf, out.clusterTextures,
+    auto materialOf = assignMaterials(scene, out);
+    if (!materialOf)
+        return materialOf.error();
+    out.rings = buildClusterRings(out.clusters, *materialOf, out.clusterTextures,
                                   textureWidths(out.textures));
-    out.clusterMaterials = materialOf;
+    out.clusterMaterials = std::move(*materialOf);
     return out;
 }
 
