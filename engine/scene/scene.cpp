@@ -160,6 +160,9 @@ Result<glm::mat4> parseTransform(Ctx& c, const Json::Value& v, const std::string
         m = glm::scale(m, s);
     }
     VKH_TRY(f.rejectUnknown());
+    const float det = glm::determinant(glm::mat3(m));
+    if (!std::isfinite(det) || std::fabs(det) < 1e-12f)
+        return f.error(v, "field '" + path + "': the transform is degenerate (it flattens space)");
     return m;
 }
 
@@ -318,6 +321,121 @@ Result<Scene> parseScene(const std::string& text, const std::string& fileName) {
 }
 
 namespace {
+Status parseImage(const JsonDoc* doc, const Json::Value& im, Scene& scene) {
+    JsonFields imf(*doc, im, "image");
+    VKH_TRY(imf.isObject());
+    int64_t w = scene.width, h = scene.height;
+    VKH_TRY(imf.integer("width", w, 1, 16384));
+    VKH_TRY(imf.integer("height", h, 1, 16384));
+    scene.width = uint32_t(w), scene.height = uint32_t(h);
+    if (const Json::Value* bg = imf.get("background")) {
+        if (!bg->isArray() || bg->size() != 4)
+            return imf.error(*bg, "field 'image.background': expected [r, g, b, a]");
+        for (Json::ArrayIndex i = 0; i < 4; ++i) {
+            auto x = jsonFiniteNumber(*doc, (*bg)[i], "image.background");
+            if (!x)
+                return x.error();
+            scene.background[int(i)] = float(*x);
+        }
+    }
+    VKH_TRY(imf.rejectUnknown());
+    return {};
+}
+
+Status parseCamera(const JsonDoc* doc, const Json::Value& cam, Scene& scene) {
+    JsonFields cf(*doc, cam, "camera");
+    VKH_TRY(cf.isObject());
+    if (const Json::Value* orbit = cf.get("orbit")) {
+        JsonFields of(*doc, *orbit, "camera.orbit");
+        VKH_TRY(of.isObject());
+        glm::vec3 target(0.0f);
+        double az = 30, el = 20, dist = 2.2;
+        VKH_TRY(vec3Field(of, "target", target));
+        VKH_TRY(of.number("azimuth", az, {-3600, 3600}));
+        VKH_TRY(of.number("elevation", el, {-89.9, 89.9}));
+        VKH_TRY(of.number("distance", dist, {0.0, 1e6, true}));
+        VKH_TRY(of.rejectUnknown());
+        scene.camera = Camera::orbit(target, float(az), float(el), float(dist));
+    }
+    VKH_TRY(vec3Field(cf, "eye", scene.camera.eye));
+    VKH_TRY(vec3Field(cf, "target", scene.camera.target));
+    VKH_TRY(vec3Field(cf, "up", scene.camera.up));
+    double fov = scene.camera.fovYDegrees;
+    VKH_TRY(cf.number("fov", fov, {1.0, 179.0}));
+    scene.camera.fovYDegrees = float(fov);
+    VKH_TRY(cf.rejectUnknown());
+    if (glm::length(scene.camera.eye - scene.camera.target) < 1e-6f)
+        return cf.error(cam, "field 'camera': the eye must differ from the target");
+    const Camera& c = scene.camera;
+    if (glm::length(glm::cross(glm::normalize(c.target - c.eye), c.up)) < 1e-4f)
+        return cf.error(cf.has("up") ? *cf.get("up") : cam,
+                        "field 'camera.up': must not be zero or along the view direction");
+    return {};
+}
+
+Status parseLights(const JsonDoc* doc, JsonFields& f, const Json::Value& ls, Scene& scene) {
+    if (!ls.isArray() || ls.size() > VKH_MAX_LIGHTS)
+        return f.error(ls, "field 'lights': expected an array of at most " +
+                               std::to_string(VKH_MAX_LIGHTS) + " lights");
+    for (Json::ArrayIndex i = 0; i < ls.size(); ++i) {
+        std::string lp = "lights[" + std::to_string(i) + "]";
+        JsonFields lf(*doc, ls[i], lp);
+        VKH_TRY(lf.isObject());
+        std::string type = "directional";
+        VKH_TRY(lf.string("type", type));
+        Light l;
+        l.point = type == "point";
+        if (type != "point" && type != "directional")
+            return lf.error(*lf.get("type"),
+                            "field '" + lp + ".type': expected \"directional\" or \"point\"");
+        VKH_TRY(vec3Field(lf, l.point ? "position" : "direction", l.vector));
+        VKH_TRY(vec3Field(lf, "color", l.color));
+        VKH_TRY(lf.boolean("shadow", l.shadow));
+        if (!l.point && glm::length(l.vector) < 1e-6f)
+            return lf.error(lf.has("direction") ? *lf.get("direction") : ls[i],
+                            "field '" + lp + ".direction': must not be zero");
+        VKH_TRY(lf.rejectUnknown());
+        scene.lights.push_back(l);
+    }
+    return {};
+}
+
+Status parseShadows(const JsonDoc* doc, const Json::Value& sv, Scene& scene) {
+    JsonFields sf(*doc, sv, "shadows");
+    VKH_TRY(sf.isObject());
+    VKH_TRY(sf.boolean("enabled", scene.shadows));
+    int64_t res = scene.shadowResolution;
+    VKH_TRY(sf.integer("resolution", res, 8, 256));
+    scene.shadowResolution = uint32_t(res);
+    VKH_TRY(sf.rejectUnknown());
+    return {};
+}
+
+Status parseTextures(Ctx& c, JsonFields& f, const Json::Value& tx, Scene& scene) {
+    const JsonDoc* doc = &c.doc;
+    if (!tx.isObject())
+        return f.error(tx, "field 'textures': expected an object of named textures");
+    for (auto it = tx.begin(); it != tx.end(); ++it) {
+        std::string name = it.name();
+        JsonFields tf(*doc, *it, "textures." + name);
+        VKH_TRY(tf.isObject());
+        TextureSource src;
+        VKH_TRY(pathField(c, tf, "file", src.file, "texture file"));
+        if (const Json::Value* rec = tf.get("recipe")) {
+            auto r = texelgen::parseRecipeValue(*doc, *rec, "textures." + name + ".recipe");
+            if (!r)
+                return r.error();
+            src.recipe = *r;
+        }
+        VKH_TRY(tf.rejectUnknown());
+        if (src.file.empty() == !src.recipe.has_value())
+            return tf.error(*it,
+                            "field 'textures." + name + "': give either a 'file' or a 'recipe'");
+        scene.textures[name] = src;
+    }
+    return {};
+}
+
 Result<Scene> parseSceneValues(const JsonDoc* doc) {
     Scene scene;
     scene.file = doc->fileName();
@@ -332,105 +450,18 @@ Result<Scene> parseSceneValues(const JsonDoc* doc) {
                          ": field 'format': expected \"vkhair-scene\"");
     int64_t version = 1;
     VKH_TRY(f.integer("version", version, 1, 1));
-    if (const Json::Value* im = f.get("image")) {
-        JsonFields imf(*doc, *im, "image");
-        VKH_TRY(imf.isObject());
-        int64_t w = scene.width, h = scene.height;
-        VKH_TRY(imf.integer("width", w, 1, 16384));
-        VKH_TRY(imf.integer("height", h, 1, 16384));
-        scene.width = uint32_t(w), scene.height = uint32_t(h);
-        if (const Json::Value* bg = imf.get("background")) {
-            if (!bg->isArray() || bg->size() != 4)
-                return imf.error(*bg, "field 'image.background': expected [r, g, b, a]");
-            for (Json::ArrayIndex i = 0; i < 4; ++i) {
-                auto x = jsonFiniteNumber(*doc, (*bg)[i], "image.background");
-                if (!x)
-                    return x.error();
-                scene.background[int(i)] = float(*x);
-            }
-        }
-        VKH_TRY(imf.rejectUnknown());
-    }
-    if (const Json::Value* cam = f.get("camera")) {
-        JsonFields cf(*doc, *cam, "camera");
-        VKH_TRY(cf.isObject());
-        if (const Json::Value* orbit = cf.get("orbit")) {
-            JsonFields of(*doc, *orbit, "camera.orbit");
-            VKH_TRY(of.isObject());
-            glm::vec3 target(0.0f);
-            double az = 30, el = 20, dist = 2.2;
-            VKH_TRY(vec3Field(of, "target", target));
-            VKH_TRY(of.number("azimuth", az, {-3600, 3600}));
-            VKH_TRY(of.number("elevation", el, {-89.9, 89.9}));
-            VKH_TRY(of.number("distance", dist, {0.0, 1e6, true}));
-            VKH_TRY(of.rejectUnknown());
-            scene.camera = Camera::orbit(target, float(az), float(el), float(dist));
-        }
-        VKH_TRY(vec3Field(cf, "eye", scene.camera.eye));
-        VKH_TRY(vec3Field(cf, "target", scene.camera.target));
-        VKH_TRY(vec3Field(cf, "up", scene.camera.up));
-        double fov = scene.camera.fovYDegrees;
-        VKH_TRY(cf.number("fov", fov, {1.0, 179.0}));
-        scene.camera.fovYDegrees = float(fov);
-        VKH_TRY(cf.rejectUnknown());
-        if (glm::length(scene.camera.eye - scene.camera.target) < 1e-6f)
-            return cf.error(*cam, "field 'camera': the eye must differ from the target");
-    }
-    if (const Json::Value* ls = f.get("lights")) {
-        if (!ls->isArray() || ls->size() > VKH_MAX_LIGHTS)
-            return f.error(*ls, "field 'lights': expected an array of at most " +
-                                    std::to_string(VKH_MAX_LIGHTS) + " lights");
-        for (Json::ArrayIndex i = 0; i < ls->size(); ++i) {
-            std::string lp = "lights[" + std::to_string(i) + "]";
-            JsonFields lf(*doc, (*ls)[i], lp);
-            VKH_TRY(lf.isObject());
-            std::string type = "directional";
-            VKH_TRY(lf.string("type", type));
-            Light l;
-            l.point = type == "point";
-            if (type != "point" && type != "directional")
-                return lf.error(*lf.get("type"),
-                                "field '" + lp + ".type': expected \"directional\" or \"point\"");
-            VKH_TRY(vec3Field(lf, l.point ? "position" : "direction", l.vector));
-            VKH_TRY(vec3Field(lf, "color", l.color));
-            VKH_TRY(lf.boolean("shadow", l.shadow));
-            VKH_TRY(lf.rejectUnknown());
-            scene.lights.push_back(l);
-        }
-    } else {
+    if (const Json::Value* im = f.get("image"))
+        VKH_TRY(parseImage(doc, *im, scene));
+    if (const Json::Value* cam = f.get("camera"))
+        VKH_TRY(parseCamera(doc, *cam, scene));
+    if (const Json::Value* ls = f.get("lights"))
+        VKH_TRY(parseLights(doc, f, *ls, scene));
+    else
         scene.lights = RenderSettings{}.lights;
-    }
-    if (const Json::Value* sv = f.get("shadows")) {
-        JsonFields sf(*doc, *sv, "shadows");
-        VKH_TRY(sf.isObject());
-        VKH_TRY(sf.boolean("enabled", scene.shadows));
-        int64_t res = scene.shadowResolution;
-        VKH_TRY(sf.integer("resolution", res, 8, 256));
-        scene.shadowResolution = uint32_t(res);
-        VKH_TRY(sf.rejectUnknown());
-    }
-    if (const Json::Value* tx = f.get("textures")) {
-        if (!tx->isObject())
-            return f.error(*tx, "field 'textures': expected an object of named textures");
-        for (auto it = tx->begin(); it != tx->end(); ++it) {
-            std::string name = it.name();
-            JsonFields tf(*doc, *it, "textures." + name);
-            VKH_TRY(tf.isObject());
-            TextureSource src;
-            VKH_TRY(pathField(c, tf, "file", src.file, "texture file"));
-            if (const Json::Value* rec = tf.get("recipe")) {
-                auto r = texelgen::parseRecipeValue(*doc, *rec, "textures." + name + ".recipe");
-                if (!r)
-                    return r.error();
-                src.recipe = *r;
-            }
-            VKH_TRY(tf.rejectUnknown());
-            if (src.file.empty() == !src.recipe.has_value())
-                return tf.error(*it, "field 'textures." + name +
-                                         "': give either a 'file' or a 'recipe'");
-            scene.textures[name] = src;
-        }
-    }
+    if (const Json::Value* sv = f.get("shadows"))
+        VKH_TRY(parseShadows(doc, *sv, scene));
+    if (const Json::Value* tx = f.get("textures"))
+        VKH_TRY(parseTextures(c, f, *tx, scene));
     HairAttributes root;
     if (const Json::Value* a = f.get("attributes"))
         VKH_TRY(parseAttributes(c, *a, "attributes", root));

@@ -34,8 +34,8 @@ MeshPrimitive uvSphere(float radius, glm::vec4 color) {
 }
 // The distance to all of a scene's meshes (world space), built once per
 // process for their key.
-Result<std::shared_ptr<const MeshDistance>> sceneMeshDistance(const std::vector<MeshPrimitive>& meshes,
-                                                             const std::string& meshKey) {
+Result<std::shared_ptr<const MeshDistance>>
+sceneMeshDistance(const std::vector<MeshPrimitive>& meshes, const std::string& meshKey) {
     return MeshDistance::cached("all:" + meshKey, meshes);
 }
 

@@ -91,4 +91,27 @@ expect_fail up-zero "--up: must not be zero" render --fzt "$tmp/w.fzt" -o "$tmp/
 expect_fail up-parallel "along the view direction" render --fzt "$tmp/w.fzt" -o "$tmp/out/x.png" --size 16x16 --elevation 90
 expect_fail resize "--resize-to: expected WxH" view --fzt "$tmp/w.fzt" --resize-to 10
 
+# Scene values that would make no image, refused with their position; JSON
+# too deep and integers past 64 bits, refused instead of aborting.
+cp "$scenes/fig7_6.json" "$tmp/base.json"
+scene_with() { # NAME JSON-PYTHON-EDIT
+  python3 - "$tmp/base.json" "$tmp/$1.json" "$2" <<'PY'
+import json, sys
+text = "".join(l for l in open(sys.argv[1]) if not l.lstrip().startswith("//"))
+s = json.loads(text); exec(sys.argv[3]); json.dump(s, open(sys.argv[2], "w"), indent=1)
+PY
+}
+scene_with up-zero 's["camera"] = {"eye": [0, 0, 3], "target": [0, 0, 0], "up": [0, 0, 0]}'
+expect_fail scene-up-zero "up-zero.json:" render "$tmp/up-zero.json" -o "$tmp/out/x.png"
+scene_with up-along 's["camera"] = {"eye": [0, 3, 0], "target": [0, 0, 0], "up": [0, 1, 0]}'
+expect_fail scene-up-along "along the view direction" render "$tmp/up-along.json" -o "$tmp/out/x.png"
+scene_with light-zero 's["lights"] = [{"type": "directional", "direction": [0, 0, 0]}]'
+expect_fail scene-light-zero "direction': must not be zero" render "$tmp/light-zero.json" -o "$tmp/out/x.png"
+scene_with xf-zero 's["nodes"][0]["transform"] = {"matrix": [0]*16}'
+expect_fail scene-xf-zero "degenerate" render "$tmp/xf-zero.json" -o "$tmp/out/x.png"
+python3 -c "print('{\"format\": \"vkhair-scene\", \"nodes\": ' + '[' * 5000 + ']' * 5000 + '}')" >"$tmp/deep.json"
+expect_fail scene-deep "nested more than 256 levels" render "$tmp/deep.json" -o "$tmp/out/x.png"
+printf '{"format": "vkhair-scene", "shadows": {"resolution": 18446744073709551615}, "nodes": []}' >"$tmp/bigint.json"
+expect_fail scene-bigint "bigint.json:1:" render "$tmp/bigint.json" -o "$tmp/out/x.png"
+
 finish vkhair_cli
