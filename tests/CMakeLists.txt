@@ -28,9 +28,14 @@ set(VKHAIR_TEST_ENV
   "MESA_VK_IGNORE_CONFORMANCE_WARNING=1"
   "VKHAIR_SHADER_DIR=${VKHAIR_SHADER_DIR}")
 if(VKHAIR_SANITIZE)
-  # Leaks inside the Vulkan driver stack only (tools/lsan.supp says which).
-  list(APPEND VKHAIR_TEST_ENV "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tools/lsan.supp:print_suppressions=0"
-       "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1" "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+  # Tests that load the Vulkan driver: AddressSanitizer and UBSan on, leak
+  # checking off. Lavapipe's JIT-compiled shader code allocates from frames
+  # that belong to no module, so no LeakSanitizer suppression can name them
+  # (tried: a suppressions file of Mesa/LLVM libraries matches none of its
+  # reports). The tests without Vulkan (texelgen_tests, cluster_tests: every
+  # reader, growth, planning) keep leak checking.
+  list(APPEND VKHAIR_TEST_ENV "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1"
+       "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
 endif()
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${VKHAIR_TEST_ENV}")
 

@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
-# Builds vkhair and runs every test (the README's test command).
-# Installs missing Debian packages first when run as root.
+# Builds vkhair and runs every test (the README's test command), then builds
+# it again with AddressSanitizer and UndefinedBehaviorSanitizer and runs the
+# unit and CLI tests there (not the golden images or the viewer, which test
+# pixels, not memory). Installs missing Debian packages first when run as root.
+#   VKHAIR_SANITIZE=0 tools/test.sh     skips the sanitizer stage
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./tools/install-deps.sh
@@ -8,3 +11,12 @@ build=${VKHAIR_BUILD_DIR:-build}
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DVKHAIR_WERROR="${VKHAIR_WERROR:-OFF}"
 cmake --build "$build" -j "$(nproc)"
 ctest --test-dir "$build" -j "$(nproc)" --output-on-failure --timeout 600
+
+if [ "${VKHAIR_SANITIZE:-1}" != 0 ]; then
+  asan=${VKHAIR_ASAN_BUILD_DIR:-build-asan}
+  echo "tools/test.sh: the same tests under AddressSanitizer and UBSan ($asan)"
+  cmake -S . -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVKHAIR_SANITIZE=ON \
+    -DVKHAIR_BUILD_BENCHMARKS=OFF -DVKHAIR_WERROR="${VKHAIR_WERROR:-OFF}"
+  cmake --build "$asan" -j "$(nproc)"
+  ctest --test-dir "$asan" -j "$(nproc)" --output-on-failure --timeout 900 -E "^golden_|^vkhair_view$"
+fi

@@ -28,15 +28,7 @@ Result<std::unique_ptr<BaselineFill>> BaselineFill::create(Device& device,
     d.colorFormat = VK_FORMAT_R8G8B8A8_UNORM;
     d.blendPremultiplied = true;
     f->m_pipe = makeGraphics(dev, d);
-    VkSamplerCreateInfo sci{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
-    sci.magFilter = sci.minFilter = VK_FILTER_LINEAR;
-    sci.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
-    sci.addressModeU = sci.addressModeV = sci.addressModeW =
-        VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER;
-    sci.borderColor = VK_BORDER_COLOR_FLOAT_TRANSPARENT_BLACK;
-    VkSampler smp = VK_NULL_HANDLE;
-    VK_CHECK(vkCreateSampler(dev, &sci, nullptr, &smp));
-    f->m_sampler = UniqueSampler(dev, smp);
+    f->m_sampler = makeLinearSampler(dev, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER);
     f->m_density =
         Image::create(device, VK_IMAGE_TYPE_3D, {tex.nx, tex.ny, tex.nz}, VK_FORMAT_R16_SFLOAT,
                       VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT);

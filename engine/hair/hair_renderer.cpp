@@ -25,17 +25,6 @@ namespace {
 // frame size's first frame (the scenes here need up to ~5 a pixel at 512²).
 constexpr uint64_t kOptimisticNodesPerPixel = 16;
 
-UniqueSampler makeSampler(VkDevice dev, VkBorderColor border) {
-    VkSamplerCreateInfo sci{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
-    sci.magFilter = sci.minFilter = VK_FILTER_LINEAR;
-    sci.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
-    sci.addressModeU = sci.addressModeV = sci.addressModeW =
-        VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER;
-    sci.borderColor = border;
-    VkSampler smp = VK_NULL_HANDLE;
-    VK_CHECK(vkCreateSampler(dev, &sci, nullptr, &smp));
-    return UniqueSampler(dev, smp);
-}
 
 } // namespace
 
@@ -272,8 +261,9 @@ Result<std::unique_ptr<HairRenderer>> HairRenderer::create(Device& device) {
         VK_CHECK(vkCreateQueryPool(dev, &sqi, nullptr, &sp));
         m.fragmentQuery = UniqueQueryPool(dev, sp);
     }
-    m.volumeSampler = makeSampler(dev, VK_BORDER_COLOR_FLOAT_TRANSPARENT_BLACK);
-    m.shadowSampler = makeSampler(dev, VK_BORDER_COLOR_FLOAT_OPAQUE_WHITE);
+    m.volumeSampler = makeLinearSampler(dev, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER);
+    m.shadowSampler = makeLinearSampler(dev, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER,
+                                        VK_BORDER_COLOR_FLOAT_OPAQUE_WHITE);
     r->setShadowVolume(nullptr);
     m.frameUniforms = Buffer::create(device, sizeof(gpu::FrameUniforms),
                                      VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, kHostVisible);

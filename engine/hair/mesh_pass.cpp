@@ -33,13 +33,7 @@ Result<MeshPass> MeshPass::create(Device& device) {
     d.colorFormat = kUnderFormat, d.depthFormat = kDepthFormat;
     d.depthWrite = true, d.meshVertices = true;
     p.m_pipe = makeGraphics(dev, d);
-    VkSamplerCreateInfo sci{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
-    sci.magFilter = sci.minFilter = VK_FILTER_LINEAR;
-    sci.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
-    sci.addressModeU = sci.addressModeV = sci.addressModeW = VK_SAMPLER_ADDRESS_MODE_REPEAT;
-    VkSampler smp = VK_NULL_HANDLE;
-    VK_CHECK(vkCreateSampler(dev, &sci, nullptr, &smp));
-    p.m_sampler = UniqueSampler(dev, smp);
+    p.m_sampler = makeLinearSampler(dev, VK_SAMPLER_ADDRESS_MODE_REPEAT);
     p.setMeshes(device, {}, {});
     return p;
 }

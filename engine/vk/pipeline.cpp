@@ -122,6 +122,17 @@ UniquePipeline makeCompute(VkDevice dev, VkPipelineLayout layout, VkShaderModule
     return UniquePipeline(dev, p);
 }
 
+UniqueSampler makeLinearSampler(VkDevice dev, VkSamplerAddressMode address, VkBorderColor border) {
+    VkSamplerCreateInfo sci{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+    sci.magFilter = sci.minFilter = VK_FILTER_LINEAR;
+    sci.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+    sci.addressModeU = sci.addressModeV = sci.addressModeW = address;
+    sci.borderColor = border;
+    VkSampler smp = VK_NULL_HANDLE;
+    VK_CHECK(vkCreateSampler(dev, &sci, nullptr, &smp));
+    return UniqueSampler(dev, smp);
+}
+
 UniquePipeline makeGraphics(VkDevice dev, const GraphicsDesc& d) {
     VkPipelineShaderStageCreateInfo stages[2] = {
         {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0,

@@ -81,6 +81,10 @@ struct GraphicsDesc {
     bool meshVertices = false; // vertex input: MeshVertex (two vec4 attributes), back faces culled
 };
 
+// A linear-filtering sampler without mipmaps.
+UniqueSampler makeLinearSampler(VkDevice dev, VkSamplerAddressMode address,
+                                VkBorderColor border = VK_BORDER_COLOR_FLOAT_TRANSPARENT_BLACK);
+
 // Dynamic rendering, dynamic viewport and scissor, triangle lists.
 UniquePipeline makeGraphics(VkDevice dev, const GraphicsDesc& d);
 
