@@ -1,5 +1,6 @@
 #include "engine/viewer/panel.h"
 
+#include <algorithm>
 #include <imgui.h>
 
 namespace vkh {
@@ -111,7 +112,14 @@ void texture(SceneEditor& ed) {
 PanelResult drawPanel(RenderSettings& settings, SceneEditor& editor, const PanelStats& stats,
                       bool& exactStats) {
     PanelResult r;
-    ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
+    // Docked to the left edge, at most 40% of the window wide and scrolling
+    // within its height, so the image stays visible; collapsed at first in
+    // windows under 600 pixels (the scene sizes), a click opens it.
+    const ImVec2 display = ImGui::GetIO().DisplaySize;
+    ImGui::SetNextWindowPos(ImVec2(4, 4), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowCollapsed(display.x < 600.0f || display.y < 600.0f, ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowSizeConstraints(ImVec2(160, 0),
+                                        ImVec2(std::max(160.0f, 0.4f * display.x), display.y - 8));
     ImGui::SetNextWindowBgAlpha(0.8f);
     ImGui::Begin("vkhair", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
     statistics(stats, exactStats);

@@ -183,6 +183,8 @@ class Viewer {
         const Camera keep = m_settings.camera;
         m_settings = again->settings;
         m_settings.camera = keep;
+        if (!m_settings.materials.empty())
+            m_settings.shading = m_settings.materials[0]; // the panel shows the scene's hair
         m_editor.reload(std::move(*again));
         m_sceneDirty = true;
         std::fprintf(stderr, "vkhair view: reloaded %s\n",

@@ -10,8 +10,8 @@
 // screenshot, R reloads; a scene file reloads by itself when it changes.
 // While the camera moves, frames render at a third of the resolution (scaled
 // up on the blit) and the full-resolution frame follows once it has been still for
-// 0.15 s, as viewports do. Scripted runs (`--frames N --screenshot OUT.png`)
-// render N frames, save the view exactly as `vkhair render` would and exit;
+// 0.1 s (kStillSeconds in viewer.cpp), as viewports do. Scripted runs (`--frames N --screenshot
+// OUT.png`) render N frames, save the view exactly as `vkhair render` would and exit;
 // `--spin DEG` orbits the camera each frame, to measure moving frame rates.
 //
 //   ViewerConfig c; c.load = [&] { return prepareSomething(); };
