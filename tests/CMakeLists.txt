@@ -37,7 +37,13 @@ if(VKHAIR_SANITIZE)
   list(APPEND VKHAIR_TEST_ENV "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1"
        "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
 endif()
-gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${VKHAIR_TEST_ENV}")
+gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)
+# The environment is set after discovery, on the list of names it made:
+# gtest_discover_tests' PROPERTIES flatten a list value, so that only the
+# first variable of VKHAIR_TEST_ENV would reach the tests.
+file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/engine_tests_env.cmake CONTENT
+     "set_tests_properties(\${engine_tests_TESTS} PROPERTIES ENVIRONMENT \"${VKHAIR_TEST_ENV}\")\n")
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_BINARY_DIR}/engine_tests_env.cmake)
 
 # The cases are listed once, in golden/cases.sh (the test script and the
 # update script source it): each "NAME|..." entry becomes a test.
