@@ -15,7 +15,7 @@ ctest --test-dir "$build" -j "$(nproc)" --output-on-failure --timeout 600
 if [ "${VKHAIR_SANITIZE:-1}" != 0 ]; then
   asan=${VKHAIR_ASAN_BUILD_DIR:-build-asan}
   echo "tools/test.sh: the same tests under AddressSanitizer and UBSan ($asan)"
-  cmake -S . -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVKHAIR_SANITIZE=ON \
+  cmake -S . -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE=-O1 -DVKHAIR_SANITIZE=ON \
     -DVKHAIR_BUILD_BENCHMARKS=OFF -DVKHAIR_WERROR="${VKHAIR_WERROR:-OFF}"
   cmake --build "$asan" -j "$(nproc)"
   ctest --test-dir "$asan" -j "$(nproc)" --output-on-failure --timeout 900 -E "^golden_|^vkhair_view$"
