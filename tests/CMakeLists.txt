@@ -66,6 +66,11 @@ foreach(golden ${golden_names})
   set_tests_properties(golden_${golden} PROPERTIES ENVIRONMENT "${VKHAIR_TEST_ENV}")
 endforeach()
 
+add_test(NAME readme_commands
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/readme_test.sh ${PROJECT_SOURCE_DIR}
+          $<TARGET_FILE:vkhair> $<TARGET_FILE:fzt-bake>)
+set_tests_properties(readme_commands PROPERTIES ENVIRONMENT "${VKHAIR_TEST_ENV}")
+
 add_test(NAME vkhair_cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/vkhair_cli_test.sh $<TARGET_FILE:vkhair>
           $<TARGET_FILE:fzt-bake>)

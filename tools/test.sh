@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Builds vkhair and runs every test (the README's test command), then builds
 # it again with AddressSanitizer and UndefinedBehaviorSanitizer and runs the
-# unit and CLI tests there (not the golden images or the viewer, which test
-# pixels, not memory). Installs missing Debian packages first when run as root.
+# unit and CLI tests there (not the golden images, the viewer or the README's
+# commands, which test pixels and set-up, not memory). Installs missing Debian packages first when run as root.
 #   VKHAIR_SANITIZE=0 tools/test.sh     skips the sanitizer stage
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -18,5 +18,6 @@ if [ "${VKHAIR_SANITIZE:-1}" != 0 ]; then
   cmake -S . -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE=-O1 -DVKHAIR_SANITIZE=ON \
     -DVKHAIR_BUILD_BENCHMARKS=OFF -DVKHAIR_WERROR="${VKHAIR_WERROR:-OFF}"
   cmake --build "$asan" -j "$(nproc)"
-  ctest --test-dir "$asan" -j "$(nproc)" --output-on-failure --timeout 900 -E "^golden_|^vkhair_view$"
+  ctest --test-dir "$asan" -j "$(nproc)" --output-on-failure --timeout 900 \
+    -E "^golden_|^vkhair_view$|^readme_commands$"
 fi
