@@ -2,7 +2,8 @@
 # Builds vkhair and runs every test (the README's test command), then builds
 # it again with AddressSanitizer and UndefinedBehaviorSanitizer and runs the
 # unit and CLI tests there (not the golden images, the viewer or the README's
-# commands, which test pixels and set-up, not memory). Installs missing Debian packages first when run as root.
+# commands, which test pixels and set-up, not memory).
+# Installs missing Debian packages first when run as root.
 #   VKHAIR_SANITIZE=0 tools/test.sh     skips the sanitizer stage
 set -euo pipefail
 cd "$(dirname "$0")/.."
