@@ -52,6 +52,7 @@ Json::Value statsJson(const FrameStats& st, uint32_t width, uint32_t height) {
     j["fragmentInvocations"] = Json::UInt64(st.fragmentInvocations);
     j["nodes"] = Json::UInt64(st.nodes);
     j["longestList"] = st.longestList;
+    j["walkedNodes"] = Json::UInt64(st.walkedNodes);
     j["tailNodes"] = Json::UInt64(st.tailNodes);
     j["sortedPixels"] = Json::UInt64(st.sortedPixels);
     j["buckets"] = st.buckets;

@@ -19,7 +19,8 @@ struct FrameStats {
     // The same from a pipeline-statistics query, free but approximate: it may
     // include helper invocations (lavapipe's does, ~10% more). 0 if unsupported.
     uint64_t fragmentInvocations = 0;
-    uint64_t nodes = 0; // appended to lists (all buckets)
+    uint64_t nodes = 0;       // appended to lists (all buckets)
+    uint64_t walkedNodes = 0; // read by resolve (whole lists only with fullListStats)
     uint32_t longestList = 0;
     uint64_t tailNodes = 0;    // nodes past the exact-sort limit
     uint64_t sortedPixels = 0; // pixels whose lists arrived out of order and were sorted

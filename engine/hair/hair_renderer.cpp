@@ -199,6 +199,7 @@ struct HairRenderer::Impl {
             st.fragments += c[VKH_COUNTER_FRAGMENTS];
         st.nodes += std::min<uint64_t>(needed, st.nodeCapacity);
         st.longestList = std::max(st.longestList, c[VKH_COUNTER_MAX_LIST]);
+        st.walkedNodes += c[VKH_COUNTER_RESOLVED];
         st.tailNodes += c[VKH_COUNTER_TAIL];
         st.sortedPixels += c[VKH_COUNTER_UNSORTED];
         st.regionPixels += c[VKH_COUNTER_REGION_PIXELS];
