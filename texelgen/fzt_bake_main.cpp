@@ -251,7 +251,8 @@ int main(int argc, char** argv) {
                    "Use a built-in seed strand: " + presets + " (default curly)")
         ->check(CLI::IsMember(presetNames()));
     app.add_option("--resolution", s.resolution, "Cells per axis: N or NXxNYxNZ, each 1..512");
-    app.add_option("--seed", s.seed, "Random seed");
+    app.add_option("--seed", s.seed, "Random seed, 0 or more (default: the recipe's, else 1)")
+        ->check(CLI::NonNegativeNumber);
     app.add_option("--poisson-distance", s.poissonDistance,
                    "Minimum distance between roots, unit-cube units, in [0.002, 1]")
         ->check(CLI::Range(0.002, 1.0));
@@ -272,8 +273,9 @@ int main(int argc, char** argv) {
     app.add_option("--strands", s.strandsPath, "Bake these strands (JSON) instead of growing any")
         ->check(CLI::ExistingFile);
     app.add_option("--dump-strands", s.dumpStrandsPath, "Write the grown strands (JSON)");
-    app.add_option("--info", s.infoPath, "Print a .fzt file's header and statistics, then exit");
-    app.add_flag("--json", s.json, "With --info: print JSON");
+    CLI::Option* info =
+        app.add_option("--info", s.infoPath, "Print a .fzt file's header and statistics, then exit");
+    app.add_flag("--json", s.json, "With --info: print JSON")->needs(info);
     app.add_option("--preview", s.previewPath,
                    "Write a PNG: density projected along an axis, and the middle slice");
     app.add_option("--preview-axis", s.previewAxis, "Projection axis for --preview: x, y or z")

@@ -16,8 +16,11 @@ ctest --test-dir "$build" -j "$(nproc)" --output-on-failure --timeout 600
 if [ "${VKHAIR_SANITIZE:-1}" != 0 ]; then
   asan=${VKHAIR_ASAN_BUILD_DIR:-build-asan}
   echo "tools/test.sh: the same tests under AddressSanitizer and UBSan ($asan)"
-  cmake -S . -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE=-O1 -DVKHAIR_SANITIZE=ON \
-    -DVKHAIR_BUILD_BENCHMARKS=OFF -DVKHAIR_WERROR="${VKHAIR_WERROR:-OFF}"
+  # -O0: the quickest to build on CI's two cores (the tests' time is mostly
+  # lavapipe's, which is not instrumented). Warnings are the first build's
+  # business: GCC warns falsely under the sanitizers (maybe-uninitialized).
+  cmake -S . -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE=-O0 \
+    -DVKHAIR_SANITIZE=ON -DVKHAIR_BUILD_BENCHMARKS=OFF -DVKHAIR_WERROR=OFF
   cmake --build "$asan" -j "$(nproc)"
   ctest --test-dir "$asan" -j "$(nproc)" --output-on-failure --timeout 900 \
     -E "^golden_|^vkhair_view$|^readme_commands$"

@@ -56,5 +56,9 @@ expect_fail info-junk "bad magic" --info "$tmp/junk.fzt"
 head -c 1000 "$tmp/a.fzt" >"$tmp/trunc.fzt"
 expect_fail info-trunc "truncated" --info "$tmp/trunc.fzt"
 expect_fail info-missing "no such file" --info "$tmp/nope.fzt"
+# Nothing wrapped or silently ignored: a negative seed, --json without --info.
+expect_fail seed-negative "--seed" --preset curly --seed -1 --resolution 8 -o "$tmp/out/x.fzt"
+expect_fail json-no-info "--json requires --info" --preset curly --json --resolution 8 -o "$tmp/out/x.fzt"
+if "$bake" --preset curly --seed -1 -o "$tmp/out/x.fzt" 2>/dev/null; then bad "seed -1: exit 0"; elif [ $? -eq 2 ]; then ok; else bad "seed -1: not the usage exit status 2"; fi
 
 finish fzt_bake_cli
