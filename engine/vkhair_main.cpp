@@ -93,6 +93,8 @@ int runRender(const RenderFlags& s) {
     auto session = open(s, &*rs);
     if (!session)
         return fail(session.error().message);
+    if (auto fits = session->renderer->checkFrameSize(rs->width, rs->height); !fits)
+        return fail(fits.error().message);
     FrameStats st;
     RgbaImage img = session->renderer->render(*rs, VolumePlacement::standing(), &st);
     if (auto w = writeImage(s.output, img); !w)
@@ -135,6 +137,8 @@ int runBench(const RenderFlags& s) {
     auto session = open(s, &*rs);
     if (!session)
         return fail(session.error().message);
+    if (auto fits = session->renderer->checkFrameSize(rs->width, rs->height); !fits)
+        return fail(fits.error().message);
     FrameStats best;
     best.gpuMs = 1e30;
     double wallBest = 1e30;

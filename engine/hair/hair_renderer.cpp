@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <deque>
 
@@ -24,7 +25,6 @@ namespace {
 // Pools with at least this many nodes a pixel skip the counting pre-pass on a
 // frame size's first frame (the scenes here need up to ~5 a pixel at 512²).
 constexpr uint64_t kOptimisticNodesPerPixel = 16;
-
 
 } // namespace
 
@@ -318,6 +318,42 @@ void HairRenderer::setShadowVolume(const ShadowVolume* v, const std::vector<Ligh
     m_impl->sceneChanged();
 }
 
+Status HairRenderer::checkFrameSize(uint32_t width, uint32_t height) const {
+    const VkPhysicalDeviceLimits& lim = m_dev.properties().limits;
+    if (width > lim.maxImageDimension2D || height > lim.maxImageDimension2D)
+        return makeError("--size ", width, "x", height, ": ", m_dev.name(),
+                         " makes images of at most ", lim.maxImageDimension2D, " pixels a side");
+    const uint64_t pixels = uint64_t(width) * height;
+    // The largest per-pixel targets (frame_targets.cpp): the RGBA32F output
+    // and its read-back copy in one allocation each, the 64-bit list heads
+    // bound whole as one storage buffer.
+    struct Need {
+        const char* what;
+        uint64_t bytesPerPixel, limit;
+    };
+    const Need needs[] = {{"the RGBA32F frame", 16, m_dev.maxAllocation()},
+                          {"its read-back copy", 16, m_dev.maxAllocation()},
+                          {"the per-pixel list heads (one storage binding)", 8,
+                           std::min<uint64_t>(lim.maxStorageBufferRange, m_dev.maxAllocation())}};
+    uint64_t maxPixels = UINT64_MAX; // the most any target allows
+    for (const Need& n : needs)
+        maxPixels = std::min(maxPixels, n.limit / n.bytesPerPixel);
+    const auto mib = [](uint64_t bytes) {
+        char b[32];
+        std::snprintf(b, sizeof b, "%.2f MiB", double(bytes) / double(1u << 20));
+        return std::string(b);
+    };
+    for (const Need& n : needs)
+        if (pixels * n.bytesPerPixel > n.limit) {
+            const uint32_t side = uint32_t(std::sqrt(double(maxPixels)));
+            return makeError("--size ", width, "x", height, ": ", n.what, " would need ",
+                             mib(pixels * n.bytesPerPixel), ", more than ", m_dev.name(),
+                             " allows (", mib(n.limit), "); at most ", maxPixels,
+                             " pixels fit, e.g. ", side, "x", side);
+        }
+    return {};
+}
+
 VkImage HairRenderer::outputImage() const {
     return m_impl->targets.output.get();
 }
@@ -347,8 +383,9 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
     std::memcpy(m.frameUniforms.mapped(), &u, sizeof u);
     st.slices = m.clusters.slices();
     if (s.drawVolumeBox)
-        st.slices += uint32_t(std::clamp(std::ceil((u.boxRange.y - u.boxRange.x) / u.forward.w), 0.0f,
-                                         float(std::min(s.maxSlices, BoxSlicePass::kMaxSlices))));
+        st.slices +=
+            uint32_t(std::clamp(std::ceil((u.boxRange.y - u.boxRange.x) / u.forward.w), 0.0f,
+                                float(std::min(s.maxSlices, BoxSlicePass::kMaxSlices))));
 
     // Mesh, slice, and — unless the last frame at this size fitted easily —
     // the counting pre-pass that tells how many nodes each tile will get, so

@@ -56,6 +56,12 @@ class HairRenderer {
     // built for; nullptr: none. Applied in frames with RenderSettings::shadows.
     void setShadowVolume(const ShadowVolume* volume, const std::vector<Light>& lights = {});
 
+    // Whether a frame of this size fits the device: every per-pixel target in
+    // one allocation and, where a shader binds it whole, in one storage
+    // binding. An Error says which target, how much, the device's limit and
+    // the largest square frame that fits; render() assumes this passed.
+    Status checkFrameSize(uint32_t width, uint32_t height) const;
+
     // readback = false leaves the frame on the GPU only (outputImage(), in
     // VK_IMAGE_LAYOUT_GENERAL) and returns an empty image: the viewer's path.
     RgbaImage render(const RenderSettings& s, const VolumePlacement& placement, FrameStats* stats,

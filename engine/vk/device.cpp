@@ -185,6 +185,9 @@ Result<void> Device::checkFeatures() {
     VkPhysicalDeviceVulkan11Properties p11{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_1_PROPERTIES};
     VkPhysicalDeviceVulkan12Properties p12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_PROPERTIES};
     p11.pNext = &p12;
+    VkPhysicalDeviceMaintenance3Properties m3{
+        VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MAINTENANCE_3_PROPERTIES};
+    p12.pNext = &m3;
     VkPhysicalDeviceProperties2 p2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
     p2.pNext = &p11;
     vkGetPhysicalDeviceProperties2(m_physical, &p2);
@@ -192,6 +195,7 @@ Result<void> Device::checkFeatures() {
                          (p11.subgroupSupportedOperations & VK_SUBGROUP_FEATURE_BALLOT_BIT) &&
                          (p11.subgroupSupportedOperations & VK_SUBGROUP_FEATURE_ARITHMETIC_BIT);
     m_lavapipe = p12.driverID == VK_DRIVER_ID_MESA_LLVMPIPE;
+    m_maxAllocation = m3.maxMemoryAllocationSize;
     m_pipelineStatistics = f2.features.pipelineStatisticsQuery == VK_TRUE;
 
     uint32_t nq = 0;

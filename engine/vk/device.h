@@ -59,6 +59,8 @@ class Device {
     bool isLavapipe() const { return m_lavapipe; }
     // pipelineStatisticsQuery is enabled (fragment counts without shader atomics).
     bool pipelineStatistics() const { return m_pipelineStatistics; }
+    // The largest single allocation the device allows.
+    VkDeviceSize maxAllocation() const { return m_maxAllocation; }
     // Nanoseconds per timestamp tick; 0 if the queue has no timestamps.
     double timestampPeriodNs() const { return m_timestampNs; }
 
@@ -103,6 +105,7 @@ class Device {
     bool m_pipelineStatistics = false;
     bool m_validation = false;
     double m_timestampNs = 0.0;
+    VkDeviceSize m_maxAllocation = 0;
     std::atomic<uint32_t> m_messages{0};
     UniqueCommandPool m_pool;
     UniqueFence m_fence;

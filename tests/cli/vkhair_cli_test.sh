@@ -113,5 +113,8 @@ python3 -c "print('{\"format\": \"vkhair-scene\", \"nodes\": ' + '[' * 5000 + ']
 expect_fail scene-deep "nested more than 256 levels" render "$tmp/deep.json" -o "$tmp/out/x.png"
 printf '{"format": "vkhair-scene", "shadows": {"resolution": 18446744073709551615}, "nodes": []}' >"$tmp/bigint.json"
 expect_fail scene-bigint "bigint.json:1:" render "$tmp/bigint.json" -o "$tmp/out/x.png"
+# A frame larger than the device can hold is refused before anything is
+# allocated, saying what fits (lavapipe: one storage binding ≤ 128 MiB).
+expect_fail size-device "pixels fit" render --fzt "$tmp/w.fzt" -o "$tmp/out/x.png" --size 8192x8192 --shadows off
 
 finish vkhair_cli
