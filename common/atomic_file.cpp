@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <unistd.h>
 
@@ -29,6 +30,11 @@ AtomicOutput::~AtomicOutput() {
         std::error_code ec;
         fs::remove(m_temp, ec);
     }
+}
+
+std::string withoutTemporaryNames(const std::string& message) {
+    static const std::regex temp(R"(\.tmp-[0-9]+-[0-9]+(\.[A-Za-z0-9]+)?)");
+    return std::regex_replace(message, temp, "");
 }
 
 Status AtomicOutput::commit() {

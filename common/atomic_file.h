@@ -14,6 +14,10 @@
 
 namespace vkh {
 
+// `message` with AtomicOutput's temporary names (NAME.tmp-PID-N.EXT) turned
+// back into the names the user asked for: what every tool prints.
+std::string withoutTemporaryNames(const std::string& message);
+
 class AtomicOutput {
   public:
     explicit AtomicOutput(std::string finalPath);

@@ -2,6 +2,7 @@
 // calls the engine, returns an exit code.
 //   vkhair render --fzt curly.fzt -o curly.png --size 512x512
 //   vkhair bench  --fzt curly.fzt --size 256x256
+#include "common/atomic_file.h"
 #include "common/json_doc.h"
 #include "engine/bench/baseline_fill.h"
 #include "engine/cli/render_flags.h"
@@ -58,7 +59,7 @@ Result<Session> open(const RenderFlags& s, RenderSettings* settings) {
 }
 
 int fail(const std::string& msg) {
-    std::cerr << "vkhair: " << msg << "\n";
+    std::cerr << "vkhair: " << withoutTemporaryNames(msg) << "\n";
     return 1;
 }
 

@@ -146,7 +146,7 @@ int run(const Settings& s) {
     if (!s.infoPath.empty())
         return printInfo(s);
     auto fail = [](const std::string& msg) {
-        std::cerr << "fzt-bake: " << msg << "\n";
+        std::cerr << "fzt-bake: " << withoutTemporaryNames(msg) << "\n";
         return 1;
     };
     if (s.output.empty() && s.previewPath.empty() && s.dumpStrandsPath.empty())
@@ -201,7 +201,7 @@ int run(const Settings& s) {
     if (!s.output.empty()) {
         outs.emplace_back(s.output);
         if (auto st = writeFileAtomic(outs.back().tempPath(), serializeFzt(result.texture)); !st)
-            return fail(s.output + ": " + st.error().message);
+            return fail(st.error().message);
     }
     if (!s.previewPath.empty()) {
         int axis = s.previewAxis == "x" ? 0 : (s.previewAxis == "z" ? 2 : 1);

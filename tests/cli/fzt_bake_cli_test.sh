@@ -60,5 +60,8 @@ expect_fail info-missing "no such file" --info "$tmp/nope.fzt"
 expect_fail seed-negative "--seed" --preset curly --seed -1 --resolution 8 -o "$tmp/out/x.fzt"
 expect_fail json-no-info "--json requires --info" --preset curly --json --resolution 8 -o "$tmp/out/x.fzt"
 if "$bake" --preset curly --seed -1 -o "$tmp/out/x.fzt" 2>/dev/null; then bad "seed -1: exit 0"; elif [ $? -eq 2 ]; then ok; else bad "seed -1: not the usage exit status 2"; fi
+# Errors name the file asked for, never the temporary one written first.
+"$bake" --preset curly --resolution 8 -o "$tmp/out/x.fzt" --preview "$tmp/nodir/p.png" -q 2>"$tmp/err"
+if grep -q "nodir/p.png" "$tmp/err" && ! grep -q "\.tmp-" "$tmp/err" && [ ! -e "$tmp/out/x.fzt" ]; then ok; else bad "temp name or partial output: $(cat "$tmp/err")"; fi
 
 finish fzt_bake_cli
