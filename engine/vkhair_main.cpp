@@ -100,6 +100,12 @@ int runRender(const RenderFlags& s) {
     RgbaImage img = session->renderer->render(*rs, VolumePlacement::standing(), &st);
     if (auto w = writeImage(s.output, img); !w)
         return fail(w.error().message);
+    if (st.tailNodes > 0)
+        std::fprintf(stderr,
+                     "vkhair: warning: %llu nodes beyond the exact-sort limit (%u a pixel) were "
+                     "merged approximately (docs/rendering.md); the image may differ slightly "
+                     "from a full sort\n",
+                     (unsigned long long)st.tailNodes, unsigned(VKH_EXACT_SORT_NODES));
     if (s.json)
         std::cout << jsonToPrettyString(statsJson(st, rs->width, rs->height)) << "\n";
     else if (s.stats)
