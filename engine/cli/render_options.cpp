@@ -25,17 +25,27 @@ void addRenderOptions(CLI::App* c, RenderFlags& s) {
     c->add_option("--slice-degrees", s.sliceDegrees,
                   "Contour angle between cluster slices, degrees (default 5)")
         ->check(CLI::Range(0.5, 45.0));
-    c->add_option("--size", s.size, "Image size WxH")->capture_default_str();
-    c->add_option("--azimuth", s.azimuth, "Camera orbit: degrees about +Y from +Z")
+    c->add_option("--size", s.size, "Image size WxH, pixels (a scene: its own, unless given)")
         ->capture_default_str();
-    c->add_option("--elevation", s.elevation, "Camera orbit: degrees above the ground plane")
+    c->add_option("--azimuth", s.azimuth,
+                  "Camera orbit: degrees about +Y from +Z (a scene: its camera, unless given)")
         ->capture_default_str();
-    c->add_option("--distance", s.distance, "Camera orbit: distance from the target")
+    c->add_option(
+         "--elevation", s.elevation,
+         "Camera orbit: degrees above the ground plane (a scene: its camera, unless given)")
         ->capture_default_str();
-    c->add_option("--target", s.target, "Camera target X,Y,Z")->capture_default_str();
+    c->add_option(
+         "--distance", s.distance,
+         "Camera orbit: distance from the target, scene units (a scene: its camera, unless given)")
+        ->capture_default_str();
+    c->add_option("--target", s.target, "Camera target X,Y,Z (a scene: its camera, unless given)")
+        ->capture_default_str();
     c->add_option("--eye", s.eye, "Camera position X,Y,Z (overrides the orbit)");
-    c->add_option("--up", s.up, "Camera up vector X,Y,Z")->capture_default_str();
-    c->add_option("--fov", s.fov, "Vertical field of view, degrees")->capture_default_str();
+    c->add_option("--up", s.up, "Camera up vector X,Y,Z (a scene: its camera, unless given)")
+        ->capture_default_str();
+    c->add_option("--fov", s.fov,
+                  "Vertical field of view, degrees (a scene: its camera, unless given)")
+        ->capture_default_str();
     c->add_option(
         "--light", s.lights,
         "A light, repeatable, up to 4: dir:X,Y,Z[:R,G,B][:noshadow] (direction to the light; "
@@ -80,7 +90,8 @@ void addRenderOptions(CLI::App* c, RenderFlags& s) {
                   "Per-pixel list node pool, MiB; frames that need more are rendered in buckets")
         ->check(CLI::Range(0.0625, 2048.0))
         ->capture_default_str();
-    c->add_option("--background", s.background, "R,G,B,A (linear, straight) or 'transparent'")
+    c->add_option("--background", s.background,
+                  "R,G,B,A (linear, straight) or 'transparent' (a scene: its own, unless given)")
         ->capture_default_str();
     c->add_flag("--validate", s.validate, "Enable the Vulkan validation layer");
     c->add_option("--device", s.device,
