@@ -53,14 +53,8 @@ Status writeImage(const std::string& path, const RgbaImage& img) {
         ok = file->open(out.tempPath(), spec) &&
              file->write_image(OIIO::TypeDesc::FLOAT, img.pixels.data()) && file->close();
     }
-    if (!ok) {
-        // The library names the temporary file it was writing; the user
-        // asked for `path`.
-        std::string why = file->geterror();
-        for (size_t at; (at = why.find(out.tempPath())) != std::string::npos;)
-            why.replace(at, out.tempPath().size(), path);
-        return makeError(path, ": writing failed: ", why);
-    }
+    if (!ok) // (the library names the temporary file: withoutTemporaryNames, where printed)
+        return makeError(path, ": writing failed: ", file->geterror());
     return out.commit();
 }
 

@@ -4,6 +4,7 @@
 // panel.h and scene_editor.h (what the panel edits).
 #include "engine/viewer/viewer.h"
 
+#include "common/atomic_file.h"
 #include "engine/viewer/orbit_control.h"
 #include "engine/viewer/panel.h"
 #include "engine/viewer/presenter.h"
@@ -238,7 +239,7 @@ class Viewer {
         shot.meshLodPixels = 0.0f;
         RgbaImage img = m_renderer.render(shot, VolumePlacement::standing(), nullptr, true);
         if (auto w = writeImage(path, img); !w) {
-            std::fprintf(stderr, "vkhair: %s\n", w.error().message.c_str());
+            std::fprintf(stderr, "vkhair: %s\n", withoutTemporaryNames(w.error().message).c_str());
             return false;
         }
         std::fprintf(stderr, "vkhair view: wrote %s\n", path.c_str());

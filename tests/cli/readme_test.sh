@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs the README's example commands (its sh blocks' lines that start with
 # build/), in the order written, from a copy of the repository root's
-# scenes/ and docs/, with this build's tools; `vkhair view` is left out (it
+# scenes/ and docs/, with this build's tools and the validation layer on
+# for renders; `vkhair view` is left out (it
 # needs a display: tests/cli/vkhair_view_test.sh covers it).
 # Usage: readme_test.sh REPO VKHAIR FZT_BAKE
 set -u
@@ -15,6 +16,8 @@ n=0
 while IFS= read -r line; do
   cmd=${line%%#*}                      # drop the trailing comment
   case $cmd in *" view "*) continue ;; esac
+  # The validation layer on, as in every GPU test (any message fails the run).
+  case $cmd in build/engine/vkhair\ render*|build/engine/vkhair\ bench*) cmd="$cmd --validate" ;; esac
   cmd=${cmd//build\/engine\/vkhair/$vkhair}
   cmd=${cmd//build\/texelgen\/fzt-bake/$bake}
   n=$((n + 1))

@@ -115,8 +115,8 @@ printf '{"format": "vkhair-scene", "shadows": {"resolution": 1844674407370955161
 expect_fail scene-bigint "bigint.json:1:" render "$tmp/bigint.json" -o "$tmp/out/x.png"
 # A frame larger than the device can hold is refused before anything is
 # allocated, saying what fits (lavapipe: one storage binding ≤ 128 MiB).
-expect_fail size-device "pixels fit" render --fzt "$tmp/w.fzt" -o "$tmp/out/x.png" --size 8192x8192 --shadows off
-"$vkhair" render --fzt "$tmp/w.fzt" -o "$tmp/nodir/x.png" --size 16x16 2>"$tmp/err"
+expect_fail size-device "pixels fit" render --fzt "$tmp/w.fzt" -o "$tmp/out/x.png" --size 8192x8192 --shadows off --validate
+"$vkhair" render --fzt "$tmp/w.fzt" -o "$tmp/nodir/x.png" --size 16x16 --validate 2>"$tmp/err"
 if grep -q "nodir/x.png" "$tmp/err" && ! grep -q "\.tmp-" "$tmp/err"; then ok; else bad "temp name in error: $(cat "$tmp/err")"; fi
 
 finish vkhair_cli
