@@ -94,7 +94,7 @@ int runRender(const RenderFlags& s) {
     auto session = open(s, &*rs);
     if (!session)
         return fail(session.error().message);
-    if (auto fits = session->renderer->checkFrameSize(rs->width, rs->height); !fits)
+    if (auto fits = session->renderer->checkFrameSize(rs->width, rs->height, rs->supersample); !fits)
         return fail(fits.error().message);
     FrameStats st;
     RgbaImage img = session->renderer->render(*rs, VolumePlacement::standing(), &st);
@@ -144,7 +144,7 @@ int runBench(const RenderFlags& s) {
     auto session = open(s, &*rs);
     if (!session)
         return fail(session.error().message);
-    if (auto fits = session->renderer->checkFrameSize(rs->width, rs->height); !fits)
+    if (auto fits = session->renderer->checkFrameSize(rs->width, rs->height, rs->supersample); !fits)
         return fail(fits.error().message);
     FrameStats best;
     best.gpuMs = 1e30;

@@ -620,7 +620,7 @@ TEST_F(Engine, CoverageReportMatchesAnIndependentCount) {
     const std::string head = std::string(VKHAIR_SOURCE_DIR) + "/scenes/assets/head/head.glb";
     std::string text = R"({
       "format": "vkhair-scene",
-      "image": {"width": 96, "height": 96, "background": [0, 0, 0, 1]},
+      "image": {"width": 96, "height": 96, "background": [0, 0, 0, 1], "antialias": 1},
       "camera": {"orbit": {"target": [0, 0.72, 0.0], "azimuth": 20, "elevation": 40, "distance": 0.6}},
       "textures": {"t": {"recipe": {"resolution": 16, "roots": {"poissonDistance": 0.2}}}},
       "attributes": {"texture": "t", "repeatLength": 0.1},
@@ -660,6 +660,15 @@ TEST_F(Engine, CoverageReportMatchesAnIndependentCount) {
     EXPECT_NEAR(double(st.regionBarePixels), double(bare), 0.01 * double(region));
     EXPECT_GT(bare, 0u); // 12 clusters leave some of the scalp bare here
     EXPECT_LT(bare, region);
+    // Supersampled, the report counts samples: the same fraction, closely.
+    gRenderer->setMeshes(ready->meshes);
+    gRenderer->setClusters(ready->rings);
+    RenderSettings aa = ready->settings;
+    aa.supersample = 2;
+    FrameStats st2;
+    gRenderer->render(aa, VolumePlacement::standing(), &st2);
+    EXPECT_NEAR(double(st2.regionPixels), 4.0 * double(st.regionPixels), 0.05 * 4.0 * double(st.regionPixels));
+    EXPECT_NEAR(st2.bareFraction(), st.bareFraction(), 0.02);
     gRenderer->setMeshes({});
     gRenderer->setClusters({});
 }
@@ -814,4 +823,79 @@ TEST_F(Engine, ALockUnderAWhiteKeyLightAveragesToItsColour) {
     for (int c = 0; c < 3; ++c)
         EXPECT_NEAR(mean[c], want[c], 0.04 * want[c]) << c;
     gRenderer->setClusters({});
+}
+
+TEST(BoxDownsample, AveragesEachBlock) {
+    RgbaImage img(4, 2);
+    for (uint32_t y = 0; y < 2; ++y)
+        for (uint32_t x = 0; x < 4; ++x)
+            img.at(x, y) = glm::vec4(float(x + 4 * y), 1.0f, 0.0f, x < 2 ? 1.0f : 0.0f);
+    RgbaImage half = boxDownsample(img, 2);
+    ASSERT_EQ(half.width, 2u);
+    ASSERT_EQ(half.height, 1u);
+    EXPECT_FLOAT_EQ(half.at(0, 0).r, (0 + 1 + 4 + 5) / 4.0f);
+    EXPECT_FLOAT_EQ(half.at(1, 0).r, (2 + 3 + 6 + 7) / 4.0f);
+    EXPECT_FLOAT_EQ(half.at(0, 0).a, 1.0f);
+    EXPECT_FLOAT_EQ(half.at(1, 0).a, 0.0f);
+}
+
+// Antialiasing: mesh edges go from hard (one sample a pixel: alpha 0 or 1)
+// to stepped in quarters with 2×2 samples, and a thin hair cluster seen
+// edge-on gets closer to a 4×4-sampled image as the samples grow.
+TEST_F(Engine, SupersamplingGivesEdgesIntermediateCoverage) {
+    const char* text = R"({
+      "format": "vkhair-scene",
+      "image": {"width": 64, "height": 64, "antialias": 1},
+      "camera": {"eye": [0, 0, 3], "target": [0, 0, 0], "fov": 40},
+      "lights": [{"type": "directional", "direction": [0, 0, 1], "color": [1, 1, 1]}],
+      "textures": {"t": {"recipe": {"resolution": 24, "roots": {"poissonDistance": 0.08}}}},
+      "attributes": {"texture": "t", "densityScale": 8},
+      "nodes": [
+        {"name": "ball", "transform": {"translate": [-0.45, 0.2, 0]},
+         "mesh": {"sphere": 0.35, "color": [0.9, 0.1, 0.1]}},
+        {"name": "hair", "clusters": [{"points": [[0.1, -0.8, 0], [0.9, 0.7, 0]],
+                                       "radius": 0.12, "aspect": 0.08}]}
+      ]})";
+    auto ready = loadIntoRenderer(text);
+    ASSERT_TRUE(ready);
+    EXPECT_EQ(ready->settings.supersample, 1u); // the scene's own
+    RenderSettings s = ready->settings;
+    auto render = [&](uint32_t n) {
+        s.supersample = n;
+        FrameStats st;
+        RgbaImage img = gRenderer->render(s, VolumePlacement::standing(), &st);
+        EXPECT_EQ(st.supersample, n);
+        EXPECT_EQ(img.width, 64u);
+        return img;
+    };
+    RgbaImage one = render(1), two = render(2), four = render(4);
+    // The sphere: the left half of the frame, where no hair is.
+    int hard = 0, stepped = 0, offQuarter = 0;
+    for (uint32_t y = 0; y < 64; ++y)
+        for (uint32_t x = 0; x < 30; ++x) {
+            const float a1 = one.at(x, y).a, a2 = two.at(x, y).a;
+            hard += a1 > 0.01f && a1 < 0.99f;
+            if (a2 > 0.01f && a2 < 0.99f) {
+                ++stepped;
+                offQuarter += std::abs(a2 * 4.0f - std::round(a2 * 4.0f)) > 1e-3f;
+            }
+        }
+    EXPECT_EQ(hard, 0);
+    // The silhouette is about 2π·r ≈ 60 pixels round; most are partly covered.
+    EXPECT_GT(stepped, 30);
+    EXPECT_EQ(offQuarter, 0);
+    // The thin cluster (right half): error against 4×4 samples falls.
+    double err1 = 0.0, err2 = 0.0;
+    for (uint32_t y = 0; y < 64; ++y)
+        for (uint32_t x = 34; x < 64; ++x) {
+            err1 += std::abs(one.at(x, y).a - four.at(x, y).a);
+            err2 += std::abs(two.at(x, y).a - four.at(x, y).a);
+        }
+    std::printf("sphere edge pixels partly covered: %d at 2x2 samples, %d at one; cluster "
+                "alpha error against 4x4: %.2f at one sample, %.2f at 2x2\n",
+                stepped, hard, err1, err2);
+    EXPECT_GT(err1, 0.5); // one sample a pixel is visibly off somewhere
+    EXPECT_LT(err2, 0.6 * err1) << err1;
+    gRenderer->setClusters({});
+    gRenderer->setMeshes({});
 }

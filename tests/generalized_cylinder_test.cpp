@@ -210,6 +210,13 @@ TEST(ClusterRings, TilingSetsTheTextureHeightCoordinate) {
         EXPECT_NEAR(rings.rings.back().origin.w, once ? 1.0f : 4.0f, 1e-4f);
         for (const auto& r : rings.rings)
             EXPECT_EQ(r.params.z, float(int(tiling)));
+        // A texture offset advances tiled clusters by that many tiles; the
+        // once-over texture ignores it.
+        SceneCluster shifted = c;
+        shifted.attributes.textureOffset = 0.75;
+        ClusterRings moved = buildClusterRings({shifted}, {0u}, 32u);
+        EXPECT_NEAR(moved.rings.front().origin.w, once ? 0.0f : 0.75f, 1e-6f);
+        EXPECT_NEAR(moved.rings.back().origin.w, once ? 1.0f : 4.75f, 1e-4f);
     }
 }
 

@@ -267,6 +267,13 @@ TEST(ClusterGrowth, RootsLieOnTheScalpAndTileIt) {
                                                 glm::dvec3(h.scalp->positions[h.scalp->indices[t + 2]])));
         EXPECT_LT(best, 1e-5) << i;
         roots.push_back(root);
+        // Each cluster's texture starts at its own point of the mirror period.
+        EXPECT_EQ((*a)[i].attributes.textureOffset, (*b)[i].attributes.textureOffset);
+        EXPECT_GE((*a)[i].attributes.textureOffset, 0.0);
+        EXPECT_LT((*a)[i].attributes.textureOffset, 2.0);
+        if (i > 0) {
+            EXPECT_NE((*a)[i].attributes.textureOffset, (*a)[i - 1].attributes.textureOffset);
+        }
     }
     // Footprints (the root cross-section's radius across the surface) cover
     // ≥ 98% of the scalp's area, probed by fresh area-weighted points.

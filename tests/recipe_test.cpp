@@ -125,3 +125,59 @@ TEST(StrandGrowth, ClustersFollowTheirSeedAndAreReproducible) {
     }
     EXPECT_GT(rotated, int(clustered.size()) / 2);
 }
+
+// A phase-jittered wavy seed: each strand is the same wave started at its own
+// phase (root still at the base), within ±jitter·π of its cluster's; jitter 0
+// gives exactly the unjittered strands.
+TEST(StrandGrowth, PhaseJitterShiftsEachStrandsWaveAndNothingElse) {
+    BakeRecipe r = *presetRecipe("wavy");
+    r.clusters = 0; // no rotation: every strand's wave lies in x
+    SeedStrand& seed = r.seeds[0];
+    const double a = seed.amplitude, f = seed.frequency, kTwoPi = 2.0 * 3.14159265358979323846;
+    auto base = growStrands(r);
+    seed.phaseJitter = 0.5;
+    auto jittered = growStrands(r);
+    ASSERT_EQ(base.size(), jittered.size());
+    double minPhase = 1e9, maxPhase = -1e9;
+    for (size_t i = 0; i < jittered.size(); ++i) {
+        const auto& s = jittered[i].points;
+        ASSERT_EQ(s.size(), base[i].points.size());
+        EXPECT_EQ(s.front(), base[i].points.front()); // same root
+        // Recover the phase φ from x(z) − x(0) = a(sin(2πfz + φ) − sin φ) at
+        // two points a quarter period apart, then check every point.
+        glm::dvec3 o = s.front();
+        double sinPhi = 0.0, cosPhi = 0.0;
+        {
+            double zq = 1.0 / (4.0 * f), zh = 1.0 / (2.0 * f); // quarter, half period
+            // Control points are evenly spaced in z, pointsPerPeriod per period.
+            const double last = double(s.size() - 1);
+            size_t iq = size_t(std::lround(zq * last)),
+                   ih = size_t(std::lround(zh * last));
+            ASSERT_NEAR(s[iq].z - o.z, zq, 1e-12);
+            ASSERT_NEAR(s[ih].z - o.z, zh, 1e-12);
+            // x(half) = −2a sin φ; x(quarter) = a(cos φ − sin φ).
+            sinPhi = -(s[ih].x - o.x) / (2.0 * a);
+            cosPhi = (s[iq].x - o.x) / a + sinPhi;
+        }
+        double phi = std::atan2(sinPhi, cosPhi);
+        for (const auto& p : s) {
+            double z = p.z - o.z;
+            EXPECT_NEAR(p.x - o.x, a * (std::sin(kTwoPi * f * z + phi) - std::sin(phi)), 1e-9);
+            EXPECT_NEAR(p.y - o.y, 0.0, 1e-12);
+        }
+        minPhase = std::min(minPhase, phi);
+        maxPhase = std::max(maxPhase, phi);
+    }
+    // Without clusters the phase is jitter·U(−π, π): spread, within ±π/2.
+    EXPECT_LT(minPhase, -1.0);
+    EXPECT_GT(maxPhase, 1.0);
+    EXPECT_GE(minPhase, -0.5 * 3.14159265358979323846 - 1e-9);
+    EXPECT_LE(maxPhase, 0.5 * 3.14159265358979323846 + 1e-9);
+    // The recipe's own text keeps it, and rejects it where there is no phase.
+    auto back = parseRecipe(recipeToJson(r).toStyledString(), "r.json");
+    ASSERT_TRUE(back) << back.error().message;
+    EXPECT_EQ(back->seeds[0].phaseJitter, 0.5);
+    EXPECT_ERROR(R"({"seeds": [{"preset": "straight", "phaseJitter": 0.2}]})",
+                 "only the wavy and curly presets");
+    EXPECT_ERROR(R"({"seeds": [{"preset": "wavy", "phaseJitter": 2}]})", "phaseJitter");
+}

@@ -22,7 +22,11 @@ static double presetTension(const std::string& p) {
     return 0.5;
 }
 
-Status resolvePreset(SeedStrand& s) {
+bool presetHasPhase(const std::string& preset) {
+    return preset == "wavy" || preset == "curly";
+}
+
+Status resolvePreset(SeedStrand& s, double phase) {
     s.points.clear();
     const double twoPi = 2.0 * std::numbers::pi;
     auto steps = [&](double periods) {
@@ -35,14 +39,17 @@ Status resolvePreset(SeedStrand& s) {
         int n = steps(s.frequency);
         for (int i = 0; i <= n; ++i) {
             double z = double(i) / n;
-            s.points.push_back({s.amplitude * std::sin(twoPi * s.frequency * z), 0.0, z});
+            s.points.push_back(
+                {s.amplitude * (std::sin(twoPi * s.frequency * z + phase) - std::sin(phase)), 0.0,
+                 z});
         }
     } else if (s.preset == "curly") {
         // A helix around an axis offset by the radius, so the root sits at 0.
         int n = steps(s.frequency);
         for (int i = 0; i <= n; ++i) {
-            double z = double(i) / n, a = twoPi * s.frequency * z;
-            s.points.push_back({s.amplitude * (std::cos(a) - 1.0), s.amplitude * std::sin(a), z});
+            double z = double(i) / n, a = twoPi * s.frequency * z + phase;
+            s.points.push_back({s.amplitude * (std::cos(a) - std::cos(phase)),
+                                s.amplitude * (std::sin(a) - std::sin(phase)), z});
         }
     } else if (s.preset == "zigzag") {
         int n = std::max(1, static_cast<int>(std::round(2.0 * s.frequency)));
@@ -166,6 +173,11 @@ Status parseSeed(const JsonDoc& doc, const Json::Value& v, const std::string& pa
         int64_t ppp = s.pointsPerPeriod;
         VKH_TRY(f.integer("pointsPerPeriod", ppp, 3, 64));
         s.pointsPerPeriod = static_cast<int>(ppp);
+        VKH_TRY(f.number("phaseJitter", s.phaseJitter, {0.0, 1.0}));
+        if (s.phaseJitter > 0.0 && !presetHasPhase(preset))
+            return f.error(*f.get("phaseJitter"), "field '" + path +
+                                                      ".phaseJitter': only the wavy and curly "
+                                                      "presets have a phase to jitter");
         if (auto st = resolvePreset(s); !st)
             return f.error(*f.get("preset"), st.error().message);
     }
@@ -332,6 +344,8 @@ Json::Value recipeToJson(const BakeRecipe& r) {
             sj["amplitude"] = s.amplitude;
             sj["frequency"] = s.frequency;
             sj["pointsPerPeriod"] = s.pointsPerPeriod;
+            if (s.phaseJitter > 0.0) // written only when used: older provenance stays byte-equal
+                sj["phaseJitter"] = s.phaseJitter;
         } else {
             sj["points"] = pointsToJson(s.points);
         }

@@ -35,7 +35,12 @@ struct SeedStrand {
     double frequency = 2.5;       // waves or turns over the cube's height
     int pointsPerPeriod = 8;
     double tension = 0.5;
-    std::vector<glm::dvec3> points; // resolved control points
+    // wavy and curly: each grown strand's wave starts at its own phase, up to
+    // ±phaseJitter·π from its cluster's (whose phase is random when this is
+    // above 0), so strands of a lock are not all in step and their highlights
+    // scatter instead of lining up into bands. 0: every strand the seed's copy.
+    double phaseJitter = 0.0;
+    std::vector<glm::dvec3> points; // resolved control points (phase 0)
 };
 
 struct BakeRecipe {
@@ -54,8 +59,11 @@ struct BakeRecipe {
 
 // The presets: straight, wavy, curly (helical) and zigzag (Fig. 3.4).
 const std::vector<std::string>& presetNames();
-// Fills seed.points from seed.preset and its parameters.
-Status resolvePreset(SeedStrand& seed);
+// Fills seed.points from seed.preset and its parameters; `phase` (radians)
+// starts a wavy or curly seed that far into its period, root still at 0.
+Status resolvePreset(SeedStrand& seed, double phase = 0.0);
+// Whether a preset has a phase resolvePreset can shift (wavy, curly).
+bool presetHasPhase(const std::string& preset);
 // The default recipe with one seed of the given preset (and that preset's tension).
 Result<BakeRecipe> presetRecipe(const std::string& preset);
 

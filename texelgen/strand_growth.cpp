@@ -1,6 +1,7 @@
 #include "texelgen/strand_growth.h"
 
 #include "common/atomic_file.h"
+#include "common/check.h"
 #include "common/json_doc.h"
 #include "common/rng.h"
 #include "texelgen/cardinal_spline.h"
@@ -17,6 +18,7 @@ struct Cluster {
     glm::dvec2 centre;
     double angle;
     size_t seed;
+    double phase = 0.0; // wave phase of a phase-jittered seed
 };
 
 std::vector<Cluster> placeClusters(const BakeRecipe& r) {
@@ -41,9 +43,13 @@ std::vector<Cluster> placeClusters(const BakeRecipe& r) {
     while (centres.size() < r.clusters)
         centres.push_back({rng.uniform(), rng.uniform()});
     Pcg32 angles(r.seed, 0xa9u);
-    for (size_t k = 0; k < centres.size(); ++k)
-        out.push_back(
-            {centres[k], angles.uniform(0.0, 2.0 * std::numbers::pi), k % r.seeds.size()});
+    Pcg32 phases(r.seed, 0xf5u); // its own stream: unjittered bakes keep their bytes
+    for (size_t k = 0; k < centres.size(); ++k) {
+        Cluster c{centres[k], angles.uniform(0.0, 2.0 * std::numbers::pi), k % r.seeds.size()};
+        if (r.seeds[c.seed].phaseJitter > 0.0)
+            c.phase = phases.uniform(0.0, 2.0 * std::numbers::pi);
+        out.push_back(c);
+    }
     return out;
 }
 } // namespace
@@ -52,6 +58,8 @@ std::vector<Strand> growStrands(const BakeRecipe& r, GrowthStats* stats) {
     std::vector<glm::dvec2> roots = poissonDisk(r.roots, r.seed);
     std::vector<Cluster> clusters = placeClusters(r);
     Pcg32 keep(r.seed, 0xdeu);
+    Pcg32 jitter(r.seed, 0x7au);
+    SeedStrand shifted; // a phase-jittered seed, resolved per strand
     std::vector<Strand> strands;
     strands.reserve(roots.size());
     for (size_t i = 0; i < roots.size(); ++i) {
@@ -60,7 +68,7 @@ std::vector<Strand> growStrands(const BakeRecipe& r, GrowthStats* stats) {
         // the radius does not reshuffle which roots survive.
         bool kept = keep.uniform() < r.strandDensity;
         const SeedStrand* seed = &r.seeds[i % r.seeds.size()];
-        double angle = 0.0;
+        double angle = 0.0, phase = 0.0;
         glm::dvec2 centre = root;
         if (!clusters.empty()) {
             size_t best = 0;
@@ -78,9 +86,17 @@ std::vector<Strand> growStrands(const BakeRecipe& r, GrowthStats* stats) {
             seed = &r.seeds[clusters[best].seed];
             angle = clusters[best].angle;
             centre = clusters[best].centre;
+            phase = clusters[best].phase;
         }
         if (!kept)
             continue;
+        if (seed->phaseJitter > 0.0) {
+            shifted = *seed;
+            phase += seed->phaseJitter * jitter.uniform(-std::numbers::pi, std::numbers::pi);
+            const bool resolved = bool(resolvePreset(shifted, phase));
+            VKH_ASSERT(resolved); // a preset validated with the recipe
+            seed = &shifted;
+        }
         const glm::dvec3 origin = seed->points.front();
         double height = 0.0;
         for (const auto& p : seed->points)

@@ -176,6 +176,7 @@ Result<RenderSettings> toRenderSettings(const RenderFlags& s) {
     if (!size)
         return size.error();
     r.width = size->first, r.height = size->second;
+    r.supersample = s.antialias;
     auto camera = cameraFlags(s);
     if (!camera)
         return camera.error();
@@ -216,6 +217,8 @@ Result<RenderSettings> mergeSceneSettings(const RenderFlags& s, RenderSettings s
     auto given = [&](const char* f) { return s.given.count(f) > 0; };
     if (given("--size"))
         r.width = flags->width, r.height = flags->height;
+    if (given("--antialias"))
+        r.supersample = flags->supersample;
     // Orbit flags move the scene's own camera: what is not given is kept.
     if (given("--azimuth") || given("--elevation") || given("--distance") || given("--target")) {
         glm::vec3 off = scene.camera.eye - scene.camera.target;

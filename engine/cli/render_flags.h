@@ -28,6 +28,7 @@ struct RenderFlags {
     std::set<std::string> given; // flags given on the command line (they override a scene)
     std::string output;
     std::string size = "512x512";
+    uint32_t antialias = 2;
     float azimuth = 30.0f, elevation = 20.0f, distance = 2.2f;
     std::string eye, target = "0,0,0", up = "0,1,0";
     float fov = 40.0f;

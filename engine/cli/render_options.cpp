@@ -27,6 +27,12 @@ void addRenderOptions(CLI::App* c, RenderFlags& s) {
         ->check(CLI::Range(0.5, 45.0));
     c->add_option("--size", s.size, "Image size WxH, pixels (a scene: its own, unless given)")
         ->capture_default_str();
+    c->add_option("--antialias", s.antialias,
+                  "Antialiasing: samples a pixel along each axis; the frame is rendered N times "
+                  "wider and higher and box-filtered down, which costs about N² the time and "
+                  "memory (a scene: its own, unless given)")
+        ->check(CLI::Range(1u, 4u))
+        ->capture_default_str();
     c->add_option("--azimuth", s.azimuth,
                   "Camera orbit: degrees about +Y from +Z (a scene: its camera, unless given)")
         ->capture_default_str();

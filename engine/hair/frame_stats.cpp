@@ -16,9 +16,13 @@ using ull = unsigned long long;
 } // namespace
 
 std::string describeCounts(const FrameStats& st, uint32_t width, uint32_t height) {
-    return format("%ux%u: %u slices, %llu fragments, %llu nodes, longest list %u, %llu pixels "
+    const std::string samples =
+        st.supersample > 1 ? format(" (antialias %u: %ux%u samples)", st.supersample,
+                                    width * st.supersample, height * st.supersample)
+                           : std::string();
+    return format("%ux%u%s: %u slices, %llu fragments, %llu nodes, longest list %u, %llu pixels "
                   "sorted, %llu tail nodes, %u bucket(s)%s",
-                  width, height, st.slices, ull(st.fragments), ull(st.nodes), st.longestList,
+                  width, height, samples.c_str(), st.slices, ull(st.fragments), ull(st.nodes), st.longestList,
                   ull(st.sortedPixels), ull(st.tailNodes), st.buckets,
                   st.overflowedPasses ? " after overflow" : "");
 }
@@ -47,6 +51,7 @@ Json::Value statsJson(const FrameStats& st, uint32_t width, uint32_t height) {
     Json::Value j(Json::objectValue);
     j["width"] = width;
     j["height"] = height;
+    j["antialias"] = st.supersample; // the counts are of its n² samples a pixel
     j["slices"] = st.slices;
     j["fragments"] = Json::UInt64(st.fragments);
     j["fragmentInvocations"] = Json::UInt64(st.fragmentInvocations);
@@ -59,7 +64,8 @@ Json::Value statsJson(const FrameStats& st, uint32_t width, uint32_t height) {
     j["overflowedPasses"] = st.overflowedPasses;
     j["nodeCapacity"] = Json::UInt64(st.nodeCapacity);
     j["nodePoolBytesPerPixel"] =
-        double(st.nodeCapacity) * double(gpu::kNodeBytes) / (double(width) * height);
+        double(st.nodeCapacity) * double(gpu::kNodeBytes) /
+        (double(width) * height * st.supersample * st.supersample);
     j["meshMs"] = st.meshMs;
     j["sliceMs"] = st.sliceMs;
     j["countMs"] = st.countMs;

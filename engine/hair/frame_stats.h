@@ -11,6 +11,9 @@
 namespace vkh {
 
 struct FrameStats {
+    // Samples a pixel along each axis (RenderSettings::supersample): the
+    // counts below are of samples, the frame's size times this squared.
+    uint32_t supersample = 1;
     uint32_t slices = 0;
     // Rasterized by the append pass (all buckets), counted exactly — only in
     // frames with RenderSettings::fullListStats where pipeline statistics

@@ -318,10 +318,20 @@ void HairRenderer::setShadowVolume(const ShadowVolume* v, const std::vector<Ligh
     m_impl->sceneChanged();
 }
 
-Status HairRenderer::checkFrameSize(uint32_t width, uint32_t height) const {
+Status HairRenderer::checkFrameSize(uint32_t outWidth, uint32_t outHeight,
+                                    uint32_t supersample) const {
+    const uint64_t w64 = uint64_t(outWidth) * supersample, h64 = uint64_t(outHeight) * supersample;
+    const std::string asked =
+        supersample > 1 ? " at --antialias " + std::to_string(supersample) : std::string();
+    if (w64 > UINT32_MAX || h64 > UINT32_MAX)
+        return makeError("--size ", outWidth, "x", outHeight, asked, ": too large");
+    const uint32_t width = uint32_t(w64), height = uint32_t(h64);
+    const std::string rendered =
+        supersample > 1 ? " (rendered at " + std::to_string(width) + "x" + std::to_string(height) + ")"
+                        : std::string();
     const VkPhysicalDeviceLimits& lim = m_dev.properties().limits;
     if (width > lim.maxImageDimension2D || height > lim.maxImageDimension2D)
-        return makeError("--size ", width, "x", height, ": ", m_dev.name(),
+        return makeError("--size ", outWidth, "x", outHeight, asked, rendered, ": ", m_dev.name(),
                          " makes images of at most ", lim.maxImageDimension2D, " pixels a side");
     const uint64_t pixels = uint64_t(width) * height;
     // The largest per-pixel targets (frame_targets.cpp): the RGBA32F output
@@ -346,7 +356,8 @@ Status HairRenderer::checkFrameSize(uint32_t width, uint32_t height) const {
     for (const Need& n : needs)
         if (pixels * n.bytesPerPixel > n.limit) {
             const uint32_t side = uint32_t(std::sqrt(double(maxPixels)));
-            return makeError("--size ", width, "x", height, ": ", n.what, " would need ",
+            return makeError("--size ", outWidth, "x", outHeight, asked, rendered, ": ", n.what,
+                             " would need ",
                              mib(pixels * n.bytesPerPixel), ", more than ", m_dev.name(),
                              " allows (", mib(n.limit), "); at most ", maxPixels,
                              " pixels fit, e.g. ", side, "x", side);
@@ -358,12 +369,35 @@ VkImage HairRenderer::outputImage() const {
     return m_impl->targets.output.get();
 }
 
+VkExtent2D HairRenderer::outputSize() const {
+    return {m_impl->targets.width, m_impl->targets.height};
+}
+
 std::vector<gpu::SliceVertex> HairRenderer::readClusterVertices() {
     return m_impl->clusters.readVertices(m_dev);
 }
 
 RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& placement,
                                FrameStats* statsOut, bool readback) {
+    const uint32_t n = std::max(1u, s.supersample);
+    if (n == 1)
+        return renderSamples(s, placement, statsOut, readback);
+    // Supersampling: every pass runs at n× the size; the level-of-detail
+    // thresholds are in output pixels, so they scale too, and the slices
+    // (hence the look) are those of the one-sample frame.
+    RenderSettings big = s;
+    big.width *= n, big.height *= n;
+    big.supersample = 1;
+    big.clusterSlicePixels *= float(n);
+    big.meshLodPixels *= float(n);
+    RgbaImage img = renderSamples(big, placement, statsOut, readback);
+    if (statsOut)
+        statsOut->supersample = n;
+    return readback ? boxDownsample(img, n) : img;
+}
+
+RgbaImage HairRenderer::renderSamples(const RenderSettings& s, const VolumePlacement& placement,
+                                      FrameStats* statsOut, bool readback) {
     const auto wall0 = std::chrono::steady_clock::now();
     Impl& m = *m_impl;
     VKH_ASSERT(m.atlas.firstResolution[0] > 0); // setVolumes first

@@ -60,14 +60,19 @@ class HairRenderer {
     // one allocation and, where a shader binds it whole, in one storage
     // binding. An Error says which target, how much, the device's limit and
     // the largest square frame that fits; render() assumes this passed.
-    Status checkFrameSize(uint32_t width, uint32_t height) const;
+    // `supersample`: the frame is rendered that many times wider and higher.
+    Status checkFrameSize(uint32_t width, uint32_t height, uint32_t supersample = 1) const;
 
     // readback = false leaves the frame on the GPU only (outputImage(), in
     // VK_IMAGE_LAYOUT_GENERAL) and returns an empty image: the viewer's path.
+    // With s.supersample = n > 1 the frame is rendered at n× the size (the
+    // statistics count its samples) and the returned image box-filtered down.
     RgbaImage render(const RenderSettings& s, const VolumePlacement& placement, FrameStats* stats,
                      bool readback = true);
-    // The last frame: premultiplied linear RGBA32F, layout GENERAL.
+    // The last frame: premultiplied linear RGBA32F, layout GENERAL, of
+    // outputSize() (the supersampled size: a filtering blit brings it down).
     VkImage outputImage() const;
+    VkExtent2D outputSize() const;
 
     // Testing: the cluster slice vertices the last frame generated, in
     // stretch-major order as the compute pass wrote them.
@@ -75,6 +80,8 @@ class HairRenderer {
 
   private:
     explicit HairRenderer(Device& d);
+    RgbaImage renderSamples(const RenderSettings& s, const VolumePlacement& placement,
+                            FrameStats* stats, bool readback);
     struct Impl;
     Device& m_dev;
     std::unique_ptr<Impl> m_impl;

@@ -44,7 +44,9 @@ ClusterRings buildClusterRings(const std::vector<SceneCluster>& clusters,
             gpu::ClusterRing r{};
             const bool once = c.attributes.tiling == HairAttributes::Tiling::kOnce;
             r.origin = glm::vec4(glm::vec3(f.origin),
-                                 float(once ? u : u * g.length() / c.attributes.repeatLength));
+                                 float(once ? u
+                                            : u * g.length() / c.attributes.repeatLength +
+                                                  c.attributes.textureOffset));
             r.normal = glm::vec4(glm::vec3(nrm), float(g.radiusAt(u)));
             r.binormal = glm::vec4(glm::vec3(bin), float(c.shape.aspect));
             VKH_ASSERT_LT(size_t(textures[ci]), widths.size());

@@ -339,6 +339,13 @@ Result<std::vector<SceneCluster>> growClusters(const GrowRule& rule, const MeshP
     std::vector<double> phases(roots.size());
     for (double& ph : phases)
         ph = rng.uniform(0.0, 2.0 * kPi);
+    // Each cluster starts its texture at a random point of the two-tile
+    // mirror period: with one phase for all, every cluster's waves (and so
+    // their highlights) sat at the same distance from the scalp, a regular
+    // grid of patches across the head.
+    std::vector<double> offsets(roots.size());
+    for (double& o : offsets)
+        o = rng.uniform(0.0, 2.0);
 
     const PathContext ctx{rule, obstacle, rootWide};
     const size_t n = roots.size();
@@ -359,6 +366,7 @@ Result<std::vector<SceneCluster>> growClusters(const GrowRule& rule, const MeshP
             SceneCluster& c = out[i];
             c.node = rule.node;
             c.attributes = rule.attributes;
+            c.attributes.textureOffset += offsets[i];
             c.shape.tension = 0.0;
             c.shape.aspect = flatten;
             c.shape.startNormal = r.normal;

@@ -166,7 +166,8 @@ glm::dvec2 cylinderTexCoord(double theta) {
 }
 
 std::vector<ClusterSlice> sliceStretch(const GeneralizedCylinder& g, double u0, double u1,
-                                       glm::dvec3 eye, double stepRadians, double repeatLength) {
+                                       glm::dvec3 eye, double stepRadians, double repeatLength,
+                                       double textureOffset) {
     VKH_ASSERT(stepRadians > 0.0 && repeatLength > 0.0);
     std::vector<ClusterSlice> out;
     // Angle of the contour point nearest the eye on each contour (material
@@ -192,7 +193,7 @@ std::vector<ClusterSlice> sliceStretch(const GeneralizedCylinder& g, double u0, 
             double theta = nearest[int(angles[c][0])] + angles[c][1] * s.phi;
             s.corner[c] = g.surfacePoint(u, theta);
             glm::dvec2 st = cylinderTexCoord(theta); // the material angle: texture twists too
-            s.tex[c] = {st.x, st.y, u * g.length() / repeatLength};
+            s.tex[c] = {st.x, st.y, u * g.length() / repeatLength + textureOffset};
         }
         out.push_back(s);
     }

@@ -103,6 +103,7 @@ int clusterSliceCount(double stepRadians);
 // angle (the thesis used 4–5°; rounded so π is a whole number of steps),
 // nearest first.
 std::vector<ClusterSlice> sliceStretch(const GeneralizedCylinder& g, double u0, double u1,
-                                       glm::dvec3 eye, double stepRadians, double repeatLength);
+                                       glm::dvec3 eye, double stepRadians, double repeatLength,
+                                       double textureOffset = 0.0);
 
 } // namespace vkh

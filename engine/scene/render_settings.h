@@ -47,6 +47,10 @@ struct Shading {
 
 struct RenderSettings {
     uint32_t width = 512, height = 512;
+    // Antialiasing: the frame is rendered at this many samples a pixel along
+    // each axis (width·n × height·n) and box-filtered down (HairRenderer).
+    // Level-of-detail thresholds stay in output pixels. 1: one sample a pixel.
+    uint32_t supersample = 1;
     Camera camera = Camera::orbit({0.0f, 0.0f, 0.0f}, 30.0f, 20.0f, 2.2f);
     std::vector<Light> lights{Light{}, Light{false, {-0.6f, 0.3f, -0.7f}, {0.35f, 0.38f, 0.45f}}};
     Shading shading;                // material 0

@@ -1,6 +1,7 @@
 #include "engine/scene/rgba_image.h"
 
 #include "common/atomic_file.h"
+#include "common/check.h"
 
 #include <OpenImageIO/imageio.h>
 #include <algorithm>
@@ -9,6 +10,23 @@
 #include <glm/vec3.hpp>
 
 namespace vkh {
+
+RgbaImage boxDownsample(const RgbaImage& img, uint32_t n) {
+    VKH_ASSERT(n >= 1 && img.width % n == 0 && img.height % n == 0);
+    if (n == 1)
+        return img;
+    RgbaImage out(img.width / n, img.height / n);
+    const float inv = 1.0f / float(n * n);
+    for (uint32_t y = 0; y < out.height; ++y)
+        for (uint32_t x = 0; x < out.width; ++x) {
+            glm::vec4 sum(0.0f);
+            for (uint32_t j = 0; j < n; ++j)
+                for (uint32_t i = 0; i < n; ++i)
+                    sum += img.at(x * n + i, y * n + j);
+            out.at(x, y) = sum * inv;
+        }
+    return out;
+}
 
 float linearToSrgb(float v) {
     v = std::clamp(v, 0.0f, 1.0f);

@@ -24,6 +24,10 @@ struct RgbaImage {
     const glm::vec4& at(uint32_t x, uint32_t y) const { return pixels[size_t(y) * width + x]; }
 };
 
+// The mean of each n×n block (premultiplied, so a box filter is exact for
+// coverage): a supersampled frame down to its output size. n divides both sides.
+RgbaImage boxDownsample(const RgbaImage& img, uint32_t n);
+
 float linearToSrgb(float v);
 float srgbToLinear(float v);
 // 8-bit straight-alpha sRGB RGBA, as written to PNG.

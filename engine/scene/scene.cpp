@@ -82,6 +82,7 @@ Status parseAttributes(Ctx& c, const Json::Value& v, const std::string& path, Ha
                                                 model + "\"");
     }
     VKH_TRY(f.number("repeatLength", a.repeatLength, {0.0, 1e6, true}));
+    VKH_TRY(f.number("textureOffset", a.textureOffset, {-1e6, 1e6}));
     if (f.get("tiling")) {
         std::string tiling;
         VKH_TRY(f.string("tiling", tiling));
@@ -328,6 +329,9 @@ Status parseImage(const JsonDoc* doc, const Json::Value& im, Scene& scene) {
     VKH_TRY(imf.integer("width", w, 1, 16384));
     VKH_TRY(imf.integer("height", h, 1, 16384));
     scene.width = uint32_t(w), scene.height = uint32_t(h);
+    int64_t aa = scene.antialias;
+    VKH_TRY(imf.integer("antialias", aa, 1, 4));
+    scene.antialias = uint32_t(aa);
     if (const Json::Value* bg = imf.get("background")) {
         if (!bg->isArray() || bg->size() != 4)
             return imf.error(*bg, "field 'image.background': expected [r, g, b, a]");

@@ -29,6 +29,10 @@ struct HairAttributes {
     Shading shading;
     std::string texture;        // name in Scene::textures
     double repeatLength = 0.25; // world length of one texture tile along a cluster
+    // Tiles the texture is advanced by at the root, so that neighbouring
+    // clusters' waves and highlights do not line up (growth draws one per
+    // cluster); unused with Tiling::kOnce.
+    double textureOffset = 0.0;
     // How tiles follow each other along a cluster (VKH_TILING_*): mirrored
     // (default: no seams), repeated, or the texture once over the whole
     // cluster as in thesis eq. 5.9 (r = u; repeatLength unused).
@@ -111,6 +115,7 @@ struct GrowRule {
 struct Scene {
     std::string file;
     uint32_t width = 512, height = 512;
+    uint32_t antialias = 2; // samples a pixel along each axis (RenderSettings::supersample)
     glm::vec4 background{0.0f};
     Camera camera;
     std::vector<Light> lights;

@@ -268,6 +268,7 @@ Result<PreparedScene> prepareScene(const Scene& scene, int threads) {
     VKH_TRY(gatherTextures(scene, out, threads));
     RenderSettings& s = out.settings;
     s.width = scene.width;
+    s.supersample = scene.antialias;
     s.height = scene.height;
     s.camera = scene.camera;
     s.lights = scene.lights;

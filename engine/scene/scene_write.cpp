@@ -22,6 +22,7 @@ Json::Value attributesJson(const HairAttributes& a) {
     j["lobeWidth"] = a.shading.lobeWidthDegrees;
     j["transmission"] = a.shading.transmission;
     j["repeatLength"] = a.repeatLength;
+    j["textureOffset"] = a.textureOffset;
     j["tiling"] = a.tiling == HairAttributes::Tiling::kMirror   ? "mirror"
                   : a.tiling == HairAttributes::Tiling::kRepeat ? "repeat"
                                                                 : "once";
@@ -37,6 +38,7 @@ Json::Value sceneToJson(const Scene& s) {
     j["version"] = 1;
     j["image"]["width"] = s.width;
     j["image"]["height"] = s.height;
+    j["image"]["antialias"] = s.antialias;
     Json::Value bg(Json::arrayValue);
     for (int i = 0; i < 4; ++i)
         bg.append(s.background[i]);

@@ -36,7 +36,9 @@ void Presenter::recordBlit(VkCommandBuffer cmd, VkImage src, VkExtent2D size, Vk
     blit.dstOffsets[1] = {int32_t(ext.width), int32_t(ext.height), 1};
     vkCmdBlitImage(cmd, src, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, dst,
                    VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &blit,
-                   smooth ? VK_FILTER_LINEAR : VK_FILTER_NEAREST);
+                   smooth || size.width != ext.width || size.height != ext.height
+                       ? VK_FILTER_LINEAR
+                       : VK_FILTER_NEAREST);
     transitionImage(cmd, src, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_GENERAL,
                     VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
                     VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);

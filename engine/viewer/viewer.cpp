@@ -101,6 +101,7 @@ class Viewer {
           m_editor(renderer, std::move(scene)), m_home(m_settings.camera),
           m_watched(mtime(cfg.watchFile)) {
         m_lastEye = m_settings.camera.eye, m_lastTarget = m_settings.camera.target;
+        m_antialias = m_settings.supersample;
         if (!m_settings.materials.empty())
             m_settings.shading = m_settings.materials[0]; // the panel starts from the scene's hair
         if (!cfg.watchFile.empty())
@@ -127,8 +128,7 @@ class Viewer {
             const Clock::time_point frameStart = Clock::now();
             const bool moving = updateMotion(frameStart);
             const bool rendered = renderIfChanged();
-            if (!m_presenter.present(m_renderer.outputImage(),
-                                     {m_settings.width, m_settings.height}, moving))
+            if (!m_presenter.present(m_renderer.outputImage(), m_renderer.outputSize(), moving))
                 continue; // the swapchain was remade: render at the new size
             m_clock.presented(rendered, moving, frameStart, m_lastMove);
             m_idle = !rendered;
@@ -184,6 +184,7 @@ class Viewer {
         const Camera keep = m_settings.camera;
         m_settings = again->settings;
         m_settings.camera = keep;
+        m_antialias = m_settings.supersample;
         if (!m_settings.materials.empty())
             m_settings.shading = m_settings.materials[0]; // the panel shows the scene's hair
         m_editor.reload(std::move(*again));
@@ -203,6 +204,11 @@ class Viewer {
         m_settings.width = std::max(1u, m_presenter.extent().width / div);
         m_settings.height = std::max(1u, m_presenter.extent().height / div);
         m_settings.meshLodPixels = moving ? kMovingMeshLodPixels : 0.0f;
+        // Still frames are antialiased as `vkhair render` would, with at most
+        // 2×2 samples: the presenter's linear blit to half size is exactly
+        // their box filter (at 3× or 4× it would skip samples). Moving frames
+        // take one sample a pixel.
+        m_settings.supersample = moving ? 1u : std::min(m_antialias, 2u);
         m_settings.fullListStats = m_exactStats;
         return moving;
     }
@@ -237,6 +243,7 @@ class Viewer {
         RenderSettings shot = m_settings;
         shot.width = m_presenter.extent().width, shot.height = m_presenter.extent().height;
         shot.meshLodPixels = 0.0f;
+        shot.supersample = m_antialias;
         RgbaImage img = m_renderer.render(shot, VolumePlacement::standing(), nullptr, true);
         if (auto w = writeImage(path, img); !w) {
             std::fprintf(stderr, "vkhair: %s\n", withoutTemporaryNames(w.error().message).c_str());
@@ -247,6 +254,7 @@ class Viewer {
     }
 
     const ViewerConfig& m_cfg;
+    uint32_t m_antialias = 1; // the scene's (or the flags') samples a pixel, for still frames
     Device& m_dev;
     HairRenderer& m_renderer;
     const Window& m_window;
