@@ -14,7 +14,8 @@
 layout(local_size_x = 64) in;
 layout(set = 0, binding = VKH_CLUSTER_SLICE_FRAME) uniform Frame { FrameUniforms u; };
 layout(set = 0, binding = VKH_CLUSTER_SLICE_RINGS, std430) readonly buffer Rings { ClusterRing rings[]; };
-// Per stretch: x first ring, y first slot, z slices, w pieces a slice (chosen by the engine).
+// Per stretch: x first ring, y first slot, z slices, w pieces a slice | disks << 16
+// (chosen by the engine, cluster_lod.h).
 layout(set = 0, binding = VKH_CLUSTER_SLICE_STRETCHES, std430) readonly buffer Stretches { uvec4 stretches[]; };
 layout(set = 0, binding = VKH_CLUSTER_SLICE_VERTICES, std430) writeonly buffer Vertices { SliceVertex vertices[]; };
 layout(set = 0, binding = VKH_CLUSTER_SLICE_INDIRECT, std430) writeonly buffer Indirect { uint indirect[4]; };
@@ -65,6 +66,36 @@ SliceVertex chordVertex(ClusterRing r, float th0, float th1, float w, float slab
     return v;
 }
 
+// Cross-section disks (for stretches seen along their axis): ring c between
+// a and b at fraction f, frames renormalized.
+ClusterRing mixRing(ClusterRing a, ClusterRing b, float f) {
+    ClusterRing r = a;
+    r.origin = mix(a.origin, b.origin, f);
+    r.normal = vec4(normalize(mix(a.normal.xyz, b.normal.xyz, f)), mix(a.normal.w, b.normal.w, f));
+    r.binormal = vec4(normalize(mix(a.binormal.xyz, b.binormal.xyz, f)), mix(a.binormal.w, b.binormal.w, f));
+    r.shape = mix(a.shape, b.shape, f);
+    return r;
+}
+
+// A disk vertex: the ring's centre (centre = true) or its contour point at
+// angle theta; the slab is the disk's share of the stretch, along the axis.
+SliceVertex diskVertex(ClusterRing r, bool centre, float theta, float slabCells, vec3 axis) {
+    SliceVertex v;
+    vec2 xy = centre ? vec2(0.0) : contourXY(r, theta);
+    v.world = vec4(ringPoint(r, xy), slabCells);
+    v.tex = vec4(centre ? vec2(0.5) : cylinderTexCoord(theta), r.origin.w, r.params.x);
+    v.frameN = vec4(r.normal.xyz, r.params.z);
+    v.frameB = vec4(r.binormal.xyz, r.params.w);
+    v.slabNormal = vec4(axis, 1.0 + r.shape.y);
+    return v;
+}
+
+// cluster_lod.cpp's axialWeight: the disks' share of the optical depth.
+float axialWeight(float cosAxis) {
+    float t = clamp((cosAxis - 0.6) / (0.9 - 0.6), 0.0, 1.0);
+    return t * t * (3.0 - 2.0 * t);
+}
+
 // The contour angle nearest the eye on ring r (in the ring's own frame).
 float nearestAngle(ClusterRing r) {
     vec3 toEye = u.eye.xyz - r.origin.xyz;
@@ -96,20 +127,26 @@ void main() {
         // share: the volume is continuous along the cluster (no shingles).
         float nearestA = nearestAngle(a), nearestB = nearestAngle(b);
         nearestB = nearestA + (mod(nearestB - nearestA + kPi, 2.0 * kPi) - kPi);
-        const uint used = st.z;
+        const uint used = st.z, pieces = st.w & 0xffffu, disks = st.w >> 16;
         const float step = kPi / float(used);
         vec3 slabNormal = normalize(ex * n + ey * bn);
+        // Seen near the axis the chords turn edge-on; the engine then planned
+        // disks too, and the two families split the optical depth.
+        vec3 axis = b.origin.xyz - a.origin.xyz;
+        float len = length(axis);
+        axis = len > 0.0 ? axis / len : vec3(0.0, 0.0, 1.0);
+        float wDisks = disks > 0u ? axialWeight(abs(dot(toEye, axis)) / max(length(toEye), 1e-12)) : 0.0;
         for (uint k = 0u; k < used; ++k) {
             float phi = (float(k) + 0.5) * step;
             // The slab between contour angles k·step and (k+1)·step is
             // (nx/2)(cos k·step − cos (k+1)·step) cells thick along the
             // projected eye direction (a texture cell is 2R/nx across).
-            float slabCells = 0.5 * a.params.y * (cos(float(k) * step) - cos(min(float(k + 1u) * step, kPi)));
+            float slabCells = 0.5 * a.params.y * (cos(float(k) * step) - cos(min(float(k + 1u) * step, kPi))) *
+                              (1.0 - wDisks);
             // Far slices first within a stretch (lists then arrive near to far),
             // or near first when testing the general resolve path. A bent
             // stretch cuts each slice into st.w pieces across.
             uint kk = pc.counts.z == 1u ? k : used - 1u - k;
-            const uint pieces = st.w;
             for (uint j = 0u; j < pieces; ++j) {
                 float w0 = float(j) / float(pieces), w1 = float(j + 1u) / float(pieces);
                 float a0 = nearestA - phi, a1 = nearestA + phi, b0 = nearestB - phi, b1 = nearestB + phi;
@@ -117,6 +154,8 @@ void main() {
                 SliceVertex c1 = chordVertex(a, a0, a1, w1, slabCells, slabNormal);
                 SliceVertex c2 = chordVertex(b, b0, b1, w1, slabCells, slabNormal);
                 SliceVertex c3 = chordVertex(b, b0, b1, w0, slabCells, slabNormal);
+                if (wDisks >= 1.0) // the disks carry it all: no area, nothing rasterized
+                    c1 = c0, c2 = c0, c3 = c0;
                 uint base = (st.y + kk * pieces + j) * 6u;
                 vertices[base + 0u] = c0;
                 vertices[base + 1u] = c1;
@@ -124,6 +163,30 @@ void main() {
                 vertices[base + 3u] = c0;
                 vertices[base + 4u] = c2;
                 vertices[base + 5u] = c3;
+            }
+        }
+        // Disks, far to near along the axis, after the chords' slots: each
+        // the stretch's cross-section at the middle of its share of the
+        // length, a fan of VKH_DISK_SEGMENTS triangles in two-triangle quads.
+        const float radius = max(1e-6, 0.5 * (a.normal.w + b.normal.w));
+        const float diskCells = len * a.params.y / (2.0 * radius) / float(max(disks, 1u)) * wDisks;
+        const bool towardsB = dot(toEye, axis) > 0.0;
+        for (uint d = 0u; d < disks; ++d) {
+            uint dd = (towardsB != (pc.counts.z == 1u)) ? d : disks - 1u - d;
+            ClusterRing r = mixRing(a, b, (float(dd) + 0.5) / float(disks));
+            SliceVertex centre = diskVertex(r, true, 0.0, diskCells, axis);
+            for (uint j = 0u; j < VKH_DISK_SEGMENTS / 2u; ++j) {
+                const float seg = 2.0 * kPi / float(VKH_DISK_SEGMENTS);
+                SliceVertex p0 = diskVertex(r, false, float(2u * j) * seg, diskCells, axis);
+                SliceVertex p1 = diskVertex(r, false, float(2u * j + 1u) * seg, diskCells, axis);
+                SliceVertex p2 = diskVertex(r, false, float(2u * j + 2u) * seg, diskCells, axis);
+                uint base = (st.y + used * pieces + d * (VKH_DISK_SEGMENTS / 2u) + j) * 6u;
+                vertices[base + 0u] = centre;
+                vertices[base + 1u] = p0;
+                vertices[base + 2u] = p1;
+                vertices[base + 3u] = centre;
+                vertices[base + 4u] = p1;
+                vertices[base + 5u] = p2;
             }
         }
     }

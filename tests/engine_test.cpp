@@ -710,14 +710,18 @@ TEST_F(Engine, BentClusterSlicesFollowTheBentContour) {
             best = std::min(best, glm::length(c - p));
         return best;
     };
-    // Slots: stretches sorted far to near, each k slices of P pieces; the
-    // same P for every stretch of this uniform cluster.
+    // Slots: stretches sorted far to near, each k slices of P pieces (the
+    // same P for every stretch of this uniform cluster).
     const uint32_t pieces = clusterSlicePieces(rings.rings[0], rings.rings[1]);
     ASSERT_GT(pieces, 1u); // the bend is strong enough to need pieces
     ASSERT_GE(verts.size(), size_t(stretches) * k * pieces * 6);
+    // Where each stretch's slices start (stretches seen end-on also have
+    // disks after their slices), as the engine planned them.
+    const StretchPlan plan = planStretches(ClusterStretches::from(rings), s, 0.0f);
     double worst = 0.0, sagSeen = 0.0;
     for (uint32_t q = 0; q < stretches * k; ++q) {
-        const gpu::SliceVertex* first = &verts[size_t(q) * pieces * 6];
+        const size_t slot = plan.perStretch[q / k].y + size_t(q % k) * pieces;
+        const gpu::SliceVertex* first = &verts[slot * 6];
         const gpu::SliceVertex* last = first + size_t(pieces - 1) * 6;
         glm::dvec3 a(first[0].world), b(last[1].world);
         worst = std::max({worst, nearest(a), nearest(b)});
@@ -898,4 +902,45 @@ TEST_F(Engine, SupersamplingGivesEdgesIntermediateCoverage) {
     EXPECT_LT(err2, 0.6 * err1) << err1;
     gRenderer->setClusters({});
     gRenderer->setMeshes({});
+}
+
+// Seen along its axis, a cluster's chord slices turn edge-on and would show
+// as comb stripes; its cross-section disks keep the image smooth: a uniform
+// lock seen end-on has no jumps between neighbouring pixels.
+TEST_F(Engine, AClusterSeenEndOnHasNoCombStripes) {
+    texelgen::FuzzyTexture uniform;
+    uniform.nx = uniform.ny = uniform.nz = 16;
+    uniform.density.assign(uniform.cells(), texelgen::floatToHalf(0.5f));
+    uniform.tangent.assign(uniform.cells(), {0, 0, 127, 127});
+    SceneCluster c;
+    c.shape.trajectory = {{0, 0, -1}, {0, 0, 1}};
+    c.shape.rootRadius = c.shape.tipRadius = 0.3;
+    c.attributes.repeatLength = 0.5;
+    gRenderer->setVolumes({&uniform});
+    gRenderer->setClusters(buildClusterRings({c}, {0u}, 16u));
+    RenderSettings s = smallFrame(96, 96);
+    s.drawVolumeBox = false;
+    s.shading.densityScale = 0.05f;
+    s.background = glm::vec4(0.0f); // alpha is then the hair's coverage
+    s.camera.eye = {0.15f, 0.1f, 3.0f};
+    s.camera.target = {0, 0, 0};
+    s.camera.fovYDegrees = 30.0f;
+    FrameStats st;
+    RgbaImage img = gRenderer->render(s, VolumePlacement::standing(), &st);
+    // Within the lock's middle (well inside its silhouette), the largest jump
+    // in coverage between neighbouring pixels.
+    double jump = 0.0, sum = 0.0;
+    int n = 0;
+    for (uint32_t y = 42; y < 54; ++y)
+        for (uint32_t x = 42; x < 54; ++x) {
+            jump = std::max(jump, double(std::abs(img.at(x + 1, y).a - img.at(x, y).a)));
+            jump = std::max(jump, double(std::abs(img.at(x, y + 1).a - img.at(x, y).a)));
+            sum += img.at(x, y).a;
+            ++n;
+        }
+    (void)writeImage(outDir() + "/end_on_lock.png", img);
+    std::printf("end-on lock: mean alpha %.3f, largest neighbour jump %.4f\n", sum / n, jump);
+    EXPECT_GT(sum / n, 0.2); // the lock is there
+    EXPECT_LT(jump, 0.02);
+    gRenderer->setClusters({});
 }

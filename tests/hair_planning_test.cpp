@@ -118,7 +118,9 @@ TEST(ClusterLod, StretchesFarToNearWithFewerSlicesWhenSmallOnScreen) {
     s.width = s.height = 256;
     StretchPlan full = planStretches(st, s, 0.0f);
     const uint32_t k = clusterSlicesForDegrees(s.clusterSliceDegrees);
-    EXPECT_EQ(full.slices, 4 * k);
+    // Seen along the axis, every stretch also gets its cross-section disks.
+    EXPECT_EQ(full.disks, 4 * stretchDisks(st.cellsAlong[0]));
+    EXPECT_EQ(full.slices, 4 * k + full.disks);
     // Far to near: the far cluster's stretches (rings 4, 3) come first.
     EXPECT_EQ(full.perStretch[0].x, 4u);
     EXPECT_EQ(full.perStretch[1].x, 3u);
@@ -126,7 +128,8 @@ TEST(ClusterLod, StretchesFarToNearWithFewerSlicesWhenSmallOnScreen) {
     // Slots are packed one after another.
     for (size_t i = 1; i < full.perStretch.size(); ++i)
         EXPECT_EQ(full.perStretch[i].y,
-                  full.perStretch[i - 1].y + full.perStretch[i - 1].z * full.perStretch[i - 1].w);
+                  full.perStretch[i - 1].y + stretchSlots(full.perStretch[i - 1]));
+    EXPECT_EQ(full.slots, full.perStretch.back().y + stretchSlots(full.perStretch.back()));
     // At 4 pixels a slice: the far cluster (0.1 wide, ~11 units away: ~3 px)
     // gets the minimum of 4, the near one (~1 unit: ~35 px) about 9.
     StretchPlan lod = planStretches(st, s, 4.0f);
@@ -136,4 +139,41 @@ TEST(ClusterLod, StretchesFarToNearWithFewerSlicesWhenSmallOnScreen) {
     EXPECT_LT(lod.perStretch[3].z, k);
     // One count per cluster: its stretches agree.
     EXPECT_EQ(lod.perStretch[2].z, lod.perStretch[3].z);
+}
+
+// Disks join the chord slices only for stretches seen near their axis, and
+// take the optical depth over smoothly.
+TEST(ClusterLod, DisksOnlyForStretchesSeenAlongTheirAxis) {
+    EXPECT_EQ(axialWeight(0.0f), 0.0f);
+    EXPECT_EQ(axialWeight(0.6f), 0.0f);
+    EXPECT_EQ(axialWeight(0.9f), 1.0f);
+    EXPECT_EQ(axialWeight(1.0f), 1.0f);
+    for (float c = 0.6f; c < 0.9f; c += 0.01f)
+        EXPECT_LE(axialWeight(c), axialWeight(c + 0.01f));
+    EXPECT_EQ(stretchDisks(0.0f), 1u);
+    EXPECT_EQ(stretchDisks(10.0f), 3u);
+    EXPECT_EQ(stretchDisks(1000.0f), kMaxDisksPerStretch);
+    ClusterRings rings;
+    for (float x : {0.0f, 0.1f}) {
+        gpu::ClusterRing r{};
+        r.origin = glm::vec4(x, 0, 0, 0);
+        r.normal = glm::vec4(0, 1, 0, 0.05f);
+        r.binormal = glm::vec4(0, 0, 1, 1.0f);
+        r.params = glm::vec4(0, 32, 0, 0);
+        rings.rings.push_back(r);
+    }
+    rings.stretchFirstRing = {0};
+    ClusterStretches st = ClusterStretches::from(rings);
+    EXPECT_NEAR(st.cellsAlong[0], 0.1f * 32 / 0.1f, 1e-4f); // 32 cells of 2r/nx
+    RenderSettings s;
+    s.camera.target = {0.05f, 0, 0};
+    s.camera.eye = {0.05f, 0, 2}; // from the side
+    StretchPlan side = planStretches(st, s, 0.0f);
+    EXPECT_EQ(side.disks, 0u);
+    EXPECT_EQ(side.perStretch[0].w >> 16, 0u);
+    s.camera.eye = {3, 0.3f, 0}; // along the axis
+    StretchPlan end = planStretches(st, s, 0.0f);
+    EXPECT_EQ(end.disks, stretchDisks(st.cellsAlong[0]));
+    EXPECT_EQ(end.slots, stretchSlots(end.perStretch[0]));
+    EXPECT_EQ(end.slots, side.slots + end.disks * kDiskSlots);
 }

@@ -23,6 +23,15 @@ uint32_t clusterSlicePieces(const gpu::ClusterRing& a, const gpu::ClusterRing& b
     return std::clamp(uint32_t(std::ceil(std::sqrt(2.0f * sag / thick) - 1e-3f)), 1u, 8u);
 }
 
+float axialWeight(float cosAxis) {
+    const float t = std::clamp((cosAxis - 0.6f) / (0.9f - 0.6f), 0.0f, 1.0f);
+    return t * t * (3.0f - 2.0f * t);
+}
+
+uint32_t stretchDisks(float cellsAlong) {
+    return std::clamp(uint32_t(std::ceil(cellsAlong / 4.0f)), 1u, kMaxDisksPerStretch);
+}
+
 ClusterStretches ClusterStretches::from(const ClusterRings& r) {
     ClusterStretches st;
     st.firstRing = r.stretchFirstRing;
@@ -36,6 +45,11 @@ ClusterStretches ClusterStretches::from(const ClusterRings& r) {
         const float wide = std::max(a.normal.w * a.binormal.w, b.normal.w * b.binormal.w);
         st.radius.push_back(std::max(wide, std::max(a.normal.w, b.normal.w)));
         st.pieces.push_back(clusterSlicePieces(a, b));
+        const glm::vec3 d = glm::vec3(b.origin) - glm::vec3(a.origin);
+        const float len = glm::length(d);
+        st.axis.push_back(len > 0.0f ? d / len : glm::vec3(0.0f, 0.0f, 1.0f));
+        const float radius = std::max(1e-6f, 0.5f * (a.normal.w + b.normal.w));
+        st.cellsAlong.push_back(len * a.params.y / (2.0f * radius));
     }
     return st;
 }
@@ -80,10 +94,15 @@ StretchPlan planStretches(const ClusterStretches& st, const RenderSettings& s, f
     plan.perStretch.resize(n);
     for (uint32_t i = 0; i < n; ++i) {
         const uint32_t used = clusterUsed[st.cluster[order[i]]];
-        const uint32_t pieces = st.pieces[order[i]];
-        plan.perStretch[i] = glm::uvec4(st.firstRing[order[i]], plan.slots, used, pieces);
-        plan.slots += used * pieces;
-        plan.slices += used;
+        const uint32_t j = order[i], pieces = st.pieces[j];
+        const glm::vec3 toEye = s.camera.eye - st.middle[j];
+        const float eyeDist = glm::length(toEye);
+        const float cosAxis = eyeDist > 0.0f ? std::fabs(glm::dot(toEye, st.axis[j])) / eyeDist : 0.0f;
+        const uint32_t disks = axialWeight(cosAxis) > 0.0f ? stretchDisks(st.cellsAlong[j]) : 0u;
+        plan.perStretch[i] = glm::uvec4(st.firstRing[j], plan.slots, used, pieces | disks << 16);
+        plan.slots += stretchSlots(plan.perStretch[i]);
+        plan.slices += used + disks;
+        plan.disks += disks;
     }
     return plan;
 }

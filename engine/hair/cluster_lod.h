@@ -6,7 +6,12 @@
 //
 //   ClusterStretches st = ClusterStretches::from(rings);      // once per upload
 //   StretchPlan plan = planStretches(st, settings, settings.clusterSlicePixels);
-//   // plan.perStretch[i] = (first ring, first slot, slices, pieces), drawn in order
+//   // plan.perStretch[i] = (first ring, first slot, slices, pieces | disks << 16), in order
+//
+// Seen near its axis, a stretch's slices (chords that contain the axis) turn
+// edge-on and show as comb stripes; such stretches also get disks, cross-
+// sections perpendicular to the axis, and the two families share the optical
+// depth by axialWeight() (docs/rendering.md, "Slices seen along the axis").
 #include "engine/scene/cluster_geometry.h"
 #include "engine/scene/render_settings.h"
 
@@ -24,12 +29,30 @@ uint32_t clusterSlicesForDegrees(float degrees);
 // across, so that a bent contour's slices follow the bend (1 unbent).
 uint32_t clusterSlicePieces(const gpu::ClusterRing& a, const gpu::ClusterRing& b);
 
+// How much of a stretch's optical depth its cross-section disks carry (the
+// chord slices carry the rest): 0 until the eye is within ~53° of the axis
+// (|cos| 0.6), 1 from ~26° (0.9), smooth between. cosAxis = |axis · to-eye|.
+// The same expression as cluster_slice.comp's.
+float axialWeight(float cosAxis);
+constexpr uint32_t kDiskSegments = VKH_DISK_SEGMENTS;  // contour points of a disk
+constexpr uint32_t kDiskSlots = kDiskSegments / 2;     // quads (two fan triangles) a disk
+constexpr uint32_t kMaxDisksPerStretch = 8;
+// Disks a stretch gets when seen along its axis: one per ~4 texture cells of
+// its length, 1 to kMaxDisksPerStretch.
+uint32_t stretchDisks(float cellsAlong);
+// Quads a planned stretch fills: its slices' pieces, then its disks'.
+inline uint32_t stretchSlots(glm::uvec4 planned) {
+    return planned.z * (planned.w & 0xffffu) + (planned.w >> 16) * kDiskSlots;
+}
+
 struct ClusterStretches {
     std::vector<uint32_t> firstRing; // as given
     std::vector<glm::vec3> middle;   // for ordering far to near
     std::vector<float> radius;       // widest contour radius, for the level of detail
     std::vector<uint32_t> pieces;    // across each slice (more where contours bend)
     std::vector<uint32_t> cluster;   // which cluster each belongs to
+    std::vector<glm::vec3> axis;     // unit, first ring to second
+    std::vector<float> cellsAlong;   // length in cross-section cells (2·radius / nx each)
     static ClusterStretches from(const ClusterRings& rings);
     uint32_t size() const { return uint32_t(firstRing.size()); }
 };
@@ -37,7 +60,8 @@ struct ClusterStretches {
 struct StretchPlan {
     std::vector<glm::uvec4> perStretch; // sorted: first ring, first slot, slices, pieces
     uint32_t slices = 0;                // slices in all
-    uint32_t slots = 0;                 // quads they make (a bent slice is several)
+    uint32_t slots = 0;                 // quads they make (a bent slice is several; disks)
+    uint32_t disks = 0;                 // cross-sections in all, for stretches seen end-on
 };
 
 // slicePixels 0: every stretch gets the full count.

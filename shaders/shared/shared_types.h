@@ -129,6 +129,9 @@ struct MeshPush {
 // composites them as opaque.
 #define VKH_REGION_ALPHA 2.0
 
+// Contour points of a cross-section disk (cluster_lod.h, kDiskSegments).
+#define VKH_DISK_SEGMENTS 16u
+
 struct ClusterSlicePush {
     uvec4 counts; // x stretches, y slices in all, z 1 = near to far (testing)
 };
