@@ -92,7 +92,7 @@ SliceVertex diskVertex(ClusterRing r, bool centre, float theta, float slabCells,
 
 // cluster_lod.cpp's axialWeight: the disks' share of the optical depth.
 float axialWeight(float cosAxis) {
-    float t = clamp((cosAxis - 0.6) / (0.9 - 0.6), 0.0, 1.0);
+    float t = clamp((cosAxis - 0.7) / (0.9 - 0.7), 0.0, 1.0);
     return t * t * (3.0 - 2.0 * t);
 }
 

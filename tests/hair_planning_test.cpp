@@ -145,13 +145,13 @@ TEST(ClusterLod, StretchesFarToNearWithFewerSlicesWhenSmallOnScreen) {
 // take the optical depth over smoothly.
 TEST(ClusterLod, DisksOnlyForStretchesSeenAlongTheirAxis) {
     EXPECT_EQ(axialWeight(0.0f), 0.0f);
-    EXPECT_EQ(axialWeight(0.6f), 0.0f);
+    EXPECT_EQ(axialWeight(0.7f), 0.0f);
     EXPECT_EQ(axialWeight(0.9f), 1.0f);
     EXPECT_EQ(axialWeight(1.0f), 1.0f);
-    for (float c = 0.6f; c < 0.9f; c += 0.01f)
+    for (float c = 0.7f; c < 0.9f; c += 0.01f)
         EXPECT_LE(axialWeight(c), axialWeight(c + 0.01f));
     EXPECT_EQ(stretchDisks(0.0f), 1u);
-    EXPECT_EQ(stretchDisks(10.0f), 3u);
+    EXPECT_EQ(stretchDisks(10.0f), 2u);
     EXPECT_EQ(stretchDisks(1000.0f), kMaxDisksPerStretch);
     ClusterRings rings;
     for (float x : {0.0f, 0.1f}) {

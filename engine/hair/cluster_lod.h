@@ -30,14 +30,14 @@ uint32_t clusterSlicesForDegrees(float degrees);
 uint32_t clusterSlicePieces(const gpu::ClusterRing& a, const gpu::ClusterRing& b);
 
 // How much of a stretch's optical depth its cross-section disks carry (the
-// chord slices carry the rest): 0 until the eye is within ~53° of the axis
-// (|cos| 0.6), 1 from ~26° (0.9), smooth between. cosAxis = |axis · to-eye|.
+// chord slices carry the rest): 0 until the eye is within ~46° of the axis
+// (|cos| 0.7), 1 from ~26° (0.9), smooth between. cosAxis = |axis · to-eye|.
 // The same expression as cluster_slice.comp's.
 float axialWeight(float cosAxis);
 constexpr uint32_t kDiskSegments = VKH_DISK_SEGMENTS;  // contour points of a disk
 constexpr uint32_t kDiskSlots = kDiskSegments / 2;     // quads (two fan triangles) a disk
 constexpr uint32_t kMaxDisksPerStretch = 8;
-// Disks a stretch gets when seen along its axis: one per ~4 texture cells of
+// Disks a stretch gets when seen along its axis: one per ~8 texture cells of
 // its length, 1 to kMaxDisksPerStretch.
 uint32_t stretchDisks(float cellsAlong);
 // Quads a planned stretch fills: its slices' pieces, then its disks'.
