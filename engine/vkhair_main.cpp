@@ -63,6 +63,22 @@ int fail(const std::string& msg) {
     return 1;
 }
 
+// Whether the frame fits the device. A default antialiasing level that does
+// not fit is lowered, with a warning; one the user asked for is an error.
+Status fitFrame(const HairRenderer& r, const RenderFlags& flags, RenderSettings& rs) {
+    Status fits = r.checkFrameSize(rs.width, rs.height, rs.supersample);
+    if (fits || flags.given.count("--antialias"))
+        return fits;
+    for (uint32_t n = rs.supersample; n-- > 1;)
+        if (r.checkFrameSize(rs.width, rs.height, n)) {
+            std::fprintf(stderr, "vkhair: warning: %s; rendering with --antialias %u instead\n",
+                         fits.error().message.c_str(), n);
+            rs.supersample = n;
+            return {};
+        }
+    return fits;
+}
+
 int runRender(const RenderFlags& s) {
     if (s.output.empty())
         return fail("give an output image with -o OUT.png or OUT.exr");
@@ -94,7 +110,7 @@ int runRender(const RenderFlags& s) {
     auto session = open(s, &*rs);
     if (!session)
         return fail(session.error().message);
-    if (auto fits = session->renderer->checkFrameSize(rs->width, rs->height, rs->supersample); !fits)
+    if (auto fits = fitFrame(*session->renderer, s, *rs); !fits)
         return fail(fits.error().message);
     FrameStats st;
     RgbaImage img = session->renderer->render(*rs, VolumePlacement::standing(), &st);
@@ -144,7 +160,7 @@ int runBench(const RenderFlags& s) {
     auto session = open(s, &*rs);
     if (!session)
         return fail(session.error().message);
-    if (auto fits = session->renderer->checkFrameSize(rs->width, rs->height, rs->supersample); !fits)
+    if (auto fits = fitFrame(*session->renderer, s, *rs); !fits)
         return fail(fits.error().message);
     FrameStats best;
     best.gpuMs = 1e30;

@@ -360,7 +360,10 @@ Status HairRenderer::checkFrameSize(uint32_t outWidth, uint32_t outHeight,
                              " would need ",
                              mib(pixels * n.bytesPerPixel), ", more than ", m_dev.name(),
                              " allows (", mib(n.limit), "); at most ", maxPixels,
-                             " pixels fit, e.g. ", side, "x", side);
+                             " pixels fit, e.g. ", side, "x", side,
+                             supersample > 1 ? " (" + std::to_string(side / supersample) + "x" +
+                                                   std::to_string(side / supersample) + asked + ")"
+                                             : std::string());
         }
     return {};
 }

@@ -116,6 +116,16 @@ expect_fail scene-bigint "bigint.json:1:" render "$tmp/bigint.json" -o "$tmp/out
 # A frame larger than the device can hold is refused before anything is
 # allocated, saying what fits (lavapipe: one storage binding ≤ 128 MiB).
 expect_fail size-device "pixels fit" render --fzt "$tmp/w.fzt" -o "$tmp/out/x.png" --size 8192x8192 --shadows off --validate
+# Asked for, an antialiasing level the device cannot hold is an error (left
+# at its default it is lowered with a warning instead).
+expect_fail size-antialias "(2048x2048 at --antialias 2)" render --fzt "$tmp/w.fzt" -o "$tmp/out/x.png" --size 4096x4096 --antialias 2 --shadows off
+expect_fail antialias-range "--antialias" render --fzt "$tmp/w.fzt" -o "$tmp/out/x.png" --size 16x16 --antialias 9
+scene_with aa-range 's["image"]["antialias"] = 7'
+expect_fail scene-antialias "aa-range.json:" render "$tmp/aa-range.json" -o "$tmp/out/x.png"
+scene_with offset-nan 's["attributes"] = {"textureOffset": "x"}'
+expect_fail scene-texture-offset "textureOffset" render "$tmp/offset-nan.json" -o "$tmp/out/x.png"
+scene_with jitter-straight 's["textures"]["curly"]["recipe"]["seeds"] = [{"preset": "straight", "phaseJitter": 0.3}]'
+expect_fail scene-phase-jitter "only the wavy and curly presets" render "$tmp/jitter-straight.json" -o "$tmp/out/x.png"
 "$vkhair" render --fzt "$tmp/w.fzt" -o "$tmp/nodir/x.png" --size 16x16 --validate 2>"$tmp/err"
 if grep -q "nodir/x.png" "$tmp/err" && ! grep -q "\.tmp-" "$tmp/err"; then ok; else bad "temp name in error: $(cat "$tmp/err")"; fi
 
