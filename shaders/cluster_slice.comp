@@ -10,6 +10,7 @@
 #extension GL_GOOGLE_include_directive : require
 #include "shared/bindings.h"
 #include "shared/shared_types.h"
+#include "shared/cluster_disks.h"
 
 layout(local_size_x = 64) in;
 layout(set = 0, binding = VKH_CLUSTER_SLICE_FRAME) uniform Frame { FrameUniforms u; };
@@ -88,12 +89,6 @@ SliceVertex diskVertex(ClusterRing r, bool centre, float theta, float slabCells,
     v.frameB = vec4(r.binormal.xyz, r.params.w);
     v.slabNormal = vec4(axis, 1.0 + r.shape.y);
     return v;
-}
-
-// cluster_lod.cpp's axialWeight: the disks' share of the optical depth.
-float axialWeight(float cosAxis) {
-    float t = clamp((cosAxis - 0.7) / (0.9 - 0.7), 0.0, 1.0);
-    return t * t * (3.0 - 2.0 * t);
 }
 
 // The contour angle nearest the eye on ring r (in the ring's own frame).

@@ -23,11 +23,6 @@ uint32_t clusterSlicePieces(const gpu::ClusterRing& a, const gpu::ClusterRing& b
     return std::clamp(uint32_t(std::ceil(std::sqrt(2.0f * sag / thick) - 1e-3f)), 1u, 8u);
 }
 
-float axialWeight(float cosAxis) {
-    const float t = std::clamp((cosAxis - 0.7f) / (0.9f - 0.7f), 0.0f, 1.0f);
-    return t * t * (3.0f - 2.0f * t);
-}
-
 uint32_t stretchDisks(float cellsAlong) {
     return std::clamp(uint32_t(std::ceil(cellsAlong / 8.0f)), 1u, kMaxDisksPerStretch);
 }

@@ -14,6 +14,7 @@
 // depth by axialWeight() (docs/rendering.md, "Slices seen along the axis").
 #include "engine/scene/cluster_geometry.h"
 #include "engine/scene/render_settings.h"
+#include "shared/cluster_disks.h"
 
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
@@ -29,11 +30,9 @@ uint32_t clusterSlicesForDegrees(float degrees);
 // across, so that a bent contour's slices follow the bend (1 unbent).
 uint32_t clusterSlicePieces(const gpu::ClusterRing& a, const gpu::ClusterRing& b);
 
-// How much of a stretch's optical depth its cross-section disks carry (the
-// chord slices carry the rest): 0 until the eye is within ~46° of the axis
-// (|cos| 0.7), 1 from ~26° (0.9), smooth between. cosAxis = |axis · to-eye|.
-// The same expression as cluster_slice.comp's.
-float axialWeight(float cosAxis);
+// How much of a stretch's optical depth its cross-section disks carry
+// (shaders/shared/cluster_disks.h, shared with cluster_slice.comp).
+using gpu::axialWeight;
 constexpr uint32_t kDiskSegments = VKH_DISK_SEGMENTS;  // contour points of a disk
 constexpr uint32_t kDiskSlots = kDiskSegments / 2;     // quads (two fan triangles) a disk
 constexpr uint32_t kMaxDisksPerStretch = 8;
