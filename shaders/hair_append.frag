@@ -63,7 +63,18 @@ void main() {
     vec3 tc = inTex;
     float tile = floor(tc.z), within = tc.z - tile;
     bool mirrored = tiling == VKH_TILING_MIRROR && (int(tile) & 1) != 0;
-    if (tiling != VKH_TILING_ONCE) {
+    const bool shell = tiling == VKH_TILING_SHELL || tiling == VKH_TILING_FIN;
+    bvec2 mirroredXY = bvec2(false);
+    if (shell) {
+        // Short hair: (s, t) tile across the head, mirrored like r along a
+        // cluster; r runs once up the height.
+        vec2 tileXY = floor(tc.xy), w = tc.xy - tileXY;
+        mirroredXY = notEqual(ivec2(tileXY) & 1, ivec2(0));
+        vec2 halfXY = 0.5 * u.volumeAtlas.xy / inSlot.xy;
+        tc.xy = clamp(mix(w, 1.0 - w, mirroredXY), halfXY, 1.0 - halfXY);
+        float halfZ = 0.5 * u.volumeAtlas.z / inSlot.w;
+        tc.z = clamp(tc.z, halfZ, 1.0 - halfZ);
+    } else if (tiling != VKH_TILING_ONCE) {
         float halfTexel = 0.5 * u.volumeAtlas.z / inSlot.w;
         tc.z = clamp(mirrored ? 1.0 - within : within, halfTexel, 1.0 - halfTexel);
     }
@@ -72,8 +83,28 @@ void main() {
         textureLod(volumeTex, vec3(tc.xy * inSlot.xy, inSlot.z + tc.z * inSlot.w), 0.0);
     if (mirrored)
         texel.z = -texel.z;
+    if (mirroredXY.x)
+        texel.x = -texel.x;
+    if (mirroredXY.y)
+        texel.y = -texel.y;
     float rho = texel.w;
-    if (inAlong > 0.5) {
+    vec3 ray = normalize(inWorld - u.eye.xyz);
+    if (shell) {
+        // Tips fade over the top 15% of the height. Shells (along the head)
+        // carry the optical depth where the head is seen face-on, fins
+        // (standing on the cells' edges) where it is seen edge-on, each fin
+        // family by how squarely the ray crosses it: weights that sum to 1,
+        // so a ray integrates the density once whichever way it looks.
+        rho *= 1.0 - smoothstep(0.85, 1.0, inAlong - 1.0);
+        vec3 headN = normalize(cross(inFrameN, inFrameB));
+        float wShells = smoothstep(0.15, 0.45, abs(dot(ray, headN)));
+        if (tiling == VKH_TILING_SHELL) {
+            rho *= wShells;
+        } else {
+            float ca = abs(dot(ray, inSlab.xyz)), cb = abs(dot(ray, cross(headN, inSlab.xyz)));
+            rho *= (1.0 - wShells) * ca * ca / max(ca * ca + cb * cb, 1e-6);
+        }
+    } else if (inAlong > 0.5) {
         // Clusters end in tips, not cut-offs, and their volume's edge is
         // fuzzy: density fades over the last 15% of the length and the
         // outer 12% of the cross-section (the texture square's border).
@@ -83,7 +114,6 @@ void main() {
     }
     // Path length through this slice's slab, in cells: the slab is inSlab.w
     // cells thick along its normal, and the ray crosses it obliquely.
-    vec3 ray = normalize(inWorld - u.eye.xyz);
     float cosRay = max(abs(dot(ray, inSlab.xyz)), 1e-3);
     float pathCells = inSlab.w / cosRay;
     float alpha = 1.0 - exp(-u.materialColor[material].w * rho * pathCells);

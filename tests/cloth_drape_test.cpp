@@ -1,9 +1,12 @@
 // The cloth drape of thesis ch. 4 (engine/scene/cloth_drape.h): against an
 // analytic sphere and over the head.
 #include "engine/scene/cloth_drape.h"
+#include "engine/scene/drape_shell.h"
 #include "engine/scene/gltf_mesh.h"
 
 #include <chrono>
+#include <cmath>
+#include <set>
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
@@ -15,6 +18,7 @@ DrapeSettings overSphere() {
     d.centre = {0.0, 0.12, 0.0};
     d.size = {0.4, 0.4};
     d.nx = d.nz = 24;
+    d.snap = 0.0; // the simulation alone (snapping moves particles onto the surface)
     return d;
 }
 } // namespace
@@ -51,6 +55,28 @@ TEST(ClothDrape, SettlesOnASphereWithoutEnteringIt) {
         for (uint32_t i = 0; i + 1 < g->nx; ++i)
             EXPECT_NEAR(glm::length(g->positions[g->index(i + 1, j)] - g->positions[g->index(i, j)]),
                         g->restLength, 0.1 * g->restLength);
+}
+
+// Snapping lays the particles of folds that end near the surface onto it.
+TEST(ClothDrape, SnappingLaysNearParticlesOntoTheSurface) {
+    const double r = 0.1;
+    SphereObstacle sphere({0, 0, 0}, r);
+    DrapeSettings d = overSphere();
+    auto plain = drapeCloth(d, sphere);
+    d.snap = 1.5;
+    auto snapped = drapeCloth(d, sphere);
+    ASSERT_TRUE(plain && snapped);
+    size_t before = 0, after = 0;
+    for (size_t p = 0; p < plain->positions.size(); ++p) {
+        before += plain->touching[p];
+        after += snapped->touching[p];
+        if (snapped->touching[p] && !plain->touching[p]) {
+            // Within 1.5 spacings of the sphere before, on it now.
+            EXPECT_LT(glm::length(plain->positions[p]) - r, 1.5 * plain->restLength + d.thickness);
+            EXPECT_NEAR(glm::length(snapped->positions[p]) - r, d.thickness, 1e-9);
+        }
+    }
+    EXPECT_GT(after, before);
 }
 
 TEST(ClothDrape, ReproducibleToTheBit) {
@@ -114,4 +140,64 @@ TEST(ClothDrape, BadSettingsAreRefusedByName) {
     EXPECT_NE(errorOf(d).find("steps"), std::string::npos);
     d = overSphere(), d.centre.x = std::nan("");
     EXPECT_NE(errorOf(d).find("centre"), std::string::npos);
+}
+
+// The shell volume over a settled grid: cells kept only where they rest,
+// texture coordinates continuous from cell to cell, shells at their height,
+// each fin edge once.
+TEST(DrapeShell, ContinuousTextureCoordinatesOverRestingCells) {
+    const double r = 0.1;
+    SphereObstacle sphere({0, 0, 0}, r);
+    auto g = drapeCloth(overSphere(), sphere);
+    ASSERT_TRUE(g);
+    ShellSettings s;
+    s.height = 0.02, s.layers = 4, s.tileCells = 5.0;
+    const ShellTexture tex{1, 0, 32, 32};
+    ShellGeometry shell = buildShell(*g, s, tex);
+    size_t restingCells = 0;
+    for (uint32_t j = 0; j + 1 < g->nz; ++j)
+        for (uint32_t i = 0; i + 1 < g->nx; ++i)
+            restingCells += g->touching[g->index(i, j)] && g->touching[g->index(i + 1, j)] &&
+                            g->touching[g->index(i, j + 1)] && g->touching[g->index(i + 1, j + 1)];
+    EXPECT_EQ(shell.cells, restingCells);
+    ASSERT_GT(shell.cells, 20u);
+    EXPECT_EQ(shell.shellQuads, shell.cells * s.layers);
+    EXPECT_EQ(shell.vertices.size(), size_t(shell.shellQuads + shell.finQuads) * 6);
+    // Every vertex's (s, t) is its grid point's (i, j) / tile, whichever cell
+    // it belongs to: the mapping is continuous across cells. Its position
+    // lies on the segment from that grid point up its height.
+    size_t checked = 0;
+    for (const gpu::SliceVertex& v : shell.vertices) {
+        const double fi = v.tex.x * s.tileCells, fj = v.tex.y * s.tileCells;
+        const uint32_t i = uint32_t(std::lround(fi)), j = uint32_t(std::lround(fj));
+        ASSERT_NEAR(fi, double(i), 1e-4);
+        ASSERT_NEAR(fj, double(j), 1e-4);
+        ASSERT_LT(i, g->nx);
+        ASSERT_LT(j, g->nz);
+        const glm::dvec3 base = g->positions[g->index(i, j)], n = g->normals[g->index(i, j)];
+        const glm::dvec3 want = base + double(v.tex.z) * s.height * n;
+        EXPECT_NEAR(glm::length(glm::dvec3(v.world) - want), 0.0, 1e-5);
+        EXPECT_EQ(uint32_t(v.tex.w), tex.material);
+        ++checked;
+    }
+    EXPECT_EQ(checked, shell.vertices.size());
+    // Fins: each edge of a kept cell once, so the count is the number of
+    // distinct edges.
+    std::vector<uint8_t> kept(size_t(g->nx - 1) * (g->nz - 1), 0);
+    std::set<std::pair<size_t, size_t>> edges;
+    for (uint32_t j = 0; j + 1 < g->nz; ++j)
+        for (uint32_t i = 0; i + 1 < g->nx; ++i) {
+            if (!(g->touching[g->index(i, j)] && g->touching[g->index(i + 1, j)] &&
+                  g->touching[g->index(i, j + 1)] && g->touching[g->index(i + 1, j + 1)]))
+                continue;
+            const size_t a = g->index(i, j), b = g->index(i + 1, j), c = g->index(i + 1, j + 1),
+                         d = g->index(i, j + 1);
+            for (auto e : {std::pair{a, b}, std::pair{b, c}, std::pair{d, c}, std::pair{a, d}})
+                edges.insert(e);
+        }
+    EXPECT_EQ(shell.finQuads, edges.size());
+    // A region test drops what is off it.
+    ShellGeometry half = buildShell(*g, s, tex, [](glm::dvec3 p) { return p.x > 0.0; });
+    EXPECT_GT(half.cells, 0u);
+    EXPECT_LT(half.cells, shell.cells);
 }

@@ -607,7 +607,7 @@ TEST(SceneSetup, MoreFuzzyTexturesThanTheAtlasHoldsIsAnError) {
     ASSERT_TRUE(scene) << scene.error().message;
     auto ready = prepareScene(*scene, 1);
     ASSERT_FALSE(ready);
-    EXPECT_NE(ready.error().message.find("many.json: clusters use more than 8 fuzzy textures"),
+    EXPECT_NE(ready.error().message.find("many.json: the hair uses more than 8 fuzzy textures"),
               std::string::npos)
         << ready.error().message;
 }

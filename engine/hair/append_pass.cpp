@@ -29,9 +29,10 @@ Result<AppendPass> AppendPass::create(Device& device) {
                                   {VKH_APPEND_VERTICES, sb, v},
                                   {VKH_APPEND_TILE_COUNTS, sb, f},
                                   {VKH_APPEND_UNSORTED, sb, f}},
-                                 2);
+                                 3);
     p.m_boxSet = p.m_setLayout.allocate();
     p.m_clusterSet = p.m_setLayout.allocate();
+    p.m_shellSet = p.m_setLayout.allocate();
     p.m_layout = makePipelineLayout(dev, p.m_setLayout.get(), 0);
     // Specialization: 0 subgroup ballots (lavapipe), 1 counting pre-pass,
     // 2 count every fragment exactly.
@@ -60,8 +61,9 @@ Result<AppendPass> AppendPass::create(Device& device) {
 }
 
 void AppendPass::writeDescriptors(DescriptorWrites& w, const FrameInputs& in, VkBuffer boxVertices,
-                                  VkBuffer clusterVertices) const {
-    // The box and the clusters share the layout; they differ in the vertices.
+                                  VkBuffer clusterVertices, VkBuffer shellVertices) const {
+    // The box, the clusters and the shells share the layout; they differ in
+    // the vertices.
     auto write = [&](VkDescriptorSet set, VkBuffer vertices) {
         const auto sb = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
         w.buffer(set, VKH_APPEND_FRAME, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, in.frameUniforms);
@@ -77,6 +79,8 @@ void AppendPass::writeDescriptors(DescriptorWrites& w, const FrameInputs& in, Vk
     write(m_boxSet, boxVertices);
     if (clusterVertices != VK_NULL_HANDLE)
         write(m_clusterSet, clusterVertices);
+    if (shellVertices != VK_NULL_HANDLE)
+        write(m_shellSet, shellVertices);
 }
 
 void AppendPass::record(VkCommandBuffer cmd, Mode mode, PixelRect r, const RenderSettings& s,
@@ -113,6 +117,11 @@ void AppendPass::record(VkCommandBuffer cmd, Mode mode, PixelRect r, const Rende
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m_layout.get(), 0, 1,
                                 &m_clusterSet, 0, nullptr);
         vkCmdDrawIndirect(cmd, draws.clusterIndirect, 0, 1, 16);
+    }
+    if (draws.shellVertices > 0) {
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m_layout.get(), 0, 1,
+                                &m_shellSet, 0, nullptr);
+        vkCmdDraw(cmd, draws.shellVertices, 1, 0, 0);
     }
     vkCmdEndRendering(cmd);
 }

@@ -7,7 +7,7 @@
 // which only counts the nodes each VKH_COUNT_TILE² tile will get.
 //
 //   auto append = AppendPass::create(device);
-//   append->writeDescriptors(writes, inputs, box.vertices(), clusters.vertices());
+//   append->writeDescriptors(writes, inputs, box.vertices(), clusters.vertices(), shells);
 //   append->record(cmd, AppendPass::Mode::kAppend, bucket, settings, targets, draws);
 #include "common/result.h"
 #include "engine/hair/bucket_plan.h"
@@ -28,13 +28,14 @@ class AppendPass {
     struct Draws {
         VkBuffer boxIndirect = VK_NULL_HANDLE;     // null: no box
         VkBuffer clusterIndirect = VK_NULL_HANDLE; // null: no clusters
+        uint32_t shellVertices = 0;                // short hair's static shells and fins (0: none)
     };
     static Result<AppendPass> create(Device& dev);
     // Without pipeline statistics every frame counts fragments exactly.
     bool hasUncountedPipeline() const { return bool(m_appendPipe); }
-    // clusterVertices null: no clusters.
+    // clusterVertices, shellVertices null: no clusters, no short hair.
     void writeDescriptors(DescriptorWrites& w, const FrameInputs& in, VkBuffer boxVertices,
-                          VkBuffer clusterVertices) const;
+                          VkBuffer clusterVertices, VkBuffer shellVertices) const;
     // Within `r`. kCount draws at 1/VKH_COUNT_SCALE of the resolution.
     void record(VkCommandBuffer cmd, Mode mode, PixelRect r, const RenderSettings& s,
                 const FrameTargets& t, Draws draws) const;
@@ -44,7 +45,8 @@ class AppendPass {
     DescriptorLayout m_setLayout; // two sets: the box and the clusters
     UniquePipelineLayout m_layout;
     UniquePipeline m_appendPipe, m_appendCountingPipe, m_countPipe;
-    VkDescriptorSet m_boxSet = VK_NULL_HANDLE, m_clusterSet = VK_NULL_HANDLE;
+    VkDescriptorSet m_boxSet = VK_NULL_HANDLE, m_clusterSet = VK_NULL_HANDLE,
+                    m_shellSet = VK_NULL_HANDLE;
 };
 
 } // namespace vkh

@@ -45,6 +45,8 @@ struct HairRenderer::Impl {
     UniqueSampler volumeSampler, shadowSampler;
 
     Buffer frameUniforms, counters, nodes;
+    Buffer shells; // short hair's shells and fins (static, engine/scene/drape_shell.h)
+    uint32_t shellVertices = 0;
     uint64_t nodeBytes = 0;
     FrameTargets targets;
     // The previous size's: the viewer alternates between two sizes (moving
@@ -86,7 +88,8 @@ struct HairRenderer::Impl {
         box.writeDescriptors(w, in);
         clusters.writeDescriptors(w, in);
         append.writeDescriptors(w, in, box.vertices(),
-                                clusters.empty() ? VK_NULL_HANDLE : clusters.vertices());
+                                clusters.empty() ? VK_NULL_HANDLE : clusters.vertices(),
+                                shellVertices ? shells.get() : VK_NULL_HANDLE);
         resolve.writeDescriptors(w, in);
         w.submit(dev.device());
         descriptorsStale = false;
@@ -110,7 +113,7 @@ struct HairRenderer::Impl {
 
     AppendPass::Draws draws(const RenderSettings& s) const {
         return {s.drawVolumeBox ? box.indirect() : VK_NULL_HANDLE,
-                clusters.empty() ? VK_NULL_HANDLE : clusters.indirect()};
+                clusters.empty() ? VK_NULL_HANDLE : clusters.indirect(), shellVertices};
     }
 
     // Mesh, slice and (if countFirst) the counting pre-pass: one submission.
@@ -285,6 +288,7 @@ HairRenderer::~HairRenderer() {
 void HairRenderer::setScene(const PreparedScene& scene) {
     setVolumes(texturePointers(scene.textures));
     setClusters(scene.rings);
+    setShells(scene.shellVertices);
     setMeshes(scene.meshes, scene.meshImages);
     setShadowVolume(&scene.shadows, scene.settings.lights);
 }
@@ -304,6 +308,19 @@ void HairRenderer::setVolumes(const std::vector<const texelgen::FuzzyTexture*>& 
 void HairRenderer::setClusters(const ClusterRings& rings) {
     m_impl->clusters.setClusters(m_dev, rings);
     m_impl->sceneChanged();
+}
+
+void HairRenderer::setShells(const std::vector<gpu::SliceVertex>& vertices) {
+    m_dev.waitIdle();
+    Impl& m = *m_impl;
+    m.shellVertices = uint32_t(vertices.size());
+    m.shells = {};
+    if (!vertices.empty()) {
+        const size_t bytes = vertices.size() * sizeof(gpu::SliceVertex);
+        m.shells = Buffer::create(m_dev, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, kHostVisible);
+        std::memcpy(m.shells.mapped(), vertices.data(), bytes);
+    }
+    m.sceneChanged();
 }
 
 void HairRenderer::setMeshes(const std::vector<MeshPrimitive>& meshes,

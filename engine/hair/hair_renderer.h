@@ -47,6 +47,9 @@ class HairRenderer {
     // Generalized-cylinder clusters to slice and draw (with the textures set
     // by setVolumes, tiled along each cluster). Empty: none.
     void setClusters(const ClusterRings& rings);
+    // Short hair's shells and fins (engine/scene/drape_shell.h), triangles,
+    // drawn as they are every frame. Empty: none.
+    void setShells(const std::vector<gpu::SliceVertex>& vertices);
     // Opaque meshes (world space) drawn before the hair, which they hide and
     // which hair is composited over. Base-colour textures are `images` (at
     // most VKH_MAX_MESH_TEXTURES). Empty: none.

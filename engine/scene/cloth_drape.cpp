@@ -63,6 +63,8 @@ Status validateDrape(const DrapeSettings& s, const std::string& where) {
         return makeError(where, ": thickness must be in [0, 1), got ", s.thickness);
     if (!(s.gravity > 0.0 && s.gravity < 1e3))
         return makeError(where, ": gravity must be in (0, 1000), got ", s.gravity);
+    if (!(s.snap >= 0.0 && s.snap <= 4.0))
+        return makeError(where, ": snap must be in [0, 4] grid spacings, got ", s.snap);
     if (s.iterations < 1 || s.iterations > 64)
         return makeError(where, ": iterations must be in [1, 64], got ", s.iterations);
     return {};
@@ -153,6 +155,17 @@ Result<DrapeGrid> drapeCloth(const DrapeSettings& s, const Obstacle& obstacle) {
         if (touched && mean < s.restEnergy) {
             g.settled = true;
             break;
+        }
+    }
+    const double snap = s.snap * g.restLength;
+    for (size_t p = 0; p < n; ++p) {
+        if (g.touching[p])
+            continue;
+        const SurfacePoint sp = obstacle.closestWithin(g.positions[p], snap + s.thickness);
+        if (std::fabs(sp.distance) < snap + s.thickness && sp.distance > -snap) {
+            g.positions[p] = sp.point + sp.normal * s.thickness;
+            g.touching[p] = 1;
+            g.normals[p] = sp.normal;
         }
     }
     return g;

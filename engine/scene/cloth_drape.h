@@ -47,6 +47,10 @@ struct DrapeSettings {
     // particles below this (m²/s²), after the grid has touched.
     double restEnergy = 1e-5;
     uint32_t iterations = 10; // constraint projections a step
+    // Once settled, particles this close to the surface (as a fraction of the
+    // grid spacing) are laid onto it and count as touching: a flat sheet
+    // cannot wrap a head without folds, whose particles end a little off it.
+    double snap = 0.75;
 };
 
 struct DrapeGrid {

@@ -298,6 +298,8 @@ Status parseNode(Ctx& c, const Json::Value& v, const std::string& path, const gl
             VKH_TRY(parseGrow(c, *g, f.fieldName("grow"), xf, attrs, name));
         }
     }
+    if (const Json::Value* d = f.get("drape"))
+        VKH_TRY(parseDrape(c, *d, f.fieldName("drape"), xf, attrs, name));
     if (const Json::Value* ch = f.get("children")) {
         if (!ch->isArray())
             return f.error(*ch, "field '" + f.fieldName("children") + "': expected an array");

@@ -11,6 +11,8 @@
 //   if (!scene) { report(scene.error()); }
 //   for (const SceneCluster& c : scene->clusters) ...
 #include "common/result.h"
+#include "engine/scene/cloth_drape.h"
+#include "engine/scene/drape_shell.h"
 #include "engine/scene/generalized_cylinder.h"
 #include "engine/scene/render_settings.h"
 #include "texelgen/recipe.h"
@@ -112,6 +114,19 @@ struct GrowRule {
     std::string where; // file:line:col of the rule, for errors found while growing
 };
 
+// Short hair by cloth drape (thesis ch. 4; docs/scene-format.md, "drape"): a
+// grid dropped over a mesh, settled, and its cells that rest on the region
+// extruded into shells of fuzzy texture.
+struct DrapeRule {
+    std::string where; // file:line:col of the rule, for errors
+    std::string node;
+    std::string mesh;     // node name of the mesh it falls on (every mesh is an obstacle)
+    std::string material; // the hair region on it; "" for the whole mesh
+    DrapeSettings drape;  // world units
+    ShellSettings shell;
+    HairAttributes attributes;
+};
+
 struct Scene {
     std::string file;
     uint32_t width = 512, height = 512;
@@ -125,6 +140,7 @@ struct Scene {
     std::vector<SceneCluster> clusters;
     std::vector<SceneMesh> meshes;
     std::vector<GrowRule> growth;
+    std::vector<DrapeRule> drapes;
     Json::Value source; // the parsed document, for round trips
 };
 

@@ -130,10 +130,12 @@ Result<MeshRanges> loadMeshes(const Scene& scene, PreparedScene& out) {
     return ranges;
 }
 
-// The primitive of out.meshes a rule grows from: its mesh node's primitive
-// whose material (or mesh) has the rule's name.
+// The primitive of out.meshes a rule grows (or drapes) from: its mesh node's
+// primitive whose material (or mesh) has the rule's name. Rule: GrowRule or
+// DrapeRule (where, node, mesh, material).
+template <class Rule>
 Result<size_t> growthRegion(const Scene& scene, const MeshRanges& ranges, const PreparedScene& out,
-                            const GrowRule& g) {
+                            const Rule& g) {
     size_t mi = scene.meshes.size();
     for (size_t i = 0; i < scene.meshes.size(); ++i)
         if (scene.meshes[i].node == g.mesh)
@@ -194,18 +196,76 @@ Status growAll(const Scene& scene, const MeshRanges& ranges, PreparedScene& out,
     return {};
 }
 
-// Each texture the clusters use, once, in order of first use: baked or read.
+// Short hair: each drape rule's grid settled over the scene's meshes (the
+// distance growth uses), kept where it rests on the rule's region.
+Status drapeAll(const Scene& scene, const MeshRanges& ranges, PreparedScene& out) {
+    for (const DrapeRule& r : scene.drapes) {
+        auto region = growthRegion(scene, ranges, out, r);
+        if (!region)
+            return region.error();
+        out.meshes[*region].hairRegion = true;
+        auto obstacle = sceneMeshDistance(out.meshes, out.meshKey);
+        if (!obstacle)
+            return makeError(r.where, ": ", obstacle.error().message);
+        auto grid = drapeCloth(r.drape, **obstacle);
+        if (!grid)
+            return makeError(r.where, ": ", grid.error().message);
+        out.drapes.push_back(std::move(*grid));
+    }
+    return {};
+}
+
+// The shells of every drape, once textures and materials are known.
+Status buildShells(const Scene& scene, const MeshRanges& ranges, PreparedScene& out) {
+    for (size_t k = 0; k < scene.drapes.size(); ++k) {
+        const DrapeRule& r = scene.drapes[k];
+        auto region = growthRegion(scene, ranges, out, r);
+        if (!region)
+            return region.error();
+        auto onRegion = MeshDistance::cached(out.meshKey + "|region:" + r.mesh + "/" + r.material,
+                                             {out.meshes[*region]});
+        if (!onRegion)
+            return makeError(r.where, ": ", onRegion.error().message);
+        const double near = 2.0 * r.drape.thickness + 1e-4;
+        const std::shared_ptr<const MeshDistance> regionDistance = *onRegion;
+        const texelgen::FuzzyTexture& t = out.textures[out.drapeTextures[k]];
+        const ShellTexture tex{out.drapeMaterials[k], out.drapeTextures[k], t.nx, t.nz};
+        ShellGeometry g = buildShell(out.drapes[k], r.shell, tex, [&](glm::dvec3 p) {
+            return std::fabs(regionDistance->closestWithin(p, near).distance) < near;
+        });
+        if (g.cells == 0)
+            return makeError(r.where, ": no cell of the settled grid rests on '", r.material,
+                             "': move 'centre' over it or make 'size' larger");
+        out.shellVertices.insert(out.shellVertices.end(), g.vertices.begin(), g.vertices.end());
+    }
+    return {};
+}
+
+// Each texture the clusters and drapes use, once, in order of first use:
+// baked or read.
 Status gatherTextures(const Scene& scene, PreparedScene& out, int threads) {
-    for (const auto& c : out.clusters) {
-        auto at = std::find(out.textureNames.begin(), out.textureNames.end(), c.attributes.texture);
+    auto indexOf = [&](const std::string& name) -> Result<uint32_t> {
+        auto at = std::find(out.textureNames.begin(), out.textureNames.end(), name);
         if (at == out.textureNames.end()) {
             if (out.textureNames.size() == VKH_MAX_HAIR_TEXTURES)
-                return makeError(scene.file, ": clusters use more than ", VKH_MAX_HAIR_TEXTURES,
+                return makeError(scene.file, ": the hair uses more than ", VKH_MAX_HAIR_TEXTURES,
                                  " fuzzy textures");
-            out.textureNames.push_back(c.attributes.texture);
+            out.textureNames.push_back(name);
             at = out.textureNames.end() - 1;
         }
-        out.clusterTextures.push_back(uint32_t(at - out.textureNames.begin()));
+        return uint32_t(at - out.textureNames.begin());
+    };
+    for (const auto& c : out.clusters) {
+        auto i = indexOf(c.attributes.texture);
+        if (!i)
+            return i.error();
+        out.clusterTextures.push_back(*i);
+    }
+    for (const DrapeRule& r : scene.drapes) {
+        auto i = indexOf(r.attributes.texture);
+        if (!i)
+            return i.error();
+        out.drapeTextures.push_back(*i);
     }
     for (const std::string& name : out.textureNames) {
         auto src = scene.textures.find(name);
@@ -232,12 +292,17 @@ Status gatherTextures(const Scene& scene, PreparedScene& out, int threads) {
 }
 
 // Materials: each distinct set of hair attributes once, from index 1; the
-// index of each cluster's.
+// index of each cluster's (and, in out.drapeMaterials, each drape's).
 Result<std::vector<uint32_t>> assignMaterials(const Scene& scene, PreparedScene& out) {
     std::vector<Shading>& materials = out.settings.materials;
     std::vector<uint32_t> materialOf;
-    for (const auto& c : out.clusters) {
-        const Shading& sh = c.attributes.shading;
+    std::vector<const Shading*> all;
+    for (const auto& c : out.clusters)
+        all.push_back(&c.attributes.shading);
+    for (const DrapeRule& r : scene.drapes)
+        all.push_back(&r.attributes.shading);
+    for (const Shading* shading : all) {
+        const Shading& sh = *shading;
         uint32_t found = 0;
         for (size_t i = 0; i < materials.size(); ++i)
             if (materials[i] == sh)
@@ -251,6 +316,8 @@ Result<std::vector<uint32_t>> assignMaterials(const Scene& scene, PreparedScene&
         }
         materialOf.push_back(found);
     }
+    out.drapeMaterials.assign(materialOf.begin() + out.clusters.size(), materialOf.end());
+    materialOf.resize(out.clusters.size());
     return materialOf;
 }
 
@@ -263,8 +330,9 @@ Result<PreparedScene> prepareScene(const Scene& scene, int threads) {
     if (!ranges)
         return ranges.error();
     VKH_TRY(growAll(scene, *ranges, out, threads));
-    if (out.clusters.empty())
-        return makeError(scene.file, ": the scene has no hair clusters");
+    VKH_TRY(drapeAll(scene, *ranges, out));
+    if (out.clusters.empty() && out.drapes.empty())
+        return makeError(scene.file, ": the scene has no hair (clusters, grow or drape)");
     VKH_TRY(gatherTextures(scene, out, threads));
     RenderSettings& s = out.settings;
     s.width = scene.width;
@@ -282,6 +350,7 @@ Result<PreparedScene> prepareScene(const Scene& scene, int threads) {
     out.rings = buildClusterRings(out.clusters, *materialOf, out.clusterTextures,
                                   textureWidths(out.textures));
     out.clusterMaterials = std::move(*materialOf);
+    VKH_TRY(buildShells(scene, *ranges, out));
     return out;
 }
 

@@ -27,6 +27,11 @@ struct PreparedScene {
     std::vector<MeshImage> meshImages;  // their base-colour textures
     ClusterRings rings;
     std::vector<uint32_t> clusterMaterials; // material index of each cluster
+    // Short hair (Scene::drapes): each rule's settled grid, its texture and
+    // material, and all their shells and fins (drape_shell.h).
+    std::vector<DrapeGrid> drapes;
+    std::vector<uint32_t> drapeTextures, drapeMaterials;
+    std::vector<gpu::SliceVertex> shellVertices;
     RenderSettings settings;
     std::string meshKey; // names the meshes (files, transforms): a cache key for their distance
     // Light through hair for settings.lights, when asked for (sceneShadowVolume;

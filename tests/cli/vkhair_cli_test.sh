@@ -78,7 +78,7 @@ expect_fail light-flag "--light" render "$scenes/fig7_6.json" -o "$tmp/out/x.png
 printf '{"format": "vkhair-scene", "nodes": [{"mesh": {"file": "nowhere.glb"}}]}' >"$tmp/missing_asset.json"
 expect_fail scene-asset "mesh file 'nowhere.glb' not found" render "$tmp/missing_asset.json" -o "$tmp/out/x.png"
 printf '{"format": "vkhair-scene", "nodes": [{"name": "x"}]}' >"$tmp/empty.json"
-expect_fail scene-empty "no hair clusters" render "$tmp/empty.json" -o "$tmp/out/x.png"
+expect_fail scene-empty "no hair (clusters" render "$tmp/empty.json" -o "$tmp/out/x.png"
 expect_fail scene-missing "no such file" render "$tmp/none.json" -o "$tmp/out/x.png"
 expect_fail both "one of the two" render "$scenes/fig7_6.json" --fzt "$tmp/w.fzt" -o "$tmp/out/x.png"
 
@@ -124,6 +124,27 @@ scene_with aa-range 's["image"]["antialias"] = 7'
 expect_fail scene-antialias "aa-range.json:" render "$tmp/aa-range.json" -o "$tmp/out/x.png"
 scene_with offset-nan 's["attributes"] = {"textureOffset": "x"}'
 expect_fail scene-texture-offset "textureOffset" render "$tmp/offset-nan.json" -o "$tmp/out/x.png"
+# Drape rules (short hair): bad values refused with their position.
+cp "$scenes/fig7_5.json" "$tmp/drape_base.json"
+drape_with() { # NAME EDIT-OF-THE-DRAPE-RULE d
+  python3 - "$tmp/drape_base.json" "$tmp/$1.json" "$2" "$scenes" <<'PY'
+import json, os, sys
+text = "".join(l for l in open(sys.argv[1]) if not l.lstrip().startswith("//"))
+s = json.loads(text); d = s["nodes"][0]["drape"]
+s["nodes"][0]["mesh"]["file"] = os.path.join(sys.argv[4], s["nodes"][0]["mesh"]["file"])
+exec(sys.argv[3]); json.dump(s, open(sys.argv[2], "w"), indent=1)
+PY
+}
+drape_with drape-grid0 'd["grid"] = 0'
+expect_fail drape-grid-zero "drape-grid0.json:" render "$tmp/drape-grid0.json" -o "$tmp/out/x.png"
+drape_with drape-height 'd["height"] = -0.01'
+expect_fail drape-height "field 'nodes[0].drape.height'" render "$tmp/drape-height.json" -o "$tmp/out/x.png"
+drape_with drape-region 'd["from"] = {"mesh": "head", "material": "beard"}'
+expect_fail drape-region "does not have" render "$tmp/drape-region.json" -o "$tmp/out/x.png"
+drape_with drape-no-from 'del d["from"]'
+expect_fail drape-no-from "needs 'from'" render "$tmp/drape-no-from.json" -o "$tmp/out/x.png"
+drape_with drape-miss 'd["centre"] = [3, 0.93, 0]'
+expect_fail drape-miss "no cell of the settled grid rests on 'scalp'" render "$tmp/drape-miss.json" -o "$tmp/out/x.png"
 scene_with jitter-straight 's["textures"]["curly"]["recipe"]["seeds"] = [{"preset": "straight", "phaseJitter": 0.3}]'
 expect_fail scene-phase-jitter "only the wavy and curly presets" render "$tmp/jitter-straight.json" -o "$tmp/out/x.png"
 "$vkhair" render --fzt "$tmp/w.fzt" -o "$tmp/nodir/x.png" --size 16x16 --validate 2>"$tmp/err"
