@@ -14,6 +14,7 @@
 #include "texelgen/fzt_file.h"
 
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <glm/geometric.hpp>
@@ -217,6 +218,66 @@ int runBench(const RenderFlags& s) {
     return 0;
 }
 
+// `vkhair drape`: each drape rule's settled grid, summarised, and written as
+// JSON for inspection with --dump.
+int runDrape(const RenderFlags& s, const std::string& dump) {
+    if (s.scene.empty())
+        return fail("give a scene file with a 'drape' rule (docs/scene-format.md)");
+    auto scene = loadScene(s.scene);
+    if (!scene)
+        return fail(scene.error().message);
+    if (scene->drapes.empty())
+        return fail(s.scene + ": the scene has no 'drape' rule");
+    const auto t0 = std::chrono::steady_clock::now();
+    auto ready = prepareScene(*scene);
+    if (!ready)
+        return fail(ready.error().message);
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    Json::Value out(Json::objectValue);
+    out["format"] = "vkhair-drape";
+    out["version"] = 1;
+    Json::Value grids(Json::arrayValue);
+    for (size_t k = 0; k < ready->drapes.size(); ++k) {
+        const DrapeGrid& g = ready->drapes[k];
+        size_t touching = 0;
+        for (uint8_t t : g.touching)
+            touching += t;
+        std::printf("drape %zu (node '%s'): %ux%u particles, %s after %u steps; %zu rest on the "
+                    "head, %u cells kept as hair\n",
+                    k, scene->drapes[k].node.c_str(), g.nx, g.nz,
+                    g.settled ? "settled" : "stopped at the step limit", g.steps, touching,
+                    ready->drapeCells[k]);
+        Json::Value j(Json::objectValue);
+        j["node"] = scene->drapes[k].node;
+        j["nx"] = g.nx;
+        j["nz"] = g.nz;
+        j["steps"] = g.steps;
+        j["settled"] = g.settled;
+        j["restLength"] = g.restLength;
+        j["cellsKept"] = ready->drapeCells[k];
+        Json::Value pts(Json::arrayValue);
+        for (size_t p = 0; p < g.positions.size(); ++p) {
+            Json::Value q(Json::arrayValue);
+            for (int a = 0; a < 3; ++a)
+                q.append(g.positions[p][a]);
+            q.append(int(g.touching[p]));
+            pts.append(q);
+        }
+        j["particles"] = pts; // row-major, j·nx + i: [x, y, z, touching]
+        grids.append(j);
+    }
+    out["drapes"] = grids;
+    std::printf("scene prepared in %.2f s (drapes, shells, textures)\n", secs);
+    if (!dump.empty()) {
+        const std::string text = jsonToPrettyString(out) + "\n";
+        if (auto w = writeFileAtomic(
+                dump, {reinterpret_cast<const uint8_t*>(text.data()), text.size()});
+            !w)
+            return fail(w.error().message);
+    }
+    return 0;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -270,6 +331,13 @@ int main(int argc, char** argv) {
     view->add_option("--screenshot", s.screenshot,
                      "PNG written on S, and at the end of a --frames run (the same image "
                      "`vkhair render` writes for that view)");
+    CLI::App* drape = app.add_subcommand(
+        "drape", "Settle a scene's cloth drapes (short hair, thesis ch. 4) and report them; no "
+                 "Vulkan needed");
+    std::string dumpFile;
+    drape->add_option("scene", s.scene, "Scene file with a 'drape' rule")->required();
+    drape->add_option("--dump", dumpFile,
+                      "Write the settled grids as JSON (particles row-major: x, y, z, touching)");
     CLI::App* devices = app.add_subcommand("devices", "List the Vulkan devices");
     try {
         app.parse(argc, argv);
@@ -286,6 +354,8 @@ int main(int argc, char** argv) {
         return runBench(s);
     if (view->parsed())
         return runView(s);
+    if (drape->parsed())
+        return runDrape(s, dumpFile);
     if (devices->parsed()) {
         auto l = Device::list();
         if (!l)

@@ -3,6 +3,7 @@
 #include "engine/scene/cloth_drape.h"
 #include "engine/scene/drape_shell.h"
 #include "engine/scene/gltf_mesh.h"
+#include "engine/scene/scene_setup.h"
 
 #include <chrono>
 #include <cmath>
@@ -200,4 +201,30 @@ TEST(DrapeShell, ContinuousTextureCoordinatesOverRestingCells) {
     ShellGeometry half = buildShell(*g, s, tex, [](glm::dvec3 p) { return p.x > 0.0; });
     EXPECT_GT(half.cells, 0u);
     EXPECT_LT(half.cells, shell.cells);
+}
+
+// The scene path: fig7_5's drape prepared, then re-run with an edited rule
+// (what the viewer's panel does): same grid, taller shells.
+TEST(DrapeShell, TheSceneDrapesAndRedrapesWithEditedRules) {
+    auto scene = loadScene(std::string(VKHAIR_SOURCE_DIR) + "/scenes/fig7_5.json");
+    ASSERT_TRUE(scene) << scene.error().message;
+    auto ready = prepareScene(*scene, 1);
+    ASSERT_TRUE(ready) << ready.error().message;
+    ASSERT_EQ(ready->drapes.size(), 1u);
+    ASSERT_FALSE(ready->shellVertices.empty());
+    EXPECT_GT(ready->drapeCells[0], 300u);
+    auto extent = [](const std::vector<gpu::SliceVertex>& vs) {
+        float top = -1e9f;
+        for (const auto& v : vs)
+            top = std::max(top, v.world.y);
+        return top;
+    };
+    const float before = extent(ready->shellVertices);
+    PreparedScene edited = *ready;
+    edited.drapeRules[0].shell.height *= 2.0;
+    ASSERT_TRUE(redrapeScene(edited));
+    EXPECT_EQ(edited.drapes[0].positions, ready->drapes[0].positions); // the same drape
+    EXPECT_EQ(edited.drapeCells, ready->drapeCells);
+    EXPECT_EQ(edited.shellVertices.size(), ready->shellVertices.size());
+    EXPECT_GT(extent(edited.shellVertices), before + 0.01f); // the crown's hair twice as tall
 }

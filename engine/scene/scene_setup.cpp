@@ -197,49 +197,56 @@ Status growAll(const Scene& scene, const MeshRanges& ranges, PreparedScene& out,
 }
 
 // Short hair: each drape rule's grid settled over the scene's meshes (the
-// distance growth uses), kept where it rests on the rule's region.
+// distance growth uses); its region remembered for the shells.
 Status drapeAll(const Scene& scene, const MeshRanges& ranges, PreparedScene& out) {
     for (const DrapeRule& r : scene.drapes) {
         auto region = growthRegion(scene, ranges, out, r);
         if (!region)
             return region.error();
         out.meshes[*region].hairRegion = true;
+        out.drapeRules.push_back(r);
+        out.drapeRegions.push_back(*region);
+    }
+    return {};
+}
+
+} // namespace
+
+Status redrapeScene(PreparedScene& out) {
+    out.drapes.clear();
+    out.drapeCells.clear();
+    out.shellVertices.clear();
+    for (size_t k = 0; k < out.drapeRules.size(); ++k) {
+        const DrapeRule& r = out.drapeRules[k];
         auto obstacle = sceneMeshDistance(out.meshes, out.meshKey);
         if (!obstacle)
             return makeError(r.where, ": ", obstacle.error().message);
         auto grid = drapeCloth(r.drape, **obstacle);
         if (!grid)
             return makeError(r.where, ": ", grid.error().message);
-        out.drapes.push_back(std::move(*grid));
-    }
-    return {};
-}
-
-// The shells of every drape, once textures and materials are known.
-Status buildShells(const Scene& scene, const MeshRanges& ranges, PreparedScene& out) {
-    for (size_t k = 0; k < scene.drapes.size(); ++k) {
-        const DrapeRule& r = scene.drapes[k];
-        auto region = growthRegion(scene, ranges, out, r);
-        if (!region)
-            return region.error();
+        const MeshPrimitive& regionMesh = out.meshes[out.drapeRegions[k]];
         auto onRegion = MeshDistance::cached(out.meshKey + "|region:" + r.mesh + "/" + r.material,
-                                             {out.meshes[*region]});
+                                             {regionMesh});
         if (!onRegion)
             return makeError(r.where, ": ", onRegion.error().message);
         const double near = 2.0 * r.drape.thickness + 1e-4;
         const std::shared_ptr<const MeshDistance> regionDistance = *onRegion;
         const texelgen::FuzzyTexture& t = out.textures[out.drapeTextures[k]];
         const ShellTexture tex{out.drapeMaterials[k], out.drapeTextures[k], t.nx, t.nz};
-        ShellGeometry g = buildShell(out.drapes[k], r.shell, tex, [&](glm::dvec3 p) {
+        ShellGeometry g = buildShell(*grid, r.shell, tex, [&](glm::dvec3 p) {
             return std::fabs(regionDistance->closestWithin(p, near).distance) < near;
         });
         if (g.cells == 0)
             return makeError(r.where, ": no cell of the settled grid rests on '", r.material,
                              "': move 'centre' over it or make 'size' larger");
+        out.drapes.push_back(std::move(*grid));
         out.shellVertices.insert(out.shellVertices.end(), g.vertices.begin(), g.vertices.end());
+        out.drapeCells.push_back(g.cells);
     }
     return {};
 }
+
+namespace {
 
 // Each texture the clusters and drapes use, once, in order of first use:
 // baked or read.
@@ -331,7 +338,7 @@ Result<PreparedScene> prepareScene(const Scene& scene, int threads) {
         return ranges.error();
     VKH_TRY(growAll(scene, *ranges, out, threads));
     VKH_TRY(drapeAll(scene, *ranges, out));
-    if (out.clusters.empty() && out.drapes.empty())
+    if (out.clusters.empty() && out.drapeRules.empty())
         return makeError(scene.file, ": the scene has no hair (clusters, grow or drape)");
     VKH_TRY(gatherTextures(scene, out, threads));
     RenderSettings& s = out.settings;
@@ -350,7 +357,7 @@ Result<PreparedScene> prepareScene(const Scene& scene, int threads) {
     out.rings = buildClusterRings(out.clusters, *materialOf, out.clusterTextures,
                                   textureWidths(out.textures));
     out.clusterMaterials = std::move(*materialOf);
-    VKH_TRY(buildShells(scene, *ranges, out));
+    VKH_TRY(redrapeScene(out));
     return out;
 }
 

@@ -27,10 +27,14 @@ struct PreparedScene {
     std::vector<MeshImage> meshImages;  // their base-colour textures
     ClusterRings rings;
     std::vector<uint32_t> clusterMaterials; // material index of each cluster
-    // Short hair (Scene::drapes): each rule's settled grid, its texture and
-    // material, and all their shells and fins (drape_shell.h).
+    // Short hair (Scene::drapes): each rule (world units) and the primitive of
+    // `meshes` it keeps hair on; its settled grid, texture and material; and
+    // all their shells and fins (drape_shell.h). redrapeScene remakes them.
+    std::vector<DrapeRule> drapeRules;
+    std::vector<size_t> drapeRegions;
     std::vector<DrapeGrid> drapes;
     std::vector<uint32_t> drapeTextures, drapeMaterials;
+    std::vector<uint32_t> drapeCells; // cells of each grid kept as hair
     std::vector<gpu::SliceVertex> shellVertices;
     RenderSettings settings;
     std::string meshKey; // names the meshes (files, transforms): a cache key for their distance
@@ -38,6 +42,11 @@ struct PreparedScene {
     // empty: none).
     ShadowVolume shadows;
 };
+
+// Settles every drape rule of `scene` again (after its rules were edited,
+// e.g. by the viewer's panel) and remakes the shells; the meshes' distance
+// is cached, so this costs the simulation and the shells only.
+Status redrapeScene(PreparedScene& scene);
 
 // Light through hair for this scene under `lights` (shadow_volume.h): its
 // clusters, their textures and materials, its meshes as obstacles (their

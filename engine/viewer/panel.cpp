@@ -63,6 +63,39 @@ bool clusters(SceneEditor& ed) {
     return changed;
 }
 
+// Short hair: each drape's grid, height and friction, and a re-run.
+bool drapes(SceneEditor& ed) {
+    if (!ed.hasDrapes() || !ImGui::CollapsingHeader("Short hair (drape)"))
+        return false;
+    std::vector<DrapeRule>& rules = ed.drapeRules();
+    for (size_t k = 0; k < rules.size(); ++k) {
+        ImGui::PushID(int(k));
+        DrapeRule& r = rules[k];
+        int grid = int(r.drape.nx);
+        float height = float(r.shell.height * 100.0), jitter = float(r.shell.heightJitter),
+              friction = float(r.drape.friction);
+        if (ImGui::SliderInt("grid", &grid, 4, 128))
+            r.drape.nx = r.drape.nz = uint32_t(grid);
+        if (ImGui::SliderFloat("height", &height, 0.2f, 10.0f, "%.1f cm"))
+            r.shell.height = height / 100.0;
+        if (ImGui::SliderFloat("height jitter", &jitter, 0.0f, 1.0f))
+            r.shell.heightJitter = jitter;
+        if (ImGui::SliderFloat("friction", &friction, 0.0f, 1.0f))
+            r.drape.friction = friction;
+        if (k < ed.scene().drapes.size())
+            ImGui::Text("%s after %u steps; %u cells of hair",
+                        ed.scene().drapes[k].settled ? "settled" : "step limit",
+                        ed.scene().drapes[k].steps, ed.scene().drapeCells[k]);
+        ImGui::PopID();
+    }
+    bool changed = false;
+    if (ImGui::Button("Re-run drape"))
+        changed = ed.redrape();
+    if (!ed.drapeError.empty())
+        ImGui::TextWrapped("%s", ed.drapeError.c_str());
+    return changed;
+}
+
 void texture(SceneEditor& ed) {
     if (!(ed.recipe || ed.textureCount() > 1) || !ImGui::CollapsingHeader("Fuzzy texture"))
         return;
@@ -131,6 +164,7 @@ PanelResult drawPanel(RenderSettings& settings, SceneEditor& editor, const Panel
         ImGui::SliderFloat("box slice spacing", &settings.sliceSpacing, 0.25f, 4.0f, "%.2f cells");
     }
     r.sceneChanged |= clusters(editor);
+    r.sceneChanged |= drapes(editor);
     texture(editor);
     // A finished bake swaps in between frames.
     r.sceneChanged |= editor.pollBake();

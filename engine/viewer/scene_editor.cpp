@@ -59,6 +59,20 @@ void SceneEditor::rebuildClusters() {
                                              textureWidths(m_scene.textures)));
 }
 
+bool SceneEditor::redrape() {
+    PreparedScene next = m_scene; // the old hair stays if the new drape fails
+    if (auto ok = redrapeScene(next); !ok) {
+        drapeError = ok.error().message;
+        return false;
+    }
+    drapeError.clear();
+    m_scene.drapes = std::move(next.drapes);
+    m_scene.drapeCells = std::move(next.drapeCells);
+    m_scene.shellVertices = std::move(next.shellVertices);
+    m_renderer.setShells(m_scene.shellVertices);
+    return true;
+}
+
 std::string SceneEditor::textureName(int i) const {
     return size_t(i) < m_scene.textureNames.size() ? m_scene.textureNames[size_t(i)]
                                                    : "texture " + std::to_string(i);

@@ -28,6 +28,14 @@ class SceneEditor {
     const PreparedScene& scene() const { return m_scene; }
     bool hasClusters() const { return !m_scene.clusters.empty(); }
 
+    // Short hair: the drape rules the panel edits (world units), and a re-run
+    // of every drape with them (synchronous: a 64×64 drape takes ~0.3 s).
+    bool hasDrapes() const { return !m_scene.drapeRules.empty(); }
+    std::vector<DrapeRule>& drapeRules() { return m_scene.drapeRules; }
+    // The error of the last re-run, if it failed (the old hair stays).
+    std::string drapeError;
+    bool redrape();
+
     float radiusScale = 1.0f, clusterTension = 0.0f;
     void rebuildClusters();
 

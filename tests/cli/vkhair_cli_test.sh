@@ -145,6 +145,12 @@ drape_with drape-no-from 'del d["from"]'
 expect_fail drape-no-from "needs 'from'" render "$tmp/drape-no-from.json" -o "$tmp/out/x.png"
 drape_with drape-miss 'd["centre"] = [3, 0.93, 0]'
 expect_fail drape-miss "no cell of the settled grid rests on 'scalp'" render "$tmp/drape-miss.json" -o "$tmp/out/x.png"
+# vkhair drape: the settled grid as JSON; a scene without a drape is an error
+# that writes nothing.
+if "$vkhair" drape "$scenes/fig7_5.json" --dump "$tmp/drape.json" >"$tmp/drape.out" &&
+   python3 -c "import json,sys; j=json.load(open(sys.argv[1])); d=j['drapes'][0]; assert j['format']=='vkhair-drape' and len(d['particles'])==d['nx']*d['nz'] and d['cellsKept']>0" "$tmp/drape.json" &&
+   grep -q "cells kept as hair" "$tmp/drape.out"; then ok; else bad "drape --dump: $(cat "$tmp/drape.out")"; fi
+expect_fail drape-none "has no 'drape' rule" drape "$scenes/fig7_9.json" --dump "$tmp/out/d.json"
 scene_with jitter-straight 's["textures"]["curly"]["recipe"]["seeds"] = [{"preset": "straight", "phaseJitter": 0.3}]'
 expect_fail scene-phase-jitter "only the wavy and curly presets" render "$tmp/jitter-straight.json" -o "$tmp/out/x.png"
 "$vkhair" render --fzt "$tmp/w.fzt" -o "$tmp/nodir/x.png" --size 16x16 --validate 2>"$tmp/err"
