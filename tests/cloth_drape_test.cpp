@@ -4,6 +4,7 @@
 #include "engine/scene/drape_shell.h"
 #include "engine/scene/gltf_mesh.h"
 #include "engine/scene/scene_setup.h"
+#include "engine/scene/shadow_volume.h"
 
 #include <chrono>
 #include <cmath>
@@ -227,4 +228,30 @@ TEST(DrapeShell, TheSceneDrapesAndRedrapesWithEditedRules) {
     EXPECT_EQ(edited.drapeCells, ready->drapeCells);
     EXPECT_EQ(edited.shellVertices.size(), ready->shellVertices.size());
     EXPECT_GT(extent(edited.shellVertices), before + 0.01f); // the crown's hair twice as tall
+}
+
+// Light through short hair: the drapes' cells go into the shadow grid, so
+// the roots of fig7_5's hair are darker (less ambient light reaches them)
+// than the air above it.
+TEST(DrapeShell, ShortHairShadowsItsRoots) {
+    auto scene = loadScene(std::string(VKHAIR_SOURCE_DIR) + "/scenes/fig7_5.json");
+    ASSERT_TRUE(scene) << scene.error().message;
+    auto ready = prepareScene(*scene, 1);
+    ASSERT_TRUE(ready) << ready.error().message;
+    ASSERT_EQ(ready->shellProxies.size(), ready->drapeCells[0]);
+    ShadowVolume v = sceneShadowVolume(*ready, ready->settings.lights);
+    ASSERT_FALSE(v.empty());
+    int darker = 0, n = 0;
+    for (size_t i = 0; i < ready->shellProxies.size(); i += 7) {
+        const auto& t = ready->shellProxies[i].shape.trajectory;
+        const glm::dvec3 up = glm::normalize(t[1] - t[0]);
+        if (up.y < 0.7)
+            continue; // the crown, under the key light
+        const glm::vec4 root = v.lightAt(t[0] + 0.1 * (t[1] - t[0]));
+        const glm::vec4 above = v.lightAt(t[1] + 2.0 * (t[1] - t[0]));
+        darker += root.z < above.z; // ambient visibility
+        ++n;
+    }
+    ASSERT_GT(n, 10);
+    EXPECT_GT(darker, n * 9 / 10) << darker << " of " << n;
 }

@@ -84,6 +84,11 @@ ShellGeometry buildShell(const DrapeGrid& g, const ShellSettings& s, const Shell
             along -= glm::dot(along, f.n) * f.n;
             f.x = glm::normalize(along);
             f.y = glm::cross(f.n, f.x);
+            const glm::dvec3 base = 0.25 * (c[0].base + c[1].base + c[2].base + c[3].base);
+            const glm::dvec3 top = 0.25 * (c[0].top + c[1].top + c[2].top + c[3].top);
+            const double area = 0.5 * (glm::length(glm::cross(c[1].base - c[0].base, c[3].base - c[0].base)) +
+                                       glm::length(glm::cross(c[1].base - c[2].base, c[3].base - c[2].base)));
+            out.cellShapes.push_back({base, top, std::sqrt(area / 3.14159265358979)});
             for (uint32_t k = 0; k < s.layers; ++k) {
                 const double r = (k + 0.5) / s.layers;
                 gpu::SliceVertex q[4];

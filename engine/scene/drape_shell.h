@@ -41,8 +41,15 @@ struct ShellTexture {
     uint32_t nx = 64, nz = 64;          // the texture's resolution across and up
 };
 
+// A kept cell as light through hair sees it: a short upright cylinder.
+struct ShellCell {
+    glm::dvec3 base, top; // centres of the cell's bottom and top
+    double radius;        // of a disk with the cell's area
+};
+
 struct ShellGeometry {
     std::vector<gpu::SliceVertex> vertices; // triangles, six vertices a quad
+    std::vector<ShellCell> cellShapes;      // one per kept cell
     uint32_t cells = 0;                     // cells kept
     uint32_t shellQuads = 0, finQuads = 0;
 };

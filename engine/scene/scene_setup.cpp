@@ -53,35 +53,31 @@ std::string meshKey(const SceneMesh& mesh) {
 }
 } // namespace
 
-ShadowVolume shadowVolumeFor(const std::vector<SceneCluster>& clusters,
-                             const std::vector<uint32_t>& clusterTextures,
-                             const std::vector<uint32_t>& clusterMaterials,
-                             const std::vector<texelgen::FuzzyTexture>& textures,
-                             const std::vector<Shading>& materials,
-                             const std::vector<MeshPrimitive>& meshes, const std::string& meshKey,
-                             const std::vector<Light>& lights, const ShadowOptions& options) {
+ShadowVolume sceneShadowVolume(const PreparedScene& scene, const std::vector<Light>& lights,
+                               const ShadowOptions& options, const std::vector<Shading>* materials) {
     std::shared_ptr<const MeshDistance> distance;
-    if (!meshes.empty())
-        if (auto built = sceneMeshDistance(meshes, meshKey))
+    if (!scene.meshes.empty())
+        if (auto built = sceneMeshDistance(scene.meshes, scene.meshKey))
             distance = *built;
     std::vector<const Obstacle*> obstacles;
     if (distance)
         obstacles.push_back(distance.get());
     // The grid covers the meshes too, so they receive the hair's shadow.
     ShadowOptions o = options;
-    for (const MeshPrimitive& m : meshes)
+    for (const MeshPrimitive& m : scene.meshes)
         for (const glm::vec3& p : m.positions)
             o.receiversMin = glm::min(o.receiversMin, glm::dvec3(p)),
             o.receiversMax = glm::max(o.receiversMax, glm::dvec3(p));
-    return buildShadowVolume(clusters, clusterTextures, clusterMaterials, textures, materials,
-                             obstacles, lights, o);
-}
-
-ShadowVolume sceneShadowVolume(const PreparedScene& scene, const std::vector<Light>& lights,
-                               const ShadowOptions& options) {
-    return shadowVolumeFor(scene.clusters, scene.clusterTextures, scene.clusterMaterials,
-                           scene.textures, scene.settings.materials, scene.meshes, scene.meshKey,
-                           lights, options);
+    // Clusters, then the drapes' cells.
+    std::vector<SceneCluster> hair = scene.clusters;
+    std::vector<uint32_t> textures = scene.clusterTextures, mats = scene.clusterMaterials;
+    hair.insert(hair.end(), scene.shellProxies.begin(), scene.shellProxies.end());
+    textures.insert(textures.end(), scene.shellProxyTextures.begin(), scene.shellProxyTextures.end());
+    mats.insert(mats.end(), scene.shellProxyMaterials.begin(), scene.shellProxyMaterials.end());
+    o.sigmaScale.assign(scene.clusters.size(), 1.0f);
+    o.sigmaScale.insert(o.sigmaScale.end(), scene.shellProxySigma.begin(), scene.shellProxySigma.end());
+    return buildShadowVolume(hair, textures, mats, scene.textures,
+                             materials ? *materials : scene.settings.materials, obstacles, lights, o);
 }
 
 std::vector<const texelgen::FuzzyTexture*>
@@ -216,6 +212,10 @@ Status redrapeScene(PreparedScene& out) {
     out.drapes.clear();
     out.drapeCells.clear();
     out.shellVertices.clear();
+    out.shellProxies.clear();
+    out.shellProxyTextures.clear();
+    out.shellProxyMaterials.clear();
+    out.shellProxySigma.clear();
     for (size_t k = 0; k < out.drapeRules.size(); ++k) {
         const DrapeRule& r = out.drapeRules[k];
         auto obstacle = sceneMeshDistance(out.meshes, out.meshKey);
@@ -239,6 +239,21 @@ Status redrapeScene(PreparedScene& out) {
         if (g.cells == 0)
             return makeError(r.where, ": no cell of the settled grid rests on '", r.material,
                              "': move 'centre' over it or make 'size' larger");
+        for (const ShellCell& cell : g.cellShapes) {
+            SceneCluster c;
+            c.node = r.node;
+            c.attributes = r.attributes;
+            c.shape.trajectory = {cell.base, cell.top};
+            c.shape.rootRadius = c.shape.tipRadius = cell.radius;
+            out.shellProxies.push_back(std::move(c));
+            out.shellProxyTextures.push_back(tex.texture);
+            out.shellProxyMaterials.push_back(tex.material);
+            // The splat takes texture cells 2r/nx across; the shells' are
+            // height/nz up the cell.
+            const double height = glm::length(cell.top - cell.base);
+            out.shellProxySigma.push_back(
+                height > 0.0 ? float(2.0 * cell.radius * t.nz / (height * t.nx)) : 0.0f);
+        }
         out.drapes.push_back(std::move(*grid));
         out.shellVertices.insert(out.shellVertices.end(), g.vertices.begin(), g.vertices.end());
         out.drapeCells.push_back(g.cells);

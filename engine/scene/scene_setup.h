@@ -36,6 +36,12 @@ struct PreparedScene {
     std::vector<uint32_t> drapeTextures, drapeMaterials;
     std::vector<uint32_t> drapeCells; // cells of each grid kept as hair
     std::vector<gpu::SliceVertex> shellVertices;
+    // The drapes' hair as light through hair sees it: a short upright cluster
+    // a kept cell, its texture and material, and the σ scale that makes its
+    // optical depth up the cell the shells' (nz texture cells over the height).
+    std::vector<SceneCluster> shellProxies;
+    std::vector<uint32_t> shellProxyTextures, shellProxyMaterials;
+    std::vector<float> shellProxySigma;
     RenderSettings settings;
     std::string meshKey; // names the meshes (files, transforms): a cache key for their distance
     // Light through hair for settings.lights, when asked for (sceneShadowVolume;
@@ -49,19 +55,12 @@ struct PreparedScene {
 Status redrapeScene(PreparedScene& scene);
 
 // Light through hair for this scene under `lights` (shadow_volume.h): its
-// clusters, their textures and materials, its meshes as obstacles (their
-// distance built once per process and cached).
+// clusters and drapes, their textures and materials (`materials`, when
+// given, instead of the scene's: the viewer's edited shading), its meshes as
+// obstacles (their distance built once per process and cached).
 ShadowVolume sceneShadowVolume(const PreparedScene& scene, const std::vector<Light>& lights,
-                               const ShadowOptions& options = {});
-// The same from the pieces (the viewer keeps them apart to edit them).
-ShadowVolume shadowVolumeFor(const std::vector<SceneCluster>& clusters,
-                             const std::vector<uint32_t>& clusterTextures,
-                             const std::vector<uint32_t>& clusterMaterials,
-                             const std::vector<texelgen::FuzzyTexture>& textures,
-                             const std::vector<Shading>& materials,
-                             const std::vector<MeshPrimitive>& meshes, const std::string& meshKey,
-                             const std::vector<Light>& lights, const ShadowOptions& options);
-
+                               const ShadowOptions& options = {},
+                               const std::vector<Shading>* materials = nullptr);
 // What HairRenderer::setVolumes and buildClusterRings take of a texture list.
 std::vector<const texelgen::FuzzyTexture*>
 texturePointers(const std::vector<texelgen::FuzzyTexture>& textures);

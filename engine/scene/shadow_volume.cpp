@@ -211,7 +211,8 @@ ShadowVolume buildShadowVolume(const std::vector<SceneCluster>& clusters,
                 continue;
             // Optical depth per length: densityScale · ρ per texture cell,
             // a cell 2r·√aspect / nx across.
-            const double sigma = scale * meanDensity[tex] * nxTex / (2.0 * r * std::sqrt(s.aspect));
+            const double sigma = scale * meanDensity[tex] * nxTex / (2.0 * r * std::sqrt(s.aspect)) *
+                                 (ci < options.sigmaScale.size() ? options.sigmaScale[ci] : 1.0);
             const double sliceVolume = kPi * r * r * s.aspect * du * g.length();
             const glm::dvec3 c = g.frameAt(u).origin;
             // Rings about half a voxel apart, each with points about half a

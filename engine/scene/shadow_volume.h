@@ -41,6 +41,9 @@ struct ShadowOptions {
     // meshes' bounds); the grid always covers the hair.
     glm::dvec3 receiversMin{1e30}, receiversMax{-1e30};
     double ambientReach = 0.05;  // world length the ambient visibility looks along
+    // Per cluster, σ times this (empty: 1 each): proxies whose texture cells
+    // are not 2r/nx across (short hair's cells, ShellCell) say so here.
+    std::vector<float> sigmaScale;
     int threads = 0;             // 0: all cores
 };
 

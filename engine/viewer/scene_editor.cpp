@@ -69,7 +69,12 @@ bool SceneEditor::redrape() {
     m_scene.drapes = std::move(next.drapes);
     m_scene.drapeCells = std::move(next.drapeCells);
     m_scene.shellVertices = std::move(next.shellVertices);
+    m_scene.shellProxies = std::move(next.shellProxies);
+    m_scene.shellProxyTextures = std::move(next.shellProxyTextures);
+    m_scene.shellProxyMaterials = std::move(next.shellProxyMaterials);
+    m_scene.shellProxySigma = std::move(next.shellProxySigma);
     m_renderer.setShells(m_scene.shellVertices);
+    m_haveShadows = false; // light through the new hair, on the next still frame
     return true;
 }
 
@@ -111,14 +116,12 @@ bool SceneEditor::pollBake() {
 }
 
 bool SceneEditor::updateShadows(const RenderSettings& s, bool now) {
-    if (!s.shadows || m_scene.clusters.empty() || !now ||
+    if (!s.shadows || (m_scene.clusters.empty() && m_scene.shellProxies.empty()) || !now ||
         (m_haveShadows && s.lights == m_shadowLights))
         return false;
     ShadowOptions opts;
     opts.resolution = s.shadowResolution;
-    ShadowVolume v = shadowVolumeFor(m_scene.clusters, m_scene.clusterTextures,
-                                     m_scene.clusterMaterials, m_scene.textures, s.materials,
-                                     m_scene.meshes, m_scene.meshKey, s.lights, opts);
+    ShadowVolume v = sceneShadowVolume(m_scene, s.lights, opts, &s.materials);
     m_renderer.setShadowVolume(&v, s.lights);
     m_shadowLights = s.lights;
     m_haveShadows = true;
