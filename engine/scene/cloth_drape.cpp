@@ -83,7 +83,7 @@ Result<DrapeGrid> drapeCloth(const DrapeSettings& s, const Obstacle& obstacle) {
             g.positions[g.index(i, j)] =
                 s.centre + glm::dvec3(s.size.x * (double(i) / (s.nx - 1) - 0.5), 0.0,
                                       s.size.y * (double(j) / (s.nz - 1) - 0.5));
-    g.restLength = s.size.x / (s.nx - 1);
+    g.restLength = std::min(s.size.x / (s.nx - 1), s.size.y / (s.nz - 1));
     const std::vector<Constraint> constraints = gridConstraints(s, g.positions);
     std::vector<glm::dvec3> v(n, glm::dvec3(0.0)), pred(n);
     std::vector<double> invMass(n, 1.0);
@@ -146,9 +146,6 @@ Result<DrapeGrid> drapeCloth(const DrapeSettings& s, const Obstacle& obstacle) {
             energy += 0.5 * glm::dot(vel, vel);
             ++free;
         }
-        for (size_t p = 0; p < n; ++p)
-            if (invMass[p] == 0.0)
-                g.positions[p] = pred[p];
         ++g.steps;
         const double mean = free ? energy / double(free) : 0.0;
         g.energy.push_back(mean);

@@ -61,7 +61,7 @@ struct DrapeGrid {
     uint32_t steps = 0;                // steps taken
     bool settled = false;              // reached restEnergy (else the step limit)
     std::vector<double> energy;        // mean kinetic energy per unit mass after each step
-    double restLength = 0.0;           // structural spring rest length (world)
+    double restLength = 0.0;           // the shorter grid spacing (world)
     size_t index(uint32_t i, uint32_t j) const { return size_t(j) * nx + i; }
 };
 
