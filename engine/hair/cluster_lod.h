@@ -37,7 +37,8 @@ constexpr uint32_t kDiskSegments = VKH_DISK_SEGMENTS;  // contour points of a di
 constexpr uint32_t kDiskSlots = kDiskSegments / 2;     // quads (two fan triangles) a disk
 constexpr uint32_t kMaxDisksPerStretch = 8;
 // Disks a stretch gets when seen along its axis: one per ~8 texture cells of
-// its length, 1 to kMaxDisksPerStretch.
+// its length, 1 to kMaxDisksPerStretch (planStretches also keeps them to at
+// most half the stretch's slices).
 uint32_t stretchDisks(float cellsAlong);
 // Quads a planned stretch fills: its slices' pieces, then its disks'.
 inline uint32_t stretchSlots(glm::uvec4 planned) {
