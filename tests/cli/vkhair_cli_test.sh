@@ -143,7 +143,7 @@ drape_with drape-region 'd["from"] = {"mesh": "head", "material": "beard"}'
 expect_fail drape-region "does not have" render "$tmp/drape-region.json" -o "$tmp/out/x.png"
 drape_with drape-no-from 'del d["from"]'
 expect_fail drape-no-from "needs 'from'" render "$tmp/drape-no-from.json" -o "$tmp/out/x.png"
-drape_with drape-miss 'd["centre"] = [3, 0.93, 0]'
+drape_with drape-miss 'd["centre"] = [3, 0.93, 0]; d["grid"] = 8; d["steps"] = 200'
 expect_fail drape-miss "no cell of the settled grid rests on 'scalp'" render "$tmp/drape-miss.json" -o "$tmp/out/x.png"
 # vkhair drape: the settled grid as JSON; a scene without a drape is an error
 # that writes nothing.
