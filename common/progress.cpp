@@ -17,14 +17,14 @@ Progress::~Progress() {
 
 void Progress::advance(uint64_t n) {
     uint64_t done = m_done.fetch_add(n) + n;
-    if (!m_enabled)
+    if (!m_enabled || !m_tty)
         return;
     auto now = std::chrono::steady_clock::now();
     double since = std::chrono::duration<double>(now - m_start).count();
     if (since < m_quiet)
         return;
-    // Redraw at most a few times a second on a terminal; in a log, every ~2 s.
-    double every = m_tty ? 0.2 : 2.0;
+    // Redraw in place at most five times a second.
+    const double every = 0.2;
     std::unique_lock lock(m_mutex, std::try_to_lock);
     if (!lock.owns_lock())
         return;
@@ -37,9 +37,14 @@ void Progress::advance(uint64_t n) {
 void Progress::print(uint64_t done, bool final) {
     double pct = m_total ? 100.0 * double(done) / double(m_total) : 100.0;
     double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - m_start).count();
-    std::fprintf(stderr, "%s%s: %5.1f%% (%llu/%llu) %.1f s%s", m_tty ? "\r" : "", m_label.c_str(),
-                 pct, (unsigned long long)done, (unsigned long long)m_total, secs,
-                 (m_tty && !final) ? "" : "\n");
+    // Time left from the rate so far (work items are alike enough for that).
+    char left[48] = "";
+    if (!final && done > 0 && done < m_total)
+        std::snprintf(left, sizeof left, ", about %.0f s left",
+                      secs * double(m_total - done) / double(done) + 0.5);
+    std::fprintf(stderr, "\r%s: %5.1f%% (%llu/%llu) %.1f s%s%s", m_label.c_str(), pct,
+                 (unsigned long long)done, (unsigned long long)m_total, secs, left,
+                 final ? "\n" : "\x1b[K");
     std::fflush(stderr);
     m_printed = true;
 }

@@ -1,7 +1,9 @@
 #pragma once
-// Progress lines on stderr for work that may take a while. Nothing is printed
-// for work that finishes within `quietSeconds` (default one second), so quick
-// bakes stay silent; on a terminal the line is redrawn in place.
+// Progress lines on stderr for work that may take a while, with the time left
+// estimated from the rate so far. Nothing is printed for work that finishes
+// within `quietSeconds` (default one second), so quick work stays silent, nor
+// when stderr is not a terminal (logs and pipes stay clean); the line is
+// redrawn in place.
 //
 //   Progress p("marching cells", strands.size());
 //   for (...) { ...; p.advance(); }   // thread-safe

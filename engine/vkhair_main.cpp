@@ -55,6 +55,8 @@ Result<Session> open(const RenderFlags& s, RenderSettings* settings) {
     auto r = HairRenderer::create(**dev);
     if (!r)
         return r.error();
+    if (Status fits = (*r)->checkClusters(content->rings, *settings); !fits)
+        return makeError(s.scene.empty() ? s.fzt : s.scene, ": ", fits.error().message);
     (*r)->setScene(*content);
     return Session{std::move(*dev), std::move(*r), std::move(content->textures[0])};
 }
@@ -113,7 +115,14 @@ int runRender(const RenderFlags& s) {
         return fail(session.error().message);
     if (auto fits = fitFrame(*session->renderer, s, *rs); !fits)
         return fail(fits.error().message);
+    if (rs->nodePoolBytes > session->renderer->maxNodePoolBytes())
+        std::fprintf(stderr,
+                     "vkhair: warning: --node-pool-mib %g is more than %s binds at once; using "
+                     "%llu MiB (frames that need more are split into buckets)\n",
+                     s.nodePoolMiB, session->device->name().c_str(),
+                     (unsigned long long)(session->renderer->maxNodePoolBytes() >> 20));
     FrameStats st;
+    rs->progress = !s.quiet;
     RgbaImage img = session->renderer->render(*rs, VolumePlacement::standing(), &st);
     if (auto w = writeImage(s.output, img); !w)
         return fail(w.error().message);
@@ -229,7 +238,7 @@ int runDrape(const RenderFlags& s, const std::string& dump) {
     if (scene->drapes.empty())
         return fail(s.scene + ": the scene has no 'drape' rule");
     const auto t0 = std::chrono::steady_clock::now();
-    auto ready = prepareScene(*scene);
+    auto ready = prepareScene(*scene, 0, !s.quiet);
     if (!ready)
         return fail(ready.error().message);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

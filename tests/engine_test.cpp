@@ -944,3 +944,37 @@ TEST_F(Engine, AClusterSeenEndOnHasNoCombStripes) {
     EXPECT_LT(jump, 0.02);
     gRenderer->setClusters({});
 }
+
+TEST_F(Engine, ClustersTooManyForOneBindingAreRefused) {
+    const uint64_t limit = std::min<uint64_t>(
+        gDevice->properties().limits.maxStorageBufferRange, gDevice->maxAllocation());
+    if (limit > (1ull << 30))
+        GTEST_SKIP() << "the device binds " << (limit >> 20) << " MiB: too many rings to build";
+    // Separate one-stretch clusters: at the coarsest, 4 slices of one quad
+    // (6 vertices) each.
+    const uint64_t perStretch = 4 * 6 * sizeof(gpu::SliceVertex);
+    auto clusters = [](uint64_t n) {
+        ClusterRings r;
+        for (uint64_t i = 0; i < n; ++i) {
+            gpu::ClusterRing a{};
+            a.origin = glm::vec4(float(i % 100) * 0.01f, float(i / 100) * 0.01f, 0, 0);
+            a.normal = glm::vec4(1, 0, 0, 0.005f);
+            a.binormal = glm::vec4(0, 1, 0, 1.0f);
+            a.params = glm::vec4(0, 16, 0, 0);
+            gpu::ClusterRing b = a;
+            b.origin.z = -0.01f;
+            r.stretchFirstRing.push_back(uint32_t(r.rings.size()));
+            r.rings.push_back(a);
+            r.rings.push_back(b);
+        }
+        return r;
+    };
+    const RenderSettings s = smallFrame(16, 16);
+    const uint64_t fits = limit / perStretch;
+    EXPECT_TRUE(gRenderer->checkClusters(clusters(fits), s));
+    Status over = gRenderer->checkClusters(clusters(fits + 1), s);
+    ASSERT_FALSE(over);
+    EXPECT_NE(over.error().message.find(std::to_string(fits + 1) + " clusters"), std::string::npos)
+        << over.error().message;
+    EXPECT_NE(over.error().message.find("fewer clusters"), std::string::npos);
+}

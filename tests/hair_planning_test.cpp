@@ -177,3 +177,34 @@ TEST(ClusterLod, DisksOnlyForStretchesSeenAlongTheirAxis) {
     EXPECT_EQ(end.slots, stretchSlots(end.perStretch[0]));
     EXPECT_EQ(end.slots, side.slots + end.disks * kDiskSlots);
 }
+
+TEST(ClusterLod, CoarsestSlotsIsThePlanAtTheFewestSlicesWithoutDisks) {
+    // Three clusters along x, one bent (more pieces a slice), seen end-on so
+    // that the finer plans carry disks.
+    ClusterRings rings;
+    for (int c = 0; c < 3; ++c)
+        for (float x : {0.0f, 0.1f, 0.2f}) {
+            gpu::ClusterRing r{};
+            r.origin = glm::vec4(x, float(c) * 0.2f, 0, 0);
+            r.normal = glm::vec4(0, 1, 0, 0.05f);
+            r.binormal = glm::vec4(0, 0, 1, c == 1 ? 3.0f : 1.0f);
+            r.shape = glm::vec4(c == 1 ? 8.0f : 0.0f, 0, 0, 0);
+            r.params = glm::vec4(0, 32, 0, 0);
+            rings.rings.push_back(r);
+        }
+    rings.stretchFirstRing = {0, 1, 3, 4, 6, 7};
+    const ClusterStretches st = ClusterStretches::from(rings);
+    ASSERT_GT(st.pieces[2], 1u); // the bent cluster's slices are several quads
+    RenderSettings s;
+    s.camera.eye = {3, 0.2f, 0};
+    s.camera.target = {0.1f, 0.2f, 0};
+    uint64_t byHand = 0;
+    for (uint32_t i = 0; i < st.size(); ++i)
+        byHand += 4ull * st.pieces[i]; // 4 slices at the coarsest, no disks
+    EXPECT_EQ(coarsestSlots(st, s), byHand);
+    EXPECT_EQ(planStretches(st, s, 1e9f, false).slots, byHand);
+    const StretchPlan withDisks = planStretches(st, s, 1e9f);
+    EXPECT_GT(withDisks.disks, 0u);
+    EXPECT_GT(withDisks.slots, byHand);
+    EXPECT_GE(planStretches(st, s, 0.0f).slots, withDisks.slots);
+}

@@ -250,25 +250,43 @@ int main(int argc, char** argv) {
     app.add_option("--preset", s.preset,
                    "Use a built-in seed strand: " + presets + " (default curly)")
         ->check(CLI::IsMember(presetNames()));
-    app.add_option("--resolution", s.resolution, "Cells per axis: N or NXxNYxNZ, each 1..512");
-    app.add_option("--seed", s.seed, "Random seed, 0 or more (default: the recipe's, else 1)")
+    // Defaults come from the recipe structs, so the help cannot drift from
+    // what a bake does; a flag given overrides the recipe's field.
+    const BakeRecipe d;
+    const SeedStrand ds;
+    auto num = [](double v) { return formatNumber(v); };
+    auto recipeElse = [](const std::string& v) { return " (default: the recipe's, else " + v + ")"; };
+    app.add_option("--resolution", s.resolution,
+                   "Cells per axis: N or NXxNYxNZ, each 1..512" +
+                       recipeElse(std::to_string(d.resolution[0])));
+    app.add_option("--seed", s.seed,
+                   "Random seed, 0 or more" + recipeElse(std::to_string(d.seed)))
         ->check(CLI::NonNegativeNumber);
     app.add_option("--poisson-distance", s.poissonDistance,
-                   "Minimum distance between roots, unit-cube units, in [0.002, 1]")
+                   "Minimum distance between roots, unit-cube units (the cube is 1 wide), in "
+                   "[0.002, 1]" + recipeElse(num(d.roots.minDistance)))
         ->check(CLI::Range(0.002, 1.0));
-    app.add_option("--root-mode", s.rootMode, "Root placement: darts (thesis) or maximal")
+    app.add_option("--root-mode", s.rootMode,
+                   "Root placement: darts (thesis) or maximal" + recipeElse("darts"))
         ->check(CLI::IsMember({"darts", "maximal"}));
-    app.add_option("--clusters", s.clusters, "Self-similar clusters (0 = no clustering)")
+    app.add_option("--clusters", s.clusters,
+                   "Self-similar clusters, 0 to 4096 (0: no clustering; default: the recipe's, "
+                   "else " + std::to_string(d.clusters) + ")")
         ->check(CLI::Range(0u, 4096u));
-    app.add_option("--tension", s.tension, "Cardinal spline tension for every seed, in [-1, 1]")
+    app.add_option("--tension", s.tension,
+                   "Cardinal spline tension for every seed, in [-1, 1] (default: each seed's, "
+                   "else " + num(ds.tension) + ")")
         ->check(CLI::Range(-1.0, 1.0));
-    app.add_option("--opacity", s.opacity, "Opacity each strand adds to a cell, in (0, 1]")
+    app.add_option("--opacity", s.opacity,
+                   "Opacity each strand adds to a cell, in (0, 1]" + recipeElse(num(d.opacity)))
         ->check(CLI::Range(1e-9, 1.0));
-    app.add_option("--filter", s.filter, "Antialiasing: gaussian (3x3x3) or none")
+    app.add_option("--filter", s.filter,
+                   "Antialiasing: gaussian (3x3x3) or none" + recipeElse("gaussian"))
         ->check(CLI::IsMember({"none", "gaussian"}));
-    app.add_option("--sigma", s.sigma, "Gaussian sigma in cells, in (0, 4]")
+    app.add_option("--sigma", s.sigma,
+                   "Gaussian sigma, cells, in (0, 4]" + recipeElse(num(d.sigma)))
         ->check(CLI::Range(1e-6, 4.0));
-    app.add_option("--threads", s.threads, "Worker threads (0 = all cores)")
+    app.add_option("--threads", s.threads, "Worker threads, 0 to 256 (default 0: all cores)")
         ->check(CLI::Range(0, 256));
     app.add_option("--strands", s.strandsPath, "Bake these strands (JSON) instead of growing any")
         ->check(CLI::ExistingFile);
@@ -278,7 +296,7 @@ int main(int argc, char** argv) {
     app.add_flag("--json", s.json, "With --info: print JSON")->needs(info);
     app.add_option("--preview", s.previewPath,
                    "Write a PNG: density projected along an axis, and the middle slice");
-    app.add_option("--preview-axis", s.previewAxis, "Projection axis for --preview: x, y or z")
+    app.add_option("--preview-axis", s.previewAxis, "Projection axis for --preview: x, y or z (default y)")
         ->check(CLI::IsMember({"x", "y", "z"}));
     app.add_flag("-q,--quiet", s.quiet, "No progress or summary on stderr");
     try {

@@ -293,7 +293,7 @@ Result<PreparedScene> loadContent(const RenderFlags& s, const RenderSettings& fl
         auto scene = loadScene(s.scene);
         if (!scene)
             return scene.error();
-        auto ready = prepareScene(*scene);
+        auto ready = prepareScene(*scene, 0, !s.quiet);
         if (!ready)
             return ready.error();
         auto merged = mergeSceneSettings(s, ready->settings);

@@ -42,7 +42,7 @@ struct RenderFlags {
     float meshLodPixels = 0.0f;
     double nodePoolMiB = 64;
     std::string background = "transparent";
-    bool stats = false, json = false, validate = false;
+    bool stats = false, json = false, validate = false, quiet = false;
     std::string device;
     int repeat = 5;
     int frames = 0;

@@ -104,6 +104,9 @@ void addRenderOptions(CLI::App* c, RenderFlags& s) {
                   "Vulkan device: index or part of its name (default: $VKHAIR_DEVICE, then the "
                   "first discrete GPU)");
     c->add_flag("--json", s.json, "Print statistics as JSON");
+    c->add_flag("-q,--quiet", s.quiet,
+                "No progress lines on stderr (they appear only on a terminal, for work over a "
+                "second: baking, growing, draping, rendering)");
 }
 
 } // namespace vkh

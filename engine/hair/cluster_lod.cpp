@@ -49,7 +49,8 @@ ClusterStretches ClusterStretches::from(const ClusterRings& r) {
     return st;
 }
 
-StretchPlan planStretches(const ClusterStretches& st, const RenderSettings& s, float slicePixels) {
+StretchPlan planStretches(const ClusterStretches& st, const RenderSettings& s, float slicePixels,
+                          bool allowDisks) {
     const uint32_t n = st.size();
     std::vector<uint32_t> order(n);
     std::vector<float> dist(n);
@@ -96,7 +97,7 @@ StretchPlan planStretches(const ClusterStretches& st, const RenderSettings& s, f
         // Disks follow the level of detail too: at most half the stretch's
         // slice count (a thin cluster is many cells long for its width, and
         // 40 of them gathered at a tie would otherwise stack 8 disks a stretch).
-        const uint32_t disks = axialWeight(cosAxis) > 0.0f
+        const uint32_t disks = allowDisks && axialWeight(cosAxis) > 0.0f
                                    ? std::min(stretchDisks(st.cellsAlong[j]), std::max(1u, used / 2))
                                    : 0u;
         plan.perStretch[i] = glm::uvec4(st.firstRing[j], plan.slots, used, pieces | disks << 16);
@@ -105,6 +106,14 @@ StretchPlan planStretches(const ClusterStretches& st, const RenderSettings& s, f
         plan.disks += disks;
     }
     return plan;
+}
+
+uint64_t coarsestSlots(const ClusterStretches& st, const RenderSettings& s) {
+    const uint32_t used = std::min(4u, clusterSlicesForDegrees(s.clusterSliceDegrees));
+    uint64_t slots = 0;
+    for (uint32_t i = 0; i < st.size(); ++i)
+        slots += uint64_t(used) * st.pieces[i];
+    return slots;
 }
 
 } // namespace vkh

@@ -64,7 +64,12 @@ struct StretchPlan {
     uint32_t disks = 0;                 // cross-sections in all, for stretches seen end-on
 };
 
-// slicePixels 0: every stretch gets the full count.
-StretchPlan planStretches(const ClusterStretches& st, const RenderSettings& s, float slicePixels);
+// slicePixels 0: every stretch gets the full count. disks false: none (the
+// last resort of a frame too large for one storage binding).
+StretchPlan planStretches(const ClusterStretches& st, const RenderSettings& s, float slicePixels,
+                          bool disks = true);
+// The quads the coarsest plan needs (the fewest slices, no disks): what must
+// fit one storage binding for planStretches to be able to fit any frame.
+uint64_t coarsestSlots(const ClusterStretches& st, const RenderSettings& s);
 
 } // namespace vkh

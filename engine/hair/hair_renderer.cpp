@@ -1,8 +1,10 @@
 #include "engine/hair/hair_renderer.h"
 
 #include "common/check.h"
+#include "common/progress.h"
 #include "engine/hair/append_pass.h"
 #include "engine/hair/bucket_plan.h"
+#include "engine/hair/cluster_lod.h"
 #include "engine/hair/frame_targets.h"
 #include "engine/hair/hair_textures.h"
 #include "engine/hair/mesh_pass.h"
@@ -385,6 +387,26 @@ Status HairRenderer::checkFrameSize(uint32_t outWidth, uint32_t outHeight,
     return {};
 }
 
+uint64_t HairRenderer::maxNodePoolBytes() const {
+    // The pool is one storage binding (and node indices are 31-bit).
+    return std::min<uint64_t>(m_dev.properties().limits.maxStorageBufferRange, 1ull << 31);
+}
+
+Status HairRenderer::checkClusters(const ClusterRings& rings, const RenderSettings& s) const {
+    const ClusterStretches st = ClusterStretches::from(rings);
+    const uint64_t need = coarsestSlots(st, s) * 6 * sizeof(gpu::SliceVertex);
+    const uint64_t limit = std::min<uint64_t>(m_dev.properties().limits.maxStorageBufferRange,
+                                              m_dev.maxAllocation());
+    if (need <= limit)
+        return {};
+    const size_t clusters = st.cluster.empty() ? 0 : st.cluster.back() + 1;
+    return makeError(clusters, " clusters (", st.size(), " stretches between contours) need ",
+                     (need + (1u << 20) - 1) >> 20, " MiB of slice vertices even at the coarsest "
+                     "level of detail, more than ", m_dev.name(), " binds at once (",
+                     limit >> 20, " MiB): use fewer clusters (a grow rule's count) or fewer "
+                     "contours (shorter or straighter clusters)");
+}
+
 VkImage HairRenderer::outputImage() const {
     return m_impl->targets.output.get();
 }
@@ -421,9 +443,8 @@ RgbaImage HairRenderer::renderSamples(const RenderSettings& s, const VolumePlace
     const auto wall0 = std::chrono::steady_clock::now();
     Impl& m = *m_impl;
     VKH_ASSERT(m.atlas.firstResolution[0] > 0); // setVolumes first
-    const uint64_t nodeBytes = std::min<uint64_t>(
-        std::max<uint64_t>(s.nodePoolBytes, 1u << 16),
-        std::min<uint64_t>(m_dev.properties().limits.maxStorageBufferRange, 1ull << 31));
+    const uint64_t nodeBytes =
+        std::min<uint64_t>(std::max<uint64_t>(s.nodePoolBytes, 1u << 16), maxNodePoolBytes());
     FrameStats st;
     st.nodeCapacity = nodeBytes / gpu::kNodeBytes;
 
@@ -464,6 +485,7 @@ RgbaImage HairRenderer::renderSamples(const RenderSettings& s, const VolumePlace
             todo.push_back(r);
     else
         todo.push_back({0, 0, s.width, s.height});
+    Progress shown("vkhair: rendering", pixels, s.progress);
     while (!todo.empty()) {
         const PixelRect r = todo.front();
         todo.pop_front();
@@ -472,8 +494,11 @@ RgbaImage HairRenderer::renderSamples(const RenderSettings& s, const VolumePlace
             ++st.overflowedPasses;
             for (const PixelRect& part : splitOverflow(r, needed, st.nodeCapacity))
                 todo.push_back(part);
+        } else {
+            shown.advance(r.area());
         }
     }
+    shown.finish();
 
     st.meshMs = m.timer.ms("mesh");
     st.sliceMs = m.timer.ms("slice");

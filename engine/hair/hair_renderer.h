@@ -66,6 +66,15 @@ class HairRenderer {
     // `supersample`: the frame is rendered that many times wider and higher.
     Status checkFrameSize(uint32_t width, uint32_t height, uint32_t supersample = 1) const;
 
+    // Whether these clusters' slices fit the device's slice-vertex binding at
+    // the coarsest level of detail (the fewest slices, no end-on disks), which
+    // a frame coarsens towards until it fits. An Error names the clusters, the need and the
+    // limit; call it before setClusters/setScene.
+    Status checkClusters(const ClusterRings& rings, const RenderSettings& s) const;
+    // The largest node pool a frame uses (one storage binding); a larger
+    // RenderSettings::nodePoolBytes is lowered to it.
+    uint64_t maxNodePoolBytes() const;
+
     // readback = false leaves the frame on the GPU only (outputImage(), in
     // VK_IMAGE_LAYOUT_GENERAL) and returns an empty image: the viewer's path.
     // With s.supersample = n > 1 the frame is rendered at n× the size (the

@@ -1,5 +1,7 @@
 #include "engine/hair/slice_passes.h"
 
+#include "common/check.h"
+
 #include "engine/vk/gpu_types.h"
 #include "shared/bindings.h"
 
@@ -96,10 +98,19 @@ bool ClusterSlicePass::prepare(Device& dev, const RenderSettings& s) {
     const VkDeviceSize perSlot = 6 * sizeof(gpu::SliceVertex);
     float pixels = s.clusterSlicePixels;
     m_plan = planStretches(m_stretches, s, pixels);
+    // HairRenderer::checkClusters has made sure the coarsest plan (the fewest
+    // slices, no disks) fits, so this ends within it.
+    bool disks = true;
     while (VkDeviceSize(m_plan.slots) * perSlot > maxBytes) {
-        pixels = pixels > 0.0f ? pixels * 1.5f : 1.0f;
-        m_plan = planStretches(m_stretches, s, pixels);
+        if (pixels >= 1e6f && !disks)
+            break;
+        if (pixels >= 1e6f)
+            disks = false; // the fewest slices and still too many: drop the disks
+        else
+            pixels = pixels > 0.0f ? pixels * 1.5f : 1.0f;
+        m_plan = planStretches(m_stretches, s, pixels, disks);
     }
+    VKH_ASSERT_OP(VkDeviceSize(m_plan.slots) * perSlot, <=, maxBytes);
     std::memcpy(m_stretchBuffer.mapped(), m_plan.perStretch.data(),
                 m_plan.perStretch.size() * sizeof(glm::uvec4));
     const VkDeviceSize need = std::max<VkDeviceSize>(perSlot, VkDeviceSize(m_plan.slots) * perSlot);

@@ -43,7 +43,8 @@ class ClusterSlicePass {
     void setClusters(Device& dev, const ClusterRings& rings);
     bool empty() const { return m_stretches.size() == 0; }
     // Plans this frame's slices; past one storage binding's range the level
-    // of detail coarsens until they fit. True when the vertex buffer was
+    // of detail coarsens until they fit (HairRenderer::checkClusters first
+    // makes sure the coarsest does). True when the vertex buffer was
     // remade (descriptors that name it must be rewritten).
     bool prepare(Device& dev, const RenderSettings& s);
     uint32_t slices() const { return m_plan.slices; }

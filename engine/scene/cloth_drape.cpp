@@ -1,5 +1,7 @@
 #include "engine/scene/cloth_drape.h"
 
+#include "common/progress.h"
+
 #include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
@@ -70,7 +72,7 @@ Status validateDrape(const DrapeSettings& s, const std::string& where) {
     return {};
 }
 
-Result<DrapeGrid> drapeCloth(const DrapeSettings& s, const Obstacle& obstacle) {
+Result<DrapeGrid> drapeCloth(const DrapeSettings& s, const Obstacle& obstacle, bool progress) {
     VKH_TRY(validateDrape(s, "drape"));
     DrapeGrid g;
     g.nx = s.nx, g.nz = s.nz;
@@ -90,7 +92,9 @@ Result<DrapeGrid> drapeCloth(const DrapeSettings& s, const Obstacle& obstacle) {
     const double dt = s.timeStep;
     const glm::dvec3 gravity(0.0, -s.gravity, 0.0);
     bool touched = false;
-    for (g.steps = 0; g.steps < s.maxSteps;) {
+    // Over the step limit: a drape that settles early ends the line there.
+    Progress shown("vkhair: draping", uint64_t(s.maxSteps), progress);
+    for (g.steps = 0; g.steps < s.maxSteps; shown.advance()) {
         for (size_t p = 0; p < n; ++p) {
             if (invMass[p] > 0.0)
                 v[p] = v[p] * (1.0 - s.damping * dt) + gravity * dt;

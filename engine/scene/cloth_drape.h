@@ -67,6 +67,9 @@ struct DrapeGrid {
 
 // Checks the settings (an Error names the field, `where` first).
 Status validateDrape(const DrapeSettings& s, const std::string& where);
-Result<DrapeGrid> drapeCloth(const DrapeSettings& s, const Obstacle& obstacle);
+// progress: a progress line on stderr (over the step limit) when it takes
+// more than a second.
+Result<DrapeGrid> drapeCloth(const DrapeSettings& s, const Obstacle& obstacle,
+                             bool progress = false);
 
 } // namespace vkh

@@ -1,6 +1,7 @@
 #include "engine/scene/cluster_growth.h"
 
 #include "common/parallel.h"
+#include "common/progress.h"
 #include "common/rng.h"
 #include "engine/scene/generalized_cylinder.h"
 #include "engine/scene/growth_roots.h"
@@ -301,7 +302,8 @@ int threadCount(int threads) {
 } // namespace
 
 Result<std::vector<SceneCluster>> growClusters(const GrowRule& rule, const MeshPrimitive* region,
-                                               const Obstacle& obstacle, int threads) {
+                                               const Obstacle& obstacle, int threads,
+                                               bool progress) {
     Pcg32 rng(rule.seed, 0x9a0u);
     std::optional<RegionSampler> sampler;
     if (region) {
@@ -360,8 +362,10 @@ Result<std::vector<SceneCluster>> growClusters(const GrowRule& rule, const MeshP
                    rule.tie.radius / std::sqrt(double(n)) * 1.3};
     std::vector<SceneCluster> out(n);
     std::atomic<size_t> next{0};
+    // Paths, then clearance: about the same work each.
+    Progress shown("vkhair: growing '" + rule.node + "'", 2 * n, progress);
     runOnThreads(threadCount(threads), [&] {
-        for (size_t i; (i = next++) < n;) {
+        for (size_t i; (i = next++) < n; shown.advance()) {
             const Root& r = roots[i];
             SceneCluster& c = out[i];
             c.node = rule.node;
@@ -382,7 +386,7 @@ Result<std::vector<SceneCluster>> growClusters(const GrowRule& rule, const MeshP
         clumpPaths(out, roots, rule.clump);
     next = 0;
     runOnThreads(threadCount(threads), [&] {
-        for (size_t i; (i = next++) < n;)
+        for (size_t i; (i = next++) < n; shown.advance())
             clearObstacle(out[i].shape, obstacle, rule.gap);
     });
     return out;

@@ -40,7 +40,8 @@ namespace vkh {
 // `region` in world space (nullptr: the rule's sphere); `obstacle` is what
 // the hair must stay out of (the scene's meshes, or the sphere).
 Result<std::vector<SceneCluster>> growClusters(const GrowRule& rule, const MeshPrimitive* region,
-                                               const Obstacle& obstacle, int threads = 0);
+                                               const Obstacle& obstacle, int threads = 0,
+                                               bool progress = false);
 
 // Area-weighted points on a region (for roots and for coverage checks).
 class RegionSampler {

@@ -82,6 +82,9 @@ struct RenderSettings {
     // Meshes may be drawn at a coarser level of detail whose error is at most
     // this many pixels (engine/scene/mesh_lod.h); 0: always the full mesh.
     float meshLodPixels = 0.0f;
+    // A progress line on stderr (on a terminal) for frames over a second,
+    // counting the pixels of finished buckets.
+    bool progress = false;
     bool operator==(const RenderSettings&) const = default; // (the viewer renders on change)
 };
 

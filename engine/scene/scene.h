@@ -41,6 +41,10 @@ struct HairAttributes {
     enum class Tiling { kOnce = 0, kRepeat = 1, kMirror = 2 } tiling = Tiling::kMirror;
 };
 
+// The most cells a recipe inside a scene may bake (256³): bounded so that a
+// few bytes of scene cannot take gigabytes; fzt-bake bakes up to 512³.
+constexpr uint64_t kMaxInlineRecipeCells = uint64_t(256) * 256 * 256;
+
 struct TextureSource {
     std::string file;                           // a .fzt, absolute after parsing
     std::optional<texelgen::BakeRecipe> recipe; // or baked from this inline recipe

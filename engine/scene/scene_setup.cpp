@@ -165,11 +165,12 @@ Result<size_t> growthRegion(const Scene& scene, const MeshRanges& ranges, const 
     return region;
 }
 
-Status growAll(const Scene& scene, const MeshRanges& ranges, PreparedScene& out, int threads) {
+Status growAll(const Scene& scene, const MeshRanges& ranges, PreparedScene& out, int threads,
+               bool progress) {
     for (const GrowRule& g : scene.growth) {
         if (g.mesh.empty()) {
             SphereObstacle sphere(glm::dvec3(g.sphereCenter), g.sphereRadius);
-            auto grown = growClusters(g, nullptr, sphere, threads);
+            auto grown = growClusters(g, nullptr, sphere, threads, progress);
             if (!grown)
                 return grown.error();
             out.clusters.insert(out.clusters.end(), grown->begin(), grown->end());
@@ -184,7 +185,7 @@ Status growAll(const Scene& scene, const MeshRanges& ranges, PreparedScene& out,
         auto obstacle = sceneMeshDistance(out.meshes, out.meshKey);
         if (!obstacle)
             return makeError(g.where, ": ", obstacle.error().message);
-        auto grown = growClusters(g, &out.meshes[*region], **obstacle, threads);
+        auto grown = growClusters(g, &out.meshes[*region], **obstacle, threads, progress);
         if (!grown)
             return grown.error();
         out.clusters.insert(out.clusters.end(), grown->begin(), grown->end());
@@ -208,7 +209,7 @@ Status drapeAll(const Scene& scene, const MeshRanges& ranges, PreparedScene& out
 
 } // namespace
 
-Status redrapeScene(PreparedScene& out) {
+Status redrapeScene(PreparedScene& out, bool progress) {
     out.drapes.clear();
     out.drapeCells.clear();
     out.shellVertices.clear();
@@ -221,7 +222,7 @@ Status redrapeScene(PreparedScene& out) {
         auto obstacle = sceneMeshDistance(out.meshes, out.meshKey);
         if (!obstacle)
             return makeError(r.where, ": ", obstacle.error().message);
-        auto grid = drapeCloth(r.drape, **obstacle);
+        auto grid = drapeCloth(r.drape, **obstacle, progress);
         if (!grid)
             return makeError(r.where, ": ", grid.error().message);
         const MeshPrimitive& regionMesh = out.meshes[out.drapeRegions[k]];
@@ -265,7 +266,7 @@ namespace {
 
 // Each texture the clusters and drapes use, once, in order of first use:
 // baked or read.
-Status gatherTextures(const Scene& scene, PreparedScene& out, int threads) {
+Status gatherTextures(const Scene& scene, PreparedScene& out, int threads, bool progress) {
     auto indexOf = [&](const std::string& name) -> Result<uint32_t> {
         auto at = std::find(out.textureNames.begin(), out.textureNames.end(), name);
         if (at == out.textureNames.end()) {
@@ -302,6 +303,8 @@ Status gatherTextures(const Scene& scene, PreparedScene& out, int threads) {
         if (src->second.recipe) {
             texelgen::BakeOptions o;
             o.threads = threads;
+            o.progress = progress;
+            o.progressLabel = "vkhair: baking texture '" + name + "'";
             out.textures.push_back(texelgen::bakeRecipe(*src->second.recipe, o).texture);
         } else {
             auto t = texelgen::readFzt(src->second.file);
@@ -345,17 +348,17 @@ Result<std::vector<uint32_t>> assignMaterials(const Scene& scene, PreparedScene&
 
 } // namespace
 
-Result<PreparedScene> prepareScene(const Scene& scene, int threads) {
+Result<PreparedScene> prepareScene(const Scene& scene, int threads, bool progress) {
     PreparedScene out;
     out.clusters = scene.clusters;
     auto ranges = loadMeshes(scene, out);
     if (!ranges)
         return ranges.error();
-    VKH_TRY(growAll(scene, *ranges, out, threads));
+    VKH_TRY(growAll(scene, *ranges, out, threads, progress));
     VKH_TRY(drapeAll(scene, *ranges, out));
     if (out.clusters.empty() && out.drapeRules.empty())
         return makeError(scene.file, ": the scene has no hair (clusters, grow or drape)");
-    VKH_TRY(gatherTextures(scene, out, threads));
+    VKH_TRY(gatherTextures(scene, out, threads, progress));
     RenderSettings& s = out.settings;
     s.width = scene.width;
     s.supersample = scene.antialias;
@@ -372,7 +375,7 @@ Result<PreparedScene> prepareScene(const Scene& scene, int threads) {
     out.rings = buildClusterRings(out.clusters, *materialOf, out.clusterTextures,
                                   textureWidths(out.textures));
     out.clusterMaterials = std::move(*materialOf);
-    VKH_TRY(redrapeScene(out));
+    VKH_TRY(redrapeScene(out, progress));
     return out;
 }
 

@@ -52,7 +52,7 @@ struct PreparedScene {
 // Settles every drape rule of `scene` again (after its rules were edited,
 // e.g. by the viewer's panel) and remakes the shells; the meshes' distance
 // is cached, so this costs the simulation and the shells only.
-Status redrapeScene(PreparedScene& scene);
+Status redrapeScene(PreparedScene& scene, bool progress = false);
 
 // Light through hair for this scene under `lights` (shadow_volume.h): its
 // clusters and drapes, their textures and materials (`materials`, when
@@ -66,6 +66,8 @@ std::vector<const texelgen::FuzzyTexture*>
 texturePointers(const std::vector<texelgen::FuzzyTexture>& textures);
 std::vector<uint32_t> textureWidths(const std::vector<texelgen::FuzzyTexture>& textures);
 
-Result<PreparedScene> prepareScene(const Scene& scene, int threads = 0);
+// progress: progress lines on stderr for inline bakes, growth and drapes
+// that take more than a second (common/progress.h).
+Result<PreparedScene> prepareScene(const Scene& scene, int threads = 0, bool progress = false);
 
 } // namespace vkh

@@ -181,6 +181,11 @@ class Viewer {
                          again.error().message.c_str());
             return;
         }
+        if (Status fits = m_renderer.checkClusters(again->rings, again->settings); !fits) {
+            std::fprintf(stderr, "vkhair: %s (keeping the last good scene)\n",
+                         fits.error().message.c_str());
+            return;
+        }
         const Camera keep = m_settings.camera;
         m_settings = again->settings;
         m_settings.camera = keep;
@@ -299,6 +304,10 @@ int runViewer(const ViewerConfig& cfg) {
     auto renderer = HairRenderer::create(**dev);
     if (!renderer) {
         std::fprintf(stderr, "vkhair: %s\n", renderer.error().message.c_str());
+        return 1;
+    }
+    if (Status fits = (*renderer)->checkClusters(content->rings, content->settings); !fits) {
+        std::fprintf(stderr, "vkhair: %s\n", fits.error().message.c_str());
         return 1;
     }
     auto window =

@@ -284,7 +284,21 @@ UniqueMemory Device::allocate(VkMemoryRequirements req, VkMemoryPropertyFlags wa
     ai.allocationSize = req.size;
     ai.memoryTypeIndex = memoryType(req.memoryTypeBits, want);
     VkDeviceMemory mem = VK_NULL_HANDLE;
-    VK_CHECK(vkAllocateMemory(m_device.get(), &ai, nullptr, &mem));
+    const VkResult r = vkAllocateMemory(m_device.get(), &ai, nullptr, &mem);
+    if (r == VK_ERROR_OUT_OF_DEVICE_MEMORY || r == VK_ERROR_OUT_OF_HOST_MEMORY) {
+        // Out of memory is the user's to fix, not a bug: say how much and
+        // which options need less, and exit 1 instead of aborting. Exiting
+        // here (not a Result through every allocation) is safe for the
+        // tools: they write outputs only when a frame is done, atomically.
+        std::fprintf(stderr,
+                     "vkhair: out of %s memory: %s could not allocate %.1f MiB (%s); a smaller "
+                     "--size or --antialias, a smaller --node-pool-mib (frames are then split "
+                     "into buckets) or a lower --shadow-resolution needs less\n",
+                     r == VK_ERROR_OUT_OF_DEVICE_MEMORY ? "device" : "host", name().c_str(),
+                     double(req.size) / double(1u << 20), vkResultName(r));
+        std::exit(1);
+    }
+    VK_CHECK(r);
     return UniqueMemory(m_device.get(), mem);
 }
 

@@ -10,6 +10,19 @@ expect_fail() { expect_fail_with "$bake" "$@"; }
 
 # Help on every mode.
 if "$bake" --help | grep -q -- "--poisson-distance"; then ok; else bad "--help"; fi
+# Every option that takes a value states its default the same way.
+missing=$("$bake" --help | python3 -c '
+import re, sys
+text = sys.stdin.read()
+# Options with a value: "--name TYPE" then the description up to the next option.
+for m in re.finditer(r"^  (-\w,)?(--[\w-]+) ((?:TEXT|UINT|INT|FLOAT)[^\n]*\n)((?:\s{10,}[^\n]*\n)*)", text, re.M):
+    name, rest = m.group(2), m.group(3) + m.group(4)
+    if name in ("--output", "--info", "--strands", "--dump-strands", "--preview"):
+        continue  # files: no default
+    if "default" not in rest:
+        print(name)
+')
+if [ -z "$missing" ]; then ok; else bad "fzt-bake --help: no default for $missing"; fi
 if "$bake" --version | grep -q '^fzt-bake [0-9]'; then ok; else bad "--version"; fi
 "$bake" --no-such-flag >/dev/null 2>&1; [ $? -eq 2 ] && ok || bad "usage error exits 2"
 

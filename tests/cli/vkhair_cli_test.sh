@@ -153,6 +153,24 @@ if "$vkhair" drape "$scenes/fig7_5.json" --dump "$tmp/drape.json" >"$tmp/drape.o
 expect_fail drape-none "has no 'drape' rule" drape "$scenes/fig7_9.json" --dump "$tmp/out/d.json"
 scene_with jitter-straight 's["textures"]["curly"]["recipe"]["seeds"] = [{"preset": "straight", "phaseJitter": 0.3}]'
 expect_fail scene-phase-jitter "only the wavy and curly presets" render "$tmp/jitter-straight.json" -o "$tmp/out/x.png"
+# Resource limits: an inline recipe bakes at most 256³ cells (a few bytes of
+# scene must not take gigabytes), with the field's position.
+scene_with recipe-huge 's["textures"]["curly"]["recipe"]["resolution"] = 512'
+expect_fail recipe-huge "at most 256x256x256" render "$tmp/recipe-huge.json" -o "$tmp/out/x.png"
+# A node pool larger than one storage binding is lowered with a warning.
+"$vkhair" render --fzt "$tmp/w.fzt" -o "$tmp/pool.png" --size 16x16 --node-pool-mib 2048 2>"$tmp/err"
+if grep -q "warning: --node-pool-mib 2048 is more than" "$tmp/err" && [ -f "$tmp/pool.png" ]; then ok; else bad "node pool warning: $(cat "$tmp/err")"; fi
+# Progress lines appear on a terminal for frames over a second (with the
+# time left), never with -q or into a pipe. `script` gives the terminal.
+progress_run() { script -qec "$vkhair render --fzt $tmp/w.fzt -o $tmp/prog.png --size 1024x1024 --antialias 1 --node-pool-mib 0.0625 $*" /dev/null | tr '\r' '\n'; }
+if command -v script >/dev/null; then
+  progress_run >"$tmp/prog.tty"
+  progress_run -q >"$tmp/prog.quiet"
+  "$vkhair" render --fzt "$tmp/w.fzt" -o "$tmp/prog.png" --size 1024x1024 --antialias 1 --node-pool-mib 0.0625 2>"$tmp/prog.pipe"
+  if grep -q "vkhair: rendering: 100.0%" "$tmp/prog.tty" && grep -q "s left" "$tmp/prog.tty" &&
+     ! grep -q "rendering" "$tmp/prog.quiet" && ! grep -q "rendering" "$tmp/prog.pipe"; then ok
+  else bad "progress: tty: $(tail -c 300 "$tmp/prog.tty"); quiet: $(cat "$tmp/prog.quiet"); pipe: $(cat "$tmp/prog.pipe")"; fi
+fi
 "$vkhair" render --fzt "$tmp/w.fzt" -o "$tmp/nodir/x.png" --size 16x16 --validate 2>"$tmp/err"
 if grep -q "nodir/x.png" "$tmp/err" && ! grep -q "\.tmp-" "$tmp/err"; then ok; else bad "temp name in error: $(cat "$tmp/err")"; fi
 
