@@ -241,7 +241,8 @@ int runDrape(const RenderFlags& s, const std::string& dump) {
     auto ready = prepareScene(*scene, 0, !s.quiet);
     if (!ready)
         return fail(ready.error().message);
-    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double secs =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     Json::Value out(Json::objectValue);
     out["format"] = "vkhair-drape";
     out["version"] = 1;
@@ -279,8 +280,8 @@ int runDrape(const RenderFlags& s, const std::string& dump) {
     std::printf("scene prepared in %.2f s (drapes, shells, textures)\n", secs);
     if (!dump.empty()) {
         const std::string text = jsonToPrettyString(out) + "\n";
-        if (auto w = writeFileAtomic(
-                dump, {reinterpret_cast<const uint8_t*>(text.data()), text.size()});
+        if (auto w =
+                writeFileAtomic(dump, {reinterpret_cast<const uint8_t*>(text.data()), text.size()});
             !w)
             return fail(w.error().message);
     }

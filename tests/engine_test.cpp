@@ -1,11 +1,11 @@
 // GPU renderer tests on lavapipe, validation layer always on: any validation
 // message fails the test that caused it.
-#include "engine/scene/generalized_cylinder.h"
 #include "engine/hair/cluster_lod.h"
 #include "engine/hair/hair_renderer.h"
+#include "engine/reference/cpu_reference.h"
+#include "engine/scene/generalized_cylinder.h"
 #include "engine/scene/scene_setup.h"
 #include "texelgen/baker.h"
-#include "engine/reference/cpu_reference.h"
 
 #include <filesystem>
 #include <fstream>
@@ -624,7 +624,8 @@ TEST_F(Engine, CoverageReportMatchesAnIndependentCount) {
       "camera": {"orbit": {"target": [0, 0.72, 0.0], "azimuth": 20, "elevation": 40, "distance": 0.6}},
       "textures": {"t": {"recipe": {"resolution": 16, "roots": {"poissonDistance": 0.2}}}},
       "attributes": {"texture": "t", "repeatLength": 0.1},
-      "nodes": [{"name": "head", "mesh": {"file": ")" + head + R"("},
+      "nodes": [{"name": "head", "mesh": {"file": ")" +
+                       head + R"("},
                  "grow": {"from": {"mesh": "head", "material": "scalp"}, "count": 12, "seed": 2,
                           "length": 0.15, "gravity": 0.8}}]
     })";
@@ -667,7 +668,8 @@ TEST_F(Engine, CoverageReportMatchesAnIndependentCount) {
     aa.supersample = 2;
     FrameStats st2;
     gRenderer->render(aa, VolumePlacement::standing(), &st2);
-    EXPECT_NEAR(double(st2.regionPixels), 4.0 * double(st.regionPixels), 0.05 * 4.0 * double(st.regionPixels));
+    EXPECT_NEAR(double(st2.regionPixels), 4.0 * double(st.regionPixels),
+                0.05 * 4.0 * double(st.regionPixels));
     EXPECT_NEAR(st2.bareFraction(), st.bareFraction(), 0.02);
     gRenderer->setMeshes({});
     gRenderer->setClusters({});
@@ -701,8 +703,9 @@ TEST_F(Engine, BentClusterSlicesFollowTheBentContour) {
     const uint32_t k = clusterSlicesForDegrees(s.clusterSliceDegrees);
     std::vector<glm::dvec3> cpu;
     for (uint32_t i = 0; i < stretches; ++i)
-        for (const ClusterSlice& cs : sliceStretch(g, double(i) / stretches, double(i + 1) / stretches,
-                                                   glm::dvec3(s.camera.eye), step, 0.5))
+        for (const ClusterSlice& cs :
+             sliceStretch(g, double(i) / stretches, double(i + 1) / stretches,
+                          glm::dvec3(s.camera.eye), step, 0.5))
             cpu.insert(cpu.end(), {cs.corner[0], cs.corner[1]});
     auto nearest = [&](glm::dvec3 p) {
         double best = 1e9;
@@ -946,8 +949,8 @@ TEST_F(Engine, AClusterSeenEndOnHasNoCombStripes) {
 }
 
 TEST_F(Engine, ClustersTooManyForOneBindingAreRefused) {
-    const uint64_t limit = std::min<uint64_t>(
-        gDevice->properties().limits.maxStorageBufferRange, gDevice->maxAllocation());
+    const uint64_t limit = std::min<uint64_t>(gDevice->properties().limits.maxStorageBufferRange,
+                                              gDevice->maxAllocation());
     if (limit > (1ull << 30))
         GTEST_SKIP() << "the device binds " << (limit >> 20) << " MiB: too many rings to build";
     // Separate one-stretch clusters: at the coarsest, 4 slices of one quad

@@ -34,7 +34,8 @@ BakeResult bakeStrands(GridDims dims, std::vector<Strand> strands, FilterSetting
     std::vector<std::vector<CellVisit>> visits(r.strands.size());
     std::vector<size_t> solved(r.strands.size(), 0);
     {
-        Progress progress(options.progressLabel + ": marching cells", r.strands.size(), options.progress);
+        Progress progress(options.progressLabel + ": marching cells", r.strands.size(),
+                          options.progress);
         std::atomic<size_t> next{0}, marched{0};
         auto worker = [&] {
             for (;;) {
@@ -66,8 +67,8 @@ BakeResult bakeStrands(GridDims dims, std::vector<Strand> strands, FilterSetting
             std::atomic<float>* fraction;
             uint32_t slices;
             std::atomic<uint32_t> done{0};
-        } report{Progress(options.progressLabel + ": building volume", dims.nz, options.progress), options.fraction,
-                 dims.nz};
+        } report{Progress(options.progressLabel + ": building volume", dims.nz, options.progress),
+                 options.fraction, dims.nz};
         r.texture = buildTexture(
             dims, visits, filter, threads, &vs,
             [](void* p) {

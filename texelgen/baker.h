@@ -18,8 +18,8 @@
 namespace vkh::texelgen {
 
 struct BakeOptions {
-    int threads = 0;       // 0: all hardware threads
-    bool progress = false; // progress lines on stderr for bakes over a second
+    int threads = 0;                        // 0: all hardware threads
+    bool progress = false;                  // progress lines on stderr for bakes over a second
     std::string progressLabel = "fzt-bake"; // what they start with
     // If set, the bake keeps its completed fraction in [0, 1] here, for a UI on
     // another thread (marching cells is the first 30%, the volume the rest).

@@ -255,27 +255,31 @@ int main(int argc, char** argv) {
     const BakeRecipe d;
     const SeedStrand ds;
     auto num = [](double v) { return formatNumber(v); };
-    auto recipeElse = [](const std::string& v) { return " (default: the recipe's, else " + v + ")"; };
+    auto recipeElse = [](const std::string& v) {
+        return " (default: the recipe's, else " + v + ")";
+    };
     app.add_option("--resolution", s.resolution,
                    "Cells per axis: N or NXxNYxNZ, each 1..512" +
                        recipeElse(std::to_string(d.resolution[0])));
-    app.add_option("--seed", s.seed,
-                   "Random seed, 0 or more" + recipeElse(std::to_string(d.seed)))
+    app.add_option("--seed", s.seed, "Random seed, 0 or more" + recipeElse(std::to_string(d.seed)))
         ->check(CLI::NonNegativeNumber);
     app.add_option("--poisson-distance", s.poissonDistance,
                    "Minimum distance between roots, unit-cube units (the cube is 1 wide), in "
-                   "[0.002, 1]" + recipeElse(num(d.roots.minDistance)))
+                   "[0.002, 1]" +
+                       recipeElse(num(d.roots.minDistance)))
         ->check(CLI::Range(0.002, 1.0));
     app.add_option("--root-mode", s.rootMode,
                    "Root placement: darts (thesis) or maximal" + recipeElse("darts"))
         ->check(CLI::IsMember({"darts", "maximal"}));
     app.add_option("--clusters", s.clusters,
                    "Self-similar clusters, 0 to 4096 (0: no clustering; default: the recipe's, "
-                   "else " + std::to_string(d.clusters) + ")")
+                   "else " +
+                       std::to_string(d.clusters) + ")")
         ->check(CLI::Range(0u, 4096u));
     app.add_option("--tension", s.tension,
                    "Cardinal spline tension for every seed, in [-1, 1] (default: each seed's, "
-                   "else " + num(ds.tension) + ")")
+                   "else " +
+                       num(ds.tension) + ")")
         ->check(CLI::Range(-1.0, 1.0));
     app.add_option("--opacity", s.opacity,
                    "Opacity each strand adds to a cell, in (0, 1]" + recipeElse(num(d.opacity)))
@@ -291,12 +295,13 @@ int main(int argc, char** argv) {
     app.add_option("--strands", s.strandsPath, "Bake these strands (JSON) instead of growing any")
         ->check(CLI::ExistingFile);
     app.add_option("--dump-strands", s.dumpStrandsPath, "Write the grown strands (JSON)");
-    CLI::Option* info =
-        app.add_option("--info", s.infoPath, "Print a .fzt file's header and statistics, then exit");
+    CLI::Option* info = app.add_option("--info", s.infoPath,
+                                       "Print a .fzt file's header and statistics, then exit");
     app.add_flag("--json", s.json, "With --info: print JSON")->needs(info);
     app.add_option("--preview", s.previewPath,
                    "Write a PNG: density projected along an axis, and the middle slice");
-    app.add_option("--preview-axis", s.previewAxis, "Projection axis for --preview: x, y or z (default y)")
+    app.add_option("--preview-axis", s.previewAxis,
+                   "Projection axis for --preview: x, y or z (default y)")
         ->check(CLI::IsMember({"x", "y", "z"}));
     app.add_flag("-q,--quiet", s.quiet, "No progress or summary on stderr");
     try {

@@ -93,13 +93,15 @@ StretchPlan planStretches(const ClusterStretches& st, const RenderSettings& s, f
         const uint32_t j = order[i], pieces = st.pieces[j];
         const glm::vec3 toEye = s.camera.eye - st.middle[j];
         const float eyeDist = glm::length(toEye);
-        const float cosAxis = eyeDist > 0.0f ? std::fabs(glm::dot(toEye, st.axis[j])) / eyeDist : 0.0f;
+        const float cosAxis =
+            eyeDist > 0.0f ? std::fabs(glm::dot(toEye, st.axis[j])) / eyeDist : 0.0f;
         // Disks follow the level of detail too: at most half the stretch's
         // slice count (a thin cluster is many cells long for its width, and
         // 40 of them gathered at a tie would otherwise stack 8 disks a stretch).
-        const uint32_t disks = allowDisks && axialWeight(cosAxis) > 0.0f
-                                   ? std::min(stretchDisks(st.cellsAlong[j]), std::max(1u, used / 2))
-                                   : 0u;
+        const uint32_t disks =
+            allowDisks && axialWeight(cosAxis) > 0.0f
+                ? std::min(stretchDisks(st.cellsAlong[j]), std::max(1u, used / 2))
+                : 0u;
         plan.perStretch[i] = glm::uvec4(st.firstRing[j], plan.slots, used, pieces | disks << 16);
         plan.slots += stretchSlots(plan.perStretch[i]);
         plan.slices += used + disks;

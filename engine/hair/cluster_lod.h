@@ -33,8 +33,8 @@ uint32_t clusterSlicePieces(const gpu::ClusterRing& a, const gpu::ClusterRing& b
 // How much of a stretch's optical depth its cross-section disks carry
 // (shaders/shared/cluster_disks.h, shared with cluster_slice.comp).
 using gpu::axialWeight;
-constexpr uint32_t kDiskSegments = VKH_DISK_SEGMENTS;  // contour points of a disk
-constexpr uint32_t kDiskSlots = kDiskSegments / 2;     // quads (two fan triangles) a disk
+constexpr uint32_t kDiskSegments = VKH_DISK_SEGMENTS; // contour points of a disk
+constexpr uint32_t kDiskSlots = kDiskSegments / 2;    // quads (two fan triangles) a disk
 constexpr uint32_t kMaxDisksPerStretch = 8;
 // Disks a stretch gets when seen along its axis: one per ~8 texture cells of
 // its length, 1 to kMaxDisksPerStretch (planStretches also keeps them to at

@@ -345,9 +345,9 @@ Status HairRenderer::checkFrameSize(uint32_t outWidth, uint32_t outHeight,
     if (w64 > UINT32_MAX || h64 > UINT32_MAX)
         return makeError("--size ", outWidth, "x", outHeight, asked, ": too large");
     const uint32_t width = uint32_t(w64), height = uint32_t(h64);
-    const std::string rendered =
-        supersample > 1 ? " (rendered at " + std::to_string(width) + "x" + std::to_string(height) + ")"
-                        : std::string();
+    const std::string rendered = supersample > 1 ? " (rendered at " + std::to_string(width) + "x" +
+                                                       std::to_string(height) + ")"
+                                                 : std::string();
     const VkPhysicalDeviceLimits& lim = m_dev.properties().limits;
     if (width > lim.maxImageDimension2D || height > lim.maxImageDimension2D)
         return makeError("--size ", outWidth, "x", outHeight, asked, rendered, ": ", m_dev.name(),
@@ -376,9 +376,8 @@ Status HairRenderer::checkFrameSize(uint32_t outWidth, uint32_t outHeight,
         if (pixels * n.bytesPerPixel > n.limit) {
             const uint32_t side = uint32_t(std::sqrt(double(maxPixels)));
             return makeError("--size ", outWidth, "x", outHeight, asked, rendered, ": ", n.what,
-                             " would need ",
-                             mib(pixels * n.bytesPerPixel), ", more than ", m_dev.name(),
-                             " allows (", mib(n.limit), "); at most ", maxPixels,
+                             " would need ", mib(pixels * n.bytesPerPixel), ", more than ",
+                             m_dev.name(), " allows (", mib(n.limit), "); at most ", maxPixels,
                              " pixels fit, e.g. ", side, "x", side,
                              supersample > 1 ? " (" + std::to_string(side / supersample) + "x" +
                                                    std::to_string(side / supersample) + asked + ")"
@@ -395,15 +394,17 @@ uint64_t HairRenderer::maxNodePoolBytes() const {
 Status HairRenderer::checkClusters(const ClusterRings& rings, const RenderSettings& s) const {
     const ClusterStretches st = ClusterStretches::from(rings);
     const uint64_t need = coarsestSlots(st, s) * 6 * sizeof(gpu::SliceVertex);
-    const uint64_t limit = std::min<uint64_t>(m_dev.properties().limits.maxStorageBufferRange,
-                                              m_dev.maxAllocation());
+    const uint64_t limit =
+        std::min<uint64_t>(m_dev.properties().limits.maxStorageBufferRange, m_dev.maxAllocation());
     if (need <= limit)
         return {};
     const size_t clusters = st.cluster.empty() ? 0 : st.cluster.back() + 1;
     return makeError(clusters, " clusters (", st.size(), " stretches between contours) need ",
-                     (need + (1u << 20) - 1) >> 20, " MiB of slice vertices even at the coarsest "
-                     "level of detail, more than ", m_dev.name(), " binds at once (",
-                     limit >> 20, " MiB): use fewer clusters (a grow rule's count) or fewer "
+                     (need + (1u << 20) - 1) >> 20,
+                     " MiB of slice vertices even at the coarsest "
+                     "level of detail, more than ",
+                     m_dev.name(), " binds at once (", limit >> 20,
+                     " MiB): use fewer clusters (a grow rule's count) or fewer "
                      "contours (shorter or straighter clusters)");
 }
 

@@ -1,7 +1,6 @@
 #include "engine/hair/slice_passes.h"
 
 #include "common/check.h"
-
 #include "engine/vk/gpu_types.h"
 #include "shared/bindings.h"
 

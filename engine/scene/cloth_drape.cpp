@@ -140,7 +140,8 @@ Result<DrapeGrid> drapeCloth(const DrapeSettings& s, const Obstacle& obstacle, b
                     vel = glm::dvec3(0.0);
                 } else {
                     const glm::dvec3 vn = glm::dot(vel, sp.normal) * sp.normal;
-                    vel = (vel - vn) * (1.0 - s.friction) + glm::max(0.0, glm::dot(vel, sp.normal)) * sp.normal;
+                    vel = (vel - vn) * (1.0 - s.friction) +
+                          glm::max(0.0, glm::dot(vel, sp.normal)) * sp.normal;
                 }
             } else if (s.friction < 1.0) {
                 g.touching[p] = 0;

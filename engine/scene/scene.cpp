@@ -435,15 +435,15 @@ Status parseTextures(Ctx& c, JsonFields& f, const Json::Value& tx, Scene& scene)
             // stays under 256³ cells (about 0.7 GiB while baking and
             // rendering); larger textures are baked with fzt-bake and named
             // by 'file' (docs/scene-format.md).
-            const uint64_t cells =
-                uint64_t(r->resolution[0]) * r->resolution[1] * r->resolution[2];
+            const uint64_t cells = uint64_t(r->resolution[0]) * r->resolution[1] * r->resolution[2];
             if (cells > kMaxInlineRecipeCells) {
                 const Json::Value& at =
                     rec->isObject() && rec->isMember("resolution") ? (*rec)["resolution"] : *rec;
-                return f.error(at, "field 'textures." + name + ".recipe.resolution': " +
-                                       std::to_string(r->resolution[0]) + "x" +
-                                       std::to_string(r->resolution[1]) + "x" +
-                                       std::to_string(r->resolution[2]) + " cells; a recipe "
+                return f.error(at, "field 'textures." + name +
+                                       ".recipe.resolution': " + std::to_string(r->resolution[0]) +
+                                       "x" + std::to_string(r->resolution[1]) + "x" +
+                                       std::to_string(r->resolution[2]) +
+                                       " cells; a recipe "
                                        "inside a scene bakes at most 256x256x256 (" +
                                        std::to_string(kMaxInlineRecipeCells) +
                                        " cells): bake larger ones with fzt-bake and give the "

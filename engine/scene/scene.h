@@ -90,9 +90,9 @@ struct GrowRule {
     uint32_t count = 5;
     uint64_t seed = 1;
     double length = 0.3;
-    double gravity = 0.5; // 0: combed along the surface, no pull; 1: falls as soon as it can
-    glm::vec3 comb{0.0f}; // world direction strands are combed towards (along the surface)
-    double curl = 0.0;    // sideways wave amplitude, as a fraction of the length
+    double gravity = 0.5;   // 0: combed along the surface, no pull; 1: falls as soon as it can
+    glm::vec3 comb{0.0f};   // world direction strands are combed towards (along the surface)
+    double curl = 0.0;      // sideways wave amplitude, as a fraction of the length
     double curlWaves = 1.5; // waves over the length
     // Cross-section across the surface at root and tip; 0 = from the count, so
     // that the roots' footprints cover the region.
@@ -108,7 +108,7 @@ struct GrowRule {
     bool parting = false;
     glm::vec3 partingPoint{0.0f}, partingNormal{1.0f, 0.0f, 0.0f};
     double partingWeight = 1.0; // strength of the push away from the parting
-    bool partingRoots = false;  // roots along the parting, evenly spaced, instead of over the region
+    bool partingRoots = false; // roots along the parting, evenly spaced, instead of over the region
     // Roots only where the region lies inside this world box (all when empty).
     bool within = false;
     glm::vec3 withinMin{0.0f}, withinMax{0.0f};
@@ -138,8 +138,8 @@ struct Scene {
     glm::vec4 background{0.0f};
     Camera camera;
     std::vector<Light> lights;
-    bool shadows = true;             // light through hair (shadow_volume.h)
-    uint32_t shadowResolution = 64;  // voxels along the shadow grid's longest side
+    bool shadows = true;            // light through hair (shadow_volume.h)
+    uint32_t shadowResolution = 64; // voxels along the shadow grid's longest side
     std::map<std::string, TextureSource> textures;
     std::vector<SceneCluster> clusters;
     std::vector<SceneMesh> meshes;

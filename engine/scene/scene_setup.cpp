@@ -54,7 +54,8 @@ std::string meshKey(const SceneMesh& mesh) {
 } // namespace
 
 ShadowVolume sceneShadowVolume(const PreparedScene& scene, const std::vector<Light>& lights,
-                               const ShadowOptions& options, const std::vector<Shading>* materials) {
+                               const ShadowOptions& options,
+                               const std::vector<Shading>* materials) {
     std::shared_ptr<const MeshDistance> distance;
     if (!scene.meshes.empty())
         if (auto built = sceneMeshDistance(scene.meshes, scene.meshKey))
@@ -72,12 +73,15 @@ ShadowVolume sceneShadowVolume(const PreparedScene& scene, const std::vector<Lig
     std::vector<SceneCluster> hair = scene.clusters;
     std::vector<uint32_t> textures = scene.clusterTextures, mats = scene.clusterMaterials;
     hair.insert(hair.end(), scene.shellProxies.begin(), scene.shellProxies.end());
-    textures.insert(textures.end(), scene.shellProxyTextures.begin(), scene.shellProxyTextures.end());
+    textures.insert(textures.end(), scene.shellProxyTextures.begin(),
+                    scene.shellProxyTextures.end());
     mats.insert(mats.end(), scene.shellProxyMaterials.begin(), scene.shellProxyMaterials.end());
     o.sigmaScale.assign(scene.clusters.size(), 1.0f);
-    o.sigmaScale.insert(o.sigmaScale.end(), scene.shellProxySigma.begin(), scene.shellProxySigma.end());
+    o.sigmaScale.insert(o.sigmaScale.end(), scene.shellProxySigma.begin(),
+                        scene.shellProxySigma.end());
     return buildShadowVolume(hair, textures, mats, scene.textures,
-                             materials ? *materials : scene.settings.materials, obstacles, lights, o);
+                             materials ? *materials : scene.settings.materials, obstacles, lights,
+                             o);
 }
 
 std::vector<const texelgen::FuzzyTexture*>
