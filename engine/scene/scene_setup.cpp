@@ -155,13 +155,17 @@ Result<size_t> growthRegion(const Scene& scene, const MeshRanges& ranges, const 
         if (out.meshes[i].material == g.material ||
             (region == last && out.meshes[i].mesh == g.material))
             region = i;
+    if (region == last && mesh.file.empty())
+        return makeError(g.where, ": node '", g.node, "' grows from material '", g.material,
+                         "' of node '", g.mesh, "', a sphere, which has no materials: grow from "
+                         "the sphere itself with \"from\": {\"sphere\": {\"center\": [x, y, z], "
+                         "\"radius\": r}}");
     if (region == last) {
         std::string names;
         for (size_t i = first; i < last; ++i)
             names += (names.empty() ? "'" : ", '") + out.meshes[i].material + "'";
         return makeError(g.where, ": node '", g.node, "' grows from material '", g.material,
-                         "', which ", mesh.file.empty() ? std::string("a sphere mesh") : mesh.file,
-                         " does not have (it has ", names.empty() ? std::string("none") : names,
+                         "', which ", mesh.file, " does not have (it has ", names.empty() ? std::string("none") : names,
                          ")");
     }
     if (out.meshes[region].triangles() == 0)

@@ -157,6 +157,14 @@ expect_fail scene-phase-jitter "only the wavy and curly presets" render "$tmp/ji
 # scene must not take gigabytes), with the field's position.
 scene_with recipe-huge 's["textures"]["curly"]["recipe"]["resolution"] = 512'
 expect_fail recipe-huge "at most 256x256x256" render "$tmp/recipe-huge.json" -o "$tmp/out/x.png"
+# Growing from a material of a sphere node says what to write instead.
+python3 - "$scenes/fig7_7.json" "$tmp/sphere-material.json" <<'PY'
+import json, sys
+s = json.loads("".join(l for l in open(sys.argv[1]) if not l.lstrip().startswith("//")))
+s["nodes"][0]["grow"]["from"] = {"mesh": s["nodes"][0]["name"], "material": "skin"}
+json.dump(s, open(sys.argv[2], "w"), indent=1)
+PY
+expect_fail sphere-material "a sphere, which has no materials" render "$tmp/sphere-material.json" -o "$tmp/out/x.png"
 # A node pool larger than one storage binding is lowered with a warning.
 "$vkhair" render --fzt "$tmp/w.fzt" -o "$tmp/pool.png" --size 16x16 --node-pool-mib 2048 2>"$tmp/err"
 if grep -q "warning: --node-pool-mib 2048 is more than" "$tmp/err" && [ -f "$tmp/pool.png" ]; then ok; else bad "node pool warning: $(cat "$tmp/err")"; fi
