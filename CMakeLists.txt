@@ -59,6 +59,7 @@ endif()
 set(VKHAIR_VERSION_STRING "${PROJECT_VERSION} (git ${VKHAIR_GIT_REVISION})")
 
 add_subdirectory(common)
+add_subdirectory(interchange)
 add_subdirectory(texelgen)
 add_subdirectory(shaders)
 add_subdirectory(engine)

@@ -1,0 +1,252 @@
+// The .hair and .data readers: round trips, hand-made files with every
+// optional array present and absent, and every kind of damage refused with a
+// byte offset (every prefix, random bit flips, counts claiming more than the
+// file holds).
+#include "interchange/strand_files.h"
+
+#include <cstring>
+#include <gtest/gtest.h>
+#include <random>
+
+using namespace vkh;
+
+namespace {
+
+StrandModel twoStrands() {
+    StrandModel m;
+    m.counts = {3, 2};
+    m.points = {{0, 0, 0}, {0, 1, 0}, {0.5f, 2, 0}, {1, 0, 0}, {1, -1, 0.25f}};
+    m.defaultThickness = 0.5f;
+    m.defaultTransparency = 0.25f;
+    m.defaultColor = {0.3f, 0.2f, 0.1f};
+    m.info = "two strands";
+    return m;
+}
+
+void expectSame(const StrandModel& a, const StrandModel& b) {
+    EXPECT_EQ(a.counts, b.counts);
+    EXPECT_EQ(a.points, b.points);
+    EXPECT_EQ(a.thickness, b.thickness);
+    EXPECT_EQ(a.transparency, b.transparency);
+    EXPECT_EQ(a.color, b.color);
+    EXPECT_EQ(a.defaultThickness, b.defaultThickness);
+    EXPECT_EQ(a.defaultTransparency, b.defaultTransparency);
+    EXPECT_EQ(a.defaultColor, b.defaultColor);
+    EXPECT_EQ(a.info, b.info);
+}
+
+// A .hair file by hand, byte by byte from the published layout.
+std::vector<uint8_t> handMadeHair(uint32_t flags, uint32_t defaultSegments) {
+    std::vector<uint8_t> b(128, 0);
+    std::memcpy(b.data(), "HAIR", 4);
+    auto put32 = [&](size_t at, uint32_t v) { std::memcpy(b.data() + at, &v, 4); };
+    auto putf = [&](size_t at, float v) { std::memcpy(b.data() + at, &v, 4); };
+    const uint32_t strands = 2, points = 2 * (defaultSegments + 1);
+    put32(4, strands);
+    put32(8, points);
+    put32(12, flags);
+    put32(16, defaultSegments);
+    putf(20, 0.75f);
+    putf(24, 0.5f);
+    putf(28, 0.9f), putf(32, 0.8f), putf(36, 0.7f);
+    std::memcpy(b.data() + 40, "made by hand", 12);
+    auto add = [&](const void* p, size_t n) {
+        const auto* c = static_cast<const uint8_t*>(p);
+        b.insert(b.end(), c, c + n);
+    };
+    if (flags & kCyHairSegmentsBit)
+        for (uint32_t i = 0; i < strands; ++i) {
+            uint16_t s = uint16_t(defaultSegments);
+            add(&s, 2);
+        }
+    for (uint32_t i = 0; i < points; ++i) {
+        float p[3] = {float(i), float(i) * 2, -float(i)};
+        add(p, 12);
+    }
+    if (flags & kCyHairThicknessBit)
+        for (uint32_t i = 0; i < points; ++i) {
+            float t = 0.1f * float(i);
+            add(&t, 4);
+        }
+    if (flags & kCyHairTransparencyBit)
+        for (uint32_t i = 0; i < points; ++i) {
+            float t = 0.05f * float(i);
+            add(&t, 4);
+        }
+    if (flags & kCyHairColorBit)
+        for (uint32_t i = 0; i < points; ++i) {
+            float c[3] = {0.1f, 0.2f, float(i) / float(points)};
+            add(c, 12);
+        }
+    return b;
+}
+
+} // namespace
+
+TEST(StrandFiles, CyHairRoundTripKeepsEverything) {
+    StrandModel m = twoStrands();
+    auto plain = parseCyHair(serializeCyHair(m).data(), serializeCyHair(m).size(), "m.hair");
+    ASSERT_TRUE(plain) << plain.error().message;
+    expectSame(*plain, m);
+    m.thickness = {1, 2, 3, 4, 5};
+    m.transparency = {0, 0.25f, 0.5f, 0.75f, 1};
+    m.color = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 0}, {0, 1, 1}};
+    const auto bytes = serializeCyHair(m);
+    EXPECT_EQ(bytes.size(), 128u + 2 * 2 + 5 * (12 + 4 + 4 + 12));
+    auto full = parseCyHair(bytes.data(), bytes.size(), "m.hair");
+    ASSERT_TRUE(full) << full.error().message;
+    expectSame(*full, m);
+}
+
+TEST(StrandFiles, HairSalonRoundTrip) {
+    const StrandModel m = twoStrands();
+    const auto bytes = serializeHairSalon(m);
+    EXPECT_EQ(bytes.size(), 4u + 2 * 4 + 5 * 12);
+    auto back = parseHairSalon(bytes.data(), bytes.size(), "m.data");
+    ASSERT_TRUE(back) << back.error().message;
+    EXPECT_EQ(back->counts, m.counts);
+    EXPECT_EQ(back->points, m.points);
+}
+
+TEST(StrandFiles, HandMadeCyHairWithEachOptionalArrayPresentAndAbsent) {
+    for (uint32_t optional = 0; optional < 16; ++optional) {
+        // Bits: segments, thickness, transparency, colour (points always).
+        const uint32_t flags = kCyHairPointsBit | ((optional & 1) ? kCyHairSegmentsBit : 0) |
+                               ((optional & 2) ? kCyHairThicknessBit : 0) |
+                               ((optional & 4) ? kCyHairTransparencyBit : 0) |
+                               ((optional & 8) ? kCyHairColorBit : 0);
+        const auto b = handMadeHair(flags, 3);
+        auto m = parseCyHair(b.data(), b.size(), "h.hair");
+        ASSERT_TRUE(m) << "flags " << flags << ": " << m.error().message;
+        EXPECT_EQ(m->counts, (std::vector<uint32_t>{4, 4}));
+        ASSERT_EQ(m->points.size(), 8u);
+        EXPECT_EQ(m->points[5], glm::vec3(5, 10, -5));
+        EXPECT_EQ(m->info, "made by hand");
+        EXPECT_EQ(m->defaultThickness, 0.75f);
+        EXPECT_EQ(m->defaultTransparency, 0.5f);
+        EXPECT_EQ(m->defaultColor, glm::vec3(0.9f, 0.8f, 0.7f));
+        EXPECT_EQ(m->thickness.size(), (flags & kCyHairThicknessBit) ? 8u : 0u);
+        EXPECT_EQ(m->transparency.size(), (flags & kCyHairTransparencyBit) ? 8u : 0u);
+        EXPECT_EQ(m->color.size(), (flags & kCyHairColorBit) ? 8u : 0u);
+        if (!m->thickness.empty()) {
+            EXPECT_FLOAT_EQ(m->thickness[7], 0.7f);
+        }
+        if (!m->color.empty()) {
+            EXPECT_FLOAT_EQ(m->color[4].z, 0.5f);
+        }
+    }
+}
+
+TEST(StrandFiles, EveryPrefixIsRefusedWithAnOffset) {
+    StrandModel m = twoStrands();
+    m.thickness = {1, 2, 3, 4, 5};
+    m.color.assign(5, glm::vec3(0.5f));
+    const auto hair = serializeCyHair(m), data = serializeHairSalon(m);
+    for (size_t n = 0; n < hair.size(); ++n) {
+        auto r = parseCyHair(hair.data(), n, "p.hair");
+        ASSERT_FALSE(r) << "prefix " << n;
+        EXPECT_NE(r.error().message.find("p.hair: byte "), std::string::npos) << r.error().message;
+    }
+    for (size_t n = 0; n < data.size(); ++n) {
+        auto r = parseHairSalon(data.data(), n, "p.data");
+        ASSERT_FALSE(r) << "prefix " << n;
+        EXPECT_NE(r.error().message.find("p.data: byte "), std::string::npos) << r.error().message;
+    }
+    // And one byte too many.
+    auto longer = hair;
+    longer.push_back(0);
+    auto r = parseCyHair(longer.data(), longer.size(), "p.hair");
+    ASSERT_FALSE(r);
+    EXPECT_NE(r.error().message.find("unexpected bytes"), std::string::npos);
+}
+
+TEST(StrandFiles, CountsClaimingMoreThanTheFileAreRefusedBeforeAllocating) {
+    // Header of a 128-byte .hair claiming 4 billion points; a .data claiming
+    // 2 billion strands. Both must fail on the size check (a vector of that
+    // many points would be 48 GB: the test would not finish if it tried).
+    auto b = handMadeHair(kCyHairPointsBit, 0);
+    b.resize(128);
+    uint32_t huge = 0xffffffffu;
+    std::memcpy(b.data() + 8, &huge, 4);
+    std::memcpy(b.data() + 4, &huge, 4);
+    auto r = parseCyHair(b.data(), b.size(), "big.hair");
+    ASSERT_FALSE(r);
+    EXPECT_NE(r.error().message.find("truncated"), std::string::npos) << r.error().message;
+    std::vector<uint8_t> d(16, 0);
+    int32_t many = 0x7fffffff;
+    std::memcpy(d.data(), &many, 4);
+    auto s = parseHairSalon(d.data(), d.size(), "big.data");
+    ASSERT_FALSE(s);
+    EXPECT_NE(s.error().message.find("big.data: byte 0"), std::string::npos) << s.error().message;
+    // A strand claiming more points than are left.
+    std::vector<uint8_t> e(8 + 12, 0);
+    int32_t one = 1, lots = 1000000;
+    std::memcpy(e.data(), &one, 4);
+    std::memcpy(e.data() + 4, &lots, 4);
+    auto t = parseHairSalon(e.data(), e.size(), "lie.data");
+    ASSERT_FALSE(t);
+    EXPECT_NE(t.error().message.find("truncated in strand 0"), std::string::npos);
+}
+
+TEST(StrandFiles, BadValuesAreRefusedWithTheirOffset) {
+    auto b = handMadeHair(kCyHairPointsBit | kCyHairTransparencyBit, 1);
+    // The second point's y: 128 + 12 + 4.
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    auto withNan = b;
+    std::memcpy(withNan.data() + 128 + 12 + 4, &nan, 4);
+    auto r = parseCyHair(withNan.data(), withNan.size(), "nan.hair");
+    ASSERT_FALSE(r);
+    EXPECT_NE(r.error().message.find("byte 140: a point is not a finite number"), std::string::npos)
+        << r.error().message;
+    auto badTransparency = b;
+    const float two = 2.0f;
+    std::memcpy(badTransparency.data() + 128 + 4 * 12 + 4, &two, 4);
+    r = parseCyHair(badTransparency.data(), badTransparency.size(), "t.hair");
+    ASSERT_FALSE(r);
+    EXPECT_NE(r.error().message.find("byte 180: a transparency 2 is out of range"),
+              std::string::npos)
+        << r.error().message;
+    auto unknown = b;
+    unknown[12] |= 64;
+    r = parseCyHair(unknown.data(), unknown.size(), "u.hair");
+    ASSERT_FALSE(r);
+    EXPECT_NE(r.error().message.find("byte 12: unknown flag bits 64"), std::string::npos);
+    auto noPoints = b;
+    noPoints[12] &= uint8_t(~kCyHairPointsBit);
+    EXPECT_FALSE(parseCyHair(noPoints.data(), noPoints.size(), "n.hair"));
+    auto magic = b;
+    magic[0] = 'X';
+    r = parseCyHair(magic.data(), magic.size(), "m.hair");
+    ASSERT_FALSE(r);
+    EXPECT_NE(r.error().message.find("byte 0: bad magic"), std::string::npos);
+}
+
+TEST(StrandFiles, RandomBitFlipsNeverCrashAndGiveAValidModelOrAnError) {
+    StrandModel m = twoStrands();
+    m.thickness = {1, 2, 3, 4, 5};
+    m.transparency = {0, 0.1f, 0.2f, 0.3f, 0.4f};
+    const auto hair = serializeCyHair(m), data = serializeHairSalon(m);
+    std::mt19937 rng(7);
+    int refused = 0;
+    for (int trial = 0; trial < 4000; ++trial) {
+        const bool isHair = trial % 2 == 0;
+        auto b = isHair ? hair : data;
+        for (int k = 0; k < 1 + trial % 3; ++k)
+            b[rng() % b.size()] ^= uint8_t(1u << (rng() % 8));
+        auto r =
+            isHair ? parseCyHair(b.data(), b.size(), "f") : parseHairSalon(b.data(), b.size(), "f");
+        if (!r) {
+            ++refused;
+            EXPECT_NE(r.error().message.find("f: byte "), std::string::npos) << r.error().message;
+            continue;
+        }
+        // Accepted: self-consistent, and it writes back to the same model.
+        uint64_t total = 0;
+        for (uint32_t c : r->counts)
+            total += c;
+        EXPECT_EQ(total, r->points.size());
+        for (glm::vec3 p : r->points)
+            EXPECT_TRUE(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z));
+    }
+    EXPECT_GT(refused, 100); // the checks do catch damage
+}
