@@ -2,8 +2,10 @@
 // optional array present and absent, and every kind of damage refused with a
 // byte offset (every prefix, random bit flips, counts claiming more than the
 // file holds).
+#include "interchange/lock_fit.h"
 #include "interchange/strand_files.h"
 
+#include <algorithm>
 #include <cstring>
 #include <gtest/gtest.h>
 #include <random>
@@ -249,4 +251,54 @@ TEST(StrandFiles, RandomBitFlipsNeverCrashAndGiveAValidModelOrAnError) {
             EXPECT_TRUE(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z));
     }
     EXPECT_GT(refused, 100); // the checks do catch damage
+}
+
+TEST(LockFit, ALockAlongItsAxisFillsTheCubeAndOneInPlaceStaysPut) {
+    // A lock hanging down (−y) from (2, 5, 1): 0.4 long, 0.1 across in x, 0.05 in z.
+    StrandModel m;
+    for (int s = 0; s < 3; ++s) {
+        m.counts.push_back(5);
+        for (int k = 0; k < 5; ++k)
+            m.points.push_back({2.0f + 0.05f * float(s - 1), 5.0f - 0.1f * float(k),
+                                1.0f + 0.025f * float(s % 2)});
+    }
+    auto fit = fitLock(m, {}, 0.5, 0.25);
+    ASSERT_TRUE(fit) << fit.error().message;
+    EXPECT_EQ(fit->chosen, 3u);
+    EXPECT_NEAR(fit->axis.y, -1.0f, 1e-6f);
+    EXPECT_NEAR(fit->length, 0.4, 1e-6);
+    double zmax = 0, xlo = 1, xhi = 0;
+    for (const auto& s : fit->strands) {
+        EXPECT_NEAR(s.points.front().z, 0.0, 1e-6); // roots at the bottom
+        for (const auto& p : s.points) {
+            zmax = std::max(zmax, p.z);
+            xlo = std::min({xlo, p.x, p.y});
+            xhi = std::max({xhi, p.x, p.y});
+        }
+        EXPECT_EQ(s.opacity, 0.25);
+    }
+    EXPECT_NEAR(zmax, 1.0, 1e-6);
+    // The wider side spans [margin, 1 − margin] exactly; the narrower is inside.
+    EXPECT_NEAR(xlo, 0.05, 1e-6);
+    EXPECT_NEAR(xhi, 0.95, 1e-6);
+    // A lock already along +z, centred, 0.9 across and 1 tall: unchanged.
+    StrandModel inPlace;
+    inPlace.counts = {2, 2};
+    inPlace.points = {{0.05f, 0.5f, 0}, {0.05f, 0.5f, 1}, {0.95f, 0.5f, 0}, {0.95f, 0.5f, 1}};
+    auto same = fitLock(inPlace, {}, 0.5, 0.25);
+    ASSERT_TRUE(same);
+    for (size_t s = 0; s < 2; ++s)
+        for (size_t k = 0; k < 2; ++k)
+            for (int c = 0; c < 3; ++c)
+                EXPECT_NEAR(same->strands[s].points[k][c], double(inPlace.points[2 * s + k][c]),
+                            1e-6);
+    // Choosing by root: only the strand whose root is near.
+    LockSelection near;
+    near.near = glm::vec3(2.05f, 5.0f, 1.0f);
+    near.radius = 0.01f;
+    auto one = fitLock(m, near, 0.5, 0.25);
+    ASSERT_TRUE(one);
+    EXPECT_EQ(one->chosen, 1u);
+    near.near = glm::vec3(9, 9, 9);
+    EXPECT_FALSE(fitLock(m, near, 0.5, 0.25));
 }

@@ -2,6 +2,7 @@
 // Settings, calls the texelgen library, returns an exit code.
 #include "common/atomic_file.h"
 #include "common/json_doc.h"
+#include "interchange/lock_fit.h"
 #include "texelgen/baker.h"
 #include "texelgen/fzt_file.h"
 #include "texelgen/preview.h"
@@ -34,6 +35,10 @@ struct Settings {
     std::optional<double> sigma;
     int threads = 0;
     std::string strandsPath;
+    std::string strandsFrom; // a .hair or .data model
+    std::string lockStrands; // FIRST:COUNT
+    std::string lockNear;    // X,Y,Z
+    double lockRadius = 0.0;
     std::string dumpStrandsPath;
     std::string infoPath;
     bool json = false;
@@ -142,6 +147,56 @@ int printInfo(const Settings& s) {
     return 0;
 }
 
+struct FittedLock {
+    LockFit fit;
+    Json::Value provenance;
+};
+
+// --strands-from: the model read, the lock chosen and fitted into the cube.
+Result<FittedLock> lockFromModel(const Settings& s, const BakeRecipe& recipe) {
+    auto model = readStrandFile(s.strandsFrom);
+    if (!model)
+        return model.error();
+    LockSelection sel;
+    if (!s.lockStrands.empty()) {
+        unsigned long long first = 0, count = 0;
+        char tail = 0;
+        if (std::sscanf(s.lockStrands.c_str(), "%llu:%llu%c", &first, &count, &tail) != 2 ||
+            count == 0)
+            return makeError("--lock-strands: expected FIRST:COUNT (e.g. 0:200), got '",
+                             s.lockStrands, "'");
+        sel.first = size_t(first);
+        sel.count = size_t(count);
+    }
+    if (!s.lockNear.empty()) {
+        glm::vec3 p;
+        char tail = 0;
+        if (std::sscanf(s.lockNear.c_str(), "%f,%f,%f%c", &p.x, &p.y, &p.z, &tail) != 3 ||
+            !std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+            return makeError("--lock-near: expected X,Y,Z, got '", s.lockNear, "'");
+        if (!(s.lockRadius > 0.0))
+            return makeError("--lock-near needs --lock-radius above 0");
+        sel.near = p;
+        sel.radius = float(s.lockRadius);
+    }
+    auto fit = fitLock(*model, sel, recipe.seeds.front().tension, recipe.opacity);
+    if (!fit)
+        return makeError(s.strandsFrom, ": ", fit.error().message);
+    auto bytes = readFileText(s.strandsFrom);
+    if (!bytes)
+        return bytes.error();
+    Json::Value prov(Json::objectValue);
+    prov["generator"] = "fzt-bake";
+    prov["strandsFrom"] = std::filesystem::path(s.strandsFrom).filename().string();
+    prov["strandsCrc32"] =
+        Json::UInt(crc32(0, reinterpret_cast<const Bytef*>(bytes->data()), uInt(bytes->size())));
+    prov["lockStrands"] = s.lockStrands;
+    prov["lockNear"] = s.lockNear;
+    prov["lockRadius"] = s.lockRadius;
+    prov["strands"] = Json::UInt64(fit->chosen);
+    return FittedLock{std::move(*fit), prov};
+}
+
 int run(const Settings& s) {
     if (!s.infoPath.empty())
         return printInfo(s);
@@ -169,7 +224,34 @@ int run(const Settings& s) {
     auto t0 = std::chrono::steady_clock::now();
     BakeResult result;
     bool bake = !s.output.empty() || !s.previewPath.empty();
-    if (!s.strandsPath.empty()) {
+    if (!s.strandsPath.empty() && !s.strandsFrom.empty())
+        return fail("give --strands or --strands-from, not both");
+    if (s.strandsFrom.empty() && (!s.lockStrands.empty() || !s.lockNear.empty()))
+        return fail("--lock-strands and --lock-near choose strands of --strands-from");
+    if (!s.strandsFrom.empty()) {
+        auto lock = lockFromModel(s, *recipe);
+        if (!lock)
+            return fail(lock.error().message);
+        if (!s.quiet)
+            std::fprintf(stderr,
+                         "fzt-bake: %zu strands of %s in the lock; its axis (%.3g, %.3g, %.3g), "
+                         "%.4g long, is the cube's height\n",
+                         lock->fit.chosen, s.strandsFrom.c_str(), lock->fit.axis.x,
+                         lock->fit.axis.y, lock->fit.axis.z, lock->fit.length);
+        Json::Value res(Json::arrayValue);
+        for (uint32_t n : recipe->resolution)
+            res.append(n);
+        lock->provenance["resolution"] = res;
+        lock->provenance["filter"] = filterName(recipe->filter);
+        lock->provenance["sigma"] = recipe->sigma;
+        if (bake)
+            result =
+                bakeStrands({recipe->resolution[0], recipe->resolution[1], recipe->resolution[2]},
+                            std::move(lock->fit.strands), {recipe->filter, recipe->sigma},
+                            jsonToCompactString(lock->provenance), opt);
+        else
+            result.strands = std::move(lock->fit.strands);
+    } else if (!s.strandsPath.empty()) {
         auto strands = loadStrands(s.strandsPath, recipe->seeds.front().tension, recipe->opacity);
         if (!strands)
             return fail(strands.error().message);
@@ -294,7 +376,20 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(0, 256));
     app.add_option("--strands", s.strandsPath, "Bake these strands (JSON) instead of growing any")
         ->check(CLI::ExistingFile);
-    app.add_option("--dump-strands", s.dumpStrandsPath, "Write the grown strands (JSON)");
+    app.add_option("--strands-from", s.strandsFrom,
+                   "Bake a lock of real strands from a .hair (cyHair) or .data (USC-HairSalon) "
+                   "model, fitted into the unit cube (its axis, root to tip, becomes +z)")
+        ->check(CLI::ExistingFile);
+    app.add_option("--lock-strands", s.lockStrands,
+                   "With --strands-from: strands FIRST:COUNT of the model (default: all)");
+    app.add_option("--lock-near", s.lockNear,
+                   "With --strands-from: strands whose root is within --lock-radius of X,Y,Z "
+                   "(model units; default: any)");
+    app.add_option("--lock-radius", s.lockRadius,
+                   "With --lock-near: the radius, model units (default 0: give one)")
+        ->check(CLI::PositiveNumber);
+    app.add_option("--dump-strands", s.dumpStrandsPath,
+                   "Write the strands baked (grown, or fitted from --strands-from) as JSON");
     CLI::Option* info = app.add_option("--info", s.infoPath,
                                        "Print a .fzt file's header and statistics, then exit");
     app.add_flag("--json", s.json, "With --info: print JSON")->needs(info);

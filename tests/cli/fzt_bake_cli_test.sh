@@ -17,7 +17,7 @@ text = sys.stdin.read()
 # Options with a value: "--name TYPE" then the description up to the next option.
 for m in re.finditer(r"^  (-\w,)?(--[\w-]+) ((?:TEXT|UINT|INT|FLOAT)[^\n]*\n)((?:\s{10,}[^\n]*\n)*)", text, re.M):
     name, rest = m.group(2), m.group(3) + m.group(4)
-    if name in ("--output", "--info", "--strands", "--dump-strands", "--preview"):
+    if name in ("--output", "--info", "--strands", "--strands-from", "--dump-strands", "--preview"):
         continue  # files: no default
     if "default" not in rest:
         print(name)
@@ -47,6 +47,41 @@ if "$bake" --info "$tmp/s.fzt" --json | grep -q '"strandsFile"'; then ok; else b
 a_total=$("$bake" --info "$tmp/a.fzt" --json | grep totalDensity)
 s_total=$("$bake" --info "$tmp/s.fzt" --json | grep totalDensity)
 if [ "$a_total" = "$s_total" ]; then ok; else bad "--strands density $a_total vs $s_total"; fi
+
+# --strands-from: a synthetic helix lock written as .hair (by hand, from the
+# published layout) and as .data is fitted into the cube and baked; the same
+# fitted strands given directly (--dump-strands, then --strands) bake the same
+# density, and both files give the same lock.
+python3 - "$tmp/lock.hair" "$tmp/lock.data" <<'PY'
+import math, struct, sys
+strands = []
+for s in range(40):
+    a0 = 2 * math.pi * s / 40
+    strands.append([(0.3 + 0.02 * math.cos(a0 + 6 * t / 30), 1.5 - 0.2 * t / 30,
+                     0.1 + 0.02 * math.sin(a0 + 6 * t / 30)) for t in range(31)])
+pts = sum(len(p) for p in strands)
+head = b"HAIR" + struct.pack("<IIII", len(strands), pts, 1 | 2, 0) + struct.pack("<5f", 1, 0, 1, 1, 1)
+head += b"synthetic helix lock".ljust(88, b"\0")
+body = b"".join(struct.pack("<H", len(p) - 1) for p in strands)
+body += b"".join(struct.pack("<3f", *q) for p in strands for q in p)
+open(sys.argv[1], "wb").write(head + body)
+data = struct.pack("<i", len(strands)) + b"".join(
+    struct.pack("<i", len(p)) + b"".join(struct.pack("<3f", *q) for q in p) for p in strands)
+open(sys.argv[2], "wb").write(data)
+PY
+"$bake" --strands-from "$tmp/lock.hair" --resolution 16x16x24 -o "$tmp/lock.fzt" --dump-strands "$tmp/lock.json" 2>"$tmp/lock.err"
+"$bake" --strands-from "$tmp/lock.data" --resolution 16x16x24 -o "$tmp/lockd.fzt" -q
+"$bake" --strands "$tmp/lock.json" --resolution 16x16x24 -o "$tmp/lockj.fzt" -q
+l_total=$("$bake" --info "$tmp/lock.fzt" --json | grep -E "totalDensity|nonEmpty")
+d_total=$("$bake" --info "$tmp/lockd.fzt" --json | grep -E "totalDensity|nonEmpty")
+j_total=$("$bake" --info "$tmp/lockj.fzt" --json | grep -E "totalDensity|nonEmpty")
+if [ -n "$l_total" ] && [ "$l_total" = "$j_total" ] && [ "$l_total" = "$d_total" ] &&
+   grep -q "40 strands of .*lock.hair in the lock" "$tmp/lock.err"; then ok
+else bad "--strands-from: $l_total / $d_total / $j_total; $(cat "$tmp/lock.err")"; fi
+expect_fail lock-none "no strand of two points or more" --strands-from "$tmp/lock.hair" --lock-near 9,9,9 --lock-radius 0.1 -o "$tmp/out/x.fzt"
+head -c 200 "$tmp/lock.hair" >"$tmp/lock-trunc.hair"
+expect_fail lock-trunc "lock-trunc.hair: byte 200: truncated" --strands-from "$tmp/lock-trunc.hair" -o "$tmp/out/x.fzt"
+expect_fail lock-range "--lock-strands: expected FIRST:COUNT" --strands-from "$tmp/lock.hair" --lock-strands 5 -o "$tmp/out/x.fzt"
 
 # Overwriting an existing output is atomic: a failed bake keeps the old file.
 cp "$tmp/a.fzt" "$tmp/keep.fzt"
