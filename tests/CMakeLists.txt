@@ -11,7 +11,7 @@ add_executable(texelgen_tests
   recipe_test.cpp
   bake_test.cpp
   strand_files_test.cpp)
-target_link_libraries(texelgen_tests PRIVATE vkhair_texelgen vkhair_interchange GTest::gtest_main ZLIB::ZLIB vkhair_warnings)
+target_link_libraries(texelgen_tests PRIVATE vkhair_texelgen vkhair_interchange vkhair_vdb GTest::gtest_main ZLIB::ZLIB vkhair_warnings)
 gtest_discover_tests(texelgen_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(cluster_tests generalized_cylinder_test.cpp scene_test.cpp mesh_growth_test.cpp shadow_volume_test.cpp hair_shading_test.cpp

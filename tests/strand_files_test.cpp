@@ -4,9 +4,12 @@
 // file holds).
 #include "interchange/lock_fit.h"
 #include "interchange/strand_files.h"
+#include "interchange/vdb_export.h"
+#include "texelgen/baker.h"
 
 #include <algorithm>
 #include <cstring>
+#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 #include <random>
 
@@ -301,4 +304,34 @@ TEST(LockFit, ALockAlongItsAxisFillsTheCubeAndOneInPlaceStaysPut) {
     EXPECT_EQ(one->chosen, 1u);
     near.near = glm::vec3(9, 9, 9);
     EXPECT_FALSE(fitLock(m, near, 0.5, 0.25));
+}
+
+TEST(VdbExport, TheTextureReadsBackAsItsDensityAndTangentsAtCellCentres) {
+    texelgen::BakeRecipe r = *texelgen::presetRecipe("curly");
+    r.resolution = {12, 10, 16};
+    const texelgen::FuzzyTexture t = texelgen::bakeRecipe(r, {}).texture;
+    const std::string path = testing::TempDir() + "vdb_export_test.vdb";
+    ASSERT_TRUE(writeTextureVdb(path, t, glm::dmat4(1.0)));
+    auto voxels = readVdbVoxels(path);
+    ASSERT_TRUE(voxels) << voxels.error().message;
+    const texelgen::TextureStats st = texelgen::computeStats(t);
+    EXPECT_EQ(voxels->size(), st.nonEmptyCells);
+    double total = 0.0;
+    for (const VdbVoxel& v : *voxels) {
+        ASSERT_GE(v.index.x, 0);
+        ASSERT_LT(v.index.x, 12);
+        ASSERT_LT(v.index.y, 10);
+        ASSERT_LT(v.index.z, 16);
+        const size_t i = t.index(uint32_t(v.index.x), uint32_t(v.index.y), uint32_t(v.index.z));
+        EXPECT_EQ(v.density, texelgen::halfToFloat(t.density[i]));
+        EXPECT_NEAR(v.world.x, (v.index.x + 0.5) / 12.0, 1e-9);
+        EXPECT_NEAR(v.world.y, (v.index.y + 0.5) / 10.0, 1e-9);
+        EXPECT_NEAR(v.world.z, (v.index.z + 0.5) / 16.0, 1e-9);
+        const glm::vec3 g(float(t.tangent[i][0]), float(t.tangent[i][1]), float(t.tangent[i][2]));
+        if (glm::length(g) > 0.0f) {
+            EXPECT_NEAR(glm::dot(v.tangent, glm::normalize(g)), 1.0f, 1e-5f);
+        }
+        total += v.density;
+    }
+    EXPECT_NEAR(total, st.totalDensity, 1e-6 * st.totalDensity);
 }

@@ -17,4 +17,4 @@ target_link_libraries(vkhair_texelgen
 
 add_executable(fzt-bake fzt_bake_main.cpp)
 target_compile_definitions(fzt-bake PRIVATE VKHAIR_VERSION="${VKHAIR_VERSION_STRING}")
-target_link_libraries(fzt-bake PRIVATE vkhair_texelgen vkhair_interchange CLI11::CLI11 ZLIB::ZLIB vkhair_warnings)
+target_link_libraries(fzt-bake PRIVATE vkhair_texelgen vkhair_interchange vkhair_vdb CLI11::CLI11 ZLIB::ZLIB vkhair_warnings)

@@ -3,6 +3,7 @@
 #include "common/atomic_file.h"
 #include "common/json_doc.h"
 #include "interchange/lock_fit.h"
+#include "interchange/vdb_export.h"
 #include "texelgen/baker.h"
 #include "texelgen/fzt_file.h"
 #include "texelgen/preview.h"
@@ -40,6 +41,7 @@ struct Settings {
     std::string lockNear;    // X,Y,Z
     double lockRadius = 0.0;
     std::string dumpStrandsPath;
+    std::string vdbPath;
     std::string infoPath;
     bool json = false;
     std::string previewPath;
@@ -204,9 +206,9 @@ int run(const Settings& s) {
         std::cerr << "fzt-bake: " << withoutTemporaryNames(msg) << "\n";
         return 1;
     };
-    if (s.output.empty() && s.previewPath.empty() && s.dumpStrandsPath.empty())
-        return fail("nothing to do: give -o OUT.fzt, --preview OUT.png or --dump-strands FILE "
-                    "(see --help)");
+    if (s.output.empty() && s.previewPath.empty() && s.dumpStrandsPath.empty() && s.vdbPath.empty())
+        return fail("nothing to do: give -o OUT.fzt, --preview OUT.png, --vdb OUT.vdb or "
+                    "--dump-strands FILE (see --help)");
     if (!s.recipePath.empty() && !s.preset.empty())
         return fail("give a recipe file or --preset, not both");
 
@@ -223,7 +225,7 @@ int run(const Settings& s) {
     opt.progress = !s.quiet;
     auto t0 = std::chrono::steady_clock::now();
     BakeResult result;
-    bool bake = !s.output.empty() || !s.previewPath.empty();
+    bool bake = !s.output.empty() || !s.previewPath.empty() || !s.vdbPath.empty();
     if (!s.strandsPath.empty() && !s.strandsFrom.empty())
         return fail("give --strands or --strands-from, not both");
     if (s.strandsFrom.empty() && (!s.lockStrands.empty() || !s.lockNear.empty()))
@@ -289,6 +291,11 @@ int run(const Settings& s) {
         int axis = s.previewAxis == "x" ? 0 : (s.previewAxis == "z" ? 2 : 1);
         outs.emplace_back(s.previewPath);
         if (auto st = writePreview(outs.back().tempPath(), result.texture, axis); !st)
+            return fail(st.error().message);
+    }
+    if (!s.vdbPath.empty()) {
+        outs.emplace_back(s.vdbPath);
+        if (auto st = writeTextureVdb(outs.back().tempPath(), result.texture, glm::dmat4(1.0)); !st)
             return fail(st.error().message);
     }
     if (!s.dumpStrandsPath.empty()) {
@@ -393,6 +400,9 @@ int main(int argc, char** argv) {
     CLI::Option* info = app.add_option("--info", s.infoPath,
                                        "Print a .fzt file's header and statistics, then exit");
     app.add_flag("--json", s.json, "With --info: print JSON")->needs(info);
+    app.add_option("--vdb", s.vdbPath,
+                   "Also write the texture as OpenVDB: a float grid 'density' and a vec3s grid "
+                   "'tangent' over the unit cube (Blender: a Volume object; README)");
     app.add_option("--preview", s.previewPath,
                    "Write a PNG: density projected along an axis, and the middle slice");
     app.add_option("--preview-axis", s.previewAxis,

@@ -12,7 +12,7 @@ packages=(
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools
   glslc glslang-tools spirv-tools
   libglfw3-dev libtinygltf-dev libimgui-dev libmeshoptimizer-dev xvfb xauth
-  libembree-dev
+  libembree-dev libopenvdb-dev libboost-iostreams-dev
 )
 
 missing=()

@@ -17,7 +17,7 @@ text = sys.stdin.read()
 # Options with a value: "--name TYPE" then the description up to the next option.
 for m in re.finditer(r"^  (-\w,)?(--[\w-]+) ((?:TEXT|UINT|INT|FLOAT)[^\n]*\n)((?:\s{10,}[^\n]*\n)*)", text, re.M):
     name, rest = m.group(2), m.group(3) + m.group(4)
-    if name in ("--output", "--info", "--strands", "--strands-from", "--dump-strands", "--preview"):
+    if name in ("--output", "--info", "--strands", "--strands-from", "--dump-strands", "--preview", "--vdb"):
         continue  # files: no default
     if "default" not in rest:
         print(name)
