@@ -40,5 +40,5 @@ target_link_libraries(vkhair_viewer PUBLIC vkhair_engine PRIVATE vkhair_imgui_ba
 
 add_executable(vkhair vkhair_main.cpp cli/render_flags.cpp cli/render_options.cpp)
 target_compile_definitions(vkhair PRIVATE VKHAIR_VERSION="${VKHAIR_VERSION_STRING}")
-target_link_libraries(vkhair PRIVATE vkhair_engine vkhair_viewer vkhair_reference CLI11::CLI11
+target_link_libraries(vkhair PRIVATE vkhair_engine vkhair_viewer vkhair_reference vkhair_vdb CLI11::CLI11
                       vkhair_warnings)

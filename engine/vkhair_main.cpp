@@ -9,8 +9,10 @@
 #include "engine/hair/hair_renderer.h"
 #include "engine/reference/cpu_reference.h"
 #include "engine/scene/scene_setup.h"
+#include "engine/scene/strand_export.h"
 #include "engine/viewer/viewer.h"
 #include "engine/vk/device.h"
+#include "interchange/vdb_export.h"
 #include "texelgen/fzt_file.h"
 
 #include <CLI/CLI.hpp>
@@ -288,6 +290,72 @@ int runDrape(const RenderFlags& s, const std::string& dump) {
     return 0;
 }
 
+struct ExportSettings {
+    std::string hair, data, pbrt, vdb;
+    uint32_t vdbResolution = 128;
+};
+
+// `vkhair export`: the scene's hair out as explicit strands (.hair, .data,
+// pbrt-v4 curves) and as an OpenVDB density. Every output goes to a
+// temporary file first and is renamed only when all are written.
+int runExport(const RenderFlags& s, const ExportSettings& e) {
+    if (e.hair.empty() && e.data.empty() && e.pbrt.empty() && e.vdb.empty())
+        return fail("nothing to do: give --hair OUT.hair, --data OUT.data, --pbrt OUT.pbrt or "
+                    "--vdb OUT.vdb (see vkhair export --help)");
+    auto scene = loadScene(s.scene);
+    if (!scene)
+        return fail(scene.error().message);
+    auto ready = prepareScene(*scene, 0, !s.quiet);
+    if (!ready)
+        return fail(ready.error().message);
+    std::vector<AtomicOutput> outs;
+    if (!e.hair.empty() || !e.data.empty() || !e.pbrt.empty()) {
+        StrandExportStats st;
+        auto m = exportSceneStrands(*ready, {}, &st);
+        if (!m)
+            return fail(s.scene + ": " + m.error().message);
+        if (!e.hair.empty()) {
+            outs.emplace_back(e.hair);
+            if (auto w = writeCyHair(outs.back().tempPath(), *m); !w)
+                return fail(w.error().message);
+        }
+        if (!e.data.empty()) {
+            outs.emplace_back(e.data);
+            if (auto w = writeHairSalon(outs.back().tempPath(), *m); !w)
+                return fail(w.error().message);
+        }
+        if (!e.pbrt.empty()) {
+            outs.emplace_back(e.pbrt);
+            if (auto w = writePbrtCurves(outs.back().tempPath(), *m); !w)
+                return fail(w.error().message);
+        }
+        if (!s.quiet)
+            std::fprintf(stderr,
+                         "vkhair export: %zu strands, %zu points from %zu clusters (%zu texture "
+                         "tiles, %zu strands a texture)\n",
+                         m->strands(), m->points.size(), st.clusters, st.tiles, st.textureStrands);
+    }
+    if (!e.vdb.empty()) {
+        ShadowOptions o;
+        o.resolution = e.vdbResolution;
+        const ShadowVolume v = sceneShadowVolume(*ready, ready->settings.lights, o);
+        if (v.empty())
+            return fail(s.scene + ": the scene has no hair volume to export");
+        outs.emplace_back(e.vdb);
+        if (auto w = writeDensityVdb(outs.back().tempPath(), v.sigma, v.nx, v.ny, v.nz, v.origin,
+                                     v.voxel);
+            !w)
+            return fail(w.error().message);
+        if (!s.quiet)
+            std::fprintf(stderr, "vkhair export: density %ux%ux%u voxels of %.4g\n", v.nx, v.ny,
+                         v.nz, v.voxel);
+    }
+    for (auto& o : outs)
+        if (auto c = o.commit(); !c)
+            return fail(c.error().message);
+    return 0;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -348,6 +416,22 @@ int main(int argc, char** argv) {
     drape->add_option("scene", s.scene, "Scene file with a 'drape' rule")->required();
     drape->add_option("--dump", dumpFile,
                       "Write the settled grids as JSON (particles row-major: x, y, z, touching)");
+    CLI::App* exp = app.add_subcommand(
+        "export", "Write a scene's hair as explicit strands (.hair, .data, pbrt-v4 curves) and as "
+                  "an OpenVDB density; no Vulkan needed");
+    ExportSettings ex;
+    exp->add_option("scene", s.scene, "Scene file (.json)")->required();
+    exp->add_option("--hair", ex.hair, "Strands as cyHair .hair (points, thickness, colour)");
+    exp->add_option("--data", ex.data, "Strands as USC-HairSalon .data (points only)");
+    exp->add_option("--pbrt", ex.pbrt,
+                    "Strands as pbrt-v4 Shape \"curve\" (B-splines, hair material), to Include");
+    exp->add_option("--vdb", ex.vdb,
+                    "Hair extinction as an OpenVDB float grid 'density', world space (Blender: "
+                    "a Volume object)");
+    exp->add_option("--vdb-resolution", ex.vdbResolution, "Voxels along the density's longest side")
+        ->check(CLI::Range(8u, 512u))
+        ->capture_default_str();
+    exp->add_flag("-q,--quiet", s.quiet, "No progress or summary on stderr");
     CLI::App* devices = app.add_subcommand("devices", "List the Vulkan devices");
     try {
         app.parse(argc, argv);
@@ -366,6 +450,8 @@ int main(int argc, char** argv) {
         return runView(s);
     if (drape->parsed())
         return runDrape(s, dumpFile);
+    if (exp->parsed())
+        return runExport(s, ex);
     if (devices->parsed()) {
         auto l = Device::list();
         if (!l)

@@ -14,7 +14,7 @@ add_executable(texelgen_tests
 target_link_libraries(texelgen_tests PRIVATE vkhair_texelgen vkhair_interchange vkhair_vdb GTest::gtest_main ZLIB::ZLIB vkhair_warnings)
 gtest_discover_tests(texelgen_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(cluster_tests generalized_cylinder_test.cpp scene_test.cpp mesh_growth_test.cpp shadow_volume_test.cpp hair_shading_test.cpp
+add_executable(cluster_tests generalized_cylinder_test.cpp scene_test.cpp strand_export_test.cpp mesh_growth_test.cpp shadow_volume_test.cpp hair_shading_test.cpp
                mesh_lod_test.cpp hair_planning_test.cpp gltf_reader_test.cpp cloth_drape_test.cpp)
 target_link_libraries(cluster_tests PRIVATE vkhair_hair_planning vkhair_render_common GTest::gtest_main vkhair_warnings)
 target_compile_definitions(cluster_tests PRIVATE VKHAIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -335,3 +335,23 @@ TEST(VdbExport, TheTextureReadsBackAsItsDensityAndTangentsAtCellCentres) {
     }
     EXPECT_NEAR(total, st.totalDensity, 1e-6 * st.totalDensity);
 }
+
+TEST(VdbExport, AWorldGridKeepsItsValuesAndVoxelCentres) {
+    const uint32_t nx = 3, ny = 2, nz = 4;
+    std::vector<float> v(nx * ny * nz, 0.0f);
+    v[1 + nx * (1 + ny * 2)] = 2.5f; // (1, 1, 2)
+    v[2 + nx * (0 + ny * 3)] = 0.5f; // (2, 0, 3)
+    const std::string path = testing::TempDir() + "vdb_world_test.vdb";
+    ASSERT_TRUE(writeDensityVdb(path, v, nx, ny, nz, glm::dvec3(-1, 2, 0.5), 0.25));
+    auto voxels = readVdbVoxels(path);
+    ASSERT_TRUE(voxels) << voxels.error().message;
+    ASSERT_EQ(voxels->size(), 2u);
+    for (const VdbVoxel& x : *voxels) {
+        EXPECT_EQ(x.density,
+                  v[size_t(x.index.x) + nx * (size_t(x.index.y) + ny * size_t(x.index.z))]);
+        EXPECT_NEAR(x.world.x, -1 + (x.index.x + 0.5) * 0.25, 1e-12);
+        EXPECT_NEAR(x.world.y, 2 + (x.index.y + 0.5) * 0.25, 1e-12);
+        EXPECT_NEAR(x.world.z, 0.5 + (x.index.z + 0.5) * 0.25, 1e-12);
+    }
+    EXPECT_FALSE(readVdbVoxels(testing::TempDir() + "no_such.vdb"));
+}

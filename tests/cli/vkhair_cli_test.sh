@@ -165,6 +165,15 @@ s["nodes"][0]["grow"]["from"] = {"mesh": s["nodes"][0]["name"], "material": "ski
 json.dump(s, open(sys.argv[2], "w"), indent=1)
 PY
 expect_fail sphere-material "a sphere, which has no materials" render "$tmp/sphere-material.json" -o "$tmp/out/x.png"
+# vkhair export: strands as .hair (read back by fzt-bake --strands-from),
+# .data and pbrt-v4 curves, the density as OpenVDB; nothing to do is an
+# error, and a failed output leaves none of the others.
+if "$vkhair" export "$scenes/fig7_6.json" --hair "$tmp/e.hair" --data "$tmp/e.data" --pbrt "$tmp/e.pbrt" --vdb "$tmp/e.vdb" --vdb-resolution 16 2>"$tmp/export.err" &&
+   [ -s "$tmp/e.hair" ] && [ -s "$tmp/e.data" ] && [ -s "$tmp/e.vdb" ] && grep -q 'Shape "curve"' "$tmp/e.pbrt" &&
+   "$bake" --strands-from "$tmp/e.hair" --lock-strands 0:50 --resolution 8 -o "$tmp/e.fzt" -q &&
+   grep -q "strands, .* points from 1 clusters" "$tmp/export.err"; then ok; else bad "export: $(cat "$tmp/export.err")"; fi
+expect_fail export-nothing "nothing to do" export "$scenes/fig7_6.json"
+expect_fail export-partial "nodir/e.pbrt" export "$scenes/fig7_6.json" --hair "$tmp/out/e.hair" --pbrt "$tmp/nodir/e.pbrt"
 # A node pool larger than one storage binding is lowered with a warning.
 "$vkhair" render --fzt "$tmp/w.fzt" -o "$tmp/pool.png" --size 16x16 --node-pool-mib 2048 2>"$tmp/err"
 if grep -q "warning: --node-pool-mib 2048 is more than" "$tmp/err" && [ -f "$tmp/pool.png" ]; then ok; else bad "node pool warning: $(cat "$tmp/err")"; fi

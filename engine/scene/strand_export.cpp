@@ -1,0 +1,181 @@
+#include "engine/scene/strand_export.h"
+
+#include "common/atomic_file.h"
+#include "common/json_doc.h"
+#include "engine/scene/generalized_cylinder.h"
+#include "texelgen/cardinal_spline.h"
+#include "texelgen/recipe.h"
+#include "texelgen/strand_growth.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <numbers>
+
+namespace vkh {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// The texture's strands, regrown from the recipe its provenance records.
+Result<std::vector<texelgen::Strand>> textureStrands(const texelgen::FuzzyTexture& t,
+                                                     const std::string& name) {
+    auto prov = JsonDoc::parse(t.provenance, "texture '" + name + "' provenance");
+    if (!prov || !prov->root().isObject() || !prov->root().isMember("recipe"))
+        return makeError("texture '", name,
+                         "' records no recipe to regrow its strands from (it was baked from "
+                         "strands: export needs a recipe texture)");
+    auto recipe = texelgen::parseRecipeValue(*prov, prov->root()["recipe"], "recipe");
+    if (!recipe)
+        return recipe.error();
+    return texelgen::growStrands(*recipe);
+}
+
+// The angle whose eq. 5.9 coordinate is the boundary point b of [0, 1]²
+// (the inverse of cylinderTexCoord), on the edge where |b − ½| is largest.
+double boundaryAngle(glm::dvec2 d) {
+    const double q = kPi / 2.0;
+    if (std::fabs(d.x) >= std::fabs(d.y)) {
+        const double t = 0.5 + d.y / (2.0 * std::fabs(d.x)); // along the edge, 0 … 1
+        return d.x > 0.0 ? t * q - kPi / 4.0 : 3.0 * kPi / 4.0 + (1.0 - t) * q;
+    }
+    const double s = 0.5 + d.x / (2.0 * std::fabs(d.y));
+    return d.y > 0.0 ? kPi / 4.0 + (1.0 - s) * q : 5.0 * kPi / 4.0 + s * q;
+}
+
+} // namespace
+
+Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
+                                       const StrandExportOptions& options,
+                                       StrandExportStats* stats) {
+    StrandExportStats st;
+    std::map<uint32_t, std::vector<std::vector<glm::dvec3>>> sampled; // per texture
+    for (uint32_t ti : scene.clusterTextures) {
+        if (sampled.count(ti))
+            continue;
+        auto strands = textureStrands(scene.textures[ti], scene.textureNames[ti]);
+        if (!strands)
+            return strands.error();
+        auto& out = sampled[ti];
+        for (const texelgen::Strand& s : *strands) {
+            texelgen::CardinalSpline spline(s.points, s.tension);
+            std::vector<glm::dvec3> line;
+            const int n = std::max(1, spline.segmentCount() * options.samplesPerSpan);
+            for (int k = 0; k <= n; ++k)
+                line.push_back(spline.position(spline.maxParameter() * k / n));
+            out.push_back(std::move(line));
+        }
+        st.textureStrands += strands->size();
+    }
+    StrandModel m;
+    m.defaultThickness = 0.0f;
+    m.info = "vkhair export";
+    for (size_t ci = 0; ci < scene.clusters.size(); ++ci) {
+        const SceneCluster& c = scene.clusters[ci];
+        const uint32_t ti = scene.clusterTextures[ci];
+        const texelgen::FuzzyTexture& tex = scene.textures[ti];
+        const GeneralizedCylinder g(c.shape);
+        const HairAttributes& a = c.attributes;
+        const bool once = a.tiling == HairAttributes::Tiling::kOnce;
+        const double r0 = once ? 0.0 : a.textureOffset;
+        const double r1 = once ? 1.0 : a.textureOffset + g.length() / a.repeatLength;
+        const double opacity = [&] {
+            auto prov = JsonDoc::parse(tex.provenance, "provenance");
+            if (prov && prov->root().isObject() && prov->root()["recipe"].isObject() &&
+                prov->root()["recipe"]["opacity"].isNumeric())
+                return prov->root()["recipe"]["opacity"].asDouble();
+            return texelgen::BakeRecipe{}.opacity;
+        }();
+        const double meanRadius = 0.5 * (c.shape.rootRadius + c.shape.tipRadius);
+        const float thickness = float(opacity * 2.0 * meanRadius / double(tex.nx));
+        ++st.clusters;
+        for (int k = int(std::floor(r0)); k < int(std::ceil(r1)); ++k) {
+            ++st.tiles;
+            const bool flip = a.tiling == HairAttributes::Tiling::kMirror && (k & 1);
+            for (const auto& line : sampled[ti]) {
+                std::vector<glm::vec3> pts;
+                auto flush = [&] {
+                    if (pts.size() >= 2) {
+                        m.counts.push_back(uint32_t(pts.size()));
+                        m.points.insert(m.points.end(), pts.begin(), pts.end());
+                        m.thickness.insert(m.thickness.end(), pts.size(), thickness);
+                        m.color.insert(m.color.end(), pts.size(), a.shading.hairColor);
+                    }
+                    pts.clear();
+                };
+                for (const glm::dvec3& p : line) {
+                    const double z = std::clamp(p.z, 0.0, 1.0);
+                    const double r = double(k) + (flip ? 1.0 - z : z);
+                    const double u = once ? r : (r - r0) / (r1 - r0);
+                    if (u < 0.0 || u > 1.0) {
+                        flush(); // the cluster ends here
+                        continue;
+                    }
+                    const glm::dvec2 d(p.x - 0.5, p.y - 0.5);
+                    const double rho =
+                        std::min(1.0, 2.0 * std::max(std::fabs(d.x), std::fabs(d.y)));
+                    const glm::dvec3 o = g.frameAt(u).origin;
+                    const glm::dvec3 w =
+                        rho < 1e-9 ? o : o + rho * (g.surfacePoint(u, boundaryAngle(d)) - o);
+                    pts.push_back(glm::vec3(w));
+                    if (pts.size() == 65536)
+                        flush();
+                }
+                flush();
+            }
+        }
+    }
+    if (stats)
+        *stats = st;
+    if (m.counts.empty())
+        return makeError("the scene's clusters make no strands to export");
+    return m;
+}
+
+Status writePbrtCurves(const std::string& path, const StrandModel& m) {
+    AtomicOutput out(path);
+    FILE* f = std::fopen(out.tempPath().c_str(), "w");
+    if (!f)
+        return makeError(path, ": cannot write");
+    std::fprintf(f, "# vkhair export: %zu strands, %zu points (pbrt-v4; Include this file)\n",
+                 m.strands(), m.points.size());
+    const std::vector<size_t> first = m.firstPoints();
+    glm::vec3 current(-1.0f);
+    bool open = false;
+    for (size_t s = 0; s < m.strands(); ++s) {
+        const size_t a = first[s];
+        const glm::vec3 color = m.color.empty() ? m.defaultColor : m.color[a];
+        if (color != current) {
+            if (open)
+                std::fprintf(f, "AttributeEnd\n");
+            std::fprintf(f, "AttributeBegin\n  Material \"hair\" \"rgb reflectance\" [%g %g %g]\n",
+                         color.x, color.y, color.z);
+            current = color;
+            open = true;
+        }
+        // A cubic B-spline needs four control points: repeat the ends of a
+        // short strand (the curve then starts and ends on them).
+        std::vector<glm::vec3> p(m.points.begin() + long(a),
+                                 m.points.begin() + long(a + m.counts[s]));
+        while (p.size() < 4)
+            p.push_back(p.back());
+        const float width = m.thickness.empty() ? m.defaultThickness : m.thickness[a];
+        std::fprintf(f,
+                     "  Shape \"curve\" \"string basis\" \"bspline\" \"string type\" \"cylinder\" "
+                     "\"float width\" [%g] \"point3 P\" [",
+                     width);
+        for (const glm::vec3& q : p)
+            std::fprintf(f, " %.7g %.7g %.7g", q.x, q.y, q.z);
+        std::fprintf(f, " ]\n");
+    }
+    if (open)
+        std::fprintf(f, "AttributeEnd\n");
+    const bool ok = std::ferror(f) == 0;
+    if (std::fclose(f) != 0 || !ok)
+        return makeError(path, ": write failed");
+    return out.commit();
+}
+
+} // namespace vkh

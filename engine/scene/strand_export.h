@@ -1,0 +1,43 @@
+#pragma once
+// A scene's hair as explicit strands (vkhair export): each cluster's fuzzy
+// texture's own strands — regrown from the recipe the texture records —
+// mapped through the cluster's generalized cylinder, tile by tile as the
+// renderer tiles the texture along it (repeat, mirror or once, with the
+// cluster's offset). A texture point (x, y, z) goes to arc-length fraction u
+// from z and its tile, and across to the contour: the square's boundary to
+// the contour by the inverse of eq. 5.9's mapping (cylinderTexCoord), the
+// inside radially (Chebyshev radius of (x, y) about the centre). Strands are
+// cut where a cluster ends.
+//
+// Widths: a strand of opacity α crossing a cell of width w covers α of it,
+// so its thickness is α · (cluster width / texture width); colour is the
+// cluster's hair colour. Short hair (drapes) is not exported.
+//
+//   auto m = exportSceneStrands(prepared, {});     // Result<StrandModel>
+//   VKH_TRY(writeCyHair("hair.hair", *m));
+//   VKH_TRY(writePbrtCurves("hair.pbrt", *m));
+#include "common/result.h"
+#include "engine/scene/scene_setup.h"
+#include "interchange/strand_files.h"
+
+namespace vkh {
+
+struct StrandExportOptions {
+    int samplesPerSpan = 3; // polyline points per texture control-point span
+};
+
+struct StrandExportStats {
+    size_t clusters = 0, tiles = 0, textureStrands = 0;
+};
+
+Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
+                                       const StrandExportOptions& options = {},
+                                       StrandExportStats* stats = nullptr);
+
+// pbrt-v4 text: one `Shape "curve"` a strand (cubic B-spline through the
+// points as control points, cylinder type, its width), inside an
+// AttributeBegin with a `Material "hair"` of each colour's reflectance. Meant
+// to be `Include`d in a pbrt-v4 scene.
+Status writePbrtCurves(const std::string& path, const StrandModel& m);
+
+} // namespace vkh

@@ -1,0 +1,91 @@
+// vkhair export: clusters back to explicit strands through their generalized
+// cylinders, checked against the cylinder itself (every point inside the
+// contour, strands along the axis, as many pieces as tiles), and the .hair
+// written reads back as the same strands.
+#include "engine/scene/generalized_cylinder.h"
+#include "engine/scene/scene.h"
+#include "engine/scene/scene_setup.h"
+#include "engine/scene/strand_export.h"
+#include "interchange/strand_files.h"
+
+#include <filesystem>
+#include <fstream>
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+
+using namespace vkh;
+
+namespace {
+
+PreparedScene straightCluster(const std::string& tiling, double repeat) {
+    // One straight cluster 1 long along −y, radius 0.1, a straight texture.
+    const std::string text = R"({"format": "vkhair-scene",
+      "textures": {"s": {"recipe": {"resolution": 16, "seed": 2, "clusters": {"count": 0},
+                                    "seeds": [{"preset": "straight"}]}}},
+      "attributes": {"texture": "s", "repeatLength": )" +
+                             std::to_string(repeat) + R"(, "tiling": ")" + tiling + R"(",
+                     "hairColor": [0.3, 0.2, 0.1]},
+      "nodes": [{"name": "c", "clusters": [{"points": [[0, 1, 0], [0, 0.5, 0], [0, 0, 0]],
+                                             "radius": 0.1}]}]})";
+    auto scene =
+        parseScene(text, (std::filesystem::temp_directory_path() / "export.json").string());
+    EXPECT_TRUE(scene) << scene.error().message;
+    auto ready = prepareScene(*scene);
+    EXPECT_TRUE(ready) << ready.error().message;
+    return std::move(*ready);
+}
+
+} // namespace
+
+TEST(StrandExport, StrandsLieInsideTheClusterAndRunAlongItTileByTile) {
+    for (const char* tiling : {"repeat", "mirror", "once"}) {
+        const PreparedScene scene = straightCluster(tiling, 0.25);
+        StrandExportStats st;
+        auto m = exportSceneStrands(scene, {}, &st);
+        ASSERT_TRUE(m) << m.error().message;
+        const bool once = std::string(tiling) == "once";
+        EXPECT_EQ(st.clusters, 1u);
+        EXPECT_EQ(st.tiles, once ? 1u : 4u) << tiling; // 1 / 0.25
+        // Straight texture strands: one piece a tile each.
+        EXPECT_EQ(m->strands(), st.tiles * st.textureStrands) << tiling;
+        const std::vector<size_t> first = m->firstPoints();
+        double lengthSum = 0.0;
+        for (size_t s = 0; s < m->strands(); ++s) {
+            for (uint32_t k = 0; k < m->counts[s]; ++k) {
+                const glm::vec3 p = m->points[first[s] + k];
+                // Inside the contour (a circle of 0.1 about the y axis), on the cluster.
+                EXPECT_LE(std::hypot(p.x, p.z), 0.1 + 1e-5) << tiling;
+                EXPECT_GE(p.y, -1e-5f);
+                EXPECT_LE(p.y, 1.0f + 1e-5f);
+            }
+            const glm::vec3 a = m->points[first[s]], b = m->points[first[s] + m->counts[s] - 1];
+            lengthSum += std::fabs(a.y - b.y);
+            EXPECT_EQ(m->color[first[s]], glm::vec3(0.3f, 0.2f, 0.1f));
+        }
+        // Together the pieces of each texture strand cover the cluster's length.
+        EXPECT_NEAR(lengthSum / double(st.textureStrands), 1.0, 0.05) << tiling;
+        // Width: opacity 0.25 of a cell of the 0.2-wide cluster, 16 cells across.
+        EXPECT_NEAR(m->thickness[0], 0.25 * 0.2 / 16, 1e-7);
+    }
+}
+
+TEST(StrandExport, TheHairFileReadsBackAsTheSameStrands) {
+    const PreparedScene scene = straightCluster("mirror", 0.4);
+    auto m = exportSceneStrands(scene);
+    ASSERT_TRUE(m);
+    const std::string path = (std::filesystem::temp_directory_path() / "export_test.hair").string();
+    ASSERT_TRUE(writeCyHair(path, *m));
+    auto back = readStrandFile(path);
+    ASSERT_TRUE(back) << back.error().message;
+    EXPECT_EQ(back->counts, m->counts);
+    EXPECT_EQ(back->points, m->points);
+    EXPECT_EQ(back->thickness, m->thickness);
+    EXPECT_EQ(back->color, m->color);
+    const std::string pbrt = (std::filesystem::temp_directory_path() / "export_test.pbrt").string();
+    ASSERT_TRUE(writePbrtCurves(pbrt, *m));
+    std::ifstream in(pbrt);
+    size_t shapes = 0;
+    for (std::string line; std::getline(in, line);)
+        shapes += line.find("Shape \"curve\"") != std::string::npos;
+    EXPECT_EQ(shapes, m->strands());
+}
