@@ -30,6 +30,9 @@ layout(constant_id = 1) const bool kCountOnly = false;
 // fragments with a query: an atomic for every fragment, even once per
 // subgroup, cost a third of this pass on lavapipe.
 layout(constant_id = 2) const bool kCountFragments = true;
+// Explicit strands (strand_append.vert): no texture; the opacity is the
+// strand's pixel coverage, the tangent its direction (inFrameN).
+layout(constant_id = 3) const bool kStrands = false;
 
 layout(set = 0, binding = VKH_APPEND_FRAME) uniform Frame { FrameUniforms u; };
 // Tangent xyz (texture space) and density w of every fuzzy texture, in one
@@ -55,68 +58,76 @@ layout(location = 6) flat in uint inMaterial; // material | VKH_TILING_* << 8
 layout(location = 7) flat in vec4 inSlot;     // u.volumeSlot of that texture
 
 void main() {
-    uint tiling = (inMaterial >> 8) & 0xfu, material = inMaterial & 0xffu;
-    // Along a cluster the texture tiles; mirrored tiles keep density
-    // continuous at every tile boundary, and their tangents are reflected.
-    // Tiles clamp to their texel centres (the neighbour in the atlas is the
-    // zero padding); the bare box keeps that border, so it fades out.
-    vec3 tc = inTex;
-    float tile = floor(tc.z), within = tc.z - tile;
-    bool mirrored = tiling == VKH_TILING_MIRROR && (int(tile) & 1) != 0;
-    const bool shell = tiling == VKH_TILING_SHELL || tiling == VKH_TILING_FIN;
-    bvec2 mirroredXY = bvec2(false);
-    if (shell) {
-        // Short hair: (s, t) tile across the head, mirrored like r along a
-        // cluster; r runs once up the height.
-        vec2 tileXY = floor(tc.xy), w = tc.xy - tileXY;
-        mirroredXY = notEqual(ivec2(tileXY) & 1, ivec2(0));
-        vec2 halfXY = 0.5 * u.volumeAtlas.xy / inSlot.xy;
-        tc.xy = clamp(mix(w, 1.0 - w, mirroredXY), halfXY, 1.0 - halfXY);
-        float halfZ = 0.5 * u.volumeAtlas.z / inSlot.w;
-        tc.z = clamp(tc.z, halfZ, 1.0 - halfZ);
-    } else if (tiling != VKH_TILING_ONCE) {
-        float halfTexel = 0.5 * u.volumeAtlas.z / inSlot.w;
-        tc.z = clamp(mirrored ? 1.0 - within : within, halfTexel, 1.0 - halfTexel);
-    }
-    // Explicit LOD: 3D textures have one level and no derivatives are needed.
-    vec4 texel =
-        textureLod(volumeTex, vec3(tc.xy * inSlot.xy, inSlot.z + tc.z * inSlot.w), 0.0);
-    if (mirrored)
-        texel.z = -texel.z;
-    if (mirroredXY.x)
-        texel.x = -texel.x;
-    if (mirroredXY.y)
-        texel.y = -texel.y;
-    float rho = texel.w;
-    vec3 ray = normalize(inWorld - u.eye.xyz);
-    if (shell) {
-        // Tips fade over the top 15% of the height. Shells (along the head)
-        // carry the optical depth where the head is seen face-on, fins
-        // (standing on the cells' edges) where it is seen edge-on, each fin
-        // family by how squarely the ray crosses it: weights that sum to 1,
-        // so a ray integrates the density once whichever way it looks.
-        rho *= 1.0 - smoothstep(0.85, 1.0, inAlong - 1.0);
-        vec3 headN = normalize(cross(inFrameN, inFrameB));
-        float wShells = smoothstep(0.15, 0.45, abs(dot(ray, headN)));
-        if (tiling == VKH_TILING_SHELL) {
-            rho *= wShells;
-        } else {
-            float ca = abs(dot(ray, inSlab.xyz)), cb = abs(dot(ray, cross(headN, inSlab.xyz)));
-            rho *= (1.0 - wShells) * ca * ca / max(ca * ca + cb * cb, 1e-6);
+    uint material = inMaterial & 0xffu;
+    vec4 texel;
+    float alpha;
+    if (kStrands) {
+        texel = vec4(1.0, 0.0, 0.0, 1.0); // along the frame's N: the strand
+        alpha = inTex.x;
+    } else {
+        uint tiling = (inMaterial >> 8) & 0xfu;
+        // Along a cluster the texture tiles; mirrored tiles keep density
+        // continuous at every tile boundary, and their tangents are reflected.
+        // Tiles clamp to their texel centres (the neighbour in the atlas is the
+        // zero padding); the bare box keeps that border, so it fades out.
+        vec3 tc = inTex;
+        float tile = floor(tc.z), within = tc.z - tile;
+        bool mirrored = tiling == VKH_TILING_MIRROR && (int(tile) & 1) != 0;
+        const bool shell = tiling == VKH_TILING_SHELL || tiling == VKH_TILING_FIN;
+        bvec2 mirroredXY = bvec2(false);
+        if (shell) {
+            // Short hair: (s, t) tile across the head, mirrored like r along a
+            // cluster; r runs once up the height.
+            vec2 tileXY = floor(tc.xy), w = tc.xy - tileXY;
+            mirroredXY = notEqual(ivec2(tileXY) & 1, ivec2(0));
+            vec2 halfXY = 0.5 * u.volumeAtlas.xy / inSlot.xy;
+            tc.xy = clamp(mix(w, 1.0 - w, mirroredXY), halfXY, 1.0 - halfXY);
+            float halfZ = 0.5 * u.volumeAtlas.z / inSlot.w;
+            tc.z = clamp(tc.z, halfZ, 1.0 - halfZ);
+        } else if (tiling != VKH_TILING_ONCE) {
+            float halfTexel = 0.5 * u.volumeAtlas.z / inSlot.w;
+            tc.z = clamp(mirrored ? 1.0 - within : within, halfTexel, 1.0 - halfTexel);
         }
-    } else if (inAlong > 0.5) {
-        // Clusters end in tips, not cut-offs, and their volume's edge is
-        // fuzzy: density fades over the last 15% of the length and the
-        // outer 12% of the cross-section (the texture square's border).
-        vec2 edge = abs(inTex.xy - 0.5) * 2.0;
-        rho *= (1.0 - smoothstep(0.85, 1.0, inAlong - 1.0)) *
-               (1.0 - smoothstep(0.88, 1.0, max(edge.x, edge.y)));
+        // Explicit LOD: 3D textures have one level and no derivatives are needed.
+        texel =
+            textureLod(volumeTex, vec3(tc.xy * inSlot.xy, inSlot.z + tc.z * inSlot.w), 0.0);
+        if (mirrored)
+            texel.z = -texel.z;
+        if (mirroredXY.x)
+            texel.x = -texel.x;
+        if (mirroredXY.y)
+            texel.y = -texel.y;
+        float rho = texel.w;
+        vec3 ray = normalize(inWorld - u.eye.xyz);
+        if (shell) {
+            // Tips fade over the top 15% of the height. Shells (along the head)
+            // carry the optical depth where the head is seen face-on, fins
+            // (standing on the cells' edges) where it is seen edge-on, each fin
+            // family by how squarely the ray crosses it: weights that sum to 1,
+            // so a ray integrates the density once whichever way it looks.
+            rho *= 1.0 - smoothstep(0.85, 1.0, inAlong - 1.0);
+            vec3 headN = normalize(cross(inFrameN, inFrameB));
+            float wShells = smoothstep(0.15, 0.45, abs(dot(ray, headN)));
+            if (tiling == VKH_TILING_SHELL) {
+                rho *= wShells;
+            } else {
+                float ca = abs(dot(ray, inSlab.xyz)), cb = abs(dot(ray, cross(headN, inSlab.xyz)));
+                rho *= (1.0 - wShells) * ca * ca / max(ca * ca + cb * cb, 1e-6);
+            }
+        } else if (inAlong > 0.5) {
+            // Clusters end in tips, not cut-offs, and their volume's edge is
+            // fuzzy: density fades over the last 15% of the length and the
+            // outer 12% of the cross-section (the texture square's border).
+            vec2 edge = abs(inTex.xy - 0.5) * 2.0;
+            rho *= (1.0 - smoothstep(0.85, 1.0, inAlong - 1.0)) *
+                   (1.0 - smoothstep(0.88, 1.0, max(edge.x, edge.y)));
+        }
+        // Path length through this slice's slab, in cells: the slab is inSlab.w
+        // cells thick along its normal, and the ray crosses it obliquely.
+        float cosRay = max(abs(dot(ray, inSlab.xyz)), 1e-3);
+        float pathCells = inSlab.w / cosRay;
+        alpha = 1.0 - exp(-u.materialColor[material].w * rho * pathCells);
     }
-    // Path length through this slice's slab, in cells: the slab is inSlab.w
-    // cells thick along its normal, and the ray crosses it obliquely.
-    float cosRay = max(abs(dot(ray, inSlab.xyz)), 1e-3);
-    float pathCells = inSlab.w / cosRay;
-    float alpha = 1.0 - exp(-u.materialColor[material].w * rho * pathCells);
     bool keep = alpha > u.volume.y;
 
     if (kCountFragments) {

@@ -5,10 +5,12 @@
 #include "engine/reference/cpu_reference.h"
 #include "engine/scene/generalized_cylinder.h"
 #include "engine/scene/scene_setup.h"
+#include "shared/strand_points.h"
 #include "texelgen/baker.h"
 
 #include <filesystem>
 #include <fstream>
+#include <glm/gtc/packing.hpp>
 #include <gtest/gtest.h>
 #include <optional>
 
@@ -980,4 +982,53 @@ TEST_F(Engine, ClustersTooManyForOneBindingAreRefused) {
     EXPECT_NE(over.error().message.find(std::to_string(fits + 1) + " clusters"), std::string::npos)
         << over.error().message;
     EXPECT_NE(over.error().message.find("fewer clusters"), std::string::npos);
+}
+
+TEST_F(Engine, StrandsCoverTheirProjectedWidthTimesLength) {
+    // Two horizontal strands across the view, 1 world unit long, seen
+    // face-on from 2 units: one 0.3 pixels wide (drawn a pixel wide at 0.3
+    // coverage), one 5 pixels wide (opaque). The summed opacity of the image
+    // is each strand's projected area in pixels — an independent computation.
+    auto tex = bake("straight", 0, 8);
+    gRenderer->setVolume(tex);
+    gRenderer->setClusters({});
+    gRenderer->setShells({});
+    gRenderer->setMeshes({});
+    gRenderer->setShadowVolume(nullptr);
+    RenderSettings s = smallFrame(128, 128);
+    s.background = glm::vec4(0.0f);
+    s.drawVolumeBox = false;
+    s.shadows = false;
+    s.camera.eye = {0, 0, 2};
+    s.camera.target = {0, 0, 0};
+    s.camera.fovYDegrees = 40;
+    const double pixel = 2.0 * 2.0 * std::tan(glm::radians(20.0)) / 128.0; // world a pixel
+    auto strand = [&](float y, double widthPx, std::vector<glm::uvec4>& out) {
+        const uint32_t half = glm::packHalf1x16(float(widthPx * pixel));
+        for (int i = 0; i <= 10; ++i) {
+            const glm::vec3 p(-0.5f + 0.1f * float(i), y, 0.0f);
+            out.push_back({glm::floatBitsToUint(p.x), glm::floatBitsToUint(p.y),
+                           glm::floatBitsToUint(p.z),
+                           half | 1u << 16 | (i == 10 ? VKH_STRAND_END_BIT : 0u)});
+        }
+    };
+    const double lengthPx = 1.0 / pixel;
+    for (double widthPx : {0.3, 5.0}) {
+        std::vector<glm::uvec4> points;
+        strand(0.21f, widthPx, points);
+        gRenderer->setStrands(points);
+        FrameStats st;
+        RgbaImage img = gRenderer->render(s, VolumePlacement::standing(), &st);
+        double alpha = 0.0, peak = 0.0;
+        for (const glm::vec4& p : img.pixels) {
+            alpha += p.a;
+            peak = std::max(peak, double(p.a));
+        }
+        // Coverage × drawn width is the width, below a pixel as above.
+        const double expected = lengthPx * widthPx;
+        EXPECT_NEAR(alpha, expected, 0.04 * expected) << widthPx << " px";
+        EXPECT_NEAR(peak, widthPx < 1.0 ? widthPx : 1.0, 0.02) << widthPx << " px";
+        EXPECT_EQ(st.slices, 0u);
+    }
+    gRenderer->setStrands({});
 }

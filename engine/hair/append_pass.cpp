@@ -16,7 +16,10 @@ Result<AppendPass> AppendPass::create(Device& device) {
     auto fs = loadShader(dev, "hair_append.frag");
     if (!fs)
         return fs.error();
-    p.m_vs = std::move(*vs), p.m_fs = std::move(*fs);
+    auto svs = loadShader(dev, "strand_append.vert");
+    if (!svs)
+        return svs.error();
+    p.m_vs = std::move(*vs), p.m_fs = std::move(*fs), p.m_strandVs = std::move(*svs);
     const auto v = VK_SHADER_STAGE_VERTEX_BIT, f = VK_SHADER_STAGE_FRAGMENT_BIT;
     const auto sb = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
     p.m_setLayout =
@@ -29,10 +32,11 @@ Result<AppendPass> AppendPass::create(Device& device) {
                                   {VKH_APPEND_VERTICES, sb, v},
                                   {VKH_APPEND_TILE_COUNTS, sb, f},
                                   {VKH_APPEND_UNSORTED, sb, f}},
-                                 3);
+                                 4);
     p.m_boxSet = p.m_setLayout.allocate();
     p.m_clusterSet = p.m_setLayout.allocate();
     p.m_shellSet = p.m_setLayout.allocate();
+    p.m_strandSet = p.m_setLayout.allocate();
     p.m_layout = makePipelineLayout(dev, p.m_setLayout.get(), 0);
     // Specialization: 0 subgroup ballots (lavapipe), 1 counting pre-pass,
     // 2 count every fragment exactly.
@@ -42,26 +46,32 @@ Result<AppendPass> AppendPass::create(Device& device) {
     gd.depthFormat = kDepthFormat;
     // Counting fragments in the shader is exact but costs an atomic each; with
     // pipeline statistics, frames that do not ask for full statistics skip it.
-    BoolSpecialization counting{ballot, false, true};
-    gd.fragSpec = counting.info();
-    p.m_appendCountingPipe = makeGraphics(dev, gd);
-    if (device.pipelineStatistics()) {
-        BoolSpecialization plain{ballot, false, false};
-        gd.fragSpec = plain.info();
-        p.m_appendPipe = makeGraphics(dev, gd);
+    // The same three for slices (kStrands false) and strands (true).
+    for (bool strands : {false, true}) {
+        gd.vert = strands ? p.m_strandVs.get() : p.m_vs.get();
+        gd.depthTest = true;
+        BoolSpecialization counting{ballot, false, true, strands};
+        gd.fragSpec = counting.info();
+        (strands ? p.m_strandCountingPipe : p.m_appendCountingPipe) = makeGraphics(dev, gd);
+        if (device.pipelineStatistics()) {
+            BoolSpecialization plain{ballot, false, false, strands};
+            gd.fragSpec = plain.info();
+            (strands ? p.m_strandPipe : p.m_appendPipe) = makeGraphics(dev, gd);
+        }
+        // The count runs at a quarter of the resolution, where the mesh depth
+        // does not line up: it counts without depth tests (an overestimate, so
+        // buckets err on the safe side) and leaves the depth image untouched.
+        BoolSpecialization count{ballot, true, true, strands};
+        gd.fragSpec = count.info();
+        gd.depthTest = false;
+        (strands ? p.m_strandCountPipe : p.m_countPipe) = makeGraphics(dev, gd);
     }
-    // The count runs at a quarter of the resolution, where the mesh depth
-    // does not line up: it counts without depth tests (an overestimate, so
-    // buckets err on the safe side) and leaves the depth image untouched.
-    BoolSpecialization count{ballot, true, true};
-    gd.fragSpec = count.info();
-    gd.depthTest = false;
-    p.m_countPipe = makeGraphics(dev, gd);
     return p;
 }
 
 void AppendPass::writeDescriptors(DescriptorWrites& w, const FrameInputs& in, VkBuffer boxVertices,
-                                  VkBuffer clusterVertices, VkBuffer shellVertices) const {
+                                  VkBuffer clusterVertices, VkBuffer shellVertices,
+                                  VkBuffer strandPoints) const {
     // The box, the clusters and the shells share the layout; they differ in
     // the vertices.
     auto write = [&](VkDescriptorSet set, VkBuffer vertices) {
@@ -81,6 +91,8 @@ void AppendPass::writeDescriptors(DescriptorWrites& w, const FrameInputs& in, Vk
         write(m_clusterSet, clusterVertices);
     if (shellVertices != VK_NULL_HANDLE)
         write(m_shellSet, shellVertices);
+    if (strandPoints != VK_NULL_HANDLE)
+        write(m_strandSet, strandPoints);
 }
 
 void AppendPass::record(VkCommandBuffer cmd, Mode mode, PixelRect r, const RenderSettings& s,
@@ -122,6 +134,15 @@ void AppendPass::record(VkCommandBuffer cmd, Mode mode, PixelRect r, const Rende
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m_layout.get(), 0, 1,
                                 &m_shellSet, 0, nullptr);
         vkCmdDraw(cmd, draws.shellVertices, 1, 0, 0);
+    }
+    if (draws.strandPoints > 1) {
+        const VkPipeline sp = mode == Mode::kCount            ? m_strandCountPipe.get()
+                              : mode == Mode::kAppendCounting ? m_strandCountingPipe.get()
+                                                              : m_strandPipe.get();
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, sp);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m_layout.get(), 0, 1,
+                                &m_strandSet, 0, nullptr);
+        vkCmdDraw(cmd, 6 * (draws.strandPoints - 1), 1, 0, 0); // a ribbon a segment
     }
     vkCmdEndRendering(cmd);
 }

@@ -29,24 +29,29 @@ class AppendPass {
         VkBuffer boxIndirect = VK_NULL_HANDLE;     // null: no box
         VkBuffer clusterIndirect = VK_NULL_HANDLE; // null: no clusters
         uint32_t shellVertices = 0;                // short hair's static shells and fins (0: none)
+        uint32_t strandPoints = 0;                 // explicit strands' points (0: none)
     };
     static Result<AppendPass> create(Device& dev);
     // Without pipeline statistics every frame counts fragments exactly.
     bool hasUncountedPipeline() const { return bool(m_appendPipe); }
     // clusterVertices, shellVertices null: no clusters, no short hair.
     void writeDescriptors(DescriptorWrites& w, const FrameInputs& in, VkBuffer boxVertices,
-                          VkBuffer clusterVertices, VkBuffer shellVertices) const;
+                          VkBuffer clusterVertices, VkBuffer shellVertices,
+                          VkBuffer strandPoints = VK_NULL_HANDLE) const;
     // Within `r`. kCount draws at 1/VKH_COUNT_SCALE of the resolution.
     void record(VkCommandBuffer cmd, Mode mode, PixelRect r, const RenderSettings& s,
                 const FrameTargets& t, Draws draws) const;
 
   private:
-    UniqueShaderModule m_vs, m_fs;
+    UniqueShaderModule m_vs, m_fs, m_strandVs;
     DescriptorLayout m_setLayout; // two sets: the box and the clusters
     UniquePipelineLayout m_layout;
     UniquePipeline m_appendPipe, m_appendCountingPipe, m_countPipe;
+    // Explicit strands: ribbons from strand_append.vert, the same fragment
+    // shader with kStrands.
+    UniquePipeline m_strandPipe, m_strandCountingPipe, m_strandCountPipe;
     VkDescriptorSet m_boxSet = VK_NULL_HANDLE, m_clusterSet = VK_NULL_HANDLE,
-                    m_shellSet = VK_NULL_HANDLE;
+                    m_shellSet = VK_NULL_HANDLE, m_strandSet = VK_NULL_HANDLE;
 };
 
 } // namespace vkh

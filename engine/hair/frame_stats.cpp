@@ -16,14 +16,14 @@ using ull = unsigned long long;
 } // namespace
 
 std::string describeCounts(const FrameStats& st, uint32_t width, uint32_t height) {
-    const std::string samples =
-        st.supersample > 1 ? format(" (antialias %u: %ux%u samples)", st.supersample,
-                                    width * st.supersample, height * st.supersample)
-                           : std::string();
+    const std::string samples = st.supersample > 1
+                                    ? format(" (antialias %u: %ux%u samples)", st.supersample,
+                                             width * st.supersample, height * st.supersample)
+                                    : std::string();
     return format("%ux%u%s: %u slices, %llu fragments, %llu nodes, longest list %u, %llu pixels "
                   "sorted, %llu tail nodes, %u bucket(s)%s",
-                  width, height, samples.c_str(), st.slices, ull(st.fragments), ull(st.nodes), st.longestList,
-                  ull(st.sortedPixels), ull(st.tailNodes), st.buckets,
+                  width, height, samples.c_str(), st.slices, ull(st.fragments), ull(st.nodes),
+                  st.longestList, ull(st.sortedPixels), ull(st.tailNodes), st.buckets,
                   st.overflowedPasses ? " after overflow" : "");
 }
 
@@ -63,9 +63,8 @@ Json::Value statsJson(const FrameStats& st, uint32_t width, uint32_t height) {
     j["buckets"] = st.buckets;
     j["overflowedPasses"] = st.overflowedPasses;
     j["nodeCapacity"] = Json::UInt64(st.nodeCapacity);
-    j["nodePoolBytesPerPixel"] =
-        double(st.nodeCapacity) * double(gpu::kNodeBytes) /
-        (double(width) * height * st.supersample * st.supersample);
+    j["nodePoolBytesPerPixel"] = double(st.nodeCapacity) * double(gpu::kNodeBytes) /
+                                 (double(width) * height * st.supersample * st.supersample);
     j["meshMs"] = st.meshMs;
     j["sliceMs"] = st.sliceMs;
     j["countMs"] = st.countMs;

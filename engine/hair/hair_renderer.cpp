@@ -49,6 +49,8 @@ struct HairRenderer::Impl {
     Buffer frameUniforms, counters, nodes;
     Buffer shells; // short hair's shells and fins (static, engine/scene/drape_shell.h)
     uint32_t shellVertices = 0;
+    Buffer strands; // explicit strands' points (shared/strand_points.h)
+    uint32_t strandPoints = 0;
     uint64_t nodeBytes = 0;
     FrameTargets targets;
     // The previous size's: the viewer alternates between two sizes (moving
@@ -91,7 +93,8 @@ struct HairRenderer::Impl {
         clusters.writeDescriptors(w, in);
         append.writeDescriptors(w, in, box.vertices(),
                                 clusters.empty() ? VK_NULL_HANDLE : clusters.vertices(),
-                                shellVertices ? shells.get() : VK_NULL_HANDLE);
+                                shellVertices ? shells.get() : VK_NULL_HANDLE,
+                                strandPoints ? strands.get() : VK_NULL_HANDLE);
         resolve.writeDescriptors(w, in);
         w.submit(dev.device());
         descriptorsStale = false;
@@ -115,7 +118,8 @@ struct HairRenderer::Impl {
 
     AppendPass::Draws draws(const RenderSettings& s) const {
         return {s.drawVolumeBox ? box.indirect() : VK_NULL_HANDLE,
-                clusters.empty() ? VK_NULL_HANDLE : clusters.indirect(), shellVertices};
+                clusters.empty() ? VK_NULL_HANDLE : clusters.indirect(), shellVertices,
+                strandPoints};
     }
 
     // Mesh, slice and (if countFirst) the counting pre-pass: one submission.
@@ -291,6 +295,7 @@ void HairRenderer::setScene(const PreparedScene& scene) {
     setVolumes(texturePointers(scene.textures));
     setClusters(scene.rings);
     setShells(scene.shellVertices);
+    setStrands(scene.strandPoints);
     setMeshes(scene.meshes, scene.meshImages);
     setShadowVolume(&scene.shadows, scene.settings.lights);
 }
@@ -321,6 +326,20 @@ void HairRenderer::setShells(const std::vector<gpu::SliceVertex>& vertices) {
         const size_t bytes = vertices.size() * sizeof(gpu::SliceVertex);
         m.shells = Buffer::create(m_dev, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, kHostVisible);
         std::memcpy(m.shells.mapped(), vertices.data(), bytes);
+    }
+    m.sceneChanged();
+}
+
+void HairRenderer::setStrands(const std::vector<glm::uvec4>& points) {
+    m_dev.waitIdle();
+    Impl& m = *m_impl;
+    const size_t bytes = points.size() * sizeof(glm::uvec4);
+    VKH_ASSERT_LE(uint64_t(bytes), uint64_t(m_dev.properties().limits.maxStorageBufferRange));
+    m.strandPoints = uint32_t(points.size());
+    m.strands = {};
+    if (!points.empty()) {
+        m.strands = Buffer::create(m_dev, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, kHostVisible);
+        std::memcpy(m.strands.mapped(), points.data(), bytes);
     }
     m.sceneChanged();
 }

@@ -50,6 +50,11 @@ class HairRenderer {
     // Short hair's shells and fins (engine/scene/drape_shell.h), triangles,
     // drawn as they are every frame. Empty: none.
     void setShells(const std::vector<gpu::SliceVertex>& vertices);
+    // Explicit strands' points (shared/strand_points.h: xyz, width, material,
+    // end of strand), drawn as camera-facing ribbons of their width, at least
+    // a pixel wide with coverage as opacity. At most one storage binding
+    // (prepareScene refuses more). Empty: none.
+    void setStrands(const std::vector<glm::uvec4>& points);
     // Opaque meshes (world space) drawn before the hair, which they hide and
     // which hair is composited over. Base-colour textures are `images` (at
     // most VKH_MAX_MESH_TEXTURES). Empty: none.

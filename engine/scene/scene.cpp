@@ -281,6 +281,25 @@ Status parseNode(Ctx& c, const Json::Value& v, const std::string& path, const gl
         VKH_TRY(mf.rejectUnknown());
         c.scene.meshes.push_back(mesh);
     }
+    if (const Json::Value* st = f.get("strands")) {
+        JsonFields sf(c.doc, *st, f.fieldName("strands"));
+        VKH_TRY(sf.isObject());
+        SceneStrands s;
+        s.node = name;
+        s.transform = xf;
+        s.attributes = attrs;
+        VKH_TRY(pathField(c, sf, "file", s.file, "strand file"));
+        if (s.file.empty())
+            return sf.error(*st, "field '" + f.fieldName("strands") +
+                                     "': give the strand 'file' (.hair or .data)");
+        const std::string ext = fs::path(s.file).extension().string();
+        if (ext != ".hair" && ext != ".data")
+            return sf.error(*sf.get("file"),
+                            "field '" + sf.fieldName("file") + "': expected a .hair or .data file");
+        VKH_TRY(sf.number("width", s.width, {0.0, 1.0, true}));
+        VKH_TRY(sf.rejectUnknown());
+        c.scene.strands.push_back(s);
+    }
     if (const Json::Value* cl = f.get("clusters")) {
         if (!cl->isArray())
             return f.error(*cl, "field '" + f.fieldName("clusters") + "': expected an array");

@@ -45,6 +45,19 @@ struct HairAttributes {
 // few bytes of scene cannot take gigabytes; fzt-bake bakes up to 512³.
 constexpr uint64_t kMaxInlineRecipeCells = uint64_t(256) * 256 * 256;
 
+// Explicit strands (a .hair or .data file) drawn as they are, shaded with
+// the node's hair attributes (their texture is unused).
+struct SceneStrands {
+    std::string node;
+    std::string file; // absolute after parsing
+    glm::mat4 transform{1.0f};
+    HairAttributes attributes;
+    double width = 0.0; // world width of every strand; 0: the file's thickness (.hair)
+};
+// Points a scene's strands may have in all: one storage binding of 16 bytes
+// a point within Vulkan's least guaranteed range (2²⁷ bytes).
+constexpr uint64_t kMaxStrandPoints = (uint64_t(1) << 27) / 16;
+
 struct TextureSource {
     std::string file;                           // a .fzt, absolute after parsing
     std::optional<texelgen::BakeRecipe> recipe; // or baked from this inline recipe
@@ -145,6 +158,7 @@ struct Scene {
     std::vector<SceneMesh> meshes;
     std::vector<GrowRule> growth;
     std::vector<DrapeRule> drapes;
+    std::vector<SceneStrands> strands;
     Json::Value source; // the parsed document, for round trips
 };
 

@@ -3,11 +3,16 @@
 #include "engine/scene/cluster_growth.h"
 #include "engine/scene/gltf_mesh.h"
 #include "engine/scene/mesh_distance.h"
+#include "interchange/strand_files.h"
+#include "shared/strand_points.h"
 #include "texelgen/baker.h"
 #include "texelgen/fzt_file.h"
 
 #include <algorithm>
 #include <cmath>
+#include <glm/gtc/packing.hpp>
+#include <glm/gtc/type_ptr.hpp>
+#include <glm/mat3x3.hpp>
 #include <set>
 
 namespace vkh {
@@ -157,7 +162,8 @@ Result<size_t> growthRegion(const Scene& scene, const MeshRanges& ranges, const 
             region = i;
     if (region == last && mesh.file.empty())
         return makeError(g.where, ": node '", g.node, "' grows from material '", g.material,
-                         "' of node '", g.mesh, "', a sphere, which has no materials: grow from "
+                         "' of node '", g.mesh,
+                         "', a sphere, which has no materials: grow from "
                          "the sphere itself with \"from\": {\"sphere\": {\"center\": [x, y, z], "
                          "\"radius\": r}}");
     if (region == last) {
@@ -165,8 +171,8 @@ Result<size_t> growthRegion(const Scene& scene, const MeshRanges& ranges, const 
         for (size_t i = first; i < last; ++i)
             names += (names.empty() ? "'" : ", '") + out.meshes[i].material + "'";
         return makeError(g.where, ": node '", g.node, "' grows from material '", g.material,
-                         "', which ", mesh.file, " does not have (it has ", names.empty() ? std::string("none") : names,
-                         ")");
+                         "', which ", mesh.file, " does not have (it has ",
+                         names.empty() ? std::string("none") : names, ")");
     }
     if (out.meshes[region].triangles() == 0)
         return makeError(g.where, ": material '", g.material, "' has no triangles to grow from");
@@ -334,6 +340,8 @@ Result<std::vector<uint32_t>> assignMaterials(const Scene& scene, PreparedScene&
         all.push_back(&c.attributes.shading);
     for (const DrapeRule& r : scene.drapes)
         all.push_back(&r.attributes.shading);
+    for (const SceneStrands& s : scene.strands)
+        all.push_back(&s.attributes.shading);
     for (const Shading* shading : all) {
         const Shading& sh = *shading;
         uint32_t found = 0;
@@ -349,9 +357,43 @@ Result<std::vector<uint32_t>> assignMaterials(const Scene& scene, PreparedScene&
         }
         materialOf.push_back(found);
     }
-    out.drapeMaterials.assign(materialOf.begin() + out.clusters.size(), materialOf.end());
+    const auto drapesEnd = materialOf.begin() + long(out.clusters.size() + scene.drapes.size());
+    out.drapeMaterials.assign(materialOf.begin() + long(out.clusters.size()), drapesEnd);
+    out.strandMaterials.assign(drapesEnd, materialOf.end());
     materialOf.resize(out.clusters.size());
     return materialOf;
+}
+
+// Each strand file read, transformed to world space and packed for the GPU.
+Status loadStrands(const Scene& scene, PreparedScene& out) {
+    uint64_t total = 0;
+    for (size_t k = 0; k < scene.strands.size(); ++k) {
+        const SceneStrands& s = scene.strands[k];
+        auto m = readStrandFile(s.file);
+        if (!m)
+            return m.error();
+        total += m->points.size();
+        if (total > kMaxStrandPoints)
+            return makeError(s.file, ": the scene's strands have ", total, " points; at most ",
+                             kMaxStrandPoints, " fit one storage binding on every device");
+        // Widths scale with the transform (the cube root of its volume scale).
+        const float scale = std::cbrt(std::fabs(glm::determinant(glm::mat3(s.transform))));
+        const uint32_t material = out.strandMaterials[k];
+        size_t at = 0;
+        for (uint32_t count : m->counts) {
+            for (uint32_t i = 0; i < count; ++i, ++at) {
+                const glm::vec3 p = glm::vec3(s.transform * glm::vec4(m->points[at], 1.0f));
+                const float w = s.width > 0.0 ? float(s.width)
+                                              : scale * (m->thickness.empty() ? m->defaultThickness
+                                                                              : m->thickness[at]);
+                const uint32_t half = glm::packHalf1x16(w);
+                out.strandPoints.push_back(glm::uvec4(
+                    glm::floatBitsToUint(p.x), glm::floatBitsToUint(p.y), glm::floatBitsToUint(p.z),
+                    half | material << 16 | (i + 1 == count ? VKH_STRAND_END_BIT : 0u)));
+            }
+        }
+    }
+    return {};
 }
 
 } // namespace
@@ -364,9 +406,19 @@ Result<PreparedScene> prepareScene(const Scene& scene, int threads, bool progres
         return ranges.error();
     VKH_TRY(growAll(scene, *ranges, out, threads, progress));
     VKH_TRY(drapeAll(scene, *ranges, out));
-    if (out.clusters.empty() && out.drapeRules.empty())
-        return makeError(scene.file, ": the scene has no hair (clusters, grow or drape)");
+    if (out.clusters.empty() && out.drapeRules.empty() && scene.strands.empty())
+        return makeError(scene.file, ": the scene has no hair (clusters, grow, drape or strands)");
     VKH_TRY(gatherTextures(scene, out, threads, progress));
+    if (out.textures.empty()) {
+        // Strands only: the renderer's atlas still needs a texture.
+        texelgen::FuzzyTexture none;
+        none.nx = none.ny = none.nz = 1;
+        none.density = {0};
+        none.tangent = {{0, 0, 0, 0}};
+        none.provenance = "{}";
+        out.textures.push_back(std::move(none));
+        out.textureNames.push_back("");
+    }
     RenderSettings& s = out.settings;
     s.width = scene.width;
     s.supersample = scene.antialias;
@@ -383,6 +435,7 @@ Result<PreparedScene> prepareScene(const Scene& scene, int threads, bool progres
     out.rings = buildClusterRings(out.clusters, *materialOf, out.clusterTextures,
                                   textureWidths(out.textures));
     out.clusterMaterials = std::move(*materialOf);
+    VKH_TRY(loadStrands(scene, out));
     VKH_TRY(redrapeScene(out, progress));
     return out;
 }

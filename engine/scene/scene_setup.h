@@ -34,8 +34,12 @@ struct PreparedScene {
     std::vector<size_t> drapeRegions;
     std::vector<DrapeGrid> drapes;
     std::vector<uint32_t> drapeTextures, drapeMaterials;
-    std::vector<uint32_t> drapeCells; // cells of each grid kept as hair
+    std::vector<uint32_t> strandMaterials; // per Scene::strands entry
+    std::vector<uint32_t> drapeCells;      // cells of each grid kept as hair
     std::vector<gpu::SliceVertex> shellVertices;
+    // Explicit strands' points for HairRenderer::setStrands
+    // (shared/strand_points.h), world space.
+    std::vector<glm::uvec4> strandPoints;
     // The drapes' hair as light through hair sees it: a short upright cluster
     // a kept cell, its texture and material, and the σ scale that makes its
     // optical depth up the cell the shells' (nz texture cells over the height).

@@ -6,3 +6,7 @@ target_link_libraries(texelgen_bench PRIVATE vkhair_texelgen benchmark::benchmar
 add_executable(growth_bench growth_bench.cpp)
 target_link_libraries(growth_bench PRIVATE vkhair_render_common benchmark::benchmark vkhair_warnings)
 target_compile_definitions(growth_bench PRIVATE VKHAIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Reading strand files (.hair).
+add_executable(strand_io_bench strand_io_bench.cpp)
+target_link_libraries(strand_io_bench PRIVATE vkhair_interchange benchmark::benchmark vkhair_warnings)

@@ -174,6 +174,16 @@ if "$vkhair" export "$scenes/fig7_6.json" --hair "$tmp/e.hair" --data "$tmp/e.da
    grep -q "strands, .* points from 1 clusters" "$tmp/export.err"; then ok; else bad "export: $(cat "$tmp/export.err")"; fi
 expect_fail export-nothing "nothing to do" export "$scenes/fig7_6.json"
 expect_fail export-partial "nodir/e.pbrt" export "$scenes/fig7_6.json" --hair "$tmp/out/e.hair" --pbrt "$tmp/nodir/e.pbrt"
+# Explicit strands: the exported .hair drawn as a scene node; a missing or
+# wrong strand file is refused with its position.
+printf '{"format": "vkhair-scene", "image": {"width": 32, "height": 32, "antialias": 1},\n "nodes": [{"name": "s", "strands": {"file": "e.hair"}}]}\n' >"$tmp/strands.json"
+if "$vkhair" render "$tmp/strands.json" -o "$tmp/strands.png" --validate --stats >"$tmp/strands.out" 2>&1 &&
+   grep -q " 0 slices, [1-9][0-9]* fragments" "$tmp/strands.out"; then ok; else bad "strands scene: $(cat "$tmp/strands.out")"; fi
+printf '{"format": "vkhair-scene",\n "nodes": [{"name": "s",\n  "strands": {"file": "none.hair"}}]}\n' >"$tmp/strands-missing.json"
+expect_fail strands-missing "strands-missing.json:3:" render "$tmp/strands-missing.json" -o "$tmp/out/x.png"
+head -c 300 "$tmp/e.hair" >"$tmp/trunc.hair"
+printf '{"format": "vkhair-scene",\n "nodes": [{"name": "s", "strands": {"file": "trunc.hair"}}]}\n' >"$tmp/strands-trunc.json"
+expect_fail strands-trunc "trunc.hair: byte 300: truncated" render "$tmp/strands-trunc.json" -o "$tmp/out/x.png"
 # A node pool larger than one storage binding is lowered with a warning.
 "$vkhair" render --fzt "$tmp/w.fzt" -o "$tmp/pool.png" --size 16x16 --node-pool-mib 2048 2>"$tmp/err"
 if grep -q "warning: --node-pool-mib 2048 is more than" "$tmp/err" && [ -f "$tmp/pool.png" ]; then ok; else bad "node pool warning: $(cat "$tmp/err")"; fi

@@ -1,0 +1,62 @@
+#version 460
+// Append pass for explicit strands (scene `strands`, vkhair export's .hair):
+// every segment a camera-facing ribbon of its world width, drawn at least a
+// pixel wide; a thinner strand covers that fraction of its pixel (coverage
+// antialiasing), which becomes the node's opacity in hair_append.frag
+// (kStrands). Points: xyz as float bits and w packed (shared/strand_points.h).
+#extension GL_GOOGLE_include_directive : require
+#include "shared/bindings.h"
+#include "shared/shared_types.h"
+#include "shared/strand_points.h"
+
+layout(set = 0, binding = VKH_APPEND_FRAME) uniform Frame { FrameUniforms u; };
+layout(set = 0, binding = VKH_APPEND_VERTICES, std430) readonly buffer Points { uvec4 points[]; };
+layout(location = 0) out vec3 outTex; // x coverage
+layout(location = 1) out vec3 outWorld;
+layout(location = 2) out vec3 outFrameN; // the strand's direction
+layout(location = 3) out vec3 outFrameB;
+layout(location = 4) flat out vec4 outSlab;
+layout(location = 5) out float outAlong;
+layout(location = 6) flat out uint outMaterial;
+layout(location = 7) flat out vec4 outSlot;
+
+const float kAlong[6] = float[](0.0, 1.0, 1.0, 0.0, 1.0, 0.0);
+const float kAcross[6] = float[](-1.0, -1.0, 1.0, -1.0, 1.0, 1.0);
+
+void main() {
+    uint seg = uint(gl_VertexIndex) / 6u, corner = uint(gl_VertexIndex) % 6u;
+    uvec4 a = points[seg], b = points[seg + 1u];
+    vec3 p0 = uintBitsToFloat(a.xyz), p1 = uintBitsToFloat(b.xyz);
+    float s = kAlong[corner], side = kAcross[corner];
+    vec3 p = mix(p0, p1, s);
+    float width = mix(strandPointWidth(a.w), strandPointWidth(b.w), s);
+    vec3 t = p1 - p0;
+    t = dot(t, t) > 1e-20 ? normalize(t) : vec3(0.0, 1.0, 0.0);
+    vec3 perp = cross(t, u.eye.xyz - p);
+    perp = dot(perp, perp) > 1e-20 ? normalize(perp) : normalize(cross(t, vec3(0.3, 0.5, 0.8)));
+    vec4 c = u.viewProj * vec4(p, 1.0);
+    vec4 q0 = u.viewProj * vec4(p0, 1.0), q1 = u.viewProj * vec4(p1, 1.0);
+    outMaterial = strandPointMaterial(a.w) | (uint(VKH_TILING_ONCE) << 8);
+    outSlot = vec4(0.0);
+    outAlong = 0.0;
+    outSlab = vec4(perp, 1.0);
+    outFrameN = t;
+    outFrameB = perp;
+    outWorld = p;
+    // The last point of a strand starts no segment; nor does one behind the
+    // eye (clipped whole: outside the far plane).
+    if (strandPointEnds(a.w) || c.w <= 1e-6 || q0.w <= 1e-6 || q1.w <= 1e-6) {
+        outTex = vec3(0.0);
+        gl_Position = vec4(0.0, 0.0, 2.0, 1.0);
+        return;
+    }
+    vec2 size = vec2(u.counts.zw);
+    vec4 c2 = u.viewProj * vec4(p + perp * width, 1.0);
+    float widthPx = length((c2.xy / c2.w - c.xy / c.w) * 0.5 * size);
+    float drawnPx = max(widthPx, 1.0);
+    vec2 d = (q1.xy / q1.w - q0.xy / q0.w) * size;
+    vec2 n = dot(d, d) > 1e-12 ? normalize(vec2(-d.y, d.x)) : vec2(1.0, 0.0);
+    c.xy += n * (side * drawnPx / size) * c.w;
+    outTex = vec3(clamp(widthPx / drawnPx, 0.0, 1.0), side, 0.0);
+    gl_Position = c;
+}
