@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # Runs one libFuzzer harness for a while, from a seed corpus of the repo's own
 # files. Findings (crash-*, leak-*, timeout-*) land in build-fuzz/findings/NAME/.
-#   tools/fuzz.sh NAME SECONDS        NAME: scene | recipe | gltf | fzt
+#   tools/fuzz.sh NAME SECONDS        NAME: scene | recipe | gltf | fzt | strands
 # Builds build-fuzz/ with clang (-DVKHAIR_FUZZ=ON) first if needed.
 set -euo pipefail
-name=${1:?usage: tools/fuzz.sh scene|recipe|gltf|fzt SECONDS} secs=${2:-600}
+name=${1:?usage: tools/fuzz.sh scene|recipe|gltf|fzt|strands SECONDS} secs=${2:-600}
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${VKHAIR_FUZZ_BUILD:-$root/build-fuzz}
-case $name in scene|recipe|gltf|fzt) ;; *) echo "tools/fuzz.sh: no harness '$name'" >&2; exit 2;; esac
+case $name in scene|recipe|gltf|fzt|strands) ;; *) echo "tools/fuzz.sh: no harness '$name'" >&2; exit 2;; esac
 if [ ! -f "$build/build.ninja" ]; then
   cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_COMPILER=clang++ -DVKHAIR_FUZZ=ON -DVKHAIR_BUILD_TESTS=OFF \
@@ -39,6 +39,33 @@ PY
       { printf 'S'; cat "$f"; } >"$corpus/s-$(basename "$f")"
     done ;;
   gltf) python3 "$root/tools/fuzz_seed_glb.py" "$corpus/tetrahedron.glb" ;;
+  strands) # small .hair files with every optional array, and a .data (first byte picks)
+    python3 - "$corpus" <<'PY'
+import struct, sys
+out = sys.argv[1]
+strands = [[(0.1 * s, -0.05 * k, 0.02 * k) for k in range(4 + s)] for s in range(3)]
+pts = [q for p in strands for q in p]
+for flags in (2, 3, 7, 15, 31, 18):
+    head = b"HAIR" + struct.pack("<IIII", len(strands), len(pts), flags, 3) + struct.pack("<5f", 0.1, 0.2, 0.5, 0.4, 0.3)
+    head += b"fuzz seed".ljust(88, b"\0")
+    body = b""
+    if flags & 1:
+        body += b"".join(struct.pack("<H", len(p) - 1) for p in strands)
+    else:  # the default segment count for every strand
+        head = head[:8] + struct.pack("<I", 4 * len(strands)) + head[12:]
+        pts4 = [q for p in strands for q in p[:4]]
+    use = pts if flags & 1 else pts4
+    body += b"".join(struct.pack("<3f", *q) for q in use)
+    for bit in (4, 8):
+        if flags & bit:
+            body += b"".join(struct.pack("<f", 0.5) for _ in use)
+    if flags & 16:
+        body += b"".join(struct.pack("<3f", 0.3, 0.2, 0.1) for _ in use)
+    open("%s/h-%d.hair" % (out, flags), "wb").write(b"\0" + head + body)
+data = struct.pack("<i", len(strands)) + b"".join(struct.pack("<i", len(p)) + b"".join(struct.pack("<3f", *q) for q in p) for p in strands)
+open("%s/d.data" % out, "wb").write(b"\1" + data)
+PY
+    ;;
   fzt) # small bakes from the normal build, if there is one
     bake=${VKHAIR_BAKE:-$root/build/texelgen/fzt-bake}
     if [ -x "$bake" ]; then

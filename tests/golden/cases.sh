@@ -21,5 +21,6 @@ GOLDEN_CASES=(
   "scene_braid|@scenes/braid.json|"
   "scene_fig7_5|@scenes/fig7_5.json|"
   "scene_fur|@scenes/fur.json|"
+  "scene_strands|@tests/data/strands_scene.json|"
 )
 # Scene images take their size and background from the scene (256², grey).
