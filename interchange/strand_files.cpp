@@ -160,6 +160,12 @@ Result<StrandModel> parseCyHair(const uint8_t* data, size_t size, const std::str
     if (need < size)
         return r.fail(need, std::to_string(size - need) + " unexpected bytes after the arrays");
     r.at = kCyHairHeaderBytes;
+    // Without a segments array the strand count is not in the size above:
+    // check that it agrees with the points before it sizes anything.
+    if (!segs && uint64_t(strands) * (uint64_t(defaultSegments) + 1) != points)
+        return r.fail(16, "the default segment count makes " +
+                              std::to_string(uint64_t(strands) * (uint64_t(defaultSegments) + 1)) +
+                              " points, the header says " + std::to_string(points));
     m.counts.resize(strands);
     uint64_t total = 0;
     if (segs) {
@@ -167,15 +173,13 @@ Result<StrandModel> parseCyHair(const uint8_t* data, size_t size, const std::str
             m.counts[i] = uint32_t(r.get<uint16_t>()) + 1;
             total += m.counts[i];
         }
+        if (total != points)
+            return r.fail(kCyHairHeaderBytes,
+                          "the strands' segments make " + std::to_string(total) +
+                              " points, the header says " + std::to_string(points));
     } else {
         std::fill(m.counts.begin(), m.counts.end(), defaultSegments + 1);
-        total = uint64_t(strands) * (uint64_t(defaultSegments) + 1);
     }
-    if (total != points)
-        return r.fail(segs ? kCyHairHeaderBytes : 16,
-                      (segs ? "the strands' segments" : "the default segment count") +
-                          std::string(" make ") + std::to_string(total) +
-                          " points, the header says " + std::to_string(points));
     m.points.resize(points);
     for (glm::vec3& p : m.points) {
         const size_t at = r.at;

@@ -183,6 +183,18 @@ TEST(StrandFiles, CountsClaimingMoreThanTheFileAreRefusedBeforeAllocating) {
     auto s = parseHairSalon(d.data(), d.size(), "big.data");
     ASSERT_FALSE(s);
     EXPECT_NE(s.error().message.find("big.data: byte 0"), std::string::npos) << s.error().message;
+    // No segments array: the strand count is not in the file's size, so it
+    // must agree with the points before sizing anything (fuzz_strands found
+    // 4 billion strands of default segments on 0 points sizing 16 GB).
+    auto noSegs = handMadeHair(kCyHairPointsBit, 0);
+    noSegs.resize(128);
+    uint32_t zero = 0;
+    std::memcpy(noSegs.data() + 4, &huge, 4);
+    std::memcpy(noSegs.data() + 8, &zero, 4);
+    auto n = parseCyHair(noSegs.data(), noSegs.size(), "nosegs.hair");
+    ASSERT_FALSE(n);
+    EXPECT_NE(n.error().message.find("byte 16: the default segment count makes"), std::string::npos)
+        << n.error().message;
     // A strand claiming more points than are left.
     std::vector<uint8_t> e(8 + 12, 0);
     int32_t one = 1, lots = 1000000;
