@@ -3,6 +3,7 @@
 #include "engine/hair/cluster_lod.h"
 #include "engine/hair/hair_renderer.h"
 #include "engine/reference/cpu_reference.h"
+#include "engine/reference/strand_reference.h"
 #include "engine/scene/generalized_cylinder.h"
 #include "engine/scene/scene_setup.h"
 #include "shared/strand_points.h"
@@ -1030,5 +1031,44 @@ TEST_F(Engine, StrandsCoverTheirProjectedWidthTimesLength) {
         EXPECT_NEAR(peak, widthPx < 1.0 ? widthPx : 1.0, 0.02) << widthPx << " px";
         EXPECT_EQ(st.slices, 0u);
     }
+    gRenderer->setStrands({});
+}
+
+TEST_F(Engine, StrandOpacityMatchesTheCpuReference) {
+    // The strands golden's lock (400 wavy strands, tapering), alone: the GPU's
+    // composited opacity against renderStrandOpacity, pixel by pixel.
+    std::ifstream in(std::string(VKHAIR_SOURCE_DIR) + "/tests/data/strands_scene.json");
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    auto scene =
+        parseScene(text, std::string(VKHAIR_SOURCE_DIR) + "/tests/data/strands_scene.json");
+    ASSERT_TRUE(scene) << scene.error().message;
+    auto ready = prepareScene(*scene, 1);
+    ASSERT_TRUE(ready) << ready.error().message;
+    gRenderer->setScene(*ready);
+    gRenderer->setMeshes({}); // the opacity of the hair alone
+    RenderSettings s = ready->settings;
+    s.supersample = 1;
+    s.shadows = false;
+    s.background = glm::vec4(0.0f);
+    const RgbaImage gpu = gRenderer->render(s, VolumePlacement::standing(), nullptr);
+    const RgbaImage cpu = renderStrandOpacity(ready->strandPoints, s);
+    double sumGpu = 0, sumCpu = 0, absDiff = 0;
+    size_t covered = 0, far = 0;
+    for (size_t i = 0; i < gpu.pixels.size(); ++i) {
+        const double a = gpu.pixels[i].a, b = cpu.pixels[i].a;
+        sumGpu += a, sumCpu += b, absDiff += std::fabs(a - b);
+        covered += (a > 0.0 || b > 0.0);
+        far += std::fabs(a - b) > 0.25;
+    }
+    ASSERT_GT(covered, 2000u);
+    std::printf("strand opacity: GPU %.1f, CPU %.1f, mean |difference| %.4f over %zu pixels, "
+                "%.4f of them off by more than 0.25\n",
+                sumGpu, sumCpu, absDiff / double(covered), covered, double(far) / double(covered));
+    // Tolerance: edge pixels of a ribbon fall in or out by the rasterizer's
+    // rule against the reference's centre test, and the GPU interpolates the
+    // coverage perspective-correctly; the totals agree closely.
+    EXPECT_NEAR(sumGpu, sumCpu, 0.02 * sumCpu);
+    EXPECT_LT(absDiff / double(covered), 0.03);
+    EXPECT_LT(double(far) / double(covered), 0.02);
     gRenderer->setStrands({});
 }
