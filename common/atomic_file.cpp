@@ -65,6 +65,25 @@ Status writeFileAtomic(const std::string& path, std::span<const uint8_t> bytes) 
     return out.commit();
 }
 
+Result<std::vector<uint8_t>> readFileBytes(const std::string& path, uint64_t maxBytes,
+                                           const char* what) {
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec))
+        return makeError(path, fs::exists(path, ec) ? ": not a regular file" : ": no such file");
+    const uint64_t size = fs::file_size(path, ec);
+    if (ec)
+        return makeError(path, ": cannot read size: ", ec.message());
+    if (size > maxBytes)
+        return makeError(path, ": ", size, " bytes is larger than any valid ", what);
+    std::ifstream in(path, std::ios::binary);
+    if (!in)
+        return makeError(path, ": cannot open: ", std::strerror(errno));
+    std::vector<uint8_t> bytes(size);
+    if (size && !in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(size)))
+        return makeError(path, ": read failed");
+    return bytes;
+}
+
 Result<std::string> readFileText(const std::string& path) {
     std::error_code ec;
     if (!fs::exists(path, ec)) {

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <vector>
 
 namespace vkh {
 
@@ -44,5 +45,9 @@ Status writeFileAtomic(const std::string& path, std::span<const uint8_t> bytes);
 
 // Reads a whole file; the error names the file and the OS reason.
 Result<std::string> readFileText(const std::string& path);
+// Reads a whole binary file of at most maxBytes (a larger one is an error
+// naming `what`, before anything is allocated).
+Result<std::vector<uint8_t>> readFileBytes(const std::string& path, uint64_t maxBytes,
+                                           const char* what);
 
 } // namespace vkh

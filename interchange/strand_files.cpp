@@ -295,21 +295,12 @@ Result<StrandModel> readStrandFile(const std::string& path) {
     const std::string ext = std::filesystem::path(path).extension().string();
     if (ext != ".hair" && ext != ".data")
         return makeError(path, ": unknown strand file type '", ext, "' (.hair or .data)");
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec))
-        return makeError(path, std::filesystem::exists(path, ec) ? ": not a regular file"
-                                                                 : ": no such file");
-    const uint64_t size = std::filesystem::file_size(path, ec);
-    if (ec)
-        return makeError(path, ": cannot read size: ", ec.message());
-    std::ifstream in(path, std::ios::binary);
-    if (!in)
-        return makeError(path, ": cannot open");
-    std::vector<uint8_t> bytes(size);
-    if (size && !in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(size)))
-        return makeError(path, ": read failed");
-    return ext == ".hair" ? parseCyHair(bytes.data(), bytes.size(), path)
-                          : parseHairSalon(bytes.data(), bytes.size(), path);
+    // .hair counts are 32-bit: 128 + 2·2³² + 32·2³² bytes at most; .data the same order.
+    auto bytes = readFileBytes(path, uint64_t(146) << 30, "strand file");
+    if (!bytes)
+        return bytes.error();
+    return ext == ".hair" ? parseCyHair(bytes->data(), bytes->size(), path)
+                          : parseHairSalon(bytes->data(), bytes->size(), path);
 }
 
 } // namespace vkh

@@ -189,24 +189,12 @@ Status writeFzt(const std::string& path, const FuzzyTexture& t) {
 }
 
 Result<FuzzyTexture> readFzt(const std::string& path) {
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec))
-        return makeError(path, std::filesystem::exists(path, ec) ? ": not a regular file"
-                                                                 : ": no such file");
-    uint64_t size = std::filesystem::file_size(path, ec);
-    if (ec)
-        return makeError(path, ": cannot read size: ", ec.message());
     // The largest valid file: 512³ texels of 6 bytes plus the provenance limit.
-    const uint64_t maxBytes = fztLayout(512, 512, 512, kFztMaxProvenanceBytes).fileBytes;
-    if (size > maxBytes)
-        return makeError(path, ": ", size, " bytes is larger than any valid .fzt file");
-    std::ifstream in(path, std::ios::binary);
-    if (!in)
-        return makeError(path, ": cannot open");
-    std::vector<uint8_t> bytes(size);
-    if (size && !in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(size)))
-        return makeError(path, ": read failed");
-    return parseFzt(bytes.data(), bytes.size(), path);
+    auto bytes = readFileBytes(path, fztLayout(512, 512, 512, kFztMaxProvenanceBytes).fileBytes,
+                               ".fzt file");
+    if (!bytes)
+        return bytes.error();
+    return parseFzt(bytes->data(), bytes->size(), path);
 }
 
 } // namespace vkh::texelgen
