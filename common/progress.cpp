@@ -1,12 +1,15 @@
 #include "common/progress.h"
 
 #include <cstdio>
+#include <cstdlib>
 #include <unistd.h>
 
 namespace vkh {
 
 Progress::Progress(std::string label, uint64_t total, bool enabled, double quietSeconds)
-    : m_label(std::move(label)), m_total(total), m_enabled(enabled), m_quiet(quietSeconds),
+    : m_label(std::move(label)), m_total(total), m_enabled(enabled),
+      m_quiet(std::getenv("VKHAIR_PROGRESS_AFTER") ? std::atof(std::getenv("VKHAIR_PROGRESS_AFTER"))
+                                                   : quietSeconds),
       m_tty(isatty(fileno(stderr)) != 0), m_start(std::chrono::steady_clock::now()),
       m_lastPrint(m_start) {
 }

@@ -3,7 +3,8 @@
 // estimated from the rate so far. Nothing is printed for work that finishes
 // within `quietSeconds` (default one second), so quick work stays silent, nor
 // when stderr is not a terminal (logs and pipes stay clean); the line is
-// redrawn in place.
+// redrawn in place. VKHAIR_PROGRESS_AFTER=SECONDS in the environment replaces
+// the one second (the tests use 0, so that quick work shows its line).
 //
 //   Progress p("marching cells", strands.size());
 //   for (...) { ...; p.advance(); }   // thread-safe

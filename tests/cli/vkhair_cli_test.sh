@@ -187,13 +187,14 @@ expect_fail strands-trunc "trunc.hair: byte 300: truncated" render "$tmp/strands
 # A node pool larger than one storage binding is lowered with a warning.
 "$vkhair" render --fzt "$tmp/w.fzt" -o "$tmp/pool.png" --size 16x16 --node-pool-mib 2048 2>"$tmp/err"
 if grep -q "warning: --node-pool-mib 2048 is more than" "$tmp/err" && [ -f "$tmp/pool.png" ]; then ok; else bad "node pool warning: $(cat "$tmp/err")"; fi
-# Progress lines appear on a terminal for frames over a second (with the
-# time left), never with -q or into a pipe. `script` gives the terminal.
-progress_run() { script -qec "$vkhair render --fzt $tmp/w.fzt -o $tmp/prog.png --size 1024x1024 --antialias 1 --node-pool-mib 0.0625 $*" /dev/null | tr '\r' '\n'; }
+# Progress lines appear on a terminal (with the time left), never with -q or
+# into a pipe. `script` gives the terminal; VKHAIR_PROGRESS_AFTER=0 shows the
+# line for work under a second, so a small frame in many buckets will do.
+progress_run() { VKHAIR_PROGRESS_AFTER=0 script -qec "$vkhair render --fzt $tmp/w.fzt -o $tmp/prog.png --size 256x256 --antialias 1 --node-pool-mib 0.0625 $*" /dev/null | tr '\r' '\n'; }
 if command -v script >/dev/null; then
   progress_run >"$tmp/prog.tty"
   progress_run -q >"$tmp/prog.quiet"
-  "$vkhair" render --fzt "$tmp/w.fzt" -o "$tmp/prog.png" --size 1024x1024 --antialias 1 --node-pool-mib 0.0625 2>"$tmp/prog.pipe"
+  VKHAIR_PROGRESS_AFTER=0 "$vkhair" render --fzt "$tmp/w.fzt" -o "$tmp/prog.png" --size 256x256 --antialias 1 --node-pool-mib 0.0625 2>"$tmp/prog.pipe"
   if grep -q "vkhair: rendering: 100.0%" "$tmp/prog.tty" && grep -q "s left" "$tmp/prog.tty" &&
      ! grep -q "rendering" "$tmp/prog.quiet" && ! grep -q "rendering" "$tmp/prog.pipe"; then ok
   else bad "progress: tty: $(tail -c 300 "$tmp/prog.tty"); quiet: $(cat "$tmp/prog.quiet"); pipe: $(cat "$tmp/prog.pipe")"; fi
