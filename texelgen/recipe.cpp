@@ -355,4 +355,14 @@ Json::Value recipeToJson(const BakeRecipe& r) {
     return j;
 }
 
+std::optional<BakeRecipe> recipeFromProvenance(const std::string& provenance) {
+    auto prov = JsonDoc::parse(provenance, "provenance");
+    if (!prov || !prov->root().isObject() || !prov->root().isMember("recipe"))
+        return std::nullopt;
+    auto r = parseRecipeValue(*prov, prov->root()["recipe"], "recipe");
+    if (!r)
+        return std::nullopt;
+    return *r;
+}
+
 } // namespace vkh::texelgen

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <glm/vec3.hpp>
 #include <json/value.h>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -75,6 +76,10 @@ Result<BakeRecipe> parseRecipeValue(const JsonDoc& doc, const Json::Value& value
                                     const std::string& prefix);
 // Checks every range; the error names `origin` (a file or "command line").
 Status validateRecipe(const BakeRecipe& r, const std::string& origin);
+
+// The recipe a texture's provenance JSON records (a recipe bake's), or none
+// (a bake from strands, or provenance that does not parse).
+std::optional<BakeRecipe> recipeFromProvenance(const std::string& provenance);
 
 Json::Value recipeToJson(const BakeRecipe& r);
 const char* filterName(FilterKind f);

@@ -1,7 +1,6 @@
 #include "engine/scene/strand_export.h"
 
 #include "common/atomic_file.h"
-#include "common/json_doc.h"
 #include "engine/scene/generalized_cylinder.h"
 #include "texelgen/cardinal_spline.h"
 #include "texelgen/recipe.h"
@@ -19,19 +18,11 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-// The texture's strands, regrown from the recipe its provenance records.
-Result<std::vector<texelgen::Strand>> textureStrands(const texelgen::FuzzyTexture& t,
-                                                     const std::string& name) {
-    auto prov = JsonDoc::parse(t.provenance, "texture '" + name + "' provenance");
-    if (!prov || !prov->root().isObject() || !prov->root().isMember("recipe"))
-        return makeError("texture '", name,
-                         "' records no recipe to regrow its strands from (it was baked from "
-                         "strands: export needs a recipe texture)");
-    auto recipe = texelgen::parseRecipeValue(*prov, prov->root()["recipe"], "recipe");
-    if (!recipe)
-        return recipe.error();
-    return texelgen::growStrands(*recipe);
-}
+// A texture's strands as polylines, and the opacity each adds to a cell.
+struct TextureLines {
+    std::vector<std::vector<glm::dvec3>> lines;
+    double opacity = 0.0;
+};
 
 // The angle whose eq. 5.9 coordinate is the boundary point b of [0, 1]²
 // (the inverse of cylinderTexCoord), on the edge where |b − ½| is largest.
@@ -51,23 +42,28 @@ Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
                                        const StrandExportOptions& options,
                                        StrandExportStats* stats) {
     StrandExportStats st;
-    std::map<uint32_t, std::vector<std::vector<glm::dvec3>>> sampled; // per texture
+    std::map<uint32_t, TextureLines> sampled; // per texture
     for (uint32_t ti : scene.clusterTextures) {
         if (sampled.count(ti))
             continue;
-        auto strands = textureStrands(scene.textures[ti], scene.textureNames[ti]);
-        if (!strands)
-            return strands.error();
-        auto& out = sampled[ti];
-        for (const texelgen::Strand& s : *strands) {
+        // The texture's strands, regrown from the recipe its provenance records.
+        const auto recipe = texelgen::recipeFromProvenance(scene.textures[ti].provenance);
+        if (!recipe)
+            return makeError("texture '", scene.textureNames[ti],
+                             "' records no recipe to regrow its strands from (it was baked from "
+                             "strands: export needs a recipe texture)");
+        const std::vector<texelgen::Strand> strands = texelgen::growStrands(*recipe);
+        TextureLines& out = sampled[ti];
+        out.opacity = recipe->opacity;
+        for (const texelgen::Strand& s : strands) {
             texelgen::CardinalSpline spline(s.points, s.tension);
             std::vector<glm::dvec3> line;
             const int n = std::max(1, spline.segmentCount() * options.samplesPerSpan);
             for (int k = 0; k <= n; ++k)
                 line.push_back(spline.position(spline.maxParameter() * k / n));
-            out.push_back(std::move(line));
+            out.lines.push_back(std::move(line));
         }
-        st.textureStrands += strands->size();
+        st.textureStrands += strands.size();
     }
     StrandModel m;
     m.defaultThickness = 0.0f;
@@ -81,20 +77,14 @@ Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
         const bool once = a.tiling == HairAttributes::Tiling::kOnce;
         const double r0 = once ? 0.0 : a.textureOffset;
         const double r1 = once ? 1.0 : a.textureOffset + g.length() / a.repeatLength;
-        const double opacity = [&] {
-            auto prov = JsonDoc::parse(tex.provenance, "provenance");
-            if (prov && prov->root().isObject() && prov->root()["recipe"].isObject() &&
-                prov->root()["recipe"]["opacity"].isNumeric())
-                return prov->root()["recipe"]["opacity"].asDouble();
-            return texelgen::BakeRecipe{}.opacity;
-        }();
+        const TextureLines& lines = sampled[ti];
         const double meanRadius = 0.5 * (c.shape.rootRadius + c.shape.tipRadius);
-        const float thickness = float(opacity * 2.0 * meanRadius / double(tex.nx));
+        const float thickness = float(lines.opacity * 2.0 * meanRadius / double(tex.nx));
         ++st.clusters;
         for (int k = int(std::floor(r0)); k < int(std::ceil(r1)); ++k) {
             ++st.tiles;
             const bool flip = a.tiling == HairAttributes::Tiling::kMirror && (k & 1);
-            for (const auto& line : sampled[ti]) {
+            for (const auto& line : lines.lines) {
                 std::vector<glm::vec3> pts;
                 auto flush = [&] {
                     if (pts.size() >= 2) {

@@ -1,21 +1,8 @@
 #include "engine/viewer/scene_editor.h"
 
-#include "common/json_doc.h"
 #include "texelgen/baker.h"
 
 namespace vkh {
-
-namespace {
-// A texture's recipe, from its provenance, for the panel to edit.
-std::optional<texelgen::BakeRecipe> recipeOf(const texelgen::FuzzyTexture& t) {
-    std::optional<texelgen::BakeRecipe> r;
-    if (auto prov = JsonDoc::parse(t.provenance, "provenance"))
-        if (prov->root().isObject() && prov->root().isMember("recipe"))
-            if (auto parsed = texelgen::parseRecipeValue(*prov, prov->root()["recipe"], "recipe"))
-                r = *parsed;
-    return r;
-}
-} // namespace
 
 SceneEditor::SceneEditor(HairRenderer& renderer, PreparedScene scene)
     : m_renderer(renderer), m_scene(std::move(scene)) {
@@ -36,7 +23,7 @@ void SceneEditor::reload(PreparedScene scene) {
 
 void SceneEditor::startOver() {
     m_editTexture = 0;
-    recipe = recipeOf(m_scene.textures[0]);
+    recipe = texelgen::recipeFromProvenance(m_scene.textures[0].provenance);
     radiusScale = 1.0f;
     clusterTension = m_scene.clusters.empty() ? 0.0f : float(m_scene.clusters[0].shape.tension);
     m_shadowLights = m_scene.settings.lights;
@@ -85,7 +72,7 @@ std::string SceneEditor::textureName(int i) const {
 
 void SceneEditor::selectTexture(int i) {
     m_editTexture = i;
-    recipe = recipeOf(m_scene.textures[size_t(i)]);
+    recipe = texelgen::recipeFromProvenance(m_scene.textures[size_t(i)].provenance);
 }
 
 void SceneEditor::startBake() {
