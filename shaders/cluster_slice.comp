@@ -15,8 +15,10 @@
 layout(local_size_x = 64) in;
 layout(set = 0, binding = VKH_CLUSTER_SLICE_FRAME) uniform Frame { FrameUniforms u; };
 layout(set = 0, binding = VKH_CLUSTER_SLICE_RINGS, std430) readonly buffer Rings { ClusterRing rings[]; };
-// Per stretch: x first ring, y first slot, z slices, w pieces a slice | disks << 16
-// (chosen by the engine, cluster_lod.h).
+// Per stretch: x first ring, y first slot, z slices, w pieces a slice |
+// span << 8 | disks << 16 (chosen by the engine, cluster_lod.h): the stretch
+// runs from ring x to ring x + span, skipping the rings between (a span of
+// stretches that the level of detail joined).
 layout(set = 0, binding = VKH_CLUSTER_SLICE_STRETCHES, std430) readonly buffer Stretches { uvec4 stretches[]; };
 layout(set = 0, binding = VKH_CLUSTER_SLICE_VERTICES, std430) writeonly buffer Vertices { SliceVertex vertices[]; };
 layout(set = 0, binding = VKH_CLUSTER_SLICE_INDIRECT, std430) writeonly buffer Indirect { uint indirect[4]; };
@@ -110,7 +112,7 @@ void main() {
     // they go: slots are packed, so unused slices cost nothing.
     for (uint s = gl_GlobalInvocationID.x; s < pc.counts.x; s += gl_NumWorkGroups.x * 64u) {
         uvec4 st = stretches[s];
-        ClusterRing a = rings[st.x], b = rings[st.x + 1u];
+        ClusterRing a = rings[st.x], b = rings[st.x + max((st.w >> 8) & 0xffu, 1u)];
         vec3 mid = 0.5 * (a.origin.xyz + b.origin.xyz);
         vec3 n = normalize(a.normal.xyz + b.normal.xyz);
         vec3 bn = normalize(a.binormal.xyz + b.binormal.xyz);
@@ -122,7 +124,7 @@ void main() {
         // share: the volume is continuous along the cluster (no shingles).
         float nearestA = nearestAngle(a), nearestB = nearestAngle(b);
         nearestB = nearestA + (mod(nearestB - nearestA + kPi, 2.0 * kPi) - kPi);
-        const uint used = st.z, pieces = st.w & 0xffffu, disks = st.w >> 16;
+        const uint used = st.z, pieces = st.w & 0xffu, disks = st.w >> 16;
         const float step = kPi / float(used);
         vec3 slabNormal = normalize(ex * n + ey * bn);
         // Seen near the axis the chords turn edge-on; the engine then planned

@@ -4,6 +4,8 @@
 #include "engine/hair/cluster_lod.h"
 #include "shared/shared_types.h"
 
+#include <cmath>
+#include <glm/trigonometric.hpp>
 #include <gtest/gtest.h>
 #include <random>
 
@@ -207,4 +209,61 @@ TEST(ClusterLod, CoarsestSlotsIsThePlanAtTheFewestSlicesWithoutDisks) {
     EXPECT_GT(withDisks.disks, 0u);
     EXPECT_GT(withDisks.slots, byHand);
     EXPECT_GE(planStretches(st, s, 0.0f).slots, withDisks.slots);
+}
+
+// Along a cluster the level of detail joins stretches into spans wherever the
+// rings it skips lie within clusterSpanPixels of where the span puts them.
+TEST(ClusterLod, SpansJoinStraightStretchesOnly) {
+    // Three clusters of 8 stretches along −y, seen from +z 2 units away at
+    // 256²: straight; zig-zag by 0.02 (~1.7 px) at every other ring; straight
+    // with every other ring's frame turned 15° about the axis.
+    ClusterRings rings;
+    for (int c = 0; c < 3; ++c)
+        for (int i = 0; i <= 8; ++i) {
+            gpu::ClusterRing r{};
+            const float x = float(c) * 0.3f + (c == 1 && i % 2 ? 0.02f : 0.0f);
+            r.origin = glm::vec4(x, -0.05f * float(i), 0, 0.1f * float(i));
+            const float tw = c == 2 && i % 2 ? glm::radians(15.0f) : 0.0f;
+            r.normal = glm::vec4(std::cos(tw), 0, std::sin(tw), 0.03f);
+            r.binormal = glm::vec4(-std::sin(tw), 0, std::cos(tw), 1.0f);
+            r.params = glm::vec4(0, 32, 0, 0);
+            if (i > 0)
+                rings.stretchFirstRing.push_back(uint32_t(rings.rings.size()) - 1);
+            rings.rings.push_back(r);
+        }
+    const ClusterStretches st = ClusterStretches::from(rings);
+    RenderSettings s;
+    s.width = s.height = 256;
+    s.camera.eye = {0.3f, -0.2f, 2.0f};
+    s.camera.target = {0.3f, -0.2f, 0.0f};
+    s.clusterSpanPixels = 0.0f;
+    const StretchPlan each = planStretches(st, s, 4.0f);
+    EXPECT_EQ(each.perStretch.size(), 24u);
+    for (const glm::uvec4& p : each.perStretch)
+        EXPECT_EQ(stretchSpan(p), 1u);
+    s.clusterSpanPixels = 0.5f;
+    const StretchPlan joined = planStretches(st, s, 4.0f);
+    // The straight cluster is one span of 8 stretches, the others stay apart.
+    std::vector<uint32_t> spanOfFirst(rings.rings.size(), 0);
+    uint32_t stretches = 0;
+    for (const glm::uvec4& p : joined.perStretch) {
+        spanOfFirst[p.x] = stretchSpan(p);
+        stretches += stretchSpan(p);
+    }
+    EXPECT_EQ(stretches, 24u); // every stretch in exactly one span
+    EXPECT_EQ(joined.perStretch.size(), 1u + 8u + 8u);
+    EXPECT_EQ(spanOfFirst[0], 8u);
+    for (uint32_t i = 9; i < 27; ++i) {
+        if (i != 17 && i != 26) {
+            EXPECT_EQ(spanOfFirst[i], 1u) << "ring " << i;
+        }
+    }
+    // Slots shrink with the spans: the same count a slice, fewer stretches.
+    EXPECT_LT(joined.slots, each.slots);
+    // At full (thesis) detail nothing is joined, whatever the tolerance.
+    EXPECT_EQ(planStretches(st, s, 0.0f).perStretch.size(), 24u);
+    // A larger tolerance joins the zig-zag too (1.7 px of it at 256²).
+    s.clusterSpanPixels = 4.0f;
+    const StretchPlan loose = planStretches(st, s, 4.0f);
+    EXPECT_EQ(loose.perStretch.size(), 1u + 1u + 8u);
 }

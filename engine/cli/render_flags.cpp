@@ -68,6 +68,7 @@ Status checkFinite(const RenderFlags& s) {
                                                      {"--node-pool-mib", s.nodePoolMiB},
                                                      {"--slice-degrees", s.sliceDegrees},
                                                      {"--cluster-slice-pixels", s.slicePixels},
+                                                     {"--cluster-span-pixels", s.spanPixels},
                                                      {"--spin", s.spin}};
     for (const auto& [flag, v] : values)
         if (!std::isfinite(v))
@@ -192,6 +193,7 @@ Result<RenderSettings> toRenderSettings(const RenderFlags& s) {
     r.sliceSpacing = s.sliceSpacing;
     r.clusterSliceDegrees = s.sliceDegrees;
     r.clusterSlicePixels = s.slicePixels;
+    r.clusterSpanPixels = s.spanPixels;
     r.shadows = s.shadows == "on";
     r.shadowResolution = s.shadowResolution;
     r.alphaCutoff = s.alphaCutoff;
@@ -248,6 +250,7 @@ Result<RenderSettings> mergeSceneSettings(const RenderFlags& s, RenderSettings s
     if (given("--slice-degrees"))
         r.clusterSliceDegrees = flags->clusterSliceDegrees;
     r.clusterSlicePixels = flags->clusterSlicePixels;
+    r.clusterSpanPixels = flags->clusterSpanPixels;
     if (given("--shadows"))
         r.shadows = flags->shadows;
     if (given("--shadow-resolution"))

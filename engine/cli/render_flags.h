@@ -52,6 +52,7 @@ struct RenderFlags {
     std::string screenshot;
     float sliceDegrees = 5.0f;
     float slicePixels = 4.0f;
+    float spanPixels = 0.0f;
     std::string shadows = "on";
     uint32_t shadowResolution = 64;
     std::string reference; // "", "slices" or "fine"

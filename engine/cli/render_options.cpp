@@ -22,6 +22,11 @@ void addRenderOptions(CLI::App* c, RenderFlags& s) {
                   "cluster's width on screen (0 = every --slice-degrees step, as the thesis)")
         ->check(CLI::Range(0.0, 64.0))
         ->capture_default_str();
+    c->add_option("--cluster-span-pixels", s.spanPixels,
+                  "Cluster level of detail along the length: stretches are sliced as one where "
+                  "the contours between lie within this many pixels (0 = every stretch)")
+        ->check(CLI::Range(0.0, 16.0))
+        ->capture_default_str();
     c->add_option("--slice-degrees", s.sliceDegrees,
                   "Contour angle between cluster slices, degrees (default 5)")
         ->check(CLI::Range(0.5, 45.0));

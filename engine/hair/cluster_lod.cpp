@@ -30,6 +30,7 @@ uint32_t stretchDisks(float cellsAlong) {
 ClusterStretches ClusterStretches::from(const ClusterRings& r) {
     ClusterStretches st;
     st.firstRing = r.stretchFirstRing;
+    st.rings = r.rings;
     for (uint32_t first : r.stretchFirstRing) {
         // A cluster's stretches are consecutive and share their rings.
         const bool continues =
@@ -49,14 +50,139 @@ ClusterStretches ClusterStretches::from(const ClusterRings& r) {
     return st;
 }
 
+namespace {
+
+// One span: stretches [first, first + count) of one cluster, rings
+// firstRing[first] … firstRing[first] + count.
+struct Span {
+    uint32_t first = 0, count = 1;
+};
+
+glm::vec3 xyz(const glm::vec4& v) {
+    return glm::vec3(v);
+}
+
+// The contour of ring r as the slice pass places it: centre, the axes scaled
+// by the radii, and the bend's offset at the wide axis's end (cluster_slice.comp
+// ringPoint). A point of the contour is centre + x·axisN + y·axisB − y²·bendN
+// with |x|, |y| ≤ 1, so the sum of these vectors' deviations bounds its own.
+struct Contour {
+    glm::vec3 centre, axisN, axisB, bendN;
+};
+Contour contourOf(const gpu::ClusterRing& r) {
+    const float wide = r.normal.w * r.binormal.w;
+    return {xyz(r.origin), xyz(r.normal) * r.normal.w, xyz(r.binormal) * wide,
+            xyz(r.normal) * (0.5f * r.shape.x * wide * wide)};
+}
+
+// How far ring i lies from where the quads from ring a to ring b put it
+// (fraction t between them), in world units; and whether its frame is within
+// kSpanFrameDegrees of theirs.
+float contourDeviation(const Contour& a, const Contour& b, const Contour& c, float t) {
+    auto dev = [&](glm::vec3 Contour::*m) { return glm::length(c.*m - glm::mix(a.*m, b.*m, t)); };
+    return dev(&Contour::centre) + dev(&Contour::axisN) + dev(&Contour::axisB) +
+           dev(&Contour::bendN);
+}
+bool frameFollows(const gpu::ClusterRing& a, const gpu::ClusterRing& b, const gpu::ClusterRing& c,
+                  float t) {
+    const float cosMax = std::cos(glm::radians(kSpanFrameDegrees));
+    auto close = [&](glm::vec3 va, glm::vec3 vb, glm::vec3 vc) {
+        const glm::vec3 m = glm::mix(va, vb, t);
+        const float len = glm::length(m);
+        return len > 1e-6f && glm::dot(m / len, vc) >= cosMax;
+    };
+    return close(xyz(a.normal), xyz(b.normal), xyz(c.normal)) &&
+           close(xyz(a.binormal), xyz(b.binormal), xyz(c.binormal));
+}
+
+// Stretches joined into spans, greedily from each cluster's root: a span
+// grows while every ring it skips stays within `pixels` (at that ring's depth)
+// and its frame follows. pixels 0: one span a stretch.
+std::vector<Span> joinStretches(const ClusterStretches& st, const RenderSettings& s, float pixels,
+                                double pixelsPerWorld) {
+    const uint32_t n = st.size();
+    std::vector<Span> spans;
+    spans.reserve(n);
+    const glm::vec3 eye = s.camera.eye, fwd = s.camera.forward();
+    // World units a pixel covers at ring r's depth (at least the near plane's).
+    auto worldPerPixel = [&](const gpu::ClusterRing& r) {
+        const float depth = std::max(glm::dot(xyz(r.origin) - eye, fwd), 1e-3f);
+        return float(depth / pixelsPerWorld);
+    };
+    for (uint32_t i = 0; i < n;) {
+        Span sp{i, 1};
+        if (pixels > 0.0f && !st.rings.empty()) {
+            const uint32_t ra = st.firstRing[i];
+            const Contour ca = contourOf(st.rings[ra]);
+            // Try one more stretch while it is the same cluster's next one.
+            while (sp.count < kMaxSpan && i + sp.count < n &&
+                   st.cluster[i + sp.count] == st.cluster[i] &&
+                   st.firstRing[i + sp.count] == ra + sp.count) {
+                const uint32_t rb = ra + sp.count + 1;
+                const Contour cb = contourOf(st.rings[rb]);
+                bool ok = true;
+                for (uint32_t rc = ra + 1; rc < rb && ok; ++rc) {
+                    const float t = float(rc - ra) / float(rb - ra);
+                    const gpu::ClusterRing& c = st.rings[rc];
+                    ok = contourDeviation(ca, cb, contourOf(c), t) <= pixels * worldPerPixel(c) &&
+                         frameFollows(st.rings[ra], st.rings[rb], c, t);
+                }
+                if (!ok)
+                    break;
+                ++sp.count;
+            }
+        }
+        spans.push_back(sp);
+        i += sp.count;
+    }
+    return spans;
+}
+
+} // namespace
+
 StretchPlan planStretches(const ClusterStretches& st, const RenderSettings& s, float slicePixels,
                           bool allowDisks) {
-    const uint32_t n = st.size();
+    const double pixelsPerWorld =
+        0.5 * s.height / std::tan(0.5 * glm::radians(double(s.camera.fovYDegrees)));
+    // Spans follow the slices' level of detail: none at full (thesis) detail.
+    // The span tolerance is in output pixels, as slicePixels (scaled with it
+    // when supersampling).
+    const float spanPixels = slicePixels > 0.0f && s.clusterSlicePixels > 0.0f
+                                 ? s.clusterSpanPixels * slicePixels / s.clusterSlicePixels
+                                 : 0.0f;
+    const std::vector<Span> spans = joinStretches(st, s, spanPixels, pixelsPerWorld);
+    const uint32_t n = uint32_t(spans.size());
+    // Each span as one stretch: its end rings, its widest radius and pieces.
+    std::vector<glm::vec3> middle(n), axis(n);
+    std::vector<float> radius(n, 0.0f), cellsAlong(n);
+    std::vector<uint32_t> pieces(n, 1), cluster(n);
+    for (uint32_t i = 0; i < n; ++i) {
+        const Span& sp = spans[i];
+        const uint32_t last = sp.first + sp.count - 1;
+        cluster[i] = st.cluster[sp.first];
+        for (uint32_t j = sp.first; j <= last; ++j) {
+            radius[i] = std::max(radius[i], st.radius[j]);
+            pieces[i] = std::max(pieces[i], st.pieces[j]);
+        }
+        if (sp.count == 1) {
+            middle[i] = st.middle[sp.first], axis[i] = st.axis[sp.first];
+            cellsAlong[i] = st.cellsAlong[sp.first];
+            continue;
+        }
+        const gpu::ClusterRing &a = st.rings[st.firstRing[sp.first]],
+                               &b = st.rings[st.firstRing[sp.first] + sp.count];
+        middle[i] = 0.5f * (xyz(a.origin) + xyz(b.origin));
+        const glm::vec3 d = xyz(b.origin) - xyz(a.origin);
+        const float len = glm::length(d);
+        axis[i] = len > 0.0f ? d / len : glm::vec3(0.0f, 0.0f, 1.0f);
+        cellsAlong[i] =
+            len * a.params.y / (2.0f * std::max(1e-6f, 0.5f * (a.normal.w + b.normal.w)));
+    }
     std::vector<uint32_t> order(n);
     std::vector<float> dist(n);
     for (uint32_t i = 0; i < n; ++i) {
         order[i] = i;
-        dist[i] = glm::dot(st.middle[i] - s.camera.eye, s.camera.forward());
+        dist[i] = glm::dot(middle[i] - s.camera.eye, s.camera.forward());
     }
     // Far to near (near to far when testing the sorting path).
     std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
@@ -65,22 +191,20 @@ StretchPlan planStretches(const ClusterStretches& st, const RenderSettings& s, f
     const uint32_t k = clusterSlicesForDegrees(s.clusterSliceDegrees);
     // A stretch D pixels across gets ⌈D / pixels⌉ slices (4 at least, k at
     // most), packed one after another.
-    const double pixelsPerWorld =
-        0.5 * s.height / std::tan(0.5 * glm::radians(double(s.camera.fovYDegrees)));
-    // One count a cluster (its stretches' mean, rounded up), so that
-    // neighbouring stretches' slices meet at their shared ring; the mean
-    // rather than the largest, so a long cluster's far end does not pay for
-    // its near one.
+    // One count a cluster (its spans' mean, weighted by the stretches each
+    // joins, rounded up), so that neighbouring spans' slices meet at their
+    // shared ring; the mean rather than the largest, so a long cluster's far
+    // end does not pay for its near one.
     const size_t clusters = st.cluster.empty() ? 0 : st.cluster.back() + 1;
     std::vector<uint32_t> clusterSum(clusters, 0), clusterStretches(clusters, 0);
     for (uint32_t i = 0; i < n; ++i) {
         uint32_t used = k;
         if (slicePixels > 0.0f && dist[i] > 1e-4f) {
-            double px = 2.0 * st.radius[i] * pixelsPerWorld / dist[i];
+            double px = 2.0 * radius[i] * pixelsPerWorld / dist[i];
             used = std::clamp(uint32_t(std::ceil(px / slicePixels)), std::min(4u, k), k);
         }
-        clusterSum[st.cluster[i]] += used;
-        ++clusterStretches[st.cluster[i]];
+        clusterSum[cluster[i]] += used * spans[i].count;
+        clusterStretches[cluster[i]] += spans[i].count;
     }
     std::vector<uint32_t> clusterUsed(clusters, k);
     for (size_t c = 0; c < clusters; ++c)
@@ -89,20 +213,19 @@ StretchPlan planStretches(const ClusterStretches& st, const RenderSettings& s, f
     StretchPlan plan;
     plan.perStretch.resize(n);
     for (uint32_t i = 0; i < n; ++i) {
-        const uint32_t used = clusterUsed[st.cluster[order[i]]];
-        const uint32_t j = order[i], pieces = st.pieces[j];
-        const glm::vec3 toEye = s.camera.eye - st.middle[j];
+        const uint32_t j = order[i];
+        const uint32_t used = clusterUsed[cluster[j]];
+        const glm::vec3 toEye = s.camera.eye - middle[j];
         const float eyeDist = glm::length(toEye);
-        const float cosAxis =
-            eyeDist > 0.0f ? std::fabs(glm::dot(toEye, st.axis[j])) / eyeDist : 0.0f;
+        const float cosAxis = eyeDist > 0.0f ? std::fabs(glm::dot(toEye, axis[j])) / eyeDist : 0.0f;
         // Disks follow the level of detail too: at most half the stretch's
         // slice count (a thin cluster is many cells long for its width, and
         // 40 of them gathered at a tie would otherwise stack 8 disks a stretch).
-        const uint32_t disks =
-            allowDisks && axialWeight(cosAxis) > 0.0f
-                ? std::min(stretchDisks(st.cellsAlong[j]), std::max(1u, used / 2))
-                : 0u;
-        plan.perStretch[i] = glm::uvec4(st.firstRing[j], plan.slots, used, pieces | disks << 16);
+        const uint32_t disks = allowDisks && axialWeight(cosAxis) > 0.0f
+                                   ? std::min(stretchDisks(cellsAlong[j]), std::max(1u, used / 2))
+                                   : 0u;
+        plan.perStretch[i] = glm::uvec4(st.firstRing[spans[j].first], plan.slots, used,
+                                        pieces[j] | spans[j].count << 8 | disks << 16);
         plan.slots += stretchSlots(plan.perStretch[i]);
         plan.slices += used + disks;
         plan.disks += disks;

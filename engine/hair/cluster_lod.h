@@ -6,7 +6,16 @@
 //
 //   ClusterStretches st = ClusterStretches::from(rings);      // once per upload
 //   StretchPlan plan = planStretches(st, settings, settings.clusterSlicePixels);
-//   // plan.perStretch[i] = (first ring, first slot, slices, pieces | disks << 16), in order
+//   // plan.perStretch[i] = (first ring, first slot, slices,
+//   //                       pieces | span << 8 | disks << 16), in order
+//
+// Along a cluster the same level of detail joins stretches into spans: a
+// span from ring a to ring a + span is sliced as one stretch, its slices
+// quads from ring a's chords to ring b's, wherever every ring it skips lies
+// within RenderSettings::clusterSpanPixels of where the span puts it (its
+// centre, its contour's axes and its bend, seen at its own depth) and its
+// frame within kSpanFrameDegrees. Long thin clusters are mostly straight
+// on screen, and on CPU drivers a slice costs by its quads, not its pixels.
 //
 // Seen near its axis, a stretch's slices (chords that contain the axis) turn
 // edge-on and show as comb stripes; such stretches also get disks, cross-
@@ -36,36 +45,45 @@ using gpu::axialWeight;
 constexpr uint32_t kDiskSegments = VKH_DISK_SEGMENTS; // contour points of a disk
 constexpr uint32_t kDiskSlots = kDiskSegments / 2;    // quads (two fan triangles) a disk
 constexpr uint32_t kMaxDisksPerStretch = 8;
+constexpr uint32_t kMaxSpan = 32;         // stretches a span joins at most
+constexpr float kSpanFrameDegrees = 2.0f; // how far a skipped ring's frame may turn
 // Disks a stretch gets when seen along its axis: one per ~8 texture cells of
 // its length, 1 to kMaxDisksPerStretch (planStretches also keeps them to at
 // most half the stretch's slices).
 uint32_t stretchDisks(float cellsAlong);
 // Quads a planned stretch fills: its slices' pieces, then its disks'.
 inline uint32_t stretchSlots(glm::uvec4 planned) {
-    return planned.z * (planned.w & 0xffffu) + (planned.w >> 16) * kDiskSlots;
+    return planned.z * (planned.w & 0xffu) + (planned.w >> 16) * kDiskSlots;
+}
+inline uint32_t stretchSpan(glm::uvec4 planned) {
+    return (planned.w >> 8) & 0xffu;
 }
 
 struct ClusterStretches {
-    std::vector<uint32_t> firstRing; // as given
-    std::vector<glm::vec3> middle;   // for ordering far to near
-    std::vector<float> radius;       // widest contour radius, for the level of detail
-    std::vector<uint32_t> pieces;    // across each slice (more where contours bend)
-    std::vector<uint32_t> cluster;   // which cluster each belongs to
-    std::vector<glm::vec3> axis;     // unit, first ring to second
-    std::vector<float> cellsAlong;   // length in cross-section cells (2·radius / nx each)
+    std::vector<uint32_t> firstRing;     // as given
+    std::vector<glm::vec3> middle;       // for ordering far to near
+    std::vector<float> radius;           // widest contour radius, for the level of detail
+    std::vector<uint32_t> pieces;        // across each slice (more where contours bend)
+    std::vector<uint32_t> cluster;       // which cluster each belongs to
+    std::vector<glm::vec3> axis;         // unit, first ring to second
+    std::vector<float> cellsAlong;       // length in cross-section cells (2·radius / nx each)
+    std::vector<gpu::ClusterRing> rings; // as given, for joining stretches into spans
     static ClusterStretches from(const ClusterRings& rings);
     uint32_t size() const { return uint32_t(firstRing.size()); }
 };
 
 struct StretchPlan {
-    std::vector<glm::uvec4> perStretch; // sorted: first ring, first slot, slices, pieces
-    uint32_t slices = 0;                // slices in all
-    uint32_t slots = 0;                 // quads they make (a bent slice is several; disks)
-    uint32_t disks = 0;                 // cross-sections in all, for stretches seen end-on
+    // Sorted far to near: first ring, first slot, slices, pieces | span << 8 | disks << 16.
+    // One entry a span (at most one a stretch).
+    std::vector<glm::uvec4> perStretch;
+    uint32_t slices = 0; // slices in all
+    uint32_t slots = 0;  // quads they make (a bent slice is several; disks)
+    uint32_t disks = 0;  // cross-sections in all, for stretches seen end-on
 };
 
-// slicePixels 0: every stretch gets the full count. disks false: none (the
-// last resort of a frame too large for one storage binding).
+// slicePixels 0: every stretch gets the full count, and stretches are never
+// joined (the thesis's slicing). disks false: none (the last resort of a
+// frame too large for one storage binding).
 StretchPlan planStretches(const ClusterStretches& st, const RenderSettings& s, float slicePixels,
                           bool disks = true);
 // The quads the coarsest plan needs (the fewest slices, no disks): what must

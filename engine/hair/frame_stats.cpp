@@ -20,11 +20,12 @@ std::string describeCounts(const FrameStats& st, uint32_t width, uint32_t height
                                     ? format(" (antialias %u: %ux%u samples)", st.supersample,
                                              width * st.supersample, height * st.supersample)
                                     : std::string();
-    return format("%ux%u%s: %u slices, %llu fragments, %llu nodes, longest list %u, %llu pixels "
+    return format("%ux%u%s: %u slices (%llu triangles), %llu fragments, %llu nodes, longest list "
+                  "%u, %llu pixels "
                   "sorted, %llu tail nodes, %u bucket(s)%s",
-                  width, height, samples.c_str(), st.slices, ull(st.fragments), ull(st.nodes),
-                  st.longestList, ull(st.sortedPixels), ull(st.tailNodes), st.buckets,
-                  st.overflowedPasses ? " after overflow" : "");
+                  width, height, samples.c_str(), st.slices, ull(st.sliceTriangles),
+                  ull(st.fragments), ull(st.nodes), st.longestList, ull(st.sortedPixels),
+                  ull(st.tailNodes), st.buckets, st.overflowedPasses ? " after overflow" : "");
 }
 
 std::string describeTimes(const FrameStats& st) {
@@ -53,6 +54,7 @@ Json::Value statsJson(const FrameStats& st, uint32_t width, uint32_t height) {
     j["height"] = height;
     j["antialias"] = st.supersample; // the counts are of its n² samples a pixel
     j["slices"] = st.slices;
+    j["sliceTriangles"] = Json::UInt64(st.sliceTriangles);
     j["fragments"] = Json::UInt64(st.fragments);
     j["fragmentInvocations"] = Json::UInt64(st.fragmentInvocations);
     j["nodes"] = Json::UInt64(st.nodes);

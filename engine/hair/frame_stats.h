@@ -15,6 +15,9 @@ struct FrameStats {
     // counts below are of samples, the frame's size times this squared.
     uint32_t supersample = 1;
     uint32_t slices = 0;
+    // Triangles the cluster slices make (a bent slice is several quads; a
+    // disk is kDiskSlots quads): what a CPU driver's set-up pays for.
+    uint64_t sliceTriangles = 0;
     // Rasterized by the append pass (all buckets), counted exactly — only in
     // frames with RenderSettings::fullListStats where pipeline statistics
     // exist (counting costs an atomic a fragment), otherwise 0.

@@ -451,6 +451,7 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
     big.width *= n, big.height *= n;
     big.supersample = 1;
     big.clusterSlicePixels *= float(n);
+    big.clusterSpanPixels *= float(n);
     big.meshLodPixels *= float(n);
     RgbaImage img = renderSamples(big, placement, statsOut, readback);
     if (statsOut)
@@ -477,6 +478,7 @@ RgbaImage HairRenderer::renderSamples(const RenderSettings& s, const VolumePlace
     const gpu::FrameUniforms u = m.uniforms(s, placement, uint32_t(st.nodeCapacity), shadowsOn);
     std::memcpy(m.frameUniforms.mapped(), &u, sizeof u);
     st.slices = m.clusters.slices();
+    st.sliceTriangles = 2ull * m.clusters.slots();
     if (s.drawVolumeBox)
         st.slices +=
             uint32_t(std::clamp(std::ceil((u.boxRange.y - u.boxRange.x) / u.forward.w), 0.0f,

@@ -137,12 +137,13 @@ void ClusterSlicePass::record(VkCommandBuffer cmd, const RenderSettings& s) cons
     if (empty())
         return;
     gpu::ClusterSlicePush pc{};
-    pc.counts = glm::uvec4(m_stretches.size(), m_plan.slots, s.reverseSliceOrder ? 1u : 0u, 0u);
+    const uint32_t spans = uint32_t(m_plan.perStretch.size());
+    pc.counts = glm::uvec4(spans, m_plan.slots, s.reverseSliceOrder ? 1u : 0u, 0u);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m_pipe.get());
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, m_layout.get(), 0, 1, &m_set, 0,
                             nullptr);
     vkCmdPushConstants(cmd, m_layout.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof pc, &pc);
-    vkCmdDispatch(cmd, std::min(1024u, (m_stretches.size() + 63) / 64), 1, 1);
+    vkCmdDispatch(cmd, std::max(1u, std::min(1024u, (spans + 63) / 64)), 1, 1);
 }
 
 std::vector<gpu::SliceVertex> ClusterSlicePass::readVertices(Device& dev) const {

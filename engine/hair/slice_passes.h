@@ -48,6 +48,7 @@ class ClusterSlicePass {
     // remade (descriptors that name it must be rewritten).
     bool prepare(Device& dev, const RenderSettings& s);
     uint32_t slices() const { return m_plan.slices; }
+    uint32_t slots() const { return m_plan.slots; } // quads: two triangles each
     void writeDescriptors(DescriptorWrites& w, const FrameInputs& in) const;
     void record(VkCommandBuffer cmd, const RenderSettings& s) const;
     VkBuffer vertices() const { return m_vertices.get(); }

@@ -66,6 +66,13 @@ struct RenderSettings {
     // gets at most ⌈D / clusterSlicePixels⌉ slices (at least 4), thicker so
     // the opacity is the same; 0 = always the full angle step (the thesis).
     float clusterSlicePixels = 4.0f;
+    // Level of detail along a cluster: consecutive stretches are sliced as one
+    // span where the contours it skips lie within this many pixels of the
+    // span's (engine/hair/cluster_lod.h); 0 = every stretch on its own. Only
+    // with clusterSlicePixels > 0. Off by default: at a quarter pixel it cut
+    // fig7_9's triangles by 12% at 256² but moved the curly clusters of fig7_7
+    // outside their golden's tolerance; the viewer's moving frames use it.
+    float clusterSpanPixels = 0.0f;
     // Light through hair: used when the renderer holds a shadow volume
     // (HairRenderer::setShadowVolume) and this is on.
     bool shadows = true;

@@ -29,6 +29,7 @@ double secondsSince(Clock::time_point t) {
 // While moving, meshes may be this coarse (pixels of error at the reduced
 // resolution); still frames use the full mesh, so they equal `vkhair render`.
 constexpr float kMovingMeshLodPixels = 1.0f;
+constexpr float kMovingSpanPixels = 1.0f; // RenderSettings::clusterSpanPixels while moving
 // Moving until the camera has held still this long: long enough to bridge
 // frames without input during a drag.
 constexpr double kStillSeconds = 0.1;
@@ -102,6 +103,7 @@ class Viewer {
           m_watched(mtime(cfg.watchFile)) {
         m_lastEye = m_settings.camera.eye, m_lastTarget = m_settings.camera.target;
         m_antialias = m_settings.supersample;
+        m_stillSpanPixels = m_settings.clusterSpanPixels;
         if (!m_settings.materials.empty())
             m_settings.shading = m_settings.materials[0]; // the panel starts from the scene's hair
         if (!cfg.watchFile.empty())
@@ -190,6 +192,7 @@ class Viewer {
         m_settings = again->settings;
         m_settings.camera = keep;
         m_antialias = m_settings.supersample;
+        m_stillSpanPixels = m_settings.clusterSpanPixels;
         if (!m_settings.materials.empty())
             m_settings.shading = m_settings.materials[0]; // the panel shows the scene's hair
         m_editor.reload(std::move(*again));
@@ -209,6 +212,7 @@ class Viewer {
         m_settings.width = std::max(1u, m_presenter.extent().width / div);
         m_settings.height = std::max(1u, m_presenter.extent().height / div);
         m_settings.meshLodPixels = moving ? kMovingMeshLodPixels : 0.0f;
+        m_settings.clusterSpanPixels = moving ? kMovingSpanPixels : m_stillSpanPixels;
         // Still frames are antialiased as `vkhair render` would, with at most
         // 2×2 samples: the presenter's linear blit to half size is exactly
         // their box filter (at 3× or 4× it would skip samples). Moving frames
@@ -259,7 +263,8 @@ class Viewer {
     }
 
     const ViewerConfig& m_cfg;
-    uint32_t m_antialias = 1; // the scene's (or the flags') samples a pixel, for still frames
+    float m_stillSpanPixels = 0.0f; // the flags' clusterSpanPixels, for still frames
+    uint32_t m_antialias = 1;       // the scene's (or the flags') samples a pixel, for still frames
     Device& m_dev;
     HairRenderer& m_renderer;
     const Window& m_window;

@@ -178,7 +178,7 @@ expect_fail export-partial "nodir/e.pbrt" export "$scenes/fig7_6.json" --hair "$
 # wrong strand file is refused with its position.
 printf '{"format": "vkhair-scene", "image": {"width": 32, "height": 32, "antialias": 1},\n "nodes": [{"name": "s", "strands": {"file": "e.hair"}}]}\n' >"$tmp/strands.json"
 if "$vkhair" render "$tmp/strands.json" -o "$tmp/strands.png" --validate --stats >"$tmp/strands.out" 2>&1 &&
-   grep -q " 0 slices, [1-9][0-9]* fragments" "$tmp/strands.out"; then ok; else bad "strands scene: $(cat "$tmp/strands.out")"; fi
+   grep -q " 0 slices (0 triangles), [1-9][0-9]* fragments" "$tmp/strands.out"; then ok; else bad "strands scene: $(cat "$tmp/strands.out")"; fi
 printf '{"format": "vkhair-scene",\n "nodes": [{"name": "s",\n  "strands": {"file": "none.hair"}}]}\n' >"$tmp/strands-missing.json"
 expect_fail strands-missing "strands-missing.json:3:" render "$tmp/strands-missing.json" -o "$tmp/out/x.png"
 head -c 300 "$tmp/e.hair" >"$tmp/trunc.hair"
