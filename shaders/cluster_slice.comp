@@ -16,7 +16,7 @@ layout(local_size_x = 64) in;
 layout(set = 0, binding = VKH_CLUSTER_SLICE_FRAME) uniform Frame { FrameUniforms u; };
 layout(set = 0, binding = VKH_CLUSTER_SLICE_RINGS, std430) readonly buffer Rings { ClusterRing rings[]; };
 // Per stretch: x first ring, y first slot, z slices, w pieces a slice |
-// span << 8 | disks << 16 (chosen by the engine, cluster_lod.h): the stretch
+// span << 8 | disks << 16 | merge << 24 (chosen by the engine, cluster_lod.h): the stretch
 // runs from ring x to ring x + span, skipping the rings between (a span of
 // stretches that the level of detail joined).
 layout(set = 0, binding = VKH_CLUSTER_SLICE_STRETCHES, std430) readonly buffer Stretches { uvec4 stretches[]; };
@@ -49,14 +49,56 @@ vec2 contourXY(ClusterRing r, float theta) {
     return vec2(r.normal.w * cos(theta), r.normal.w * r.binormal.w * sin(theta));
 }
 
+float cross2(vec2 a, vec2 b) { return a.x * b.y - a.y * b.x; }
+
+// Merged slices: the (s, t) where the eye's ray through the point xy of ring
+// r's contour plane (its own coordinates, before the bend; eye2 is the eye
+// projected into that plane) crosses the chord between contour angles th0 and
+// th1. The fraction along that chord is extrapolated past its ends, where the
+// ray misses the contour and (s, t) leaves the texture's square (the fragment
+// stage finds no hair there). Chords of one ring are parallel, and rays from
+// the eye between parallel lines scale uniformly, so interpolating these
+// across the drawn slice gives each pixel its own crossing.
+vec3 subTexCoord(ClusterRing r, vec2 eye2, vec2 xy, float th0, float th1) {
+    vec2 c0 = contourXY(r, th0), c1 = contourXY(r, th1);
+    vec2 d1 = xy - eye2, d2 = c1 - c0;
+    float den = cross2(d2, d1);
+    if (abs(den) <= 1e-7 * length(d1) * length(d2))
+        return vec3(-1.0, -1.0, 1.0); // the ray runs along the chord: no crossing
+    float w = cross2(eye2 - c0, d1) / den;
+    // The crossing as a multiple of the way from the eye to xy (the same in 3D
+    // along the ray, whose projection into the plane this is).
+    float along = cross2(c0 - eye2, d2) / -den;
+    return vec3(mix(cylinderTexCoord(th0), cylinderTexCoord(th1), w), along);
+}
+
 // The vertex of ring r at fraction w along the chord between contour angles
-// th0 and th1: position and texture coordinate interpolated across the flat
-// chord, then the position bent with the ring.
-SliceVertex chordVertex(ClusterRing r, float th0, float th1, float w, float slabCells, vec3 slabNormal) {
+// nearest ∓ φ of the drawn slice kr: position and texture coordinate
+// interpolated across the flat chord, then the position bent with the ring.
+// The drawn slice stands for sub-slices k0 … k0 + subs − 1 (slabs: their
+// thickness in cells), whose (s, t) it carries for the fragment stage.
+SliceVertex chordVertex(ClusterRing r, float nearest, float step, uint kr, uint k0, uint subs,
+                        float w, vec4 slabs, vec3 slabNormal) {
     SliceVertex v;
+    float phi = (float(kr) + 0.5) * step;
+    float th0 = nearest - phi, th1 = nearest + phi;
     vec2 xy = mix(contourXY(r, th0), contourXY(r, th1), w);
-    v.world = vec4(ringPoint(r, xy), slabCells);
-    v.tex = vec4(mix(cylinderTexCoord(th0), cylinderTexCoord(th1), w), r.origin.w, r.params.x);
+    v.world = vec4(ringPoint(r, xy), slabs.x);
+    vec2 eye2 = vec2(dot(u.eye.xyz - r.origin.xyz, r.normal.xyz),
+                     dot(u.eye.xyz - r.origin.xyz, r.binormal.xyz));
+    vec3 st[VKH_MAX_SLICE_MERGE];
+    for (uint j = 0u; j < VKH_MAX_SLICE_MERGE; ++j) {
+        uint k = k0 + j;
+        float pk = (float(k) + 0.5) * step;
+        st[j] = j >= subs ? vec3(-1.0, -1.0, 1.0)
+                : k == kr ? vec3(mix(cylinderTexCoord(th0), cylinderTexCoord(th1), w), 1.0)
+                          : subTexCoord(r, eye2, xy, nearest - pk, nearest + pk);
+    }
+    v.tex = vec4(st[0].xy, r.origin.w, r.params.x);
+    v.subTex12 = vec4(st[1].xy, st[2].xy);
+    v.subTex3 = vec4(st[3].xy, 0.0, 0.0);
+    v.subSlab = vec4(slabs.yzw, float(subs));
+    v.subRay = vec4(st[0].z, st[1].z, st[2].z, st[3].z);
     v.frameN = vec4(r.normal.xyz, r.params.z);
     v.frameB = vec4(r.binormal.xyz, r.params.w);
     v.slabNormal = vec4(slabNormal, 1.0 + r.shape.y);
@@ -90,6 +132,10 @@ SliceVertex diskVertex(ClusterRing r, bool centre, float theta, float slabCells,
     v.frameN = vec4(r.normal.xyz, r.params.z);
     v.frameB = vec4(r.binormal.xyz, r.params.w);
     v.slabNormal = vec4(axis, 1.0 + r.shape.y);
+    v.subTex12 = vec4(0.0);
+    v.subTex3 = vec4(0.0);
+    v.subSlab = vec4(0.0); // one slice, not merged
+    v.subRay = vec4(1.0);
     return v;
 }
 
@@ -124,7 +170,7 @@ void main() {
         // share: the volume is continuous along the cluster (no shingles).
         float nearestA = nearestAngle(a), nearestB = nearestAngle(b);
         nearestB = nearestA + (mod(nearestB - nearestA + kPi, 2.0 * kPi) - kPi);
-        const uint used = st.z, pieces = st.w & 0xffu, disks = st.w >> 16;
+        const uint used = st.z, pieces = st.w & 0xffu, disks = (st.w >> 16) & 0xffu;
         const float step = kPi / float(used);
         vec3 slabNormal = normalize(ex * n + ey * bn);
         // Seen near the axis the chords turn edge-on; the engine then planned
@@ -133,27 +179,39 @@ void main() {
         float len = length(axis);
         axis = len > 0.0 ? axis / len : vec3(0.0, 0.0, 1.0);
         float wDisks = disks > 0u ? axialWeight(abs(dot(toEye, axis)) / max(length(toEye), 1e-12)) : 0.0;
-        for (uint k = 0u; k < used; ++k) {
-            float phi = (float(k) + 0.5) * step;
-            // The slab between contour angles k·step and (k+1)·step is
-            // (nx/2)(cos k·step − cos (k+1)·step) cells thick along the
-            // projected eye direction (a texture cell is 2R/nx across).
-            float slabCells = 0.5 * a.params.y * (cos(float(k) * step) - cos(min(float(k + 1u) * step, kPi))) *
-                              (1.0 - wDisks);
+        // Merged slices: each drawn slice stands for `merge` consecutive ones
+        // (the fragment stage samples them all along its ray) and is drawn
+        // where the longest of them lies, so that it covers the others.
+        const uint merge = clamp((st.w >> 24) & 0xfu, 1u, VKH_MAX_SLICE_MERGE);
+        const uint groups = (used + merge - 1u) / merge;
+        for (uint g = 0u; g < groups; ++g) {
+            uint k0 = g * merge, subs = min(merge, used - k0), kr = k0;
+            float longest = -1.0;
+            vec4 slabs = vec4(0.0);
+            for (uint j = 0u; j < subs; ++j) {
+                uint k = k0 + j;
+                float sn = sin((float(k) + 0.5) * step);
+                if (sn > longest)
+                    longest = sn, kr = k;
+                // The slab between contour angles k·step and (k+1)·step is
+                // (nx/2)(cos k·step − cos (k+1)·step) cells thick along the
+                // projected eye direction (a texture cell is 2R/nx across).
+                slabs[j] = 0.5 * a.params.y * (cos(float(k) * step) - cos(min(float(k + 1u) * step, kPi))) *
+                           (1.0 - wDisks);
+            }
             // Far slices first within a stretch (lists then arrive near to far),
             // or near first when testing the general resolve path. A bent
             // stretch cuts each slice into st.w pieces across.
-            uint kk = pc.counts.z == 1u ? k : used - 1u - k;
+            uint gg = pc.counts.z == 1u ? g : groups - 1u - g;
             for (uint j = 0u; j < pieces; ++j) {
                 float w0 = float(j) / float(pieces), w1 = float(j + 1u) / float(pieces);
-                float a0 = nearestA - phi, a1 = nearestA + phi, b0 = nearestB - phi, b1 = nearestB + phi;
-                SliceVertex c0 = chordVertex(a, a0, a1, w0, slabCells, slabNormal);
-                SliceVertex c1 = chordVertex(a, a0, a1, w1, slabCells, slabNormal);
-                SliceVertex c2 = chordVertex(b, b0, b1, w1, slabCells, slabNormal);
-                SliceVertex c3 = chordVertex(b, b0, b1, w0, slabCells, slabNormal);
+                SliceVertex c0 = chordVertex(a, nearestA, step, kr, k0, subs, w0, slabs, slabNormal);
+                SliceVertex c1 = chordVertex(a, nearestA, step, kr, k0, subs, w1, slabs, slabNormal);
+                SliceVertex c2 = chordVertex(b, nearestB, step, kr, k0, subs, w1, slabs, slabNormal);
+                SliceVertex c3 = chordVertex(b, nearestB, step, kr, k0, subs, w0, slabs, slabNormal);
                 if (wDisks >= 1.0) // the disks carry it all: no area, nothing rasterized
                     c1 = c0, c2 = c0, c3 = c0;
-                uint base = (st.y + kk * pieces + j) * 6u;
+                uint base = (st.y + gg * pieces + j) * 6u;
                 vertices[base + 0u] = c0;
                 vertices[base + 1u] = c1;
                 vertices[base + 2u] = c2;
@@ -177,7 +235,7 @@ void main() {
                 SliceVertex p0 = diskVertex(r, false, float(2u * j) * seg, diskCells, axis);
                 SliceVertex p1 = diskVertex(r, false, float(2u * j + 1u) * seg, diskCells, axis);
                 SliceVertex p2 = diskVertex(r, false, float(2u * j + 2u) * seg, diskCells, axis);
-                uint base = (st.y + used * pieces + d * (VKH_DISK_SEGMENTS / 2u) + j) * 6u;
+                uint base = (st.y + groups * pieces + d * (VKH_DISK_SEGMENTS / 2u) + j) * 6u;
                 vertices[base + 0u] = centre;
                 vertices[base + 1u] = p0;
                 vertices[base + 2u] = p1;

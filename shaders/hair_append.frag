@@ -56,11 +56,18 @@ layout(location = 4) flat in vec4 inSlab;
 layout(location = 5) in float inAlong;         // 1 + u along a cluster, 0 for the box
 layout(location = 6) flat in uint inMaterial; // material | VKH_TILING_* << 8
 layout(location = 7) flat in vec4 inSlot;     // u.volumeSlot of that texture
+// Merged slices (shared_types.h SliceVertex::subTex12): the other sub-slices'
+// (s, t), their slabs in cells, and how many there are (0 or 1: one slice).
+layout(location = 8) in vec4 inSubTex12;
+layout(location = 9) in vec2 inSubTex3;
+layout(location = 10) flat in vec4 inSubSlab;
+layout(location = 11) flat in vec4 inSubRay; // where each crosses the ray (SliceVertex::subRay)
 
 void main() {
     uint material = inMaterial & 0xffu;
     vec4 texel;
     float alpha;
+    float nodeDepth = gl_FragCoord.z;
     if (kStrands) {
         texel = vec4(1.0, 0.0, 0.0, 1.0); // along the frame's N: the strand
         alpha = inTex.x;
@@ -88,45 +95,76 @@ void main() {
             float halfTexel = 0.5 * u.volumeAtlas.z / inSlot.w;
             tc.z = clamp(mirrored ? 1.0 - within : within, halfTexel, 1.0 - halfTexel);
         }
-        // Explicit LOD: 3D textures have one level and no derivatives are needed.
-        texel =
-            textureLod(volumeTex, vec3(tc.xy * inSlot.xy, inSlot.z + tc.z * inSlot.w), 0.0);
-        if (mirrored)
-            texel.z = -texel.z;
-        if (mirroredXY.x)
-            texel.x = -texel.x;
-        if (mirroredXY.y)
-            texel.y = -texel.y;
-        float rho = texel.w;
         vec3 ray = normalize(inWorld - u.eye.xyz);
+        // Density scale and what does not change along the ray through this
+        // slice: the tip fade and, for short hair, the shell/fin weights.
+        float scale = u.materialColor[material].w;
         if (shell) {
             // Tips fade over the top 15% of the height. Shells (along the head)
             // carry the optical depth where the head is seen face-on, fins
             // (standing on the cells' edges) where it is seen edge-on, each fin
             // family by how squarely the ray crosses it: weights that sum to 1,
             // so a ray integrates the density once whichever way it looks.
-            rho *= 1.0 - smoothstep(0.85, 1.0, inAlong - 1.0);
+            scale *= 1.0 - smoothstep(0.85, 1.0, inAlong - 1.0);
             vec3 headN = normalize(cross(inFrameN, inFrameB));
             float wShells = smoothstep(0.15, 0.45, abs(dot(ray, headN)));
             if (tiling == VKH_TILING_SHELL) {
-                rho *= wShells;
+                scale *= wShells;
             } else {
                 float ca = abs(dot(ray, inSlab.xyz)), cb = abs(dot(ray, cross(headN, inSlab.xyz)));
-                rho *= (1.0 - wShells) * ca * ca / max(ca * ca + cb * cb, 1e-6);
+                scale *= (1.0 - wShells) * ca * ca / max(ca * ca + cb * cb, 1e-6);
             }
         } else if (inAlong > 0.5) {
-            // Clusters end in tips, not cut-offs, and their volume's edge is
-            // fuzzy: density fades over the last 15% of the length and the
-            // outer 12% of the cross-section (the texture square's border).
-            vec2 edge = abs(inTex.xy - 0.5) * 2.0;
-            rho *= (1.0 - smoothstep(0.85, 1.0, inAlong - 1.0)) *
-                   (1.0 - smoothstep(0.88, 1.0, max(edge.x, edge.y)));
+            // Clusters end in tips, not cut-offs: density fades over the last
+            // 15% of the length.
+            scale *= 1.0 - smoothstep(0.85, 1.0, inAlong - 1.0);
         }
-        // Path length through this slice's slab, in cells: the slab is inSlab.w
-        // cells thick along its normal, and the ray crosses it obliquely.
+        // Path length through a slab, in cells: a slab is so many cells thick
+        // along its normal, and the ray crosses it obliquely.
         float cosRay = max(abs(dot(ray, inSlab.xyz)), 1e-3);
-        float pathCells = inSlab.w / cosRay;
-        alpha = 1.0 - exp(-u.materialColor[material].w * rho * pathCells);
+        // A merged slice stands for several (cluster_slice.comp), sampled
+        // here where this pixel's ray crosses each, near to far, and
+        // composited into one node: its opacity, and its tangent as the
+        // samples' weighted by what each adds.
+        const uint subs = clamp(uint(inSubSlab.w), 1u, VKH_MAX_SLICE_MERGE);
+        float trans = 1.0, raySum = 0.0;
+        vec3 tangentSum = vec3(0.0);
+        for (uint j = 0u; j < subs; ++j) {
+            vec2 st = j == 0u ? tc.xy : j == 1u ? inSubTex12.xy : j == 2u ? inSubTex12.zw : inSubTex3;
+            float slab = j == 0u ? inSlab.w : inSubSlab[j - 1u];
+            // Explicit LOD: 3D textures have one level and no derivatives are needed.
+            vec4 t = textureLod(volumeTex, vec3(st * inSlot.xy, inSlot.z + tc.z * inSlot.w), 0.0);
+            if (mirrored)
+                t.z = -t.z;
+            if (mirroredXY.x)
+                t.x = -t.x;
+            if (mirroredXY.y)
+                t.y = -t.y;
+            float rho = t.w * scale;
+            if (!shell && inAlong > 0.5) {
+                // The cluster's volume has a fuzzy edge: density fades over the
+                // outer 12% of the cross-section (the texture square's border),
+                // and a merged sample whose ray misses the contour (st off the
+                // square) finds none.
+                vec2 edge = abs(st - 0.5) * 2.0;
+                rho *= 1.0 - smoothstep(0.88, 1.0, max(edge.x, edge.y));
+                if (subs > 1u && max(edge.x, edge.y) > 1.0)
+                    rho = 0.0;
+            }
+            float a = 1.0 - exp(-rho * slab / cosRay);
+            tangentSum += (trans * a) * t.xyz;
+            raySum += (trans * a) * inSubRay[j];
+            trans *= 1.0 - a;
+            texel = t;
+        }
+        alpha = 1.0 - trans;
+        if (subs > 1u && alpha > 0.0) {
+            texel.xyz = tangentSum / alpha;
+            // The node lies where its opacity does (the samples' weighted
+            // crossing): that depth orders it and places it in the shadow grid.
+            vec4 clip = u.viewProj * vec4(u.eye.xyz + (raySum / alpha) * (inWorld - u.eye.xyz), 1.0);
+            nodeDepth = clamp(clip.z / clip.w, 0.0, 1.0);
+        }
     }
     bool keep = alpha > u.volume.y;
 
@@ -188,7 +226,7 @@ void main() {
     // it now points to. If not, the pixel is marked unsorted and resolve sorts
     // it; otherwise resolve may walk it front to back and stop when opaque.
     uint pixel = uint(gl_FragCoord.y) * u.counts.z + uint(gl_FragCoord.x);
-    uint depthBits = floatBitsToUint(gl_FragCoord.z);
+    uint depthBits = floatBitsToUint(nodeDepth);
     uint64_t prev = atomicExchange(heads[pixel], (uint64_t(depthBits) << 32) | uint64_t(index));
     uint next = uint(prev & 0xffffffffUL);
     if (next != VKH_LIST_END && !(depthBits < uint(prev >> 32)))

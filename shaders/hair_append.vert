@@ -14,6 +14,10 @@ layout(location = 4) flat out vec4 outSlab; // unit normal, thickness in cells
 layout(location = 5) out float outAlong;    // 1 + u along a cluster, 0 for the box
 layout(location = 6) flat out uint outMaterial;
 layout(location = 7) flat out vec4 outSlot; // the texture's place in the atlas (FrameUniforms::volumeSlot)
+layout(location = 8) out vec4 outSubTex12;    // merged slices (SliceVertex::subTex12)
+layout(location = 9) out vec2 outSubTex3;
+layout(location = 10) flat out vec4 outSubSlab;
+layout(location = 11) flat out vec4 outSubRay;
 
 void main() {
     SliceVertex v = vertices[gl_VertexIndex];
@@ -23,6 +27,10 @@ void main() {
     outFrameB = v.frameB.xyz;
     outSlab = vec4(normalize(v.slabNormal.xyz), v.world.w);
     outAlong = v.slabNormal.w;
+    outSubTex12 = v.subTex12;
+    outSubTex3 = v.subTex3.xy;
+    outSubSlab = v.subSlab;
+    outSubRay = v.subRay;
     outMaterial = uint(v.tex.w) | (uint(v.frameN.w) << 8); // material | tiling << 8
     // Looked up per vertex, not per fragment: flat varyings cost nothing to
     // interpolate, a uniform array indexed per lane is a gather.

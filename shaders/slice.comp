@@ -87,6 +87,10 @@ void main() {
                 sv.frameN = vec4(frameN, 0.0);
                 sv.frameB = vec4(frameB, 0.0);
                 sv.slabNormal = vec4(u.forward.xyz, 0.0);
+                sv.subTex12 = vec4(0.0);
+                sv.subTex3 = vec4(0.0);
+                sv.subSlab = vec4(0.0); // one slice, not merged
+                sv.subRay = vec4(1.0);
                 vertices[base + uint(k * 3 + v)] = sv;
             }
         }

@@ -19,6 +19,10 @@ layout(location = 4) flat out vec4 outSlab;
 layout(location = 5) out float outAlong;
 layout(location = 6) flat out uint outMaterial;
 layout(location = 7) flat out vec4 outSlot;
+layout(location = 8) out vec4 outSubTex12; // merged slices only: unused
+layout(location = 9) out vec2 outSubTex3;
+layout(location = 10) flat out vec4 outSubSlab;
+layout(location = 11) flat out vec4 outSubRay;
 
 const float kAlong[6] = float[](0.0, 1.0, 1.0, 0.0, 1.0, 0.0);
 const float kAcross[6] = float[](-1.0, -1.0, 1.0, -1.0, 1.0, 1.0);
@@ -38,6 +42,10 @@ void main() {
     vec4 q0 = u.viewProj * vec4(p0, 1.0), q1 = u.viewProj * vec4(p1, 1.0);
     outMaterial = strandPointMaterial(a.w) | (uint(VKH_TILING_ONCE) << 8);
     outSlot = vec4(0.0);
+    outSubTex12 = vec4(0.0);
+    outSubTex3 = vec2(0.0);
+    outSubSlab = vec4(0.0);
+    outSubRay = vec4(1.0);
     outAlong = 0.0;
     outSlab = vec4(perp, 1.0);
     outFrameN = t;

@@ -951,14 +951,71 @@ TEST_F(Engine, AClusterSeenEndOnHasNoCombStripes) {
     gRenderer->setClusters({});
 }
 
+// Merged slices (RenderSettings::clusterSliceMerge): one drawn slice samples
+// four along each pixel's ray and appends one node. On a stack of known
+// densities — a uniform texture, one tangent — the composite is the same as
+// four nodes: the same opacity and colour in the lock's interior, with a
+// quarter of the drawn slices and fewer fragments and nodes.
+TEST_F(Engine, MergedSlicesComposeAsTheSlicesTheyStandFor) {
+    texelgen::FuzzyTexture uniform;
+    uniform.nx = uniform.ny = uniform.nz = 16;
+    uniform.density.assign(uniform.cells(), texelgen::floatToHalf(0.5f));
+    uniform.tangent.assign(uniform.cells(), {0, 0, 127, 127}); // along the cluster, coherent
+    SceneCluster c;
+    c.shape.trajectory = {{0, -0.8, 0}, {0, 0.8, 0}};
+    c.shape.rootRadius = c.shape.tipRadius = 0.3;
+    c.attributes.repeatLength = 0.5;
+    gRenderer->setVolumes({&uniform});
+    gRenderer->setClusters(buildClusterRings({c}, {0u}, 16u));
+    RenderSettings s = smallFrame(96, 96);
+    s.drawVolumeBox = false;
+    s.shading.densityScale = 0.2f;
+    s.camera.eye = {0.3f, 0.2f, 3.0f};
+    s.camera.target = {0, 0, 0};
+    s.camera.fovYDegrees = 40.0f;
+    s.clusterSlicePixels = 2.0f; // ~14 slices across the lock: groups of four
+    FrameStats one, four;
+    s.clusterSliceMerge = 1;
+    RgbaImage single = gRenderer->render(s, VolumePlacement::standing(), &one);
+    s.clusterSliceMerge = 4;
+    RgbaImage merged = gRenderer->render(s, VolumePlacement::standing(), &four);
+    (void)writeImage(outDir() + "/merged_lock_1.png", single);
+    (void)writeImage(outDir() + "/merged_lock_4.png", merged);
+    // The interior: pixels where the unmerged lock is nearly opaque's opposite
+    // (well inside, away from the silhouette and the tip fades).
+    double worst = 0.0;
+    int inside = 0;
+    for (uint32_t y = 30; y < 66; ++y)
+        for (uint32_t x = 40; x < 56; ++x) {
+            const auto &a = single.at(x, y), &b = merged.at(x, y);
+            worst = std::max({worst, double(std::abs(a.r - b.r)), double(std::abs(a.g - b.g)),
+                              double(std::abs(a.b - b.b)), double(std::abs(a.a - b.a))});
+            inside += a.a > 0.5f;
+        }
+    const ImageDiff d = compareImages(merged, single, 0.03);
+    std::printf("merged lock: %u vs %u drawn-slice triangles, %llu vs %llu nodes, interior worst "
+                "%.4f, rmse %.4f\n",
+                unsigned(four.sliceTriangles), unsigned(one.sliceTriangles),
+                (unsigned long long)four.nodes, (unsigned long long)one.nodes, worst, d.rmse);
+    EXPECT_EQ(inside, 36 * 16);    // the window is inside the lock
+    EXPECT_LT(worst, 3.0 / 255.0); // 16-bit alpha and 10-bit tangents in nodes, 8-bit output
+    EXPECT_LT(d.rmse, 0.01);       // edges: the drawn slice covers the others to within a pixel
+    EXPECT_EQ(one.slices, four.slices);                     // the same samples...
+    EXPECT_LE(four.sliceTriangles * 3, one.sliceTriangles); // ...drawn as a quarter of the slices
+    EXPECT_LT(four.nodes * 2, one.nodes);
+    gRenderer->setClusters({});
+}
+
 TEST_F(Engine, ClustersTooManyForOneBindingAreRefused) {
     const uint64_t limit = std::min<uint64_t>(gDevice->properties().limits.maxStorageBufferRange,
                                               gDevice->maxAllocation());
     if (limit > (1ull << 30))
         GTEST_SKIP() << "the device binds " << (limit >> 20) << " MiB: too many rings to build";
     // Separate one-stretch clusters: at the coarsest, 4 slices of one quad
-    // (6 vertices) each.
-    const uint64_t perStretch = 4 * 6 * sizeof(gpu::SliceVertex);
+    // (6 vertices) each, drawn merged as one (the default four a drawn slice).
+    const RenderSettings s = smallFrame(16, 16);
+    ASSERT_EQ(s.clusterSliceMerge, 4u);
+    const uint64_t perStretch = 1 * 6 * sizeof(gpu::SliceVertex);
     auto clusters = [](uint64_t n) {
         ClusterRings r;
         for (uint64_t i = 0; i < n; ++i) {
@@ -975,7 +1032,6 @@ TEST_F(Engine, ClustersTooManyForOneBindingAreRefused) {
         }
         return r;
     };
-    const RenderSettings s = smallFrame(16, 16);
     const uint64_t fits = limit / perStretch;
     EXPECT_TRUE(gRenderer->checkClusters(clusters(fits), s));
     Status over = gRenderer->checkClusters(clusters(fits + 1), s);

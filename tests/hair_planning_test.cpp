@@ -172,7 +172,7 @@ TEST(ClusterLod, DisksOnlyForStretchesSeenAlongTheirAxis) {
     s.camera.eye = {0.05f, 0, 2}; // from the side
     StretchPlan side = planStretches(st, s, 0.0f);
     EXPECT_EQ(side.disks, 0u);
-    EXPECT_EQ(side.perStretch[0].w >> 16, 0u);
+    EXPECT_EQ(stretchDisksOf(side.perStretch[0]), 0u);
     s.camera.eye = {3, 0.3f, 0}; // along the axis
     StretchPlan end = planStretches(st, s, 0.0f);
     EXPECT_EQ(end.disks, stretchDisks(st.cellsAlong[0]));
@@ -202,7 +202,7 @@ TEST(ClusterLod, CoarsestSlotsIsThePlanAtTheFewestSlicesWithoutDisks) {
     s.camera.target = {0.1f, 0.2f, 0};
     uint64_t byHand = 0;
     for (uint32_t i = 0; i < st.size(); ++i)
-        byHand += 4ull * st.pieces[i]; // 4 slices at the coarsest, no disks
+        byHand += 1ull * st.pieces[i]; // 4 slices at the coarsest, drawn merged as one; no disks
     EXPECT_EQ(coarsestSlots(st, s), byHand);
     EXPECT_EQ(planStretches(st, s, 1e9f, false).slots, byHand);
     const StretchPlan withDisks = planStretches(st, s, 1e9f);

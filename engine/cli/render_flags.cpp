@@ -194,6 +194,7 @@ Result<RenderSettings> toRenderSettings(const RenderFlags& s) {
     r.clusterSliceDegrees = s.sliceDegrees;
     r.clusterSlicePixels = s.slicePixels;
     r.clusterSpanPixels = s.spanPixels;
+    r.clusterSliceMerge = s.mergeSlices;
     r.shadows = s.shadows == "on";
     r.shadowResolution = s.shadowResolution;
     r.alphaCutoff = s.alphaCutoff;
@@ -251,6 +252,7 @@ Result<RenderSettings> mergeSceneSettings(const RenderFlags& s, RenderSettings s
         r.clusterSliceDegrees = flags->clusterSliceDegrees;
     r.clusterSlicePixels = flags->clusterSlicePixels;
     r.clusterSpanPixels = flags->clusterSpanPixels;
+    r.clusterSliceMerge = flags->clusterSliceMerge;
     if (given("--shadows"))
         r.shadows = flags->shadows;
     if (given("--shadow-resolution"))

@@ -53,6 +53,7 @@ struct RenderFlags {
     float sliceDegrees = 5.0f;
     float slicePixels = 4.0f;
     float spanPixels = 0.0f;
+    uint32_t mergeSlices = 4;
     std::string shadows = "on";
     uint32_t shadowResolution = 64;
     std::string reference; // "", "slices" or "fine"

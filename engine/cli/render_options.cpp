@@ -27,6 +27,12 @@ void addRenderOptions(CLI::App* c, RenderFlags& s) {
                   "the contours between lie within this many pixels (0 = every stretch)")
         ->check(CLI::Range(0.0, 16.0))
         ->capture_default_str();
+    c->add_option("--merge-slices", s.mergeSlices,
+                  "Merged cluster slices: each drawn slice samples this many along the eye ray "
+                  "and appends one node (1 = a node a slice; fewer fragments and nodes, the "
+                  "same samples)")
+        ->check(CLI::Range(1u, 4u))
+        ->capture_default_str();
     c->add_option("--slice-degrees", s.sliceDegrees,
                   "Contour angle between cluster slices, degrees (default 5)")
         ->check(CLI::Range(0.5, 45.0));

@@ -210,6 +210,10 @@ StretchPlan planStretches(const ClusterStretches& st, const RenderSettings& s, f
     for (size_t c = 0; c < clusters; ++c)
         if (clusterStretches[c] > 0)
             clusterUsed[c] = (clusterSum[c] + clusterStretches[c] - 1) / clusterStretches[c];
+    // Merged slices follow the level of detail: none at full (thesis) detail.
+    const uint32_t merge = slicePixels > 0.0f
+                               ? std::clamp(s.clusterSliceMerge, 1u, uint32_t(VKH_MAX_SLICE_MERGE))
+                               : 1u;
     StretchPlan plan;
     plan.perStretch.resize(n);
     for (uint32_t i = 0; i < n; ++i) {
@@ -224,17 +228,21 @@ StretchPlan planStretches(const ClusterStretches& st, const RenderSettings& s, f
         const uint32_t disks = allowDisks && axialWeight(cosAxis) > 0.0f
                                    ? std::min(stretchDisks(cellsAlong[j]), std::max(1u, used / 2))
                                    : 0u;
-        plan.perStretch[i] = glm::uvec4(st.firstRing[spans[j].first], plan.slots, used,
-                                        pieces[j] | spans[j].count << 8 | disks << 16);
+        plan.perStretch[i] =
+            glm::uvec4(st.firstRing[spans[j].first], plan.slots, used,
+                       pieces[j] | spans[j].count << 8 | disks << 16 | merge << 24);
         plan.slots += stretchSlots(plan.perStretch[i]);
         plan.slices += used + disks;
+        plan.drawnSlices += (used + merge - 1) / merge + disks;
         plan.disks += disks;
     }
     return plan;
 }
 
 uint64_t coarsestSlots(const ClusterStretches& st, const RenderSettings& s) {
-    const uint32_t used = std::min(4u, clusterSlicesForDegrees(s.clusterSliceDegrees));
+    const uint32_t merge = std::clamp(s.clusterSliceMerge, 1u, uint32_t(VKH_MAX_SLICE_MERGE));
+    const uint32_t used =
+        (std::min(4u, clusterSlicesForDegrees(s.clusterSliceDegrees)) + merge - 1) / merge;
     uint64_t slots = 0;
     for (uint32_t i = 0; i < st.size(); ++i)
         slots += uint64_t(used) * st.pieces[i];

@@ -7,7 +7,7 @@
 //   ClusterStretches st = ClusterStretches::from(rings);      // once per upload
 //   StretchPlan plan = planStretches(st, settings, settings.clusterSlicePixels);
 //   // plan.perStretch[i] = (first ring, first slot, slices,
-//   //                       pieces | span << 8 | disks << 16), in order
+//   //                       pieces | span << 8 | disks << 16 | merge << 24), in order
 //
 // Along a cluster the same level of detail joins stretches into spans: a
 // span from ring a to ring a + span is sliced as one stretch, its slices
@@ -25,6 +25,7 @@
 #include "engine/scene/render_settings.h"
 #include "shared/cluster_disks.h"
 
+#include <algorithm>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 #include <vector>
@@ -51,12 +52,21 @@ constexpr float kSpanFrameDegrees = 2.0f; // how far a skipped ring's frame may 
 // its length, 1 to kMaxDisksPerStretch (planStretches also keeps them to at
 // most half the stretch's slices).
 uint32_t stretchDisks(float cellsAlong);
-// Quads a planned stretch fills: its slices' pieces, then its disks'.
-inline uint32_t stretchSlots(glm::uvec4 planned) {
-    return planned.z * (planned.w & 0xffu) + (planned.w >> 16) * kDiskSlots;
-}
 inline uint32_t stretchSpan(glm::uvec4 planned) {
     return (planned.w >> 8) & 0xffu;
+}
+inline uint32_t stretchDisksOf(glm::uvec4 planned) {
+    return (planned.w >> 16) & 0xffu;
+}
+inline uint32_t stretchMerge(glm::uvec4 planned) {
+    return std::clamp((planned.w >> 24) & 0xfu, 1u, uint32_t(VKH_MAX_SLICE_MERGE));
+}
+// Quads a planned stretch fills: its drawn slices' pieces (each drawn slice
+// stands for up to stretchMerge() of its slices), then its disks'.
+inline uint32_t stretchSlots(glm::uvec4 planned) {
+    const uint32_t merge = stretchMerge(planned);
+    return (planned.z + merge - 1) / merge * (planned.w & 0xffu) +
+           stretchDisksOf(planned) * kDiskSlots;
 }
 
 struct ClusterStretches {
@@ -73,12 +83,14 @@ struct ClusterStretches {
 };
 
 struct StretchPlan {
-    // Sorted far to near: first ring, first slot, slices, pieces | span << 8 | disks << 16.
+    // Sorted far to near: first ring, first slot, slices,
+    // pieces | span << 8 | disks << 16 | merge << 24.
     // One entry a span (at most one a stretch).
     std::vector<glm::uvec4> perStretch;
-    uint32_t slices = 0; // slices in all
-    uint32_t slots = 0;  // quads they make (a bent slice is several; disks)
-    uint32_t disks = 0;  // cross-sections in all, for stretches seen end-on
+    uint32_t slices = 0;      // slices in all (each sampled; drawn merged)
+    uint32_t drawnSlices = 0; // slices drawn: merged ones count once
+    uint32_t slots = 0;       // quads they make (a bent slice is several; disks)
+    uint32_t disks = 0;       // cross-sections in all, for stretches seen end-on
 };
 
 // slicePixels 0: every stretch gets the full count, and stretches are never

@@ -484,9 +484,10 @@ RgbaImage HairRenderer::renderSamples(const RenderSettings& s, const VolumePlace
             uint32_t(std::clamp(std::ceil((u.boxRange.y - u.boxRange.x) / u.forward.w), 0.0f,
                                 float(std::min(s.maxSlices, BoxSlicePass::kMaxSlices))));
 
-    // Mesh, slice, and — unless the last frame at this size fitted easily —
-    // the counting pre-pass that tells how many nodes each tile will get, so
-    // that buckets are planned before anything is appended. With no frame at
+    // Mesh, slice, and — unless the last frame at this size fitted easily (in
+    // three quarters of the pool: a view that moved a little still fits, and
+    // one that does not is split and redrawn) — the counting pre-pass that tells how many nodes
+    // each tile will get, so that buckets are planned before anything is appended. With no frame at
     // this size yet, a large pool is tried without counting: a frame that
     // overflows is still split and redrawn, only later.
     const uint64_t pixels = uint64_t(s.width) * s.height;
@@ -494,7 +495,7 @@ RgbaImage HairRenderer::renderSamples(const RenderSettings& s, const VolumePlace
     const bool countFirst =
         s.planBuckets &&
         (lastNodes == UINT64_MAX ? st.nodeCapacity < kOptimisticNodesPerPixel * pixels
-                                 : lastNodes > st.nodeCapacity / 2);
+                                 : lastNodes > st.nodeCapacity / 4 * 3);
     m.timer.clear();
     m.drawGeometry(s, u.background, countFirst);
 

@@ -73,6 +73,11 @@ struct RenderSettings {
     // fig7_9's triangles by 12% at 256² but moved the curly clusters of fig7_7
     // outside their golden's tolerance; the viewer's moving frames use it.
     float clusterSpanPixels = 0.0f;
+    // Merged slices: each drawn cluster slice stands for this many consecutive
+    // ones (1 … VKH_MAX_SLICE_MERGE), sampled along the eye ray in the
+    // fragment stage and appended as one node; 1 = one node a slice. Only with
+    // clusterSlicePixels > 0 (the thesis's slicing draws every slice).
+    uint32_t clusterSliceMerge = 4;
     // Light through hair: used when the renderer holds a shadow volume
     // (HairRenderer::setShadowVolume) and this is on.
     bool shadows = true;

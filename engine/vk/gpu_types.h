@@ -26,8 +26,8 @@ static_assert(offsetof(FrameUniforms, volumeSlot) ==
               368 + 32 * VKH_MAX_LIGHTS + 48 * VKH_MAX_MATERIALS);
 static_assert(offsetof(FrameUniforms, volumeAtlas) ==
               368 + 32 * VKH_MAX_LIGHTS + 48 * VKH_MAX_MATERIALS + 16 * VKH_MAX_HAIR_TEXTURES);
-static_assert(sizeof(SliceVertex) == 80 && offsetof(SliceVertex, tex) == 16 &&
-              offsetof(SliceVertex, slabNormal) == 64);
+static_assert(sizeof(SliceVertex) == 144 && offsetof(SliceVertex, tex) == 16 &&
+              offsetof(SliceVertex, slabNormal) == 64 && offsetof(SliceVertex, subSlab) == 112);
 static_assert(sizeof(ClusterRing) == 80 && offsetof(ClusterRing, shape) == 64);
 static_assert(sizeof(ClusterSlicePush) == 16);
 static_assert(sizeof(MeshVertex) == 32 && sizeof(MeshPush) == 32);

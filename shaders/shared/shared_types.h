@@ -92,7 +92,18 @@ struct SliceVertex {
     vec4 frameB;     // xyz world direction of texture +y (unit); +z is N × B; w = texture index
     vec4 slabNormal; // xyz unit normal of the slab this slice stands for, w 1 + u along a
                      // cluster (arc-length fraction, for the fade at its tip), 0 for the box
+    // Merged cluster slices (RenderSettings::clusterSliceMerge): one drawn slice
+    // stands for up to VKH_MAX_SLICE_MERGE consecutive ones (sub-slices, near to
+    // far), sampled along the eye ray. tex.xy is sub-slice 0's (s, t) where the
+    // ray through this vertex crosses it; these are the others', and their slabs.
+    vec4 subTex12;   // (s, t) of sub-slices 1 and 2
+    vec4 subTex3;    // xy (s, t) of sub-slice 3, zw unused
+    vec4 subSlab;    // xyz slab thickness in cells of sub-slices 1..3 (0's is world.w),
+                     // w sub-slices (0 or 1: an ordinary slice)
+    vec4 subRay;     // where each sub-slice crosses the eye's ray through this vertex:
+                     // eye + subRay[j]·(world − eye) (1 for the drawn slice)
 };
+#define VKH_MAX_SLICE_MERGE 4u
 
 // One contour of a cluster, uploaded by the engine for cluster_slice.comp.
 struct ClusterRing {
