@@ -126,22 +126,35 @@ void clearObstacle(ClusterShape& shape, const Obstacle& obstacle, double gap) {
             const size_t seg = i / kPer;
             const double w = double(i % kPer) / kPer;
             const double ui = w == 0.0 ? u[seg] : (1.0 - w) * u[seg] + w * u[seg + 1];
-            const double wide = g.radiusAt(ui) * std::max(1.0, shape.aspect);
             Frame fr = g.frameAt(ui);
             SurfacePoint centre = obstacle.closest(fr.origin);
             double worst = centre.distance;
             glm::dvec3 worstNormal = centre.normal;
+            // Contour points (x − bend·y²/2, y) with |x| ≤ R, |y| ≤ W lie
+            // within rho of the centre, so each is at least centre.distance −
+            // rho from the surface, and none can be closer than ¾ gap (the
+            // only ones that push) unless that bound is (skipping the rest
+            // took 200-cluster growth from 323 to 264 ms, the same clusters).
             // A contour point inside the obstacle is within its distance from
-            // the centre (≤ 1.25·wide with the bend) of the surface, which
-            // lies between them: a search within 1.3·wide + gap sees every
-            // point that matters.
-            if (centre.distance < 1.3 * wide + gap)
+            // the centre of the surface, which lies between them: a search
+            // within 1.3·wide + gap sees every point that matters. (Searching
+            // only within rho − centre.distance, which that argument allows,
+            // halved the time again but left a cluster 2 mm inside the head in
+            // ClusterGrowth.NothingEntersTheHead: where the pseudo-normal sign
+            // does not follow the surface — open edges count as outside —
+            // a point can be "inside" with no surface between it and the
+            // centre.)
+            const double R = g.radiusAt(ui), W = R * shape.aspect;
+            const double rho = 1.001 * std::hypot(R + 0.5 * std::fabs(shape.bend) * W * W, W);
+            if (centre.distance - rho < 0.75 * gap) {
+                const double reach = 1.3 * R * std::max(1.0, shape.aspect) + gap;
                 for (int k = 0; k < kContourSamples; ++k) {
                     SurfacePoint s = obstacle.closestWithin(
-                        g.surfacePoint(ui, 2.0 * kPi * k / kContourSamples), 1.3 * wide + gap);
+                        g.surfacePoint(ui, 2.0 * kPi * k / kContourSamples), reach);
                     if (s.distance < worst)
                         worst = s.distance, worstNormal = s.normal;
                 }
+            }
             if (worst >= 0.75 * gap)
                 continue;
             glm::dvec3 d = worstNormal * (1.25 * gap - worst);
