@@ -39,7 +39,7 @@ struct RenderFlags {
     float lobeShift = -7.0f, lobeWidth = 8.0f, transmission = 0.5f;
     float sliceSpacing = 1.0f;
     float alphaCutoff = 1.0f / 1024.0f;
-    float meshLodPixels = 0.0f;
+    float meshLodPixels = 0.5f; // RenderSettings keeps 0 (the full mesh) for the library's callers
     double nodePoolMiB = 64;
     std::string background = "transparent";
     bool stats = false, json = false, validate = false, quiet = false;

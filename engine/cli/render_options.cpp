@@ -100,7 +100,7 @@ void addRenderOptions(CLI::App* c, RenderFlags& s) {
         ->check(CLI::Range(0.0, 0.5));
     c->add_option("--mesh-lod-pixels", s.meshLodPixels,
                   "Draw meshes at the coarsest level of detail whose error is at most this many "
-                  "pixels (0: always the full mesh)")
+                  "pixels (0: always the full mesh; the viewer uses 1 while the camera moves)")
         ->check(CLI::Range(0.0, 64.0))
         ->capture_default_str();
     c->add_option("--node-pool-mib", s.nodePoolMiB,

@@ -104,6 +104,7 @@ class Viewer {
         m_lastEye = m_settings.camera.eye, m_lastTarget = m_settings.camera.target;
         m_antialias = m_settings.supersample;
         m_stillSpanPixels = m_settings.clusterSpanPixels;
+        m_stillMeshLodPixels = m_settings.meshLodPixels;
         if (!m_settings.materials.empty())
             m_settings.shading = m_settings.materials[0]; // the panel starts from the scene's hair
         if (!cfg.watchFile.empty())
@@ -193,6 +194,7 @@ class Viewer {
         m_settings.camera = keep;
         m_antialias = m_settings.supersample;
         m_stillSpanPixels = m_settings.clusterSpanPixels;
+        m_stillMeshLodPixels = m_settings.meshLodPixels;
         if (!m_settings.materials.empty())
             m_settings.shading = m_settings.materials[0]; // the panel shows the scene's hair
         m_editor.reload(std::move(*again));
@@ -211,7 +213,7 @@ class Viewer {
         const uint32_t div = moving ? kMovingDivisor : 1u;
         m_settings.width = std::max(1u, m_presenter.extent().width / div);
         m_settings.height = std::max(1u, m_presenter.extent().height / div);
-        m_settings.meshLodPixels = moving ? kMovingMeshLodPixels : 0.0f;
+        m_settings.meshLodPixels = moving ? kMovingMeshLodPixels : m_stillMeshLodPixels;
         m_settings.clusterSpanPixels = moving ? kMovingSpanPixels : m_stillSpanPixels;
         // Still frames are antialiased as `vkhair render` would, with at most
         // 2×2 samples: the presenter's linear blit to half size is exactly
@@ -247,11 +249,11 @@ class Viewer {
         glfwSetWindowTitle(m_window.get(), title);
     }
 
-    // The image `vkhair render` writes for this view: full mesh, full size.
+    // The image `vkhair render` writes for this view: its mesh detail, full size.
     bool screenshot(const std::string& path) {
         RenderSettings shot = m_settings;
         shot.width = m_presenter.extent().width, shot.height = m_presenter.extent().height;
-        shot.meshLodPixels = 0.0f;
+        shot.meshLodPixels = m_stillMeshLodPixels;
         shot.supersample = m_antialias;
         RgbaImage img = m_renderer.render(shot, VolumePlacement::standing(), nullptr, true);
         if (auto w = writeImage(path, img); !w) {
@@ -263,8 +265,9 @@ class Viewer {
     }
 
     const ViewerConfig& m_cfg;
-    float m_stillSpanPixels = 0.0f; // the flags' clusterSpanPixels, for still frames
-    uint32_t m_antialias = 1;       // the scene's (or the flags') samples a pixel, for still frames
+    float m_stillSpanPixels = 0.0f;    // the flags' clusterSpanPixels, for still frames
+    float m_stillMeshLodPixels = 0.0f; // the flags' meshLodPixels, for still frames and shots
+    uint32_t m_antialias = 1; // the scene's (or the flags') samples a pixel, for still frames
     Device& m_dev;
     HairRenderer& m_renderer;
     const Window& m_window;
