@@ -96,8 +96,9 @@ bool frameFollows(const gpu::ClusterRing& a, const gpu::ClusterRing& b, const gp
 }
 
 // Stretches joined into spans, greedily from each cluster's root: a span
-// grows while every ring it skips stays within `pixels` (at that ring's depth)
-// and its frame follows. pixels 0: one span a stretch.
+// grows while every ring it skips stays within `pixels` (at that ring's depth),
+// its texture slides round the contour by no more, and its frame follows.
+// pixels 0: one span a stretch.
 std::vector<Span> joinStretches(const ClusterStretches& st, const RenderSettings& s, float pixels,
                                 double pixelsPerWorld) {
     const uint32_t n = st.size();
@@ -109,22 +110,50 @@ std::vector<Span> joinStretches(const ClusterStretches& st, const RenderSettings
         const float depth = std::max(glm::dot(xyz(r.origin) - eye, fwd), 1e-3f);
         return float(depth / pixelsPerWorld);
     };
+    // The contour angle nearest the eye in ring r's own frame (cluster_slice.comp
+    // nearestAngle): each ring places its chords, and their texture
+    // coordinates, from it.
+    auto nearestAngle = [&](const gpu::ClusterRing& r) {
+        const glm::vec3 toEye = eye - xyz(r.origin);
+        return std::atan2(glm::dot(toEye, xyz(r.binormal)) / std::max(r.binormal.w, 1e-6f),
+                          glm::dot(toEye, xyz(r.normal)));
+    };
+    // Where the span's quads put a skipped ring's texture, against where that
+    // ring would: the nearest angles interpolate, and the texture slides round
+    // the contour by the difference, so many world units at its widest radius.
+    auto textureSlide = [&](uint32_t ra, uint32_t rb, uint32_t rc, float t) {
+        const float na = nearestAngle(st.rings[ra]);
+        auto wrapped = [](float d) { return std::remainder(d, 2.0f * 3.14159265f); };
+        const float nb = na + wrapped(nearestAngle(st.rings[rb]) - na);
+        const float nc = na + wrapped(nearestAngle(st.rings[rc]) - na);
+        const gpu::ClusterRing& c = st.rings[rc];
+        return std::fabs(nc - glm::mix(na, nb, t)) * c.normal.w * std::max(1.0f, c.binormal.w);
+    };
+    // Stretches seen near their axis get disks, weighted by that axis: they
+    // stay on their own (joined, the span's axis would weigh them).
+    auto endOn = [&](uint32_t j) {
+        const glm::vec3 toEye = eye - st.middle[j];
+        const float d = glm::length(toEye);
+        return d > 0.0f && axialWeight(std::fabs(glm::dot(toEye, st.axis[j])) / d) > 0.0f;
+    };
     for (uint32_t i = 0; i < n;) {
         Span sp{i, 1};
-        if (pixels > 0.0f && !st.rings.empty()) {
+        if (pixels > 0.0f && !st.rings.empty() && !endOn(i)) {
             const uint32_t ra = st.firstRing[i];
             const Contour ca = contourOf(st.rings[ra]);
             // Try one more stretch while it is the same cluster's next one.
             while (sp.count < kMaxSpan && i + sp.count < n &&
                    st.cluster[i + sp.count] == st.cluster[i] &&
-                   st.firstRing[i + sp.count] == ra + sp.count) {
+                   st.firstRing[i + sp.count] == ra + sp.count && !endOn(i + sp.count)) {
                 const uint32_t rb = ra + sp.count + 1;
                 const Contour cb = contourOf(st.rings[rb]);
                 bool ok = true;
                 for (uint32_t rc = ra + 1; rc < rb && ok; ++rc) {
                     const float t = float(rc - ra) / float(rb - ra);
                     const gpu::ClusterRing& c = st.rings[rc];
-                    ok = contourDeviation(ca, cb, contourOf(c), t) <= pixels * worldPerPixel(c) &&
+                    const float tolerance = pixels * worldPerPixel(c);
+                    ok = contourDeviation(ca, cb, contourOf(c), t) <= tolerance &&
+                         textureSlide(ra, rb, rc, t) <= tolerance &&
                          frameFollows(st.rings[ra], st.rings[rb], c, t);
                 }
                 if (!ok)
