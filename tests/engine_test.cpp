@@ -910,20 +910,31 @@ TEST_F(Engine, SupersamplingGivesEdgesIntermediateCoverage) {
     gRenderer->setMeshes({});
 }
 
+// A 16³ texture of density 0.5 everywhere, its tangents along the cluster
+// (coherent), and one straight lock of radius 0.3 from a to b that uses it,
+// handed to the renderer (the texture must outlive the frames).
+texelgen::FuzzyTexture uniformTexture() {
+    texelgen::FuzzyTexture t;
+    t.nx = t.ny = t.nz = 16;
+    t.density.assign(t.cells(), texelgen::floatToHalf(0.5f));
+    t.tangent.assign(t.cells(), {0, 0, 127, 127});
+    return t;
+}
+void showUniformLock(const texelgen::FuzzyTexture& t, glm::dvec3 a, glm::dvec3 b) {
+    SceneCluster c;
+    c.shape.trajectory = {a, b};
+    c.shape.rootRadius = c.shape.tipRadius = 0.3;
+    c.attributes.repeatLength = 0.5;
+    gRenderer->setVolumes({&t});
+    gRenderer->setClusters(buildClusterRings({c}, {0u}, 16u));
+}
+
 // Seen along its axis, a cluster's chord slices turn edge-on and would show
 // as comb stripes; its cross-section disks keep the image smooth: a uniform
 // lock seen end-on has no jumps between neighbouring pixels.
 TEST_F(Engine, AClusterSeenEndOnHasNoCombStripes) {
-    texelgen::FuzzyTexture uniform;
-    uniform.nx = uniform.ny = uniform.nz = 16;
-    uniform.density.assign(uniform.cells(), texelgen::floatToHalf(0.5f));
-    uniform.tangent.assign(uniform.cells(), {0, 0, 127, 127});
-    SceneCluster c;
-    c.shape.trajectory = {{0, 0, -1}, {0, 0, 1}};
-    c.shape.rootRadius = c.shape.tipRadius = 0.3;
-    c.attributes.repeatLength = 0.5;
-    gRenderer->setVolumes({&uniform});
-    gRenderer->setClusters(buildClusterRings({c}, {0u}, 16u));
+    const texelgen::FuzzyTexture uniform = uniformTexture();
+    showUniformLock(uniform, {0, 0, -1}, {0, 0, 1});
     RenderSettings s = smallFrame(96, 96);
     s.drawVolumeBox = false;
     s.shading.densityScale = 0.05f;
@@ -957,16 +968,8 @@ TEST_F(Engine, AClusterSeenEndOnHasNoCombStripes) {
 // four nodes: the same opacity and colour in the lock's interior, with a
 // quarter of the drawn slices and fewer fragments and nodes.
 TEST_F(Engine, MergedSlicesComposeAsTheSlicesTheyStandFor) {
-    texelgen::FuzzyTexture uniform;
-    uniform.nx = uniform.ny = uniform.nz = 16;
-    uniform.density.assign(uniform.cells(), texelgen::floatToHalf(0.5f));
-    uniform.tangent.assign(uniform.cells(), {0, 0, 127, 127}); // along the cluster, coherent
-    SceneCluster c;
-    c.shape.trajectory = {{0, -0.8, 0}, {0, 0.8, 0}};
-    c.shape.rootRadius = c.shape.tipRadius = 0.3;
-    c.attributes.repeatLength = 0.5;
-    gRenderer->setVolumes({&uniform});
-    gRenderer->setClusters(buildClusterRings({c}, {0u}, 16u));
+    const texelgen::FuzzyTexture uniform = uniformTexture();
+    showUniformLock(uniform, {0, -0.8, 0}, {0, 0.8, 0});
     RenderSettings s = smallFrame(96, 96);
     s.drawVolumeBox = false;
     s.shading.densityScale = 0.2f;
