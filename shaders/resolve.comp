@@ -51,6 +51,7 @@ void main() {
     }
     imageStore(outImage, ivec2(p), front + (1.0 - front.a) * underHair(p, front.a));
     if (count > 0u) {
+        atomicAdd(counters[VKH_COUNTER_HAIR_PIXELS], 1u);
         atomicMax(counters[VKH_COUNTER_MAX_LIST], count);
         atomicAdd(counters[VKH_COUNTER_RESOLVED], count);
     }

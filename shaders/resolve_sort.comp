@@ -110,6 +110,7 @@ void main() {
     acc += (1.0 - acc.a) * underHair(p, acc.a);
     imageStore(outImage, ivec2(p), acc);
     if (total > 0u) {
+        atomicAdd(counters[VKH_COUNTER_HAIR_PIXELS], 1u);
         atomicMax(counters[VKH_COUNTER_MAX_LIST], total);
         atomicAdd(counters[VKH_COUNTER_RESOLVED], total);
     }

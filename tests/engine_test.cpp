@@ -959,6 +959,13 @@ TEST_F(Engine, AClusterSeenEndOnHasNoCombStripes) {
     std::printf("end-on lock: mean alpha %.3f, largest neighbour jump %.4f\n", sum / n, jump);
     EXPECT_GT(sum / n, 0.2); // the lock is there
     EXPECT_LT(jump, 0.02);
+    // Over a transparent background, hair covers exactly the pixels with any
+    // opacity: the pixels whose lists hold a node, as the stats count them.
+    size_t covered = 0;
+    for (const auto& p : img.pixels)
+        covered += p.a > 0.0f;
+    EXPECT_GT(covered, 500u);
+    EXPECT_EQ(st.hairPixels, covered);
     gRenderer->setClusters({});
 }
 

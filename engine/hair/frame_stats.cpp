@@ -25,7 +25,12 @@ std::string describeCounts(const FrameStats& st, uint32_t width, uint32_t height
                   "sorted, %llu tail nodes, %u bucket(s)%s",
                   width, height, samples.c_str(), st.slices, ull(st.sliceTriangles),
                   ull(st.fragments), ull(st.nodes), st.longestList, ull(st.sortedPixels),
-                  ull(st.tailNodes), st.buckets, st.overflowedPasses ? " after overflow" : "");
+                  ull(st.tailNodes), st.buckets, st.overflowedPasses ? " after overflow" : "") +
+           (st.hairPixels ? format("; hair covers %llu %s, %.1f fragments and %.1f nodes each",
+                                   ull(st.hairPixels), st.supersample > 1 ? "samples" : "pixels",
+                                   double(st.fragments) / double(st.hairPixels),
+                                   double(st.nodes) / double(st.hairPixels))
+                          : std::string());
 }
 
 std::string describeTimes(const FrameStats& st) {
@@ -63,6 +68,12 @@ Json::Value statsJson(const FrameStats& st, uint32_t width, uint32_t height) {
     j["tailNodes"] = Json::UInt64(st.tailNodes);
     j["sortedPixels"] = Json::UInt64(st.sortedPixels);
     j["buckets"] = st.buckets;
+    // Pixels (samples) hair covers: the lists that hold a node.
+    j["hairPixels"] = Json::UInt64(st.hairPixels);
+    if (st.hairPixels) {
+        j["fragmentsPerHairPixel"] = double(st.fragments) / double(st.hairPixels);
+        j["nodesPerHairPixel"] = double(st.nodes) / double(st.hairPixels);
+    }
     j["overflowedPasses"] = st.overflowedPasses;
     j["nodeCapacity"] = Json::UInt64(st.nodeCapacity);
     j["nodePoolBytesPerPixel"] = double(st.nodeCapacity) * double(gpu::kNodeBytes) /

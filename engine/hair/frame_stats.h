@@ -31,6 +31,7 @@ struct FrameStats {
     uint64_t tailNodes = 0;    // nodes past the exact-sort limit
     uint64_t sortedPixels = 0; // pixels whose lists arrived out of order and were sorted
     uint32_t buckets = 0;      // 1 when everything fit at once
+    uint64_t hairPixels = 0;   // pixels (samples) whose lists hold a node: what hair covers
     // Coverage report: pixels where a mesh region hair grows from is the
     // nearest mesh, and those of them under hair of opacity < 0.5.
     uint64_t regionPixels = 0, regionBarePixels = 0;

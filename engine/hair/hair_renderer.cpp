@@ -213,6 +213,7 @@ struct HairRenderer::Impl {
         st.sortedPixels += c[VKH_COUNTER_UNSORTED];
         st.regionPixels += c[VKH_COUNTER_REGION_PIXELS];
         st.regionBarePixels += c[VKH_COUNTER_REGION_BARE];
+        st.hairPixels += c[VKH_COUNTER_HAIR_PIXELS];
         return needed;
     }
 

@@ -37,6 +37,7 @@ using uint = uint32_t;
 #define VKH_COUNTER_REGION_BARE 7   // ...of those, covered by hair of opacity < 0.5
 // VkDispatchIndirectCommand of the sorting resolve pass (x, y, z), 16-byte aligned.
 #define VKH_COUNTER_SORT_DISPATCH 8
+#define VKH_COUNTER_HAIR_PIXELS 11 // pixels (samples) whose list holds a node: hair covers them
 #define VKH_COUNTER_COUNT 12
 #define VKH_SORT_GROUP 64u // invocations a group in resolve_sort.comp
 #define VKH_COUNT_TILE 32u // pixels per side of a tile in the counting pre-pass
