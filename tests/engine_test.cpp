@@ -269,6 +269,43 @@ TEST_F(Engine, OverflowRendersInBucketsWithTheSameImage) {
     }
 }
 
+// The same with clusters drawn as merged slices (four samples a node, the
+// default): buckets cut where they may, and nothing is lost or changed.
+TEST_F(Engine, MergedClusterSlicesRenderInBucketsWithTheSameImage) {
+    auto tex = bake("curly", 6);
+    gRenderer->setVolumes({&tex});
+    std::vector<SceneCluster> clusters(3);
+    for (int i = 0; i < 3; ++i) {
+        SceneCluster& c = clusters[size_t(i)];
+        const double x = 0.35 * (i - 1);
+        c.shape.trajectory = {{x, 0.7, 0.0}, {x + 0.1, 0.0, 0.2}, {x, -0.7, 0.0}};
+        c.shape.rootRadius = 0.22, c.shape.tipRadius = 0.12;
+        c.attributes.repeatLength = 0.5;
+    }
+    gRenderer->setClusters(buildClusterRings(clusters, {0u, 0u, 0u}, tex.nx));
+    RenderSettings s = smallFrame(128, 128);
+    s.drawVolumeBox = false;
+    s.camera.eye = {0.4f, 0.3f, 2.6f};
+    s.camera.target = {0, 0, 0};
+    ASSERT_EQ(s.clusterSliceMerge, 4u);
+    FrameStats whole, split;
+    RgbaImage a = gRenderer->render(s, VolumePlacement::standing(), &whole);
+    ASSERT_EQ(whole.buckets, 1u);
+    ASSERT_GT(whole.nodes, 5000u);
+    s.nodePoolBytes = (whole.nodes / 5) * 16;
+    for (bool plan : {true, false}) {
+        s.planBuckets = plan;
+        RgbaImage b = gRenderer->render(s, VolumePlacement::standing(), &split);
+        // (The pool has a floor of 64 KiB: as many buckets as that needs.)
+        EXPECT_GT(split.buckets, 1u) << plan;
+        EXPECT_GE(uint64_t(split.buckets) * split.nodeCapacity, whole.nodes) << plan;
+        EXPECT_EQ(split.nodes, whole.nodes) << plan;
+        EXPECT_EQ(split.fragments, whole.fragments) << plan;
+        EXPECT_EQ(a.pixels, b.pixels) << plan;
+    }
+    gRenderer->setClusters({});
+}
+
 TEST_F(Engine, MeshesHideHairBehindThemAndHairCompositesOverMeshes) {
     // A cluster running left to right behind a sphere, seen along −z.
     const char* text = R"({
