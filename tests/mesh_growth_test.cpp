@@ -4,7 +4,9 @@
 #include "engine/scene/generalized_cylinder.h"
 #include "common/rng.h"
 
+#include <array>
 #include <cmath>
+#include <map>
 
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
@@ -173,6 +175,88 @@ TEST(MeshDistance, ABoundedSearchAgreesWithinItsReach) {
             EXPECT_EQ(near.distance, 0.1); // farther than the reach, inside or out
         }
     }
+}
+
+TEST(MeshDistance, ASearchFromABoundGivesTheSameAnswer) {
+    // closestNear must equal closest bit for bit (growth's clusters depend on
+    // it), for bounds from tight to loose, near and far from the head.
+    const auto m = loadGltf(headPath());
+    ASSERT_TRUE(m);
+    auto d = MeshDistance::build(m->primitives);
+    ASSERT_TRUE(d);
+    Pcg32 rng(11, 1);
+    glm::dvec3 lo(m->boundsMin()), hi(m->boundsMax());
+    for (int i = 0; i < 300; ++i) {
+        glm::dvec3 p(rng.uniform(lo.x, hi.x), rng.uniform(lo.y, hi.y), rng.uniform(lo.z, hi.z));
+        const SurfacePoint full = (*d)->closest(p);
+        for (double slack : {0.0, 1e-4, 0.01, 1.0}) {
+            const SurfacePoint near = (*d)->closestNear(p, std::fabs(full.distance) + slack);
+            ASSERT_EQ(near.distance, full.distance) << i << " slack " << slack;
+            ASSERT_EQ(near.point, full.point) << i;
+            ASSERT_EQ(near.normal, full.normal) << i;
+        }
+        // A "bound" that is not one still gets the right answer.
+        EXPECT_EQ((*d)->closestNear(p, 0.5 * std::fabs(full.distance)).distance, full.distance);
+    }
+}
+
+TEST(MeshDistance, OpenBoundariesAgainstBruteForce) {
+    // The head is open at the neck and the eyes: every triangle edge with one
+    // face is an open boundary; openBoundaryWithin(p, r) says whether one is
+    // within r, exactly.
+    const auto m = loadGltf(headPath());
+    ASSERT_TRUE(m);
+    auto d = MeshDistance::build(m->primitives);
+    ASSERT_TRUE(d);
+    std::map<std::array<float, 3>, uint32_t> weld;
+    std::vector<glm::dvec3> verts;
+    std::map<std::pair<uint32_t, uint32_t>, std::pair<int, std::pair<glm::dvec3, glm::dvec3>>> edges;
+    for (const MeshPrimitive& prim : m->primitives)
+        for (size_t t = 0; t + 2 < prim.indices.size(); t += 3) {
+            uint32_t v[3];
+            for (int k = 0; k < 3; ++k) {
+                glm::vec3 q = prim.positions[prim.indices[t + size_t(k)]];
+                auto [it, added] = weld.insert({{q.x, q.y, q.z}, uint32_t(verts.size())});
+                if (added)
+                    verts.push_back(glm::dvec3(q));
+                v[k] = it->second;
+            }
+            if (v[0] == v[1] || v[1] == v[2] || v[0] == v[2] ||
+                glm::length(glm::cross(verts[v[1]] - verts[v[0]], verts[v[2]] - verts[v[0]])) < 1e-30)
+                continue;
+            for (int k = 0; k < 3; ++k) {
+                uint32_t a = v[k], b = v[(k + 1) % 3];
+                auto& e = edges[{std::min(a, b), std::max(a, b)}];
+                e.first++, e.second = {verts[a], verts[b]};
+            }
+        }
+    std::vector<std::pair<glm::dvec3, glm::dvec3>> open;
+    for (const auto& [key, e] : edges)
+        if (e.first == 1)
+            open.push_back(e.second);
+    ASSERT_GT(open.size(), 20u); // the neck cut and the eye holes
+    Pcg32 rng(12, 1);
+    glm::dvec3 lo(m->boundsMin()), hi(m->boundsMax());
+    int near = 0;
+    for (int i = 0; i < 400; ++i) {
+        glm::dvec3 p(rng.uniform(lo.x, hi.x), rng.uniform(lo.y, hi.y), rng.uniform(lo.z, hi.z));
+        double best = 1e9;
+        for (auto [a, b] : open) {
+            double t = glm::clamp(glm::dot(p - a, b - a) / glm::dot(b - a, b - a), 0.0, 1.0);
+            best = std::min(best, glm::length(p - (a + t * (b - a))));
+        }
+        for (double r : {0.02, 0.05, 0.1}) {
+            if (std::fabs(best - r) < 1e-9)
+                continue; // too close to call
+            EXPECT_EQ((*d)->openBoundaryWithin(p, r), best <= r) << i << " r " << r;
+            near += best <= r;
+        }
+    }
+    EXPECT_GT(near, 20); // both answers were tested
+    // A closed cube has no boundary.
+    auto box = MeshDistance::build({cube(0.5)});
+    ASSERT_TRUE(box);
+    EXPECT_FALSE((*box)->openBoundaryWithin(glm::dvec3(0.5, 0, 0), 10.0));
 }
 
 TEST(MeshDistance, EmptyMeshIsAnError) {

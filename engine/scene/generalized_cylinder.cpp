@@ -135,7 +135,10 @@ double GeneralizedCylinder::radiusAt(double u) const {
 }
 
 glm::dvec3 GeneralizedCylinder::surfacePoint(double u, double theta) const {
-    Frame f = frameAt(u);
+    return surfacePoint(frameAt(u), u, theta);
+}
+
+glm::dvec3 GeneralizedCylinder::surfacePoint(const Frame& f, double u, double theta) const {
     double a = theta + m_shape.twist * std::clamp(u, 0.0, 1.0);
     double r = radiusAt(u);
     if (m_shape.bend == 0.0)

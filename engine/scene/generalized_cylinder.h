@@ -69,6 +69,8 @@ class GeneralizedCylinder {
     double radiusAt(double u) const;
     // Contour point at angle theta (eq. 5.4, with the ellipse and twist).
     glm::dvec3 surfacePoint(double u, double theta) const;
+    // The same, given f = frameAt(u): a ring of points needs one frame.
+    glm::dvec3 surfacePoint(const Frame& f, double u, double theta) const;
     // The spline parameter at arc-length fraction u.
     double splineParameter(double u) const;
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
+#include <limits>
 #include <numbers>
 #include <unordered_map>
 
@@ -36,6 +37,10 @@ std::vector<Root> poissonRoots(const std::vector<Root>& pool, uint32_t count, do
     double d = std::sqrt(2.0 * area / (std::sqrt(3.0) * count));
     std::vector<Root> roots;
     std::vector<char> used(pool.size(), 0);
+    // A candidate turned down for a root nearer than d is turned down again
+    // in the later, smaller rounds while that root is nearer than their d:
+    // no search needed.
+    std::vector<double> blocked(pool.size(), std::numeric_limits<double>::infinity());
     while (roots.size() < count) {
         std::unordered_map<int64_t, std::vector<uint32_t>> grid;
         auto cell = [&](glm::dvec3 p, int dx, int dy, int dz) {
@@ -46,7 +51,7 @@ std::vector<Root> poissonRoots(const std::vector<Root>& pool, uint32_t count, do
         for (uint32_t i = 0; i < roots.size(); ++i)
             grid[cell(roots[i].position, 0, 0, 0)].push_back(i);
         for (size_t c = 0; c < pool.size() && roots.size() < count; ++c) {
-            if (used[c])
+            if (used[c] || blocked[c] < d)
                 continue;
             const glm::dvec3 p = pool[c].position;
             bool ok = true;
@@ -57,8 +62,8 @@ std::vector<Root> poissonRoots(const std::vector<Root>& pool, uint32_t count, do
                         if (it == grid.end())
                             continue;
                         for (uint32_t r : it->second)
-                            if (glm::length(roots[r].position - p) < d) {
-                                ok = false;
+                            if (double gap = glm::length(roots[r].position - p); gap < d) {
+                                ok = false, blocked[c] = gap;
                                 break;
                             }
                     }

@@ -58,11 +58,22 @@ struct MeshDistanceQuery {
 
     static bool visit(RTCPointQueryFunctionArguments* args) {
         auto* q = static_cast<MeshDistanceQuery*>(args->userPtr);
-        const MeshDistance::Tri& t = q->mesh->m_tris[args->primID];
-        const auto& v = q->mesh->m_vertices;
+        // Embree hands over every triangle whose box meets the search
+        // sphere; most lie wholly farther than the best so far, which their
+        // bounding sphere shows for a fraction of the exact test's cost.
+        const glm::vec4& sphere = q->mesh->m_triSphere[args->primID];
+        const glm::dvec3 off = q->p - glm::dvec3(sphere);
+        const double reach = q->best + double(sphere.w);
+        if (glm::dot(off, off) > reach * reach)
+            return false;
+        const MeshDistance::TriGeometry& t = q->mesh->m_triGeometry[args->primID];
         int feature = 0;
-        glm::dvec3 c = MeshDistance::closestOnTriangle(q->p, v[t.v[0]], v[t.v[1]], v[t.v[2]], feature);
-        double d = glm::length(q->p - c);
+        glm::dvec3 c = MeshDistance::closestOnTriangle(q->p, t.a, t.b, t.c, feature);
+        const glm::dvec3 pc = q->p - c;
+        const double d2 = glm::dot(pc, pc);
+        if (d2 > q->best * q->best * (1.0 + 1e-9)) // surely farther: no square root
+            return false;
+        const double d = std::sqrt(d2);
         if (d >= q->best)
             return false;
         q->best = d, q->point = c, q->tri = args->primID, q->feature = feature, q->found = true;
@@ -126,6 +137,20 @@ MeshDistance::build(const std::vector<MeshPrimitive>& primitives) {
     }
     if (m->m_tris.empty())
         return makeError("mesh distance: the mesh has no triangles with area");
+    m->m_triGeometry.reserve(m->m_tris.size());
+    m->m_triSphere.reserve(m->m_tris.size());
+    for (const Tri& t : m->m_tris) {
+        const auto& v = m->m_vertices;
+        MeshDistance::TriGeometry g{v[t.v[0]], v[t.v[1]], v[t.v[2]]};
+        // A float sphere (a sixth of the bytes: the query is bound by memory)
+        // that holds the triangle, its own rounding included.
+        const glm::vec3 centre((g.a + g.b + g.c) / 3.0);
+        double r = 0.0;
+        for (glm::dvec3 corner : {g.a, g.b, g.c})
+            r = std::max(r, glm::length(corner - glm::dvec3(centre)));
+        m->m_triSphere.push_back(glm::vec4(centre, float(r * (1.0 + 1e-5) + 1e-9)));
+        m->m_triGeometry.push_back(g);
+    }
     m->m_vertexNormal.assign(m->m_vertices.size(), glm::dvec3(0.0));
     std::vector<uint32_t> edgeFaces(m->m_edgeNormal.size(), 0);
     for (const Tri& t : m->m_tris)
@@ -139,6 +164,44 @@ MeshDistance::build(const std::vector<MeshPrimitive>& primitives) {
                 m->m_edgeOpen[t.edge[k]] = 1;
                 m->m_vertexOpen[t.v[k]] = m->m_vertexOpen[t.v[(k + 1) % 3]] = 1;
             }
+    // Open edges in groups of 16 neighbours (sorted along a Morton curve of
+    // their midpoints), each group in a bounding sphere.
+    std::vector<std::pair<glm::dvec3, glm::dvec3>> open;
+    glm::dvec3 boxLo(1e300), boxHi(-1e300);
+    for (const Tri& t : m->m_tris)
+        for (int k = 0; k < 3; ++k)
+            if (edgeFaces[t.edge[k]] == 1) {
+                open.push_back({m->m_vertices[t.v[k]], m->m_vertices[t.v[(k + 1) % 3]]});
+                boxLo = glm::min(boxLo, open.back().first);
+                boxHi = glm::max(boxHi, open.back().first);
+            }
+    auto morton = [&](const std::pair<glm::dvec3, glm::dvec3>& e) {
+        glm::dvec3 f =
+            (0.5 * (e.first + e.second) - boxLo) / glm::max(boxHi - boxLo, glm::dvec3(1e-30));
+        uint64_t code = 0;
+        for (int bit = 9; bit >= 0; --bit)
+            for (int axis = 0; axis < 3; ++axis)
+                code = code << 1 |
+                       ((uint64_t(std::clamp(f[axis], 0.0, 1.0) * 1023.0) >> bit) & 1u);
+        return code;
+    };
+    std::stable_sort(open.begin(), open.end(),
+                     [&](const auto& a, const auto& b) { return morton(a) < morton(b); });
+    for (size_t i = 0; i < open.size(); ++i) {
+        if (i % 16 == 0)
+            m->m_openEdges.emplace_back();
+        m->m_openEdges.back().edges.push_back(open[i]);
+    }
+    for (OpenEdges& group : m->m_openEdges) {
+        glm::dvec3 lo(1e300), hi(-1e300);
+        for (auto [a, b] : group.edges)
+            lo = glm::min(lo, glm::min(a, b)), hi = glm::max(hi, glm::max(a, b));
+        const glm::dvec3 c = 0.5 * (lo + hi);
+        double r = 0.0;
+        for (auto [a, b] : group.edges)
+            r = std::max({r, glm::length(a - c), glm::length(b - c)});
+        group.sphere = glm::dvec4(c, r * (1.0 + 1e-9) + 1e-12);
+    }
     for (size_t i = 0; i < m->m_tris.size(); ++i) {
         const Tri& t = m->m_tris[i];
         glm::dvec3 n = m->m_faceNormal[i];
@@ -210,6 +273,27 @@ SurfacePoint MeshDistance::closestWithin(glm::dvec3 p, double reach) const {
     // A bounded search sphere prunes most of the BVH.
     SurfacePoint s = query(p, float(reach * (1.0 + 1e-5)));
     return std::isinf(s.distance) ? SurfacePoint{p, glm::dvec3(0, 1, 0), reach} : s;
+}
+
+SurfacePoint MeshDistance::closestNear(glm::dvec3 p, double bound) const {
+    if (!(bound < 1e30))
+        return closest(p);
+    SurfacePoint s = query(p, float(bound * (1.0 + 1e-5) + 1e-7));
+    return std::isinf(s.distance) ? closest(p) : s; // a bound that was not one
+}
+
+bool MeshDistance::openBoundaryWithin(glm::dvec3 p, double r) const {
+    for (const OpenEdges& group : m_openEdges) {
+        if (glm::length(p - glm::dvec3(group.sphere)) > r + group.sphere.w)
+            continue;
+        for (auto [a, b] : group.edges) {
+            const glm::dvec3 ab = b - a;
+            const double t = std::clamp(glm::dot(p - a, ab) / glm::dot(ab, ab), 0.0, 1.0);
+            if (glm::length(p - (a + t * ab)) <= r)
+                return true;
+        }
+    }
+    return false;
 }
 
 SurfacePoint MeshDistance::query(glm::dvec3 p, float radius) const {

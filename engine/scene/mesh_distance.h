@@ -21,6 +21,7 @@
 
 #include <cmath>
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 #include <memory>
 #include <string>
 #include <vector>
@@ -45,12 +46,27 @@ class Obstacle {
         SurfacePoint s = closest(p);
         return std::fabs(s.distance) <= reach ? s : SurfacePoint{p, s.normal, reach};
     }
+    // The same answer as closest(p), given `bound` ≥ p's distance to the
+    // surface (e.g. a neighbour's distance plus the way from it: distance is
+    // 1-Lipschitz), which lets a search start small.
+    virtual SurfacePoint closestNear(glm::dvec3 p, double bound) const {
+        (void)bound;
+        return closest(p);
+    }
+    // Whether an open boundary of the surface (where it ends: a neck cut, an
+    // eye hole) may lie within r of p. Away from one, the sign of the
+    // distance changes only where a path crosses the surface.
+    virtual bool openBoundaryWithin(glm::dvec3 p, double r) const {
+        (void)p, (void)r;
+        return true;
+    }
 };
 
 class SphereObstacle final : public Obstacle {
   public:
     SphereObstacle(glm::dvec3 centre, double radius) : m_centre(centre), m_radius(radius) {}
     SurfacePoint closest(glm::dvec3 p) const override;
+    bool openBoundaryWithin(glm::dvec3, double) const override { return false; }
 
   private:
     glm::dvec3 m_centre;
@@ -73,6 +89,8 @@ class MeshDistance final : public Obstacle {
 
     SurfacePoint closest(glm::dvec3 p) const override;
     SurfacePoint closestWithin(glm::dvec3 p, double reach) const override;
+    SurfacePoint closestNear(glm::dvec3 p, double bound) const override;
+    bool openBoundaryWithin(glm::dvec3 p, double r) const override;
     size_t triangleCount() const { return m_tris.size(); }
 
     // Closest point on triangle (a, b, c) to p; `feature` says which part is
@@ -95,6 +113,16 @@ class MeshDistance final : public Obstacle {
     std::vector<glm::dvec3> m_faceNormal;
     std::vector<uint8_t> m_edgeOpen, m_vertexOpen; // on a boundary (one face)
     std::vector<Tri> m_tris;
+    struct TriGeometry { // each triangle's corners, side by side
+        glm::dvec3 a, b, c;
+    };
+    std::vector<TriGeometry> m_triGeometry;
+    std::vector<glm::vec4> m_triSphere; // centre, radius: a sphere holding each triangle
+    struct OpenEdges { // up to 16 consecutive open edges and a sphere holding them
+        glm::dvec4 sphere;
+        std::vector<std::pair<glm::dvec3, glm::dvec3>> edges;
+    };
+    std::vector<OpenEdges> m_openEdges;
     std::vector<float> m_embreeVertices; // x, y, z, pad (Embree reads 16 bytes)
     void* m_device = nullptr;            // RTCDevice
     void* m_scene = nullptr;             // RTCScene
