@@ -1,15 +1,14 @@
+#include "common/rng.h"
 #include "engine/scene/cluster_growth.h"
+#include "engine/scene/generalized_cylinder.h"
 #include "engine/scene/gltf_mesh.h"
 #include "engine/scene/mesh_distance.h"
-#include "engine/scene/generalized_cylinder.h"
-#include "common/rng.h"
 
 #include <array>
 #include <cmath>
-#include <map>
-
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
+#include <map>
 
 using namespace vkh;
 
@@ -69,7 +68,8 @@ namespace {
 MeshPrimitive cube(double h) {
     MeshPrimitive m;
     for (int i = 0; i < 8; ++i)
-        m.positions.push_back(glm::vec3(float(i & 1 ? h : -h), float(i & 2 ? h : -h), float(i & 4 ? h : -h)));
+        m.positions.push_back(
+            glm::vec3(float(i & 1 ? h : -h), float(i & 2 ? h : -h), float(i & 4 ? h : -h)));
     for (const glm::vec3& v : m.positions)
         m.normals.push_back(glm::normalize(v)); // outward, as a file would say
     m.indices = {0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4,
@@ -96,7 +96,8 @@ MeshPrimitive sphereMesh(double r, int rings) {
 }
 double boxSdf(glm::dvec3 p, double h) {
     glm::dvec3 q = glm::abs(p) - glm::dvec3(h);
-    return glm::length(glm::max(q, glm::dvec3(0.0))) + std::min(std::max(q.x, std::max(q.y, q.z)), 0.0);
+    return glm::length(glm::max(q, glm::dvec3(0.0))) +
+           std::min(std::max(q.x, std::max(q.y, q.z)), 0.0);
 }
 } // namespace
 
@@ -142,9 +143,10 @@ TEST(MeshDistance, MatchesBruteForceOverTheHead) {
         double best = 1e9;
         for (const MeshPrimitive& prim : m->primitives)
             for (size_t t = 0; t + 2 < prim.indices.size(); t += 3)
-                best = std::min(best, pointTriangle(p, glm::dvec3(prim.positions[prim.indices[t]]),
-                                                    glm::dvec3(prim.positions[prim.indices[t + 1]]),
-                                                    glm::dvec3(prim.positions[prim.indices[t + 2]])));
+                best =
+                    std::min(best, pointTriangle(p, glm::dvec3(prim.positions[prim.indices[t]]),
+                                                 glm::dvec3(prim.positions[prim.indices[t + 1]]),
+                                                 glm::dvec3(prim.positions[prim.indices[t + 2]])));
         ASSERT_NEAR(std::fabs((*d)->closest(p).distance), best, 1e-6);
     }
     // Sign: 3 mm along and against the surface normal of random skin points.
@@ -210,7 +212,8 @@ TEST(MeshDistance, OpenBoundariesAgainstBruteForce) {
     ASSERT_TRUE(d);
     std::map<std::array<float, 3>, uint32_t> weld;
     std::vector<glm::dvec3> verts;
-    std::map<std::pair<uint32_t, uint32_t>, std::pair<int, std::pair<glm::dvec3, glm::dvec3>>> edges;
+    std::map<std::pair<uint32_t, uint32_t>, std::pair<int, std::pair<glm::dvec3, glm::dvec3>>>
+        edges;
     for (const MeshPrimitive& prim : m->primitives)
         for (size_t t = 0; t + 2 < prim.indices.size(); t += 3) {
             uint32_t v[3];
@@ -222,7 +225,8 @@ TEST(MeshDistance, OpenBoundariesAgainstBruteForce) {
                 v[k] = it->second;
             }
             if (v[0] == v[1] || v[1] == v[2] || v[0] == v[2] ||
-                glm::length(glm::cross(verts[v[1]] - verts[v[0]], verts[v[2]] - verts[v[0]])) < 1e-30)
+                glm::length(glm::cross(verts[v[1]] - verts[v[0]], verts[v[2]] - verts[v[0]])) <
+                    1e-30)
                 continue;
             for (int k = 0; k < 3; ++k) {
                 uint32_t a = v[k], b = v[(k + 1) % 3];
@@ -298,10 +302,12 @@ std::vector<GrowRule> styles() {
     GrowRule plain;
     plain.count = 40, plain.length = 0.3, plain.gravity = 0.8, plain.seed = 3;
     GrowRule parted = plain;
-    parted.parting = true, parted.partingNormal = {1, 0, 0}, parted.flatten = 2.5, parted.curl = 0.05;
+    parted.parting = true, parted.partingNormal = {1, 0, 0}, parted.flatten = 2.5,
+    parted.curl = 0.05;
     parted.comb = {0, 0, -0.3}, parted.count = 12;
     GrowRule curly = plain;
-    curly.count = 80, curly.length = 0.12, curly.gravity = 0.3, curly.curl = 0.1, curly.curlWaves = 3;
+    curly.count = 80, curly.length = 0.12, curly.gravity = 0.3, curly.curl = 0.1,
+    curly.curlWaves = 3;
     curly.clump = 0.4;
     GrowRule pony = plain;
     pony.tie.enabled = true, pony.tie.point = {0, 0.74, -0.13}, pony.tie.radius = 0.02;
@@ -346,9 +352,10 @@ TEST(ClusterGrowth, RootsLieOnTheScalpAndTileIt) {
         glm::dvec3 root = *(*a)[i].root;
         double best = 1e9;
         for (size_t t = 0; t + 2 < h.scalp->indices.size(); t += 3)
-            best = std::min(best, pointTriangle(root, glm::dvec3(h.scalp->positions[h.scalp->indices[t]]),
-                                                glm::dvec3(h.scalp->positions[h.scalp->indices[t + 1]]),
-                                                glm::dvec3(h.scalp->positions[h.scalp->indices[t + 2]])));
+            best = std::min(best,
+                            pointTriangle(root, glm::dvec3(h.scalp->positions[h.scalp->indices[t]]),
+                                          glm::dvec3(h.scalp->positions[h.scalp->indices[t + 1]]),
+                                          glm::dvec3(h.scalp->positions[h.scalp->indices[t + 2]])));
         EXPECT_LT(best, 1e-5) << i;
         roots.push_back(root);
         // Each cluster's texture starts at its own point of the mirror period.
@@ -383,7 +390,8 @@ TEST(ClusterGrowth, RootsLieOnTheScalpAndTileIt) {
         for (size_t j = i + 1; j < roots.size(); ++j)
             EXPECT_GT(glm::length(roots[i] - roots[j]), 0.5 * hex);
     rule.seed = 6;
-    EXPECT_NE((*growClusters(rule, h.scalp, *h.distance))[0].shape.trajectory, (*a)[0].shape.trajectory);
+    EXPECT_NE((*growClusters(rule, h.scalp, *h.distance))[0].shape.trajectory,
+              (*a)[0].shape.trajectory);
 }
 
 TEST(ClusterGrowth, LongHairHangsBelowItsRootsAtAboutItsLength) {

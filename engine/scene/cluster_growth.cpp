@@ -192,8 +192,8 @@ void clearObstacle(ClusterShape& shape, const Obstacle& obstacle, double gap) {
                 // the same. (With the searches bounded, one frame a ring and
                 // the centres skipped alike, 200-cluster growth went from 245
                 // to 95 ms, every scene's image the same to the byte.)
-                const bool signFollows = !obstacle.openBoundaryWithin(
-                    fr.origin, std::fabs(centre.distance) + 2.0 * rho);
+                const bool signFollows =
+                    !obstacle.openBoundaryWithin(fr.origin, std::fabs(centre.distance) + 2.0 * rho);
                 // The ring is walked both ways from the point that stands
                 // farthest out (most along the centre's normal), so that each
                 // chain starts from its largest distance.
@@ -205,15 +205,15 @@ void clearObstacle(ClusterShape& shape, const Obstacle& obstacle, double gap) {
                         top = k;
                 }
                 glm::dvec3 known = centre.point; // on the surface: the last one found
-                glm::dvec3 boundAt = fr.origin; // a lower bound on the distance there
+                glm::dvec3 boundAt = fr.origin;  // a lower bound on the distance there
                 double lower = signFollows ? centre.distance : -1.0;
                 glm::dvec3 topAt(0.0);
                 double topLower = -1.0;
                 for (int j = 0; j < kContourSamples; ++j) {
                     // top, top + 1, …, top + 12, then top − 1, …, top − 11
                     const int half = kContourSamples / 2;
-                    const int k = (j <= half ? top + j : top + half - j + kContourSamples) %
-                                  kContourSamples;
+                    const int k =
+                        (j <= half ? top + j : top + half - j + kContourSamples) % kContourSamples;
                     if (j == half + 1) // the second way starts from the top again
                         boundAt = topAt, lower = topLower;
                     const glm::dvec3 q = ring[size_t(k)];

@@ -56,7 +56,8 @@ GeneralizedCylinder::GeneralizedCylinder(ClusterShape shape, int samplesPerSegme
                 // perpendicular again (or any perpendicular at the start).
                 nrm = m_frames.empty() ? anyPerpendicular(f.tangent) : m_frames.back().normal;
         } else if (m_frames.empty()) {
-            glm::dvec3 given = m_shape.startNormal - glm::dot(m_shape.startNormal, f.tangent) * f.tangent;
+            glm::dvec3 given =
+                m_shape.startNormal - glm::dot(m_shape.startNormal, f.tangent) * f.tangent;
             if (glm::length(given) > 1e-9)
                 nrm = given;
             else if (!frenetNormal(m_spline.derivative(p), m_spline.secondDerivative(p), nrm))
@@ -126,7 +127,9 @@ double GeneralizedCylinder::radiusAt(double u) const {
             return prof.front().y;
         for (size_t i = 1; i < prof.size(); ++i)
             if (u <= prof[i].x) {
-                double w = prof[i].x > prof[i - 1].x ? (u - prof[i - 1].x) / (prof[i].x - prof[i - 1].x) : 1.0;
+                double w = prof[i].x > prof[i - 1].x
+                               ? (u - prof[i - 1].x) / (prof[i].x - prof[i - 1].x)
+                               : 1.0;
                 return prof[i - 1].y + w * (prof[i].y - prof[i - 1].y);
             }
         return prof.back().y;
@@ -142,7 +145,8 @@ glm::dvec3 GeneralizedCylinder::surfacePoint(const Frame& f, double u, double th
     double a = theta + m_shape.twist * std::clamp(u, 0.0, 1.0);
     double r = radiusAt(u);
     if (m_shape.bend == 0.0)
-        return f.origin + r * std::cos(a) * f.normal + r * m_shape.aspect * std::sin(a) * f.binormal;
+        return f.origin + r * std::cos(a) * f.normal +
+               r * m_shape.aspect * std::sin(a) * f.binormal;
     // Bent: the contour lies in the twisted frame, as the rings carry it, and
     // its wide axis curves towards −normal.
     double tw = a - theta;

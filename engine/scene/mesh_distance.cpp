@@ -181,8 +181,7 @@ MeshDistance::build(const std::vector<MeshPrimitive>& primitives) {
         uint64_t code = 0;
         for (int bit = 9; bit >= 0; --bit)
             for (int axis = 0; axis < 3; ++axis)
-                code = code << 1 |
-                       ((uint64_t(std::clamp(f[axis], 0.0, 1.0) * 1023.0) >> bit) & 1u);
+                code = code << 1 | ((uint64_t(std::clamp(f[axis], 0.0, 1.0) * 1023.0) >> bit) & 1u);
         return code;
     };
     std::stable_sort(open.begin(), open.end(),
@@ -229,8 +228,8 @@ MeshDistance::build(const std::vector<MeshPrimitive>& primitives) {
         geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), m->m_tris.size()));
     if (!vb || !ib) {
         rtcReleaseGeometry(geom);
-        return makeError("mesh distance: Embree could not allocate the mesh's ",
-                         m->m_tris.size(), " triangles");
+        return makeError("mesh distance: Embree could not allocate the mesh's ", m->m_tris.size(),
+                         " triangles");
     }
     for (size_t i = 0; i < m->m_vertices.size(); ++i)
         for (int k = 0; k < 3; ++k)

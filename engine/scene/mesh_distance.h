@@ -8,9 +8,9 @@
 // one voxel; the pseudo-normal sign is a local test, right for every point
 // whose closest feature lies on a closed part of the surface, and a query is
 // a few microseconds. A point whose closest feature is an open boundary edge
-// or vertex lies beyond where the surface ends: outside. Vertices are welded by position first, so UV seams do
-// not open the surface. Used by cluster growth (hair that lies on the head)
-// and meant for draping.
+// or vertex lies beyond where the surface ends: outside. Vertices are welded by position first, so
+// UV seams do not open the surface. Used by cluster growth (hair that lies on the head) and meant
+// for draping.
 //
 //   auto head = MeshDistance::build(worldPrimitives);        // Result<shared_ptr>
 //   SurfacePoint s = (*head)->closest({0, 0.9, 0.1});
@@ -118,7 +118,7 @@ class MeshDistance final : public Obstacle {
     };
     std::vector<TriGeometry> m_triGeometry;
     std::vector<glm::vec4> m_triSphere; // centre, radius: a sphere holding each triangle
-    struct OpenEdges { // up to 16 consecutive open edges and a sphere holding them
+    struct OpenEdges {                  // up to 16 consecutive open edges and a sphere holding them
         glm::dvec4 sphere;
         std::vector<std::pair<glm::dvec3, glm::dvec3>> edges;
     };
