@@ -54,7 +54,7 @@ layout(location = 3) in vec3 inFrameB;
 // corner of a slice, so flat (not interpolated, not renormalized).
 layout(location = 4) flat in vec4 inSlab;
 layout(location = 5) in float inAlong;         // 1 + u along a cluster, 0 for the box
-layout(location = 6) flat in uint inMaterial; // material | VKH_TILING_* << 8
+layout(location = 6) flat in uint inMaterial; // material | VKH_TILING_* << 8 | (tiles across − 1) << 12
 layout(location = 7) flat in vec4 inSlot;     // u.volumeSlot of that texture
 // Merged slices (shared_types.h SliceVertex::subTex12): the other sub-slices'
 // (s, t), their slabs in cells, and how many there are (0 or 1: one slice).
@@ -127,13 +127,22 @@ void main() {
         // composited into one node: its opacity, and its tangent as the
         // samples' weighted by what each adds.
         const uint subs = clamp(uint(inSubSlab.w), 1u, VKH_MAX_SLICE_MERGE);
+        // Tiles across a flattened cluster's wide axis (HairAttributes::
+        // tilesAcross), mirrored like those along it; 1 leaves t as it is.
+        const float across = float(((inMaterial >> 12) & 0xfu) + 1u);
+        const float halfY = 0.5 * u.volumeAtlas.y / inSlot.y;
         float trans = 1.0, raySum = 0.0;
         vec3 tangentSum = vec3(0.0);
         for (uint j = 0u; j < subs; ++j) {
             vec2 st = j == 0u ? tc.xy : j == 1u ? inSubTex12.xy : j == 2u ? inSubTex12.zw : inSubTex3;
             float slab = j == 0u ? inSlab.w : inSubSlab[j - 1u];
             // Explicit LOD: 3D textures have one level and no derivatives are needed.
-            vec4 t = textureLod(volumeTex, vec3(st * inSlot.xy, inSlot.z + tc.z * inSlot.w), 0.0);
+            float ty = st.y * across, tileY = floor(ty), wy = ty - tileY;
+            const bool flipY = across > 1.0 && (int(tileY) & 1) != 0;
+            vec2 fetch = vec2(st.x, across > 1.0 ? clamp(flipY ? 1.0 - wy : wy, halfY, 1.0 - halfY) : st.y);
+            vec4 t = textureLod(volumeTex, vec3(fetch * inSlot.xy, inSlot.z + tc.z * inSlot.w), 0.0);
+            if (flipY)
+                t.y = -t.y;
             if (mirrored)
                 t.z = -t.z;
             if (mirroredXY.x)

@@ -1053,6 +1053,91 @@ TEST_F(Engine, MergedSlicesComposeAsTheSlicesTheyStandFor) {
     gRenderer->setClusters({});
 }
 
+// tilesAcross: the texture's (s, t) square tiles n times, mirrored, across a
+// flattened cluster's wide axis (texture +y). A texture dense only where
+// t < ½, on a flat lock seen face-on: once across, one half of the lock
+// shows hair; twice, the two outer quarters (t < ¼ and, mirrored, t > ¾) and
+// not the middle.
+TEST_F(Engine, TilesAcrossMirrorTheTextureAcrossAFlatCluster) {
+    texelgen::FuzzyTexture half;
+    half.nx = half.ny = half.nz = 16;
+    half.density.assign(half.cells(), texelgen::floatToHalf(0.0f));
+    half.tangent.assign(half.cells(), {0, 0, 127, 127});
+    for (uint32_t z = 0; z < 16; ++z)
+        for (uint32_t y = 0; y < 8; ++y)
+            for (uint32_t x = 0; x < 16; ++x)
+                half.density[half.index(x, y, z)] = texelgen::floatToHalf(0.8f);
+    RenderSettings s = smallFrame(128, 128);
+    s.drawVolumeBox = false;
+    s.camera.eye = {0.0f, 0.0f, 3.0f};
+    s.camera.target = {0, 0, 0};
+    s.camera.fovYDegrees = 20.0f; // 128 px over 1.06: 121 px a unit
+    // The share of hair pixels (any channel 0.1 off the background) in the
+    // middle rows over columns whose offset from the lock's axis is a
+    // fraction [f0, f1) of its half-width on the side `side` (+1 or −1). The
+    // half-width in pixels is measured from the once-across image.
+    double halfWidth = 48.0;
+    auto isHair = [](const RgbaImage& img, uint32_t x, uint32_t y) {
+        const glm::vec4 a = img.at(x, y), bg = img.at(0, 0);
+        return std::max({std::abs(a.r - bg.r), std::abs(a.g - bg.g), std::abs(a.b - bg.b)}) > 0.1f;
+    };
+    auto band = [&](const RgbaImage& img, double f0, double f1, int side) {
+        double sum = 0.0;
+        int n = 0;
+        for (uint32_t y = 48; y < 80; ++y)
+            for (int x = 0; x < int(img.width); ++x) {
+                double f = side * (x + 0.5 - 64.0) / halfWidth;
+                if (f >= f0 && f < f1)
+                    sum += isHair(img, uint32_t(x), y), ++n;
+            }
+        return n ? sum / n : -1.0;
+    };
+    RgbaImage images[2];
+    for (int n = 1; n <= 2; ++n) {
+        SceneCluster c;
+        c.shape.trajectory = {{0, -0.8, 0}, {0, 0.8, 0}};
+        c.shape.rootRadius = c.shape.tipRadius = 0.1;
+        c.shape.aspect = 4.0;            // 0.4 wide either side, along x
+        c.shape.startNormal = {0, 0, 1}; // thickness towards the eye
+        c.attributes.repeatLength = 0.5;
+        c.attributes.tilesAcross = n;
+        gRenderer->setVolumes({&half});
+        gRenderer->setClusters(buildClusterRings({c}, {0u}, 16u));
+        images[n - 1] = gRenderer->render(s, VolumePlacement::standing(), nullptr);
+        (void)writeImage(outDir() + "/tiles_across_" + std::to_string(n) + ".png", images[n - 1]);
+    }
+    gRenderer->setClusters({});
+    // Once across: hair on one side of the axis only (which is the frame's);
+    // its extent there is the lock's half-width (less the fuzzy edge).
+    int first = -1, last = -1;
+    for (uint32_t x = 0; x < 128; ++x)
+        if (isHair(images[0], x, 64))
+            last = int(x), first = first < 0 ? int(x) : first;
+    ASSERT_GE(first, 0);
+    const bool onLeft = first + last < 128;
+    halfWidth = onLeft ? 64.0 - first : last + 1 - 64.0;
+    EXPECT_GT(halfWidth, 30.0);
+    const double dense1 = band(images[0], 0.15, 0.8, onLeft ? -1 : 1);
+    const double empty1 = band(images[0], 0.15, 0.8, onLeft ? 1 : -1);
+    std::printf("tiles across 1: half-width %.0f px, dense side %.3f, other %.3f\n", halfWidth,
+                dense1, empty1);
+    EXPECT_GT(dense1, 0.9);
+    EXPECT_LT(empty1, 0.02);
+    // Twice: mirrored about the axis, the outer parts dense, the middle empty.
+    const double outL = band(images[1], 0.6, 0.85, -1), outR = band(images[1], 0.6, 0.85, 1);
+    const double mid = 0.5 * (band(images[1], 0.0, 0.3, -1) + band(images[1], 0.0, 0.3, 1));
+    int asymmetric = 0;
+    for (uint32_t y = 48; y < 80; ++y)
+        for (uint32_t x = 0; x < 64; ++x)
+            asymmetric += isHair(images[1], x, y) != isHair(images[1], 127 - x, y);
+    std::printf("tiles across 2: outer %.3f / %.3f, middle %.3f, %d columns off mirror\n", outL,
+                outR, mid, asymmetric);
+    EXPECT_GT(outL, 0.9);
+    EXPECT_GT(outR, 0.9);
+    EXPECT_LT(mid, 0.02);
+    EXPECT_LE(asymmetric, 2 * 32); // a pixel's rounding at each band edge, no more
+}
+
 TEST_F(Engine, ClustersTooManyForOneBindingAreRefused) {
     const uint64_t limit = std::min<uint64_t>(gDevice->properties().limits.maxStorageBufferRange,
                                               gDevice->maxAllocation());

@@ -72,6 +72,7 @@ TEST(Scene, ParsesHierarchyTransformsAndAttributes) {
     EXPECT_NEAR(c.attributes.shading.ks, 0.5f, 1e-6f);
     EXPECT_EQ(c.attributes.texture, "wavy");
     EXPECT_EQ(c.attributes.tiling, HairAttributes::Tiling::kRepeat); // inherited from the root
+    EXPECT_EQ(c.attributes.tilesAcross, 1);                          // the default
     ASSERT_TRUE(s->textures.at("wavy").recipe.has_value());
     EXPECT_EQ(s->textures.at("wavy").recipe->resolution[0], 32u);
 }
@@ -124,6 +125,10 @@ TEST(Scene, EveryClassOfMalformedSceneNamesFileLineAndField) {
     expect(head + R"("nodes": [{"attributes": {"texture": "nope"}}]})", "no texture named 'nope'");
     expect(head + R"("nodes": [{"attributes": {"tiling": "wrap"}}]})",
            "field 'nodes[0].attributes.tiling': expected \"mirror\", \"repeat\" or \"once\"");
+    expect(head + R"("nodes": [{"attributes": {"tilesAcross": 1.5}}]})",
+           "field 'nodes[0].attributes.tilesAcross': expected a whole number of tiles");
+    expect(head + R"("nodes": [{"attributes": {"tilesAcross": 17}}]})",
+           "nodes[0].attributes.tilesAcross");
     expect(
         head +
             R"("nodes": [{"clusters": [{"points": [[0, 0, 0], [1, 0, 0]], "radius": -1, "attributes": {"texture": "c"}}]}]})",

@@ -50,8 +50,10 @@ ClusterRings buildClusterRings(const std::vector<SceneCluster>& clusters,
             r.normal = glm::vec4(glm::vec3(nrm), float(g.radiusAt(u)));
             r.binormal = glm::vec4(glm::vec3(bin), float(c.shape.aspect));
             VKH_ASSERT_LT(size_t(textures[ci]), widths.size());
-            r.params = glm::vec4(float(materials[ci]), float(widths[textures[ci]]),
-                                 float(int(c.attributes.tiling)), float(textures[ci]));
+            const int across = std::clamp(c.attributes.tilesAcross, 1, 16);
+            r.params =
+                glm::vec4(float(materials[ci]), float(widths[textures[ci]]),
+                          float(int(c.attributes.tiling) | (across - 1) << 4), float(textures[ci]));
             r.shape = glm::vec4(float(c.shape.bend), float(u), 0.0f, 0.0f);
             out.rings.push_back(r);
             if (i > 0)

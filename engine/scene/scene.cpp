@@ -98,6 +98,15 @@ Status parseAttributes(Ctx& c, const Json::Value& v, const std::string& path, Ha
                                "': expected \"mirror\", \"repeat\" or \"once\", got \"" + tiling +
                                "\"");
     }
+    if (f.get("tilesAcross")) {
+        double n = a.tilesAcross;
+        VKH_TRY(f.number("tilesAcross", n, {1.0, 16.0}));
+        if (n != std::floor(n))
+            return f.error(*f.get("tilesAcross"), "field '" + f.fieldName("tilesAcross") +
+                                                      "': expected a whole number of tiles, got " +
+                                                      std::to_string(n));
+        a.tilesAcross = int(n);
+    }
     VKH_TRY(f.string("texture", a.texture));
     if (!a.texture.empty() && !c.scene.textures.count(a.texture))
         return f.error(*f.get("texture"), "field '" + f.fieldName("texture") +

@@ -39,6 +39,10 @@ struct HairAttributes {
     // (default: no seams), repeated, or the texture once over the whole
     // cluster as in thesis eq. 5.9 (r = u; repeatLength unused).
     enum class Tiling { kOnce = 0, kRepeat = 1, kMirror = 2 } tiling = Tiling::kMirror;
+    // Mirrored tiles of the texture across a cluster's wide axis (texture
+    // +y, the binormal), so that a flattened cluster (aspect A) shows strands
+    // of their own width rather than A times it: 1 (default) … 16.
+    int tilesAcross = 1;
 };
 
 // The most cells a recipe inside a scene may bake (256³): bounded so that a

@@ -23,6 +23,7 @@ Json::Value attributesJson(const HairAttributes& a) {
     j["transmission"] = a.shading.transmission;
     j["repeatLength"] = a.repeatLength;
     j["textureOffset"] = a.textureOffset;
+    j["tilesAcross"] = a.tilesAcross;
     j["tiling"] = a.tiling == HairAttributes::Tiling::kMirror   ? "mirror"
                   : a.tiling == HairAttributes::Tiling::kRepeat ? "repeat"
                                                                 : "once";

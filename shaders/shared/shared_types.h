@@ -89,7 +89,7 @@ struct FrameUniforms {
 struct SliceVertex {
     vec4 world;      // xyz world position, w = the slab's thickness in cells
     vec4 tex;        // xyz texture coordinate, w = material index
-    vec4 frameN;     // xyz world direction of texture +x (unit), w = VKH_TILING_*
+    vec4 frameN;     // xyz world direction of texture +x (unit), w = ClusterRing::params.z
     vec4 frameB;     // xyz world direction of texture +y (unit); +z is N × B; w = texture index
     vec4 slabNormal; // xyz unit normal of the slab this slice stands for, w 1 + u along a
                      // cluster (arc-length fraction, for the fade at its tip), 0 for the box
@@ -111,7 +111,8 @@ struct ClusterRing {
     vec4 origin;   // xyz trajectory point, w = texture r (arc length / repeat length)
     vec4 normal;   // xyz contour axis of texture +x (twist applied), w = radius
     vec4 binormal; // xyz contour axis of texture +y, w = aspect (binormal / normal radius)
-    vec4 params;   // x material index, y texture resolution across (nx), z VKH_TILING_*, w texture index
+    vec4 params;   // x material index, y texture resolution across (nx),
+                   // z VKH_TILING_* | (tiles across − 1) << 4, w texture index
     vec4 shape;    // x bend: curvature of the wide axis towards −normal (ClusterShape::bend),
                    // y u: arc-length fraction along the cluster
 };
