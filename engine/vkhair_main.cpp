@@ -396,7 +396,9 @@ int main(int argc, char** argv) {
                 "wheel dollies; F frames, S saves a screenshot, R reloads (scenes also reload "
                 "when the file changes)");
     addRenderOptions(view, s);
-    view->add_option("--frames", s.frames, "Exit after this many frames (scripted runs)")
+    view->add_option("--frames", s.frames,
+                     "Exit after this many frames (scripted runs), and once the view has "
+                     "refined after the last camera move")
         ->check(CLI::Range(0, 1000000));
     view->add_option("--resize-to", s.resizeTo,
                      "Scripted runs: resize the window to WxH half-way through --frames");

@@ -142,7 +142,12 @@ class Viewer {
                 m_wantShot = false;
                 screenshot(m_cfg.screenshot.empty() ? "vkhair-screenshot.png" : m_cfg.screenshot);
             }
-            if (m_cfg.frames > 0 && m_clock.frames >= m_cfg.frames) {
+            // A scripted run ends on a settled view: after its N frames, and
+            // once the still frame has followed the last move (frames on a
+            // virtual display can be so quick that N of them pass within the
+            // 0.1 s the viewer waits before refining), unless it spins for ever.
+            const bool settled = !moving || (m_cfg.spinDegrees != 0.0f && m_cfg.spinFrames < 0);
+            if (m_cfg.frames > 0 && m_clock.frames >= m_cfg.frames && settled) {
                 if (!m_cfg.screenshot.empty() && !screenshot(m_cfg.screenshot))
                     exitCode = 1;
                 m_clock.report();

@@ -36,8 +36,10 @@ if "$compare" "$tmp/resized.png" "$tmp/render200.png" --tolerance "$tmp/tol.json
 # a coarser mesh), then the view holds; the run reports when the full image
 # followed, stays validation-clean, and its screenshot equals a render at the
 # orbit's end (azimuth 30°; the spin accumulates in float, hence the slack).
+# Eight frames: the run goes on past them until the view has refined (on a
+# virtual display 150 frames could pass within the 0.1 s before refining).
 if xvfb-run -a -s "-screen 0 640x480x24" "$vkhair" view "$scenes/fig7_6.json" --size 160x120 \
-     --frames 150 --spin 6 --spin-frames 5 --screenshot "$tmp/spun.png" --validate 2>"$tmp/serr"; then ok; else bad "spin run: $(cat "$tmp/serr")"; fi
+     --frames 8 --spin 6 --spin-frames 5 --screenshot "$tmp/spun.png" --validate 2>"$tmp/serr"; then ok; else bad "spin run: $(cat "$tmp/serr")"; fi
 if grep -q "moving: [1-9][0-9]* frames" "$tmp/serr" && grep -q "full resolution .* s after the camera stopped" "$tmp/serr"; then ok; else bad "spin run did not move and refine: $(cat "$tmp/serr")"; fi
 "$vkhair" render "$scenes/fig7_6.json" --size 160x120 --azimuth 30 --elevation 10 --distance 2.4 \
   --target 0,0,0 --fov 40 -o "$tmp/render30.png" --validate
