@@ -63,6 +63,16 @@ layout(location = 9) in vec2 inSubTex3;
 layout(location = 10) flat in vec4 inSubSlab;
 layout(location = 11) flat in vec4 inSubRay; // where each crosses the ray (SliceVertex::subRay)
 
+// Texture coordinate x in tiles: where it falls within its tile, every other
+// tile backwards when `mirror` (`flipped` says so: its tangent component is
+// then reflected), kept halfTexel inside the tile so that filtering never
+// reaches the atlas neighbour.
+float tiled(float x, bool mirror, float halfTexel, out bool flipped) {
+    float tile = floor(x), within = x - tile;
+    flipped = mirror && (int(tile) & 1) != 0;
+    return clamp(flipped ? 1.0 - within : within, halfTexel, 1.0 - halfTexel);
+}
+
 void main() {
     uint material = inMaterial & 0xffu;
     vec4 texel;
@@ -78,8 +88,7 @@ void main() {
         // Tiles clamp to their texel centres (the neighbour in the atlas is the
         // zero padding); the bare box keeps that border, so it fades out.
         vec3 tc = inTex;
-        float tile = floor(tc.z), within = tc.z - tile;
-        bool mirrored = tiling == VKH_TILING_MIRROR && (int(tile) & 1) != 0;
+        bool mirrored = false;
         const bool shell = tiling == VKH_TILING_SHELL || tiling == VKH_TILING_FIN;
         bvec2 mirroredXY = bvec2(false);
         if (shell) {
@@ -93,7 +102,7 @@ void main() {
             tc.z = clamp(tc.z, halfZ, 1.0 - halfZ);
         } else if (tiling != VKH_TILING_ONCE) {
             float halfTexel = 0.5 * u.volumeAtlas.z / inSlot.w;
-            tc.z = clamp(mirrored ? 1.0 - within : within, halfTexel, 1.0 - halfTexel);
+            tc.z = tiled(tc.z, tiling == VKH_TILING_MIRROR, halfTexel, mirrored);
         }
         vec3 ray = normalize(inWorld - u.eye.xyz);
         // Density scale and what does not change along the ray through this
@@ -137,9 +146,8 @@ void main() {
             vec2 st = j == 0u ? tc.xy : j == 1u ? inSubTex12.xy : j == 2u ? inSubTex12.zw : inSubTex3;
             float slab = j == 0u ? inSlab.w : inSubSlab[j - 1u];
             // Explicit LOD: 3D textures have one level and no derivatives are needed.
-            float ty = st.y * across, tileY = floor(ty), wy = ty - tileY;
-            const bool flipY = across > 1.0 && (int(tileY) & 1) != 0;
-            vec2 fetch = vec2(st.x, across > 1.0 ? clamp(flipY ? 1.0 - wy : wy, halfY, 1.0 - halfY) : st.y);
+            bool flipY = false;
+            vec2 fetch = vec2(st.x, across > 1.0 ? tiled(st.y * across, true, halfY, flipY) : st.y);
             vec4 t = textureLod(volumeTex, vec3(fetch * inSlot.xy, inSlot.z + tc.z * inSlot.w), 0.0);
             if (flipY)
                 t.y = -t.y;

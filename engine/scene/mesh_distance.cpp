@@ -158,23 +158,19 @@ MeshDistance::build(const std::vector<MeshPrimitive>& primitives) {
             ++edgeFaces[t.edge[k]];
     m->m_edgeOpen.assign(m->m_edgeNormal.size(), 0);
     m->m_vertexOpen.assign(m->m_vertices.size(), 0);
+    std::vector<std::pair<glm::dvec3, glm::dvec3>> open; // the open edges' ends
+    glm::dvec3 boxLo(1e300), boxHi(-1e300);
     for (const Tri& t : m->m_tris)
         for (int k = 0; k < 3; ++k)
             if (edgeFaces[t.edge[k]] == 1) {
                 m->m_edgeOpen[t.edge[k]] = 1;
                 m->m_vertexOpen[t.v[k]] = m->m_vertexOpen[t.v[(k + 1) % 3]] = 1;
-            }
-    // Open edges in groups of 16 neighbours (sorted along a Morton curve of
-    // their midpoints), each group in a bounding sphere.
-    std::vector<std::pair<glm::dvec3, glm::dvec3>> open;
-    glm::dvec3 boxLo(1e300), boxHi(-1e300);
-    for (const Tri& t : m->m_tris)
-        for (int k = 0; k < 3; ++k)
-            if (edgeFaces[t.edge[k]] == 1) {
                 open.push_back({m->m_vertices[t.v[k]], m->m_vertices[t.v[(k + 1) % 3]]});
                 boxLo = glm::min(boxLo, open.back().first);
                 boxHi = glm::max(boxHi, open.back().first);
             }
+    // Open edges in groups of 16 neighbours (sorted along a Morton curve of
+    // their midpoints), each group in a bounding sphere.
     auto morton = [&](const std::pair<glm::dvec3, glm::dvec3>& e) {
         glm::dvec3 f =
             (0.5 * (e.first + e.second) - boxLo) / glm::max(boxHi - boxLo, glm::dvec3(1e-30));
