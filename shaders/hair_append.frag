@@ -11,6 +11,7 @@
 #extension GL_KHR_shader_subgroup_vote : require
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
 #extension GL_EXT_shader_atomic_int64 : require
+#extension GL_EXT_control_flow_attributes : require
 #include "shared/bindings.h"
 #include "shared/shared_types.h"
 #include "shared/node_packing.h"
@@ -33,6 +34,10 @@ layout(constant_id = 2) const bool kCountFragments = true;
 // Explicit strands (strand_append.vert): no texture; the opacity is the
 // strand's pixel coverage, the tangent its direction (inFrameN).
 layout(constant_id = 3) const bool kStrands = false;
+// Merged slices (the clusters' draw, when the level of detail merges them):
+// VKH_MAX_SLICE_MERGE samples a fragment; otherwise one (the box, shells,
+// unmerged clusters), where more would only be fetched and masked off.
+layout(constant_id = 4) const bool kMerged = false;
 
 layout(set = 0, binding = VKH_APPEND_FRAME) uniform Frame { FrameUniforms u; };
 // Tangent xyz (texture space) and density w of every fuzzy texture, in one
@@ -142,9 +147,16 @@ void main() {
         const float halfY = 0.5 * u.volumeAtlas.y / inSlot.y;
         float trans = 1.0, raySum = 0.0;
         vec3 tangentSum = vec3(0.0);
-        for (uint j = 0u; j < subs; ++j) {
+        // Merged: always VKH_MAX_SLICE_MERGE samples, unrolled, with constant
+        // indices; one past a lane's own `subs` has no slab, so it adds
+        // nothing. A loop to `subs` indexed the varyings dynamically and kept
+        // a loop mask: the append pass took 8-10% longer on lavapipe (fig7_9
+        // at 1024²), which runs every lane to the longest trip count anyway.
+        [[unroll]] for (uint j = 0u; j < VKH_MAX_SLICE_MERGE; ++j) {
+            if (j > 0u && !kMerged)
+                break;
             vec2 st = j == 0u ? tc.xy : j == 1u ? inSubTex12.xy : j == 2u ? inSubTex12.zw : inSubTex3;
-            float slab = j == 0u ? inSlab.w : inSubSlab[j - 1u];
+            float slab = j == 0u ? inSlab.w : j < subs ? inSubSlab[j - 1u] : 0.0;
             // Explicit LOD: 3D textures have one level and no derivatives are needed.
             bool flipY = false;
             vec2 fetch = vec2(st.x, across > 1.0 ? tiled(st.y * across, true, halfY, flipY) : st.y);
@@ -172,7 +184,8 @@ void main() {
             tangentSum += (trans * a) * t.xyz;
             raySum += (trans * a) * inSubRay[j];
             trans *= 1.0 - a;
-            texel = t;
+            if (j < subs)
+                texel = t;
         }
         alpha = 1.0 - trans;
         if (subs > 1u && alpha > 0.0) {

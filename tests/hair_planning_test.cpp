@@ -141,6 +141,15 @@ TEST(ClusterLod, StretchesFarToNearWithFewerSlicesWhenSmallOnScreen) {
     EXPECT_LT(lod.perStretch[3].z, k);
     // One count per cluster: its stretches agree.
     EXPECT_EQ(lod.perStretch[2].z, lod.perStretch[3].z);
+    // Slices merge only with a level of detail (the append pass picks its
+    // merged pipeline by the plan's merge), each stretch as the plan says.
+    EXPECT_EQ(full.merge, 1u);
+    EXPECT_EQ(lod.merge, s.clusterSliceMerge);
+    EXPECT_GT(lod.merge, 1u);
+    for (size_t i = 0; i < lod.perStretch.size(); ++i) {
+        EXPECT_EQ(stretchMerge(full.perStretch[i]), full.merge);
+        EXPECT_EQ(stretchMerge(lod.perStretch[i]), lod.merge);
+    }
 }
 
 // Disks join the chord slices only for stretches seen near their axis, and

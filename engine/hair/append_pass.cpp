@@ -39,34 +39,41 @@ Result<AppendPass> AppendPass::create(Device& device) {
     p.m_strandSet = p.m_setLayout.allocate();
     p.m_layout = makePipelineLayout(dev, p.m_setLayout.get(), 0);
     // Specialization: 0 subgroup ballots (lavapipe), 1 counting pre-pass,
-    // 2 count every fragment exactly.
+    // 2 count every fragment exactly, 3 strands, 4 merged slices.
     const bool ballot = device.subgroupFragmentBallot() && device.isLavapipe();
     GraphicsDesc gd;
-    gd.vert = p.m_vs.get(), gd.frag = p.m_fs.get(), gd.layout = p.m_layout.get();
+    gd.frag = p.m_fs.get(), gd.layout = p.m_layout.get();
     gd.depthFormat = kDepthFormat;
     // Counting fragments in the shader is exact but costs an atomic each; with
     // pipeline statistics, frames that do not ask for full statistics skip it.
-    // The same three for slices (kStrands false) and strands (true).
-    for (bool strands : {false, true}) {
+    for (int variant = 0; variant < kVariants; ++variant) {
+        const bool strands = variant == kStrands, merged = variant == kMergedSlices;
+        Pipes& pipes = p.m_pipes[variant];
         gd.vert = strands ? p.m_strandVs.get() : p.m_vs.get();
         gd.depthTest = true;
-        BoolSpecialization counting{ballot, false, true, strands};
+        BoolSpecialization counting{ballot, false, true, strands, merged};
         gd.fragSpec = counting.info();
-        (strands ? p.m_strandCountingPipe : p.m_appendCountingPipe) = makeGraphics(dev, gd);
+        pipes.appendCounting = makeGraphics(dev, gd);
         if (device.pipelineStatistics()) {
-            BoolSpecialization plain{ballot, false, false, strands};
+            BoolSpecialization plain{ballot, false, false, strands, merged};
             gd.fragSpec = plain.info();
-            (strands ? p.m_strandPipe : p.m_appendPipe) = makeGraphics(dev, gd);
+            pipes.append = makeGraphics(dev, gd);
         }
         // The count runs at a quarter of the resolution, where the mesh depth
         // does not line up: it counts without depth tests (an overestimate, so
         // buckets err on the safe side) and leaves the depth image untouched.
-        BoolSpecialization count{ballot, true, true, strands};
+        BoolSpecialization count{ballot, true, true, strands, merged};
         gd.fragSpec = count.info();
         gd.depthTest = false;
-        (strands ? p.m_strandCountPipe : p.m_countPipe) = makeGraphics(dev, gd);
+        pipes.count = makeGraphics(dev, gd);
     }
     return p;
+}
+
+VkPipeline AppendPass::Pipes::of(Mode mode) const {
+    return mode == Mode::kCount            ? count.get()
+           : mode == Mode::kAppendCounting ? appendCounting.get()
+                                           : append.get();
 }
 
 void AppendPass::writeDescriptors(DescriptorWrites& w, const FrameInputs& in, VkBuffer boxVertices,
@@ -116,19 +123,21 @@ void AppendPass::record(VkCommandBuffer cmd, Mode mode, PixelRect r, const Rende
                 {std::max(1u, (r.x1 - r.x0) / scale), std::max(1u, (r.y1 - r.y0) / scale)}};
     vkCmdSetViewport(cmd, 0, 1, &vp);
     vkCmdSetScissor(cmd, 0, 1, &sc);
-    const VkPipeline pipe = mode == Mode::kCount            ? m_countPipe.get()
-                            : mode == Mode::kAppendCounting ? m_appendCountingPipe.get()
-                                                            : m_appendPipe.get();
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipe);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m_pipes[kSlices].of(mode));
     if (draws.boxIndirect != VK_NULL_HANDLE) {
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m_layout.get(), 0, 1,
                                 &m_boxSet, 0, nullptr);
         vkCmdDrawIndirect(cmd, draws.boxIndirect, 0, 1, 16);
     }
     if (draws.clusterIndirect != VK_NULL_HANDLE) {
+        if (draws.mergedClusters)
+            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS,
+                              m_pipes[kMergedSlices].of(mode));
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m_layout.get(), 0, 1,
                                 &m_clusterSet, 0, nullptr);
         vkCmdDrawIndirect(cmd, draws.clusterIndirect, 0, 1, 16);
+        if (draws.mergedClusters)
+            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m_pipes[kSlices].of(mode));
     }
     if (draws.shellVertices > 0) {
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m_layout.get(), 0, 1,
@@ -136,10 +145,7 @@ void AppendPass::record(VkCommandBuffer cmd, Mode mode, PixelRect r, const Rende
         vkCmdDraw(cmd, draws.shellVertices, 1, 0, 0);
     }
     if (draws.strandPoints > 1) {
-        const VkPipeline sp = mode == Mode::kCount            ? m_strandCountPipe.get()
-                              : mode == Mode::kAppendCounting ? m_strandCountingPipe.get()
-                                                              : m_strandPipe.get();
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, sp);
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m_pipes[kStrands].of(mode));
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, m_layout.get(), 0, 1,
                                 &m_strandSet, 0, nullptr);
         vkCmdDraw(cmd, 6 * (draws.strandPoints - 1), 1, 0, 0); // a ribbon a segment

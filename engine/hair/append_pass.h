@@ -30,10 +30,11 @@ class AppendPass {
         VkBuffer clusterIndirect = VK_NULL_HANDLE; // null: no clusters
         uint32_t shellVertices = 0;                // short hair's static shells and fins (0: none)
         uint32_t strandPoints = 0;                 // explicit strands' points (0: none)
+        bool mergedClusters = false;               // the clusters' drawn slices stand for several
     };
     static Result<AppendPass> create(Device& dev);
     // Without pipeline statistics every frame counts fragments exactly.
-    bool hasUncountedPipeline() const { return bool(m_appendPipe); }
+    bool hasUncountedPipeline() const { return bool(m_pipes[kSlices].append); }
     // clusterVertices, shellVertices null: no clusters, no short hair.
     void writeDescriptors(DescriptorWrites& w, const FrameInputs& in, VkBuffer boxVertices,
                           VkBuffer clusterVertices, VkBuffer shellVertices,
@@ -43,13 +44,21 @@ class AppendPass {
                 const FrameTargets& t, Draws draws) const;
 
   private:
+    // The fragment shader specialized three ways: slices sampled once (the
+    // box, short hair's shells, clusters when nothing is merged), merged
+    // slices sampled VKH_MAX_SLICE_MERGE times, and explicit strands
+    // (ribbons from strand_append.vert, no texture).
+    enum Variant { kSlices, kMergedSlices, kStrands, kVariants };
+    // Each variant's pipelines, one a Mode (kAppend: null without pipeline
+    // statistics).
+    struct Pipes {
+        UniquePipeline append, appendCounting, count;
+        VkPipeline of(Mode mode) const;
+    };
     UniqueShaderModule m_vs, m_fs, m_strandVs;
-    DescriptorLayout m_setLayout; // two sets: the box and the clusters
+    DescriptorLayout m_setLayout; // a set each: the box, clusters, shells, strands
     UniquePipelineLayout m_layout;
-    UniquePipeline m_appendPipe, m_appendCountingPipe, m_countPipe;
-    // Explicit strands: ribbons from strand_append.vert, the same fragment
-    // shader with kStrands.
-    UniquePipeline m_strandPipe, m_strandCountingPipe, m_strandCountPipe;
+    Pipes m_pipes[kVariants];
     VkDescriptorSet m_boxSet = VK_NULL_HANDLE, m_clusterSet = VK_NULL_HANDLE,
                     m_shellSet = VK_NULL_HANDLE, m_strandSet = VK_NULL_HANDLE;
 };

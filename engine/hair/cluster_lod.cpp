@@ -244,6 +244,7 @@ StretchPlan planStretches(const ClusterStretches& st, const RenderSettings& s, f
                                ? std::clamp(s.clusterSliceMerge, 1u, uint32_t(VKH_MAX_SLICE_MERGE))
                                : 1u;
     StretchPlan plan;
+    plan.merge = merge;
     plan.perStretch.resize(n);
     for (uint32_t i = 0; i < n; ++i) {
         const uint32_t j = order[i];

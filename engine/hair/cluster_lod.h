@@ -91,6 +91,7 @@ struct StretchPlan {
     uint32_t drawnSlices = 0; // slices drawn: merged ones count once
     uint32_t slots = 0;       // quads they make (a bent slice is several; disks)
     uint32_t disks = 0;       // cross-sections in all, for stretches seen end-on
+    uint32_t merge = 1;       // slices a drawn slice stands for (at most; 1: none merged)
 };
 
 // slicePixels 0: every stretch gets the full count, and stretches are never

@@ -119,7 +119,7 @@ struct HairRenderer::Impl {
     AppendPass::Draws draws(const RenderSettings& s) const {
         return {s.drawVolumeBox ? box.indirect() : VK_NULL_HANDLE,
                 clusters.empty() ? VK_NULL_HANDLE : clusters.indirect(), shellVertices,
-                strandPoints};
+                strandPoints, !clusters.empty() && clusters.merged()};
     }
 
     // Mesh, slice and (if countFirst) the counting pre-pass: one submission.

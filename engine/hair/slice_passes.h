@@ -49,6 +49,9 @@ class ClusterSlicePass {
     bool prepare(Device& dev, const RenderSettings& s);
     uint32_t slices() const { return m_plan.slices; }
     uint32_t slots() const { return m_plan.slots; } // quads: two triangles each
+    // Whether this frame's drawn slices stand for several (the append pass
+    // then samples each several times).
+    bool merged() const { return m_plan.merge > 1; }
     void writeDescriptors(DescriptorWrites& w, const FrameInputs& in) const;
     void record(VkCommandBuffer cmd, const RenderSettings& s) const;
     VkBuffer vertices() const { return m_vertices.get(); }
