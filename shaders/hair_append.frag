@@ -149,9 +149,10 @@ void main() {
         vec3 tangentSum = vec3(0.0);
         // Merged: always VKH_MAX_SLICE_MERGE samples, unrolled, with constant
         // indices; one past a lane's own `subs` has no slab, so it adds
-        // nothing. A loop to `subs` indexed the varyings dynamically and kept
-        // a loop mask: the append pass took 8-10% longer on lavapipe (fig7_9
-        // at 1024²), which runs every lane to the longest trip count anyway.
+        // nothing (lavapipe runs every lane to the longest trip count
+        // anyway). Unmerged: one sample, no loop. The loop to `subs` it
+        // replaces indexed the varyings dynamically and kept a loop mask:
+        // fur's shells took 22-34% longer to append (docs/BENCHMARKS.md).
         [[unroll]] for (uint j = 0u; j < VKH_MAX_SLICE_MERGE; ++j) {
             if (j > 0u && !kMerged)
                 break;
