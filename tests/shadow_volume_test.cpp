@@ -1,6 +1,8 @@
 #include "engine/scene/shadow_volume.h"
+#include "shared/strand_points.h"
 
 #include <cmath>
+#include <glm/gtc/packing.hpp>
 #include <gtest/gtest.h>
 
 using namespace vkh;
@@ -63,7 +65,8 @@ TEST(ShadowVolume, InsideALockIsDarkerThanItsSurfaceAndMeshesBlockLight) {
     side.vector = {1, 0, 0};
     // A sphere beside the lock, between it and the light.
     SphereObstacle ball(glm::dvec3(0.12, 0.25, 0), 0.05);
-    ShadowVolume v = buildShadowVolume({lock(0.06)}, {0}, {1}, tex, {Shading{}}, {&ball}, {side}, {});
+    ShadowVolume v =
+        buildShadowVolume({lock(0.06)}, {0}, {1}, tex, {Shading{}}, {&ball}, {side}, {});
     auto at = [&](glm::dvec3 p) {
         glm::dvec3 g = (p - v.origin) / v.voxel;
         return v.at(uint32_t(g.x), uint32_t(g.y), uint32_t(g.z));
@@ -75,4 +78,48 @@ TEST(ShadowVolume, InsideALockIsDarkerThanItsSurfaceAndMeshesBlockLight) {
     EXPECT_GT(at({0.055, 0.25, 0}).w, 0.3f);
     // Off the sphere's shadow the lit edge is bright.
     EXPECT_GT(at({0.055, 0.4, 0}).x, 0.3f);
+}
+
+// Explicit strands: a horizontal sheet of parallel strands (y = 0.2, running
+// along x, spaced d apart in z, width w) lit from straight above covers
+// c = w / d of the light's view, so below it exp(−c) of the light arrives
+// (the grid's σ = Σ width·length / voxel volume), above it all of it. An
+// independent check: the sheet's σ integrated through it is its coverage.
+TEST(ShadowVolume, AStrandSheetLetsThroughExpOfMinusItsCoverage) {
+    const double d = 0.004, w = 0.0008; // c = 0.2
+    std::vector<glm::uvec4> pts;
+    auto point = [](glm::vec3 p, float width, bool last) {
+        return glm::uvec4(glm::floatBitsToUint(p.x), glm::floatBitsToUint(p.y),
+                          glm::floatBitsToUint(p.z),
+                          glm::packHalf1x16(width) | (last ? VKH_STRAND_END_BIT : 0u));
+    };
+    // The sheet, and a faint one below (c = 0.0005) where the light is read:
+    // the grid lights only voxels that hold hair or touch a mesh.
+    for (float y : {0.2f, 0.1f})
+        for (int k = 0; k <= 100; ++k) {
+            const float z = float(-0.2 + k * d);
+            for (int i = 0; i <= 20; ++i)
+                pts.push_back(point({float(-0.2 + 0.02 * i), y, z},
+                                    float(y > 0.15f ? w : 0.0025 * w), i == 20));
+        }
+    Light top;
+    top.vector = {0, 1, 0};
+    ShadowOptions o;
+    o.resolution = 64;
+    // The grid must reach below the sheet to show its shadow.
+    o.receiversMin = {-0.2, 0.0, -0.2};
+    o.receiversMax = {0.2, 0.4, 0.2};
+    ShadowVolume v = buildShadowVolume({}, {}, {}, {}, {}, {}, {top}, o, pts);
+    ASSERT_FALSE(v.empty());
+    auto lightAt = [&](double y) { return double(v.lightAt({0.01, y, 0.01}).x); };
+    EXPECT_NEAR(lightAt(0.1), std::exp(-w / d), 0.01);
+    EXPECT_GT(lightAt(0.2), lightAt(0.1)); // within the sheet: part of it
+    EXPECT_NEAR(lightAt(0.3), 1.0, 1e-6);
+    // No strands, no grid; the same sheet with the end bits of every point
+    // set (single points, no segments) casts nothing.
+    EXPECT_TRUE(buildShadowVolume({}, {}, {}, {}, {}, {}, {top}, o, {}).empty());
+    for (auto& p : pts)
+        p.w |= VKH_STRAND_END_BIT;
+    ShadowVolume dots = buildShadowVolume({}, {}, {}, {}, {}, {}, {top}, o, pts);
+    EXPECT_NEAR(double(dots.lightAt({0.01, 0.1, 0.01}).x), 1.0, 1e-6);
 }

@@ -86,7 +86,7 @@ ShadowVolume sceneShadowVolume(const PreparedScene& scene, const std::vector<Lig
                         scene.shellProxySigma.end());
     return buildShadowVolume(hair, textures, mats, scene.textures,
                              materials ? *materials : scene.settings.materials, obstacles, lights,
-                             o);
+                             o, scene.strandPoints);
 }
 
 std::vector<const texelgen::FuzzyTexture*>

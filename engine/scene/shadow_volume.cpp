@@ -2,12 +2,14 @@
 
 #include "common/parallel.h"
 #include "engine/scene/generalized_cylinder.h"
+#include "shared/strand_points.h"
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/packing.hpp>
 #include <numbers>
 #include <thread>
 
@@ -16,7 +18,9 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-int threadCount(int t) { return t > 0 ? t : int(std::max(1u, std::thread::hardware_concurrency())); }
+int threadCount(int t) {
+    return t > 0 ? t : int(std::max(1u, std::thread::hardware_concurrency()));
+}
 
 // Optical depth of a march from p along unit d, stepping one voxel, until it
 // leaves the grid, reaches `reach`, or (with solids) enters a mesh.
@@ -53,12 +57,53 @@ void allocateGrid(ShadowVolume& v, glm::dvec3 lo, glm::dvec3 hi, uint32_t resolu
     v.light.assign(n, glm::vec4(1.0f));
 }
 
+glm::dvec3 strandPoint(const glm::uvec4& p) {
+    return glm::dvec3(glm::uintBitsToFloat(p.x), glm::uintBitsToFloat(p.y),
+                      glm::uintBitsToFloat(p.z));
+}
+
+double strandWidth(const glm::uvec4& p) {
+    return double(glm::unpackHalf1x16(uint16_t(p.w & 0xffffu)));
+}
+
+// Each strand segment's projected area (width × length) into acc, split into
+// pieces at most half a voxel long, each trilinearly: acc / voxel volume is
+// then σ. Segments do not join a strand's last point to the next's first.
+void splatStrands(const ShadowVolume& v, const std::vector<glm::uvec4>& points,
+                  std::vector<double>& acc) {
+    for (size_t i = 0; i + 1 < points.size(); ++i) {
+        if ((points[i].w & VKH_STRAND_END_BIT) != 0u)
+            continue;
+        const glm::dvec3 a = strandPoint(points[i]), b = strandPoint(points[i + 1]);
+        const double len = glm::length(b - a);
+        const double wa = strandWidth(points[i]), wb = strandWidth(points[i + 1]);
+        if (!(len > 0.0) || !std::isfinite(len))
+            continue;
+        const int pieces = std::max(1, int(std::min(1e6, std::ceil(len / (0.5 * v.voxel)))));
+        for (int k = 0; k < pieces; ++k) {
+            const double f = (k + 0.5) / pieces;
+            const double area = std::max(0.0, wa + f * (wb - wa)) * len / pieces;
+            glm::dvec3 q = (a + f * (b - a) - v.origin) / v.voxel - 0.5;
+            glm::dvec3 fl = glm::floor(q), w = q - fl;
+            for (int c = 0; c < 8; ++c) {
+                int64_t x = int64_t(fl.x) + (c & 1), y = int64_t(fl.y) + ((c >> 1) & 1),
+                        z = int64_t(fl.z) + (c >> 2);
+                if (x < 0 || y < 0 || z < 0 || x >= v.nx || y >= v.ny || z >= v.nz)
+                    continue;
+                double wt = (c & 1 ? w.x : 1 - w.x) * ((c >> 1) & 1 ? w.y : 1 - w.y) *
+                            (c >> 2 ? w.z : 1 - w.z);
+                acc[v.index(uint32_t(x), uint32_t(y), uint32_t(z))] += wt * area;
+            }
+        }
+    }
+}
+
 } // namespace
 
 // Solids, transmittance to the shadowed lights and ambient visibility of a
 // grid whose σ is filled.
 static void lightVolume(ShadowVolume& v, const std::vector<const Obstacle*>& obstacles,
-                 const std::vector<Light>& lights, const ShadowOptions& options) {
+                        const std::vector<Light>& lights, const ShadowOptions& options) {
     const size_t n = v.light.size();
     // Solids: blocks of 4³ voxels settled by one query at their centre when
     // the surface is farther than the block's half-diagonal.
@@ -84,8 +129,11 @@ static void lightVolume(ShadowVolume& v, const std::vector<const Obstacle*>& obs
                 for (uint32_t k = k0; k < std::min(k0 + kBlock, v.nz); ++k)
                     for (uint32_t j = j0; j < std::min(j0 + kBlock, v.ny); ++j)
                         for (uint32_t i = i0; i < std::min(i0 + kBlock, v.nx); ++i) {
-                            bool inside = settled ? d < 0.0
-                                                  : distanceAt(v.origin + v.voxel * (glm::dvec3(i, j, k) + 0.5)) < 0.0;
+                            bool inside =
+                                settled
+                                    ? d < 0.0
+                                    : distanceAt(v.origin + v.voxel * (glm::dvec3(i, j, k) + 0.5)) <
+                                          0.0;
                             v.solid[v.index(i, j, k)] = inside;
                         }
             }
@@ -122,7 +170,8 @@ static void lightVolume(ShadowVolume& v, const std::vector<const Obstacle*>& obs
     std::atomic<size_t> next{0};
     runOnThreads(threads, [&] {
         for (size_t q; (q = next++) < n;) {
-            uint32_t i = uint32_t(q % v.nx), j = uint32_t(q / v.nx % v.ny), k = uint32_t(q / (size_t(v.nx) * v.ny));
+            uint32_t i = uint32_t(q % v.nx), j = uint32_t(q / v.nx % v.ny),
+                     k = uint32_t(q / (size_t(v.nx) * v.ny));
             if (!needed(i, j, k))
                 continue;
             glm::dvec3 p = v.origin + v.voxel * (glm::dvec3(i, j, k) + 0.5);
@@ -152,10 +201,12 @@ double ShadowVolume::sigmaAt(glm::dvec3 p) const {
     glm::dvec3 w = g - f;
     double out = 0.0;
     for (int c = 0; c < 8; ++c) {
-        int64_t i = int64_t(f.x) + (c & 1), j = int64_t(f.y) + ((c >> 1) & 1), k = int64_t(f.z) + (c >> 2);
+        int64_t i = int64_t(f.x) + (c & 1), j = int64_t(f.y) + ((c >> 1) & 1),
+                k = int64_t(f.z) + (c >> 2);
         if (i < 0 || j < 0 || k < 0 || i >= nx || j >= ny || k >= nz)
             continue;
-        double wt = (c & 1 ? w.x : 1 - w.x) * ((c >> 1) & 1 ? w.y : 1 - w.y) * (c >> 2 ? w.z : 1 - w.z);
+        double wt =
+            (c & 1 ? w.x : 1 - w.x) * ((c >> 1) & 1 ? w.y : 1 - w.y) * (c >> 2 ? w.z : 1 - w.z);
         out += wt * sigma[index(uint32_t(i), uint32_t(j), uint32_t(k))];
     }
     return out;
@@ -167,9 +218,10 @@ ShadowVolume buildShadowVolume(const std::vector<SceneCluster>& clusters,
                                const std::vector<texelgen::FuzzyTexture>& textures,
                                const std::vector<Shading>& materials,
                                const std::vector<const Obstacle*>& obstacles,
-                               const std::vector<Light>& lights, const ShadowOptions& options) {
+                               const std::vector<Light>& lights, const ShadowOptions& options,
+                               const std::vector<glm::uvec4>& strandPoints) {
     ShadowVolume v;
-    if (clusters.empty())
+    if (clusters.empty() && strandPoints.empty())
         return v;
     std::vector<GeneralizedCylinder> cyl;
     glm::dvec3 lo(1e30), hi(-1e30);
@@ -181,6 +233,10 @@ ShadowVolume buildShadowVolume(const std::vector<SceneCluster>& clusters,
                 glm::dvec3 p = g.surfacePoint(i / 32.0, 2.0 * kPi * k / 8);
                 lo = glm::min(lo, p), hi = glm::max(hi, p);
             }
+    }
+    for (const glm::uvec4& sp : strandPoints) {
+        const glm::dvec3 p = strandPoint(sp);
+        lo = glm::min(lo, p), hi = glm::max(hi, p);
     }
     lo = glm::min(lo, options.receiversMin), hi = glm::max(hi, options.receiversMax);
     allocateGrid(v, lo, hi, options.resolution);
@@ -200,7 +256,8 @@ ShadowVolume buildShadowVolume(const std::vector<SceneCluster>& clusters,
         const ClusterShape& s = clusters[ci].shape;
         const uint32_t tex = clusterTextures[ci];
         const uint32_t mat = clusterMaterials[ci];
-        const double scale = mat >= 1 && mat <= materials.size() ? materials[mat - 1].densityScale : 1.0;
+        const double scale =
+            mat >= 1 && mat <= materials.size() ? materials[mat - 1].densityScale : 1.0;
         const double nxTex = textures[tex].nx;
         const int steps = std::max(2, int(std::ceil(g.length() / (0.5 * v.voxel))));
         const double du = 1.0 / steps;
@@ -211,7 +268,8 @@ ShadowVolume buildShadowVolume(const std::vector<SceneCluster>& clusters,
                 continue;
             // Optical depth per length: densityScale · ρ per texture cell,
             // a cell 2r·√aspect / nx across.
-            const double sigma = scale * meanDensity[tex] * nxTex / (2.0 * r * std::sqrt(s.aspect)) *
+            const double sigma = scale * meanDensity[tex] * nxTex /
+                                 (2.0 * r * std::sqrt(s.aspect)) *
                                  (ci < options.sigmaScale.size() ? options.sigmaScale[ci] : 1.0);
             const double sliceVolume = kPi * r * r * s.aspect * du * g.length();
             const glm::dvec3 c = g.frameAt(u).origin;
@@ -221,8 +279,10 @@ ShadowVolume buildShadowVolume(const std::vector<SceneCluster>& clusters,
             const int rings = std::max(1, int(std::ceil(wide / (0.5 * v.voxel))));
             for (int ring = 0; ring < rings; ++ring) {
                 const double f = (ring + 0.5) / rings;
-                const int around = std::max(4, int(std::ceil(2.0 * kPi * f * wide / (0.5 * v.voxel))));
-                const double dV = sliceVolume * (double(2 * ring + 1) / double(rings * rings)) / around;
+                const int around =
+                    std::max(4, int(std::ceil(2.0 * kPi * f * wide / (0.5 * v.voxel))));
+                const double dV =
+                    sliceVolume * (double(2 * ring + 1) / double(rings * rings)) / around;
                 for (int a = 0; a < around; ++a) {
                     const double th = 2.0 * kPi * (a + 0.5 * (ring & 1)) / around;
                     glm::dvec3 p = c + f * (g.surfacePoint(u, th) - c);
@@ -241,6 +301,7 @@ ShadowVolume buildShadowVolume(const std::vector<SceneCluster>& clusters,
             }
         }
     }
+    splatStrands(v, strandPoints, acc);
     const double voxelVolume = v.voxel * v.voxel * v.voxel;
     for (size_t i = 0; i < n; ++i)
         v.sigma[i] = float(acc[i] / voxelVolume);
@@ -249,32 +310,36 @@ ShadowVolume buildShadowVolume(const std::vector<SceneCluster>& clusters,
     return v;
 }
 
-ShadowVolume buildTextureShadowVolume(const texelgen::FuzzyTexture& tex, const glm::mat4& texToWorld,
-                                      float densityScale, const std::vector<Light>& lights,
+ShadowVolume buildTextureShadowVolume(const texelgen::FuzzyTexture& tex,
+                                      const glm::mat4& texToWorld, float densityScale,
+                                      const std::vector<Light>& lights,
                                       const ShadowOptions& options) {
     ShadowVolume v;
     if (tex.cells() == 0)
         return v;
     glm::dvec3 lo(1e30), hi(-1e30);
     for (int c = 0; c < 8; ++c) {
-        glm::dvec3 p(texToWorld * glm::vec4(float(c & 1), float((c >> 1) & 1), float(c >> 2), 1.0f));
+        glm::dvec3 p(texToWorld *
+                     glm::vec4(float(c & 1), float((c >> 1) & 1), float(c >> 2), 1.0f));
         lo = glm::min(lo, p), hi = glm::max(hi, p);
     }
     allocateGrid(v, lo, hi, options.resolution);
     // σ = densityScale · ρ per texture cell crossed, as the append pass
     // integrates it: ρ (trilinear, zero outside) over the world cell size.
     const glm::mat4 worldToTex = glm::inverse(texToWorld);
-    const double cellWorld = std::cbrt(std::fabs(glm::determinant(glm::mat3(texToWorld))) /
-                                       double(tex.cells()));
+    const double cellWorld =
+        std::cbrt(std::fabs(glm::determinant(glm::mat3(texToWorld))) / double(tex.cells()));
     auto rho = [&](glm::dvec3 c) {
         glm::dvec3 g = c * glm::dvec3(tex.nx, tex.ny, tex.nz) - 0.5;
         glm::dvec3 f = glm::floor(g), w = g - f;
         double out = 0.0;
         for (int k = 0; k < 8; ++k) {
-            int64_t x = int64_t(f.x) + (k & 1), y = int64_t(f.y) + ((k >> 1) & 1), z = int64_t(f.z) + (k >> 2);
+            int64_t x = int64_t(f.x) + (k & 1), y = int64_t(f.y) + ((k >> 1) & 1),
+                    z = int64_t(f.z) + (k >> 2);
             if (x < 0 || y < 0 || z < 0 || x >= tex.nx || y >= tex.ny || z >= tex.nz)
                 continue;
-            double wt = (k & 1 ? w.x : 1 - w.x) * ((k >> 1) & 1 ? w.y : 1 - w.y) * (k >> 2 ? w.z : 1 - w.z);
+            double wt =
+                (k & 1 ? w.x : 1 - w.x) * ((k >> 1) & 1 ? w.y : 1 - w.y) * (k >> 2 ? w.z : 1 - w.z);
             out += wt * tex.densityAt(uint32_t(x), uint32_t(y), uint32_t(z));
         }
         return out;
@@ -296,10 +361,13 @@ glm::vec4 ShadowVolume::lightAt(glm::dvec3 p) const {
     glm::dvec3 w = g - f;
     glm::dvec4 out(0.0);
     for (int c = 0; c < 8; ++c) {
-        int64_t i = int64_t(f.x) + (c & 1), j = int64_t(f.y) + ((c >> 1) & 1), k = int64_t(f.z) + (c >> 2);
-        double wt = (c & 1 ? w.x : 1 - w.x) * ((c >> 1) & 1 ? w.y : 1 - w.y) * (c >> 2 ? w.z : 1 - w.z);
+        int64_t i = int64_t(f.x) + (c & 1), j = int64_t(f.y) + ((c >> 1) & 1),
+                k = int64_t(f.z) + (c >> 2);
+        double wt =
+            (c & 1 ? w.x : 1 - w.x) * ((c >> 1) & 1 ? w.y : 1 - w.y) * (c >> 2 ? w.z : 1 - w.z);
         bool inside = i >= 0 && j >= 0 && k >= 0 && i < nx && j < ny && k < nz;
-        out += wt * (inside ? glm::dvec4(light[index(uint32_t(i), uint32_t(j), uint32_t(k))]) : glm::dvec4(1.0));
+        out += wt * (inside ? glm::dvec4(light[index(uint32_t(i), uint32_t(j), uint32_t(k))])
+                            : glm::dvec4(1.0));
     }
     return glm::vec4(out);
 }

@@ -36,26 +36,28 @@
 namespace vkh {
 
 struct ShadowOptions {
-    uint32_t resolution = 64;    // voxels along the longest side
+    uint32_t resolution = 64; // voxels along the longest side
     // What else must lie inside the grid to receive the hair's shadow (the
     // meshes' bounds); the grid always covers the hair.
     glm::dvec3 receiversMin{1e30}, receiversMax{-1e30};
-    double ambientReach = 0.05;  // world length the ambient visibility looks along
+    double ambientReach = 0.05; // world length the ambient visibility looks along
     // Per cluster, σ times this (empty: 1 each): proxies whose texture cells
     // are not 2r/nx across (short hair's cells, ShellCell) say so here.
     std::vector<float> sigmaScale;
-    int threads = 0;             // 0: all cores
+    int threads = 0; // 0: all cores
 };
 
 struct ShadowVolume {
     uint32_t nx = 0, ny = 0, nz = 0;
-    glm::dvec3 origin{0.0}; // world position of the grid's corner
-    double voxel = 1.0;     // world size of a voxel (cubic)
-    std::vector<float> sigma;      // extinction per voxel (world units⁻¹), hair only
-    std::vector<uint8_t> solid;    // 1 where a mesh fills the voxel centre
-    std::vector<glm::vec4> light;  // per voxel: see the header comment
+    glm::dvec3 origin{0.0};       // world position of the grid's corner
+    double voxel = 1.0;           // world size of a voxel (cubic)
+    std::vector<float> sigma;     // extinction per voxel (world units⁻¹), hair only
+    std::vector<uint8_t> solid;   // 1 where a mesh fills the voxel centre
+    std::vector<glm::vec4> light; // per voxel: see the header comment
     bool empty() const { return nx == 0; }
-    size_t index(uint32_t i, uint32_t j, uint32_t k) const { return i + size_t(nx) * (j + size_t(ny) * k); }
+    size_t index(uint32_t i, uint32_t j, uint32_t k) const {
+        return i + size_t(nx) * (j + size_t(ny) * k);
+    }
     const glm::vec4& at(uint32_t i, uint32_t j, uint32_t k) const { return light[index(i, j, k)]; }
     // World to [0, 1]³ texture coordinates of the grid (voxel centres at (i + ½)/n).
     glm::mat4 worldToGrid() const;
@@ -72,19 +74,26 @@ std::array<int, 2> shadowedLights(const std::vector<Light>& lights);
 
 // The same for a bare fuzzy texture's box (texToWorld: the unit cube to
 // world), from its own density rather than a mean.
-ShadowVolume buildTextureShadowVolume(const texelgen::FuzzyTexture& texture, const glm::mat4& texToWorld,
-                                      float densityScale, const std::vector<Light>& lights,
+ShadowVolume buildTextureShadowVolume(const texelgen::FuzzyTexture& texture,
+                                      const glm::mat4& texToWorld, float densityScale,
+                                      const std::vector<Light>& lights,
                                       const ShadowOptions& options);
 
 // clusters with their texture index and material index (materials[m - 1] is
 // a cluster's shading, as RenderSettings::materials); obstacles are the
 // meshes light cannot pass. Directional lights only: the first two with Light::shadow.
+// Explicit strands (shared/strand_points.h, world space) add their own σ: a
+// strand is an opaque fibre as the append pass draws it, so a voxel holding
+// strands of width w and length L in all has σ = Σ w·L / voxel volume (their
+// projected area per volume, seen across): a layer of them covering a
+// fraction c of the light's view lets exp(−c) through (1 − c exactly).
 ShadowVolume buildShadowVolume(const std::vector<SceneCluster>& clusters,
                                const std::vector<uint32_t>& clusterTextures,
                                const std::vector<uint32_t>& clusterMaterials,
                                const std::vector<texelgen::FuzzyTexture>& textures,
                                const std::vector<Shading>& materials,
                                const std::vector<const Obstacle*>& obstacles,
-                               const std::vector<Light>& lights, const ShadowOptions& options);
+                               const std::vector<Light>& lights, const ShadowOptions& options,
+                               const std::vector<glm::uvec4>& strandPoints = {});
 
 } // namespace vkh
