@@ -59,7 +59,8 @@ layout(location = 3) in vec3 inFrameB;
 // corner of a slice, so flat (not interpolated, not renormalized).
 layout(location = 4) flat in vec4 inSlab;
 layout(location = 5) in float inAlong;         // 1 + u along a cluster, 0 for the box
-layout(location = 6) flat in uint inMaterial; // material | VKH_TILING_* << 8 | (tiles across − 1) << 12
+// material | VKH_TILING_* << 8 | (tiles across − 1) << 12 | root fade << 16
+layout(location = 6) flat in uint inMaterial;
 layout(location = 7) flat in vec4 inSlot;     // u.volumeSlot of that texture
 // Merged slices (shared_types.h SliceVertex::subTex12): the other sub-slices'
 // (s, t), their slabs in cells, and how many there are (0 or 1: one slice).
@@ -130,8 +131,11 @@ void main() {
             }
         } else if (inAlong > 0.5) {
             // Clusters end in tips, not cut-offs: density fades over the last
-            // 15% of the length.
+            // 15% of the length; and grown ones (HairAttributes::rootFade)
+            // fade in from their start, which lies on the scalp.
             scale *= 1.0 - smoothstep(0.85, 1.0, inAlong - 1.0);
+            float rootFade = float((inMaterial >> 16) & 0xffu) / VKH_ROOT_FADE_SCALE;
+            scale *= rootFade > 0.0 ? smoothstep(0.0, rootFade, inAlong - 1.0) : 1.0;
         }
         // Path length through a slab, in cells: a slab is so many cells thick
         // along its normal, and the ray crosses it obliquely.

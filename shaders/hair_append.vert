@@ -31,7 +31,7 @@ void main() {
     outSubTex3 = v.subTex3.xy;
     outSubSlab = v.subSlab;
     outSubRay = v.subRay;
-    // material | tiling << 8 | (tiles across − 1) << 12
+    // material | tiling << 8 | (tiles across − 1) << 12 | root fade << 16
     outMaterial = uint(v.tex.w) | (uint(v.frameN.w) << 8);
     // Looked up per vertex, not per fragment: flat varyings cost nothing to
     // interpolate, a uniform array indexed per lane is a gather.

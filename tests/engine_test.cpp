@@ -1006,6 +1006,56 @@ TEST_F(Engine, AClusterSeenEndOnHasNoCombStripes) {
     gRenderer->setClusters({});
 }
 
+// Root fade (HairAttributes::rootFade): a lock whose density fades in over
+// the first quarter of its length is fainter there than the same lock cut,
+// more so nearer its start, and the same past the fade.
+TEST_F(Engine, RootFadeThinsTheStartOfALock) {
+    const texelgen::FuzzyTexture uniform = uniformTexture();
+    RenderSettings s = smallFrame(96, 96);
+    s.drawVolumeBox = false;
+    s.shading.densityScale = 0.05f;
+    s.background = glm::vec4(0.0f);
+    s.camera.eye = {0.0f, 0.0f, 3.0f};
+    s.camera.target = {0, 0, 0};
+    s.camera.fovYDegrees = 50.0f;
+    // From y = 1 (the start) down to y = −1: row y0 + (1 − y) × 96/2.8 px.
+    auto render = [&](std::optional<double> fade) {
+        SceneCluster c;
+        c.shape.trajectory = {{0, 1, 0}, {0, -1, 0}};
+        c.shape.rootRadius = c.shape.tipRadius = 0.3;
+        c.attributes.repeatLength = 0.5;
+        c.attributes.rootFade = fade;
+        gRenderer->setVolumes({&uniform});
+        gRenderer->setClusters(buildClusterRings({c}, {0u}, 16u));
+        return gRenderer->render(s, VolumePlacement::standing(), nullptr);
+    };
+    const RgbaImage cut = render(std::nullopt), faded = render(0.25);
+    (void)writeImage(outDir() + "/root_fade_cut.png", cut);
+    (void)writeImage(outDir() + "/root_fade.png", faded);
+    // Mean coverage of the lock's middle columns on the row showing height y.
+    const double pxPerUnit = 48.0 / std::tan(glm::radians(25.0)) / 3.0;
+    auto coverage = [&](const RgbaImage& img, double y) {
+        const uint32_t row = uint32_t(48.0 - y * pxPerUnit);
+        double sum = 0.0;
+        for (uint32_t x = 44; x < 52; ++x)
+            sum += img.at(x, row).a;
+        return sum / 8.0;
+    };
+    // The fade spans y = 1 … 0.5 (a quarter of 2).
+    const double near = coverage(faded, 0.92) / coverage(cut, 0.92),
+                 mid = coverage(faded, 0.75) / coverage(cut, 0.75),
+                 past = coverage(faded, 0.2) / coverage(cut, 0.2);
+    std::printf(
+        "root fade: faded/cut coverage %.3f at 4%%, %.3f at 12.5%%, %.3f at 40%% of the length\n",
+        near, mid, past);
+    EXPECT_GT(coverage(cut, 0.92), 0.05); // the cut lock shows there
+    EXPECT_LT(near, 0.25);                // smoothstep(0, 0.25, 0.04) ≈ 0.07
+    EXPECT_GT(mid, near);
+    EXPECT_LT(mid, 0.75);         // smoothstep at ½ of the fade = ½
+    EXPECT_NEAR(past, 1.0, 1e-3); // past the fade: the same
+    gRenderer->setClusters({});
+}
+
 // Merged slices (RenderSettings::clusterSliceMerge): one drawn slice samples
 // four along each pixel's ray and appends one node. On a stack of known
 // densities — a uniform texture, one tangent — the composite is the same as

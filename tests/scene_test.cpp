@@ -73,6 +73,14 @@ TEST(Scene, ParsesHierarchyTransformsAndAttributes) {
     EXPECT_EQ(c.attributes.texture, "wavy");
     EXPECT_EQ(c.attributes.tiling, HairAttributes::Tiling::kRepeat); // inherited from the root
     EXPECT_EQ(c.attributes.tilesAcross, 1);                          // the default
+    // Unset root fade: a placed cluster starts cut, a grown one fades in.
+    EXPECT_FALSE(c.attributes.rootFade.has_value());
+    EXPECT_EQ(clusterRootFade(c), 0.0);
+    SceneCluster grown = c;
+    grown.root = glm::dvec3(0.0);
+    EXPECT_EQ(clusterRootFade(grown), kGrownRootFade);
+    grown.attributes.rootFade = 0.0; // named: as given
+    EXPECT_EQ(clusterRootFade(grown), 0.0);
     ASSERT_TRUE(s->textures.at("wavy").recipe.has_value());
     EXPECT_EQ(s->textures.at("wavy").recipe->resolution[0], 32u);
 }
@@ -129,6 +137,10 @@ TEST(Scene, EveryClassOfMalformedSceneNamesFileLineAndField) {
            "field 'nodes[0].attributes.tilesAcross': expected a whole number of tiles");
     expect(head + R"("nodes": [{"attributes": {"tilesAcross": 17}}]})",
            "nodes[0].attributes.tilesAcross");
+    expect(head + R"("nodes": [{"attributes": {"rootFade": 0.3}}]})",
+           "nodes[0].attributes.rootFade");
+    expect(head + R"("nodes": [{"attributes": {"rootFade": -0.01}}]})",
+           "nodes[0].attributes.rootFade");
     expect(
         head +
             R"("nodes": [{"clusters": [{"points": [[0, 0, 0], [1, 0, 0]], "radius": -1, "attributes": {"texture": "c"}}]}]})",

@@ -51,9 +51,12 @@ ClusterRings buildClusterRings(const std::vector<SceneCluster>& clusters,
             r.binormal = glm::vec4(glm::vec3(bin), float(c.shape.aspect));
             VKH_ASSERT_LT(size_t(textures[ci]), widths.size());
             const int across = std::clamp(c.attributes.tilesAcross, 1, 16);
-            r.params =
-                glm::vec4(float(materials[ci]), float(widths[textures[ci]]),
-                          float(int(c.attributes.tiling) | (across - 1) << 4), float(textures[ci]));
+            // The root fade in 1/VKH_ROOT_FADE_SCALE of the length (8 bits).
+            const int fade = int(std::lround(std::clamp(clusterRootFade(c), 0.0, kMaxRootFade) *
+                                             VKH_ROOT_FADE_SCALE));
+            r.params = glm::vec4(float(materials[ci]), float(widths[textures[ci]]),
+                                 float(int(c.attributes.tiling) | (across - 1) << 4 | fade << 8),
+                                 float(textures[ci]));
             r.shape = glm::vec4(float(c.shape.bend), float(u), 0.0f, 0.0f);
             out.rings.push_back(r);
             if (i > 0)

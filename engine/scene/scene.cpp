@@ -107,6 +107,11 @@ Status parseAttributes(Ctx& c, const Json::Value& v, const std::string& path, Ha
                                                       std::to_string(n));
         a.tilesAcross = int(n);
     }
+    if (f.get("rootFade")) {
+        double fade = 0.0;
+        VKH_TRY(f.number("rootFade", fade, {0.0, kMaxRootFade}));
+        a.rootFade = fade;
+    }
     VKH_TRY(f.string("texture", a.texture));
     if (!a.texture.empty() && !c.scene.textures.count(a.texture))
         return f.error(*f.get("texture"), "field '" + f.fieldName("texture") +

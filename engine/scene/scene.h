@@ -43,7 +43,15 @@ struct HairAttributes {
     // +y, the binormal), so that a flattened cluster (aspect A) shows strands
     // of their own width rather than A times it: 1 (default) … 16.
     int tilesAcross = 1;
+    // Density fades in over this fraction of a cluster's length from its
+    // start, [0, kMaxRootFade] (clusterRootFade: unset, grown clusters fade
+    // in over kGrownRootFade, placed ones start cut). A grown cluster starts
+    // behind its root, on the scalp; cut, its first cross-section shows there
+    // as a pale shard with straight edges.
+    std::optional<double> rootFade;
 };
+constexpr double kMaxRootFade = 0.25;
+constexpr double kGrownRootFade = 0.02;
 
 // The most cells a recipe inside a scene may bake (256³): bounded so that a
 // few bytes of scene cannot take gigabytes; fzt-bake bakes up to 512³.
@@ -75,6 +83,11 @@ struct SceneCluster {
     // trajectory starts just off it, clear of the surface); given ones: none.
     std::optional<glm::dvec3> root;
 };
+
+// The fraction of c's length its density fades in over (HairAttributes::rootFade).
+inline double clusterRootFade(const SceneCluster& c) {
+    return c.attributes.rootFade.value_or(c.root ? kGrownRootFade : 0.0);
+}
 
 struct SceneMesh {
     std::string node;

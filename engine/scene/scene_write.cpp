@@ -24,6 +24,8 @@ Json::Value attributesJson(const HairAttributes& a) {
     j["repeatLength"] = a.repeatLength;
     j["textureOffset"] = a.textureOffset;
     j["tilesAcross"] = a.tilesAcross;
+    if (a.rootFade)
+        j["rootFade"] = *a.rootFade;
     j["tiling"] = a.tiling == HairAttributes::Tiling::kMirror   ? "mirror"
                   : a.tiling == HairAttributes::Tiling::kRepeat ? "repeat"
                                                                 : "once";

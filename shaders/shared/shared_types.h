@@ -112,7 +112,9 @@ struct ClusterRing {
     vec4 normal;   // xyz contour axis of texture +x (twist applied), w = radius
     vec4 binormal; // xyz contour axis of texture +y, w = aspect (binormal / normal radius)
     vec4 params;   // x material index, y texture resolution across (nx),
-                   // z VKH_TILING_* | (tiles across − 1) << 4, w texture index
+                   // z VKH_TILING_* | (tiles across − 1) << 4 | root fade << 8
+                   // (its fraction of the length × VKH_ROOT_FADE_SCALE, 8 bits),
+                   // w texture index
     vec4 shape;    // x bend: curvature of the wide axis towards −normal (ClusterShape::bend),
                    // y u: arc-length fraction along the cluster
 };
@@ -125,6 +127,9 @@ struct ClusterRing {
 // head, r once up the height; shells lie along the head, fins stand on it.
 #define VKH_TILING_SHELL 3u
 #define VKH_TILING_FIN 4u
+// ClusterRing::params.z's root fade: a fraction f of the length as f × this
+// (f ≤ 0.25, HairAttributes::rootFade).
+#define VKH_ROOT_FADE_SCALE 1020.0
 
 #define VKH_MAX_MESH_TEXTURES 8
 
