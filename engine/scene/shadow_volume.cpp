@@ -66,6 +66,22 @@ double strandWidth(const glm::uvec4& p) {
     return double(glm::unpackHalf1x16(uint16_t(p.w & 0xffffu)));
 }
 
+// `amount` at world point p into acc, trilinearly over the voxel centres
+// around it (what falls outside the grid is dropped).
+void splat(const ShadowVolume& v, glm::dvec3 p, double amount, std::vector<double>& acc) {
+    const glm::dvec3 q = (p - v.origin) / v.voxel - 0.5;
+    const glm::dvec3 fl = glm::floor(q), w = q - fl;
+    for (int c = 0; c < 8; ++c) {
+        const int64_t x = int64_t(fl.x) + (c & 1), y = int64_t(fl.y) + ((c >> 1) & 1),
+                      z = int64_t(fl.z) + (c >> 2);
+        if (x < 0 || y < 0 || z < 0 || x >= v.nx || y >= v.ny || z >= v.nz)
+            continue;
+        const double wt =
+            (c & 1 ? w.x : 1 - w.x) * ((c >> 1) & 1 ? w.y : 1 - w.y) * (c >> 2 ? w.z : 1 - w.z);
+        acc[v.index(uint32_t(x), uint32_t(y), uint32_t(z))] += wt * amount;
+    }
+}
+
 // Each strand segment's projected area (width × length) into acc, split into
 // pieces at most half a voxel long, each trilinearly: acc / voxel volume is
 // then σ. Segments do not join a strand's last point to the next's first.
@@ -83,17 +99,7 @@ void splatStrands(const ShadowVolume& v, const std::vector<glm::uvec4>& points,
         for (int k = 0; k < pieces; ++k) {
             const double f = (k + 0.5) / pieces;
             const double area = std::max(0.0, wa + f * (wb - wa)) * len / pieces;
-            glm::dvec3 q = (a + f * (b - a) - v.origin) / v.voxel - 0.5;
-            glm::dvec3 fl = glm::floor(q), w = q - fl;
-            for (int c = 0; c < 8; ++c) {
-                int64_t x = int64_t(fl.x) + (c & 1), y = int64_t(fl.y) + ((c >> 1) & 1),
-                        z = int64_t(fl.z) + (c >> 2);
-                if (x < 0 || y < 0 || z < 0 || x >= v.nx || y >= v.ny || z >= v.nz)
-                    continue;
-                double wt = (c & 1 ? w.x : 1 - w.x) * ((c >> 1) & 1 ? w.y : 1 - w.y) *
-                            (c >> 2 ? w.z : 1 - w.z);
-                acc[v.index(uint32_t(x), uint32_t(y), uint32_t(z))] += wt * area;
-            }
+            splat(v, a + f * (b - a), area, acc);
         }
     }
 }
@@ -285,18 +291,7 @@ ShadowVolume buildShadowVolume(const std::vector<SceneCluster>& clusters,
                     sliceVolume * (double(2 * ring + 1) / double(rings * rings)) / around;
                 for (int a = 0; a < around; ++a) {
                     const double th = 2.0 * kPi * (a + 0.5 * (ring & 1)) / around;
-                    glm::dvec3 p = c + f * (g.surfacePoint(u, th) - c);
-                    glm::dvec3 q = (p - v.origin) / v.voxel - 0.5;
-                    glm::dvec3 fl = glm::floor(q), w = q - fl;
-                    for (int k = 0; k < 8; ++k) {
-                        int64_t x = int64_t(fl.x) + (k & 1), y = int64_t(fl.y) + ((k >> 1) & 1),
-                                z = int64_t(fl.z) + (k >> 2);
-                        if (x < 0 || y < 0 || z < 0 || x >= v.nx || y >= v.ny || z >= v.nz)
-                            continue;
-                        double wt = (k & 1 ? w.x : 1 - w.x) * ((k >> 1) & 1 ? w.y : 1 - w.y) *
-                                    (k >> 2 ? w.z : 1 - w.z);
-                        acc[v.index(uint32_t(x), uint32_t(y), uint32_t(z))] += wt * sigma * dV;
-                    }
+                    splat(v, c + f * (g.surfacePoint(u, th) - c), sigma * dV, acc);
                 }
             }
         }
