@@ -133,7 +133,7 @@ void main() {
             // Clusters end in tips, not cut-offs: density fades over the last
             // 15% of the length; and grown ones (HairAttributes::rootFade)
             // fade in from their start, which lies on the scalp.
-            scale *= 1.0 - smoothstep(0.85, 1.0, inAlong - 1.0);
+            scale *= 1.0 - smoothstep(VKH_TIP_FADE_START, 1.0, inAlong - 1.0);
             float rootFade = float((inMaterial >> 16) & 0xffu) / VKH_ROOT_FADE_SCALE;
             scale *= rootFade > 0.0 ? smoothstep(0.0, rootFade, inAlong - 1.0) : 1.0;
         }

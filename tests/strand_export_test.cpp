@@ -17,13 +17,14 @@ using namespace vkh;
 
 namespace {
 
-PreparedScene straightCluster(const std::string& tiling, double repeat) {
+PreparedScene straightCluster(const std::string& tiling, double repeat,
+                              const std::string& extra = "") {
     // One straight cluster 1 long along −y, radius 0.1, a straight texture.
     const std::string text = R"({"format": "vkhair-scene",
       "textures": {"s": {"recipe": {"resolution": 16, "seed": 2, "clusters": {"count": 0},
                                     "seeds": [{"preset": "straight"}]}}},
       "attributes": {"texture": "s", "repeatLength": )" +
-                             std::to_string(repeat) + R"(, "tiling": ")" + tiling + R"(",
+                             std::to_string(repeat) + extra + R"(, "tiling": ")" + tiling + R"(",
                      "hairColor": [0.3, 0.2, 0.1]},
       "nodes": [{"name": "c", "clusters": [{"points": [[0, 1, 0], [0, 0.5, 0], [0, 0, 0]],
                                              "radius": 0.1}]}]})";
@@ -62,10 +63,49 @@ TEST(StrandExport, StrandsLieInsideTheClusterAndRunAlongItTileByTile) {
             lengthSum += std::fabs(a.y - b.y);
             EXPECT_EQ(m->color[first[s]], glm::vec3(0.3f, 0.2f, 0.1f));
         }
-        // Together the pieces of each texture strand cover the cluster's length.
-        EXPECT_NEAR(lengthSum / double(st.textureStrands), 1.0, 0.05) << tiling;
+        // Together the pieces of each texture strand cover the cluster's
+        // length, less the tip, where they end one by one: on average half
+        // the tip's share.
+        EXPECT_NEAR(lengthSum / double(st.textureStrands), 1.0 - 0.5 * kTipFade, 0.01) << tiling;
+        // The share still running at u is the renderer's density fade,
+        // 1 − smoothstep(1 − kTipFade, 1, u) (u = 1 − y here).
+        for (double f : {0.25, 0.5, 0.75}) {
+            const double u = 1.0 - kTipFade + f * kTipFade;
+            size_t reach = 0;
+            for (size_t s = 0; s < m->strands(); ++s) {
+                float lowest = 2.0f;
+                for (uint32_t k = 0; k < m->counts[s]; ++k)
+                    lowest = std::min(lowest, m->points[first[s] + k].y);
+                reach += lowest <= 1.0 - u;
+            }
+            const double expected = 1.0 - f * f * (3.0 - 2.0 * f);
+            EXPECT_NEAR(double(reach) / double(st.textureStrands), expected, 0.05)
+                << tiling << " at u " << u;
+        }
         // Width: opacity 0.25 of a cell of the 0.2-wide cluster, 16 cells across.
         EXPECT_NEAR(m->thickness[0], 0.25 * 0.2 / 16, 1e-7);
+    }
+}
+
+// A root fade (HairAttributes::rootFade, here 0.2 of the length): strands
+// start one by one over it, the share running at u being smoothstep(0, 0.2, u).
+TEST(StrandExport, StrandsStartOneByOneOverTheRootFade) {
+    const PreparedScene scene = straightCluster("once", 1.0, R"(, "rootFade": 0.2)");
+    StrandExportStats st;
+    auto m = exportSceneStrands(scene, {}, &st);
+    ASSERT_TRUE(m) << m.error().message;
+    const std::vector<size_t> first = m->firstPoints();
+    for (double f : {0.25, 0.5, 0.75}) {
+        const double u = 0.2 * f;
+        size_t running = 0;
+        for (size_t s = 0; s < m->strands(); ++s) {
+            float highest = -1.0f;
+            for (uint32_t k = 0; k < m->counts[s]; ++k)
+                highest = std::max(highest, m->points[first[s] + k].y);
+            running += highest >= 1.0 - u; // started by u (the root is at y = 1)
+        }
+        EXPECT_NEAR(double(running) / double(st.textureStrands), f * f * (3.0 - 2.0 * f), 0.05)
+            << "at u " << u;
     }
 }
 

@@ -36,6 +36,21 @@ double boundaryAngle(glm::dvec2 d) {
     return d.y > 0.0 ? kPi / 4.0 + (1.0 - s) * q : 5.0 * kPi / 4.0 + s * q;
 }
 
+// A uniform number in [0, 1) from two indices (splitmix64): the same strands
+// for the same scene, whatever the order of the work.
+double hashUniform(uint64_t a, uint64_t b) {
+    uint64_t x = a * 0x9e3779b97f4a7c15ull + b + 0x632be59bd9b4e019ull;
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+    x ^= x >> 31;
+    return double(x >> 11) * 0x1.0p-53;
+}
+
+// x in [0, 1] with smoothstep(0, 1, x) = y (3x² − 2x³ = y).
+double inverseSmoothstep(double y) {
+    return 0.5 - std::sin(std::asin(std::clamp(1.0 - 2.0 * y, -1.0, 1.0)) / 3.0);
+}
+
 } // namespace
 
 Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
@@ -80,11 +95,23 @@ Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
         const TextureLines& lines = sampled[ti];
         const double meanRadius = 0.5 * (c.shape.rootRadius + c.shape.tipRadius);
         const float thickness = float(lines.opacity * 2.0 * meanRadius / double(tex.nx));
+        // The renderer fades a cluster's density out over the last
+        // kTipFade of its length (and a grown one's in over its root fade);
+        // strands do it by number: each texture strand (in every tile) ends
+        // at its own u, drawn so that the share still running at u is that
+        // fade, and starts likewise.
+        const double rootFade = clusterRootFade(c);
+        std::vector<double> uStart(lines.lines.size()), uEnd(lines.lines.size());
+        for (size_t li = 0; li < lines.lines.size(); ++li) {
+            uEnd[li] = 1.0 - kTipFade + kTipFade * inverseSmoothstep(hashUniform(ci, 2 * li));
+            uStart[li] = rootFade * inverseSmoothstep(hashUniform(ci, 2 * li + 1));
+        }
         ++st.clusters;
         for (int k = int(std::floor(r0)); k < int(std::ceil(r1)); ++k) {
             ++st.tiles;
             const bool flip = a.tiling == HairAttributes::Tiling::kMirror && (k & 1);
-            for (const auto& line : lines.lines) {
+            for (size_t li = 0; li < lines.lines.size(); ++li) {
+                const auto& line = lines.lines[li];
                 std::vector<glm::vec3> pts;
                 auto flush = [&] {
                     if (pts.size() >= 2) {
@@ -95,14 +122,14 @@ Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
                     }
                     pts.clear();
                 };
-                for (const glm::dvec3& p : line) {
+                // u along the cluster of texture point p in this tile, and
+                // the world point it maps to.
+                auto uOf = [&](const glm::dvec3& p) {
                     const double z = std::clamp(p.z, 0.0, 1.0);
                     const double r = double(k) + (flip ? 1.0 - z : z);
-                    const double u = once ? r : (r - r0) / (r1 - r0);
-                    if (u < 0.0 || u > 1.0) {
-                        flush(); // the cluster ends here
-                        continue;
-                    }
+                    return once ? r : (r - r0) / (r1 - r0);
+                };
+                auto add = [&](const glm::dvec3& p, double u) {
                     const glm::dvec2 d(p.x - 0.5, p.y - 0.5);
                     const double rho =
                         std::min(1.0, 2.0 * std::max(std::fabs(d.x), std::fabs(d.y)));
@@ -111,6 +138,31 @@ Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
                         rho < 1e-9 ? o : o + rho * (g.surfacePoint(u, boundaryAngle(d)) - o);
                     pts.push_back(glm::vec3(w));
                     if (pts.size() == 65536)
+                        flush();
+                };
+                // The strand runs over [lo, hi] of the cluster: a segment
+                // that crosses an end is cut there (u is linear in the
+                // texture's z within a tile), not at its last point inside.
+                const double lo = std::max(0.0, uStart[li]), hi = std::min(1.0, uEnd[li]);
+                for (size_t j = 0; j < line.size(); ++j) {
+                    const double u = uOf(line[j]);
+                    const bool inside = u >= lo && u <= hi;
+                    if (j > 0) {
+                        const double u0 = uOf(line[j - 1]);
+                        const bool wasInside = u0 >= lo && u0 <= hi;
+                        for (double end : {lo, hi}) {
+                            // Crossing `end` between the two points, either way.
+                            if ((u0 - end) * (u - end) < 0.0 && wasInside != inside) {
+                                const double t = (end - u0) / (u - u0);
+                                add(line[j - 1] + t * (line[j] - line[j - 1]), end);
+                                if (!inside)
+                                    flush(); // the cluster, or this strand, ends here
+                            }
+                        }
+                    }
+                    if (inside)
+                        add(line[j], u);
+                    else
                         flush();
                 }
                 flush();

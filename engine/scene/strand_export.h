@@ -6,8 +6,12 @@
 // cluster's offset). A texture point (x, y, z) goes to arc-length fraction u
 // from z and its tile, and across to the contour: the square's boundary to
 // the contour by the inverse of eq. 5.9's mapping (cylinderTexCoord), the
-// inside radially (Chebyshev radius of (x, y) about the centre). Strands are
-// cut where a cluster ends.
+// inside radially (Chebyshev radius of (x, y) about the centre). Where the
+// renderer fades a cluster's density (its tip, kTipFade of the length, and a
+// grown cluster's root, HairAttributes::rootFade) strands end one by one
+// instead, each texture strand at its own place, so that the share of them
+// running at each point is the renderer's fade (seeded by the cluster and
+// strand: the same scene exports the same strands).
 //
 // Widths: a strand of opacity α crossing a cell of width w covers α of it,
 // so its thickness is α · (cluster width / texture width); colour is the
@@ -19,8 +23,12 @@
 #include "common/result.h"
 #include "engine/scene/scene_setup.h"
 #include "interchange/strand_files.h"
+#include "shared/shared_types.h"
 
 namespace vkh {
+
+// The share of a cluster's length its tip fades over (hair_append.frag).
+constexpr double kTipFade = 1.0 - VKH_TIP_FADE_START;
 
 struct StrandExportOptions {
     int samplesPerSpan = 3; // polyline points per texture control-point span

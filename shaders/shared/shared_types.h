@@ -127,6 +127,9 @@ struct ClusterRing {
 // head, r once up the height; shells lie along the head, fins stand on it.
 #define VKH_TILING_SHELL 3u
 #define VKH_TILING_FIN 4u
+// A cluster's tip: its density fades out from this fraction of its length on
+// (hair_append.frag; exported strands end one by one there, strand_export.h).
+#define VKH_TIP_FADE_START 0.85
 // ClusterRing::params.z's root fade: a fraction f of the length as f × this
 // (f ≤ 0.25, HairAttributes::rootFade).
 #define VKH_ROOT_FADE_SCALE 1020.0
