@@ -23,10 +23,16 @@ int threadCount(int t) {
 }
 
 // Optical depth of a march from p along unit d, stepping one voxel, until it
-// leaves the grid, reaches `reach`, or (with solids) enters a mesh.
-double opticalDepth(const ShadowVolume& v, glm::dvec3 p, glm::dvec3 d, double reach, bool solids) {
+// leaves the grid, reaches `reach`, or (with solids) enters a mesh (1e9).
+// With `blocked`, it marches on through meshes (hair only) and says there
+// whether it entered one: both of one light's answers from one march, the
+// same to the bit as two.
+double opticalDepth(const ShadowVolume& v, glm::dvec3 p, glm::dvec3 d, double reach, bool solids,
+                    bool* blocked = nullptr) {
     const double step = v.voxel;
     double tau = 0.0;
+    if (blocked)
+        *blocked = false;
     // From a voxel on: a voxel's own density would shadow the surface strands it
     // holds (the bias deep shadow maps need too).
     for (double s = 1.0 * step; s <= reach; s += step) {
@@ -34,8 +40,11 @@ double opticalDepth(const ShadowVolume& v, glm::dvec3 p, glm::dvec3 d, double re
         glm::dvec3 g = (q - v.origin) / v.voxel;
         if (g.x < 0 || g.y < 0 || g.z < 0 || g.x >= v.nx || g.y >= v.ny || g.z >= v.nz)
             break;
-        if (solids && v.solid[v.index(uint32_t(g.x), uint32_t(g.y), uint32_t(g.z))])
-            return 1e9;
+        if ((solids || blocked) && v.solid[v.index(uint32_t(g.x), uint32_t(g.y), uint32_t(g.z))]) {
+            if (!blocked)
+                return 1e9;
+            *blocked = true;
+        }
         tau += v.sigmaAt(q) * step;
     }
     return tau;
@@ -182,14 +191,19 @@ static void lightVolume(ShadowVolume& v, const std::vector<const Obstacle*>& obs
                 continue;
             glm::dvec3 p = v.origin + v.voxel * (glm::dvec3(i, j, k) + 0.5);
             glm::vec4 out(1.0f);
-            for (size_t l = 0; l < dirs.size(); ++l)
+            // Light 0: through hair and meshes (x), through hair only (w).
+            if (!dirs.empty()) {
+                bool blocked = false;
+                const double hair = opticalDepth(v, p, dirs[0], far, false, &blocked);
+                out.x = float(std::exp(-(blocked ? 1e9 : hair)));
+                out.w = float(std::exp(-hair));
+            }
+            for (size_t l = 1; l < dirs.size(); ++l)
                 out[int(l)] = float(std::exp(-opticalDepth(v, p, dirs[l], far, true)));
             double vis = 0.0;
             for (glm::dvec3 d : around)
                 vis += std::exp(-opticalDepth(v, p, d, options.ambientReach, false));
             out.z = float(vis / double(around.size()));
-            if (!dirs.empty())
-                out.w = float(std::exp(-opticalDepth(v, p, dirs[0], far, false)));
             v.light[q] = out;
         }
     });
