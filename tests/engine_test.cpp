@@ -11,7 +11,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <glm/gtc/packing.hpp>
 #include <gtest/gtest.h>
 #include <optional>
 
@@ -1243,13 +1242,9 @@ TEST_F(Engine, StrandsCoverTheirProjectedWidthTimesLength) {
     s.camera.fovYDegrees = 40;
     const double pixel = 2.0 * 2.0 * std::tan(glm::radians(20.0)) / 128.0; // world a pixel
     auto strand = [&](float y, double widthPx, std::vector<glm::uvec4>& out) {
-        const uint32_t half = glm::packHalf1x16(float(widthPx * pixel));
-        for (int i = 0; i <= 10; ++i) {
-            const glm::vec3 p(-0.5f + 0.1f * float(i), y, 0.0f);
-            out.push_back({glm::floatBitsToUint(p.x), glm::floatBitsToUint(p.y),
-                           glm::floatBitsToUint(p.z),
-                           half | 1u << 16 | (i == 10 ? VKH_STRAND_END_BIT : 0u)});
-        }
+        for (int i = 0; i <= 10; ++i)
+            out.push_back(gpu::packStrandPoint({-0.5f + 0.1f * float(i), y, 0.0f},
+                                               float(widthPx * pixel), 1u, i == 10));
     };
     const double lengthPx = 1.0 / pixel;
     for (double widthPx : {0.3, 5.0}) {

@@ -2,7 +2,6 @@
 #include "shared/strand_points.h"
 
 #include <cmath>
-#include <glm/gtc/packing.hpp>
 #include <gtest/gtest.h>
 
 using namespace vkh;
@@ -89,9 +88,7 @@ TEST(ShadowVolume, AStrandSheetLetsThroughExpOfMinusItsCoverage) {
     const double d = 0.004, w = 0.0008; // c = 0.2
     std::vector<glm::uvec4> pts;
     auto point = [](glm::vec3 p, float width, bool last) {
-        return glm::uvec4(glm::floatBitsToUint(p.x), glm::floatBitsToUint(p.y),
-                          glm::floatBitsToUint(p.z),
-                          glm::packHalf1x16(width) | (last ? VKH_STRAND_END_BIT : 0u));
+        return gpu::packStrandPoint(p, width, 0, last);
     };
     // The sheet, and a faint one below (c = 0.0005) where the light is read:
     // the grid lights only voxels that hold hair or touch a mesh.

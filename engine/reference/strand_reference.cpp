@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
-#include <glm/gtc/packing.hpp>
 #include <glm/gtc/type_ptr.hpp>
 #include <glm/mat4x4.hpp>
 
@@ -13,12 +12,6 @@ namespace vkh {
 
 namespace {
 
-glm::vec3 position(const glm::uvec4& p) {
-    return {glm::uintBitsToFloat(p.x), glm::uintBitsToFloat(p.y), glm::uintBitsToFloat(p.z)};
-}
-float width(const glm::uvec4& p) {
-    return glm::unpackHalf1x16(uint16_t(p.w & 0xffffu));
-}
 double cross2(glm::dvec2 a, glm::dvec2 b) {
     return a.x * b.y - a.y * b.x;
 }
@@ -36,9 +29,10 @@ RgbaImage renderStrandOpacity(const std::vector<glm::uvec4>& points, const Rende
         return (glm::dvec2(c.x, c.y) / double(c.w) * 0.5 + 0.5) * size;
     };
     for (size_t i = 0; i + 1 < points.size(); ++i) {
-        if (points[i].w & VKH_STRAND_END_BIT)
+        if (gpu::strandPointEnds(points[i]))
             continue;
-        const glm::vec3 p0 = position(points[i]), p1 = position(points[i + 1]);
+        const glm::vec3 p0 = gpu::strandPointPosition(points[i]),
+                        p1 = gpu::strandPointPosition(points[i + 1]);
         double w0 = 0, w1 = 0;
         const glm::dvec2 s0 = toScreen(p0, w0), s1 = toScreen(p1, w1);
         if (w0 <= 1e-6 || w1 <= 1e-6)
@@ -51,7 +45,8 @@ RgbaImage renderStrandOpacity(const std::vector<glm::uvec4>& points, const Rende
         const glm::vec3 t = glm::normalize(p1 - p0);
         double drawn[2], cover[2];
         const glm::vec3 ends[2] = {p0, p1};
-        const float widths[2] = {width(points[i]), width(points[i + 1])};
+        const float widths[2] = {gpu::strandPointWidth(points[i]),
+                                 gpu::strandPointWidth(points[i + 1])};
         for (int e = 0; e < 2; ++e) {
             glm::vec3 perp = glm::cross(t, s.camera.eye - ends[e]);
             perp = glm::length(perp) > 1e-20f ? glm::normalize(perp) : glm::vec3(1, 0, 0);

@@ -10,7 +10,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <glm/gtc/packing.hpp>
 #include <glm/gtc/type_ptr.hpp>
 #include <glm/mat3x3.hpp>
 #include <set>
@@ -386,10 +385,7 @@ Status loadStrands(const Scene& scene, PreparedScene& out) {
                 const float w = s.width > 0.0 ? float(s.width)
                                               : scale * (m->thickness.empty() ? m->defaultThickness
                                                                               : m->thickness[at]);
-                const uint32_t half = glm::packHalf1x16(w);
-                out.strandPoints.push_back(glm::uvec4(
-                    glm::floatBitsToUint(p.x), glm::floatBitsToUint(p.y), glm::floatBitsToUint(p.z),
-                    half | material << 16 | (i + 1 == count ? VKH_STRAND_END_BIT : 0u)));
+                out.strandPoints.push_back(gpu::packStrandPoint(p, w, material, i + 1 == count));
             }
         }
     }

@@ -9,7 +9,6 @@
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
-#include <glm/gtc/packing.hpp>
 #include <numbers>
 #include <thread>
 
@@ -66,15 +65,6 @@ void allocateGrid(ShadowVolume& v, glm::dvec3 lo, glm::dvec3 hi, uint32_t resolu
     v.light.assign(n, glm::vec4(1.0f));
 }
 
-glm::dvec3 strandPoint(const glm::uvec4& p) {
-    return glm::dvec3(glm::uintBitsToFloat(p.x), glm::uintBitsToFloat(p.y),
-                      glm::uintBitsToFloat(p.z));
-}
-
-double strandWidth(const glm::uvec4& p) {
-    return double(glm::unpackHalf1x16(uint16_t(p.w & 0xffffu)));
-}
-
 // `amount` at world point p into acc, trilinearly over the voxel centres
 // around it (what falls outside the grid is dropped).
 void splat(const ShadowVolume& v, glm::dvec3 p, double amount, std::vector<double>& acc) {
@@ -97,11 +87,13 @@ void splat(const ShadowVolume& v, glm::dvec3 p, double amount, std::vector<doubl
 void splatStrands(const ShadowVolume& v, const std::vector<glm::uvec4>& points,
                   std::vector<double>& acc) {
     for (size_t i = 0; i + 1 < points.size(); ++i) {
-        if ((points[i].w & VKH_STRAND_END_BIT) != 0u)
+        if (gpu::strandPointEnds(points[i]))
             continue;
-        const glm::dvec3 a = strandPoint(points[i]), b = strandPoint(points[i + 1]);
+        const glm::dvec3 a(gpu::strandPointPosition(points[i])),
+            b(gpu::strandPointPosition(points[i + 1]));
         const double len = glm::length(b - a);
-        const double wa = strandWidth(points[i]), wb = strandWidth(points[i + 1]);
+        const double wa = gpu::strandPointWidth(points[i]),
+                     wb = gpu::strandPointWidth(points[i + 1]);
         if (!(len > 0.0) || !std::isfinite(len))
             continue;
         const int pieces = std::max(1, int(std::min(1e6, std::ceil(len / (0.5 * v.voxel)))));
@@ -255,7 +247,7 @@ ShadowVolume buildShadowVolume(const std::vector<SceneCluster>& clusters,
             }
     }
     for (const glm::uvec4& sp : strandPoints) {
-        const glm::dvec3 p = strandPoint(sp);
+        const glm::dvec3 p(gpu::strandPointPosition(sp));
         lo = glm::min(lo, p), hi = glm::max(hi, p);
     }
     lo = glm::min(lo, options.receiversMin), hi = glm::max(hi, options.receiversMax);

@@ -144,11 +144,11 @@ Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
                 // that crosses an end is cut there (u is linear in the
                 // texture's z within a tile), not at its last point inside.
                 const double lo = std::max(0.0, uStart[li]), hi = std::min(1.0, uEnd[li]);
+                double u0 = 0.0;
                 for (size_t j = 0; j < line.size(); ++j) {
                     const double u = uOf(line[j]);
                     const bool inside = u >= lo && u <= hi;
                     if (j > 0) {
-                        const double u0 = uOf(line[j - 1]);
                         const bool wasInside = u0 >= lo && u0 <= hi;
                         for (double end : {lo, hi}) {
                             // Crossing `end` between the two points, either way.
@@ -164,6 +164,7 @@ Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
                         add(line[j], u);
                     else
                         flush();
+                    u0 = u;
                 }
                 flush();
             }

@@ -10,6 +10,32 @@
 float strandPointWidth(uint w) { return unpackHalf2x16(w & 0xffffu).x; }
 uint strandPointMaterial(uint w) { return (w >> 16) & 0xffu; }
 bool strandPointEnds(uint w) { return (w & VKH_STRAND_END_BIT) != 0u; }
+#else
+#include <cstdint>
+#include <glm/common.hpp>
+#include <glm/gtc/packing.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+namespace vkh::gpu {
+// The one packing and unpacking on the CPU (scene set-up, the shadow grid,
+// the CPU reference, tests):
+//   points.push_back(packStrandPoint(p, width, material, i + 1 == count));
+inline glm::uvec4 packStrandPoint(glm::vec3 p, float width, uint32_t material, bool last) {
+    return glm::uvec4(glm::floatBitsToUint(p.x), glm::floatBitsToUint(p.y),
+                      glm::floatBitsToUint(p.z),
+                      glm::packHalf1x16(width) | material << 16 | (last ? VKH_STRAND_END_BIT : 0u));
+}
+inline glm::vec3 strandPointPosition(const glm::uvec4& p) {
+    return {glm::uintBitsToFloat(p.x), glm::uintBitsToFloat(p.y), glm::uintBitsToFloat(p.z)};
+}
+inline float strandPointWidth(const glm::uvec4& p) {
+    return glm::unpackHalf1x16(uint16_t(p.w & 0xffffu));
+}
+inline bool strandPointEnds(const glm::uvec4& p) {
+    return (p.w & VKH_STRAND_END_BIT) != 0u;
+}
+} // namespace vkh::gpu
 #endif
 
 #endif
