@@ -2,6 +2,7 @@ find_package(Vulkan REQUIRED)
 
 add_subdirectory(scene)
 add_subdirectory(reference)
+add_subdirectory(fit)
 
 # What the renderer plans on the CPU (buckets, cluster level of detail,
 # statistics): Vulkan-free, unit-tested without a device.
@@ -38,7 +39,7 @@ add_library(vkhair_viewer STATIC viewer/viewer.cpp viewer/window.cpp viewer/swap
 target_link_libraries(vkhair_viewer PUBLIC vkhair_engine PRIVATE vkhair_imgui_backends glfw
                       vkhair_warnings)
 
-add_executable(vkhair vkhair_main.cpp cli/render_flags.cpp cli/render_options.cpp)
+add_executable(vkhair vkhair_main.cpp cli/fit_command.cpp cli/render_flags.cpp cli/render_options.cpp)
 target_compile_definitions(vkhair PRIVATE VKHAIR_VERSION="${VKHAIR_VERSION_STRING}")
-target_link_libraries(vkhair PRIVATE vkhair_engine vkhair_viewer vkhair_reference vkhair_vdb CLI11::CLI11
+target_link_libraries(vkhair PRIVATE vkhair_fit vkhair_engine vkhair_viewer vkhair_reference vkhair_vdb CLI11::CLI11
                       vkhair_warnings)

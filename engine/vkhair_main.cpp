@@ -5,6 +5,7 @@
 #include "common/atomic_file.h"
 #include "common/json_doc.h"
 #include "engine/bench/baseline_fill.h"
+#include "engine/cli/fit_command.h"
 #include "engine/cli/render_flags.h"
 #include "engine/hair/hair_renderer.h"
 #include "engine/reference/cpu_reference.h"
@@ -434,6 +435,8 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(8u, 512u))
         ->capture_default_str();
     exp->add_flag("-q,--quiet", s.quiet, "No progress or summary on stderr");
+    FitCommandOptions fitOptions;
+    CLI::App* fit = addFitCommand(app, fitOptions);
     CLI::App* devices = app.add_subcommand("devices", "List the Vulkan devices");
     try {
         app.parse(argc, argv);
@@ -454,6 +457,8 @@ int main(int argc, char** argv) {
         return runDrape(s, dumpFile);
     if (exp->parsed())
         return runExport(s, ex);
+    if (fit->parsed())
+        return runFit(fitOptions);
     if (devices->parsed()) {
         auto l = Device::list();
         if (!l)

@@ -20,6 +20,10 @@ target_link_libraries(cluster_tests PRIVATE vkhair_hair_planning vkhair_render_c
 target_compile_definitions(cluster_tests PRIVATE VKHAIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(cluster_tests DISCOVERY_TIMEOUT 60)
 
+add_executable(fit_tests hair_fit_test.cpp)
+target_link_libraries(fit_tests PRIVATE vkhair_fit GTest::gtest_main vkhair_warnings)
+gtest_discover_tests(fit_tests DISCOVERY_TIMEOUT 60)
+
 add_executable(engine_tests engine_test.cpp)
 target_link_libraries(engine_tests PRIVATE vkhair_engine vkhair_reference GTest::gtest_main vkhair_warnings)
 target_compile_definitions(engine_tests PRIVATE VKHAIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

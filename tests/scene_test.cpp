@@ -101,6 +101,39 @@ TEST(Scene, RoundTrips) {
     EXPECT_NE(a->meshes[0].transform[0].z, 0.0f);
 }
 
+TEST(Scene, ClusterProfileAndNormalParseScaleAndRoundTrip) {
+    // vkhair fit writes a radius profile and a root normal; a node's scale
+    // scales the radii and turns (not stretches) the normal.
+    auto a = parse(R"({"format": "vkhair-scene", "textures": {"c": {"file": "curly.fzt"}},
+      "nodes": [{"transform": {"scale": 2, "rotate": [90, 0, 0, 1]},
+        "clusters": [{"points": [[0, 0, 0], [0, -1, 0]], "profile": [[0, 0.01], [0.5, 0.02], [1, 0.005]],
+                      "normal": [1, 0, 0], "attributes": {"texture": "c"}}]}]})");
+    ASSERT_TRUE(a) << a.error().message;
+    const ClusterShape& s = a->clusters[0].shape;
+    ASSERT_EQ(s.radiusProfile.size(), 3u);
+    EXPECT_NEAR(s.radiusProfile[1].x, 0.5, 1e-12);
+    EXPECT_NEAR(s.radiusProfile[1].y, 0.04, 1e-6);
+    EXPECT_NEAR(s.startNormal.y, 1.0, 1e-6); // +x turned 90° about +z
+    EXPECT_NEAR(glm::length(s.startNormal), 1.0, 1e-9);
+    auto b = parse(jsonToPrettyString(sceneToJson(*a)));
+    ASSERT_TRUE(b) << b.error().message;
+    EXPECT_EQ(b->clusters[0].shape.radiusProfile, s.radiusProfile);
+    EXPECT_NEAR(glm::length(b->clusters[0].shape.startNormal - s.startNormal), 0.0, 1e-6);
+    auto bad = [](const std::string& field, const std::string& needle) {
+        std::string e =
+            errorOf(R"({"format": "vkhair-scene", "textures": {"c": {"file": "curly.fzt"}},
+          "nodes": [{"clusters": [{"points": [[0, 0, 0], [0, -1, 0]], )" +
+                    field + R"(, "attributes": {"texture": "c"}}]}]})");
+        EXPECT_NE(e.find(needle), std::string::npos) << "wanted '" << needle << "', got: " << e;
+        EXPECT_NE(e.find("s.json:"), std::string::npos) << e;
+    };
+    bad(R"("profile": [[0.5, 0.01], [0.2, 0.02]])", "profile[1]': u must ascend within [0, 1]");
+    bad(R"("profile": [[0, 0.01], [1, 0]])", "profile[1]': the radius must be > 0");
+    bad(R"("profile": [[0, 0.01]])", "expected 2 … 64 [u, radius] pairs");
+    bad(R"("profile": [[0, 0.01], [1]])", "profile[1]': expected [u, radius]");
+    bad(R"("normal": [0, 0, 0])", "normal': the root normal must not be zero");
+}
+
 TEST(Scene, EveryClassOfMalformedSceneNamesFileLineAndField) {
     auto expect = [](const std::string& text, const std::string& needle) {
         std::string e = errorOf(text);

@@ -50,9 +50,9 @@ struct Sampler {
     glm::vec3 tangent(glm::vec3 c) const {
         return trilinear(c, [&](int x, int y, int z) {
             const auto& q = t.tangent[t.index(uint32_t(x), uint32_t(y), uint32_t(z))];
-            return std::max(0.0f, q[3] / 127.0f) *
-                   glm::vec3(std::max(q[0] / 127.0f, -1.0f), std::max(q[1] / 127.0f, -1.0f),
-                             std::max(q[2] / 127.0f, -1.0f));
+            return std::max(0.0f, q[3] / 127.0f) * glm::vec3(std::max(q[0] / 127.0f, -1.0f),
+                                                             std::max(q[1] / 127.0f, -1.0f),
+                                                             std::max(q[2] / 127.0f, -1.0f));
         });
     }
 };
@@ -153,6 +153,55 @@ ImageDiff compareImages(const RgbaImage& a, const RgbaImage& b, double threshold
     d.rmse = std::sqrt(sum / double(a.pixels.size() * 4));
     d.failFraction = double(fails) / double(a.pixels.size());
     return d;
+}
+
+Likeness compareLikeness(const RgbaImage& a, const RgbaImage& b, double alphaThreshold,
+                         int dilate) {
+    Likeness l;
+    if (a.width != b.width || a.height != b.height || a.pixels.empty())
+        return l;
+    const int w = int(a.width), h = int(a.height);
+    auto mask = [&](const RgbaImage& img) {
+        std::vector<uint8_t> m(img.pixels.size());
+        for (size_t i = 0; i < m.size(); ++i)
+            m[i] = img.pixels[i].a > alphaThreshold;
+        return m;
+    };
+    auto grow = [&](const std::vector<uint8_t>& m) {
+        std::vector<uint8_t> g(m.size(), 0);
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                if (!m[size_t(y) * size_t(w) + size_t(x)])
+                    continue;
+                for (int dy = -dilate; dy <= dilate; ++dy)
+                    for (int dx = -dilate; dx <= dilate; ++dx) {
+                        const int X = x + dx, Y = y + dy;
+                        if (X >= 0 && Y >= 0 && X < w && Y < h)
+                            g[size_t(Y) * size_t(w) + size_t(X)] = 1;
+                    }
+            }
+        return g;
+    };
+    const std::vector<uint8_t> ma = mask(a), mb = mask(b), ga = grow(ma), gb = grow(mb);
+    // A pixel of either silhouette counts as shared when the other's dilated
+    // mask holds it.
+    size_t shared = 0, either = 0;
+    double sum = 0.0;
+    for (size_t i = 0; i < ma.size(); ++i) {
+        if (!ma[i] && !mb[i])
+            continue;
+        ++either;
+        l.coveredA += ma[i], l.coveredB += mb[i];
+        shared += (ma[i] && gb[i]) || (mb[i] && ga[i]);
+        for (int c = 0; c < 3; ++c) {
+            const double e = double(a.pixels[i][c]) - double(b.pixels[i][c]);
+            sum += e * e;
+        }
+    }
+    l.union_ = either;
+    l.iou = either ? double(shared) / double(either) : 1.0;
+    l.rms = either ? std::sqrt(sum / double(either * 3)) : 0.0;
+    return l;
 }
 
 RgbaImage diffImage(const RgbaImage& a, const RgbaImage& b, float gain) {

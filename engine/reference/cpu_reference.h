@@ -35,6 +35,19 @@ struct ImageDiff {
     double failFraction = 0.0; // pixels with any channel off by more than the threshold
 };
 ImageDiff compareImages(const RgbaImage& a, const RgbaImage& b, double threshold);
+// How alike two renders of the same hair are (vkhair fit's measure,
+// docs/fitting.md): the alpha silhouettes' intersection over union (alpha >
+// `alphaThreshold`, each mask dilated by `dilate` pixels before the
+// intersection is taken, so a one-pixel shift is no loss), and the RMS of RGB
+// (as stored: linear premultiplied for EXR) over the pixels either image
+// covers. Sizes must match (else iou 0, rms 1).
+struct Likeness {
+    double iou = 0.0;
+    double rms = 1.0;
+    size_t coveredA = 0, coveredB = 0, union_ = 0;
+};
+Likeness compareLikeness(const RgbaImage& a, const RgbaImage& b, double alphaThreshold = 0.1,
+                         int dilate = 1);
 // |a - b| scaled up for viewing.
 RgbaImage diffImage(const RgbaImage& a, const RgbaImage& b, float gain = 8.0f);
 

@@ -223,6 +223,43 @@ Status parseCluster(Ctx& c, const Json::Value& v, const std::string& path, const
         out.shape.rootRadius *= scale;
         out.shape.tipRadius *= scale;
     }
+    if (const Json::Value* prof = f.get("profile")) {
+        // [[u, radius], ...]: u ascending in [0, 1], radii > 0 (scaled as `radius`).
+        const std::string name = f.fieldName("profile");
+        if (!prof->isArray() || prof->size() < 2 || prof->size() > kMaxRadiusProfile)
+            return f.error(*prof, "field '" + name + "': expected 2 … " +
+                                      std::to_string(kMaxRadiusProfile) + " [u, radius] pairs");
+        const double scale = std::cbrt(std::fabs(glm::determinant(glm::mat3(xf))));
+        for (Json::ArrayIndex i = 0; i < prof->size(); ++i) {
+            const Json::Value& e = (*prof)[i];
+            const std::string at = name + "[" + std::to_string(i) + "]";
+            if (!e.isArray() || e.size() != 2)
+                return f.error(e, "field '" + at + "': expected [u, radius]");
+            auto u = jsonFiniteNumber(c.doc, e[0], at);
+            if (!u)
+                return u.error();
+            auto r = jsonFiniteNumber(c.doc, e[1], at);
+            if (!r)
+                return r.error();
+            const double lastU =
+                out.shape.radiusProfile.empty() ? 0.0 : out.shape.radiusProfile.back().x;
+            if (!(*u >= lastU && *u <= 1.0))
+                return f.error(e, "field '" + at + "': u must ascend within [0, 1], got " +
+                                      std::to_string(*u));
+            if (!(*r > 0.0))
+                return f.error(e, "field '" + at + "': the radius must be > 0");
+            out.shape.radiusProfile.push_back({*u, *r * scale});
+        }
+    }
+    if (f.has("normal")) {
+        glm::vec3 n;
+        VKH_TRY(vec3Field(f, "normal", n));
+        const glm::vec3 w = glm::mat3(xf) * n;
+        if (!(glm::length(w) > 1e-12f))
+            return f.error(*f.get("normal"), "field '" + f.fieldName("normal") +
+                                                 "': the root normal must not be zero");
+        out.shape.startNormal = glm::dvec3(glm::normalize(w));
+    }
     VKH_TRY(f.number("aspect", out.shape.aspect, {0.0, 100.0, true}));
     VKH_TRY(f.number("bend", out.shape.bend, {-1e6, 1e6}));
     out.shape.bend /=

@@ -75,6 +75,9 @@ struct TextureSource {
     std::optional<texelgen::BakeRecipe> recipe; // or baked from this inline recipe
 };
 
+// The most [u, radius] pairs a cluster's `profile` may hold.
+constexpr size_t kMaxRadiusProfile = 64;
+
 struct SceneCluster {
     std::string node;   // owning node's name
     ClusterShape shape; // trajectory already in world space

@@ -97,6 +97,17 @@ Json::Value sceneToJson(const Scene& s) {
         Json::Value r(Json::arrayValue);
         r.append(c.shape.rootRadius), r.append(c.shape.tipRadius);
         cl["radius"] = r;
+        if (!c.shape.radiusProfile.empty()) {
+            Json::Value prof(Json::arrayValue);
+            for (const glm::dvec2& e : c.shape.radiusProfile) {
+                Json::Value pair(Json::arrayValue);
+                pair.append(e.x), pair.append(e.y);
+                prof.append(pair);
+            }
+            cl["profile"] = prof;
+        }
+        if (c.shape.startNormal != glm::dvec3(0.0))
+            cl["normal"] = vec(c.shape.startNormal);
         cl["aspect"] = c.shape.aspect;
         cl["bend"] = c.shape.bend;
         cl["twist"] = c.shape.twist * 180.0 / 3.14159265358979323846;

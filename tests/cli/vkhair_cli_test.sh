@@ -174,6 +174,28 @@ if "$vkhair" export "$scenes/fig7_6.json" --hair "$tmp/e.hair" --data "$tmp/e.da
    grep -q "strands, .* points from 1 clusters" "$tmp/export.err"; then ok; else bad "export: $(cat "$tmp/export.err")"; fi
 expect_fail export-nothing "nothing to do" export "$scenes/fig7_6.json"
 expect_fail export-partial "nodir/e.pbrt" export "$scenes/fig7_6.json" --hair "$tmp/out/e.hair" --pbrt "$tmp/nodir/e.pbrt"
+# vkhair fit: the exported strands of fig7_6 back into a cluster scene that
+# renders (validation clean), the same bytes twice, a strands scene beside
+# it; bad models, outputs and flags refused with nothing written.
+mkdir -p "$tmp/fit"
+if "$vkhair" fit "$tmp/e.hair" -o "$tmp/fit/f.json" --clusters 4 --texture-resolution 8 --strands-scene "$tmp/fit/s.json" 2>"$tmp/fit.err" &&
+   [ -s "$tmp/fit/f.fit0.fzt" ] && grep -q '"profile"' "$tmp/fit/f.json" && grep -q '"file" : "../e.hair"' "$tmp/fit/s.json" &&
+   grep -q "→ 4 clusters" "$tmp/fit.err" &&
+   "$vkhair" render "$tmp/fit/f.json" -o "$tmp/fit/f.png" --size 48x48 --antialias 1 --validate --stats >"$tmp/fit.out" 2>&1 &&
+   grep -q " [1-9][0-9]* slices" "$tmp/fit.out"; then ok; else bad "fit: $(cat "$tmp/fit.err" "$tmp/fit.out" 2>/dev/null)"; fi
+"$vkhair" fit "$tmp/e.hair" -o "$tmp/fit/g.json" --clusters 4 --texture-resolution 8 -q
+if cmp -s "$tmp/fit/f.fit0.fzt" "$tmp/fit/g.fit0.fzt" && [ "$(sed 1d "$tmp/fit/f.json" | sed 's/"f\.fit/"g.fit/')" = "$(sed 1d "$tmp/fit/g.json")" ]; then ok; else bad "fit is not deterministic"; fi
+"$vkhair" fit "$tmp/e.hair" >/dev/null 2>&1; [ $? -eq 2 ] && ok || bad "fit without -o exits 2"
+expect_fail fit-missing "none.hair" fit "$tmp/none.hair" -o "$tmp/out/f.json"
+head -c 300 "$tmp/e.hair" >"$tmp/trunc.hair"
+expect_fail fit-trunc "trunc.hair: byte 300: truncated" fit "$tmp/trunc.hair" -o "$tmp/out/f.json"
+expect_fail fit-nodir "does not exist" fit "$tmp/e.hair" -o "$tmp/nodir/f.json"
+expect_fail fit-ext "must be a .json" fit "$tmp/e.hair" -o "$tmp/out/f.png"
+expect_fail fit-data-width "give --width" fit "$tmp/e.data" -o "$tmp/out/f.json"
+printf 'HAIR' >"$tmp/one.hair"; head -c 124 /dev/zero >>"$tmp/one.hair"
+expect_fail fit-empty "one.hair" fit "$tmp/one.hair" -o "$tmp/out/f.json"
+expect_fail fit-clusters "--clusters" fit "$tmp/e.hair" -o "$tmp/out/f.json" --clusters 0
+
 # Explicit strands: the exported .hair drawn as a scene node; a missing or
 # wrong strand file is refused with its position.
 printf '{"format": "vkhair-scene", "image": {"width": 32, "height": 32, "antialias": 1},\n "nodes": [{"name": "s", "strands": {"file": "e.hair"}}]}\n' >"$tmp/strands.json"

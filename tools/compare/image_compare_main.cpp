@@ -16,14 +16,38 @@ int main(int argc, char** argv) {
                  "vkhair-compare"};
     app.add_option("actual", actual, "Image to check (PNG)")->required()->check(CLI::ExistingFile);
     app.add_option("reference", reference, "Reference image (PNG)")->required();
-    app.add_option("--tolerance", tolerancePath,
-                   "JSON with maxRmse, maxError, maxFailFraction, failThreshold")
-        ->required();
+    auto* tol = app.add_option("--tolerance", tolerancePath,
+                               "JSON with maxRmse, maxError, maxFailFraction, failThreshold");
+    bool likeness = false;
+    app.add_flag("--likeness", likeness,
+                 "Print how alike the two renders are instead (docs/fitting.md): silhouette IoU "
+                 "(alpha > 0.1, dilated a pixel) and RMS of RGB over the pixels either covers; "
+                 "EXR for linear premultiplied")
+        ->excludes(tol);
     app.add_option("--diff", diffPath, "Write a diff image here when outside tolerance");
     try {
         app.parse(argc, argv);
+        if (!likeness && tolerancePath.empty())
+            throw CLI::RequiredError("--tolerance (or --likeness)");
     } catch (const CLI::ParseError& e) {
         return app.exit(e);
+    }
+    if (likeness) {
+        auto a = readImage(actual);
+        auto b = readImage(reference);
+        if (!a || !b) {
+            std::fprintf(stderr, "vkhair-compare: %s\n", (!a ? a : b).error().message.c_str());
+            return 2;
+        }
+        if (a->width != b->width || a->height != b->height) {
+            std::fprintf(stderr, "vkhair-compare: the images differ in size (%ux%u, %ux%u)\n",
+                         a->width, a->height, b->width, b->height);
+            return 2;
+        }
+        const Likeness l = compareLikeness(*a, *b);
+        std::printf("iou %.4f rms %.4f (covered %zu and %zu pixels, %zu either)\n", l.iou, l.rms,
+                    l.coveredA, l.coveredB, l.union_);
+        return 0;
     }
     auto doc = JsonDoc::load(tolerancePath);
     if (!doc) {

@@ -1,0 +1,196 @@
+#include "engine/cli/fit_command.h"
+
+#include "common/atomic_file.h"
+#include "engine/fit/fitted_scene.h"
+#include "engine/scene/gltf_mesh.h"
+#include "engine/scene/mesh_distance.h"
+#include "interchange/strand_files.h"
+#include "texelgen/fzt_file.h"
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <unistd.h>
+
+namespace vkh {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+int fail(const std::string& msg) {
+    std::cerr << "vkhair fit: " << withoutTemporaryNames(msg) << "\n";
+    return 1;
+}
+
+std::string extensionOf(const std::string& path) {
+    std::string e = fs::path(path).extension().string();
+    for (char& c : e)
+        c = char(std::tolower(static_cast<unsigned char>(c)));
+    return e;
+}
+
+// The folder a file is to be written in exists and takes files.
+Status writableFolder(const std::string& file, const char* flag) {
+    const fs::path dir = fs::absolute(fs::path(file)).parent_path();
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec))
+        return makeError(flag, " ", file, ": the folder ", dir.string(),
+                         " does not exist (create it first)");
+    if (::access(dir.c_str(), W_OK) != 0)
+        return makeError(flag, " ", file, ": the folder ", dir.string(), " is not writable");
+    return {};
+}
+
+} // namespace
+
+CLI::App* addFitCommand(CLI::App& app, FitCommandOptions& o) {
+    CLI::App* fit = app.add_subcommand(
+        "fit", "Turn a strand model (.hair, .data) into clusters and fuzzy textures: a scene that "
+               "renders like the strands, many times faster (docs/fitting.md); no Vulkan needed");
+    fit->add_option("model", o.model, "Strand model: cyHair .hair or USC-HairSalon .data")
+        ->required();
+    fit->add_option("-o,--output", o.output,
+                    "Scene to write (.json); its textures go beside it as NAME.fit0.fzt, …")
+        ->required();
+    fit->add_option("--clusters", o.fit.clusters,
+                    "Clusters to group the strands into (at most a quarter of the strands)")
+        ->check(CLI::Range(1u, 4096u))
+        ->capture_default_str();
+    fit->add_option("--mesh", o.mesh,
+                    "The head (.glb or .gltf, in the model's space): put in the scene, and no "
+                    "cluster enters it");
+    fit->add_option("--texture-resolution", o.fit.textureResolution,
+                    "Texture cells across a cluster (4x that along it)")
+        ->check(CLI::Range(4u, 128u))
+        ->capture_default_str();
+    fit->add_option("--textures", o.fit.maxTextures,
+                    "Most textures to bake (clusters share them beyond; a scene holds 8)")
+        ->check(CLI::Range(1u, 8u))
+        ->capture_default_str();
+    fit->add_option("--axis-error", o.fit.cluster.axisError,
+                    "How closely each cluster's axis follows its strands' mean, as a fraction of "
+                    "its radius (fewer control points when larger)")
+        ->check(CLI::Range(0.01, 10.0))
+        ->capture_default_str();
+    fit->add_option("--width", o.width,
+                    "Every strand's width in model units (needed for .data, which has none; "
+                    "default: the .hair file's thickness)")
+        ->check(CLI::PositiveNumber);
+    fit->add_option("--seed", o.fit.seed, "Seed of the grouping: the same seed, the same bytes")
+        ->capture_default_str();
+    fit->add_option("--threads", o.fit.threads, "Worker threads (0: all)")
+        ->check(CLI::Range(0, 256))
+        ->capture_default_str();
+    fit->add_option("--strands-scene", o.strandsScene,
+                    "Also write the same scene with the model drawn as strands (to compare)");
+    fit->add_flag("-q,--quiet", o.quiet, "No progress or summary on stderr");
+    return fit;
+}
+
+int runFit(const FitCommandOptions& o) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (extensionOf(o.output) != ".json")
+        return fail("-o " + o.output + ": the scene must be a .json file");
+    if (!o.strandsScene.empty() && extensionOf(o.strandsScene) != ".json")
+        return fail("--strands-scene " + o.strandsScene + ": the scene must be a .json file");
+    if (auto w = writableFolder(o.output, "-o"); !w)
+        return fail(w.error().message);
+    if (!o.strandsScene.empty())
+        if (auto w = writableFolder(o.strandsScene, "--strands-scene"); !w)
+            return fail(w.error().message);
+    const std::string ext = extensionOf(o.model);
+    if (ext == ".data" && !(o.width > 0.0))
+        return fail(o.model + ": a .data model has no strand widths: give --width (model units, "
+                              "e.g. 0.0001 for 0.1 mm hair in metres)");
+    auto model = readStrandFile(o.model);
+    if (!model)
+        return fail(model.error().message);
+    std::shared_ptr<const MeshDistance> head;
+    if (!o.mesh.empty()) {
+        auto mesh = loadGltf(o.mesh);
+        if (!mesh)
+            return fail(mesh.error().message);
+        auto d = MeshDistance::build(mesh->primitives);
+        if (!d)
+            return fail(o.mesh + ": " + d.error().message);
+        head = *d;
+    }
+    fit::HairFitOptions options = o.fit;
+    if (o.width > 0.0)
+        options.width = o.width;
+    options.progress = !o.quiet;
+    const std::string name = fs::path(o.model).filename().string();
+    auto fit = fit::fitHair(*model, options, head.get(), name);
+    if (!fit)
+        return fail(fit.error().message);
+
+    // Textures beside the scene, then the scene; all renamed at the end.
+    fit::FittedSceneFiles files;
+    files.scene = o.output;
+    files.mesh = o.mesh;
+    files.model = o.model;
+    files.strandWidth = o.width;
+    files.source = "vkhair fit " + name + ": " + std::to_string(fit->clusters.size()) +
+                   " clusters, " + std::to_string(fit->textures.size()) + " textures, seed " +
+                   std::to_string(o.fit.seed);
+    const fs::path out(o.output);
+    std::vector<AtomicOutput> outs;
+    for (size_t t = 0; t < fit->textures.size(); ++t) {
+        const fs::path tex =
+            out.parent_path() / (out.stem().string() + ".fit" + std::to_string(t) + ".fzt");
+        files.textures.push_back(tex.string());
+        outs.emplace_back(tex.string());
+        if (auto w =
+                writeFileAtomic(outs.back().tempPath(), texelgen::serializeFzt(fit->textures[t]));
+            !w)
+            return fail(w.error().message);
+    }
+    auto writeText = [&](const std::string& path, const std::string& text) -> Status {
+        outs.emplace_back(path);
+        return writeFileAtomic(outs.back().tempPath(),
+                               {reinterpret_cast<const uint8_t*>(text.data()), text.size()});
+    };
+    if (auto w = writeText(o.output,
+                           fit::fittedSceneText(*fit, files, fit::FittedSceneContent::kClusters));
+        !w)
+        return fail(w.error().message);
+    if (!o.strandsScene.empty()) {
+        fit::FittedSceneFiles sf = files;
+        sf.scene = o.strandsScene;
+        sf.source = "the strands of " + name + ", framed as " + out.filename().string() + " is";
+        if (auto w = writeText(o.strandsScene,
+                               fit::fittedSceneText(*fit, sf, fit::FittedSceneContent::kStrands));
+            !w)
+            return fail(w.error().message);
+    }
+    for (auto& f : outs)
+        if (auto c = f.commit(); !c)
+            return fail(c.error().message);
+    if (!o.quiet) {
+        const fit::HairFitStats& st = fit->stats;
+        const double secs =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        std::fprintf(stderr,
+                     "vkhair fit: %zu strands (%zu skipped: under 2 points or no length) → %zu "
+                     "clusters, %zu textures %ux%ux%u, in %.1f s (grouping %.1f s, %d iterations; "
+                     "cylinders %.1f s; textures %.1f s)\n",
+                     st.strandsUsed, st.strandsSkipped, fit->clusters.size(), fit->textures.size(),
+                     options.textureResolution, options.textureResolution,
+                     4 * options.textureResolution, secs, st.clusterSeconds,
+                     st.clusteringIterations, st.fitSeconds, st.bakeSeconds);
+        const double all = double(st.pointsInside + st.pointsPulledIn + st.pointsCut);
+        std::fprintf(stderr,
+                     "vkhair fit: points inside their cluster %.1f%%, pulled in onto its contour "
+                     "%.1f%%, cut past its tip %.1f%%; %zu strands left out (no two points inside "
+                     "their cluster); %zu clusters pushed out of the mesh\n",
+                     100.0 * double(st.pointsInside) / all, 100.0 * double(st.pointsPulledIn) / all,
+                     100.0 * double(st.pointsCut) / all, st.strandsDropped, st.clustersPushedOut);
+        std::fprintf(stderr, "vkhair fit: wrote %s\n", o.output.c_str());
+    }
+    return 0;
+}
+
+} // namespace vkh

@@ -1,0 +1,87 @@
+#pragma once
+// One lock of strands as a generalized cylinder, and its strands mapped into
+// the cylinder's texture space — the inverse of what `vkhair export` does
+// (engine/scene/strand_export.h) with the texture once along the cluster
+// (tiling "once", r = u of eq. 5.9).
+//
+// The fit:
+// 1. Axis: the strands' mean point at equal arc lengths from the root, over
+//    the strands that reach each length, out to the `lengthQuantile` of their
+//    lengths (longer strands' tips are cut there; shorter ones end inside).
+// 2. Trajectory: a Catmull–Rom spline through as few points of that mean as
+//    keep every mean point within `axisError` × the lock's radius of it.
+// 3. Cross-section: the strand points' offsets from the axis in its
+//    rotation-minimizing frame; their covariance gives the ellipse (the
+//    root normal along its short axis, `aspect` the ratio of the axes) and
+//    a radius profile along the length holds `radiusQuantile` of the points
+//    in each stretch. The contour's twist is left 0: however the strands
+//    turn about the axis is in the texture they are mapped into.
+// 4. With an obstacle (the head): control points pushed out until the axis
+//    keeps `gap` from it (the axis only: see the .cpp for why not the contour).
+//
+// The mapping: a point goes to the arc-length fraction u of its nearest axis
+// point (the texture's z), and across by its elliptical radius ρ and angle θ
+// to ½ + ρ·(cylinderTexCoord(θ) − ½) — the contour to the square's boundary.
+// Points outside the contour are pulled onto it (counted), points beyond the
+// tip are cut (counted).
+//
+//   FittedCluster c = fitCluster(model, firstPoints, members, {}, &head);
+//   MappedLock m = mapIntoCluster(model, firstPoints, c);
+#include "engine/scene/generalized_cylinder.h"
+#include "engine/scene/mesh_distance.h"
+#include "interchange/strand_files.h"
+
+#include <vector>
+
+namespace vkh::fit {
+
+struct ClusterFitOptions {
+    double axisError = 0.25;      // trajectory tolerance, a fraction of the lock's mean radius
+    int maxControlPoints = 24;    // the most the trajectory may take
+    double lengthQuantile = 0.95; // of the strands' lengths: the cluster's length
+    double radiusQuantile = 0.95; // of the points inside the contour, per stretch
+    int profileStretches = 8;     // the radius profile's stretches along the length
+    double maxAspect = 20.0;
+    double gap = 0.0; // with an obstacle: clearance, model units (0: 5% of the root radius)
+};
+
+struct FittedCluster {
+    ClusterShape shape;
+    std::vector<uint32_t> strands; // the model's strands it holds
+    double length = 0.0;           // of its axis
+    double meanRadius = 0.0;       // the profile's mean (normal axis)
+    double axisDeviation = 0.0;    // largest distance of the strands' mean from the trajectory
+    bool pushedOut = false;        // the obstacle moved its axis
+};
+
+FittedCluster fitCluster(const StrandModel& model, const std::vector<size_t>& firstPoints,
+                         std::vector<uint32_t> members, const ClusterFitOptions& options,
+                         const Obstacle* obstacle = nullptr);
+
+// A lock's strands in its cluster's texture space, [0, 1]³ (x along the
+// root normal, y along the binormal, z = u), each with the model's width.
+struct MappedLock {
+    std::vector<std::vector<glm::dvec3>> lines;
+    std::vector<double> widths; // model units, per line
+    size_t pointsInside = 0, pointsPulledIn = 0, pointsCut = 0;
+    size_t strandsDropped = 0; // under two points left inside the cluster's length
+};
+
+MappedLock mapIntoCluster(const StrandModel& model, const std::vector<size_t>& firstPoints,
+                          const FittedCluster& cluster);
+
+// One world point in a cylinder's texture space (the mapping above, without
+// the pulling in or the cut); `hint` the axis sample to search from (−1:
+// all), updated to the one found. Exposed for tests.
+class AxisTable {
+  public:
+    explicit AxisTable(const GeneralizedCylinder& g, int samples = 256);
+    glm::dvec3 toTexture(const glm::dvec3& p, int& hint, double* rho = nullptr) const;
+
+  private:
+    const GeneralizedCylinder& m_g;
+    std::vector<Frame> m_frames;
+    std::vector<double> m_u;
+};
+
+} // namespace vkh::fit

@@ -1,0 +1,50 @@
+#pragma once
+// Strands grouped into locks that one generalized cylinder can hold: each
+// strand resampled at equal fractions of its arc length, compared point by
+// point (so strands that start near each other but run apart, either side of
+// a parting, fall into different locks), grouped by k-means (k-means++
+// seeding from a PCG32 stream, Lloyd iterations until no strand moves).
+// Deterministic: the same strands, count and seed give the same groups at any
+// thread count (each strand's assignment is its own; sums run in strand order).
+//
+//   auto shapes = resampleStrands(model, 12);          // strands × 12 points
+//   Clustering c = clusterStrands(shapes, {.clusters = 64, .seed = 1});
+//   c.assignment[i]                                     // strand i's lock
+#include "interchange/strand_files.h"
+
+#include <cstdint>
+#include <glm/vec3.hpp>
+#include <vector>
+
+namespace vkh::fit {
+
+// `samples` points of each strand at equal fractions of its arc length (a
+// strand of one point, or of zero length, repeats its root).
+struct StrandShapes {
+    int samples = 0;
+    std::vector<glm::dvec3> points; // strand after strand, `samples` each
+    std::vector<double> lengths;    // each strand's arc length
+    size_t strands() const { return lengths.size(); }
+    const glm::dvec3* strand(size_t i) const { return points.data() + i * size_t(samples); }
+};
+
+StrandShapes resampleStrands(const StrandModel& model, int samples);
+
+struct ClusteringOptions {
+    uint32_t clusters = 64;
+    uint64_t seed = 1;
+    int maxIterations = 50;
+    double rootWeight = 4.0; // the root counts this many times among the samples
+    int threads = 0;         // 0: all hardware threads
+};
+
+struct Clustering {
+    std::vector<uint32_t> assignment; // a group for each strand
+    uint32_t groups = 0;              // min(clusters, strands); none is empty
+    int iterations = 0;
+    bool converged = false;
+};
+
+Clustering clusterStrands(const StrandShapes& shapes, const ClusteringOptions& options);
+
+} // namespace vkh::fit

@@ -1,0 +1,195 @@
+// vkhair fit (engine/fit/): strands generated inside known cylinders come
+// back as those cylinders; the texture mapping inverts the cylinder's own;
+// every strand lands in a cluster; the same input gives the same bytes;
+// models a fit cannot use are refused with a reason.
+#include "common/rng.h"
+#include "engine/fit/hair_fit.h"
+#include "texelgen/fzt_file.h"
+
+#include <cmath>
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+
+using namespace vkh;
+using namespace vkh::fit;
+
+namespace {
+
+struct KnownLock {
+    glm::dvec3 root, tip;
+    double radius;
+};
+
+// `perLock` straight strands, 20 points each, rooted uniformly in the disc
+// of each lock's radius about its root and running parallel to its axis.
+StrandModel strandsInside(const std::vector<KnownLock>& locks, int perLock, uint64_t seed = 3) {
+    StrandModel m;
+    Pcg32 rng(seed, 1);
+    for (const KnownLock& l : locks) {
+        const glm::dvec3 axis = glm::normalize(l.tip - l.root);
+        const glm::dvec3 a = glm::normalize(
+            glm::cross(axis, std::fabs(axis.y) < 0.9 ? glm::dvec3(0, 1, 0) : glm::dvec3(1, 0, 0)));
+        const glm::dvec3 b = glm::cross(axis, a);
+        for (int s = 0; s < perLock; ++s) {
+            const double r = l.radius * std::sqrt(rng.uniform()), t = 6.283185307 * rng.uniform();
+            const glm::dvec3 off = r * (std::cos(t) * a + std::sin(t) * b);
+            m.counts.push_back(20);
+            for (int k = 0; k < 20; ++k)
+                m.points.push_back(glm::vec3(l.root + off + (l.tip - l.root) * (k / 19.0)));
+        }
+    }
+    m.thickness.assign(m.points.size(), 0.0002f);
+    return m;
+}
+
+const std::vector<KnownLock> kThree = {
+    {{0.0, 1.0, 0.0}, {0.0, 0.6, 0.0}, 0.02},
+    {{0.3, 1.0, 0.0}, {0.5, 0.7, 0.1}, 0.03},
+    {{-0.3, 1.0, 0.2}, {-0.3, 1.0, -0.2}, 0.015},
+};
+
+} // namespace
+
+TEST(HairFit, RecoversKnownCylinders) {
+    const StrandModel m = strandsInside(kThree, 150);
+    HairFitOptions o;
+    o.clusters = 3;
+    o.textureResolution = 16;
+    auto fit = fitHair(m, o);
+    ASSERT_TRUE(fit) << fit.error().message;
+    ASSERT_EQ(fit->clusters.size(), 3u);
+    std::vector<bool> found(3, false);
+    for (const FittedCluster& c : fit->clusters) {
+        // Every strand of a fitted cluster comes from one known lock.
+        const uint32_t lock = c.strands.front() / 150;
+        for (uint32_t s : c.strands)
+            EXPECT_EQ(s / 150, lock);
+        EXPECT_EQ(c.strands.size(), 150u);
+        found[lock] = true;
+        const KnownLock& k = kThree[lock];
+        const GeneralizedCylinder g(c.shape);
+        // Its axis runs from the known root to the known tip (the strands
+        // are straight, so the length quantile is the length) ...
+        EXPECT_LT(glm::length(g.frameAt(0.0).origin - k.root), 0.1 * k.radius);
+        EXPECT_LT(glm::length(g.frameAt(1.0).origin - k.tip), 0.1 * k.radius);
+        EXPECT_NEAR(c.length, glm::length(k.tip - k.root), 0.01 * c.length);
+        // ... and its contour holds 95% of a uniform disc: radius √0.95·R
+        // along both axes (a round lock: aspect near 1).
+        EXPECT_NEAR(c.meanRadius * std::sqrt(c.shape.aspect), std::sqrt(0.95) * k.radius,
+                    0.1 * k.radius);
+        EXPECT_LT(c.shape.aspect, 1.3);
+        EXPECT_EQ(c.shape.trajectory.size(), 2u); // a straight axis takes two points
+    }
+    EXPECT_EQ(found, std::vector<bool>(3, true));
+    // Every strand mapped into its cluster; about 95% of the points inside.
+    EXPECT_EQ(fit->stats.strandsDropped, 0u);
+    const double all =
+        double(fit->stats.pointsInside + fit->stats.pointsPulledIn + fit->stats.pointsCut);
+    EXPECT_GT(double(fit->stats.pointsInside) / all, 0.9);
+    EXPECT_EQ(fit->textures.size(), 3u); // fewer clusters than the limit: one texture each
+}
+
+TEST(HairFit, MappingInvertsTheCylinder) {
+    // A curved, elliptical, bent cluster: a point at contour angle θ,
+    // fraction ρ of the way out, u along, maps to ½ + ρ·(eq. 5.9(θ) − ½), u.
+    ClusterShape s;
+    s.trajectory = {{0, 1, 0}, {0.05, 0.9, 0.05}, {0.0, 0.8, 0.12}, {-0.05, 0.65, 0.1}};
+    s.radiusProfile = {{0.0, 0.02}, {0.5, 0.015}, {1.0, 0.01}};
+    s.aspect = 2.5;
+    s.bend = 8.0;
+    s.startNormal = {1, 0, 0};
+    const GeneralizedCylinder g(s);
+    const AxisTable table(g);
+    Pcg32 rng(5, 2);
+    double worst = 0.0;
+    for (int i = 0; i < 500; ++i) {
+        const double u = 0.02 + 0.96 * rng.uniform(), theta = 6.283185307 * rng.uniform();
+        const double rho = rng.uniform();
+        const Frame f = g.frameAt(u);
+        const glm::dvec3 c = g.surfacePoint(f, u, theta);
+        // Inside the bent contour: the same bend, the offsets scaled by ρ.
+        const double x = glm::dot(c - f.origin, f.normal), y = glm::dot(c - f.origin, f.binormal);
+        const double xs = (x + 0.5 * s.bend * y * y) * rho - 0.5 * s.bend * (rho * y) * (rho * y);
+        const glm::dvec3 p = f.origin + xs * f.normal + rho * y * f.binormal;
+        int hint = -1;
+        double got = 0.0;
+        const glm::dvec3 t = table.toTexture(p, hint, &got);
+        const glm::dvec2 st = cylinderTexCoord(theta);
+        const glm::dvec3 want(0.5 + rho * (st.x - 0.5), 0.5 + rho * (st.y - 0.5), u);
+        worst = std::max(worst, glm::length(t - want));
+        EXPECT_NEAR(got, rho, 1e-3);
+    }
+    EXPECT_LT(worst, 2e-3);
+}
+
+TEST(HairFit, SameInputSameBytesAtAnyThreadCount) {
+    const StrandModel m = strandsInside(kThree, 60);
+    HairFitOptions o;
+    o.clusters = 12; // more than the texture limit: textures shared
+    o.textureResolution = 8;
+    o.threads = 1;
+    auto a = fitHair(m, o);
+    o.threads = 3;
+    auto b = fitHair(m, o);
+    ASSERT_TRUE(a && b);
+    ASSERT_EQ(a->clusters.size(), b->clusters.size());
+    EXPECT_LE(a->textures.size(), 8u);
+    for (size_t c = 0; c < a->clusters.size(); ++c) {
+        EXPECT_EQ(a->clusters[c].strands, b->clusters[c].strands);
+        EXPECT_EQ(a->clusters[c].shape.trajectory, b->clusters[c].shape.trajectory);
+        EXPECT_EQ(a->clusterTexture[c], b->clusterTexture[c]);
+    }
+    for (size_t t = 0; t < a->textures.size(); ++t)
+        EXPECT_EQ(texelgen::serializeFzt(a->textures[t]), texelgen::serializeFzt(b->textures[t]));
+    o.seed = 2; // another seed may group differently, but still holds every strand once
+    auto c = fitHair(m, o);
+    ASSERT_TRUE(c);
+    size_t held = 0;
+    for (const FittedCluster& f : c->clusters)
+        held += f.strands.size();
+    EXPECT_EQ(held, m.strands());
+}
+
+TEST(HairFit, SeparatesStrandsThatStartTogetherAndRunApart) {
+    // A parting: the same roots, half combed left and half right.
+    const StrandModel m =
+        strandsInside({{{0, 1, 0}, {-0.3, 0.8, 0}, 0.01}, {{0, 1, 0}, {0.3, 0.8, 0}, 0.01}}, 100);
+    HairFitOptions o;
+    o.clusters = 2;
+    o.textureResolution = 8;
+    auto fit = fitHair(m, o);
+    ASSERT_TRUE(fit);
+    ASSERT_EQ(fit->clusters.size(), 2u);
+    for (const FittedCluster& c : fit->clusters)
+        for (uint32_t s : c.strands)
+            EXPECT_EQ(s / 100, c.strands.front() / 100);
+}
+
+TEST(HairFit, RefusesModelsItCannotUse) {
+    HairFitOptions o;
+    o.textureResolution = 8;
+    StrandModel one = strandsInside({kThree[0]}, 1);
+    auto r = fitHair(one, o, nullptr, "one.hair");
+    ASSERT_FALSE(r);
+    EXPECT_NE(r.error().message.find("one.hair: 1 strand of two or more points"), std::string::npos)
+        << r.error().message;
+    EXPECT_NE(r.error().message.find("'strands' node"), std::string::npos);
+    StrandModel points; // every strand a single point
+    for (int i = 0; i < 50; ++i) {
+        points.counts.push_back(1);
+        points.points.push_back(glm::vec3(float(i), 0.0f, 0.0f));
+    }
+    r = fitHair(points, o, nullptr, "points.data");
+    ASSERT_FALSE(r);
+    EXPECT_NE(r.error().message.find("0 strands of two or more points with some length (of 50)"),
+              std::string::npos)
+        << r.error().message;
+    StrandModel widthless = strandsInside({kThree[0]}, 20);
+    widthless.thickness.clear();
+    widthless.defaultThickness = 0.0f;
+    r = fitHair(widthless, o, nullptr, "w.hair");
+    ASSERT_FALSE(r);
+    EXPECT_NE(r.error().message.find("--width"), std::string::npos) << r.error().message;
+    o.width = 0.001; // given, it is used
+    EXPECT_TRUE(fitHair(widthless, o, nullptr, "w.hair"));
+}
