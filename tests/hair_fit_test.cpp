@@ -192,4 +192,18 @@ TEST(HairFit, RefusesModelsItCannotUse) {
     EXPECT_NE(r.error().message.find("--width"), std::string::npos) << r.error().message;
     o.width = 0.001; // given, it is used
     EXPECT_TRUE(fitHair(widthless, o, nullptr, "w.hair"));
+    // Work is bounded before it starts: 40 000 strands into 4 096 clusters
+    // is refused at once, with what to do.
+    StrandModel many = strandsInside({kThree[0]}, 40000);
+    o.clusters = 4096;
+    r = fitHair(many, o, nullptr, "many.hair");
+    ASSERT_FALSE(r);
+    EXPECT_NE(r.error().message.find("give fewer --clusters"), std::string::npos)
+        << r.error().message;
+    StrandModel huge = strandsInside({{{0, 0, 0}, {0, -1e30, 0}, 1.0}}, 10);
+    o.clusters = 2;
+    r = fitHair(huge, o, nullptr, "huge.hair");
+    ASSERT_FALSE(r);
+    EXPECT_NE(r.error().message.find("scale the model down"), std::string::npos)
+        << r.error().message;
 }

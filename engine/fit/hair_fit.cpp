@@ -19,6 +19,8 @@ namespace {
 
 constexpr size_t kMinStrands = 8;     // fewer: draw them as strands
 constexpr size_t kStrandsPerLock = 4; // clusters are capped at strands / this
+constexpr double kMaxExtent = 1e15;   // model units across the model
+constexpr uint64_t kMaxPairs = 100'000'000;
 
 double seconds(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -165,6 +167,18 @@ Result<HairFit> fitHair(const StrandModel& input, const HairFitOptions& o, const
     for (const glm::vec3& p : model.points)
         fit.boundsMin = glm::min(fit.boundsMin, glm::dvec3(p)),
         fit.boundsMax = glm::max(fit.boundsMax, glm::dvec3(p));
+    // Squared distances between strands must stay finite.
+    if (glm::length(fit.boundsMax - fit.boundsMin) > kMaxExtent)
+        return makeError(name, ": the strands span more than ", kMaxExtent,
+                         " units; scale the model down first");
+    // k-means' work is strands × clusters a round: bounded so that no flag
+    // makes a fit run for hours (about 100 s here at the limit).
+    const uint64_t pairs =
+        uint64_t(st.strandsUsed) * std::min<uint64_t>(o.clusters, st.strandsUsed / kStrandsPerLock);
+    if (pairs > kMaxPairs)
+        return makeError(name, ": grouping ", st.strandsUsed, " strands into ", o.clusters,
+                         " clusters is more work than a fit takes (strands × clusters at most ",
+                         kMaxPairs, "): give fewer --clusters");
     const std::vector<size_t> first = model.firstPoints();
     const int threads = texelgen::resolveThreads(o.threads);
 
