@@ -84,6 +84,17 @@ Result<std::vector<uint8_t>> readFileBytes(const std::string& path, uint64_t max
     return bytes;
 }
 
+Status checkWritableFolder(const std::string& path, const std::string& flag) {
+    const fs::path dir = fs::absolute(fs::path(path)).parent_path();
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec))
+        return makeError(flag, " ", path, ": the folder ", dir.string(),
+                         " does not exist (create it first)");
+    if (::access(dir.c_str(), W_OK) != 0)
+        return makeError(flag, " ", path, ": the folder ", dir.string(), " is not writable");
+    return {};
+}
+
 Result<std::string> readFileText(const std::string& path) {
     std::error_code ec;
     if (!fs::exists(path, ec)) {

@@ -40,6 +40,11 @@ class AtomicOutput {
     bool m_done = false;
 };
 
+// Whether `path` can be written: its folder exists and takes files. Checked
+// before long work, so a typo in -o fails at once, not at the end. `flag`
+// (e.g. "-o") starts the message.
+Status checkWritableFolder(const std::string& path, const std::string& flag);
+
 // Writes bytes to path atomically.
 Status writeFileAtomic(const std::string& path, std::span<const uint8_t> bytes);
 

@@ -12,7 +12,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <unistd.h>
 
 namespace vkh {
 
@@ -25,23 +24,9 @@ int fail(const std::string& msg) {
     return 1;
 }
 
+// As the readers compare extensions: exactly.
 std::string extensionOf(const std::string& path) {
-    std::string e = fs::path(path).extension().string();
-    for (char& c : e)
-        c = char(std::tolower(static_cast<unsigned char>(c)));
-    return e;
-}
-
-// The folder a file is to be written in exists and takes files.
-Status writableFolder(const std::string& file, const char* flag) {
-    const fs::path dir = fs::absolute(fs::path(file)).parent_path();
-    std::error_code ec;
-    if (!fs::is_directory(dir, ec))
-        return makeError(flag, " ", file, ": the folder ", dir.string(),
-                         " does not exist (create it first)");
-    if (::access(dir.c_str(), W_OK) != 0)
-        return makeError(flag, " ", file, ": the folder ", dir.string(), " is not writable");
-    return {};
+    return fs::path(path).extension().string();
 }
 
 } // namespace
@@ -96,10 +81,10 @@ int runFit(const FitCommandOptions& o) {
         return fail("-o " + o.output + ": the scene must be a .json file");
     if (!o.strandsScene.empty() && extensionOf(o.strandsScene) != ".json")
         return fail("--strands-scene " + o.strandsScene + ": the scene must be a .json file");
-    if (auto w = writableFolder(o.output, "-o"); !w)
+    if (auto w = checkWritableFolder(o.output, "-o"); !w)
         return fail(w.error().message);
     if (!o.strandsScene.empty())
-        if (auto w = writableFolder(o.strandsScene, "--strands-scene"); !w)
+        if (auto w = checkWritableFolder(o.strandsScene, "--strands-scene"); !w)
             return fail(w.error().message);
     const std::string ext = extensionOf(o.model);
     if (ext == ".data" && !(o.width > 0.0))

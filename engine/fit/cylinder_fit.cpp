@@ -82,10 +82,10 @@ AxisTable::AxisTable(const GeneralizedCylinder& g, int samples) : m_g(g) {
     }
 }
 
-// u of the nearest axis point (may fall outside [0, 1] past the ends) and the
-// offset (x, y) along the frame's normal and binormal there.
-static glm::dvec3 locate(const GeneralizedCylinder& g, const std::vector<Frame>& frames,
-                         const std::vector<double>& us, const glm::dvec3& p, int& hint) {
+glm::dvec3 AxisTable::locate(const glm::dvec3& p, int& hint) const {
+    const GeneralizedCylinder& g = m_g;
+    const std::vector<Frame>& frames = m_frames;
+    const std::vector<double>& us = m_u;
     const int n = int(frames.size());
     int lo = 0, hi = n - 1;
     if (hint >= 0)
@@ -114,7 +114,7 @@ static glm::dvec3 locate(const GeneralizedCylinder& g, const std::vector<Frame>&
 }
 
 glm::dvec3 AxisTable::toTexture(const glm::dvec3& p, int& hint, double* rhoOut) const {
-    const glm::dvec3 l = locate(m_g, m_frames, m_u, p, hint);
+    const glm::dvec3 l = locate(p, hint);
     const double u = l.x;
     const ClusterShape& s = m_g.shape();
     const double r = m_g.radiusAt(u);
@@ -200,16 +200,11 @@ FittedCluster fitCluster(const StrandModel& model, const std::vector<size_t>& fi
         shape.radiusProfile.clear();
         std::vector<glm::dvec3> offsets; // (u, x, y)
         const GeneralizedCylinder base(shape);
-        std::vector<Frame> frames;
-        std::vector<double> us;
-        for (int i = 0; i < 256; ++i) {
-            us.push_back(i / 255.0);
-            frames.push_back(base.frameAt(us.back()));
-        }
+        const AxisTable table(base);
         for (const auto& line : lines) {
             int hint = -1;
             for (const glm::dvec3& q : line) {
-                const glm::dvec3 l = locate(base, frames, us, q, hint);
+                const glm::dvec3 l = table.locate(q, hint);
                 if (l.x < 0.0 || l.x > 1.0)
                     continue;
                 offsets.push_back(l);

@@ -70,12 +70,18 @@ struct MappedLock {
 MappedLock mapIntoCluster(const StrandModel& model, const std::vector<size_t>& firstPoints,
                           const FittedCluster& cluster);
 
-// One world point in a cylinder's texture space (the mapping above, without
-// the pulling in or the cut); `hint` the axis sample to search from (−1:
-// all), updated to the one found. Exposed for tests.
+// A cylinder's axis sampled for nearest-point searches (`g` must outlive
+// it). `hint` is the sample to search near (−1: all of them), updated to the
+// one found, so a strand's points each search a few samples.
 class AxisTable {
   public:
     explicit AxisTable(const GeneralizedCylinder& g, int samples = 256);
+    // (u, x, y): the arc-length fraction of p's nearest axis point (outside
+    // [0, 1] past the ends) and p's offset along that frame's normal and
+    // binormal.
+    glm::dvec3 locate(const glm::dvec3& p, int& hint) const;
+    // p in the cylinder's texture space (the mapping above, without the
+    // pulling in or the cut); `rho` its elliptical radius.
     glm::dvec3 toTexture(const glm::dvec3& p, int& hint, double* rho = nullptr) const;
 
   private:

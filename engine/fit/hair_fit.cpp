@@ -159,10 +159,8 @@ Result<HairFit> fitHair(const StrandModel& input, const HairFitOptions& o, const
         if (!(w > 0.0f) || !std::isfinite(w))
             return makeError(name, ": the strands have no width (", w,
                              "): give one with --width (model units)");
-    if (!input.color.empty()) {
+    if (!input.color.empty())
         fit.hairColor = glm::vec3(colorSum / double(st.strandsUsed));
-        fit.modelHasColor = true;
-    }
     fit.boundsMin = fit.boundsMax = glm::dvec3(model.points.front());
     for (const glm::vec3& p : model.points)
         fit.boundsMin = glm::min(fit.boundsMin, glm::dvec3(p)),
@@ -219,8 +217,6 @@ Result<HairFit> fitHair(const StrandModel& input, const HairFitOptions& o, const
         st.pointsCut += mapped[c].pointsCut;
         st.strandsDropped += mapped[c].strandsDropped;
         st.clustersPushedOut += fit.clusters[c].pushedOut;
-        st.maxAxisDeviation = std::max(st.maxAxisDeviation,
-                                       fit.clusters[c].axisDeviation / fit.clusters[c].meanRadius);
     }
     st.fitSeconds = seconds(t0);
 

@@ -51,7 +51,6 @@ struct HairFitStats {
     size_t clustersPushedOut = 0;
     int clusteringIterations = 0;
     double clusterSeconds = 0.0, fitSeconds = 0.0, bakeSeconds = 0.0;
-    double maxAxisDeviation = 0.0; // relative to each cluster's mean radius
 };
 
 struct HairFit {
@@ -60,7 +59,6 @@ struct HairFit {
     std::vector<texelgen::FuzzyTexture> textures;
     glm::dvec3 boundsMin{0.0}, boundsMax{0.0}; // the model's points
     glm::vec3 hairColor{0.32f, 0.19f, 0.09f};  // the model's mean colour, if it has colours
-    bool modelHasColor = false;
     HairFitStats stats;
 };
 
