@@ -46,7 +46,7 @@ CLI::App* addFitCommand(CLI::App& app, FitCommandOptions& o) {
         ->capture_default_str();
     fit->add_option("--mesh", o.mesh,
                     "The head (.glb or .gltf, in the model's space): put in the scene, and no "
-                    "cluster enters it");
+                    "cluster's axis enters it (docs/fitting.md says why not its whole volume)");
     fit->add_option("--texture-resolution", o.fit.textureResolution,
                     "Texture cells across a cluster (4x that along it)")
         ->check(CLI::Range(4u, 128u))
@@ -57,7 +57,7 @@ CLI::App* addFitCommand(CLI::App& app, FitCommandOptions& o) {
         ->capture_default_str();
     fit->add_option("--axis-error", o.fit.cluster.axisError,
                     "How closely each cluster's axis follows its strands' mean, as a fraction of "
-                    "its radius (fewer control points when larger)")
+                    "their RMS spread about it (fewer control points when larger)")
         ->check(CLI::Range(0.01, 10.0))
         ->capture_default_str();
     fit->add_option("--width", o.width,
@@ -170,7 +170,7 @@ int runFit(const FitCommandOptions& o) {
         std::fprintf(stderr,
                      "vkhair fit: points inside their cluster %.1f%%, pulled in onto its contour "
                      "%.1f%%, cut past its tip %.1f%%; %zu strands left out (no two points inside "
-                     "their cluster); %zu clusters pushed out of the mesh\n",
+                     "their cluster); %zu cluster axes pushed out of the mesh\n",
                      100.0 * double(st.pointsInside) / all, 100.0 * double(st.pointsPulledIn) / all,
                      100.0 * double(st.pointsCut) / all, st.strandsDropped, st.clustersPushedOut);
         std::fprintf(stderr, "vkhair fit: wrote %s\n", o.output.c_str());

@@ -9,7 +9,7 @@
 //    the strands that reach each length, out to the `lengthQuantile` of their
 //    lengths (longer strands' tips are cut there; shorter ones end inside).
 // 2. Trajectory: a Catmull–Rom spline through as few points of that mean as
-//    keep every mean point within `axisError` × the lock's radius of it.
+//    keep every mean point within `axisError` × the strands' RMS spread about it.
 // 3. Cross-section: the strand points' offsets from the axis in its
 //    rotation-minimizing frame; their covariance gives the ellipse (the
 //    root normal along its short axis, `aspect` the ratio of the axes) and
@@ -36,7 +36,7 @@
 namespace vkh::fit {
 
 struct ClusterFitOptions {
-    double axisError = 0.25;      // trajectory tolerance, a fraction of the lock's mean radius
+    double axisError = 0.25;      // trajectory tolerance, × the strands' RMS spread
     int maxControlPoints = 24;    // the most the trajectory may take
     double lengthQuantile = 0.95; // of the strands' lengths: the cluster's length
     double radiusQuantile = 0.95; // of the points inside the contour, per stretch

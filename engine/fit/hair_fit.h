@@ -5,8 +5,8 @@
 //
 // 1. Strands of two or more points and non-zero length are grouped into
 //    locks (strand_clustering.h); the rest are skipped and counted.
-// 2. Each lock becomes a cluster (cylinder_fit.h), pushed out of the
-//    obstacle when one is given, and its strands are mapped into its
+// 2. Each lock becomes a cluster (cylinder_fit.h), its axis pushed out of
+//    the obstacle when one is given, and its strands are mapped into its
 //    texture space.
 // 3. Textures: a scene holds at most VKH_MAX_HAIR_TEXTURES (8). With that
 //    many clusters or fewer, each has its own; with more, clusters are grouped
