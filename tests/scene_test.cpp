@@ -1,4 +1,5 @@
 #include "common/json_doc.h"
+#include "engine/scene/camera.h"
 #include "engine/scene/scene.h"
 
 #include <filesystem>
@@ -148,6 +149,10 @@ TEST(Scene, EveryClassOfMalformedSceneNamesFileLineAndField) {
     expect(R"({"format": "vkhair-scene", "image": {"width": 0}})", "field 'image.width'");
     expect(R"({"format": "vkhair-scene", "camera": {"eye": [0, 0, 1], "target": [0, 0, 1]}})",
            "the eye must differ");
+    expect(R"({"format": "vkhair-scene", "camera": {"near": 0.1}})", "give both \"near\"");
+    expect(R"({"format": "vkhair-scene", "camera": {"near": 2, "far": 1}})",
+           "field 'camera.far': must be beyond");
+    expect(R"({"format": "vkhair-scene", "camera": {"near": 0, "far": 1}})", "'camera.near'");
     expect(R"({"format": "vkhair-scene", "lights": [{"type": "spot"}]})", "lights[0].type");
     expect(R"({"format": "vkhair-scene", "textures": {"c": {"file": "missing.fzt"}}})",
            "texture file 'missing.fzt' not found");
@@ -186,4 +191,46 @@ TEST(Scene, EveryClassOfMalformedSceneNamesFileLineAndField) {
            "missing 'from'");
     expect(head + R"("nodes": [{"children": [{"colour": 1}]}]})",
            "unknown field 'nodes[0].children[0].colour'");
+}
+
+TEST(Camera, ClipPlanesHoldTheBoxAtAnyScale) {
+    // A unit box 4 units in front of the eye, then the same ×1000 and ×0.001:
+    // the planes hold it with a little to spare, and scale with it.
+    for (float k : {1.0f, 1000.0f, 0.001f}) {
+        Camera c;
+        c.eye = glm::vec3(0, 0, 4) * k;
+        c.target = glm::vec3(0.0f);
+        const Camera d = c.clippedTo(glm::vec3(-0.5f) * k, glm::vec3(0.5f) * k);
+        EXPECT_LT(d.nearPlane, 3.5f * k);
+        EXPECT_GT(d.nearPlane, 3.4f * k);
+        EXPECT_GT(d.farPlane, 4.5f * k);
+        EXPECT_LT(d.farPlane, 4.6f * k);
+        EXPECT_EQ(d.eye, c.eye);
+    }
+    // The eye inside the box: the near plane just off the eye (far / 10⁴).
+    Camera in;
+    in.eye = {0.1f, 0, 0};
+    const Camera d = in.clippedTo(glm::vec3(-1.0f), glm::vec3(1.0f));
+    EXPECT_FLOAT_EQ(d.nearPlane, d.farPlane * 1e-4f);
+    EXPECT_GT(d.farPlane, 1.1f); // the far face, 1.1 ahead along −x
+    // Fixed planes (a scene's "near" and "far") and an empty box keep the camera's.
+    Camera fixed;
+    fixed.fixedClip = true;
+    EXPECT_EQ(fixed.clippedTo(glm::vec3(-1.0f), glm::vec3(1.0f)), fixed);
+    EXPECT_EQ(Camera().clippedTo(glm::vec3(1.0f), glm::vec3(-1.0f)), Camera());
+}
+
+TEST(Scene, CameraNearAndFarParseAndRoundTrip) {
+    auto s =
+        parseScene(R"({"format": "vkhair-scene", "camera": {"near": 0.5, "far": 40}})", "s.json");
+    ASSERT_TRUE(s) << s.error().message;
+    EXPECT_TRUE(s->camera.fixedClip);
+    EXPECT_FLOAT_EQ(s->camera.nearPlane, 0.5f);
+    EXPECT_FLOAT_EQ(s->camera.farPlane, 40.0f);
+    auto again = parseScene(jsonToPrettyString(sceneToJson(*s)), "s.json");
+    ASSERT_TRUE(again) << again.error().message;
+    EXPECT_EQ(again->camera, s->camera);
+    auto free = parseScene(R"({"format": "vkhair-scene"})", "s.json");
+    ASSERT_TRUE(free);
+    EXPECT_FALSE(free->camera.fixedClip);
 }

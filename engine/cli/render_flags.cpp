@@ -1,5 +1,6 @@
 #include "engine/cli/render_flags.h"
 
+#include "engine/scene/strand_model_scene.h"
 #include "texelgen/fzt_file.h"
 
 #include <cmath>
@@ -65,6 +66,7 @@ Status checkFinite(const RenderFlags& s) {
                                                      {"--slice-spacing", s.sliceSpacing},
                                                      {"--alpha-cutoff", s.alphaCutoff},
                                                      {"--mesh-lod-pixels", s.meshLodPixels},
+                                                     {"--strand-lod-pixels", s.strandLodPixels},
                                                      {"--node-pool-mib", s.nodePoolMiB},
                                                      {"--slice-degrees", s.sliceDegrees},
                                                      {"--cluster-slice-pixels", s.slicePixels},
@@ -199,6 +201,7 @@ Result<RenderSettings> toRenderSettings(const RenderFlags& s) {
     r.shadowResolution = s.shadowResolution;
     r.alphaCutoff = s.alphaCutoff;
     r.meshLodPixels = s.meshLodPixels;
+    r.strandLodPixels = s.strandLodPixels;
     r.nodePoolBytes = uint64_t(s.nodePoolMiB * 1024.0 * 1024.0);
     if (s.background == "transparent") {
         r.background = glm::vec4(0.0f);
@@ -247,6 +250,7 @@ Result<RenderSettings> mergeSceneSettings(const RenderFlags& s, RenderSettings s
     r.sliceSpacing = flags->sliceSpacing;
     r.alphaCutoff = flags->alphaCutoff;
     r.meshLodPixels = flags->meshLodPixels;
+    r.strandLodPixels = flags->strandLodPixels;
     r.nodePoolBytes = flags->nodePoolBytes;
     if (given("--slice-degrees"))
         r.clusterSliceDegrees = flags->clusterSliceDegrees;
@@ -295,7 +299,10 @@ Result<PreparedScene> loadContent(const RenderFlags& s, const RenderSettings& fl
         return makeError("give a scene file (SCENE.json) or a fuzzy texture (--fzt FILE.fzt), "
                          "one of the two (see --help)");
     if (!s.scene.empty()) {
-        auto scene = loadScene(s.scene);
+        if (s.strandWidth > 0.0 && !isStrandModelPath(s.scene))
+            return makeError("--strand-width is for strand models (.hair, .data); a scene gives "
+                             "its strands' width on the 'strands' node");
+        auto scene = loadSceneOrModel(s.scene, s.strandWidth);
         if (!scene)
             return scene.error();
         auto ready = prepareScene(*scene, 0, !s.quiet);
@@ -318,6 +325,7 @@ Result<PreparedScene> loadContent(const RenderFlags& s, const RenderSettings& fl
         return tex.error();
     c.textures.push_back(std::move(*tex));
     c.settings = flags;
+    c.settings.boundsMin = glm::vec3(-0.5f), c.settings.boundsMax = glm::vec3(0.5f); // standing()
     if (c.settings.shadows) {
         ShadowOptions o;
         o.resolution = c.settings.shadowResolution;

@@ -40,6 +40,7 @@ struct RenderFlags {
     float sliceSpacing = 1.0f;
     float alphaCutoff = 1.0f / 1024.0f;
     float meshLodPixels = 0.5f; // RenderSettings keeps 0 (the full mesh) for the library's callers
+    float strandLodPixels = 0.5f; // RenderSettings keeps 0 (every strand) for the library's callers
     double nodePoolMiB = 64;
     std::string background = "transparent";
     bool stats = false, json = false, validate = false, quiet = false;
@@ -56,7 +57,8 @@ struct RenderFlags {
     uint32_t mergeSlices = 4;
     std::string shadows = "on";
     uint32_t shadowResolution = 64;
-    std::string reference; // "", "slices" or "fine"
+    std::string reference;    // "", "slices" or "fine"
+    double strandWidth = 0.0; // a strand model's strands (0: the file's, or from its extent)
 };
 
 // "WxH", each side in 1..16384.

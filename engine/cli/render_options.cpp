@@ -5,7 +5,13 @@
 namespace vkh {
 
 void addRenderOptions(CLI::App* c, RenderFlags& s) {
-    c->add_option("scene", s.scene, "Scene file (.json, docs/scene-format.md)");
+    c->add_option("scene", s.scene,
+                  "Scene file (.json, docs/scene-format.md), or a strand model (.hair, .data) "
+                  "to show on its own, framed from the front");
+    c->add_option("--strand-width", s.strandWidth,
+                  "A strand model's strands: every one this wide, model units (default: the "
+                  "file's thickness; a .data file has none: 1/4000 of the model's extent)")
+        ->check(CLI::Range(0.0, 1.0));
     c->add_option("--fzt", s.fzt, "Render a bare fuzzy texture (.fzt) standing on the origin");
     c->add_option("--shadows", s.shadows,
                   "Light through hair: self-shadowing, hair shadowing meshes and meshes hair, "
@@ -102,6 +108,13 @@ void addRenderOptions(CLI::App* c, RenderFlags& s) {
                   "Draw meshes at the coarsest level of detail whose error is at most this many "
                   "pixels (0: always the full mesh; the viewer uses 1 while the camera moves)")
         ->check(CLI::Range(0.0, 64.0))
+        ->capture_default_str();
+    c->add_option("--strand-lod-pixels", s.strandLodPixels,
+                  "Explicit strands thinner than this many pixels are drawn as a random, "
+                  "seeded subset, each kept strand widened so that every pixel's expected "
+                  "coverage is the full strands' (stochastic simplification; fewer "
+                  "fragments, some noise); 0: every strand")
+        ->check(CLI::Range(0.0, 16.0))
         ->capture_default_str();
     c->add_option("--node-pool-mib", s.nodePoolMiB,
                   "Per-pixel list node pool, MiB; frames that need more are rendered in buckets")

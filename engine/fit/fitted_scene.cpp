@@ -1,6 +1,7 @@
 #include "engine/fit/fitted_scene.h"
 
 #include "common/json_doc.h"
+#include "engine/scene/strand_model_scene.h"
 
 #include <algorithm>
 #include <cmath>
@@ -13,19 +14,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Rounded to 7 significant digits: model units, far below any visible
-// change, and short enough to read.
 Json::Value num(double x) {
-    if (x == 0.0)
-        return 0.0;
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.7g", x);
-    return std::strtod(buf, nullptr);
+    return roundedJson(x);
 }
 Json::Value vec(glm::dvec3 v) {
-    Json::Value a(Json::arrayValue);
-    a.append(num(v.x)), a.append(num(v.y)), a.append(num(v.z));
-    return a;
+    return roundedJson(v);
 }
 std::string relative(const std::string& path, const std::string& scene) {
     const fs::path dir = fs::absolute(fs::path(scene)).parent_path();
@@ -39,41 +32,7 @@ std::string relative(const std::string& path, const std::string& scene) {
 
 std::string fittedSceneText(const HairFit& fit, const FittedSceneFiles& files,
                             FittedSceneContent content) {
-    Json::Value j(Json::objectValue);
-    j["format"] = "vkhair-scene";
-    j["version"] = 1;
-    j["image"]["width"] = 512;
-    j["image"]["height"] = 512;
-    Json::Value bg(Json::arrayValue);
-    for (double c : {0.18, 0.18, 0.2, 1.0})
-        bg.append(c);
-    j["image"]["background"] = bg;
-    // Framed from the front (+Z, glTF's forward) with 10% to spare.
-    const glm::dvec3 centre = 0.5 * (fit.boundsMin + fit.boundsMax);
-    const glm::dvec3 half = 0.5 * (fit.boundsMax - fit.boundsMin);
-    constexpr double kFov = 35.0;
-    const double d =
-        1.1 * std::max(half.x, half.y) / std::tan(0.5 * kFov * 3.14159265358979323846 / 180.0) +
-        half.z;
-    j["camera"]["orbit"]["target"] = vec(centre);
-    j["camera"]["orbit"]["azimuth"] = 0;
-    j["camera"]["orbit"]["elevation"] = 8;
-    j["camera"]["orbit"]["distance"] = num(std::max(d, 1e-6));
-    j["camera"]["fov"] = kFov;
-    Json::Value lights(Json::arrayValue);
-    auto light = [&](glm::dvec3 dir, glm::dvec3 color) {
-        Json::Value l(Json::objectValue);
-        l["type"] = "directional";
-        l["direction"] = vec(dir);
-        l["color"] = vec(color);
-        lights.append(l);
-    };
-    light({0.4, 0.7, 0.8}, {1.0, 0.97, 0.92});
-    light({-0.6, 0.3, -0.6}, {0.35, 0.38, 0.45});
-    j["lights"] = lights;
-    j["attributes"]["hairColor"] = vec(glm::dvec3(fit.hairColor));
-    j["attributes"]["ks"] = 0.35;
-    j["attributes"]["exponent"] = 30;
+    Json::Value j = framedSceneJson(fit.boundsMin, fit.boundsMax, fit.hairColor);
     Json::Value nodes(Json::arrayValue);
     if (!files.mesh.empty()) {
         Json::Value head(Json::objectValue);

@@ -12,6 +12,7 @@
 #include "engine/hair/slice_passes.h"
 #include "engine/vk/gpu_timer.h"
 #include "engine/vk/vk_check.h"
+#include "shared/strand_points.h"
 
 #include <algorithm>
 #include <chrono>
@@ -51,6 +52,12 @@ struct HairRenderer::Impl {
     uint32_t shellVertices = 0;
     Buffer strands; // explicit strands' points (shared/strand_points.h)
     uint32_t strandPoints = 0;
+    // The strand level of detail: where each rank's points start when the
+    // points come sorted by rank (prepareScene's), else every entry the end;
+    // the widest strand and the box of all, for the ranks a frame may keep.
+    std::array<uint32_t, VKH_STRAND_RANKS + 1> strandRankStart{};
+    float strandMaxWidth = 0.0f;
+    glm::vec3 strandLo{0.0f}, strandHi{0.0f};
     uint64_t nodeBytes = 0;
     FrameTargets targets;
     // The previous size's: the viewer alternates between two sizes (moving
@@ -119,7 +126,33 @@ struct HairRenderer::Impl {
     AppendPass::Draws draws(const RenderSettings& s) const {
         return {s.drawVolumeBox ? box.indirect() : VK_NULL_HANDLE,
                 clusters.empty() ? VK_NULL_HANDLE : clusters.indirect(), shellVertices,
-                strandPoints, !clusters.empty() && clusters.merged()};
+                strandPointsDrawn(s), !clusters.empty() && clusters.merged()};
+    }
+
+    // The strands' points a frame draws: with the level of detail, only the
+    // ranks that the widest strand at the nearest depth of their box could
+    // keep (strand_append.vert decides segment by segment among them).
+    uint32_t strandPointsDrawn(const RenderSettings& s) const {
+        if (s.strandLodPixels <= 0.0f || strandPoints == 0)
+            return strandPoints;
+        const Camera c = frameCamera(s);
+        const glm::vec3 f = c.forward();
+        float nearest = INFINITY;
+        for (int i = 0; i < 8; ++i) {
+            const glm::vec3 p(i & 1 ? strandHi.x : strandLo.x, i & 2 ? strandHi.y : strandLo.y,
+                              i & 4 ? strandHi.z : strandLo.z);
+            nearest = std::min(nearest, glm::dot(p - c.eye, f));
+        }
+        if (!(nearest > 0.0f))
+            return strandPoints; // the eye among the strands: any may be wide
+        const float pixelsPerWorld =
+            float(s.height) / (2.0f * nearest * std::tan(glm::radians(c.fovYDegrees) * 0.5f));
+        // 1.5: a width off the view's axis projects up to 1/cos of the
+        // half-diagonal field wider than on it (1.2 at 70°).
+        const float kept = 1.5f * strandMaxWidth * pixelsPerWorld / s.strandLodPixels;
+        const uint32_t ranks = uint32_t(
+            std::clamp(std::ceil(double(kept) * VKH_STRAND_RANKS), 1.0, double(VKH_STRAND_RANKS)));
+        return strandRankStart[ranks];
     }
 
     // Mesh, slice and (if countFirst) the counting pre-pass: one submission.
@@ -337,6 +370,24 @@ void HairRenderer::setStrands(const std::vector<glm::uvec4>& points) {
     const size_t bytes = points.size() * sizeof(glm::uvec4);
     VKH_ASSERT_LE(uint64_t(bytes), uint64_t(m_dev.properties().limits.maxStorageBufferRange));
     m.strandPoints = uint32_t(points.size());
+    m.strandRankStart.fill(m.strandPoints);
+    m.strandMaxWidth = 0.0f;
+    m.strandLo = glm::vec3(INFINITY), m.strandHi = glm::vec3(-INFINITY);
+    bool sorted = true;
+    uint32_t rank = 0;
+    m.strandRankStart[0] = 0;
+    for (uint32_t i = 0; i < m.strandPoints; ++i) {
+        const glm::vec3 p = gpu::strandPointPosition(points[i]);
+        m.strandLo = glm::min(m.strandLo, p), m.strandHi = glm::max(m.strandHi, p);
+        m.strandMaxWidth = std::max(m.strandMaxWidth, gpu::strandPointWidth(points[i]));
+        const uint32_t r = gpu::strandPointRank(points[i]);
+        sorted = sorted && r >= rank;
+        for (; rank < r; ++rank)
+            m.strandRankStart[rank + 1] = i;
+    }
+    if (!sorted) // every rank drawn; the shader still keeps each segment by its rank
+        m.strandRankStart.fill(m.strandPoints);
+    m.strandRankStart[0] = 0;
     m.strands = {};
     if (!points.empty()) {
         m.strands = Buffer::create(m_dev, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, kHostVisible);
@@ -454,6 +505,7 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
     big.clusterSlicePixels *= float(n);
     big.clusterSpanPixels *= float(n);
     big.meshLodPixels *= float(n);
+    big.strandLodPixels *= float(n);
     RgbaImage img = renderSamples(big, placement, statsOut, readback);
     if (statsOut)
         statsOut->supersample = n;

@@ -21,7 +21,8 @@ double cross2(glm::dvec2 a, glm::dvec2 b) {
 RgbaImage renderStrandOpacity(const std::vector<glm::uvec4>& points, const RenderSettings& s) {
     RgbaImage img(s.width, s.height);
     std::vector<double> clear(size_t(s.width) * s.height, 1.0); // Π(1 − α)
-    const glm::mat4 vp = s.camera.projection(float(s.width) / float(s.height)) * s.camera.view();
+    const Camera cam = frameCamera(s);
+    const glm::mat4 vp = cam.projection(float(s.width) / float(s.height)) * cam.view();
     const glm::dvec2 size(s.width, s.height);
     auto toScreen = [&](glm::vec3 p, double& w) {
         const glm::vec4 c = vp * glm::vec4(p, 1.0f);

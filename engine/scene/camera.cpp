@@ -1,6 +1,8 @@
 #include "engine/scene/camera.h"
 
+#include <algorithm>
 #include <cmath>
+#include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
 namespace vkh {
@@ -26,6 +28,28 @@ glm::mat4 Camera::projection(float aspect) const {
     glm::mat4 p = glm::perspectiveRH_ZO(glm::radians(fovYDegrees), aspect, nearPlane, farPlane);
     p[1][1] *= -1.0f; // Vulkan's clip space has y pointing down
     return p;
+}
+
+Camera Camera::clippedTo(glm::vec3 lo, glm::vec3 hi) const {
+    if (fixedClip || !(lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z))
+        return *this;
+    // The box's depth range along the view: the corners bound it.
+    const glm::vec3 f = forward();
+    float dmin = INFINITY, dmax = -INFINITY;
+    for (int i = 0; i < 8; ++i) {
+        glm::vec3 p(i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z);
+        float d = glm::dot(p - eye, f);
+        dmin = std::min(dmin, d), dmax = std::max(dmax, d);
+    }
+    Camera c = *this;
+    if (!(dmax > 0.0f) || !std::isfinite(dmax))
+        return c; // all behind the eye: nothing to see, keep the planes
+    // A margin of 1% of the depth range and of the far distance keeps the
+    // box's nearest and farthest points off the planes.
+    const float margin = 0.01f * std::max(dmax - dmin, dmax);
+    c.farPlane = dmax + margin;
+    c.nearPlane = std::max(dmin - margin, c.farPlane * 1e-4f);
+    return c;
 }
 
 } // namespace vkh

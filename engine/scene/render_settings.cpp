@@ -17,10 +17,14 @@ VolumePlacement VolumePlacement::standing(float size) {
     return {m};
 }
 
+Camera frameCamera(const RenderSettings& s) {
+    return s.camera.clippedTo(s.boundsMin, s.boundsMax);
+}
+
 gpu::FrameUniforms makeFrameUniforms(const RenderSettings& s, const VolumePlacement& v,
                                      std::array<uint32_t, 3> res, uint32_t nodeCapacity) {
     gpu::FrameUniforms u{};
-    const Camera& c = s.camera;
+    const Camera c = frameCamera(s);
     float aspect = float(s.width) / float(s.height);
     u.viewProj = c.projection(aspect) * c.view();
     u.invViewProj = glm::inverse(u.viewProj);
@@ -72,6 +76,7 @@ gpu::FrameUniforms makeFrameUniforms(const RenderSettings& s, const VolumePlacem
                              (s.fullListStats ? VKH_FRAME_FULL_STATS : 0u),
                          0u, 0u, 0u);
     u.shadowLights = glm::ivec4(-1, -1, -1, -1);
+    u.strandLod = glm::vec4(std::max(s.strandLodPixels, 0.0f), 0.0f, 0.0f, 0.0f);
     return u;
 }
 

@@ -52,6 +52,10 @@ struct RenderSettings {
     // Level-of-detail thresholds stay in output pixels. 1: one sample a pixel.
     uint32_t supersample = 1;
     Camera camera = Camera::orbit({0.0f, 0.0f, 0.0f}, 30.0f, 20.0f, 2.2f);
+    // The world box of everything the frame draws (prepareScene fills it):
+    // the camera's near and far planes hold it (Camera::clippedTo, frameCamera).
+    // Empty (lo > hi): the camera's own planes.
+    glm::vec3 boundsMin{1.0f}, boundsMax{-1.0f};
     std::vector<Light> lights{Light{}, Light{false, {-0.6f, 0.3f, -0.7f}, {0.35f, 0.38f, 0.45f}}};
     Shading shading;                // material 0
     std::vector<Shading> materials; // materials 1 … (clusters refer to them by index)
@@ -94,6 +98,12 @@ struct RenderSettings {
     // Meshes may be drawn at a coarser level of detail whose error is at most
     // this many pixels (engine/scene/mesh_lod.h); 0: always the full mesh.
     float meshLodPixels = 0.0f;
+    // Explicit strands thinner than this many pixels are drawn as a random,
+    // seeded subset (each strand's rank, shared/strand_points.h), widened so
+    // that the expected coverage of every pixel is the full strands'
+    // (stochastic simplification, strand_append.vert); 0: every strand.
+    // `vkhair render` uses 0.5; the library's callers get every strand.
+    float strandLodPixels = 0.0f;
     // A progress line on stderr (on a terminal) for frames over a second,
     // counting the pixels of finished buckets.
     bool progress = false;
@@ -107,6 +117,10 @@ struct VolumePlacement {
     glm::mat4 texToWorld;
     static VolumePlacement standing(float size = 1.0f);
 };
+
+// The camera the frame is drawn with: s.camera with its near and far planes
+// fitted to s's bounds (unless the camera fixes them).
+Camera frameCamera(const RenderSettings& s);
 
 // The per-frame constants of the hair passes: view, shading, and the slicing
 // geometry (spacing from the texture's resolution along the view, the box's

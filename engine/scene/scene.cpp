@@ -439,6 +439,20 @@ Status parseCamera(const JsonDoc* doc, const Json::Value& cam, Scene& scene) {
     double fov = scene.camera.fovYDegrees;
     VKH_TRY(cf.number("fov", fov, {1.0, 179.0}));
     scene.camera.fovYDegrees = float(fov);
+    // Near and far planes: fitted to what the frame draws unless the scene
+    // fixes both (Camera::clippedTo).
+    if (cf.has("near") || cf.has("far")) {
+        if (!cf.has("near") || !cf.has("far"))
+            return cf.error(cam, "field 'camera': give both \"near\" and \"far\", or neither "
+                                 "(then they follow the scene's bounds)");
+        double n = 0, fa = 0;
+        VKH_TRY(cf.number("near", n, {0.0, 1e30, true}));
+        VKH_TRY(cf.number("far", fa, {0.0, 1e30, true}));
+        if (!(fa > n * 1.0001))
+            return cf.error(*cf.get("far"), "field 'camera.far': must be beyond \"near\"");
+        scene.camera.nearPlane = float(n), scene.camera.farPlane = float(fa);
+        scene.camera.fixedClip = true;
+    }
     VKH_TRY(cf.rejectUnknown());
     if (glm::length(scene.camera.eye - scene.camera.target) < 1e-6f)
         return cf.error(cam, "field 'camera': the eye must differ from the target");

@@ -1,5 +1,6 @@
 #include "engine/scene/scene_setup.h"
 
+#include "common/rng.h"
 #include "engine/scene/cluster_growth.h"
 #include "engine/scene/gltf_mesh.h"
 #include "engine/scene/mesh_distance.h"
@@ -17,6 +18,10 @@
 namespace vkh {
 
 namespace {
+
+// The strand level of detail's shuffle: fixed, so a scene's strands keep
+// their ranks (and a frame its pixels) from run to run.
+constexpr uint64_t kStrandRankSeed = 0x5eedu;
 MeshPrimitive uvSphere(float radius, glm::vec4 color) {
     MeshPrimitive p;
     p.mesh = "sphere";
@@ -364,7 +369,13 @@ Result<std::vector<uint32_t>> assignMaterials(const Scene& scene, PreparedScene&
 }
 
 // Each strand file read, transformed to world space and packed for the GPU.
+// Each strand gets a rank for the strand level of detail (shared/strand_points.h):
+// a seeded shuffle of the node's strands cut into VKH_STRAND_RANKS equal
+// shares, so that any fraction kept is that fraction of the strands, spread
+// over the whole model; then every node's strands are emitted rank by rank,
+// so that a frame keeping ranks below k draws a prefix of the buffer.
 Status loadStrands(const Scene& scene, PreparedScene& out) {
+    std::vector<std::vector<glm::uvec4>> byRank(VKH_STRAND_RANKS);
     uint64_t total = 0;
     for (size_t k = 0; k < scene.strands.size(); ++k) {
         const SceneStrands& s = scene.strands[k];
@@ -375,19 +386,34 @@ Status loadStrands(const Scene& scene, PreparedScene& out) {
         if (total > kMaxStrandPoints)
             return makeError(s.file, ": the scene's strands have ", total, " points; at most ",
                              kMaxStrandPoints, " fit one storage binding on every device");
+        const size_t n = m->strands();
+        std::vector<uint32_t> order(n);
+        for (size_t j = 0; j < n; ++j)
+            order[j] = uint32_t(j);
+        Pcg32 rng(kStrandRankSeed, k);
+        for (size_t j = n; j > 1; --j)
+            std::swap(order[j - 1], order[rng.below(uint32_t(j))]);
         // Widths scale with the transform (the cube root of its volume scale).
         const float scale = std::cbrt(std::fabs(glm::determinant(glm::mat3(s.transform))));
         const uint32_t material = out.strandMaterials[k];
         size_t at = 0;
-        for (uint32_t count : m->counts) {
+        for (size_t j = 0; j < n; ++j) {
+            const uint32_t count = m->counts[j];
+            const uint32_t rank = uint32_t(uint64_t(order[j]) * VKH_STRAND_RANKS / n);
+            std::vector<glm::uvec4>& dst = byRank[rank];
             for (uint32_t i = 0; i < count; ++i, ++at) {
                 const glm::vec3 p = glm::vec3(s.transform * glm::vec4(m->points[at], 1.0f));
                 const float w = s.width > 0.0 ? float(s.width)
                                               : scale * (m->thickness.empty() ? m->defaultThickness
                                                                               : m->thickness[at]);
-                out.strandPoints.push_back(gpu::packStrandPoint(p, w, material, i + 1 == count));
+                dst.push_back(gpu::packStrandPoint(p, w, material, i + 1 == count, rank));
             }
         }
+    }
+    out.strandPoints.reserve(size_t(total));
+    for (std::vector<glm::uvec4>& r : byRank) {
+        out.strandPoints.insert(out.strandPoints.end(), r.begin(), r.end());
+        r = {};
     }
     return {};
 }
@@ -433,7 +459,31 @@ Result<PreparedScene> prepareScene(const Scene& scene, int threads, bool progres
     out.clusterMaterials = std::move(*materialOf);
     VKH_TRY(loadStrands(scene, out));
     VKH_TRY(redrapeScene(out, progress));
+    sceneBounds(out, s.boundsMin, s.boundsMax);
     return out;
+}
+
+void sceneBounds(const PreparedScene& scene, glm::vec3& lo, glm::vec3& hi) {
+    lo = glm::vec3(INFINITY), hi = glm::vec3(-INFINITY);
+    auto add = [&](glm::vec3 p, float r) {
+        if (!std::isfinite(p.x + p.y + p.z + r))
+            return;
+        lo = glm::min(lo, p - r), hi = glm::max(hi, p + r);
+    };
+    // A contour lies within its radius along the normal and radius × aspect
+    // along the binormal, its bend moving the wide axis's ends by at most
+    // bend·(radius·aspect)²/2: a sphere of that holds it.
+    for (const gpu::ClusterRing& r : scene.rings.rings) {
+        const float wide = r.normal.w * std::max(1.0f, r.binormal.w);
+        add(glm::vec3(r.origin), wide + 0.5f * std::fabs(r.shape.x) * wide * wide);
+    }
+    for (const MeshPrimitive& m : scene.meshes)
+        for (const glm::vec3& p : m.positions)
+            add(p, 0.0f);
+    for (const glm::uvec4& p : scene.strandPoints)
+        add(gpu::strandPointPosition(p), 0.5f * gpu::strandPointWidth(p));
+    for (const gpu::SliceVertex& v : scene.shellVertices)
+        add(glm::vec3(v.world), 0.0f);
 }
 
 } // namespace vkh

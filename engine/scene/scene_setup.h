@@ -70,6 +70,11 @@ std::vector<const texelgen::FuzzyTexture*>
 texturePointers(const std::vector<texelgen::FuzzyTexture>& textures);
 std::vector<uint32_t> textureWidths(const std::vector<texelgen::FuzzyTexture>& textures);
 
+// The world box of everything `scene` draws: its clusters' contours, meshes,
+// strands and shells (empty, lo > hi, when it draws nothing). prepareScene
+// puts it in the settings, for the camera's near and far planes.
+void sceneBounds(const PreparedScene& scene, glm::vec3& lo, glm::vec3& hi);
+
 // progress: progress lines on stderr for inline bakes, growth and drapes
 // that take more than a second (common/progress.h).
 Result<PreparedScene> prepareScene(const Scene& scene, int threads = 0, bool progress = false);

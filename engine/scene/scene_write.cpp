@@ -50,6 +50,10 @@ Json::Value sceneToJson(const Scene& s) {
     j["camera"]["target"] = vec(glm::dvec3(s.camera.target));
     j["camera"]["up"] = vec(glm::dvec3(s.camera.up));
     j["camera"]["fov"] = s.camera.fovYDegrees;
+    if (s.camera.fixedClip) {
+        j["camera"]["near"] = s.camera.nearPlane;
+        j["camera"]["far"] = s.camera.farPlane;
+    }
     Json::Value lights(Json::arrayValue);
     for (const Light& l : s.lights) {
         Json::Value lj(Json::objectValue);

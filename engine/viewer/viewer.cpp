@@ -102,6 +102,7 @@ class Viewer {
           m_editor(renderer, std::move(scene)), m_home(m_settings.camera),
           m_watched(mtime(cfg.watchFile)) {
         m_lastEye = m_settings.camera.eye, m_lastTarget = m_settings.camera.target;
+        roomForEdits(m_settings);
         m_antialias = m_settings.supersample;
         m_stillSpanPixels = m_settings.clusterSpanPixels;
         m_stillMeshLodPixels = m_settings.meshLodPixels;
@@ -159,6 +160,17 @@ class Viewer {
     }
 
   private:
+    // The panel's edits (radius up to 3×, tension, drapes) may take the hair
+    // past the bounds the scene was loaded with: the clipping planes hold a
+    // box twice as wide about the same centre, at a cost in depth precision
+    // far below what the frame resolves.
+    static void roomForEdits(RenderSettings& s) {
+        if (!(s.boundsMin.x <= s.boundsMax.x))
+            return;
+        const glm::vec3 c = 0.5f * (s.boundsMin + s.boundsMax), h = s.boundsMax - c;
+        s.boundsMin = c - 2.0f * h, s.boundsMax = c + 2.0f * h;
+    }
+
     // Camera (mouse, scripted spin), keys (F home, S screenshot, R reload)
     // and the watched file.
     void steer() {
@@ -197,6 +209,7 @@ class Viewer {
         const Camera keep = m_settings.camera;
         m_settings = again->settings;
         m_settings.camera = keep;
+        roomForEdits(m_settings);
         m_antialias = m_settings.supersample;
         m_stillSpanPixels = m_settings.clusterSpanPixels;
         m_stillMeshLodPixels = m_settings.meshLodPixels;

@@ -22,17 +22,18 @@ using uint = uint32_t;
 #define VKH_MAX_LIGHTS 4
 #define VKH_MAX_MATERIALS 8
 #define VKH_MAX_HAIR_TEXTURES 8 // fuzzy textures one frame can use (clusters pick one each)
-#define VKH_SLICE_VERTICES 12 // a slice polygon has at most 6 corners: 4 triangles
+#define VKH_SLICE_VERTICES 12   // a slice polygon has at most 6 corners: 4 triangles
 #define VKH_LIST_END 0xffffffffu
 #define VKH_EXACT_SORT_NODES 256 // lists up to this long are sorted exactly
 
 // Counters written by the hair passes (a storage buffer of uints).
-#define VKH_COUNTER_NODES 0      // nodes requested (may exceed the pool)
-#define VKH_COUNTER_FRAGMENTS 1  // fragments rasterized by the append pass
-#define VKH_COUNTER_MAX_LIST 2   // longest per-pixel list seen by resolve (exact with full statistics)
-#define VKH_COUNTER_RESOLVED 3   // nodes read by resolve
-#define VKH_COUNTER_TAIL 4       // nodes beyond the exact-sort limit (approximated)
-#define VKH_COUNTER_UNSORTED 5   // pixels whose lists resolve had to sort
+#define VKH_COUNTER_NODES 0     // nodes requested (may exceed the pool)
+#define VKH_COUNTER_FRAGMENTS 1 // fragments rasterized by the append pass
+#define VKH_COUNTER_MAX_LIST                                                                       \
+    2 // longest per-pixel list seen by resolve (exact with full statistics)
+#define VKH_COUNTER_RESOLVED 3      // nodes read by resolve
+#define VKH_COUNTER_TAIL 4          // nodes beyond the exact-sort limit (approximated)
+#define VKH_COUNTER_UNSORTED 5      // pixels whose lists resolve had to sort
 #define VKH_COUNTER_REGION_PIXELS 6 // pixels where a hair-growing mesh region is the nearest mesh
 #define VKH_COUNTER_REGION_BARE 7   // ...of those, covered by hair of opacity < 0.5
 // VkDispatchIndirectCommand of the sorting resolve pass (x, y, z), 16-byte aligned.
@@ -48,16 +49,16 @@ struct FrameUniforms {
     mat4 invViewProj; // clip (Vulkan NDC, depth 0..1) to world
     mat4 texToWorld;  // fuzzy-texture cube [0,1]^3 to world
     mat4 worldToTex;
-    vec4 eye;         // xyz world eye position, w = near plane distance
-    vec4 forward;     // xyz unit view direction, w = slice spacing (world, along forward)
+    vec4 eye;     // xyz world eye position, w = near plane distance
+    vec4 forward; // xyz unit view direction, w = slice spacing (world, along forward)
     vec4 lightVec[VKH_MAX_LIGHTS];   // xyz: direction to light (w = 0) or position (w = 1)
     vec4 lightColor[VKH_MAX_LIGHTS]; // rgb intensity
-    vec4 background;  // premultiplied linear RGBA
-    uvec4 counts;     // x lights, y node capacity, z width, w height
-    vec4 volume;      // x cell size (texture units, geometric mean), y alpha cut-off,
-                      // z texture-to-world scale, w max slices
-    vec4 boxRange;    // x nearest, y farthest corner of the texture's box along forward
-    uvec4 flags;      // x: VKH_FRAME_* bits
+    vec4 background;                 // premultiplied linear RGBA
+    uvec4 counts;                    // x lights, y node capacity, z width, w height
+    vec4 volume;   // x cell size (texture units, geometric mean), y alpha cut-off,
+                   // z texture-to-world scale, w max slices
+    vec4 boxRange; // x nearest, y farthest corner of the texture's box along forward
+    uvec4 flags;   // x: VKH_FRAME_* bits
     vec4 materialColor[VKH_MAX_MATERIALS];   // rgb linear albedo, w = density scale
     vec4 materialShading[VKH_MAX_MATERIALS]; // x ambient, y Kd, z Ks, w Phong exponent p
     // x model (0 Kajiya–Kay, 1 R/TRT/TT lobes), y R shift α, z R width β (radians),
@@ -73,6 +74,10 @@ struct FrameUniforms {
     // x and y shadow (−1: none).
     mat4 worldToShadow;
     ivec4 shadowLights;
+    // Explicit strands' level of detail (strand_append.vert): x the width, in
+    // frame pixels, below which strands are drawn as a random subset widened
+    // to keep their expected coverage; 0 draws every strand as it is.
+    vec4 strandLod;
 };
 
 // FrameUniforms::flags.x
@@ -97,12 +102,12 @@ struct SliceVertex {
     // stands for up to VKH_MAX_SLICE_MERGE consecutive ones (sub-slices, near to
     // far), sampled along the eye ray. tex.xy is sub-slice 0's (s, t) where the
     // ray through this vertex crosses it; these are the others', and their slabs.
-    vec4 subTex12;   // (s, t) of sub-slices 1 and 2
-    vec4 subTex3;    // xy (s, t) of sub-slice 3, zw unused
-    vec4 subSlab;    // xyz slab thickness in cells of sub-slices 1..3 (0's is world.w),
-                     // w sub-slices (0 or 1: an ordinary slice)
-    vec4 subRay;     // where each sub-slice crosses the eye's ray through this vertex:
-                     // eye + subRay[j]·(world − eye) (1 for the drawn slice)
+    vec4 subTex12; // (s, t) of sub-slices 1 and 2
+    vec4 subTex3;  // xy (s, t) of sub-slice 3, zw unused
+    vec4 subSlab;  // xyz slab thickness in cells of sub-slices 1..3 (0's is world.w),
+                   // w sub-slices (0 or 1: an ordinary slice)
+    vec4 subRay;   // where each sub-slice crosses the eye's ray through this vertex:
+                   // eye + subRay[j]·(world − eye) (1 for the drawn slice)
 };
 #define VKH_MAX_SLICE_MERGE 4u
 

@@ -195,6 +195,15 @@ expect_fail fit-data-width "give --width" fit "$tmp/e.data" -o "$tmp/out/f.json"
 printf 'HAIR' >"$tmp/one.hair"; head -c 124 /dev/zero >>"$tmp/one.hair"
 expect_fail fit-empty "one.hair" fit "$tmp/one.hair" -o "$tmp/out/f.json"
 expect_fail fit-clusters "--clusters" fit "$tmp/e.hair" -o "$tmp/out/f.json" --clusters 0
+# A strand model rendered as it is, framed by its bounds (.data: a width
+# from its extent); its frame is the fitted scene's, so the two images match
+# in size; bad models refused with nothing written.
+if "$vkhair" render "$tmp/e.hair" -o "$tmp/fit/m.png" --size 48x48 --antialias 1 --validate -q 2>"$tmp/model.err" &&
+   "$vkhair" render "$tmp/e.data" -o "$tmp/fit/d.png" --size 48x48 --antialias 1 --validate -q 2>>"$tmp/model.err" &&
+   [ -s "$tmp/fit/m.png" ] && [ -s "$tmp/fit/d.png" ]; then ok; else bad "render MODEL: $(cat "$tmp/model.err")"; fi
+expect_fail render-model-trunc "trunc.hair: byte 300: truncated" render "$tmp/trunc.hair" -o "$tmp/out/m.png"
+expect_fail render-model-empty "no points" render "$tmp/one.hair" -o "$tmp/out/m.png"
+expect_fail render-strand-width "--strand-width is for strand models" render "$scenes/fig7_6.json" -o "$tmp/out/m.png" --strand-width 0.001
 
 # Explicit strands: the exported .hair drawn as a scene node; a missing or
 # wrong strand file is refused with its position.

@@ -25,6 +25,14 @@ cat >"$tmp/tol.json" <<'TOL'
 TOL
 if "$compare" "$tmp/view.png" "$tmp/render.png" --tolerance "$tmp/tol.json" >/dev/null; then ok; else bad "screenshot differs from render"; fi
 
+# A strand model shown on its own, framed by its bounds: the same picture
+# as `vkhair render` of it.
+lock="$(dirname "$0")/../data/strand_lock.hair"
+if xvfb-run -a -s "-screen 0 640x480x24" "$vkhair" view "$lock" --size 160x120 \
+     --frames 4 --screenshot "$tmp/model.png" --validate 2>"$tmp/merr" &&
+   "$vkhair" render "$lock" --size 160x120 -o "$tmp/model_render.png" --validate -q &&
+   "$compare" "$tmp/model.png" "$tmp/model_render.png" --tolerance "$tmp/tol.json" >"$tmp/mcmp"; then ok; else bad "view MODEL.hair: $(cat "$tmp/merr" "$tmp/mcmp" 2>/dev/null)"; fi
+
 # Resizing the window half-way: the swapchain is remade, validation stays
 # quiet, and the final screenshot has the new size and equals a render of it.
 if xvfb-run -a -s "-screen 0 640x480x24" "$vkhair" view "$scenes/fig7_6.json" --size 160x120 \

@@ -21,6 +21,9 @@ GOLDEN_CASES=(
   "scene_braid|@scenes/braid.json|"
   "scene_fig7_5|@scenes/fig7_5.json|"
   "scene_fur|@scenes/fur.json|"
-  "scene_strands|@tests/data/strands_scene.json|"
+  "scene_strands|@tests/data/strands_scene.json|--strand-lod-pixels 0"
+  "scene_strands_lod|@tests/data/strands_scene.json|"
 )
 # Scene images take their size and background from the scene (256², grey).
+# scene_strands draws every strand; scene_strands_lod the default strand level
+# of detail (a seeded subset of the lock, widened).
