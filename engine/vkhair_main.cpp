@@ -58,7 +58,10 @@ Result<Session> open(const RenderFlags& s, RenderSettings* settings) {
     auto r = HairRenderer::create(**dev);
     if (!r)
         return r.error();
-    if (Status fits = (*r)->checkClusters(content->rings, *settings); !fits)
+    Status fits = (*r)->checkVolumes(texturePointers(content->textures));
+    if (fits)
+        fits = (*r)->checkClusters(content->rings, *settings);
+    if (!fits)
         return makeError(s.scene.empty() ? s.fzt : s.scene, ": ", fits.error().message);
     (*r)->setScene(*content);
     return Session{std::move(*dev), std::move(*r), std::move(content->textures[0])};

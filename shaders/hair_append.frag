@@ -62,6 +62,7 @@ layout(location = 5) in float inAlong;         // 1 + u along a cluster, 0 for t
 // material | VKH_TILING_* << 8 | (tiles across − 1) << 12 | root fade << 16
 layout(location = 6) flat in uint inMaterial;
 layout(location = 7) flat in vec4 inSlot;     // u.volumeSlot of that texture
+layout(location = 12) flat in float inSlotX;  // u.volumeOrigin[…].x: its column
 // Merged slices (shared_types.h SliceVertex::subTex12): the other sub-slices'
 // (s, t), their slabs in cells, and how many there are (0 or 1: one slice).
 layout(location = 8) in vec4 inSubTex12;
@@ -165,7 +166,9 @@ void main() {
             // Explicit LOD: 3D textures have one level and no derivatives are needed.
             bool flipY = false;
             vec2 fetch = vec2(st.x, across > 1.0 ? tiled(st.y * across, true, halfY, flipY) : st.y);
-            vec4 t = textureLod(volumeTex, vec3(fetch * inSlot.xy, inSlot.z + tc.z * inSlot.w), 0.0);
+            vec4 t = textureLod(volumeTex,
+                                vec3(vec2(inSlotX, 0.0) + fetch * inSlot.xy, inSlot.z + tc.z * inSlot.w),
+                                0.0);
             if (flipY)
                 t.y = -t.y;
             if (mirrored)

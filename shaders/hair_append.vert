@@ -14,6 +14,7 @@ layout(location = 4) flat out vec4 outSlab; // unit normal, thickness in cells
 layout(location = 5) out float outAlong;    // 1 + u along a cluster, 0 for the box
 layout(location = 6) flat out uint outMaterial;
 layout(location = 7) flat out vec4 outSlot; // the texture's place in the atlas (FrameUniforms::volumeSlot)
+layout(location = 12) flat out float outSlotX; // and its column's (FrameUniforms::volumeOrigin)
 layout(location = 8) out vec4 outSubTex12;    // merged slices (SliceVertex::subTex12)
 layout(location = 9) out vec2 outSubTex3;
 layout(location = 10) flat out vec4 outSubSlab;
@@ -35,6 +36,8 @@ void main() {
     outMaterial = uint(v.tex.w) | (uint(v.frameN.w) << 8);
     // Looked up per vertex, not per fragment: flat varyings cost nothing to
     // interpolate, a uniform array indexed per lane is a gather.
-    outSlot = u.volumeSlot[min(uint(v.frameB.w), uint(VKH_MAX_HAIR_TEXTURES - 1))];
+    const uint texture = min(uint(v.frameB.w), uint(VKH_MAX_HAIR_TEXTURES - 1));
+    outSlot = u.volumeSlot[texture];
+    outSlotX = u.volumeOrigin[texture].x;
     gl_Position = u.viewProj * vec4(v.world.xyz, 1.0);
 }

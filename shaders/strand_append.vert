@@ -28,6 +28,7 @@ layout(location = 4) flat out vec4 outSlab;
 layout(location = 5) out float outAlong;
 layout(location = 6) flat out uint outMaterial;
 layout(location = 7) flat out vec4 outSlot;
+layout(location = 12) flat out float outSlotX;
 layout(location = 8) out vec4 outSubTex12; // merged slices only: unused
 layout(location = 9) out vec2 outSubTex3;
 layout(location = 10) flat out vec4 outSubSlab;
@@ -71,6 +72,7 @@ void main() {
     vec4 q0 = u.viewProj * vec4(p0, 1.0), q1 = u.viewProj * vec4(p1, 1.0);
     outMaterial = strandPointMaterial(a.w) | (uint(VKH_TILING_ONCE) << 8);
     outSlot = vec4(0.0);
+    outSlotX = 0.0;
     outSubTex12 = vec4(0.0);
     outSubTex3 = vec2(0.0);
     outSubSlab = vec4(0.0);

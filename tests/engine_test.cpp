@@ -3,8 +3,10 @@
 #include "common/rng.h"
 #include "engine/hair/cluster_lod.h"
 #include "engine/hair/hair_renderer.h"
+#include "engine/hair/hair_textures.h"
 #include "engine/reference/cpu_reference.h"
 #include "engine/reference/strand_reference.h"
+#include "engine/scene/cluster_geometry.h"
 #include "engine/scene/generalized_cylinder.h"
 #include "engine/scene/scene_setup.h"
 #include "interchange/strand_files.h"
@@ -631,6 +633,86 @@ TEST_F(Engine, ClustersEachDrawTheirOwnFuzzyTexture) {
     EXPECT_GT(compareImages(half(both, true), half(wrong, true), 0.02).rmse, 0.01);
 }
 
+TEST(VolumeAtlas, TexturesFillColumnsWithinTheLargestImageAndNeverOverlap) {
+    // Textures 8 and 16 cells across, 30…100 tall, in an image of at most 256
+    // texels a side: each column fills in height before the next begins; every
+    // texture lies inside the atlas within its texel of zeros, apart from the rest.
+    std::vector<texelgen::FuzzyTexture> ts(12);
+    for (size_t i = 0; i < ts.size(); ++i)
+        ts[i].nx = i % 2 ? 8 : 16, ts[i].ny = 16, ts[i].nz = 30 + uint32_t(i) * 7;
+    std::vector<const texelgen::FuzzyTexture*> ptr;
+    for (const auto& t : ts)
+        ptr.push_back(&t);
+    auto l = planVolumeAtlas(ptr, 256, 1ull << 30);
+    ASSERT_TRUE(l) << l.error().message;
+    EXPECT_LE(l->nz, 256u);
+    EXPECT_EQ(l->nx % 18u, 0u); // columns of the widest texture and its zeros
+    EXPECT_GT(l->nx, 18u);      // more than one
+    for (size_t i = 0; i < ts.size(); ++i) {
+        const glm::uvec3 o = l->origins[i];
+        EXPECT_GE(o.x, 1u);
+        EXPECT_GE(o.z, 1u);
+        EXPECT_LE(o.x + ts[i].nx + 1, l->nx);
+        EXPECT_LE(o.z + ts[i].nz + 1, l->nz);
+        for (size_t j = 0; j < i; ++j) {
+            const glm::uvec3 p = l->origins[j];
+            const bool apart = o.x >= p.x + ts[j].nx + 2 || p.x >= o.x + ts[i].nx + 2 ||
+                               o.z >= p.z + ts[j].nz + 2 || p.z >= o.z + ts[i].nz + 2;
+            EXPECT_TRUE(apart) << i << " and " << j;
+        }
+    }
+    // Too tall for the image, too many columns, too many bytes: errors that say so.
+    auto tall = planVolumeAtlas(ptr, 64, 1ull << 30);
+    ASSERT_FALSE(tall);
+    EXPECT_NE(tall.error().message.find("largest 3D image (64 texels)"), std::string::npos);
+    auto wide = planVolumeAtlas(ptr, 110, 1ull << 30);
+    ASSERT_FALSE(wide);
+    EXPECT_NE(wide.error().message.find("columns"), std::string::npos) << wide.error().message;
+    auto heavy = planVolumeAtlas(ptr, 256, 1u << 16);
+    ASSERT_FALSE(heavy);
+    EXPECT_NE(heavy.error().message.find("MiB"), std::string::npos);
+}
+
+TEST_F(Engine, ATextureInTheAtlassNextColumnDrawsAsItDoesAlone) {
+    // 21 empty textures 200 cells tall fill more than lavapipe's 4096-texel
+    // column, so the curly texture after them starts another: a cluster
+    // drawing it must look as the same cluster with the texture alone.
+    texelgen::FuzzyTexture curly = bake("curly", 4, 32), empty;
+    empty.nx = empty.ny = 1, empty.nz = 200;
+    empty.density.assign(200, 0);
+    empty.tangent.assign(200, {0, 0, 0, 0});
+    std::vector<const texelgen::FuzzyTexture*> many(21, &empty);
+    many.push_back(&curly);
+    auto l = planVolumeAtlas(many, gDevice->properties().limits.maxImageDimension3D,
+                             gDevice->maxAllocation());
+    ASSERT_TRUE(l) << l.error().message;
+    ASSERT_GT(l->origins.back().x, 1u) << "the curly texture should start a column";
+    ASSERT_TRUE(gRenderer->checkVolumes(many));
+    SceneCluster c;
+    c.shape.trajectory = {{0, -0.5, 0}, {0, 0.5, 0}};
+    c.shape.rootRadius = c.shape.tipRadius = 0.2;
+    RenderSettings s = smallFrame(64, 64);
+    s.drawVolumeBox = false;
+    s.shadows = false;
+    s.background = glm::vec4(0.0f);
+    s.camera.eye = {0, 0, 3};
+    gRenderer->setShadowVolume(nullptr);
+    gRenderer->setVolumes(many);
+    gRenderer->setClusters(
+        buildClusterRings({c}, {0}, {21}, {1u, 1u, 1u, 1u, 1u, 1u, 1u, 1u, 1u, 1u, 1u,
+                                           1u, 1u, 1u, 1u, 1u, 1u, 1u, 1u, 1u, 1u, 32u}));
+    const RgbaImage inColumn = gRenderer->render(s, VolumePlacement::standing(), nullptr);
+    gRenderer->setVolume(curly);
+    gRenderer->setClusters(buildClusterRings({c}, {0}, 32));
+    const RgbaImage alone = gRenderer->render(s, VolumePlacement::standing(), nullptr);
+    gRenderer->setClusters({});
+    double alpha = 0;
+    for (const glm::vec4& p : alone.pixels)
+        alpha += p.a;
+    EXPECT_GT(alpha, 200.0); // the cluster is in the picture
+    EXPECT_LT(compareImages(inColumn, alone, 1e-3).maxError, 2e-3);
+}
+
 TEST(SceneSetup, MoreFuzzyTexturesThanTheAtlasHoldsIsAnError) {
     std::string textures, nodes;
     for (int i = 0; i <= VKH_MAX_HAIR_TEXTURES; ++i) {
@@ -648,7 +730,8 @@ TEST(SceneSetup, MoreFuzzyTexturesThanTheAtlasHoldsIsAnError) {
     ASSERT_TRUE(scene) << scene.error().message;
     auto ready = prepareScene(*scene, 1);
     ASSERT_FALSE(ready);
-    EXPECT_NE(ready.error().message.find("many.json: the hair uses more than 8 fuzzy textures"),
+    EXPECT_NE(ready.error().message.find("many.json: the hair uses more than " +
+                                         std::to_string(VKH_MAX_HAIR_TEXTURES) + " fuzzy textures"),
               std::string::npos)
         << ready.error().message;
 }

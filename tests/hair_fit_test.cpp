@@ -125,7 +125,8 @@ TEST(HairFit, MappingInvertsTheCylinder) {
 TEST(HairFit, SameInputSameBytesAtAnyThreadCount) {
     const StrandModel m = strandsInside(kThree, 60);
     HairFitOptions o;
-    o.clusters = 12; // more than the texture limit: textures shared
+    o.clusters = 12;
+    o.maxTextures = 5; // fewer than the clusters: textures shared
     o.textureResolution = 8;
     o.threads = 1;
     auto a = fitHair(m, o);
@@ -133,7 +134,7 @@ TEST(HairFit, SameInputSameBytesAtAnyThreadCount) {
     auto b = fitHair(m, o);
     ASSERT_TRUE(a && b);
     ASSERT_EQ(a->clusters.size(), b->clusters.size());
-    EXPECT_LE(a->textures.size(), 8u);
+    EXPECT_LE(a->textures.size(), 5u);
     for (size_t c = 0; c < a->clusters.size(); ++c) {
         EXPECT_EQ(a->clusters[c].strands, b->clusters[c].strands);
         EXPECT_EQ(a->clusters[c].shape.trajectory, b->clusters[c].shape.trajectory);

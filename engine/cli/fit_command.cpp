@@ -5,6 +5,7 @@
 #include "engine/scene/gltf_mesh.h"
 #include "engine/scene/mesh_distance.h"
 #include "interchange/strand_files.h"
+#include "shared/shared_types.h"
 #include "texelgen/fzt_file.h"
 
 #include <CLI/CLI.hpp>
@@ -52,8 +53,8 @@ CLI::App* addFitCommand(CLI::App& app, FitCommandOptions& o) {
         ->check(CLI::Range(4u, 128u))
         ->capture_default_str();
     fit->add_option("--textures", o.fit.maxTextures,
-                    "Most textures to bake (clusters share them beyond; a scene holds 8)")
-        ->check(CLI::Range(1u, 8u))
+                    "Most textures to bake (clusters share them beyond; a scene holds 64)")
+        ->check(CLI::Range(1u, uint32_t(VKH_MAX_HAIR_TEXTURES)))
         ->capture_default_str();
     fit->add_option("--axis-error", o.fit.cluster.axisError,
                     "How closely each cluster's axis follows its strands' mean, as a fraction of "

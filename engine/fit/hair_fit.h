@@ -8,7 +8,7 @@
 // 2. Each lock becomes a cluster (cylinder_fit.h), its axis pushed out of
 //    the obstacle when one is given, and its strands are mapped into its
 //    texture space.
-// 3. Textures: a scene holds at most VKH_MAX_HAIR_TEXTURES (8). With that
+// 3. Textures: a scene holds at most VKH_MAX_HAIR_TEXTURES (64). With that
 //    many clusters or fewer, each has its own; with more, clusters are grouped
 //    by how their strands run in texture space (how far they wave off a
 //    straight line, how much they turn) and each group shares one texture
@@ -36,7 +36,7 @@ struct HairFitOptions {
     uint32_t clusters = 64;
     uint64_t seed = 1;
     uint32_t textureResolution = 32; // cells across a cluster's texture (4× along it)
-    uint32_t maxTextures = 8;        // ≤ VKH_MAX_HAIR_TEXTURES
+    uint32_t maxTextures = 64;       // ≤ VKH_MAX_HAIR_TEXTURES
     int shapeSamples = 12;           // resampled points a strand is compared by
     ClusterFitOptions cluster;
     std::optional<double>

@@ -114,7 +114,7 @@ struct HairRenderer::Impl {
         gpu::FrameUniforms u =
             makeFrameUniforms(clamped, placement, atlas.firstResolution, capacity);
         for (size_t i = 0; i < atlas.slots.size(); ++i)
-            u.volumeSlot[i] = atlas.slots[i];
+            u.volumeSlot[i] = atlas.slots[i], u.volumeOrigin[i] = atlas.origins[i];
         u.volumeAtlas = atlas.inverseSize;
         u.worldToShadow = shadow.worldToGrid;
         if (shadowsOn)
@@ -145,11 +145,14 @@ struct HairRenderer::Impl {
         }
         if (!(nearest > 0.0f))
             return strandPoints; // the eye among the strands: any may be wide
-        const float pixelsPerWorld =
-            float(s.height) / (2.0f * nearest * std::tan(glm::radians(c.fovYDegrees) * 0.5f));
-        // 1.5: a width off the view's axis projects up to 1/cos of the
-        // half-diagonal field wider than on it (1.2 at 70°).
-        const float kept = 1.5f * strandMaxWidth * pixelsPerWorld / s.strandLodPixels;
+        const float tanHalf = std::tan(glm::radians(c.fovYDegrees) * 0.5f);
+        const float pixelsPerWorld = float(s.height) / (2.0f * nearest * tanHalf);
+        // A width across the eye ray off the view's axis projects up to
+        // 1/cos² of its angle wider than on it: the corner of the field.
+        const float corner2 = 1.0f + tanHalf * tanHalf *
+                                         (1.0f + float(s.width) * float(s.width) /
+                                                     (float(s.height) * float(s.height)));
+        const float kept = corner2 * strandMaxWidth * pixelsPerWorld / s.strandLodPixels;
         const uint32_t ranks = uint32_t(
             std::clamp(std::ceil(double(kept) * VKH_STRAND_RANKS), 1.0, double(VKH_STRAND_RANKS)));
         return strandRankStart[ranks];
@@ -460,6 +463,18 @@ Status HairRenderer::checkFrameSize(uint32_t outWidth, uint32_t outHeight,
 uint64_t HairRenderer::maxNodePoolBytes() const {
     // The pool is one storage binding (and node indices are 31-bit).
     return std::min<uint64_t>(m_dev.properties().limits.maxStorageBufferRange, 1ull << 31);
+}
+
+Status
+HairRenderer::checkVolumes(const std::vector<const texelgen::FuzzyTexture*>& textures) const {
+    if (textures.size() > VKH_MAX_HAIR_TEXTURES)
+        return makeError("the hair uses ", textures.size(),
+                         " fuzzy textures; a frame holds at most ", VKH_MAX_HAIR_TEXTURES);
+    auto l = planVolumeAtlas(textures, m_dev.properties().limits.maxImageDimension3D,
+                             m_dev.maxAllocation());
+    if (!l)
+        return makeError(l.error().message, " (", m_dev.name(), ")");
+    return {};
 }
 
 Status HairRenderer::checkClusters(const ClusterRings& rings, const RenderSettings& s) const {

@@ -76,6 +76,9 @@ class HairRenderer {
     // a frame coarsens towards until it fits. An Error names the clusters, the need and the
     // limit; call it before setClusters/setScene.
     Status checkClusters(const ClusterRings& rings, const RenderSettings& s) const;
+    // Whether these textures fit one atlas on this device (its largest 3D
+    // image and allocation); call it before setVolumes/setScene.
+    Status checkVolumes(const std::vector<const texelgen::FuzzyTexture*>& textures) const;
     // The largest node pool a frame uses (one storage binding); a larger
     // RenderSettings::nodePoolBytes is lowered to it.
     uint64_t maxNodePoolBytes() const;

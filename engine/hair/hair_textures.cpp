@@ -1,26 +1,64 @@
 #include "engine/hair/hair_textures.h"
 
+#include "common/check.h"
+
 #include <algorithm>
 #include <glm/gtc/packing.hpp>
 
 namespace vkh {
 
+Result<AtlasLayout> planVolumeAtlas(const std::vector<const texelgen::FuzzyTexture*>& textures,
+                                    uint32_t maxDimension, uint64_t maxBytes) {
+    AtlasLayout l;
+    uint32_t cx = 0, cy = 0;
+    for (const texelgen::FuzzyTexture* t : textures)
+        cx = std::max(cx, t->nx + 2), cy = std::max(cy, t->ny);
+    // Columns of cx texels (a texture and a texel of zeros either side), each
+    // filled in height up to the largest dimension before the next begins.
+    uint32_t column = 0, z = 0, tallest = 0;
+    for (const texelgen::FuzzyTexture* t : textures) {
+        if (t->nz + 2 > maxDimension)
+            return makeError("a fuzzy texture ", t->nz,
+                             " cells tall does not fit this device's "
+                             "largest 3D image (",
+                             maxDimension, " texels)");
+        if (z + t->nz + 2 > maxDimension)
+            ++column, z = 0;
+        l.origins.push_back({column * cx + 1, 0, z + 1});
+        z += t->nz + 2;
+        tallest = std::max(tallest, z);
+    }
+    l.nx = (column + 1) * cx, l.ny = cy, l.nz = tallest;
+    if (l.nx > maxDimension || l.ny > maxDimension)
+        return makeError(textures.size(), " fuzzy textures need ", column + 1,
+                         " columns of the atlas, wider than this device's largest 3D image (",
+                         maxDimension, " texels): use fewer or smaller textures");
+    if (l.bytes() > maxBytes)
+        return makeError(textures.size(), " fuzzy textures need a ", l.nx, "×", l.ny, "×", l.nz,
+                         " atlas of ", (l.bytes() + (1u << 20) - 1) >> 20, " MiB, more than ",
+                         maxBytes >> 20, " MiB: use fewer or smaller textures");
+    return l;
+}
+
 VolumeAtlas uploadVolumeAtlas(Device& dev,
                               const std::vector<const texelgen::FuzzyTexture*>& textures) {
     VolumeAtlas a;
-    uint32_t nx = 0, ny = 0, nz = 0;
-    for (const texelgen::FuzzyTexture* t : textures)
-        nx = std::max(nx, t->nx), ny = std::max(ny, t->ny), nz += t->nz + 2;
+    auto planned =
+        planVolumeAtlas(textures, dev.properties().limits.maxImageDimension3D, dev.maxAllocation());
+    VKH_ASSERT(bool(planned)); // HairRenderer::checkVolumes
+    const AtlasLayout& l = *planned;
+    const uint32_t nx = l.nx, ny = l.ny, nz = l.nz;
     // snorm8 tangents decode exactly as the sampler would (k / 127); halves
     // keep them to 11 bits, below anything shading shows.
     std::vector<uint16_t> packed(size_t(nx) * ny * nz * 4, 0);
-    uint32_t z0 = 0;
-    for (const texelgen::FuzzyTexture* t : textures) {
+    for (size_t i = 0; i < textures.size(); ++i) {
+        const texelgen::FuzzyTexture* t = textures[i];
+        const glm::uvec3 o = l.origins[i];
         for (uint32_t z = 0; z < t->nz; ++z)
             for (uint32_t y = 0; y < t->ny; ++y)
                 for (uint32_t x = 0; x < t->nx; ++x) {
                     size_t src = (size_t(z) * t->ny + y) * t->nx + x;
-                    size_t dst = ((size_t(z0 + 1 + z) * ny + y) * nx + x) * 4;
+                    size_t dst = ((size_t(o.z + z) * ny + y) * nx + o.x + x) * 4;
                     // The tangent scaled by its coherence (w): filtered, its
                     // length still says how parallel the hair is there.
                     const float coherence = std::max(0.0f, float(t->tangent[src][3]) / 127.0f);
@@ -31,8 +69,8 @@ VolumeAtlas uploadVolumeAtlas(Device& dev,
                     packed[dst + 3] = t->density[src];
                 }
         a.slots.push_back({float(t->nx) / float(nx), float(t->ny) / float(ny),
-                           float(z0 + 1) / float(nz), float(t->nz) / float(nz)});
-        z0 += t->nz + 2;
+                           float(o.z) / float(nz), float(t->nz) / float(nz)});
+        a.origins.push_back({float(o.x) / float(nx), 0.0f, 0.0f, 0.0f});
     }
     a.inverseSize = glm::vec4(1.0f / float(nx), 1.0f / float(ny), 1.0f / float(nz), 0.0f);
     a.image = Image::create(dev, VK_IMAGE_TYPE_3D, {nx, ny, nz}, VK_FORMAT_R16G16B16A16_SFLOAT,

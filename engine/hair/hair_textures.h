@@ -1,12 +1,14 @@
 #pragma once
 // The textures the hair passes sample, uploaded from the CPU:
-//   the fuzzy-texture atlas — every texture of a scene stacked in height in
-//   one RGBA16F 3D image (tangent × coherence in xyz, density in w), since
-//   lavapipe has no non-uniform descriptor indexing;
+//   the fuzzy-texture atlas — every texture of a scene in one RGBA16F 3D
+//   image (tangent × coherence in xyz, density in w), since lavapipe has no
+//   non-uniform descriptor indexing: stacked in height, in as many columns
+//   side by side as the device's largest 3D image needs;
 //   the shadow volume — light through hair (engine/scene/shadow_volume.h).
 //
 //   VolumeAtlas atlas = uploadVolumeAtlas(device, {&curly, &straight});
 //   u.volumeSlot[i] = atlas.slots[i];
+#include "common/result.h"
 #include "engine/scene/shadow_volume.h"
 #include "engine/vk/gpu_resources.h"
 #include "texelgen/fuzzy_texture.h"
@@ -17,16 +19,30 @@
 
 namespace vkh {
 
+// Where each texture lies in the atlas, in texels: column (x) origins and
+// height (z) origins inside a texel of zeros, and the atlas's size.
+struct AtlasLayout {
+    std::vector<glm::uvec3> origins;
+    uint32_t nx = 0, ny = 0, nz = 0;
+    uint64_t bytes() const { return uint64_t(nx) * ny * nz * 8; } // RGBA16F
+};
+
+// The layout for `textures` within a 3D image of at most maxDimension texels
+// a side and maxBytes in all; an error saying which limit and what to do.
+Result<AtlasLayout> planVolumeAtlas(const std::vector<const texelgen::FuzzyTexture*>& textures,
+                                    uint32_t maxDimension, uint64_t maxBytes);
+
 struct VolumeAtlas {
     Image image;
     std::vector<glm::vec4> slots;                     // FrameUniforms::volumeSlot
+    std::vector<glm::vec4> origins;                   // FrameUniforms::volumeOrigin
     glm::vec4 inverseSize{0.0f};                      // FrameUniforms::volumeAtlas
     std::array<uint32_t, 3> firstResolution{0, 0, 0}; // the first texture's (the bare box)
 };
 
 // A texel of zeros around each texture; smaller textures sit in the low
-// corner with zeros beyond, which is the sampler's transparent border for
-// them too.
+// corner of their cell with zeros beyond, which is the sampler's transparent
+// border for them too. The layout must fit (HairRenderer::checkVolumes).
 VolumeAtlas uploadVolumeAtlas(Device& dev,
                               const std::vector<const texelgen::FuzzyTexture*>& textures);
 

@@ -201,7 +201,10 @@ class Viewer {
                          again.error().message.c_str());
             return;
         }
-        if (Status fits = m_renderer.checkClusters(again->rings, again->settings); !fits) {
+        Status fits = m_renderer.checkVolumes(texturePointers(again->textures));
+        if (fits)
+            fits = m_renderer.checkClusters(again->rings, again->settings);
+        if (!fits) {
             std::fprintf(stderr, "vkhair: %s (keeping the last good scene)\n",
                          fits.error().message.c_str());
             return;
@@ -332,7 +335,10 @@ int runViewer(const ViewerConfig& cfg) {
         std::fprintf(stderr, "vkhair: %s\n", renderer.error().message.c_str());
         return 1;
     }
-    if (Status fits = (*renderer)->checkClusters(content->rings, content->settings); !fits) {
+    Status fits = (*renderer)->checkVolumes(texturePointers(content->textures));
+    if (fits)
+        fits = (*renderer)->checkClusters(content->rings, content->settings);
+    if (!fits) {
         std::fprintf(stderr, "vkhair: %s\n", fits.error().message.c_str());
         return 1;
     }

@@ -8,7 +8,7 @@
 namespace vkh::gpu {
 static_assert(sizeof(FrameUniforms) == 4 * 64 + 2 * 16 + 2 * VKH_MAX_LIGHTS * 16 + 5 * 16 +
                                            3 * VKH_MAX_MATERIALS * 16 + VKH_MAX_HAIR_TEXTURES * 16 +
-                                           16 + 64 + 16 + 16);
+                                           16 + 64 + 16 + 16 + VKH_MAX_HAIR_TEXTURES * 16);
 static_assert(offsetof(FrameUniforms, texToWorld) == 128);
 static_assert(offsetof(FrameUniforms, eye) == 256);
 static_assert(offsetof(FrameUniforms, forward) == 272);

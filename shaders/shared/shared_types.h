@@ -21,8 +21,8 @@ using uint = uint32_t;
 
 #define VKH_MAX_LIGHTS 4
 #define VKH_MAX_MATERIALS 8
-#define VKH_MAX_HAIR_TEXTURES 8 // fuzzy textures one frame can use (clusters pick one each)
-#define VKH_SLICE_VERTICES 12   // a slice polygon has at most 6 corners: 4 triangles
+#define VKH_MAX_HAIR_TEXTURES 64 // fuzzy textures one frame can use (clusters pick one each)
+#define VKH_SLICE_VERTICES 12    // a slice polygon has at most 6 corners: 4 triangles
 #define VKH_LIST_END 0xffffffffu
 #define VKH_EXACT_SORT_NODES 256 // lists up to this long are sorted exactly
 
@@ -64,9 +64,10 @@ struct FrameUniforms {
     // x model (0 Kajiya–Kay, 1 R/TRT/TT lobes), y R shift α, z R width β (radians),
     // w TT strength (shared/kajiya_kay.h, hairResponse)
     vec4 materialLobes[VKH_MAX_MATERIALS];
-    // The fuzzy textures share one 3D atlas, stacked in height with a texel
-    // of zeros around each: texture i's (s, t, r) in [0, 1]³ samples the atlas at
-    // (s·x, t·y, z + r·w) of volumeSlot[i]. Filled by the renderer.
+    // The fuzzy textures share one 3D atlas, stacked in height in columns,
+    // with a texel of zeros around each: texture i's (s, t, r) in [0, 1]³
+    // samples the atlas at (volumeOrigin[i].x + s·x, t·y, z + r·w) of
+    // volumeSlot[i]. Filled by the renderer.
     vec4 volumeSlot[VKH_MAX_HAIR_TEXTURES];
     vec4 volumeAtlas; // xyz 1 / atlas size in texels
     // Light through hair (engine/scene/shadow_volume.h), when VKH_FRAME_SHADOWS:
@@ -78,6 +79,9 @@ struct FrameUniforms {
     // frame pixels, below which strands are drawn as a random subset widened
     // to keep their expected coverage; 0 draws every strand as it is.
     vec4 strandLod;
+    // x: where texture i's column starts in the atlas (its texel of zeros
+    // excluded), in atlas texture coordinates: it samples (x + s·slot.x, …).
+    vec4 volumeOrigin[VKH_MAX_HAIR_TEXTURES];
 };
 
 // FrameUniforms::flags.x
