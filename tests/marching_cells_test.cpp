@@ -187,3 +187,32 @@ TEST(MarchingCells, TangentsMatchTheDerivative) {
     }
     EXPECT_GT(checked, 50);
 }
+
+TEST(MarchingCells, OpacityByLengthAddsThePathLengthInCellWidths) {
+    // Straight strands in an 8×8×32 grid: along z one cell a step, so both
+    // ways agree; a diagonal one through x and z (an independent count: its
+    // length in cell widths is √(8² + 32²) = 32.98) enters about 40 cells —
+    // counted by visits it weighs 40 × the opacity, by length 32.98 ×.
+    const GridDims dims{8, 8, 32};
+    auto total = [&](glm::dvec3 a, glm::dvec3 b, bool byLength) {
+        CardinalSpline s({a, b}, 0.0);
+        std::vector<CellVisit> v;
+        marchStrand(s, dims, 0.5f, v, byLength);
+        double sum = 0.0;
+        for (const CellVisit& c : v)
+            sum += c.opacity;
+        return std::make_pair(sum, v.size());
+    };
+    const auto [alongVisits, alongCells] = total({0.51, 0.52, 0.0}, {0.51, 0.52, 1.0}, false);
+    const auto [alongLength, alongCells2] = total({0.51, 0.52, 0.0}, {0.51, 0.52, 1.0}, true);
+    EXPECT_EQ(alongCells, 32u);
+    EXPECT_EQ(alongCells2, 32u);
+    EXPECT_NEAR(alongVisits, 16.0, 1e-5);
+    EXPECT_NEAR(alongLength, 16.0, 1e-4);
+    const auto [diagVisits, diagCells] = total({0.03, 0.52, 0.0}, {0.97, 0.52, 1.0}, false);
+    const auto [diagLength, diagCells2] = total({0.03, 0.52, 0.0}, {0.97, 0.52, 1.0}, true);
+    EXPECT_EQ(diagCells, diagCells2);
+    EXPECT_NEAR(diagVisits, 0.5 * double(diagCells), 1e-5);
+    EXPECT_NEAR(diagLength, 0.5 * std::sqrt(0.94 * 8.0 * 0.94 * 8.0 + 32.0 * 32.0), 1e-3);
+    EXPECT_EQ(diagCells, 38u);
+}

@@ -45,7 +45,8 @@ BakeResult bakeStrands(GridDims dims, std::vector<Strand> strands, FilterSetting
                     break;
                 const Strand& s = r.strands[i];
                 CardinalSpline spline(s.points, s.tension);
-                solved[i] = marchStrand(spline, dims, float(s.opacity), visits[i]);
+                solved[i] =
+                    marchStrand(spline, dims, float(s.opacity), visits[i], s.opacityByLength);
                 if (s.tangentScale != glm::dvec3(1.0))
                     for (CellVisit& v : visits[i]) {
                         const glm::dvec3 t =

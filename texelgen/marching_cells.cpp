@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <glm/geometric.hpp>
 
 namespace vkh::texelgen {
 namespace {
@@ -97,11 +98,15 @@ std::vector<CellRun> marchCells(const CardinalSpline& s, GridDims dims) {
 }
 
 size_t marchStrand(const CardinalSpline& s, GridDims dims, float opacity,
-                   std::vector<CellVisit>& out) {
+                   std::vector<CellVisit>& out, bool byLength) {
+    const glm::dvec3 cells(dims.nx, dims.ny, dims.nz);
     return marchImpl(s, dims, [&](const std::array<uint32_t, 3>& c, double u0, double u1) {
         glm::dvec3 t = s.unitTangent(0.5 * (u0 + u1));
+        // A run inside one cell is short: its chord is its length.
+        const float k =
+            byLength ? float(glm::length((s.position(u1) - s.position(u0)) * cells)) : 1.0f;
         out.push_back(
-            {dims.index(c[0], c[1], c[2]), opacity, {float(t.x), float(t.y), float(t.z)}});
+            {dims.index(c[0], c[1], c[2]), opacity * k, {float(t.x), float(t.y), float(t.z)}});
     });
 }
 

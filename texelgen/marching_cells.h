@@ -45,9 +45,11 @@ struct CellVisit {
     float tangent[3]; // unit tangent at the visit's middle parameter
 };
 
-// Appends the visits of one strand; returns the number of wall crossings solved.
+// Appends the visits of one strand; returns the number of wall crossings
+// solved. byLength: each visit's opacity is `opacity` times the strand's
+// chord through the cell in cell widths (Strand::opacityByLength).
 size_t marchStrand(const CardinalSpline& s, GridDims dims, float opacity,
-                   std::vector<CellVisit>& out);
+                   std::vector<CellVisit>& out, bool byLength = false);
 
 // The cells a strand touches, found by testing every cell against every
 // segment (exact interval arithmetic on the same cubics). Far slower; kept as

@@ -33,6 +33,14 @@ struct Strand {
     // scaled by this and renormalised: the direction the world sees. 1, 1, 1
     // (the default) leaves them as they are.
     glm::dvec3 tangentScale{1.0};
+    // false (the thesis's count): every cell the strand visits gets the
+    // opacity. true (vkhair fit): each visit adds the opacity times the
+    // strand's path through the cell, in cell widths, so a cell's density is
+    // the hair's length in it times its opacity — the optical depth of real
+    // strands, whose share of a ray is their projected area. A strand that
+    // waves across the narrow cells of a long texture visits two or three
+    // cells a step along it; counted by visits it weighed as much more.
+    bool opacityByLength = false;
 };
 
 struct GrowthStats {

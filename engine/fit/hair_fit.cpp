@@ -261,6 +261,7 @@ Result<HairFit> fitHair(const StrandModel& input, const HairFitOptions& o, const
                 s.points = std::move(mapped[c].lines[i]);
                 s.tension = 0.0;
                 s.opacity = mapped[c].widths[i] / cell / double(sharing[t]);
+                s.opacityByLength = true;
                 s.tangentScale = {2.0 * fc.meanRadius, 2.0 * fc.meanRadius * fc.shape.aspect,
                                   fc.length};
                 strands.push_back(std::move(s));
