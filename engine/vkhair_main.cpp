@@ -153,6 +153,14 @@ int runView(const RenderFlags& s) {
         return fail(rs.error().message);
     ViewerConfig cfg;
     cfg.load = [s, flags = *rs] { return loadContent(s, flags); };
+    if (!s.compare.empty()) {
+        RenderFlags other = s;
+        other.scene = s.compare;
+        other.fzt.clear();
+        cfg.loadCompare = [other, flags = *rs] { return loadContent(other, flags); };
+        cfg.compareName = s.compare;
+        cfg.switchAtFrame = s.switchAtFrame;
+    }
     cfg.watchFile = s.scene;
     cfg.frames = s.frames;
     cfg.screenshot = s.screenshot;
@@ -398,7 +406,7 @@ int main(int argc, char** argv) {
     CLI::App* view = app.add_subcommand(
         "view", "Show a scene or texture in a window: left drag orbits, right/middle drag pans, "
                 "wheel dollies; F frames, S saves a screenshot, R reloads (scenes also reload "
-                "when the file changes)");
+                "when the file changes), C switches to the --compare scene and back");
     addRenderOptions(view, s);
     view->add_option("--frames", s.frames,
                      "Exit after this many frames (scripted runs), and once the view has "
@@ -411,6 +419,12 @@ int main(int argc, char** argv) {
     view->add_option("--spin-frames", s.spinFrames,
                      "Spin only during the first N frames, then hold still (measures how soon "
                      "the full-resolution image follows)")
+        ->check(CLI::Range(0, 1000000));
+    view->add_option("--compare", s.compare,
+                     "A second scene or strand model to compare with: C switches between the "
+                     "two under the same camera (vkhair fit's scene and its --strands-scene)");
+    view->add_option("--switch-at-frame", s.switchAtFrame,
+                     "Scripted runs with --compare: switch once, after this many frames")
         ->check(CLI::Range(0, 1000000));
     view->add_option("--screenshot", s.screenshot,
                      "PNG written on S, and at the end of a --frames run (the same image "

@@ -59,6 +59,8 @@ struct RenderFlags {
     uint32_t shadowResolution = 64;
     std::string reference;    // "", "slices" or "fine"
     double strandWidth = 0.0; // a strand model's strands (0: the file's, or from its extent)
+    std::string compare;      // view: a second scene, C switches to it
+    int switchAtFrame = -1;   // view, scripted: switch once after this many frames
 };
 
 // "WxH", each side in 1..16384.

@@ -13,20 +13,35 @@ Result<AtlasLayout> planVolumeAtlas(const std::vector<const texelgen::FuzzyTextu
     uint32_t cx = 0, cy = 0;
     for (const texelgen::FuzzyTexture* t : textures)
         cx = std::max(cx, t->nx + 2), cy = std::max(cy, t->ny);
-    // Columns of cx texels (a texture and a texel of zeros either side), each
-    // filled in height up to the largest dimension before the next begins.
-    uint32_t column = 0, z = 0, tallest = 0;
+    // Columns of cx texels (a texture and a texel of zeros either side), as
+    // few as the largest dimension allows and about equally tall: a column
+    // filled to the limit before the next begins would make the image that
+    // tall (mostly zeros) whatever the textures need.
+    uint64_t total = 0;
     for (const texelgen::FuzzyTexture* t : textures) {
         if (t->nz + 2 > maxDimension)
             return makeError("a fuzzy texture ", t->nz,
                              " cells tall does not fit this device's "
                              "largest 3D image (",
                              maxDimension, " texels)");
-        if (z + t->nz + 2 > maxDimension)
-            ++column, z = 0;
-        l.origins.push_back({column * cx + 1, 0, z + 1});
-        z += t->nz + 2;
-        tallest = std::max(tallest, z);
+        total += t->nz + 2;
+    }
+    uint32_t column = 0, tallest = 0;
+    for (uint64_t columns = std::max<uint64_t>(1, (total + maxDimension - 1) / maxDimension);;
+         ++columns) {
+        const uint64_t target = std::min<uint64_t>(maxDimension, (total + columns - 1) / columns);
+        l.origins.clear();
+        column = 0, tallest = 0;
+        uint32_t z = 0;
+        for (const texelgen::FuzzyTexture* t : textures) {
+            if (z > 0 && z + t->nz + 2 > target)
+                ++column, z = 0;
+            l.origins.push_back({column * cx + 1, 0, z + 1});
+            z += t->nz + 2;
+            tallest = std::max(tallest, z);
+        }
+        if (tallest <= maxDimension && column < columns)
+            break;
     }
     l.nx = (column + 1) * cx, l.ny = cy, l.nz = tallest;
     if (l.nx > maxDimension || l.ny > maxDimension)

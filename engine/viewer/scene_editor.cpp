@@ -16,9 +16,20 @@ SceneEditor::~SceneEditor() {
 }
 
 void SceneEditor::reload(PreparedScene scene) {
+    if (m_bake.valid())
+        (void)m_bake.get(); // as in exchange: the old scene's bake is dropped
     m_scene = std::move(scene);
     m_renderer.setScene(m_scene);
     startOver();
+}
+
+PreparedScene SceneEditor::exchange(PreparedScene scene) {
+    if (m_bake.valid())
+        (void)m_bake.get(); // a bake for the old scene's texture must not land in the new one
+    std::swap(m_scene, scene);
+    m_renderer.setScene(m_scene);
+    startOver();
+    return scene;
 }
 
 void SceneEditor::startOver() {

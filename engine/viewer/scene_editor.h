@@ -25,6 +25,9 @@ class SceneEditor {
     ~SceneEditor(); // waits for a bake in flight
     // A reloaded scene: every edit starts again from it.
     void reload(PreparedScene scene);
+    // Shows `scene` instead (its textures, clusters, meshes and shadows to
+    // the renderer) and gives back the one it showed: the viewer's C switch.
+    PreparedScene exchange(PreparedScene scene);
     const PreparedScene& scene() const { return m_scene; }
     bool hasClusters() const { return !m_scene.clusters.empty(); }
 

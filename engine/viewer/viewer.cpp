@@ -95,12 +95,12 @@ struct FrameClock {
 class Viewer {
   public:
     Viewer(const ViewerConfig& cfg, Device& dev, HairRenderer& renderer, const Window& window,
-           PreparedScene scene)
+           PreparedScene scene, std::optional<PreparedScene> other = std::nullopt)
         : m_cfg(cfg), m_dev(dev), m_renderer(renderer), m_window(window),
           m_orbit(window.get()), // before the panel, which chains to its scroll callback
           m_presenter(dev, window), m_settings(scene.settings),
           m_editor(renderer, std::move(scene)), m_home(m_settings.camera),
-          m_watched(mtime(cfg.watchFile)) {
+          m_watched(mtime(cfg.watchFile)), m_other(std::move(other)) {
         m_lastEye = m_settings.camera.eye, m_lastTarget = m_settings.camera.target;
         roomForEdits(m_settings);
         m_antialias = m_settings.supersample;
@@ -185,6 +185,18 @@ class Viewer {
         if (m_keyF.pressed(w))
             m_settings.camera = m_home;
         m_wantShot = m_wantShot || shot;
+        const bool scripted = m_cfg.switchAtFrame >= 0 && m_clock.frames == m_cfg.switchAtFrame &&
+                              !m_switchedScripted;
+        if ((m_keyC.pressed(w) || scripted) && m_other) {
+            m_switchedScripted = m_switchedScripted || scripted;
+            m_other = m_editor.exchange(std::move(*m_other));
+            adopt();
+            m_showingOther = !m_showingOther;
+            std::fprintf(stderr, "vkhair view: showing %s\n",
+                         m_showingOther            ? m_cfg.compareName.c_str()
+                         : m_cfg.watchFile.empty() ? "the scene"
+                                                   : m_cfg.watchFile.c_str());
+        }
         bool changed = reload;
         if (!m_cfg.watchFile.empty() && mtime(m_cfg.watchFile) != m_watched) {
             m_watched = mtime(m_cfg.watchFile);
@@ -209,8 +221,20 @@ class Viewer {
                          fits.error().message.c_str());
             return;
         }
+        std::fprintf(stderr, "vkhair view: reloaded %s\n",
+                     m_cfg.watchFile.empty() ? "the scene" : m_cfg.watchFile.c_str());
+        if (m_showingOther) { // the compared scene stays on screen; C shows the new one
+            m_other = std::move(*again);
+            return;
+        }
+        m_editor.reload(std::move(*again));
+        adopt();
+    }
+
+    // The settings of the scene the editor now shows, under the same camera.
+    void adopt() {
         const Camera keep = m_settings.camera;
-        m_settings = again->settings;
+        m_settings = m_editor.scene().settings;
         m_settings.camera = keep;
         roomForEdits(m_settings);
         m_antialias = m_settings.supersample;
@@ -218,10 +242,7 @@ class Viewer {
         m_stillMeshLodPixels = m_settings.meshLodPixels;
         if (!m_settings.materials.empty())
             m_settings.shading = m_settings.materials[0]; // the panel shows the scene's hair
-        m_editor.reload(std::move(*again));
         m_sceneDirty = true;
-        std::fprintf(stderr, "vkhair view: reloaded %s\n",
-                     m_cfg.watchFile.empty() ? "the scene" : m_cfg.watchFile.c_str());
     }
 
     // Frame size and mesh detail for this frame: reduced while the camera moves.
@@ -298,7 +319,11 @@ class Viewer {
     SceneEditor m_editor;
     const Camera m_home;
     std::filesystem::file_time_type m_watched;
-    KeyEdge m_keyS{GLFW_KEY_S}, m_keyR{GLFW_KEY_R}, m_keyF{GLFW_KEY_F};
+    KeyEdge m_keyS{GLFW_KEY_S}, m_keyR{GLFW_KEY_R}, m_keyF{GLFW_KEY_F}, m_keyC{GLFW_KEY_C};
+    // --compare: the scene not shown (the compared one, or the first while
+    // the compared one is), and whether the compared one is shown.
+    std::optional<PreparedScene> m_other;
+    bool m_showingOther = false, m_switchedScripted = false;
     bool m_wantShot = false, m_sceneDirty = true, m_idle = false, m_exactStats = false;
     std::optional<RenderSettings> m_lastRendered;
     FrameStats m_stats;
@@ -342,6 +367,23 @@ int runViewer(const ViewerConfig& cfg) {
         std::fprintf(stderr, "vkhair: %s\n", fits.error().message.c_str());
         return 1;
     }
+    std::optional<PreparedScene> other;
+    if (cfg.loadCompare) {
+        auto more = cfg.loadCompare();
+        if (!more) {
+            std::fprintf(stderr, "vkhair: %s\n", more.error().message.c_str());
+            return 1;
+        }
+        fits = (*renderer)->checkVolumes(texturePointers(more->textures));
+        if (fits)
+            fits = (*renderer)->checkClusters(more->rings, more->settings);
+        if (!fits) {
+            std::fprintf(stderr, "vkhair: %s: %s\n", cfg.compareName.c_str(),
+                         fits.error().message.c_str());
+            return 1;
+        }
+        other = std::move(*more);
+    }
     auto window =
         Window::create(**dev, content->settings.width, content->settings.height, "vkhair view");
     if (!window) {
@@ -350,7 +392,7 @@ int runViewer(const ViewerConfig& cfg) {
     }
     int code = 0;
     {
-        Viewer v(cfg, **dev, **renderer, **window, std::move(*content));
+        Viewer v(cfg, **dev, **renderer, **window, std::move(*content), std::move(other));
         code = v.run();
     }
     window->reset();

@@ -8,6 +8,8 @@
 // when done. Orbit with the left mouse button, pan with the right or middle,
 // dolly with the wheel; F frames the default view again, S saves a
 // screenshot, R reloads; a scene file reloads by itself when it changes.
+// With a second scene (`--compare`: a fit's strands beside its clusters) C
+// switches between the two under the same camera and panel.
 // While the camera moves, frames render at a third of the resolution (scaled
 // up on the blit) and the full-resolution frame follows once it has been still for
 // 0.1 s (kStillSeconds in viewer.cpp), as viewports do. Scripted runs (`--frames N --screenshot
@@ -34,6 +36,11 @@ struct ViewerConfig {
     float spinDegrees = 0.0f; // orbit this much each frame (scripted motion, for measuring)
     int spinFrames = -1;      // spin only for the first this many frames (−1: all)
     uint32_t resizeWidth = 0, resizeHeight = 0; // scripted: resize the window half-way through
+    // A second scene shown instead of the first while C is toggled on
+    // (empty: none), and its name for the title.
+    std::function<Result<PreparedScene>()> loadCompare;
+    std::string compareName;
+    int switchAtFrame = -1; // scripted: press C once this frame has been presented
 };
 
 int runViewer(const ViewerConfig& config);

@@ -33,6 +33,15 @@ if xvfb-run -a -s "-screen 0 640x480x24" "$vkhair" view "$lock" --size 160x120 \
    "$vkhair" render "$lock" --size 160x120 -o "$tmp/model_render.png" --validate -q &&
    "$compare" "$tmp/model.png" "$tmp/model_render.png" --tolerance "$tmp/tol.json" >"$tmp/mcmp"; then ok; else bad "view MODEL.hair: $(cat "$tmp/merr" "$tmp/mcmp" 2>/dev/null)"; fi
 
+# --compare: the fitted scene, then after two frames its strands under the
+# same camera: the screenshot equals `vkhair render` of the strands.
+"$vkhair" fit "$lock" -o "$tmp/fit.json" --clusters 2 --texture-resolution 8 --strands-scene "$tmp/fit_s.json" -q
+if xvfb-run -a -s "-screen 0 640x480x24" "$vkhair" view "$tmp/fit.json" --compare "$tmp/fit_s.json" \
+     --size 160x120 --frames 6 --switch-at-frame 2 --screenshot "$tmp/cmp.png" --validate 2>"$tmp/cerr" &&
+   grep -q "showing $tmp/fit_s.json" "$tmp/cerr" &&
+   "$vkhair" render "$tmp/fit_s.json" --size 160x120 -o "$tmp/cmp_render.png" --validate -q &&
+   "$compare" "$tmp/cmp.png" "$tmp/cmp_render.png" --tolerance "$tmp/tol.json" >"$tmp/ccmp"; then ok; else bad "view --compare: $(cat "$tmp/cerr" "$tmp/ccmp" 2>/dev/null)"; fi
+
 # Resizing the window half-way: the swapchain is remade, validation stays
 # quiet, and the final screenshot has the new size and equals a render of it.
 if xvfb-run -a -s "-screen 0 640x480x24" "$vkhair" view "$scenes/fig7_6.json" --size 160x120 \
