@@ -93,3 +93,10 @@ add_test(NAME fzt_bake_cli
 if(VKHAIR_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
+
+# The Blender add-on (tools/blender/vkhair_io.py): a round trip headless, or
+# skipped saying why where Blender is not installed.
+add_test(NAME blender_addon
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/blender/run_blender_test.sh
+          ${CMAKE_CURRENT_SOURCE_DIR}/data/strand_lock.hair)
+set_tests_properties(blender_addon PROPERTIES SKIP_RETURN_CODE 77)
