@@ -444,7 +444,8 @@ int main(int argc, char** argv) {
     exp->add_option("--hair", ex.hair, "Strands as cyHair .hair (points, thickness, colour)");
     exp->add_option("--data", ex.data, "Strands as USC-HairSalon .data (points only)");
     exp->add_option("--pbrt", ex.pbrt,
-                    "Strands as pbrt-v4 Shape \"curve\" (B-splines, hair material), to Include");
+                    "Strands as pbrt-v4 Shape \"curve\" (Bézier segments through every point, hair "
+                    "material), to Include");
     exp->add_option("--vdb", ex.vdb,
                     "Hair extinction as an OpenVDB float grid 'density', world space (Blender: "
                     "a Volume object)");

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
+#include <sstream>
 
 using namespace vkh;
 
@@ -128,4 +129,61 @@ TEST(StrandExport, TheHairFileReadsBackAsTheSameStrands) {
     for (std::string line; std::getline(in, line);)
         shapes += line.find("Shape \"curve\"") != std::string::npos;
     EXPECT_EQ(shapes, m->strands());
+}
+
+// The pbrt curves pass through their strands: parsed back from the file
+// (the subset written: `Shape "curve"` with a "bezier" basis and `P`), each
+// curve's segments, evaluated by de Casteljau, start and end on the strand's
+// points — its first at u = 0, its last at u = 1 — for every strand of an
+// export with two-point and three-point strands among them.
+TEST(StrandExport, PbrtCurvesStartOnTheScalpAndReachTheirTips) {
+    StrandModel m;
+    m.counts = {2, 3, 5, 1};
+    m.points = {{0, 1, 0},         {0, 1.1f, 0.02f}, {0.1f, 1, 0},      {0.1f, 0.9f, 0.03f},
+                {0.12f, 0.8f, 0},  {0.2f, 1, 0},     {0.2f, 0.95f, 0},  {0.22f, 0.9f, 0.01f},
+                {0.25f, 0.85f, 0}, {0.3f, 0.8f, 0},  {0.5f, 0.5f, 0.5f}};
+    m.defaultThickness = 1e-4f;
+    const std::string pbrt =
+        (std::filesystem::temp_directory_path() / "export_bezier_test.pbrt").string();
+    ASSERT_TRUE(writePbrtCurves(pbrt, m));
+    std::ifstream in(pbrt);
+    std::vector<std::vector<glm::dvec3>> curves;
+    for (std::string line; std::getline(in, line);) {
+        if (line.find("Shape \"curve\"") == std::string::npos)
+            continue;
+        EXPECT_NE(line.find("\"string basis\" \"bezier\""), std::string::npos) << line;
+        const size_t open = line.find("\"point3 P\" [");
+        ASSERT_NE(open, std::string::npos) << line;
+        std::istringstream nums(line.substr(open + 12, line.find(']', open) - open - 12));
+        std::vector<glm::dvec3> p;
+        for (glm::dvec3 q; nums >> q.x >> q.y >> q.z;)
+            p.push_back(q);
+        curves.push_back(p);
+    }
+    ASSERT_EQ(curves.size(), m.strands());
+    auto bezier = [](const glm::dvec3* b, double u) {
+        const double v = 1.0 - u;
+        return v * v * v * b[0] + 3.0 * v * v * u * b[1] + 3.0 * v * u * u * b[2] +
+               u * u * u * b[3];
+    };
+    const std::vector<size_t> first = m.firstPoints();
+    for (size_t s = 0; s < m.strands(); ++s) {
+        const auto& b = curves[s];
+        const size_t segments = m.counts[s] > 1 ? m.counts[s] - 1 : 1;
+        ASSERT_EQ(b.size(), 3 * segments + 1) << "strand " << s;
+        for (size_t k = 0; k < segments; ++k) {
+            const glm::dvec3 start = bezier(&b[3 * k], 0.0), end = bezier(&b[3 * k], 1.0);
+            const size_t i = std::min(k, size_t(m.counts[s] - 1));
+            const size_t j = std::min(k + 1, size_t(m.counts[s] - 1));
+            EXPECT_LT(glm::length(start - glm::dvec3(m.points[first[s] + i])), 1e-6)
+                << s << " " << k;
+            EXPECT_LT(glm::length(end - glm::dvec3(m.points[first[s] + j])), 1e-6) << s << " " << k;
+        }
+        // A two-point strand is straight: its middle is the points' midpoint.
+        if (m.counts[s] == 2) {
+            const glm::dvec3 mid = bezier(b.data(), 0.5);
+            const glm::dvec3 want = 0.5 * glm::dvec3(m.points[first[s]] + m.points[first[s] + 1]);
+            EXPECT_LT(glm::length(mid - want), 1e-6);
+        }
+    }
 }

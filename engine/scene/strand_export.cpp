@@ -177,6 +177,32 @@ Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
     return m;
 }
 
+std::vector<glm::vec3> pbrtBezierThrough(const std::vector<glm::vec3>& p) {
+    // Catmull–Rom through the points as cubic Bézier segments: segment i
+    // runs p[i] → p[i+1] with inner control points a sixth of the
+    // neighbours' chord along; past the ends the neighbour is the mirror of
+    // the next point (the end tangent follows the first and last segment).
+    if (p.size() == 1)
+        return {p[0], p[0], p[0], p[0]};
+    const size_t n = p.size();
+    auto at = [&](long i) {
+        if (i < 0)
+            return 2.0f * p[0] - p[1];
+        if (i >= long(n))
+            return 2.0f * p[n - 1] - p[n - 2];
+        return p[size_t(i)];
+    };
+    std::vector<glm::vec3> b;
+    b.reserve(3 * (n - 1) + 1);
+    b.push_back(p[0]);
+    for (long i = 0; i + 1 < long(n); ++i) {
+        b.push_back(at(i) + (at(i + 1) - at(i - 1)) / 6.0f);
+        b.push_back(at(i + 1) - (at(i + 2) - at(i)) / 6.0f);
+        b.push_back(at(i + 1));
+    }
+    return b;
+}
+
 Status writePbrtCurves(const std::string& path, const StrandModel& m) {
     AtomicOutput out(path);
     FILE* f = std::fopen(out.tempPath().c_str(), "w");
@@ -198,19 +224,17 @@ Status writePbrtCurves(const std::string& path, const StrandModel& m) {
             current = color;
             open = true;
         }
-        // A cubic B-spline needs four control points: repeat the ends of a
-        // short strand (the curve then starts and ends on them).
-        std::vector<glm::vec3> p(m.points.begin() + long(a),
-                                 m.points.begin() + long(a + m.counts[s]));
-        while (p.size() < 4)
-            p.push_back(p.back());
-        const float width = m.thickness.empty() ? m.defaultThickness : m.thickness[a];
+        const std::vector<glm::vec3> p(m.points.begin() + long(a),
+                                       m.points.begin() + long(a + m.counts[s]));
+        const size_t last = a + m.counts[s] - 1;
+        const float w0 = m.thickness.empty() ? m.defaultThickness : m.thickness[a];
+        const float w1 = m.thickness.empty() ? m.defaultThickness : m.thickness[last];
         std::fprintf(f,
-                     "  Shape \"curve\" \"string basis\" \"bspline\" \"string type\" \"cylinder\" "
-                     "\"float width\" [%g] \"point3 P\" [",
-                     width);
-        for (const glm::vec3& q : p)
-            std::fprintf(f, " %.7g %.7g %.7g", q.x, q.y, q.z);
+                     "  Shape \"curve\" \"string basis\" \"bezier\" \"string type\" \"cylinder\" "
+                     "\"float width0\" [%.9g] \"float width1\" [%.9g] \"point3 P\" [",
+                     w0, w1);
+        for (const glm::vec3& q : pbrtBezierThrough(p))
+            std::fprintf(f, " %.9g %.9g %.9g", q.x, q.y, q.z);
         std::fprintf(f, " ]\n");
     }
     if (open)

@@ -42,10 +42,17 @@ Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
                                        const StrandExportOptions& options = {},
                                        StrandExportStats* stats = nullptr);
 
-// pbrt-v4 text: one `Shape "curve"` a strand (cubic B-spline through the
-// points as control points, cylinder type, its width), inside an
-// AttributeBegin with a `Material "hair"` of each colour's reflectance. Meant
-// to be `Include`d in a pbrt-v4 scene.
+// pbrt-v4 text: one `Shape "curve"` a strand — cubic Bézier segments that
+// pass through every point (pbrtBezierThrough), so a strand starts on the
+// scalp and reaches its tip; cylinder type, its root and tip thickness as
+// width0 and width1 — inside an AttributeBegin with a `Material "hair"` of
+// each colour's reflectance, in the scene's (glTF) axes. Meant to be
+// `Include`d in a pbrt-v4 scene.
 Status writePbrtCurves(const std::string& path, const StrandModel& m);
+
+// The control points of the Catmull–Rom curve through `points` as pbrt's
+// "bezier" basis wants them: 3·(n − 1) + 1, every third one a point (one
+// point: a degenerate segment on it).
+std::vector<glm::vec3> pbrtBezierThrough(const std::vector<glm::vec3>& points);
 
 } // namespace vkh
