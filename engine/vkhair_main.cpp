@@ -11,6 +11,7 @@
 #include "engine/reference/cpu_reference.h"
 #include "engine/scene/scene_setup.h"
 #include "engine/scene/strand_export.h"
+#include "engine/scene/strand_model_scene.h"
 #include "engine/viewer/viewer.h"
 #include "engine/vk/device.h"
 #include "interchange/vdb_export.h"
@@ -72,6 +73,25 @@ int fail(const std::string& msg) {
     return 1;
 }
 
+// Bad usage — a flag's value that does not parse, flags that cannot go
+// together, nothing asked for: exit 2 (README), as CLI11's own errors do.
+int usage(const std::string& msg, const char* command) {
+    std::cerr << "vkhair: " << msg << " (see vkhair " << command << " --help)\n";
+    return 2;
+}
+
+// What to draw, named once: a scene or strand model, or --fzt; the flags
+// that only apply to one of them.
+Status checkContentFlags(const RenderFlags& s) {
+    if (s.fzt.empty() == s.scene.empty())
+        return makeError("give a scene file (SCENE.json), a strand model (MODEL.hair, .data) or a "
+                         "fuzzy texture (--fzt FILE.fzt), one of them");
+    if (s.strandWidth > 0.0 && !isStrandModelPath(s.scene))
+        return makeError("--strand-width is for strand models (.hair, .data); a scene gives "
+                         "its strands' width on the 'strands' node");
+    return {};
+}
+
 // Whether the frame fits the device. A default antialiasing level that does
 // not fit is lowered, with a warning; one the user asked for is an error.
 Status fitFrame(const HairRenderer& r, const RenderFlags& flags, RenderSettings& rs) {
@@ -90,12 +110,14 @@ Status fitFrame(const HairRenderer& r, const RenderFlags& flags, RenderSettings&
 
 int runRender(const RenderFlags& s) {
     if (s.output.empty())
-        return fail("give an output image with -o OUT.png or OUT.exr");
+        return usage("give an output image with -o OUT.png or OUT.exr", "render");
     auto rs = toRenderSettings(s);
     if (!rs)
-        return fail(rs.error().message);
+        return usage(rs.error().message, "render");
+    if (auto ok = checkContentFlags(s); !ok)
+        return usage(ok.error().message, "render");
     if (!s.reference.empty() && !s.scene.empty())
-        return fail("--reference renders bare .fzt textures only");
+        return usage("--reference renders bare .fzt textures only", "render");
     if (!s.reference.empty()) {
         // The CPU reference renderer instead of the GPU (no device needed).
         auto tex = texelgen::readFzt(s.fzt);
@@ -150,7 +172,9 @@ int runRender(const RenderFlags& s) {
 int runView(const RenderFlags& s) {
     auto rs = toRenderSettings(s);
     if (!rs)
-        return fail(rs.error().message);
+        return usage(rs.error().message, "view");
+    if (auto ok = checkContentFlags(s); !ok)
+        return usage(ok.error().message, "view");
     ViewerConfig cfg;
     cfg.load = [s, flags = *rs] { return loadContent(s, flags); };
     if (!s.compare.empty()) {
@@ -171,7 +195,7 @@ int runView(const RenderFlags& s) {
     if (!s.resizeTo.empty()) {
         auto size = parseSize("--resize-to", s.resizeTo);
         if (!size)
-            return fail(size.error().message);
+            return usage(size.error().message, "view");
         cfg.resizeWidth = size->first, cfg.resizeHeight = size->second;
     }
     return runViewer(cfg);
@@ -180,7 +204,9 @@ int runView(const RenderFlags& s) {
 int runBench(const RenderFlags& s) {
     auto rs = toRenderSettings(s);
     if (!rs)
-        return fail(rs.error().message);
+        return usage(rs.error().message, "bench");
+    if (auto ok = checkContentFlags(s); !ok)
+        return usage(ok.error().message, "bench");
     auto session = open(s, &*rs);
     if (!session)
         return fail(session.error().message);
@@ -245,7 +271,7 @@ int runBench(const RenderFlags& s) {
 // JSON for inspection with --dump.
 int runDrape(const RenderFlags& s, const std::string& dump) {
     if (s.scene.empty())
-        return fail("give a scene file with a 'drape' rule (docs/scene-format.md)");
+        return usage("give a scene file with a 'drape' rule (docs/scene-format.md)", "drape");
     auto scene = loadScene(s.scene);
     if (!scene)
         return fail(scene.error().message);
@@ -312,8 +338,9 @@ struct ExportSettings {
 // temporary file first and is renamed only when all are written.
 int runExport(const RenderFlags& s, const ExportSettings& e) {
     if (e.hair.empty() && e.data.empty() && e.pbrt.empty() && e.vdb.empty())
-        return fail("nothing to do: give --hair OUT.hair, --data OUT.data, --pbrt OUT.pbrt or "
-                    "--vdb OUT.vdb (see vkhair export --help)");
+        return usage("nothing to do: give --hair OUT.hair, --data OUT.data, --pbrt OUT.pbrt or "
+                     "--vdb OUT.vdb",
+                     "export");
     auto scene = loadScene(s.scene);
     if (!scene)
         return fail(scene.error().message);

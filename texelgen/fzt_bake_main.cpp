@@ -206,11 +206,20 @@ int run(const Settings& s) {
         std::cerr << "fzt-bake: " << withoutTemporaryNames(msg) << "\n";
         return 1;
     };
+    // Flags that cannot go together, or nothing asked for: bad usage (2).
+    auto usage = [](const std::string& msg) {
+        std::cerr << "fzt-bake: " << msg << " (see fzt-bake --help)\n";
+        return 2;
+    };
     if (s.output.empty() && s.previewPath.empty() && s.dumpStrandsPath.empty() && s.vdbPath.empty())
-        return fail("nothing to do: give -o OUT.fzt, --preview OUT.png, --vdb OUT.vdb or "
-                    "--dump-strands FILE (see --help)");
+        return usage("nothing to do: give -o OUT.fzt, --preview OUT.png, --vdb OUT.vdb or "
+                     "--dump-strands FILE");
     if (!s.recipePath.empty() && !s.preset.empty())
-        return fail("give a recipe file or --preset, not both");
+        return usage("give a recipe file or --preset, not both");
+    if (!s.strandsPath.empty() && !s.strandsFrom.empty())
+        return usage("give --strands or --strands-from, not both");
+    if (s.strandsFrom.empty() && (!s.lockStrands.empty() || !s.lockNear.empty()))
+        return usage("--lock-strands and --lock-near choose strands of --strands-from");
 
     Result<BakeRecipe> recipe = s.recipePath.empty()
                                     ? presetRecipe(s.preset.empty() ? "curly" : s.preset)
@@ -226,10 +235,6 @@ int run(const Settings& s) {
     auto t0 = std::chrono::steady_clock::now();
     BakeResult result;
     bool bake = !s.output.empty() || !s.previewPath.empty() || !s.vdbPath.empty();
-    if (!s.strandsPath.empty() && !s.strandsFrom.empty())
-        return fail("give --strands or --strands-from, not both");
-    if (s.strandsFrom.empty() && (!s.lockStrands.empty() || !s.lockNear.empty()))
-        return fail("--lock-strands and --lock-near choose strands of --strands-from");
     if (!s.strandsFrom.empty()) {
         auto lock = lockFromModel(s, *recipe);
         if (!lock)

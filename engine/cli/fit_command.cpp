@@ -25,6 +25,12 @@ int fail(const std::string& msg) {
     return 1;
 }
 
+// A flag's value that cannot work: bad usage, exit 2 (README).
+int usage(const std::string& msg) {
+    std::cerr << "vkhair fit: " << msg << " (see vkhair fit --help)\n";
+    return 2;
+}
+
 // As the readers compare extensions: exactly.
 std::string extensionOf(const std::string& path) {
     return fs::path(path).extension().string();
@@ -79,9 +85,9 @@ CLI::App* addFitCommand(CLI::App& app, FitCommandOptions& o) {
 int runFit(const FitCommandOptions& o) {
     const auto t0 = std::chrono::steady_clock::now();
     if (extensionOf(o.output) != ".json")
-        return fail("-o " + o.output + ": the scene must be a .json file");
+        return usage("-o " + o.output + ": the scene must be a .json file");
     if (!o.strandsScene.empty() && extensionOf(o.strandsScene) != ".json")
-        return fail("--strands-scene " + o.strandsScene + ": the scene must be a .json file");
+        return usage("--strands-scene " + o.strandsScene + ": the scene must be a .json file");
     if (auto w = checkWritableFolder(o.output, "-o"); !w)
         return fail(w.error().message);
     if (!o.strandsScene.empty())
@@ -89,8 +95,8 @@ int runFit(const FitCommandOptions& o) {
             return fail(w.error().message);
     const std::string ext = extensionOf(o.model);
     if (ext == ".data" && !(o.width > 0.0))
-        return fail(o.model + ": a .data model has no strand widths: give --width (model units, "
-                              "e.g. 0.0001 for 0.1 mm hair in metres)");
+        return usage(o.model + ": a .data model has no strand widths: give --width (model units, "
+                               "e.g. 0.0001 for 0.1 mm hair in metres)");
     auto model = readStrandFile(o.model);
     if (!model)
         return fail(model.error().message);

@@ -296,8 +296,8 @@ Result<RenderSettings> mergeSceneSettings(const RenderFlags& s, RenderSettings s
 // What to draw: a scene (its settings merged with the flags) or a bare texture.
 Result<PreparedScene> loadContent(const RenderFlags& s, const RenderSettings& flags) {
     if (s.fzt.empty() == s.scene.empty())
-        return makeError("give a scene file (SCENE.json) or a fuzzy texture (--fzt FILE.fzt), "
-                         "one of the two (see --help)");
+        return makeError("give a scene file (SCENE.json), a strand model (MODEL.hair, .data) or a "
+                         "fuzzy texture (--fzt FILE.fzt), one of them");
     if (!s.scene.empty()) {
         if (s.strandWidth > 0.0 && !isStrandModelPath(s.scene))
             return makeError("--strand-width is for strand models (.hair, .data); a scene gives "

@@ -25,6 +25,7 @@ for m in re.finditer(r"^  (-\w,)?(--[\w-]+) ((?:TEXT|UINT|INT|FLOAT)[^\n]*\n)((?
 if [ -z "$missing" ]; then ok; else bad "fzt-bake --help: no default for $missing"; fi
 if "$bake" --version | grep -q '^fzt-bake [0-9]'; then ok; else bad "--version"; fi
 "$bake" --no-such-flag >/dev/null 2>&1; [ $? -eq 2 ] && ok || bad "usage error exits 2"
+"$bake" >/dev/null 2>"$tmp/uerr"; [ $? -eq 2 ] && grep -q "nothing to do" "$tmp/uerr" && ok || bad "bare fzt-bake exits 2: $(cat "$tmp/uerr")"
 
 # A bake with preview and strands, then --info both ways.
 if "$bake" "$data/good_small.json" -o "$tmp/a.fzt" --preview "$tmp/a.png" \

@@ -38,6 +38,21 @@ scenes=$(cd "$(dirname "$0")/../../scenes" && pwd)
 if "$vkhair" --version | grep -q '^vkhair [0-9]' && "$vkhair" --version | grep -q 'Vulkan device'; then ok; else bad "--version"; fi
 "$vkhair" render --no-such-flag >/dev/null 2>&1; [ $? -eq 2 ] && ok || bad "usage error exits 2"
 "$vkhair" render "$tmp/none.json" -o "$tmp/x.png" >/dev/null 2>&1; [ $? -eq 1 ] && ok || bad "bad input exits 1"
+# Bad usage — a flag's value that does not parse, nothing asked for, flags
+# that cannot go together — exits 2 and says what was wrong (README).
+expect_usage() { # NAME NEEDLE ARGS...
+  local name=$1 needle=$2
+  shift 2
+  "$vkhair" "$@" >/dev/null 2>"$tmp/uerr"
+  local rc=$?
+  if [ $rc -eq 2 ] && grep -qF -- "$needle" "$tmp/uerr"; then ok; else bad "$name: exit $rc, $(cat "$tmp/uerr")"; fi
+}
+expect_usage size "--size: expected WxH" render --fzt "$tmp/w.fzt" -o "$tmp/x.png" --size 512
+expect_usage colour "--hair-color: 'red'" render --fzt "$tmp/w.fzt" -o "$tmp/x.png" --hair-color red
+expect_usage no-output "--output is required" render --fzt "$tmp/w.fzt"
+expect_usage no-content "one of them" render -o "$tmp/x.png"
+expect_usage export-nothing-2 "nothing to do" export "$scenes/fig7_6.json"
+expect_usage fit-ext-2 "must be a .json" fit "$tmp/none.hair" -o "$tmp/x.png"
 if "$vkhair" render "$scenes/fig7_6.json" -o "$tmp/scene.png" --size 64x64 --validate && [ -s "$tmp/scene.png" ]; then ok; else bad "scene render"; fi
 # Orbit flags move the scene's camera and keep what they do not name: naming
 # the scene's own azimuth and elevation changes nothing.
@@ -80,7 +95,7 @@ expect_fail scene-asset "mesh file 'nowhere.glb' not found" render "$tmp/missing
 printf '{"format": "vkhair-scene", "nodes": [{"name": "x"}]}' >"$tmp/empty.json"
 expect_fail scene-empty "no hair (clusters" render "$tmp/empty.json" -o "$tmp/out/x.png"
 expect_fail scene-missing "no such file" render "$tmp/none.json" -o "$tmp/out/x.png"
-expect_fail both "one of the two" render "$scenes/fig7_6.json" --fzt "$tmp/w.fzt" -o "$tmp/out/x.png"
+expect_usage both "one of them" render "$scenes/fig7_6.json" --fzt "$tmp/w.fzt" -o "$tmp/out/x.png"
 
 # Numbers that are not numbers, and an up vector that cannot orient the view.
 for flag in --azimuth --kd --slice-spacing --density-scale; do
