@@ -32,6 +32,9 @@ using namespace vkh;
 
 namespace {
 
+// The process's start, for the time a render reports.
+const auto kStart = std::chrono::steady_clock::now();
+
 void printStats(const FrameStats& st, const RenderSettings& r, FILE* f) {
     std::fprintf(f, "%s\n%s\n", describeCounts(st, r.width, r.height).c_str(),
                  describeTimes(st).c_str());
@@ -156,10 +159,15 @@ int runRender(const RenderFlags& s) {
         return fail(w.error().message);
     if (st.tailNodes > 0)
         std::fprintf(stderr,
-                     "vkhair: warning: %llu nodes beyond the exact-sort limit (%u a pixel) were "
-                     "merged approximately (docs/rendering.md); the image may differ slightly "
-                     "from a full sort\n",
+                     "vkhair: note: %llu hair fragments lay more than %u deep in their pixel and "
+                     "were blended in approximate order (docs/rendering.md, \"Resolve pass\"); "
+                     "if faint square patches show, draw fewer layers: explicit strands "
+                     "--strand-lod-pixels 1, clusters a larger --cluster-slice-pixels\n",
                      (unsigned long long)st.tailNodes, unsigned(VKH_EXACT_SORT_NODES));
+    if (!s.quiet)
+        std::fprintf(
+            stderr, "vkhair: wrote %s (%ux%u) in %.1f s\n", s.output.c_str(), rs->width, rs->height,
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - kStart).count());
     if (s.json)
         std::cout << jsonToPrettyString(statsJson(st, rs->width, rs->height)) << "\n";
     else if (s.stats)
