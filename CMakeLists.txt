@@ -50,11 +50,24 @@ find_package(meshoptimizer REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 pkg_check_modules(JSONCPP REQUIRED IMPORTED_TARGET jsoncpp)
 
-# The revision --version reports (as of configuring).
+# The revision --version reports. CMake configures again whenever HEAD or
+# the branch it names moves (a commit, a checkout), so a build never
+# reports the revision it was first configured at.
 execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                 OUTPUT_VARIABLE VKHAIR_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
 if(NOT VKHAIR_GIT_REVISION)
   set(VKHAIR_GIT_REVISION unknown)
+endif()
+execute_process(COMMAND git rev-parse --absolute-git-dir WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                OUTPUT_VARIABLE git_dir OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+execute_process(COMMAND git symbolic-ref -q HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                OUTPUT_VARIABLE git_branch OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(git_dir)
+  foreach(path HEAD packed-refs ${git_branch})
+    if(EXISTS "${git_dir}/${path}")
+      set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${git_dir}/${path}")
+    endif()
+  endforeach()
 endif()
 set(VKHAIR_VERSION_STRING "${PROJECT_VERSION} (git ${VKHAIR_GIT_REVISION})")
 

@@ -36,6 +36,11 @@ expect_fail device "no Vulkan device matches" render --fzt "$tmp/w.fzt" -o "$tmp
 scenes=$(cd "$(dirname "$0")/../../scenes" && pwd)
 # --version names the version and the device; bad usage exits 2, bad input 1.
 if "$vkhair" --version | grep -q '^vkhair [0-9]' && "$vkhair" --version | grep -q 'Vulkan device'; then ok; else bad "--version"; fi
+# ... and the revision the build was made from, even after later commits
+# (CMake configures again when HEAD moves); outside a git checkout, unknown.
+if rev=$(git -C "$scenes/.." rev-parse --short HEAD 2>/dev/null); then
+  if "$vkhair" --version | grep -q "(git $rev)"; then ok; else bad "--version names $("$vkhair" --version | head -1), HEAD is $rev"; fi
+fi
 "$vkhair" render --no-such-flag >/dev/null 2>&1; [ $? -eq 2 ] && ok || bad "usage error exits 2"
 "$vkhair" render "$tmp/none.json" -o "$tmp/x.png" >/dev/null 2>&1; [ $? -eq 1 ] && ok || bad "bad input exits 1"
 # Bad usage — a flag's value that does not parse, nothing asked for, flags
