@@ -61,6 +61,17 @@ std::optional<PreparedScene> loadIntoRenderer(const std::string& text) {
     return std::move(*ready);
 }
 
+// All of `ready` in the renderer but its light through hair, and its
+// settings for one sample a pixel without shadows.
+RenderSettings unshadowedFrame(const PreparedScene& ready) {
+    gRenderer->setScene(ready);
+    gRenderer->setShadowVolume(nullptr);
+    RenderSettings s = ready.settings;
+    s.supersample = 1;
+    s.shadows = false;
+    return s;
+}
+
 std::string outDir() {
     auto d = std::filesystem::path("test-output");
     std::filesystem::create_directories(d);
@@ -1386,11 +1397,7 @@ TEST_F(Engine, AModelInMillimetresOrKilometresRendersAsInMetres) {
     for (double k : {1.0, 1000.0, 0.001}) {
         auto ready = loadIntoRenderer(sceneAt(k));
         ASSERT_TRUE(ready);
-        gRenderer->setScene(*ready);
-        gRenderer->setShadowVolume(nullptr);
-        RenderSettings s = ready->settings;
-        s.supersample = 1;
-        s.shadows = false;
+        const RenderSettings s = unshadowedFrame(*ready);
         images.push_back(gRenderer->render(s, VolumePlacement::standing(), nullptr));
     }
     auto rms = [](const RgbaImage& a, const RgbaImage& b, double& covered) {
@@ -1452,11 +1459,7 @@ TEST_F(Engine, StrandLevelOfDetailKeepsTheExpectedCoverage) {
             "nodes": [{"name": "sheet", "strands": {"file": ")" +
         std::filesystem::absolute(file).generic_string() + R"("}}]})");
     ASSERT_TRUE(ready);
-    gRenderer->setScene(*ready);
-    gRenderer->setShadowVolume(nullptr);
-    RenderSettings s = ready->settings;
-    s.supersample = 1;
-    s.shadows = false;
+    RenderSettings s = unshadowedFrame(*ready);
     s.background = glm::vec4(0.0f);
     double meanAlpha[2] = {0, 0};
     uint64_t fragments[2] = {0, 0};
