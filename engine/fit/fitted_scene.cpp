@@ -14,12 +14,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-Json::Value num(double x) {
-    return roundedJson(x);
-}
-Json::Value vec(glm::dvec3 v) {
-    return roundedJson(v);
-}
 std::string relative(const std::string& path, const std::string& scene) {
     const fs::path dir = fs::absolute(fs::path(scene)).parent_path();
     return fs::absolute(fs::path(path))
@@ -45,7 +39,7 @@ std::string fittedSceneText(const HairFit& fit, const FittedSceneFiles& files,
     if (content == FittedSceneContent::kStrands) {
         hair["strands"]["file"] = relative(files.model, files.scene);
         if (files.strandWidth > 0.0)
-            hair["strands"]["width"] = num(files.strandWidth);
+            hair["strands"]["width"] = roundedJson(files.strandWidth);
     } else {
         Json::Value textures(Json::objectValue);
         for (size_t t = 0; t < files.textures.size(); ++t)
@@ -59,19 +53,19 @@ std::string fittedSceneText(const HairFit& fit, const FittedSceneFiles& files,
             Json::Value cl(Json::objectValue);
             Json::Value pts(Json::arrayValue);
             for (const glm::dvec3& p : s.trajectory)
-                pts.append(vec(p));
+                pts.append(roundedJson(p));
             cl["points"] = pts;
             Json::Value prof(Json::arrayValue);
             for (const glm::dvec2& e : s.radiusProfile) {
                 Json::Value pair(Json::arrayValue);
-                pair.append(num(e.x)), pair.append(num(e.y));
+                pair.append(roundedJson(e.x)), pair.append(roundedJson(e.y));
                 prof.append(pair);
             }
             cl["profile"] = prof;
-            cl["normal"] = vec(s.startNormal);
-            cl["aspect"] = num(s.aspect);
+            cl["normal"] = roundedJson(s.startNormal);
+            cl["aspect"] = roundedJson(s.aspect);
             if (s.bend != 0.0)
-                cl["bend"] = num(s.bend);
+                cl["bend"] = roundedJson(s.bend);
             cl["attributes"]["texture"] = "fit" + std::to_string(fit.clusterTexture[c]);
             clusters.append(cl);
         }

@@ -136,13 +136,7 @@ struct HairRenderer::Impl {
         if (s.strandLodPixels <= 0.0f || strandPoints == 0)
             return strandPoints;
         const Camera c = frameCamera(s);
-        const glm::vec3 f = c.forward();
-        float nearest = INFINITY;
-        for (int i = 0; i < 8; ++i) {
-            const glm::vec3 p(i & 1 ? strandHi.x : strandLo.x, i & 2 ? strandHi.y : strandLo.y,
-                              i & 4 ? strandHi.z : strandLo.z);
-            nearest = std::min(nearest, glm::dot(p - c.eye, f));
-        }
+        const float nearest = c.depthRange(strandLo, strandHi).x;
         if (!(nearest > 0.0f))
             return strandPoints; // the eye among the strands: any may be wide
         const float tanHalf = std::tan(glm::radians(c.fovYDegrees) * 0.5f);

@@ -30,17 +30,22 @@ glm::mat4 Camera::projection(float aspect) const {
     return p;
 }
 
+glm::vec2 Camera::depthRange(glm::vec3 lo, glm::vec3 hi) const {
+    const glm::vec3 f = forward();
+    glm::vec2 r(INFINITY, -INFINITY);
+    for (int i = 0; i < 8; ++i) {
+        const glm::vec3 p(i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z);
+        const float d = glm::dot(p - eye, f);
+        r = glm::vec2(std::min(r.x, d), std::max(r.y, d));
+    }
+    return r;
+}
+
 Camera Camera::clippedTo(glm::vec3 lo, glm::vec3 hi) const {
     if (fixedClip || !(lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z))
         return *this;
-    // The box's depth range along the view: the corners bound it.
-    const glm::vec3 f = forward();
-    float dmin = INFINITY, dmax = -INFINITY;
-    for (int i = 0; i < 8; ++i) {
-        glm::vec3 p(i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z);
-        float d = glm::dot(p - eye, f);
-        dmin = std::min(dmin, d), dmax = std::max(dmax, d);
-    }
+    const glm::vec2 range = depthRange(lo, hi);
+    const float dmin = range.x, dmax = range.y;
     Camera c = *this;
     if (!(dmax > 0.0f) || !std::isfinite(dmax))
         return c; // all behind the eye: nothing to see, keep the planes

@@ -8,6 +8,7 @@
 //   Camera drawn = c.clippedTo(boundsMin, boundsMax);         // near, far from the bounds
 //   glm::mat4 vp = drawn.projection(aspect) * drawn.view();
 #include <glm/mat4x4.hpp>
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
 namespace vkh {
@@ -32,6 +33,9 @@ struct Camera {
     // [lo, hi] (1% to spare), the near plane at least far / 10⁴ (the eye
     // inside the box); itself when fixedClip or the box is empty (lo > hi).
     Camera clippedTo(glm::vec3 lo, glm::vec3 hi) const;
+    // The nearest and farthest depth along forward() of the world box [lo, hi]
+    // (its corners bound it); negative where the box is behind the eye.
+    glm::vec2 depthRange(glm::vec3 lo, glm::vec3 hi) const;
     bool operator==(const Camera&) const = default;
 };
 

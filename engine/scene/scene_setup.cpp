@@ -22,6 +22,7 @@ namespace {
 // The strand level of detail's shuffle: fixed, so a scene's strands keep
 // their ranks (and a frame its pixels) from run to run.
 constexpr uint64_t kStrandRankSeed = 0x5eedu;
+
 MeshPrimitive uvSphere(float radius, glm::vec4 color) {
     MeshPrimitive p;
     p.mesh = "sphere";

@@ -14,13 +14,6 @@ namespace vkh {
 
 namespace {
 
-Json::Value num(double x) {
-    return roundedJson(x);
-}
-Json::Value vec(glm::dvec3 v) {
-    return roundedJson(v);
-}
-
 // As the strand readers (and the scene's `strands` node) name them.
 std::string extensionOf(const std::string& path) {
     return std::filesystem::path(path).extension().string();
@@ -62,23 +55,23 @@ Json::Value framedSceneJson(glm::dvec3 lo, glm::dvec3 hi, glm::vec3 hairColor) {
     const double d =
         1.1 * std::max(half.x, half.y) / std::tan(0.5 * kFov * 3.14159265358979323846 / 180.0) +
         half.z;
-    j["camera"]["orbit"]["target"] = vec(centre);
+    j["camera"]["orbit"]["target"] = roundedJson(centre);
     j["camera"]["orbit"]["azimuth"] = 0;
     j["camera"]["orbit"]["elevation"] = 8;
-    j["camera"]["orbit"]["distance"] = num(std::max(d, 1e-6));
+    j["camera"]["orbit"]["distance"] = roundedJson(std::max(d, 1e-6));
     j["camera"]["fov"] = kFov;
     Json::Value lights(Json::arrayValue);
     auto light = [&](glm::dvec3 dir, glm::dvec3 color) {
         Json::Value l(Json::objectValue);
         l["type"] = "directional";
-        l["direction"] = vec(dir);
-        l["color"] = vec(color);
+        l["direction"] = roundedJson(dir);
+        l["color"] = roundedJson(color);
         lights.append(l);
     };
     light({0.4, 0.7, 0.8}, {1.0, 0.97, 0.92});
     light({-0.6, 0.3, -0.6}, {0.35, 0.38, 0.45});
     j["lights"] = lights;
-    j["attributes"]["hairColor"] = vec(glm::dvec3(hairColor));
+    j["attributes"]["hairColor"] = roundedJson(glm::dvec3(hairColor));
     j["attributes"]["ks"] = 0.35;
     j["attributes"]["exponent"] = 30;
     return j;
@@ -115,7 +108,7 @@ Result<Scene> strandModelScene(const std::string& path, double width) {
     if (w <= 0.0 && extensionOf(path) == ".data")
         w = kDefaultWidthOfExtent * std::max(glm::length(hi - lo), 1e-30);
     if (w > 0.0)
-        hair["strands"]["width"] = num(std::min(w, 1.0));
+        hair["strands"]["width"] = roundedJson(std::min(w, 1.0));
     Json::Value nodes(Json::arrayValue);
     nodes.append(hair);
     j["nodes"] = nodes;
