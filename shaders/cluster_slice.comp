@@ -45,6 +45,17 @@ vec3 ringPoint(ClusterRing r, vec2 xy) {
     return r.origin.xyz + x * r.normal.xyz + xy.y * r.binormal.xyz;
 }
 
+// Ring r's texture frame (SliceVertex::frameN, frameB): texture x spans the
+// contour's 2·radius along the normal, y its 2·radius·aspect along the
+// binormal (shared by the tiles across it), each relative to the length z
+// spans along the axis.
+void textureFrame(ClusterRing r, out vec4 frameN, out vec4 frameB) {
+    float across = float(((uint(r.params.z) >> 4) & 0xfu) + 1u);
+    float width = 2.0 * r.normal.w / max(r.shape.z, 1e-20);
+    frameN = vec4(r.normal.xyz * width, r.params.z);
+    frameB = vec4(r.binormal.xyz * (width * r.binormal.w / across), r.params.w);
+}
+
 vec2 contourXY(ClusterRing r, float theta) {
     return vec2(r.normal.w * cos(theta), r.normal.w * r.binormal.w * sin(theta));
 }
@@ -99,8 +110,7 @@ SliceVertex chordVertex(ClusterRing r, float nearest, float step, uint kr, uint 
     v.subTex3 = vec4(st[3].xy, 0.0, 0.0);
     v.subSlab = vec4(slabs.yzw, float(subs));
     v.subRay = vec4(st[0].z, st[1].z, st[2].z, st[3].z);
-    v.frameN = vec4(r.normal.xyz, r.params.z);
-    v.frameB = vec4(r.binormal.xyz, r.params.w);
+    textureFrame(r, v.frameN, v.frameB);
     v.slabNormal = vec4(slabNormal, 1.0 + r.shape.y);
     if (r.shape.x != 0.0) {
         // The bend shears the slab: its normal (nx, ny) becomes (nx, ny + bend·y·nx).
@@ -129,8 +139,7 @@ SliceVertex diskVertex(ClusterRing r, bool centre, float theta, float slabCells,
     vec2 xy = centre ? vec2(0.0) : contourXY(r, theta);
     v.world = vec4(ringPoint(r, xy), slabCells);
     v.tex = vec4(centre ? vec2(0.5) : cylinderTexCoord(theta), r.origin.w, r.params.x);
-    v.frameN = vec4(r.normal.xyz, r.params.z);
-    v.frameB = vec4(r.binormal.xyz, r.params.w);
+    textureFrame(r, v.frameN, v.frameB);
     v.slabNormal = vec4(axis, 1.0 + r.shape.y);
     v.subTex12 = vec4(0.0);
     v.subTex3 = vec4(0.0);

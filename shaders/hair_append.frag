@@ -15,6 +15,7 @@
 #include "shared/bindings.h"
 #include "shared/shared_types.h"
 #include "shared/node_packing.h"
+#include "shared/cluster_fades.h"
 
 layout(early_fragment_tests) in;
 // One counter atomic per subgroup instead of one per fragment. Only safe where
@@ -134,9 +135,8 @@ void main() {
             // Clusters end in tips, not cut-offs: density fades over the last
             // 15% of the length; and grown ones (HairAttributes::rootFade)
             // fade in from their start, which lies on the scalp.
-            scale *= 1.0 - smoothstep(VKH_TIP_FADE_START, 1.0, inAlong - 1.0);
-            float rootFade = float((inMaterial >> 16) & 0xffu) / VKH_ROOT_FADE_SCALE;
-            scale *= rootFade > 0.0 ? smoothstep(0.0, rootFade, inAlong - 1.0) : 1.0;
+            const float rootFade = float((inMaterial >> 16) & 0xffu) / VKH_ROOT_FADE_SCALE;
+            scale *= lengthFade(inAlong - 1.0, rootFade);
         }
         // Path length through a slab, in cells: a slab is so many cells thick
         // along its normal, and the ray crosses it obliquely.
@@ -184,7 +184,7 @@ void main() {
                 // and a merged sample whose ray misses the contour (st off the
                 // square) finds none.
                 vec2 edge = abs(st - 0.5) * 2.0;
-                rho *= 1.0 - smoothstep(0.88, 1.0, max(edge.x, edge.y));
+                rho *= edgeFade(max(edge.x, edge.y));
                 if (subs > 1u && max(edge.x, edge.y) > 1.0)
                     rho = 0.0;
             }
@@ -234,16 +234,16 @@ void main() {
         return;
     }
 
-    // Texture tangent to world through the slice's frame (texture x, y, z =
-    // N, B, N × B): the box's axes, or a cluster's contour frame.
-    vec3 n = normalize(inFrameN), b = normalize(inFrameB);
+    // Texture tangent to world through the slice's frame (SliceVertex::frameN:
+    // texture x, y, z along N, B and N × B, scaled as the texture is
+    // stretched): the box's axes, or a cluster's contour frame. Tangents are
+    // stored scaled by the texture's coherence, and filtering shortens
+    // diverging ones, so |texel| is that coherence.
     vec3 tt = texel.xyz;
-    vec3 t = tt.x * n + tt.y * b + tt.z * cross(n, b);
+    float coherence = min(length(tt), 1.0);
+    vec3 t = tt.x * inFrameN + tt.y * inFrameB + tt.z * normalize(cross(inFrameN, inFrameB));
     float len2 = dot(t, t);
-    // The frame is orthonormal, so |t| is the texture's coherence (tangents
-    // are stored scaled by it, and filtering shortens diverging ones).
-    float coherence = sqrt(len2);
-    t = len2 > 1e-12 ? t * inversesqrt(len2) : vec3(0.0, 1.0, 0.0);
+    t = len2 > 1e-24 ? t * inversesqrt(len2) : vec3(0.0, 1.0, 0.0);
 
     uint index;
     if (kSubgroupAtomics) {

@@ -73,8 +73,11 @@ void main() {
         uint base = slot * VKH_SLICE_VERTICES;
         // Each slice stands for a slab `spacing` thick along the view.
         float slabCells = spacing / (u.volume.z * u.volume.x);
-        vec3 frameN = normalize(u.texToWorld[0].xyz);
-        vec3 frameB = normalize(u.texToWorld[1].xyz);
+        // The box's axes, as long as the box is along each relative to z
+        // (SliceVertex::frameN).
+        float boxZ = length(u.texToWorld[2].xyz);
+        vec3 frameN = u.texToWorld[0].xyz / boxZ;
+        vec3 frameB = u.texToWorld[1].xyz / boxZ;
         for (int k = 0; k < 4; ++k) {
             bool tri = usable && k + 2 < n;
             int i0 = 0, i1 = k + 1, i2 = k + 2;

@@ -967,6 +967,38 @@ TEST_F(Engine, ALockUnderAWhiteKeyLightAveragesToItsColour) {
     gRenderer->setClusters({});
 }
 
+// A texel's tangent is in the texture's unit cube; the cluster stretches the
+// cube 2·radius across and repeatLength along, and the tangent must turn as
+// the strands do. Strands slanting 0.3 across per unit up the texture, on a
+// cluster 0.1 wide tiled every 0.25, slant 0.12 in the world: lit along the
+// axis, Kajiya–Kay's diffuse sin(t, l) is 0.119 (through an orthonormal
+// frame they would slant 0.3, and shade 0.287).
+TEST_F(Engine, ALocksTangentsSlantAsItsTextureIsStretched) {
+    const char* text = R"({
+      "format": "vkhair-scene",
+      "image": {"width": 96, "height": 96, "background": [0, 0, 0, 0]},
+      "camera": {"eye": [0, 0, 1.6], "target": [0, 0, 0], "fov": 30},
+      "lights": [{"type": "directional", "direction": [0, 1, 0], "color": [1, 1, 1]}],
+      "textures": {"t": {"recipe": {"resolution": 32, "seed": 3,
+                                    "seeds": [{"points": [[0, 0, 0], [0.3, 0, 1]], "tension": 0}]}}},
+      "attributes": {"texture": "t", "repeatLength": 0.25, "hairColor": [1, 1, 1], "ks": 0,
+                     "ambient": 0, "kd": 1, "densityScale": 6},
+      "nodes": [{"clusters": [{"points": [[0, 0.4, 0], [0, 0, 0], [0, -0.4, 0]], "radius": 0.05}]}]
+    })";
+    auto ready = loadIntoRenderer(text);
+    ASSERT_TRUE(ready);
+    RgbaImage img =
+        gRenderer->render(unshadowedFrame(*ready), VolumePlacement::standing(), nullptr);
+    double sum = 0.0;
+    size_t n = 0;
+    for (const glm::vec4& p : img.pixels)
+        if (p.a > 0.9f)
+            sum += double(p.g / p.a), ++n;
+    ASSERT_GT(n, 200u);
+    EXPECT_NEAR(sum / double(n), 0.12 / std::sqrt(1.0 + 0.12 * 0.12), 0.02);
+    gRenderer->setClusters({});
+}
+
 TEST(BoxDownsample, AveragesEachBlock) {
     RgbaImage img(4, 2);
     for (uint32_t y = 0; y < 2; ++y)

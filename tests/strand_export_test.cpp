@@ -5,6 +5,7 @@
 #include "engine/scene/generalized_cylinder.h"
 #include "engine/scene/scene.h"
 #include "engine/scene/scene_setup.h"
+#include "engine/scene/shadow_volume.h"
 #include "engine/scene/strand_export.h"
 #include "interchange/strand_files.h"
 
@@ -19,7 +20,7 @@ using namespace vkh;
 namespace {
 
 PreparedScene straightCluster(const std::string& tiling, double repeat,
-                              const std::string& extra = "") {
+                              const std::string& extra = "", const std::string& shape = "") {
     // One straight cluster 1 long along −y, radius 0.1, a straight texture.
     const std::string text = R"({"format": "vkhair-scene",
       "textures": {"s": {"recipe": {"resolution": 16, "seed": 2, "clusters": {"count": 0},
@@ -28,7 +29,8 @@ PreparedScene straightCluster(const std::string& tiling, double repeat,
                              std::to_string(repeat) + extra + R"(, "tiling": ")" + tiling + R"(",
                      "hairColor": [0.3, 0.2, 0.1]},
       "nodes": [{"name": "c", "clusters": [{"points": [[0, 1, 0], [0, 0.5, 0], [0, 0, 0]],
-                                             "radius": 0.1}]}]})";
+                                             "radius": 0.1)" +
+                             shape + R"(}]}]})";
     auto scene =
         parseScene(text, (std::filesystem::temp_directory_path() / "export.json").string());
     EXPECT_TRUE(scene) << scene.error().message;
@@ -83,8 +85,46 @@ TEST(StrandExport, StrandsLieInsideTheClusterAndRunAlongItTileByTile) {
             EXPECT_NEAR(double(reach) / double(st.textureStrands), expected, 0.05)
                 << tiling << " at u " << u;
         }
-        // Width: opacity 0.25 of a cell of the 0.2-wide cluster, 16 cells across.
-        EXPECT_NEAR(m->thickness[0], 0.25 * 0.2 / 16, 1e-7);
+    }
+}
+
+// Widths: the strands hold the hair the cluster does — Σ width × length is
+// the ∫σ dV that the shadow grid splats for the cluster (a separate
+// computation: points spread over the cylinder into voxels) — and they thin
+// to nothing over the texture's fuzzy edge as the renderer's density does.
+TEST(StrandExport, StrandsHoldTheHairTheClusterShadowsWith) {
+    for (const char* extra : {"", R"(, "aspect": 2)"}) {
+        for (const char* tiling : {"repeat", "once"}) {
+            const PreparedScene scene = straightCluster(tiling, 0.25, "", extra);
+            auto m = exportSceneStrands(scene, {});
+            ASSERT_TRUE(m) << m.error().message;
+            const std::vector<size_t> first = m->firstPoints();
+            double held = 0.0, widest = 0.0;
+            for (size_t s = 0; s < m->strands(); ++s)
+                for (size_t k = first[s]; k + 1 < first[s] + m->counts[s]; ++k) {
+                    held += 0.5 * double(m->thickness[k] + m->thickness[k + 1]) *
+                            double(glm::length(m->points[k + 1] - m->points[k]));
+                    widest = std::max(widest, double(m->thickness[k]));
+                }
+            const ShadowVolume v = sceneShadowVolume(scene, {}, {});
+            double cast = 0.0;
+            for (float sigma : v.sigma)
+                cast += double(sigma) * v.voxel * v.voxel * v.voxel;
+            EXPECT_NEAR(held / cast, 1.0, 0.03) << tiling << extra;
+            // Radius 0.1 and round: a point's distance from the axis (x, z) is
+            // its Chebyshev radius in the texture times 0.1.
+            if (*extra)
+                continue;
+            for (size_t k = 0; k < m->points.size(); ++k) {
+                const double rho = std::hypot(m->points[k].x, m->points[k].z) / 0.1;
+                if (rho < 0.85) {
+                    EXPECT_NEAR(m->thickness[k], widest, 1e-6 * widest) << rho;
+                }
+                if (rho > 0.999) {
+                    EXPECT_LT(m->thickness[k], 1e-3 * widest) << rho;
+                }
+            }
+        }
     }
 }
 

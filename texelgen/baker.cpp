@@ -47,14 +47,6 @@ BakeResult bakeStrands(GridDims dims, std::vector<Strand> strands, FilterSetting
                 CardinalSpline spline(s.points, s.tension);
                 solved[i] =
                     marchStrand(spline, dims, float(s.opacity), visits[i], s.opacityByLength);
-                if (s.tangentScale != glm::dvec3(1.0))
-                    for (CellVisit& v : visits[i]) {
-                        const glm::dvec3 t =
-                            glm::dvec3(v.tangent[0], v.tangent[1], v.tangent[2]) * s.tangentScale;
-                        const double len = glm::length(t);
-                        for (int a = 0; a < 3 && len > 0.0; ++a)
-                            v.tangent[a] = float(t[a] / len);
-                    }
                 progress.advance();
                 if (options.fraction)
                     options.fraction->store(kMarchShare * float(marched.fetch_add(1) + 1) /

@@ -26,13 +26,6 @@ struct Strand {
     std::vector<glm::dvec3> points;
     double tension = 0.5;
     double opacity = 0.25;
-    // The world length of one texture unit along x, y and z where this strand
-    // will be drawn. The renderer turns a texel's tangent into the world
-    // through an orthonormal frame, so a texture stretched unevenly (a thin
-    // cylinder a long way, as vkhair fit maps strands) stores its tangents
-    // scaled by this and renormalised: the direction the world sees. 1, 1, 1
-    // (the default) leaves them as they are.
-    glm::dvec3 tangentScale{1.0};
     // false (the thesis's count): every cell the strand visits gets the
     // opacity. true (vkhair fit): each visit adds the opacity times the
     // strand's path through the cell, in cell widths, so a cell's density is

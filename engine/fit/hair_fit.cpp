@@ -131,10 +131,17 @@ Result<HairFit> fitHair(const StrandModel& input, const HairFitOptions& o, const
     glm::dvec3 colorSum(0.0);
     for (size_t s = 0; s < input.strands(); ++s) {
         const size_t a = inputFirst[s], n = input.counts[s];
-        double len = 0.0;
-        for (size_t k = 1; k < n; ++k)
-            len +=
+        // Its length, and its width averaged along it (a strand may taper,
+        // or thin to nothing at the edge of the lock it was exported from).
+        double len = 0.0, widthLength = 0.0;
+        for (size_t k = 1; k < n; ++k) {
+            const double d =
                 glm::length(glm::dvec3(input.points[a + k]) - glm::dvec3(input.points[a + k - 1]));
+            len += d;
+            if (!input.thickness.empty())
+                widthLength +=
+                    0.5 * d * (double(input.thickness[a + k - 1]) + double(input.thickness[a + k]));
+        }
         if (n < 2 || !(len > 0.0)) {
             ++st.strandsSkipped;
             continue;
@@ -144,7 +151,7 @@ Result<HairFit> fitHair(const StrandModel& input, const HairFitOptions& o, const
                             input.points.begin() + long(a + n));
         const double w = o.width                   ? *o.width
                          : input.thickness.empty() ? double(input.defaultThickness)
-                                                   : double(input.thickness[a]);
+                                                   : widthLength / len;
         model.thickness.insert(model.thickness.end(), n, float(w));
         if (!input.color.empty())
             colorSum += glm::dvec3(input.color[a]);
@@ -262,8 +269,6 @@ Result<HairFit> fitHair(const StrandModel& input, const HairFitOptions& o, const
                 s.tension = 0.0;
                 s.opacity = mapped[c].widths[i] / cell / double(sharing[t]);
                 s.opacityByLength = true;
-                s.tangentScale = {2.0 * fc.meanRadius, 2.0 * fc.meanRadius * fc.shape.aspect,
-                                  fc.length};
                 strands.push_back(std::move(s));
             }
         }

@@ -39,8 +39,8 @@ struct HairFitOptions {
     uint32_t maxTextures = 64;       // ≤ VKH_MAX_HAIR_TEXTURES
     int shapeSamples = 12;           // resampled points a strand is compared by
     ClusterFitOptions cluster;
-    std::optional<double>
-        width; // every strand's width, model units (default: the model's thickness)
+    std::optional<double> width; // every strand's width, model units (default: the model's
+                                 // thickness, each strand's averaged along it)
     int threads = 0;
     bool progress = false; // progress lines on stderr for stages over a second
 };

@@ -204,6 +204,33 @@ Likeness compareLikeness(const RgbaImage& a, const RgbaImage& b, double alphaThr
     return l;
 }
 
+RegionRms compareOverHair(const RgbaImage& a, const RgbaImage& b, const RgbaImage& bare,
+                          double threshold) {
+    RegionRms r;
+    if (a.width != b.width || a.height != b.height || a.width != bare.width ||
+        a.height != bare.height || a.pixels.empty())
+        return r;
+    double sum = 0.0;
+    size_t n = 0;
+    for (size_t i = 0; i < a.pixels.size(); ++i) {
+        double da = 0.0, db = 0.0;
+        for (int c = 0; c < 3; ++c) {
+            da = std::max(da, std::abs(double(a.pixels[i][c]) - double(bare.pixels[i][c])));
+            db = std::max(db, std::abs(double(b.pixels[i][c]) - double(bare.pixels[i][c])));
+        }
+        if (da <= threshold && db <= threshold)
+            continue;
+        ++n;
+        for (int c = 0; c < 3; ++c) {
+            const double e = double(a.pixels[i][c]) - double(b.pixels[i][c]);
+            sum += e * e;
+        }
+    }
+    r.pixels = n;
+    r.rms = n ? std::sqrt(sum / double(n * 3)) : 0.0;
+    return r;
+}
+
 RgbaImage diffImage(const RgbaImage& a, const RgbaImage& b, float gain) {
     RgbaImage out(a.width, a.height);
     for (size_t i = 0; i < a.pixels.size() && i < b.pixels.size(); ++i) {

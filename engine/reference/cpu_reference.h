@@ -48,6 +48,18 @@ struct Likeness {
 };
 Likeness compareLikeness(const RgbaImage& a, const RgbaImage& b, double alphaThreshold = 0.1,
                          int dilate = 1);
+// How alike two renders of the same hair are where the hair is (issue #27's
+// measure): RMS of RGB over the pixels where either image differs from
+// `bare`, the same view rendered without hair, by more than `threshold` in
+// some channel — the hair and the shadows it casts — so that background and
+// face do not dilute it. `pixels` is how many that region holds. Sizes must
+// match (else rms 1).
+struct RegionRms {
+    double rms = 1.0;
+    size_t pixels = 0;
+};
+RegionRms compareOverHair(const RgbaImage& a, const RgbaImage& b, const RgbaImage& bare,
+                          double threshold = 0.004);
 // |a - b| scaled up for viewing.
 RgbaImage diffImage(const RgbaImage& a, const RgbaImage& b, float gain = 8.0f);
 

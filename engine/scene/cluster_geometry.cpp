@@ -57,7 +57,11 @@ ClusterRings buildClusterRings(const std::vector<SceneCluster>& clusters,
             r.params = glm::vec4(float(materials[ci]), float(widths[textures[ci]]),
                                  float(int(c.attributes.tiling) | (across - 1) << 4 | fade << 8),
                                  float(textures[ci]));
-            r.shape = glm::vec4(float(c.shape.bend), float(u), 0.0f, 0.0f);
+            // The world length one texture unit spans along the axis: the
+            // renderer maps a texel's tangent through the texture's real
+            // proportions with it (ClusterRing::shape.z).
+            const double along = once ? g.length() : c.attributes.repeatLength;
+            r.shape = glm::vec4(float(c.shape.bend), float(u), float(along), 0.0f);
             out.rings.push_back(r);
             if (i > 0)
                 out.stretchFirstRing.push_back(first + uint32_t(i) - 1);

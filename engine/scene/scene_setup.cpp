@@ -87,6 +87,7 @@ ShadowVolume sceneShadowVolume(const PreparedScene& scene, const std::vector<Lig
                     scene.shellProxyTextures.end());
     mats.insert(mats.end(), scene.shellProxyMaterials.begin(), scene.shellProxyMaterials.end());
     o.sigmaScale.assign(scene.clusters.size(), 1.0f);
+    o.proxiesFrom = scene.clusters.size();
     o.sigmaScale.insert(o.sigmaScale.end(), scene.shellProxySigma.begin(),
                         scene.shellProxySigma.end());
     return buildShadowVolume(hair, textures, mats, scene.textures,

@@ -2,6 +2,7 @@
 
 #include "common/parallel.h"
 #include "engine/scene/generalized_cylinder.h"
+#include "shared/cluster_fades.h"
 #include "shared/strand_points.h"
 
 #include <algorithm>
@@ -224,6 +225,33 @@ double ShadowVolume::sigmaAt(glm::dvec3 p) const {
     return out;
 }
 
+double clusterSigma(const SceneCluster& c, double r, double meanDensity, double nxTex,
+                    double densityScale) {
+    return densityScale * meanDensity * nxTex / (2.0 * r * std::sqrt(c.shape.aspect));
+}
+
+double clusterHairVolume(const SceneCluster& c, double meanDensity, double nxTex) {
+    // The edge fade's mean over the cross-section: the ring at fraction f of
+    // the contour weighs 2f df.
+    constexpr int kRings = 256;
+    double edge = 0.0;
+    for (int i = 0; i < kRings; ++i) {
+        const double f = (i + 0.5) / kRings;
+        edge += gpu::edgeFade(float(f)) * 2.0 * f / kRings;
+    }
+    const GeneralizedCylinder g(c.shape);
+    const float rootFade = float(clusterRootFade(c));
+    constexpr int kSteps = 512;
+    double sum = 0.0;
+    for (int i = 0; i < kSteps; ++i) {
+        const double u = (i + 0.5) / kSteps, r = g.radiusAt(u);
+        if (r > 0.0)
+            sum += clusterSigma(c, r, meanDensity, nxTex) * kPi * r * r * c.shape.aspect *
+                   gpu::lengthFade(float(u), rootFade);
+    }
+    return sum * edge * g.length() / kSteps;
+}
+
 ShadowVolume buildShadowVolume(const std::vector<SceneCluster>& clusters,
                                const std::vector<uint32_t>& clusterTextures,
                                const std::vector<uint32_t>& clusterMaterials,
@@ -271,6 +299,8 @@ ShadowVolume buildShadowVolume(const std::vector<SceneCluster>& clusters,
         const double scale =
             mat >= 1 && mat <= materials.size() ? materials[mat - 1].densityScale : 1.0;
         const double nxTex = textures[tex].nx;
+        const bool faded = ci < options.proxiesFrom;
+        const float rootFade = float(clusterRootFade(clusters[ci]));
         const int steps = std::max(2, int(std::ceil(g.length() / (0.5 * v.voxel))));
         const double du = 1.0 / steps;
         for (int i = 0; i < steps; ++i) {
@@ -280,9 +310,11 @@ ShadowVolume buildShadowVolume(const std::vector<SceneCluster>& clusters,
                 continue;
             // Optical depth per length: densityScale · ρ per texture cell,
             // a cell 2r·√aspect / nx across.
-            const double sigma = scale * meanDensity[tex] * nxTex /
-                                 (2.0 * r * std::sqrt(s.aspect)) *
-                                 (ci < options.sigmaScale.size() ? options.sigmaScale[ci] : 1.0);
+            // The density fades out over the tip and in over a grown root as
+            // the append pass draws it (shared/cluster_fades.h).
+            const double sigma = clusterSigma(clusters[ci], r, meanDensity[tex], nxTex, scale) *
+                                 (ci < options.sigmaScale.size() ? options.sigmaScale[ci] : 1.0) *
+                                 (faded ? gpu::lengthFade(float(u), rootFade) : 1.0f);
             const double sliceVolume = kPi * r * r * s.aspect * du * g.length();
             const glm::dvec3 c = g.frameAt(u).origin;
             // Rings about half a voxel apart, each with points about half a
@@ -293,8 +325,10 @@ ShadowVolume buildShadowVolume(const std::vector<SceneCluster>& clusters,
                 const double f = (ring + 0.5) / rings;
                 const int around =
                     std::max(4, int(std::ceil(2.0 * kPi * f * wide / (0.5 * v.voxel))));
-                const double dV =
-                    sliceVolume * (double(2 * ring + 1) / double(rings * rings)) / around;
+                // The ring at fraction f of the contour is where the texture's
+                // square has Chebyshev radius f: its fuzzy edge fades there.
+                const double dV = sliceVolume * (double(2 * ring + 1) / double(rings * rings)) /
+                                  around * (faded ? gpu::edgeFade(float(f)) : 1.0f);
                 for (int a = 0; a < around; ++a) {
                     const double th = 2.0 * kPi * (a + 0.5 * (ring & 1)) / around;
                     splat(v, c + f * (g.surfacePoint(u, th) - c), sigma * dV, acc);

@@ -30,6 +30,7 @@
 #include "texelgen/fuzzy_texture.h"
 
 #include <array>
+#include <cstdint>
 #include <glm/mat4x4.hpp>
 #include <vector>
 
@@ -44,6 +45,10 @@ struct ShadowOptions {
     // Per cluster, σ times this (empty: 1 each): proxies whose texture cells
     // are not 2r/nx across (short hair's cells, ShellCell) say so here.
     std::vector<float> sigmaScale;
+    // Clusters from this index on are proxies for what is drawn otherwise
+    // (short hair's shells): their density is splatted without the tip,
+    // root and edge fades that the append pass gives a cluster.
+    size_t proxiesFrom = SIZE_MAX;
     int threads = 0; // 0: all cores
 };
 
@@ -66,6 +71,16 @@ struct ShadowVolume {
     // Trilinear light factors at a world point (1 outside), as the GPU samples them.
     glm::vec4 lightAt(glm::dvec3 p) const;
 };
+
+// A cluster's optical depth per length across it, σ (world units⁻¹), at a
+// contour of radius r: densityScale · ρ̄ per texture cell, a cell 2r·√aspect
+// / nx across (ρ̄ the texture's mean density, nx its cells across).
+double clusterSigma(const SceneCluster& c, double r, double meanDensity, double nxTex,
+                    double densityScale = 1.0);
+// ∫σ dV over a cluster as the grid splats it, with the tip, root and edge
+// fades the append pass draws: the Σ width × length that strands standing
+// for it hold (strand_export.h).
+double clusterHairVolume(const SceneCluster& c, double meanDensity, double nxTex);
 
 // Which lights the grid's x and y channels stand for: the first two
 // directional lights with Light::shadow (−1: none). The renderer and the CPU

@@ -2,7 +2,9 @@
 
 #include "common/atomic_file.h"
 #include "engine/scene/generalized_cylinder.h"
+#include "engine/scene/shadow_volume.h"
 #include "texelgen/cardinal_spline.h"
+#include "texelgen/fuzzy_texture.h"
 #include "texelgen/recipe.h"
 #include "texelgen/strand_growth.h"
 
@@ -21,7 +23,7 @@ constexpr double kPi = std::numbers::pi;
 // A texture's strands as polylines, and the opacity each adds to a cell.
 struct TextureLines {
     std::vector<std::vector<glm::dvec3>> lines;
-    double opacity = 0.0;
+    double meanDensity = 0.0; // per texture cell
 };
 
 // The angle whose eq. 5.9 coordinate is the boundary point b of [0, 1]²
@@ -69,7 +71,8 @@ Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
                              "strands: export needs a recipe texture)");
         const std::vector<texelgen::Strand> strands = texelgen::growStrands(*recipe);
         TextureLines& out = sampled[ti];
-        out.opacity = recipe->opacity;
+        const texelgen::TextureStats ts = texelgen::computeStats(scene.textures[ti]);
+        out.meanDensity = ts.cells ? ts.totalDensity / double(ts.cells) : 0.0;
         for (const texelgen::Strand& s : strands) {
             texelgen::CardinalSpline spline(s.points, s.tension);
             std::vector<glm::dvec3> line;
@@ -93,8 +96,12 @@ Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
         const double r0 = once ? 0.0 : a.textureOffset;
         const double r1 = once ? 1.0 : a.textureOffset + g.length() / a.repeatLength;
         const TextureLines& lines = sampled[ti];
-        const double meanRadius = 0.5 * (c.shape.rootRadius + c.shape.tipRadius);
-        const float thickness = float(lines.opacity * 2.0 * meanRadius / double(tex.nx));
+        // Widths follow the local radius (a ray through the axis crosses the
+        // same nx texture cells whatever the radius, so strands squeezed
+        // into a thinner stretch must thin to keep its optical depth) and
+        // the texture's fuzzy edge; their scale is set once the cluster's
+        // strands are out, below.
+        const size_t firstPoint = m.points.size(), firstStrand = m.counts.size();
         // The renderer fades a cluster's density out over the last
         // kTipFade of its length (and a grown one's in over its root fade);
         // strands do it by number: each texture strand (in every tile) ends
@@ -113,14 +120,16 @@ Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
             for (size_t li = 0; li < lines.lines.size(); ++li) {
                 const auto& line = lines.lines[li];
                 std::vector<glm::vec3> pts;
+                std::vector<float> widths;
                 auto flush = [&] {
                     if (pts.size() >= 2) {
                         m.counts.push_back(uint32_t(pts.size()));
                         m.points.insert(m.points.end(), pts.begin(), pts.end());
-                        m.thickness.insert(m.thickness.end(), pts.size(), thickness);
+                        m.thickness.insert(m.thickness.end(), widths.begin(), widths.end());
                         m.color.insert(m.color.end(), pts.size(), a.shading.hairColor);
                     }
                     pts.clear();
+                    widths.clear();
                 };
                 // u along the cluster of texture point p in this tile, and
                 // the world point it maps to.
@@ -137,6 +146,7 @@ Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
                     const glm::dvec3 w =
                         rho < 1e-9 ? o : o + rho * (g.surfacePoint(u, boundaryAngle(d)) - o);
                     pts.push_back(glm::vec3(w));
+                    widths.push_back(float(g.radiusAt(u) * gpu::edgeFade(float(rho))));
                     if (pts.size() == 65536)
                         flush();
                 };
@@ -169,6 +179,21 @@ Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
                 flush();
             }
         }
+        // The cluster's strands hold the hair its volume does: Σ width ×
+        // length equals ∫σ dV, what the shadow grid splats for it, so both
+        // cast the same shadow and cover as much on average. (Counting it
+        // from the bake instead, α per cell visited, misses that a cell
+        // across a cluster is some 3× narrower than one along it: the
+        // strands came out 0.65× as much hair.)
+        double held = 0.0;
+        for (size_t i = firstPoint, s = firstStrand; s < m.counts.size(); i += m.counts[s++])
+            for (size_t j = i; j + 1 < i + m.counts[s]; ++j)
+                held += 0.5 * double(m.thickness[j] + m.thickness[j + 1]) *
+                        double(glm::length(m.points[j + 1] - m.points[j]));
+        const double want = clusterHairVolume(c, lines.meanDensity, double(tex.nx));
+        const float scale = held > 0.0 ? float(want / held) : 0.0f;
+        for (size_t i = firstPoint; i < m.thickness.size(); ++i)
+            m.thickness[i] *= scale;
     }
     if (stats)
         *stats = st;

@@ -14,8 +14,11 @@
 // strand: the same scene exports the same strands).
 //
 // Widths: a strand of opacity α crossing a cell of width w covers α of it,
-// so its thickness is α · (cluster width / texture width); colour is the
-// cluster's hair colour. Short hair (drapes) is not exported.
+// so its thickness is α · (cluster width / texture width), times the
+// texture's density over its strands' length in cells (a bake counts a cell
+// once a visit, and aslant strands visit more cells than their length):
+// the strands hold the hair the texture holds. Colour is the cluster's hair
+// colour. Short hair (drapes) is not exported.
 //
 //   auto m = exportSceneStrands(prepared, {});     // Result<StrandModel>
 //   VKH_TRY(writeCyHair("hair.hair", *m));
@@ -23,6 +26,7 @@
 #include "common/result.h"
 #include "engine/scene/scene_setup.h"
 #include "interchange/strand_files.h"
+#include "shared/cluster_fades.h"
 #include "shared/shared_types.h"
 
 namespace vkh {

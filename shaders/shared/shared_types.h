@@ -96,10 +96,17 @@ struct FrameUniforms {
 // One slice-polygon vertex, written by slice.comp (the texture's box) or
 // cluster_slice.comp (generalized cylinders), read by hair_append.vert.
 struct SliceVertex {
-    vec4 world;      // xyz world position, w = the slab's thickness in cells
-    vec4 tex;        // xyz texture coordinate, w = material index
-    vec4 frameN;     // xyz world direction of texture +x (unit), w = ClusterRing::params.z
-    vec4 frameB;     // xyz world direction of texture +y (unit); +z is N × B; w = texture index
+    vec4 world; // xyz world position, w = the slab's thickness in cells
+    vec4 tex;   // xyz texture coordinate, w = material index
+    // The texture's frame: xyz of frameN and frameB are the world directions of
+    // texture +x and +y, each as long as one texture unit along it spans in
+    // the world relative to one along +z, whose direction is N × B. A texel's
+    // tangent (x, y, z) points along x·N + y·B + z·normalize(N × B) in the
+    // world: a texture stretched along a cluster keeps its strands' true
+    // slant there (a wave of amplitude 0.08 in the unit cube tilts by 14° on
+    // a 3 cm cluster tiled every 12 cm, not by 45°).
+    vec4 frameN;     // xyz texture +x as above, w = ClusterRing::params.z
+    vec4 frameB;     // xyz texture +y as above; w = texture index
     vec4 slabNormal; // xyz unit normal of the slab this slice stands for, w 1 + u along a
                      // cluster (arc-length fraction, for the fade at its tip), 0 for the box
     // Merged cluster slices (RenderSettings::clusterSliceMerge): one drawn slice
@@ -125,7 +132,9 @@ struct ClusterRing {
                    // (its fraction of the length × VKH_ROOT_FADE_SCALE, 8 bits),
                    // w texture index
     vec4 shape;    // x bend: curvature of the wide axis towards −normal (ClusterShape::bend),
-                   // y u: arc-length fraction along the cluster
+                   // y u: arc-length fraction along the cluster, z the world length one
+                   // texture unit spans along the axis (the repeat length, or the
+                   // cluster's length when the texture runs once)
 };
 
 // How texture r (along a cluster) maps into the texture's height [0, 1].
@@ -136,9 +145,6 @@ struct ClusterRing {
 // head, r once up the height; shells lie along the head, fins stand on it.
 #define VKH_TILING_SHELL 3u
 #define VKH_TILING_FIN 4u
-// A cluster's tip: its density fades out from this fraction of its length on
-// (hair_append.frag; exported strands end one by one there, strand_export.h).
-#define VKH_TIP_FADE_START 0.85
 // ClusterRing::params.z's root fade: a fraction f of the length as f × this
 // (f ≤ 0.25, HairAttributes::rootFade).
 #define VKH_ROOT_FADE_SCALE 1020.0

@@ -24,6 +24,11 @@ int main(int argc, char** argv) {
                  "(alpha > 0.1, dilated a pixel) and RMS of RGB over the pixels either covers; "
                  "EXR for linear premultiplied")
         ->excludes(tol);
+    std::string barePath;
+    app.add_option("--over-hair", barePath,
+                   "With --likeness, also the RMS of RGB over the hair only: the pixels where "
+                   "either image differs from this one, the same view rendered without hair "
+                   "(e.g. --density-scale 0)");
     app.add_option("--diff", diffPath, "Write a diff image here when outside tolerance");
     try {
         app.parse(argc, argv);
@@ -47,6 +52,20 @@ int main(int argc, char** argv) {
         const Likeness l = compareLikeness(*a, *b);
         std::printf("iou %.4f rms %.4f (covered %zu and %zu pixels, %zu either)\n", l.iou, l.rms,
                     l.coveredA, l.coveredB, l.union_);
+        if (!barePath.empty()) {
+            auto bare = readImage(barePath);
+            if (!bare) {
+                std::fprintf(stderr, "vkhair-compare: %s\n", bare.error().message.c_str());
+                return 2;
+            }
+            if (bare->width != a->width || bare->height != a->height) {
+                std::fprintf(stderr, "vkhair-compare: %s is %ux%u, the images %ux%u\n",
+                             barePath.c_str(), bare->width, bare->height, a->width, a->height);
+                return 2;
+            }
+            const RegionRms r = compareOverHair(*a, *b, *bare);
+            std::printf("over hair: rms %.4f (%zu pixels)\n", r.rms, r.pixels);
+        }
         return 0;
     }
     auto doc = JsonDoc::load(tolerancePath);
