@@ -8,9 +8,9 @@
 
 #include <chrono>
 #include <cmath>
-#include <set>
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
+#include <set>
 
 using namespace vkh;
 
@@ -55,8 +55,9 @@ TEST(ClothDrape, SettlesOnASphereWithoutEnteringIt) {
     // Structural springs keep their length within a few percent.
     for (uint32_t j = 0; j < g->nz; ++j)
         for (uint32_t i = 0; i + 1 < g->nx; ++i)
-            EXPECT_NEAR(glm::length(g->positions[g->index(i + 1, j)] - g->positions[g->index(i, j)]),
-                        g->restLength, 0.1 * g->restLength);
+            EXPECT_NEAR(
+                glm::length(g->positions[g->index(i + 1, j)] - g->positions[g->index(i, j)]),
+                g->restLength, 0.1 * g->restLength);
 }
 
 // Snapping lays the particles of folds that end near the surface onto it.
@@ -100,7 +101,8 @@ TEST(ClothDrape, A64By64DrapeOverTheHeadRestsOnItAndNeverEntersIt) {
     d.size = {0.3, 0.3};
     const auto t0 = std::chrono::steady_clock::now();
     auto g = drapeCloth(d, **head);
-    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double secs =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     ASSERT_TRUE(g) << g.error().message;
     size_t touching = 0;
     double least = 1e9;

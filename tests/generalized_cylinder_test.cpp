@@ -241,7 +241,6 @@ TEST(GeneralizedCylinder, BendCurvesTheWideAxisTowardsMinusNormal) {
     EXPECT_NEAR(glm::dot(curved.frameAt(0.0).normal, glm::dvec3(1, 0, 0)), 1.0, 1e-9);
 }
 
-
 // Slab continuity: a stretch's slices end exactly where the next stretch's
 // begin (each contour's chords come from that contour's own nearest angle),
 // so the sliced volume has no step at ring boundaries. The GPU slices are

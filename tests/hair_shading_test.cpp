@@ -45,13 +45,15 @@ TEST(HairLobes, HighlightsWhereTheShiftsPutThem) {
     gpu::vec4 tt(1.0f, alpha, beta, 1.0f), none(0.0f, 0.0f, 0.0f, 0.0f);
     glm::vec3 l = dirAt(20.0, -1.0);
     float behind = gpu::hairResponse(t, l, dirAt(-20.0 + 3.5, 1.0), white, none, tt).x;
-    float front = gpu::hairResponse(t, dirAt(20.0, 1.0), dirAt(-20.0 + 3.5, 1.0), white, none, tt).x;
+    float front =
+        gpu::hairResponse(t, dirAt(20.0, 1.0), dirAt(-20.0 + 3.5, 1.0), white, none, tt).x;
     EXPECT_GT(behind, 0.9f);
     EXPECT_LT(front, 1e-4f);
     // Model 0 is Kajiya–Kay.
     glm::vec3 a(0.3f, 0.2f, 0.1f);
     gpu::vec4 kk(0.1f, 0.7f, 0.3f, 40.0f);
-    glm::vec3 l2 = glm::normalize(glm::vec3(0.3f, 0.5f, 0.8f)), e2 = glm::normalize(glm::vec3(-0.2f, 0.1f, 1.0f));
+    glm::vec3 l2 = glm::normalize(glm::vec3(0.3f, 0.5f, 0.8f)),
+              e2 = glm::normalize(glm::vec3(-0.2f, 0.1f, 1.0f));
     glm::vec2 ds = gpu::kajiyaKay(t, l2, e2, 0.7f, 0.3f, 40.0f);
     glm::vec3 want = a * ds.x + glm::vec3(ds.y);
     glm::vec3 got = gpu::hairResponse(t, l2, e2, a, kk, gpu::vec4(0.0f));
@@ -61,11 +63,13 @@ TEST(HairLobes, HighlightsWhereTheShiftsPutThem) {
 // Energy: with albedo 1 and a unit light nothing exceeds the sum of the
 // lobes' peaks, Kd + Ks + 0.6·Ks + tt.
 TEST(HairLobes, BoundedByTheLobesPeaks) {
-    gpu::vec4 sh(0.0f, 0.8f, 0.5f, 40.0f), lobes(1.0f, glm::radians(-7.0f), glm::radians(8.0f), 0.7f);
+    gpu::vec4 sh(0.0f, 0.8f, 0.5f, 40.0f),
+        lobes(1.0f, glm::radians(-7.0f), glm::radians(8.0f), 0.7f);
     const float bound = 0.8f + 0.5f + 0.3f + 0.7f;
     Pcg32 rng(3, 4);
     auto unit = [&] {
-        glm::vec3 v(float(rng.uniform(-1, 1)), float(rng.uniform(-1, 1)), float(rng.uniform(-1, 1)));
+        glm::vec3 v(float(rng.uniform(-1, 1)), float(rng.uniform(-1, 1)),
+                    float(rng.uniform(-1, 1)));
         return glm::normalize(v);
     };
     for (int i = 0; i < 20000; ++i) {
@@ -84,7 +88,8 @@ TEST(HairLobes, WidenWhereDirectionsSpread) {
     const glm::vec3 t(0, 1, 0), l = dirAt(30.0, 1.0), e = dirAt(-30.0 - 7.0 + 12.0, 1.0);
     const gpu::vec4 sh(0.0f, 0.0f, 1.0f, 40.0f);
     // 12° off the peak: a narrow lobe has almost nothing there, a wide one much more.
-    float narrow = gpu::hairResponse(t, l, e, glm::vec3(0.0f), sh, gpu::coherentLobes(lobes, 1.0f)).x;
+    float narrow =
+        gpu::hairResponse(t, l, e, glm::vec3(0.0f), sh, gpu::coherentLobes(lobes, 1.0f)).x;
     float wide = gpu::hairResponse(t, l, e, glm::vec3(0.0f), sh, gpu::coherentLobes(lobes, 0.0f)).x;
     EXPECT_LT(narrow, 0.2f);
     EXPECT_GT(wide, 0.7f);

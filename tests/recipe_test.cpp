@@ -151,8 +151,7 @@ TEST(StrandGrowth, PhaseJitterShiftsEachStrandsWaveAndNothingElse) {
             double zq = 1.0 / (4.0 * f), zh = 1.0 / (2.0 * f); // quarter, half period
             // Control points are evenly spaced in z, pointsPerPeriod per period.
             const double last = double(s.size() - 1);
-            size_t iq = size_t(std::lround(zq * last)),
-                   ih = size_t(std::lround(zh * last));
+            size_t iq = size_t(std::lround(zq * last)), ih = size_t(std::lround(zh * last));
             ASSERT_NEAR(s[iq].z - o.z, zq, 1e-12);
             ASSERT_NEAR(s[ih].z - o.z, zh, 1e-12);
             // x(half) = −2a sin φ; x(quarter) = a(cos φ − sin φ).

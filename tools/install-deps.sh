@@ -13,6 +13,7 @@ packages=(
   glslc glslang-tools spirv-tools
   libglfw3-dev libtinygltf-dev libimgui-dev libmeshoptimizer-dev xvfb xauth
   libembree-dev libopenvdb-dev libboost-iostreams-dev
+  clang-format-14 git
 )
 
 missing=()

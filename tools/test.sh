@@ -3,12 +3,23 @@
 # it again with AddressSanitizer and UndefinedBehaviorSanitizer and runs the
 # unit and CLI tests there (not the golden images, the viewer or the README's
 # commands, which test pixels and set-up, not memory).
+# Checks formatting first (clang-format-14 over every tracked C++ file).
 # Installs missing Debian packages first when run as root.
 #   VKHAIR_SANITIZE=0 tools/test.sh     skips the sanitizer stage
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./tools/install-deps.sh
 build=${VKHAIR_BUILD_DIR:-build}
+# Formatting first: every tracked C++ file and shared GLSL header as
+# .clang-format says (clang-format-14, Debian's), so that no commit fixes
+# another's formatting after the fact.
+if git rev-parse --is-inside-work-tree >/dev/null 2>&1; then
+  fmt=$(command -v clang-format-14 || command -v clang-format)
+  git ls-files -z '*.cpp' '*.h' | xargs -0 "$fmt" --dry-run -Werror
+  echo "tools/test.sh: formatting checked ($(git ls-files '*.cpp' '*.h' | wc -l) files)"
+else
+  echo "tools/test.sh: not a git checkout: formatting not checked"
+fi
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DVKHAIR_WERROR="${VKHAIR_WERROR:-OFF}"
 cmake --build "$build" -j "$(nproc)"
 ctest --test-dir "$build" -j "$(nproc)" --output-on-failure --timeout 600

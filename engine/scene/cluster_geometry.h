@@ -6,8 +6,8 @@
 //
 //   ClusterRings r = buildClusterRings(clusters, materialOf, 64);
 //   renderer.setClusters(r);
-#include "engine/vk/gpu_types.h"
 #include "engine/scene/scene.h"
+#include "engine/vk/gpu_types.h"
 
 #include <vector>
 

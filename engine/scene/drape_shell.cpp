@@ -55,7 +55,8 @@ ShellGeometry buildShell(const DrapeGrid& g, const ShellSettings& s, const Shell
             kept[size_t(j) * cx + i] =
                 rests(i, j) && rests(i + 1, j) && rests(i, j + 1) && rests(i + 1, j + 1);
     auto isKept = [&](int64_t i, int64_t j) {
-        return i >= 0 && j >= 0 && i < int64_t(cx) && j < int64_t(cz) && kept[size_t(j) * cx + size_t(i)];
+        return i >= 0 && j >= 0 && i < int64_t(cx) && j < int64_t(cz) &&
+               kept[size_t(j) * cx + size_t(i)];
     };
     // Per-corner height (jittered per grid point, so neighbouring cells meet).
     Pcg32 rng(s.seed, 0x5e1u);
@@ -66,17 +67,19 @@ ShellGeometry buildShell(const DrapeGrid& g, const ShellSettings& s, const Shell
         const size_t p = g.index(i, j);
         const glm::dvec3 n = g.normals[p];
         const glm::dvec3 lean = s.lean - glm::dot(s.lean, n) * n;
-        return Corner{g.positions[p], g.positions[p] + height[p] * (n + lean),
+        return Corner{g.positions[p],
+                      g.positions[p] + height[p] * (n + lean),
                       {double(i) / s.tileCells, double(j) / s.tileCells}};
     };
-    const double shellCells = double(tex.nz) / s.layers;      // texture cells a shell stands for
-    const double finCells = double(tex.nx) / s.tileCells;     // texture cells a grid cell spans
+    const double shellCells = double(tex.nz) / s.layers;  // texture cells a shell stands for
+    const double finCells = double(tex.nx) / s.tileCells; // texture cells a grid cell spans
     for (uint32_t j = 0; j < cz; ++j)
         for (uint32_t i = 0; i < cx; ++i) {
             if (!kept[size_t(j) * cx + i])
                 continue;
             ++out.cells;
-            const Corner c[4] = {corner(i, j), corner(i + 1, j), corner(i + 1, j + 1), corner(i, j + 1)};
+            const Corner c[4] = {corner(i, j), corner(i + 1, j), corner(i + 1, j + 1),
+                                 corner(i, j + 1)};
             CellFrame f;
             f.n = glm::normalize(g.normals[g.index(i, j)] + g.normals[g.index(i + 1, j)] +
                                  g.normals[g.index(i + 1, j + 1)] + g.normals[g.index(i, j + 1)]);
@@ -86,8 +89,9 @@ ShellGeometry buildShell(const DrapeGrid& g, const ShellSettings& s, const Shell
             f.y = glm::cross(f.n, f.x);
             const glm::dvec3 base = 0.25 * (c[0].base + c[1].base + c[2].base + c[3].base);
             const glm::dvec3 top = 0.25 * (c[0].top + c[1].top + c[2].top + c[3].top);
-            const double area = 0.5 * (glm::length(glm::cross(c[1].base - c[0].base, c[3].base - c[0].base)) +
-                                       glm::length(glm::cross(c[1].base - c[2].base, c[3].base - c[2].base)));
+            const double area =
+                0.5 * (glm::length(glm::cross(c[1].base - c[0].base, c[3].base - c[0].base)) +
+                       glm::length(glm::cross(c[1].base - c[2].base, c[3].base - c[2].base)));
             out.cellShapes.push_back({base, top, std::sqrt(area / 3.14159265358979)});
             for (uint32_t k = 0; k < s.layers; ++k) {
                 const double r = (k + 0.5) / s.layers;

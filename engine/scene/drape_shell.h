@@ -28,12 +28,12 @@
 namespace vkh {
 
 struct ShellSettings {
-    double height = 0.015;        // world
-    double heightJitter = 0.0;    // 0 … 1: each cell's height varies by up to this fraction
-    glm::dvec3 lean{0.0};         // tips move along this (its part along the head), per unit height
-    uint64_t seed = 1;            // for the jitter
-    uint32_t layers = 10;         // shells a cell
-    double tileCells = 6.0;       // grid cells a texture tile spans
+    double height = 0.015;     // world
+    double heightJitter = 0.0; // 0 … 1: each cell's height varies by up to this fraction
+    glm::dvec3 lean{0.0};      // tips move along this (its part along the head), per unit height
+    uint64_t seed = 1;         // for the jitter
+    uint32_t layers = 10;      // shells a cell
+    double tileCells = 6.0;    // grid cells a texture tile spans
 };
 
 struct ShellTexture {

@@ -2,8 +2,8 @@
 // Generalized cylinders as hair clusters (thesis §5.2–5.3, 5.6): a contour
 // (circle or ellipse, radius varying root to tip, optional twist) swept along
 // a cardinal-spline trajectory, with the cylindrical 3D texture mapping of
-// eq. 5.9. No Vulkan: this is the geometry the slicing pass (issue #4) uses,
-// and its CPU reference.
+// eq. 5.9. No Vulkan: this is the geometry cluster_slice.comp slices, and its
+// CPU reference.
 //
 // Frames: the Frenet frame (eq. 5.6) is undefined where the curve is straight
 // (t'' ∥ t') and flips by 180° at inflections, which would twist a cluster's

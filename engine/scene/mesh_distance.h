@@ -9,8 +9,8 @@
 // whose closest feature lies on a closed part of the surface, and a query is
 // a few microseconds. A point whose closest feature is an open boundary edge
 // or vertex lies beyond where the surface ends: outside. Vertices are welded by position first, so
-// UV seams do not open the surface. Used by cluster growth (hair that lies on the head) and meant
-// for draping.
+// UV seams do not open the surface. Used by cluster growth (hair that lies on the head), the cloth
+// drape's collisions, the shadow grid's solid voxels and the fit (axes kept out of the head).
 //
 //   auto head = MeshDistance::build(worldPrimitives);        // Result<shared_ptr>
 //   SurfacePoint s = (*head)->closest({0, 0.9, 0.1});

@@ -70,7 +70,8 @@ Status parseDrape(Ctx& c, const Json::Value& v, const std::string& path, const g
     DrapeSettings& d = r.drape;
     glm::vec3 centre(d.centre);
     if (!f.get("centre"))
-        return f.error(v, "field '" + path + "': missing 'centre' (where the grid is dropped from)");
+        return f.error(v,
+                       "field '" + path + "': missing 'centre' (where the grid is dropped from)");
     VKH_TRY(vec3Field(f, "centre", centre));
     d.centre = glm::dvec3(xf * glm::vec4(centre, 1.0f));
     VKH_TRY(pairField(f, "size", d.size.x, d.size.y, 1e-6, 1e6));
@@ -78,7 +79,8 @@ Status parseDrape(Ctx& c, const Json::Value& v, const std::string& path, const g
     double gx = d.nx, gz = d.nz;
     VKH_TRY(pairField(f, "grid", gx, gz, 2, 256));
     if (gx != std::floor(gx) || gz != std::floor(gz))
-        return f.error(*f.get("grid"), "field '" + f.fieldName("grid") + "': expected whole numbers");
+        return f.error(*f.get("grid"),
+                       "field '" + f.fieldName("grid") + "': expected whole numbers");
     d.nx = uint32_t(gx), d.nz = uint32_t(gz);
     int64_t steps = d.maxSteps;
     VKH_TRY(f.integer("steps", steps, 1, 1'000'000));

@@ -32,7 +32,7 @@
 #define VKH_RESOLVE_HEADS 1
 #define VKH_RESOLVE_NODES 2
 #define VKH_RESOLVE_COUNTERS 3
-#define VKH_RESOLVE_OUTPUT 4    // rgba32f image written
+#define VKH_RESOLVE_OUTPUT 4 // rgba32f image written
 #define VKH_RESOLVE_UNSORTED 5
 #define VKH_RESOLVE_UNDER 6     // rgba16f image: meshes over the background
 #define VKH_RESOLVE_SORT_LIST 7 // pixels queued for resolve_sort.comp

@@ -9,8 +9,12 @@ uint packTangent(vec3 t) {
 }
 
 // The two spare bits: the tangent's coherence, 0..3 (0 spread, 3 parallel).
-uint packCoherence(float c) { return uint(round(clamp(c, 0.0, 1.0) * 3.0)) << 30; }
-float unpackCoherence(uint p) { return float(p >> 30) / 3.0; }
+uint packCoherence(float c) {
+    return uint(round(clamp(c, 0.0, 1.0) * 3.0)) << 30;
+}
+float unpackCoherence(uint p) {
+    return float(p >> 30) / 3.0;
+}
 
 vec3 unpackTangent(uint p) {
     // Sign-extend each 10-bit field.

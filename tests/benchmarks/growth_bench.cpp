@@ -11,7 +11,8 @@ using namespace vkh;
 
 namespace {
 const LoadedMesh& head() {
-    static LoadedMesh m = *loadGltf(std::string(VKHAIR_SOURCE_DIR) + "/scenes/assets/head/head.glb");
+    static LoadedMesh m =
+        *loadGltf(std::string(VKHAIR_SOURCE_DIR) + "/scenes/assets/head/head.glb");
     return m;
 }
 GrowRule rule200() {
