@@ -50,7 +50,7 @@ vec3 ringPoint(ClusterRing r, vec2 xy) {
 // binormal (shared by the tiles across it), each relative to the length z
 // spans along the axis.
 void textureFrame(ClusterRing r, out vec4 frameN, out vec4 frameB) {
-    float across = float(((uint(r.params.z) >> 4) & 0xfu) + 1u);
+    float across = float(ringTilesAcross(uint(r.params.z)));
     float width = 2.0 * r.normal.w / max(r.shape.z, 1e-20);
     frameN = vec4(r.normal.xyz * width, r.params.z);
     frameB = vec4(r.binormal.xyz * (width * r.binormal.w / across), r.params.w);

@@ -60,7 +60,7 @@ layout(location = 3) in vec3 inFrameB;
 // corner of a slice, so flat (not interpolated, not renormalized).
 layout(location = 4) flat in vec4 inSlab;
 layout(location = 5) in float inAlong;         // 1 + u along a cluster, 0 for the box
-// material | VKH_TILING_* << 8 | (tiles across − 1) << 12 | root fade << 16
+// The fragment word: material and ring word (shared/material_word.h).
 layout(location = 6) flat in uint inMaterial;
 layout(location = 7) flat in vec4 inSlot;     // u.volumeSlot of that texture
 layout(location = 12) flat in float inSlotX;  // u.volumeOrigin[…].x: its column
@@ -81,170 +81,187 @@ float tiled(float x, bool mirror, float halfTexel, out bool flipped) {
     return clamp(flipped ? 1.0 - within : within, halfTexel, 1.0 - halfTexel);
 }
 
-void main() {
-    uint material = inMaterial & 0xffu;
+// What the fragment found along its ray: opacity, tangent (texture space,
+// scaled by coherence) and the depth its node sorts and is shadowed at.
+struct Sample {
     vec4 texel;
     float alpha;
-    float nodeDepth = gl_FragCoord.z;
-    if (kStrands) {
-        texel = vec4(1.0, 0.0, 0.0, 1.0); // along the frame's N: the strand
-        alpha = inTex.x;
+    float depth;
+};
+
+// Where this fragment reads its texture (texture space, before the atlas):
+// along a cluster the texture tiles, mirrored tiles keeping density
+// continuous at every tile boundary (their tangents are then reflected:
+// `mirrored`, `mirroredXY`). Tiles clamp to their texel centres (the
+// neighbour in the atlas is the zero padding); the bare box keeps that
+// border, so it fades out.
+vec3 textureCoord(uint tiling, out bool mirrored, out bvec2 mirroredXY) {
+    vec3 tc = inTex;
+    mirrored = false;
+    mirroredXY = bvec2(false);
+    if (tiling == VKH_TILING_SHELL || tiling == VKH_TILING_FIN) {
+        // Short hair: (s, t) tile across the head, mirrored like r along a
+        // cluster; r runs once up the height.
+        vec2 tileXY = floor(tc.xy), w = tc.xy - tileXY;
+        mirroredXY = notEqual(ivec2(tileXY) & 1, ivec2(0));
+        vec2 halfXY = 0.5 * u.volumeAtlas.xy / inSlot.xy;
+        tc.xy = clamp(mix(w, 1.0 - w, mirroredXY), halfXY, 1.0 - halfXY);
+        float halfZ = 0.5 * u.volumeAtlas.z / inSlot.w;
+        tc.z = clamp(tc.z, halfZ, 1.0 - halfZ);
+    } else if (tiling != VKH_TILING_ONCE) {
+        float halfTexel = 0.5 * u.volumeAtlas.z / inSlot.w;
+        tc.z = tiled(tc.z, tiling == VKH_TILING_MIRROR, halfTexel, mirrored);
+    }
+    return tc;
+}
+
+// The density scale and what does not change along the ray through this
+// slice: the material's scale, a cluster's tip and root fades, and for short
+// hair the tip fade and the shell/fin weights.
+float densityScale(uint material, uint ring, vec3 ray) {
+    float scale = u.materialColor[material].w;
+    uint tiling = ringTiling(ring);
+    if (tiling == VKH_TILING_SHELL || tiling == VKH_TILING_FIN) {
+        // Tips fade over the top 15% of the height. Shells (along the head)
+        // carry the optical depth where the head is seen face-on, fins
+        // (standing on the cells' edges) where it is seen edge-on, each fin
+        // family by how squarely the ray crosses it: weights that sum to 1,
+        // so a ray integrates the density once whichever way it looks.
+        scale *= 1.0 - smoothstep(0.85, 1.0, inAlong - 1.0);
+        vec3 headN = normalize(cross(inFrameN, inFrameB));
+        float wShells = smoothstep(0.15, 0.45, abs(dot(ray, headN)));
+        if (tiling == VKH_TILING_SHELL) {
+            scale *= wShells;
+        } else {
+            float ca = abs(dot(ray, inSlab.xyz)), cb = abs(dot(ray, cross(headN, inSlab.xyz)));
+            scale *= (1.0 - wShells) * ca * ca / max(ca * ca + cb * cb, 1e-6);
+        }
+    } else if (inAlong > 0.5) {
+        // Clusters end in tips, not cut-offs; grown ones (HairAttributes::
+        // rootFade) fade in from their start, which lies on the scalp
+        // (shared/cluster_fades.h).
+        scale *= lengthFade(inAlong - 1.0, ringRootFade(ring));
+    }
+    return scale;
+}
+
+// Sub-slice j's (s, t), slab thickness in cells, and where it crosses the
+// ray (0 is the drawn slice; the others exist only when merged).
+vec2 subTex(uint j) { return j == 0u ? inTex.xy : j == 1u ? inSubTex12.xy : j == 2u ? inSubTex12.zw : inSubTex3; }
+
+// Samples the slice — or, merged (cluster_slice.comp), the sub-slices it
+// stands for, where this pixel's ray crosses each, near to far — and
+// composites them into one node: its opacity, its tangent as the samples'
+// weighted by what each adds, and its depth where its opacity lies.
+Sample sampleSlices(uint ring, vec3 tc, bool mirrored, bvec2 mirroredXY, float scale, vec3 ray) {
+    const bool shell = ringTiling(ring) == VKH_TILING_SHELL || ringTiling(ring) == VKH_TILING_FIN;
+    // Path length through a slab, in cells: a slab is so many cells thick
+    // along its normal, and the ray crosses it obliquely.
+    float cosRay = max(abs(dot(ray, inSlab.xyz)), 1e-3);
+    const uint subs = clamp(uint(inSubSlab.w), 1u, VKH_MAX_SLICE_MERGE);
+    // Tiles across a flattened cluster's wide axis (HairAttributes::
+    // tilesAcross), mirrored like those along it; 1 leaves t as it is.
+    const float across = float(ringTilesAcross(ring));
+    const float halfY = 0.5 * u.volumeAtlas.y / inSlot.y;
+    float trans = 1.0, raySum = 0.0;
+    vec3 tangentSum = vec3(0.0);
+    Sample smp;
+    smp.depth = gl_FragCoord.z;
+    // Merged: always VKH_MAX_SLICE_MERGE samples, unrolled, with constant
+    // indices; one past a lane's own `subs` has no slab, so it adds
+    // nothing (lavapipe runs every lane to the longest trip count
+    // anyway). Unmerged: one sample, no loop. The loop to `subs` it
+    // replaces indexed the varyings dynamically and kept a loop mask:
+    // fur's shells took 22-34% longer to append (docs/BENCHMARKS.md).
+    [[unroll]] for (uint j = 0u; j < VKH_MAX_SLICE_MERGE; ++j) {
+        if (j > 0u && !kMerged)
+            break;
+        vec2 st = j == 0u ? tc.xy : subTex(j);
+        float slab = j == 0u ? inSlab.w : j < subs ? inSubSlab[j - 1u] : 0.0;
+        // Explicit LOD: 3D textures have one level and no derivatives are needed.
+        bool flipY = false;
+        vec2 fetch = vec2(st.x, across > 1.0 ? tiled(st.y * across, true, halfY, flipY) : st.y);
+        vec4 t = textureLod(volumeTex,
+                            vec3(vec2(inSlotX, 0.0) + fetch * inSlot.xy, inSlot.z + tc.z * inSlot.w),
+                            0.0);
+        if (flipY)
+            t.y = -t.y;
+        if (mirrored)
+            t.z = -t.z;
+        if (mirroredXY.x)
+            t.x = -t.x;
+        if (mirroredXY.y)
+            t.y = -t.y;
+        float rho = t.w * scale;
+        if (!shell && inAlong > 0.5) {
+            // The cluster's volume has a fuzzy edge (shared/cluster_fades.h),
+            // and a merged sample whose ray misses the contour (st off the
+            // square) finds none.
+            vec2 edge = abs(st - 0.5) * 2.0;
+            rho *= edgeFade(max(edge.x, edge.y));
+            if (subs > 1u && max(edge.x, edge.y) > 1.0)
+                rho = 0.0;
+        }
+        float a = 1.0 - exp(-rho * slab / cosRay);
+        tangentSum += (trans * a) * t.xyz;
+        raySum += (trans * a) * inSubRay[j];
+        trans *= 1.0 - a;
+        if (j < subs)
+            smp.texel = t;
+    }
+    smp.alpha = 1.0 - trans;
+    if (subs > 1u && smp.alpha > 0.0) {
+        smp.texel.xyz = tangentSum / smp.alpha;
+        // The node lies where its opacity does (the samples' weighted
+        // crossing): that depth orders it and places it in the shadow grid.
+        vec4 clip = u.viewProj * vec4(u.eye.xyz + (raySum / smp.alpha) * (inWorld - u.eye.xyz), 1.0);
+        smp.depth = clamp(clip.z / clip.w, 0.0, 1.0);
+    }
+    return smp;
+}
+
+// Counts the fragment (kCountFragments), one atomic a subgroup where safe.
+void countFragment() {
+    if (kSubgroupAtomics) {
+        uint frags = subgroupAdd(1u);
+        if (subgroupElect())
+            atomicAdd(counters[VKH_COUNTER_FRAGMENTS], frags);
     } else {
-        uint tiling = (inMaterial >> 8) & 0xfu;
-        // Along a cluster the texture tiles; mirrored tiles keep density
-        // continuous at every tile boundary, and their tangents are reflected.
-        // Tiles clamp to their texel centres (the neighbour in the atlas is the
-        // zero padding); the bare box keeps that border, so it fades out.
-        vec3 tc = inTex;
-        bool mirrored = false;
-        const bool shell = tiling == VKH_TILING_SHELL || tiling == VKH_TILING_FIN;
-        bvec2 mirroredXY = bvec2(false);
-        if (shell) {
-            // Short hair: (s, t) tile across the head, mirrored like r along a
-            // cluster; r runs once up the height.
-            vec2 tileXY = floor(tc.xy), w = tc.xy - tileXY;
-            mirroredXY = notEqual(ivec2(tileXY) & 1, ivec2(0));
-            vec2 halfXY = 0.5 * u.volumeAtlas.xy / inSlot.xy;
-            tc.xy = clamp(mix(w, 1.0 - w, mirroredXY), halfXY, 1.0 - halfXY);
-            float halfZ = 0.5 * u.volumeAtlas.z / inSlot.w;
-            tc.z = clamp(tc.z, halfZ, 1.0 - halfZ);
-        } else if (tiling != VKH_TILING_ONCE) {
-            float halfTexel = 0.5 * u.volumeAtlas.z / inSlot.w;
-            tc.z = tiled(tc.z, tiling == VKH_TILING_MIRROR, halfTexel, mirrored);
-        }
-        vec3 ray = normalize(inWorld - u.eye.xyz);
-        // Density scale and what does not change along the ray through this
-        // slice: the tip fade and, for short hair, the shell/fin weights.
-        float scale = u.materialColor[material].w;
-        if (shell) {
-            // Tips fade over the top 15% of the height. Shells (along the head)
-            // carry the optical depth where the head is seen face-on, fins
-            // (standing on the cells' edges) where it is seen edge-on, each fin
-            // family by how squarely the ray crosses it: weights that sum to 1,
-            // so a ray integrates the density once whichever way it looks.
-            scale *= 1.0 - smoothstep(0.85, 1.0, inAlong - 1.0);
-            vec3 headN = normalize(cross(inFrameN, inFrameB));
-            float wShells = smoothstep(0.15, 0.45, abs(dot(ray, headN)));
-            if (tiling == VKH_TILING_SHELL) {
-                scale *= wShells;
-            } else {
-                float ca = abs(dot(ray, inSlab.xyz)), cb = abs(dot(ray, cross(headN, inSlab.xyz)));
-                scale *= (1.0 - wShells) * ca * ca / max(ca * ca + cb * cb, 1e-6);
-            }
-        } else if (inAlong > 0.5) {
-            // Clusters end in tips, not cut-offs: density fades over the last
-            // 15% of the length; and grown ones (HairAttributes::rootFade)
-            // fade in from their start, which lies on the scalp.
-            const float rootFade = float((inMaterial >> 16) & 0xffu) / VKH_ROOT_FADE_SCALE;
-            scale *= lengthFade(inAlong - 1.0, rootFade);
-        }
-        // Path length through a slab, in cells: a slab is so many cells thick
-        // along its normal, and the ray crosses it obliquely.
-        float cosRay = max(abs(dot(ray, inSlab.xyz)), 1e-3);
-        // A merged slice stands for several (cluster_slice.comp), sampled
-        // here where this pixel's ray crosses each, near to far, and
-        // composited into one node: its opacity, and its tangent as the
-        // samples' weighted by what each adds.
-        const uint subs = clamp(uint(inSubSlab.w), 1u, VKH_MAX_SLICE_MERGE);
-        // Tiles across a flattened cluster's wide axis (HairAttributes::
-        // tilesAcross), mirrored like those along it; 1 leaves t as it is.
-        const float across = float(((inMaterial >> 12) & 0xfu) + 1u);
-        const float halfY = 0.5 * u.volumeAtlas.y / inSlot.y;
-        float trans = 1.0, raySum = 0.0;
-        vec3 tangentSum = vec3(0.0);
-        // Merged: always VKH_MAX_SLICE_MERGE samples, unrolled, with constant
-        // indices; one past a lane's own `subs` has no slab, so it adds
-        // nothing (lavapipe runs every lane to the longest trip count
-        // anyway). Unmerged: one sample, no loop. The loop to `subs` it
-        // replaces indexed the varyings dynamically and kept a loop mask:
-        // fur's shells took 22-34% longer to append (docs/BENCHMARKS.md).
-        [[unroll]] for (uint j = 0u; j < VKH_MAX_SLICE_MERGE; ++j) {
-            if (j > 0u && !kMerged)
-                break;
-            vec2 st = j == 0u ? tc.xy : j == 1u ? inSubTex12.xy : j == 2u ? inSubTex12.zw : inSubTex3;
-            float slab = j == 0u ? inSlab.w : j < subs ? inSubSlab[j - 1u] : 0.0;
-            // Explicit LOD: 3D textures have one level and no derivatives are needed.
-            bool flipY = false;
-            vec2 fetch = vec2(st.x, across > 1.0 ? tiled(st.y * across, true, halfY, flipY) : st.y);
-            vec4 t = textureLod(volumeTex,
-                                vec3(vec2(inSlotX, 0.0) + fetch * inSlot.xy, inSlot.z + tc.z * inSlot.w),
-                                0.0);
-            if (flipY)
-                t.y = -t.y;
-            if (mirrored)
-                t.z = -t.z;
-            if (mirroredXY.x)
-                t.x = -t.x;
-            if (mirroredXY.y)
-                t.y = -t.y;
-            float rho = t.w * scale;
-            if (!shell && inAlong > 0.5) {
-                // The cluster's volume has a fuzzy edge: density fades over the
-                // outer 12% of the cross-section (the texture square's border),
-                // and a merged sample whose ray misses the contour (st off the
-                // square) finds none.
-                vec2 edge = abs(st - 0.5) * 2.0;
-                rho *= edgeFade(max(edge.x, edge.y));
-                if (subs > 1u && max(edge.x, edge.y) > 1.0)
-                    rho = 0.0;
-            }
-            float a = 1.0 - exp(-rho * slab / cosRay);
-            tangentSum += (trans * a) * t.xyz;
-            raySum += (trans * a) * inSubRay[j];
-            trans *= 1.0 - a;
-            if (j < subs)
-                texel = t;
-        }
-        alpha = 1.0 - trans;
-        if (subs > 1u && alpha > 0.0) {
-            texel.xyz = tangentSum / alpha;
-            // The node lies where its opacity does (the samples' weighted
-            // crossing): that depth orders it and places it in the shadow grid.
-            vec4 clip = u.viewProj * vec4(u.eye.xyz + (raySum / alpha) * (inWorld - u.eye.xyz), 1.0);
-            nodeDepth = clamp(clip.z / clip.w, 0.0, 1.0);
-        }
+        atomicAdd(counters[VKH_COUNTER_FRAGMENTS], 1u);
     }
-    bool keep = alpha > u.volume.y;
+}
 
-    if (kCountFragments) {
-        if (kSubgroupAtomics) {
-            uint frags = subgroupAdd(1u);
-            if (subgroupElect())
-                atomicAdd(counters[VKH_COUNTER_FRAGMENTS], frags);
-        } else {
-            atomicAdd(counters[VKH_COUNTER_FRAGMENTS], 1u);
-        }
+// The counting pre-pass: drawn at 1/VKH_COUNT_SCALE resolution, each
+// fragment stands for VKH_COUNT_SCALE² pixels of the real frame's tile.
+void countTileNode() {
+    const uint lowTile = VKH_COUNT_TILE / VKH_COUNT_SCALE;
+    uvec2 tile = uvec2(gl_FragCoord.xy) / lowTile;
+    uint ti = tile.y * ((u.counts.z + VKH_COUNT_TILE - 1u) / VKH_COUNT_TILE) + tile.x;
+    const uint weight = VKH_COUNT_SCALE * VKH_COUNT_SCALE;
+    if (kSubgroupAtomics && subgroupAllEqual(ti)) {
+        uint n = subgroupBallotBitCount(subgroupBallot(true));
+        if (subgroupElect())
+            atomicAdd(tileCounts[ti], n * weight);
+    } else {
+        atomicAdd(tileCounts[ti], weight);
     }
-    if (!keep)
-        return;
-    if (kCountOnly) {
-        // Drawn at 1/VKH_COUNT_SCALE resolution: each fragment stands for
-        // VKH_COUNT_SCALE² pixels of the real frame.
-        const uint lowTile = VKH_COUNT_TILE / VKH_COUNT_SCALE;
-        uvec2 tile = uvec2(gl_FragCoord.xy) / lowTile;
-        uint ti = tile.y * ((u.counts.z + VKH_COUNT_TILE - 1u) / VKH_COUNT_TILE) + tile.x;
-        const uint weight = VKH_COUNT_SCALE * VKH_COUNT_SCALE;
-        if (kSubgroupAtomics && subgroupAllEqual(ti)) {
-            uint n = subgroupBallotBitCount(subgroupBallot(true));
-            if (subgroupElect())
-                atomicAdd(tileCounts[ti], n * weight);
-        } else {
-            atomicAdd(tileCounts[ti], weight);
-        }
-        return;
-    }
+}
 
-    // Texture tangent to world through the slice's frame (SliceVertex::frameN:
-    // texture x, y, z along N, B and N × B, scaled as the texture is
-    // stretched): the box's axes, or a cluster's contour frame. Tangents are
-    // stored scaled by the texture's coherence, and filtering shortens
-    // diverging ones, so |texel| is that coherence.
-    vec3 tt = texel.xyz;
+// Texture tangent to world through the slice's frame (SliceVertex::frameN:
+// texture x, y, z along N, B and N × B, scaled as the texture is
+// stretched): the box's axes, or a cluster's contour frame. Tangents are
+// stored scaled by the texture's coherence, and filtering shortens
+// diverging ones, so |texel| is that coherence (returned in w).
+vec4 worldTangent(vec3 tt) {
     float coherence = min(length(tt), 1.0);
     vec3 t = tt.x * inFrameN + tt.y * inFrameB + tt.z * normalize(cross(inFrameN, inFrameB));
     float len2 = dot(t, t);
     t = len2 > 1e-24 ? t * inversesqrt(len2) : vec3(0.0, 1.0, 0.0);
+    return vec4(t, coherence);
+}
 
+// Pushes {tangent, alpha | material, depth, next} onto this pixel's list.
+void appendNode(vec4 tangent, float alpha, uint material, float depth) {
     uint index;
     if (kSubgroupAtomics) {
         uvec4 ballot = subgroupBallot(true);
@@ -264,11 +281,35 @@ void main() {
     // it now points to. If not, the pixel is marked unsorted and resolve sorts
     // it; otherwise resolve may walk it front to back and stop when opaque.
     uint pixel = uint(gl_FragCoord.y) * u.counts.z + uint(gl_FragCoord.x);
-    uint depthBits = floatBitsToUint(nodeDepth);
+    uint depthBits = floatBitsToUint(depth);
     uint64_t prev = atomicExchange(heads[pixel], (uint64_t(depthBits) << 32) | uint64_t(index));
     uint next = uint(prev & 0xffffffffUL);
     if (next != VKH_LIST_END && !(depthBits < uint(prev >> 32)))
         unsorted[pixel] = 1u;
     uint a16 = uint(round(clamp(alpha, 0.0, 1.0) * 65535.0)) | (material << 16);
-    nodes[index] = uvec4(packTangent(t) | packCoherence(coherence), a16, depthBits, next);
+    nodes[index] = uvec4(packTangent(tangent.xyz) | packCoherence(tangent.w), a16, depthBits, next);
+}
+
+void main() {
+    const uint material = fragmentMaterial(inMaterial), ring = fragmentRing(inMaterial);
+    Sample smp;
+    if (kStrands) {
+        // Explicit strands: along the frame's N (the strand), their coverage.
+        smp = Sample(vec4(1.0, 0.0, 0.0, 1.0), inTex.x, gl_FragCoord.z);
+    } else {
+        bool mirrored;
+        bvec2 mirroredXY;
+        const vec3 tc = textureCoord(ringTiling(ring), mirrored, mirroredXY);
+        const vec3 ray = normalize(inWorld - u.eye.xyz);
+        smp = sampleSlices(ring, tc, mirrored, mirroredXY, densityScale(material, ring, ray), ray);
+    }
+    if (kCountFragments)
+        countFragment();
+    if (!(smp.alpha > u.volume.y))
+        return;
+    if (kCountOnly) {
+        countTileNode();
+        return;
+    }
+    appendNode(worldTangent(smp.texel.xyz), smp.alpha, material, smp.depth);
 }

@@ -32,8 +32,7 @@ void main() {
     outSubTex3 = v.subTex3.xy;
     outSubSlab = v.subSlab;
     outSubRay = v.subRay;
-    // material | tiling << 8 | (tiles across − 1) << 12 | root fade << 16
-    outMaterial = uint(v.tex.w) | (uint(v.frameN.w) << 8);
+    outMaterial = fragmentWord(uint(v.tex.w), uint(v.frameN.w)); // shared/material_word.h
     // Looked up per vertex, not per fragment: flat varyings cost nothing to
     // interpolate, a uniform array indexed per lane is a gather.
     const uint texture = min(uint(v.frameB.w), uint(VKH_MAX_HAIR_TEXTURES - 1));

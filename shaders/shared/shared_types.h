@@ -7,6 +7,8 @@
 #ifndef VKHAIR_SHARED_TYPES_H
 #define VKHAIR_SHARED_TYPES_H
 
+#include "material_word.h"
+
 #ifdef __cplusplus
 #include <cstdint>
 #include <glm/mat4x4.hpp>
@@ -128,26 +130,14 @@ struct ClusterRing {
     vec4 normal;   // xyz contour axis of texture +x (twist applied), w = radius
     vec4 binormal; // xyz contour axis of texture +y, w = aspect (binormal / normal radius)
     vec4 params;   // x material index, y texture resolution across (nx),
-                   // z VKH_TILING_* | (tiles across − 1) << 4 | root fade << 8
-                   // (its fraction of the length × VKH_ROOT_FADE_SCALE, 8 bits),
+                   // z the ring word (shared/material_word.h: tiling, tiles
+                   // across, root fade),
                    // w texture index
     vec4 shape;    // x bend: curvature of the wide axis towards −normal (ClusterShape::bend),
                    // y u: arc-length fraction along the cluster, z the world length one
                    // texture unit spans along the axis (the repeat length, or the
                    // cluster's length when the texture runs once)
 };
-
-// How texture r (along a cluster) maps into the texture's height [0, 1].
-#define VKH_TILING_ONCE 0u   // r is already in [0, 1] (the bare box; thesis eq. 5.9: r = u)
-#define VKH_TILING_REPEAT 1u // fract(r): a seam at every tile
-#define VKH_TILING_MIRROR 2u // every other tile mirrored: continuous, no seam
-// Short hair (engine/scene/drape_shell.h): (s, t) tile mirrored across the
-// head, r once up the height; shells lie along the head, fins stand on it.
-#define VKH_TILING_SHELL 3u
-#define VKH_TILING_FIN 4u
-// ClusterRing::params.z's root fade: a fraction f of the length as f × this
-// (f ≤ 0.25, HairAttributes::rootFade).
-#define VKH_ROOT_FADE_SCALE 1020.0
 
 #define VKH_MAX_MESH_TEXTURES 8
 
