@@ -24,21 +24,21 @@ layout(early_fragment_tests) in;
 // engine turns it on for lavapipe, whose uncovered lanes are inactive and which
 // cannot query gl_HelperInvocation at all. Elsewhere per-fragment atomics are
 // used, and helper lanes' atomics are simply ignored.
-layout(constant_id = 0) const bool kSubgroupAtomics = false;
+layout(constant_id = VKH_APPEND_SPEC_SUBGROUP_ATOMICS) const bool kSubgroupAtomics = false;
 // Counting pre-pass: only count the nodes each screen tile would get, so the
 // frame can be cut into buckets that fit the node pool before any is drawn.
-layout(constant_id = 1) const bool kCountOnly = false;
+layout(constant_id = VKH_APPEND_SPEC_COUNT_ONLY) const bool kCountOnly = false;
 // Where the device has pipeline statistics, the engine counts rasterized
 // fragments with a query: an atomic for every fragment, even once per
 // subgroup, cost a third of this pass on lavapipe.
-layout(constant_id = 2) const bool kCountFragments = true;
+layout(constant_id = VKH_APPEND_SPEC_COUNT_FRAGMENTS) const bool kCountFragments = true;
 // Explicit strands (strand_append.vert): no texture; the opacity is the
 // strand's pixel coverage, the tangent its direction (inFrameN).
-layout(constant_id = 3) const bool kStrands = false;
+layout(constant_id = VKH_APPEND_SPEC_STRANDS) const bool kStrands = false;
 // Merged slices (the clusters' draw, when the level of detail merges them):
 // VKH_MAX_SLICE_MERGE samples a fragment; otherwise one (the box, shells,
 // unmerged clusters), where more would only be fetched and masked off.
-layout(constant_id = 4) const bool kMerged = false;
+layout(constant_id = VKH_APPEND_SPEC_MERGED) const bool kMerged = false;
 
 layout(set = 0, binding = VKH_APPEND_FRAME) uniform Frame { FrameUniforms u; };
 // Tangent xyz (texture space) and density w of every fuzzy texture, in one

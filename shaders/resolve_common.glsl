@@ -22,8 +22,8 @@ layout(push_constant) uniform Push { BucketRect bucket; };
 layout(set = 0, binding = VKH_RESOLVE_SHADOW) uniform sampler3D shadowVolume;
 // Whether any light is a point light, and whether shadows are on (one
 // pipeline each: CPU drivers run both sides of a branch).
-layout(constant_id = 0) const bool kPointLights = false;
-layout(constant_id = 1) const bool kShadows = false;
+layout(constant_id = VKH_RESOLVE_SPEC_POINT_LIGHTS) const bool kPointLights = false;
+layout(constant_id = VKH_RESOLVE_SPEC_SHADOWS) const bool kShadows = false;
 
 // Depths are non-negative floats: their bit patterns order like them.
 bool farther(uvec4 a, uvec4 b) {

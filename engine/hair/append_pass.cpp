@@ -38,8 +38,6 @@ Result<AppendPass> AppendPass::create(Device& device) {
     p.m_shellSet = p.m_setLayout.allocate();
     p.m_strandSet = p.m_setLayout.allocate();
     p.m_layout = makePipelineLayout(dev, p.m_setLayout.get(), 0);
-    // Specialization: 0 subgroup ballots (lavapipe), 1 counting pre-pass,
-    // 2 count every fragment exactly, 3 strands, 4 merged slices.
     const bool ballot = device.subgroupFragmentBallot() && device.isLavapipe();
     GraphicsDesc gd;
     gd.frag = p.m_fs.get(), gd.layout = p.m_layout.get();
@@ -48,21 +46,28 @@ Result<AppendPass> AppendPass::create(Device& device) {
     // pipeline statistics, frames that do not ask for full statistics skip it.
     for (int variant = 0; variant < kVariants; ++variant) {
         const bool strands = variant == kStrands, merged = variant == kMergedSlices;
+        auto spec = [&](bool countOnly, bool countFragments) {
+            return BoolSpecialization{{VKH_APPEND_SPEC_SUBGROUP_ATOMICS, ballot},
+                                      {VKH_APPEND_SPEC_COUNT_ONLY, countOnly},
+                                      {VKH_APPEND_SPEC_COUNT_FRAGMENTS, countFragments},
+                                      {VKH_APPEND_SPEC_STRANDS, strands},
+                                      {VKH_APPEND_SPEC_MERGED, merged}};
+        };
         Pipes& pipes = p.m_pipes[variant];
         gd.vert = strands ? p.m_strandVs.get() : p.m_vs.get();
         gd.depthTest = true;
-        BoolSpecialization counting{ballot, false, true, strands, merged};
+        const BoolSpecialization counting = spec(false, true);
         gd.fragSpec = counting.info();
         pipes.appendCounting = makeGraphics(dev, gd);
         if (device.pipelineStatistics()) {
-            BoolSpecialization plain{ballot, false, false, strands, merged};
+            const BoolSpecialization plain = spec(false, false);
             gd.fragSpec = plain.info();
             pipes.append = makeGraphics(dev, gd);
         }
         // The count runs at a quarter of the resolution, where the mesh depth
         // does not line up: it counts without depth tests (an overestimate, so
         // buckets err on the safe side) and leaves the depth image untouched.
-        BoolSpecialization count{ballot, true, true, strands, merged};
+        const BoolSpecialization count = spec(true, true);
         gd.fragSpec = count.info();
         gd.depthTest = false;
         pipes.count = makeGraphics(dev, gd);

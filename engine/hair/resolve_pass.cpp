@@ -31,7 +31,8 @@ Result<ResolvePass> ResolvePass::create(Device& device) {
     p.m_layout = makePipelineLayout(dev, p.m_setLayout.get(), sizeof(gpu::BucketRect));
     for (int point = 0; point < 2; ++point)
         for (int shadows = 0; shadows < 2; ++shadows) {
-            BoolSpecialization spec{point != 0, shadows != 0};
+            BoolSpecialization spec{{VKH_RESOLVE_SPEC_POINT_LIGHTS, point != 0},
+                                    {VKH_RESOLVE_SPEC_SHADOWS, shadows != 0}};
             p.m_pipe[point][shadows] =
                 makeCompute(dev, p.m_layout.get(), p.m_cs.get(), spec.info());
             p.m_sortPipe[point][shadows] =

@@ -96,10 +96,9 @@ UniquePipelineLayout makePipelineLayout(VkDevice dev, VkDescriptorSetLayout set,
     return UniquePipelineLayout(dev, l);
 }
 
-BoolSpecialization::BoolSpecialization(std::initializer_list<bool> values) {
-    for (bool v : values) {
-        m_entries.push_back({uint32_t(m_values.size()),
-                             uint32_t(m_values.size() * sizeof(VkBool32)), sizeof(VkBool32)});
+BoolSpecialization::BoolSpecialization(std::initializer_list<std::pair<uint32_t, bool>> values) {
+    for (const auto& [id, v] : values) {
+        m_entries.push_back({id, uint32_t(m_values.size() * sizeof(VkBool32)), sizeof(VkBool32)});
         m_values.push_back(v ? VK_TRUE : VK_FALSE);
     }
     m_info = {uint32_t(m_entries.size()), m_entries.data(), m_values.size() * sizeof(VkBool32),

@@ -16,6 +16,7 @@
 
 #include <initializer_list>
 #include <string>
+#include <utility>
 #include <vector>
 #include <vulkan/vulkan.h>
 
@@ -57,7 +58,8 @@ makePipelineLayout(VkDevice dev, VkDescriptorSetLayout set, uint32_t pushBytes,
 
 // Boolean specialization constants 0, 1, ... in order.
 struct BoolSpecialization {
-    explicit BoolSpecialization(std::initializer_list<bool> values);
+    // {constant id, value} pairs, the ids named in shaders/shared/bindings.h.
+    BoolSpecialization(std::initializer_list<std::pair<uint32_t, bool>> values);
     const VkSpecializationInfo* info() const { return &m_info; }
 
   private:

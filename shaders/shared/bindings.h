@@ -46,4 +46,17 @@
 // baseline_fill.frag (benchmarks only, engine/bench/).
 #define VKH_BASELINE_DENSITY 0 // sampler3D
 
+// Specialization constants (all bool), named once like the bindings: the
+// GLSL declares `layout(constant_id = VKH_APPEND_SPEC_STRANDS)`, the C++
+// passes {VKH_APPEND_SPEC_STRANDS, true} to BoolSpecialization.
+// hair_append.frag:
+#define VKH_APPEND_SPEC_SUBGROUP_ATOMICS 0 // one counter atomic a subgroup (lavapipe)
+#define VKH_APPEND_SPEC_COUNT_ONLY 1       // the counting pre-pass
+#define VKH_APPEND_SPEC_COUNT_FRAGMENTS 2  // count every fragment exactly
+#define VKH_APPEND_SPEC_STRANDS 3          // explicit strands (strand_append.vert)
+#define VKH_APPEND_SPEC_MERGED 4           // merged cluster slices
+// resolve.comp / resolve_sort.comp:
+#define VKH_RESOLVE_SPEC_POINT_LIGHTS 0
+#define VKH_RESOLVE_SPEC_SHADOWS 1
+
 #endif
