@@ -77,6 +77,7 @@ add_subdirectory(interchange)
 add_subdirectory(shaders)
 add_subdirectory(engine)
 add_subdirectory(tools/compare)
+add_subdirectory(tools/fzt_bake)
 
 if(VKHAIR_FUZZ)
   add_subdirectory(fuzz)

@@ -15,6 +15,5 @@ target_link_libraries(vkhair_texelgen
   PUBLIC vkhair_common glm::glm
   PRIVATE vkhair_warnings ZLIB::ZLIB PkgConfig::OIIO Threads::Threads)
 
-add_executable(fzt-bake fzt_bake_main.cpp)
-target_compile_definitions(fzt-bake PRIVATE VKHAIR_VERSION="${VKHAIR_VERSION_STRING}")
-target_link_libraries(fzt-bake PRIVATE vkhair_texelgen vkhair_interchange vkhair_vdb CLI11::CLI11 ZLIB::ZLIB vkhair_warnings)
+# The fzt-bake tool drives this library and interchange/: it lives in
+# tools/fzt_bake/, above both, so the folders layer without a cycle.
