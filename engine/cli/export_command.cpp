@@ -1,0 +1,95 @@
+#include "engine/cli/export_command.h"
+
+#include "common/atomic_file.h"
+#include "engine/cli/cli_common.h"
+#include "engine/scene/scene_setup.h"
+#include "engine/scene/shadow_volume.h"
+#include "engine/scene/strand_export.h"
+#include "interchange/vdb_export.h"
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <vector>
+
+namespace vkh {
+
+CLI::App* addExportCommand(CLI::App& app, ExportCommandOptions& o) {
+    CLI::App* exp = app.add_subcommand(
+        "export", "Write a scene's hair as explicit strands (.hair, .data, pbrt-v4 curves) and as "
+                  "an OpenVDB density; no Vulkan needed");
+    exp->add_option("scene", o.scene, "Scene file (.json)")->required();
+    exp->add_option("--hair", o.hair, "Strands as cyHair .hair (points, thickness, colour)");
+    exp->add_option("--data", o.data, "Strands as USC-HairSalon .data (points only)");
+    exp->add_option("--pbrt", o.pbrt,
+                    "Strands as pbrt-v4 Shape \"curve\" (Bézier segments through every point, hair "
+                    "material), to Include");
+    exp->add_option("--vdb", o.vdb,
+                    "Hair extinction as an OpenVDB float grid 'density', world space (Blender: "
+                    "a Volume object)");
+    exp->add_option("--vdb-resolution", o.vdbResolution, "Voxels along the density's longest side")
+        ->check(CLI::Range(8u, 512u))
+        ->capture_default_str();
+    exp->add_flag("-q,--quiet", o.quiet, "No progress or summary on stderr");
+    return exp;
+}
+
+int runExport(const ExportCommandOptions& o) {
+    if (o.hair.empty() && o.data.empty() && o.pbrt.empty() && o.vdb.empty())
+        return usage("nothing to do: give --hair OUT.hair, --data OUT.data, --pbrt OUT.pbrt or "
+                     "--vdb OUT.vdb",
+                     "export");
+    auto scene = loadScene(o.scene);
+    if (!scene)
+        return fail(scene.error().message);
+    auto ready = prepareScene(*scene, 0, !o.quiet);
+    if (!ready)
+        return fail(ready.error().message);
+    std::vector<AtomicOutput> outs;
+    if (!o.hair.empty() || !o.data.empty() || !o.pbrt.empty()) {
+        StrandExportStats st;
+        auto m = exportSceneStrands(*ready, {}, &st);
+        if (!m)
+            return fail(o.scene + ": " + m.error().message);
+        if (!o.hair.empty()) {
+            outs.emplace_back(o.hair);
+            if (auto w = writeCyHair(outs.back().tempPath(), *m); !w)
+                return fail(w.error().message);
+        }
+        if (!o.data.empty()) {
+            outs.emplace_back(o.data);
+            if (auto w = writeHairSalon(outs.back().tempPath(), *m); !w)
+                return fail(w.error().message);
+        }
+        if (!o.pbrt.empty()) {
+            outs.emplace_back(o.pbrt);
+            if (auto w = writePbrtCurves(outs.back().tempPath(), *m); !w)
+                return fail(w.error().message);
+        }
+        if (!o.quiet)
+            std::fprintf(stderr,
+                         "vkhair export: %zu strands, %zu points from %zu clusters (%zu texture "
+                         "tiles, %zu strands a texture)\n",
+                         m->strands(), m->points.size(), st.clusters, st.tiles, st.textureStrands);
+    }
+    if (!o.vdb.empty()) {
+        ShadowOptions so;
+        so.resolution = o.vdbResolution;
+        const ShadowVolume v = sceneShadowVolume(*ready, ready->settings.lights, so);
+        if (v.empty())
+            return fail(o.scene + ": the scene has no hair volume to export");
+        outs.emplace_back(o.vdb);
+        if (auto w = writeDensityVdb(outs.back().tempPath(), v.sigma, v.nx, v.ny, v.nz, v.origin,
+                                     v.voxel);
+            !w)
+            return fail(w.error().message);
+        if (!o.quiet)
+            std::fprintf(stderr, "vkhair export: density %ux%ux%u voxels of %.4g\n", v.nx, v.ny,
+                         v.nz, v.voxel);
+    }
+    for (auto& out : outs)
+        if (auto c = out.commit(); !c)
+            return fail(c.error().message);
+    return 0;
+}
+
+} // namespace vkh
