@@ -1,5 +1,7 @@
 find_package(Vulkan REQUIRED)
 
+add_subdirectory(frame)
+add_subdirectory(geometry)
 add_subdirectory(scene)
 add_subdirectory(reference)
 add_subdirectory(fit)

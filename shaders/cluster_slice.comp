@@ -5,7 +5,7 @@
 // φ = (k + ½)·step, so the slabs [k·step, (k+1)·step] cover the contour once
 // at equal arc-length (angle) spacing. Each slice is a quad (two triangles)
 // with 3D texture coordinates from the cylindrical mapping (eq. 5.9) and the
-// contour frame for the tangents. engine/generalized_cylinder.h holds the same
+// contour frame for the tangents. engine/geometry/generalized_cylinder.h holds the same
 // geometry on the CPU (sliceStretch), which the tests compare against.
 #extension GL_GOOGLE_include_directive : require
 #include "shared/bindings.h"
@@ -26,7 +26,7 @@ layout(push_constant) uniform Push { ClusterSlicePush pc; };
 
 const float kPi = 3.14159265358979;
 
-// Eq. 5.9, as cylinderTexCoord() in engine/generalized_cylinder.cpp.
+// Eq. 5.9, as cylinderTexCoord() in engine/geometry/generalized_cylinder.cpp.
 vec2 cylinderTexCoord(float theta) {
     float th = mod(theta, 2.0 * kPi);
     const float q = kPi / 2.0;

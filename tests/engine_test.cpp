@@ -1,13 +1,13 @@
 // GPU renderer tests on lavapipe, validation layer always on: any validation
 // message fails the test that caused it.
 #include "common/rng.h"
+#include "engine/geometry/generalized_cylinder.h"
 #include "engine/hair/cluster_lod.h"
 #include "engine/hair/hair_renderer.h"
 #include "engine/hair/hair_textures.h"
 #include "engine/reference/cpu_reference.h"
 #include "engine/reference/strand_reference.h"
 #include "engine/scene/cluster_geometry.h"
-#include "engine/scene/generalized_cylinder.h"
 #include "engine/scene/scene_setup.h"
 #include "interchange/strand_files.h"
 #include "shared/strand_points.h"
@@ -362,7 +362,7 @@ TEST_F(Engine, MeshesHideHairBehindThemAndHairCompositesOverMeshes) {
 
 TEST_F(Engine, ClusterSlicePassMatchesTheCpuGeometry) {
     // One straight, untwisted cluster: the GPU's chords must be the CPU's
-    // (engine/scene/generalized_cylinder.h sliceStretch) for every stretch.
+    // (engine/geometry/generalized_cylinder.h sliceStretch) for every stretch.
     const char* text = R"({
       "format": "vkhair-scene",
       "image": {"width": 64, "height": 64},

@@ -1,6 +1,6 @@
 #include "common/rng.h"
+#include "engine/geometry/generalized_cylinder.h"
 #include "engine/scene/cluster_geometry.h"
-#include "engine/scene/generalized_cylinder.h"
 
 #include <cmath>
 #include <glm/geometric.hpp>

@@ -1,7 +1,7 @@
 // The glTF reader refuses broken files with a clear error instead of reading
 // out of bounds, recursing without end or aborting: each class of broken file
 // the robustness issue named, built in memory as a .glb.
-#include "engine/scene/gltf_mesh.h"
+#include "engine/geometry/gltf_mesh.h"
 
 #include <cstring>
 #include <gtest/gtest.h>

@@ -1,8 +1,8 @@
 #include "common/rng.h"
+#include "engine/geometry/generalized_cylinder.h"
+#include "engine/geometry/gltf_mesh.h"
+#include "engine/geometry/mesh_distance.h"
 #include "engine/scene/cluster_growth.h"
-#include "engine/scene/generalized_cylinder.h"
-#include "engine/scene/gltf_mesh.h"
-#include "engine/scene/mesh_distance.h"
 
 #include <array>
 #include <cmath>

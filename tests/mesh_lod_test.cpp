@@ -1,6 +1,6 @@
-// Levels of detail (engine/scene/mesh_lod.h) against the surface they simplify: a
+// Levels of detail (engine/geometry/mesh_lod.h) against the surface they simplify: a
 // unit sphere, whose distance from any point is known exactly.
-#include "engine/scene/mesh_lod.h"
+#include "engine/geometry/mesh_lod.h"
 
 #include <algorithm>
 #include <array>

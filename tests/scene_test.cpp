@@ -1,5 +1,5 @@
 #include "common/json_doc.h"
-#include "engine/scene/camera.h"
+#include "engine/frame/camera.h"
 #include "engine/scene/scene.h"
 
 #include <filesystem>

@@ -2,7 +2,7 @@
 // cylinders, checked against the cylinder itself (every point inside the
 // contour, strands along the axis, as many pieces as tiles), and the .hair
 // written reads back as the same strands.
-#include "engine/scene/generalized_cylinder.h"
+#include "engine/geometry/generalized_cylinder.h"
 #include "engine/scene/scene.h"
 #include "engine/scene/scene_setup.h"
 #include "engine/scene/shadow_volume.h"

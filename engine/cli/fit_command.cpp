@@ -2,8 +2,8 @@
 
 #include "common/atomic_file.h"
 #include "engine/fit/fitted_scene.h"
-#include "engine/scene/gltf_mesh.h"
-#include "engine/scene/mesh_distance.h"
+#include "engine/geometry/gltf_mesh.h"
+#include "engine/geometry/mesh_distance.h"
 #include "interchange/strand_files.h"
 #include "shared/shared_types.h"
 #include "texelgen/fzt_file.h"

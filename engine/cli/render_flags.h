@@ -9,7 +9,7 @@
 //   auto settings = toRenderSettings(f);               // Result
 //   auto content = loadContent(f, *settings);          // Result<PreparedScene>
 #include "common/result.h"
-#include "engine/scene/render_settings.h"
+#include "engine/frame/render_settings.h"
 #include "engine/scene/scene_setup.h"
 
 #include <set>

@@ -27,8 +27,8 @@
 //
 //   FittedCluster c = fitCluster(model, firstPoints, members, {}, &head);
 //   MappedLock m = mapIntoCluster(model, firstPoints, c);
-#include "engine/scene/generalized_cylinder.h"
-#include "engine/scene/mesh_distance.h"
+#include "engine/geometry/generalized_cylinder.h"
+#include "engine/geometry/mesh_distance.h"
 #include "interchange/strand_files.h"
 
 #include <vector>

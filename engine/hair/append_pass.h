@@ -10,9 +10,9 @@
 //   append->writeDescriptors(writes, inputs, box.vertices(), clusters.vertices(), shells);
 //   append->record(cmd, AppendPass::Mode::kAppend, bucket, settings, targets, draws);
 #include "common/result.h"
+#include "engine/frame/render_settings.h"
 #include "engine/hair/bucket_plan.h"
 #include "engine/hair/frame_targets.h"
-#include "engine/scene/render_settings.h"
 #include "engine/vk/pipeline.h"
 
 namespace vkh {

@@ -1,6 +1,6 @@
 #include "engine/hair/cluster_lod.h"
 
-#include "engine/scene/generalized_cylinder.h"
+#include "engine/geometry/generalized_cylinder.h"
 
 #include <algorithm>
 #include <cmath>

@@ -21,8 +21,8 @@
 // edge-on and show as comb stripes; such stretches also get disks, cross-
 // sections perpendicular to the axis, and the two families share the optical
 // depth by axialWeight() (docs/rendering.md, "Slices seen along the axis").
+#include "engine/frame/render_settings.h"
 #include "engine/scene/cluster_geometry.h"
-#include "engine/scene/render_settings.h"
 #include "shared/cluster_disks.h"
 
 #include <algorithm>

@@ -1,6 +1,6 @@
 #include "engine/hair/frame_stats.h"
 
-#include "engine/vk/gpu_types.h"
+#include "shared/gpu_types.h"
 
 #include <cstdio>
 

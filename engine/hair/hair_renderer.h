@@ -16,15 +16,15 @@
 //   FrameStats st;
 //   RgbaImage img = (*r)->render(settings, VolumePlacement::standing(), &st);
 #include "common/result.h"
+#include "engine/frame/render_settings.h"
+#include "engine/frame/rgba_image.h"
+#include "engine/geometry/gltf_mesh.h"
 #include "engine/hair/frame_stats.h"
 #include "engine/scene/cluster_geometry.h"
-#include "engine/scene/gltf_mesh.h"
-#include "engine/scene/render_settings.h"
-#include "engine/scene/rgba_image.h"
 #include "engine/scene/scene_setup.h"
 #include "engine/scene/shadow_volume.h"
 #include "engine/vk/device.h"
-#include "engine/vk/gpu_types.h"
+#include "shared/gpu_types.h"
 #include "texelgen/fuzzy_texture.h"
 
 #include <memory>

@@ -1,8 +1,8 @@
 #include "engine/hair/mesh_pass.h"
 
-#include "engine/vk/gpu_types.h"
 #include "engine/vk/vk_check.h"
 #include "shared/bindings.h"
+#include "shared/gpu_types.h"
 
 #include <cstring>
 

@@ -9,10 +9,10 @@
 //   mesh->writeDescriptors(writes, inputs);           // when inputs change
 //   mesh->record(cmd, targets, settings, background); // under: GENERAL after
 #include "common/result.h"
+#include "engine/frame/render_settings.h"
+#include "engine/geometry/gltf_mesh.h"
+#include "engine/geometry/mesh_lod.h"
 #include "engine/hair/frame_targets.h"
-#include "engine/scene/gltf_mesh.h"
-#include "engine/scene/mesh_lod.h"
-#include "engine/scene/render_settings.h"
 #include "engine/vk/pipeline.h"
 
 #include <glm/vec4.hpp>

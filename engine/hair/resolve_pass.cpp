@@ -1,7 +1,7 @@
 #include "engine/hair/resolve_pass.h"
 
-#include "engine/vk/gpu_types.h"
 #include "shared/bindings.h"
+#include "shared/gpu_types.h"
 
 namespace vkh {
 

@@ -1,8 +1,8 @@
 #include "engine/hair/slice_passes.h"
 
 #include "common/check.h"
-#include "engine/vk/gpu_types.h"
 #include "shared/bindings.h"
+#include "shared/gpu_types.h"
 
 #include <algorithm>
 #include <cstring>

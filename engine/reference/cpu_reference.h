@@ -11,8 +11,8 @@
 // at `stepCells` spacing, to see what the slicing itself costs.
 //
 //   RgbaImage ref = renderReference(texture, settings, VolumePlacement::standing());
-#include "engine/scene/render_settings.h"
-#include "engine/scene/rgba_image.h"
+#include "engine/frame/render_settings.h"
+#include "engine/frame/rgba_image.h"
 #include "engine/scene/shadow_volume.h"
 #include "texelgen/fuzzy_texture.h"
 

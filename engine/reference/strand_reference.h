@@ -8,8 +8,8 @@
 // the compositing of strand nodes; shading is the clusters' (already checked).
 //
 //   RgbaImage ref = renderStrandOpacity(scene.strandPoints, settings); // alpha only
-#include "engine/scene/render_settings.h"
-#include "engine/scene/rgba_image.h"
+#include "engine/frame/render_settings.h"
+#include "engine/frame/rgba_image.h"
 
 #include <glm/vec4.hpp>
 #include <vector>

@@ -18,7 +18,7 @@
 //   auto grid = drapeCloth(d, *headDistance);          // Result<DrapeGrid>
 //   if (grid->touching[grid->index(i, j)]) { ... }
 #include "common/result.h"
-#include "engine/scene/mesh_distance.h"
+#include "engine/geometry/mesh_distance.h"
 
 #include <cstdint>
 #include <glm/vec2.hpp>

@@ -55,8 +55,8 @@ ClusterRings buildClusterRings(const std::vector<SceneCluster>& clusters,
             const int fade = int(std::lround(std::clamp(clusterRootFade(c), 0.0, kMaxRootFade) *
                                              VKH_ROOT_FADE_SCALE));
             r.params = glm::vec4(float(materials[ci]), float(widths[textures[ci]]),
-                                 float(gpu::packRingWord(uint32_t(c.attributes.tiling), uint32_t(across),
-                                                       uint32_t(fade))),
+                                 float(gpu::packRingWord(uint32_t(c.attributes.tiling),
+                                                         uint32_t(across), uint32_t(fade))),
                                  float(textures[ci]));
             // The world length one texture unit spans along the axis: the
             // renderer maps a texel's tangent through the texture's real

@@ -7,7 +7,7 @@
 //   ClusterRings r = buildClusterRings(clusters, materialOf, 64);
 //   renderer.setClusters(r);
 #include "engine/scene/scene.h"
-#include "engine/vk/gpu_types.h"
+#include "shared/gpu_types.h"
 
 #include <vector>
 

@@ -3,7 +3,7 @@
 #include "common/parallel.h"
 #include "common/progress.h"
 #include "common/rng.h"
-#include "engine/scene/generalized_cylinder.h"
+#include "engine/geometry/generalized_cylinder.h"
 #include "engine/scene/growth_roots.h"
 
 #include <algorithm>

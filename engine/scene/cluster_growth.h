@@ -29,8 +29,8 @@
 //   MeshDistance head = ...;                                    // the obstacle
 //   auto c = growClusters(rule, &scalpInWorld, *head);          // Result<vector>
 #include "common/result.h"
-#include "engine/scene/gltf_mesh.h"
-#include "engine/scene/mesh_distance.h"
+#include "engine/geometry/gltf_mesh.h"
+#include "engine/geometry/mesh_distance.h"
 #include "engine/scene/scene.h"
 
 #include <vector>

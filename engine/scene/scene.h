@@ -11,10 +11,10 @@
 //   if (!scene) { report(scene.error()); }
 //   for (const SceneCluster& c : scene->clusters) ...
 #include "common/result.h"
+#include "engine/frame/render_settings.h"
+#include "engine/geometry/generalized_cylinder.h"
 #include "engine/scene/cloth_drape.h"
 #include "engine/scene/drape_shell.h"
-#include "engine/scene/generalized_cylinder.h"
-#include "engine/scene/render_settings.h"
 #include "texelgen/recipe.h"
 
 #include <glm/mat4x4.hpp>

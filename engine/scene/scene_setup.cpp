@@ -1,9 +1,9 @@
 #include "engine/scene/scene_setup.h"
 
 #include "common/rng.h"
+#include "engine/geometry/gltf_mesh.h"
+#include "engine/geometry/mesh_distance.h"
 #include "engine/scene/cluster_growth.h"
-#include "engine/scene/gltf_mesh.h"
-#include "engine/scene/mesh_distance.h"
 #include "interchange/strand_files.h"
 #include "shared/strand_points.h"
 #include "texelgen/baker.h"

@@ -9,8 +9,8 @@
 //   renderer.setVolumes(texturePointers(ready->textures));
 //   renderer.setClusters(ready->rings);
 //   RgbaImage img = renderer.render(ready->settings, VolumePlacement::standing(), &stats);
+#include "engine/geometry/gltf_mesh.h"
 #include "engine/scene/cluster_geometry.h"
-#include "engine/scene/gltf_mesh.h"
 #include "engine/scene/scene.h"
 #include "engine/scene/shadow_volume.h"
 #include "texelgen/fuzzy_texture.h"

@@ -1,7 +1,7 @@
 #include "engine/scene/shadow_volume.h"
 
 #include "common/parallel.h"
-#include "engine/scene/generalized_cylinder.h"
+#include "engine/geometry/generalized_cylinder.h"
 #include "shared/cluster_fades.h"
 #include "shared/strand_points.h"
 

@@ -24,8 +24,8 @@
 //
 //   ShadowVolume v = buildShadowVolume(clusters, textures, materials, obstacles, lights, {});
 //   glm::vec4 t = v.at(i, j, k);   // transmittances, ambient visibility
-#include "engine/scene/mesh_distance.h"
-#include "engine/scene/render_settings.h"
+#include "engine/frame/render_settings.h"
+#include "engine/geometry/mesh_distance.h"
 #include "engine/scene/scene.h"
 #include "texelgen/fuzzy_texture.h"
 

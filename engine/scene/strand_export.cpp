@@ -1,7 +1,7 @@
 #include "engine/scene/strand_export.h"
 
 #include "common/atomic_file.h"
-#include "engine/scene/generalized_cylinder.h"
+#include "engine/geometry/generalized_cylinder.h"
 #include "engine/scene/shadow_volume.h"
 #include "texelgen/cardinal_spline.h"
 #include "texelgen/fuzzy_texture.h"

@@ -6,7 +6,7 @@
 //   OrbitControl orbit(window);
 //   orbit.update(settings.camera, ImGui::GetIO().WantCaptureMouse);
 //   orbit.spin(settings.camera, 2.0f);            // scripted: degrees about +Y
-#include "engine/scene/camera.h"
+#include "engine/frame/camera.h"
 
 struct GLFWwindow;
 

@@ -6,8 +6,8 @@
 //   ui.newFrame();
 //   PanelResult p = drawPanel(settings, editor, {stats, lastFrameSecs}, exactStats);
 //   if (p.sceneChanged) redraw();
+#include "engine/frame/render_settings.h"
 #include "engine/hair/frame_stats.h"
-#include "engine/scene/render_settings.h"
 #include "engine/viewer/scene_editor.h"
 
 namespace vkh {

@@ -1,6 +1,6 @@
 // Structs shared by C++ and GLSL, defined once. Included by shaders (GLSL 4.6
 // with GL_GOOGLE_include_directive) and by engine/ C++ (with glm), where
-// engine/vk/gpu_types.h static_asserts every size and offset.
+// shaders/shared/gpu_types.h static_asserts every size and offset.
 //
 // Layout rules: only vec4, uvec4, mat4 and 4-byte scalars in groups of four, so
 // std140 (uniform) and std430 (storage) agree with C++ without padding tricks.

@@ -1,9 +1,9 @@
 // Growth of 200 clusters on the head (issue: under 0.5 s with the distance
 // structure built, under 0.1 s with it cached). Run:
 //   build/tests/benchmarks/growth_bench
+#include "engine/geometry/gltf_mesh.h"
+#include "engine/geometry/mesh_distance.h"
 #include "engine/scene/cluster_growth.h"
-#include "engine/scene/gltf_mesh.h"
-#include "engine/scene/mesh_distance.h"
 
 #include <benchmark/benchmark.h>
 

@@ -1,4 +1,4 @@
-#include "engine/scene/render_settings.h"
+#include "engine/frame/render_settings.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "engine/scene/mesh_lod.h"
+#include "engine/geometry/mesh_lod.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "engine/scene/rgba_image.h"
+#include "engine/frame/rgba_image.h"
 
 #include "common/atomic_file.h"
 #include "common/check.h"

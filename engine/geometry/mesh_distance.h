@@ -17,7 +17,7 @@
 //   if (s.distance < 0) { /* inside */ }
 //   auto again = MeshDistance::cached(key, worldPrimitives);  // built once per key
 #include "common/result.h"
-#include "engine/scene/gltf_mesh.h"
+#include "engine/geometry/gltf_mesh.h"
 
 #include <cmath>
 #include <glm/vec3.hpp>

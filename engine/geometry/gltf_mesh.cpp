@@ -1,4 +1,4 @@
-#include "engine/scene/gltf_mesh.h"
+#include "engine/geometry/gltf_mesh.h"
 
 #include <algorithm>
 #include <cmath>

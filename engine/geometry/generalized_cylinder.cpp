@@ -1,4 +1,4 @@
-#include "engine/scene/generalized_cylinder.h"
+#include "engine/geometry/generalized_cylinder.h"
 
 #include "common/check.h"
 

@@ -1,4 +1,4 @@
-#include "engine/scene/mesh_distance.h"
+#include "engine/geometry/mesh_distance.h"
 
 #include <algorithm>
 #include <cmath>

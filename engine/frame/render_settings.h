@@ -6,8 +6,8 @@
 //   RenderSettings s;  s.width = 256;  s.height = 256;
 //   s.camera = Camera::orbit({0, 0, 0}, 30, 20, 2.2f);
 //   gpu::FrameUniforms u = makeFrameUniforms(s, volumePlacement, {64, 64, 64});
-#include "engine/scene/camera.h"
-#include "engine/vk/gpu_types.h"
+#include "engine/frame/camera.h"
+#include "shared/gpu_types.h"
 
 #include <array>
 #include <cstdint>
@@ -96,7 +96,7 @@ struct RenderSettings {
     // of the append pass on lavapipe.
     bool fragmentQuery = true;
     // Meshes may be drawn at a coarser level of detail whose error is at most
-    // this many pixels (engine/scene/mesh_lod.h); 0: always the full mesh.
+    // this many pixels (engine/geometry/mesh_lod.h); 0: always the full mesh.
     float meshLodPixels = 0.0f;
     // Explicit strands thinner than this many pixels are drawn as a random,
     // seeded subset (each strand's rank, shared/strand_points.h), widened so

@@ -9,7 +9,7 @@
 //   MeshLodChain lods = buildMeshLods(prim.positions, prim.indices);
 //   size_t level = selectMeshLod(lods, settings.camera, settings.height, 1.0f);
 //   draw(lods.indices, lods.levels[level].firstIndex, lods.levels[level].indexCount);
-#include "engine/scene/camera.h"
+#include "engine/frame/camera.h"
 
 #include <cstdint>
 #include <glm/vec3.hpp>

@@ -1,4 +1,4 @@
-#include "engine/scene/camera.h"
+#include "engine/frame/camera.h"
 
 #include <algorithm>
 #include <cmath>
