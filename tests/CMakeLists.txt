@@ -1,6 +1,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# One binary a library, named after it; only engine_tests needs a device.
 add_executable(texelgen_tests
   cardinal_spline_test.cpp
   cubic_solver_test.cpp
@@ -9,22 +10,40 @@ add_executable(texelgen_tests
   texel_volume_test.cpp
   fzt_file_test.cpp
   recipe_test.cpp
-  bake_test.cpp
-  strand_files_test.cpp)
-target_link_libraries(texelgen_tests PRIVATE vkhair_texelgen vkhair_interchange vkhair_vdb GTest::gtest_main ZLIB::ZLIB vkhair_warnings)
+  bake_test.cpp)
+target_link_libraries(texelgen_tests PRIVATE vkhair_texelgen GTest::gtest_main ZLIB::ZLIB vkhair_warnings)
 gtest_discover_tests(texelgen_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(cluster_tests generalized_cylinder_test.cpp scene_test.cpp strand_export_test.cpp mesh_growth_test.cpp shadow_volume_test.cpp hair_shading_test.cpp
-               mesh_lod_test.cpp hair_planning_test.cpp gltf_reader_test.cpp cloth_drape_test.cpp)
-target_link_libraries(cluster_tests PRIVATE vkhair_hair_planning vkhair_render_common GTest::gtest_main vkhair_warnings)
-target_compile_definitions(cluster_tests PRIVATE VKHAIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(cluster_tests DISCOVERY_TIMEOUT 60)
+add_executable(interchange_tests strand_files_test.cpp)
+target_link_libraries(interchange_tests PRIVATE vkhair_interchange vkhair_vdb GTest::gtest_main vkhair_warnings)
+gtest_discover_tests(interchange_tests DISCOVERY_TIMEOUT 60)
+
+# engine/frame and engine/geometry.
+add_executable(geometry_tests rgba_image_test.cpp mesh_lod_test.cpp
+               gltf_reader_test.cpp)
+target_link_libraries(geometry_tests PRIVATE vkhair_geometry GTest::gtest_main vkhair_warnings)
+target_compile_definitions(geometry_tests PRIVATE VKHAIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(geometry_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(scene_tests generalized_cylinder_test.cpp scene_test.cpp scene_setup_test.cpp strand_export_test.cpp mesh_growth_test.cpp
+               shadow_volume_test.cpp cloth_drape_test.cpp)
+target_link_libraries(scene_tests PRIVATE vkhair_render_common GTest::gtest_main vkhair_warnings)
+target_compile_definitions(scene_tests PRIVATE VKHAIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(scene_tests DISCOVERY_TIMEOUT 60)
+
+# What the renderer plans and computes on the CPU: buckets, cluster level of
+# detail, statistics, the texture atlas, the shading formulas. No device.
+add_executable(hair_planning_tests hair_planning_test.cpp hair_shading_test.cpp volume_atlas_test.cpp)
+target_link_libraries(hair_planning_tests PRIVATE vkhair_hair_planning vkhair_engine GTest::gtest_main vkhair_warnings)
+gtest_discover_tests(hair_planning_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(fit_tests hair_fit_test.cpp)
 target_link_libraries(fit_tests PRIVATE vkhair_fit GTest::gtest_main vkhair_warnings)
 gtest_discover_tests(fit_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(engine_tests engine_test.cpp)
+# GPU tests (engine_fixture.h: one lavapipe device, validation on).
+add_executable(engine_tests engine_reference_test.cpp engine_lists_test.cpp engine_mesh_test.cpp
+               engine_cluster_test.cpp engine_strand_test.cpp)
 target_link_libraries(engine_tests PRIVATE vkhair_engine vkhair_reference GTest::gtest_main vkhair_warnings)
 target_compile_definitions(engine_tests PRIVATE VKHAIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Lavapipe only, so golden images do not depend on which GPU a machine has.
@@ -37,7 +56,7 @@ if(VKHAIR_SANITIZE)
   # checking off. Lavapipe's JIT-compiled shader code allocates from frames
   # that belong to no module, so no LeakSanitizer suppression can name them
   # (tried: a suppressions file of Mesa/LLVM libraries matches none of its
-  # reports). The tests without Vulkan (texelgen_tests, cluster_tests: every
+  # reports). The tests without Vulkan (every binary but engine_tests: every
   # reader, growth, planning) keep leak checking.
   list(APPEND VKHAIR_TEST_ENV "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1"
        "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")

@@ -1,0 +1,579 @@
+// GPU tests: clusters: slices against the CPU geometry, tiling, the atlas, bends, fades, merged
+// slices, shading through the cluster's frame.
+#include "tests/engine_fixture.h"
+
+using namespace vkh;
+using namespace vkh::test;
+
+TEST_F(Engine, ClusterSlicePassMatchesTheCpuGeometry) {
+    // One straight, untwisted cluster: the GPU's chords must be the CPU's
+    // (engine/geometry/generalized_cylinder.h sliceStretch) for every stretch.
+    const char* text = R"({
+      "format": "vkhair-scene",
+      "image": {"width": 64, "height": 64},
+      "camera": {"eye": [1.5, 0.2, 2], "target": [0, 0, 0]},
+      "textures": {"t": {"recipe": {"resolution": 16, "roots": {"poissonDistance": 0.2}}}},
+      "attributes": {"texture": "t", "repeatLength": 0.5},
+      "nodes": [{"clusters": [{"points": [[0, 0.5, 0], [0.1, 0, 0.05], [0, -0.5, 0]], "radius": [0.15, 0.1]}]}]
+    })";
+    auto ready = loadIntoRenderer(text);
+    ASSERT_TRUE(ready);
+    RenderSettings s = ready->settings;
+    s.clusterSlicePixels = 0.0f; // every slice, as sliceStretch makes them
+    gRenderer->render(s, VolumePlacement::standing(), nullptr);
+    auto verts = gRenderer->readClusterVertices();
+    GeneralizedCylinder g(ready->clusters[0].shape);
+    const uint32_t stretches = uint32_t(ready->rings.stretchFirstRing.size());
+    const double step = s.clusterSliceDegrees * 3.14159265358979 / 180.0;
+    const uint32_t k = clusterSlicesForDegrees(s.clusterSliceDegrees);
+    ASSERT_GE(verts.size(), size_t(stretches) * k * 6);
+    double worst = 0.0, worstTex = 0.0;
+    // Slot order: stretches sorted far to near, slices far to near within
+    // each — so match each GPU quad to the CPU slice with the nearest corner.
+    std::vector<glm::dvec3> cpuCorners;
+    std::vector<glm::dvec3> cpuTex;
+    for (uint32_t st = 0; st < stretches; ++st) {
+        double u0 = double(st) / stretches, u1 = double(st + 1) / stretches;
+        for (const ClusterSlice& cs : sliceStretch(g, u0, u1, glm::dvec3(s.camera.eye), step,
+                                                   ready->clusters[0].attributes.repeatLength)) {
+            cpuCorners.push_back(cs.corner[0]);
+            cpuTex.push_back(cs.tex[0]);
+        }
+    }
+    for (uint32_t q = 0; q < stretches * k; ++q) {
+        glm::dvec3 p(verts[q * 6].world);
+        double best = 1e9;
+        size_t bi = 0;
+        for (size_t i = 0; i < cpuCorners.size(); ++i) {
+            double d = glm::length(cpuCorners[i] - p);
+            if (d < best)
+                best = d, bi = i;
+        }
+        worst = std::max(worst, best);
+        worstTex = std::max(worstTex, glm::length(cpuTex[bi] - glm::dvec3(verts[q * 6].tex)));
+    }
+    EXPECT_LT(worst, 2e-3);    // world units; the cluster is 0.3 across
+    EXPECT_LT(worstTex, 2e-2); // texture units
+    gRenderer->setClusters({});
+}
+
+TEST_F(Engine, MirroredTilesReflectAtTheirBoundary) {
+    // A straight cluster across a nearly orthographic view, lit and seen
+    // symmetrically about x = 0 (two lights mirrored in x), with the texture tiled four times along
+    // it: x = 0 is the boundary between tiles 2 and 3 and the image's middle. Mirrored tiles make
+    // the image reflect there (continuous, no seam); repeated tiles do not.
+    auto sceneText = [](const char* tiling) {
+        return std::string(R"({
+      "format": "vkhair-scene",
+      "image": {"width": 256, "height": 64, "background": [0, 0, 0, 1]},
+      "camera": {"eye": [0, 0, 20], "target": [0, 0, 0], "fov": 2.5},
+      "lights": [{"type": "directional", "direction": [0.6, 0.3, 1], "color": [0.7, 0.7, 0.7]},
+                 {"type": "directional", "direction": [-0.6, 0.3, 1], "color": [0.7, 0.7, 0.7]}],
+      "textures": {"t": {"recipe": {"resolution": 32, "seed": 3, "seeds": [{"preset": "curly"}]}}},
+      "attributes": {"texture": "t", "densityScale": 2, "repeatLength": 0.3, "tiling": ")") +
+               tiling + R"("},
+      "nodes": [{"name": "hair", "clusters": [{"points": [[-0.6, 0, 0], [0.6, 0, 0]], "radius": 0.12}]}]})";
+    };
+    // (Under lights mirrored in x, Kajiya–Kay cannot tell a reflected tangent
+    // from an unreflected one, so this checks density and placement; the
+    // tangent reflection in hair_append.frag follows from the geometry.)
+    double reflection[2] = {0, 0};
+    const char* modes[2] = {"repeat", "mirror"};
+    for (int i = 0; i < 2; ++i) {
+        auto ready = loadIntoRenderer(sceneText(modes[i]));
+        ASSERT_TRUE(ready);
+        RgbaImage img = gRenderer->render(ready->settings, VolumePlacement::standing(), nullptr);
+        // A tile is 0.3 of the image's 2·20·tan 1.25°·4 = 3.49 width: 22 columns.
+        const uint32_t mid = img.width / 2, tile = 20;
+        double sum = 0.0, lum = 0.0;
+        for (uint32_t y = 0; y < img.height; ++y)
+            for (uint32_t k = 0; k < tile; ++k) {
+                glm::vec4 a = img.at(mid + k, y), b = img.at(mid - 1 - k, y);
+                sum += std::abs((a.r + a.g + a.b) - (b.r + b.g + b.b));
+                lum += (a.r + a.g + a.b);
+            }
+        ASSERT_GT(lum, 0.0);
+        reflection[i] = sum / lum; // relative to the brightness there
+    }
+    gRenderer->setClusters({});
+    EXPECT_LT(reflection[1], 0.25 * reflection[0])
+        << "mirror " << reflection[1] << ", repeat " << reflection[0];
+    EXPECT_LT(reflection[1], 0.05);
+}
+
+TEST_F(Engine, ClustersEachDrawTheirOwnFuzzyTexture) {
+    // Two clusters side by side with different textures (and resolutions:
+    // the smaller sits in a corner of the atlas). Each half of the image must
+    // equal that cluster rendered alone with its texture, and the textures
+    // must matter.
+    auto sceneText = [](const char* left, const char* right) {
+        std::string nodes;
+        if (left)
+            nodes +=
+                std::string(R"({"name": "l", "attributes": {"texture": ")") + left +
+                R"("}, "clusters": [{"points": [[-0.5, -0.5, 0], [-0.5, 0.5, 0]], "radius": 0.2}]})";
+        if (right)
+            nodes +=
+                std::string(left ? ", " : "") + R"({"name": "r", "attributes": {"texture": ")" +
+                right +
+                R"("}, "clusters": [{"points": [[0.5, -0.5, 0], [0.5, 0.5, 0]], "radius": 0.2}]})";
+        return std::string(R"({
+      "format": "vkhair-scene",
+      "image": {"width": 96, "height": 64, "background": [0, 0, 0, 1]},
+      "camera": {"eye": [0, 0, 3], "target": [0, 0, 0], "fov": 30},
+      "lights": [{"type": "directional", "direction": [0.3, 0.5, 1], "color": [1, 1, 1]}],
+      "textures": {"curly": {"recipe": {"resolution": 32, "seed": 4, "seeds": [{"preset": "curly"}]}},
+                   "straight": {"recipe": {"resolution": 24, "seed": 4, "seeds": [{"preset": "straight"}]}}},
+      "attributes": {"densityScale": 2},
+      "nodes": [)") +
+               nodes + "]}";
+    };
+    auto render = [&](const std::string& text, size_t* textures) {
+        auto ready = loadIntoRenderer(text);
+        if (!ready)
+            return RgbaImage();
+        if (textures)
+            *textures = ready->textures.size();
+        return gRenderer->render(ready->settings, VolumePlacement::standing(), nullptr);
+    };
+    size_t count = 0;
+    RgbaImage both = render(sceneText("curly", "straight"), &count);
+    EXPECT_EQ(count, 2u);
+    RgbaImage left = render(sceneText("curly", nullptr), nullptr);
+    RgbaImage right = render(sceneText(nullptr, "straight"), nullptr);
+    RgbaImage wrong = render(sceneText(nullptr, "curly"), nullptr);
+    gRenderer->setClusters({});
+    auto half = [](const RgbaImage& img, bool rightHalf) {
+        RgbaImage h(img.width / 2, img.height);
+        for (uint32_t y = 0; y < img.height; ++y)
+            for (uint32_t x = 0; x < h.width; ++x)
+                h.at(x, y) = img.at(x + (rightHalf ? h.width : 0), y);
+        return h;
+    };
+    EXPECT_LT(compareImages(half(both, false), half(left, false), 1e-3).maxError, 1e-3);
+    EXPECT_LT(compareImages(half(both, true), half(right, true), 1e-3).maxError, 1e-3);
+    EXPECT_GT(compareImages(half(both, true), half(wrong, true), 0.02).rmse, 0.01);
+}
+
+TEST_F(Engine, ATextureInTheAtlassNextColumnDrawsAsItDoesAlone) {
+    // 21 empty textures 200 cells tall fill more than lavapipe's 4096-texel
+    // column, so the curly texture after them starts another: a cluster
+    // drawing it must look as the same cluster with the texture alone.
+    texelgen::FuzzyTexture curly = bake("curly", 4, 32), empty;
+    empty.nx = empty.ny = 1, empty.nz = 200;
+    empty.density.assign(200, 0);
+    empty.tangent.assign(200, {0, 0, 0, 0});
+    std::vector<const texelgen::FuzzyTexture*> many(21, &empty);
+    many.push_back(&curly);
+    auto l = planVolumeAtlas(many, gDevice->properties().limits.maxImageDimension3D,
+                             gDevice->maxAllocation());
+    ASSERT_TRUE(l) << l.error().message;
+    ASSERT_GT(l->origins.back().x, 1u) << "the curly texture should start a column";
+    ASSERT_TRUE(gRenderer->checkVolumes(many));
+    SceneCluster c;
+    c.shape.trajectory = {{0, -0.5, 0}, {0, 0.5, 0}};
+    c.shape.rootRadius = c.shape.tipRadius = 0.2;
+    RenderSettings s = smallFrame(64, 64);
+    s.drawVolumeBox = false;
+    s.shadows = false;
+    s.background = glm::vec4(0.0f);
+    s.camera.eye = {0, 0, 3};
+    gRenderer->setShadowVolume(nullptr);
+    gRenderer->setVolumes(many);
+    gRenderer->setClusters(
+        buildClusterRings({c}, {0}, {21}, {1u, 1u, 1u, 1u, 1u, 1u, 1u, 1u, 1u, 1u, 1u,
+                                           1u, 1u, 1u, 1u, 1u, 1u, 1u, 1u, 1u, 1u, 32u}));
+    const RgbaImage inColumn = gRenderer->render(s, VolumePlacement::standing(), nullptr);
+    gRenderer->setVolume(curly);
+    gRenderer->setClusters(buildClusterRings({c}, {0}, 32));
+    const RgbaImage alone = gRenderer->render(s, VolumePlacement::standing(), nullptr);
+    gRenderer->setClusters({});
+    double alpha = 0;
+    for (const glm::vec4& p : alone.pixels)
+        alpha += p.a;
+    EXPECT_GT(alpha, 200.0); // the cluster is in the picture
+    EXPECT_LT(compareImages(inColumn, alone, 1e-3).maxError, 2e-3);
+}
+
+// A bent cluster (wide axis curved, as growth lays one round the head): every
+// GPU slice, cut into pieces across, starts and ends on the CPU's bent
+// contour at the same points and texture coordinates as sliceStretch says.
+TEST_F(Engine, BentClusterSlicesFollowTheBentContour) {
+    const char* text = R"({
+      "format": "vkhair-scene",
+      "image": {"width": 64, "height": 64},
+      "camera": {"eye": [1.2, 0.9, 1.6], "target": [0, 0, 0]},
+      "textures": {"t": {"recipe": {"resolution": 16, "roots": {"poissonDistance": 0.2}}}},
+      "attributes": {"texture": "t", "repeatLength": 0.5},
+      "nodes": [{"clusters": [{"points": [[0, 0.5, 0], [0.05, 0, 0.02], [0, -0.5, 0]],
+                               "radius": 0.05, "aspect": 4, "bend": 5}]}]
+    })";
+    auto ready = loadIntoRenderer(text);
+    ASSERT_TRUE(ready);
+    RenderSettings s = ready->settings;
+    s.clusterSlicePixels = 0.0f;
+    FrameStats st;
+    gRenderer->render(s, VolumePlacement::standing(), &st);
+    EXPECT_GT(st.nodes, 0u);
+    auto verts = gRenderer->readClusterVertices();
+    GeneralizedCylinder g(ready->clusters[0].shape);
+    const auto& rings = ready->rings;
+    const uint32_t stretches = uint32_t(rings.stretchFirstRing.size());
+    const double step = s.clusterSliceDegrees * 3.14159265358979 / 180.0;
+    const uint32_t k = clusterSlicesForDegrees(s.clusterSliceDegrees);
+    std::vector<glm::dvec3> cpu;
+    for (uint32_t i = 0; i < stretches; ++i)
+        for (const ClusterSlice& cs :
+             sliceStretch(g, double(i) / stretches, double(i + 1) / stretches,
+                          glm::dvec3(s.camera.eye), step, 0.5))
+            cpu.insert(cpu.end(), {cs.corner[0], cs.corner[1]});
+    auto nearest = [&](glm::dvec3 p) {
+        double best = 1e9;
+        for (glm::dvec3 c : cpu)
+            best = std::min(best, glm::length(c - p));
+        return best;
+    };
+    // Slots: stretches sorted far to near, each k slices of P pieces (the
+    // same P for every stretch of this uniform cluster).
+    const uint32_t pieces = clusterSlicePieces(rings.rings[0], rings.rings[1]);
+    ASSERT_GT(pieces, 1u); // the bend is strong enough to need pieces
+    ASSERT_GE(verts.size(), size_t(stretches) * k * pieces * 6);
+    // Where each stretch's slices start (stretches seen end-on also have
+    // disks after their slices), as the engine planned them.
+    const StretchPlan plan = planStretches(ClusterStretches::from(rings), s, 0.0f);
+    double worst = 0.0, sagSeen = 0.0;
+    for (uint32_t q = 0; q < stretches * k; ++q) {
+        const size_t slot = plan.perStretch[q / k].y + size_t(q % k) * pieces;
+        const gpu::SliceVertex* first = &verts[slot * 6];
+        const gpu::SliceVertex* last = first + size_t(pieces - 1) * 6;
+        glm::dvec3 a(first[0].world), b(last[1].world);
+        worst = std::max({worst, nearest(a), nearest(b)});
+        // Mid-chord, the bent slice leaves the straight chord.
+        glm::dvec3 mid(first[size_t(pieces / 2) * 6].world);
+        glm::dvec3 ab = b - a;
+        double t = glm::dot(mid - a, ab) / std::max(1e-12, glm::dot(ab, ab));
+        sagSeen = std::max(sagSeen, glm::length(mid - (a + t * ab)));
+    }
+    EXPECT_LT(worst, 2e-3); // world units; the cluster is 0.4 wide
+    // The widest chord sags by bend·(aspect·r)²/2 = 5·0.2²/2 = 0.1 at its middle.
+    EXPECT_GT(sagSeen, 0.05);
+    gRenderer->setClusters({});
+}
+
+// Colour means what it says: an opaque straight lock across a white key
+// light, seen from the light, specular off, unshadowed, averages to its
+// hairColor (ambient + Kd = 1 by default).
+TEST_F(Engine, ALockUnderAWhiteKeyLightAveragesToItsColour) {
+    const char* text = R"({
+      "format": "vkhair-scene",
+      "image": {"width": 96, "height": 96, "background": [0, 0, 0, 0]},
+      "camera": {"eye": [0, 0, 2], "target": [0, 0, 0], "fov": 30},
+      "lights": [{"type": "directional", "direction": [0, 0, 1], "color": [1, 1, 1]}],
+      "textures": {"t": {"recipe": {"resolution": 32, "seed": 3, "seeds": [{"preset": "straight"}]}}},
+      "attributes": {"texture": "t", "repeatLength": 0.5, "hairColor": [0.3, 0.18, 0.08], "ks": 0,
+                     "densityScale": 6},
+      "nodes": [{"clusters": [{"points": [[0, 0.4, 0], [0, 0, 0], [0, -0.4, 0]], "radius": 0.12}]}]
+    })";
+    auto ready = loadIntoRenderer(text);
+    ASSERT_TRUE(ready);
+    RgbaImage img = gRenderer->render(ready->settings, VolumePlacement::standing(), nullptr);
+    glm::dvec3 sum(0.0);
+    size_t n = 0;
+    for (const glm::vec4& p : img.pixels)
+        if (p.a > 0.98f) // premultiplied: colour / alpha is the hair's own
+            sum += glm::dvec3(glm::vec3(p) / p.a), ++n;
+    ASSERT_GT(n, 500u);
+    glm::dvec3 mean = sum / double(n), want(0.3, 0.18, 0.08);
+    for (int c = 0; c < 3; ++c)
+        EXPECT_NEAR(mean[c], want[c], 0.04 * want[c]) << c;
+    gRenderer->setClusters({});
+}
+
+// A texel's tangent is in the texture's unit cube; the cluster stretches the
+// cube 2·radius across and repeatLength along, and the tangent must turn as
+// the strands do. Strands slanting 0.3 across per unit up the texture, on a
+// cluster 0.1 wide tiled every 0.25, slant 0.12 in the world: lit along the
+// axis, Kajiya–Kay's diffuse sin(t, l) is 0.119 (through an orthonormal
+// frame they would slant 0.3, and shade 0.287).
+TEST_F(Engine, ALocksTangentsSlantAsItsTextureIsStretched) {
+    const char* text = R"({
+      "format": "vkhair-scene",
+      "image": {"width": 96, "height": 96, "background": [0, 0, 0, 0]},
+      "camera": {"eye": [0, 0, 1.6], "target": [0, 0, 0], "fov": 30},
+      "lights": [{"type": "directional", "direction": [0, 1, 0], "color": [1, 1, 1]}],
+      "textures": {"t": {"recipe": {"resolution": 32, "seed": 3,
+                                    "seeds": [{"points": [[0, 0, 0], [0.3, 0, 1]], "tension": 0}]}}},
+      "attributes": {"texture": "t", "repeatLength": 0.25, "hairColor": [1, 1, 1], "ks": 0,
+                     "ambient": 0, "kd": 1, "densityScale": 6},
+      "nodes": [{"clusters": [{"points": [[0, 0.4, 0], [0, 0, 0], [0, -0.4, 0]], "radius": 0.05}]}]
+    })";
+    auto ready = loadIntoRenderer(text);
+    ASSERT_TRUE(ready);
+    RgbaImage img =
+        gRenderer->render(unshadowedFrame(*ready), VolumePlacement::standing(), nullptr);
+    double sum = 0.0;
+    size_t n = 0;
+    for (const glm::vec4& p : img.pixels)
+        if (p.a > 0.9f)
+            sum += double(p.g / p.a), ++n;
+    ASSERT_GT(n, 200u);
+    EXPECT_NEAR(sum / double(n), 0.12 / std::sqrt(1.0 + 0.12 * 0.12), 0.02);
+    gRenderer->setClusters({});
+}
+
+// Seen along its axis, a cluster's chord slices turn edge-on and would show
+// as comb stripes; its cross-section disks keep the image smooth: a uniform
+// lock seen end-on has no jumps between neighbouring pixels.
+TEST_F(Engine, AClusterSeenEndOnHasNoCombStripes) {
+    const texelgen::FuzzyTexture uniform = uniformTexture();
+    showUniformLock(uniform, {0, 0, -1}, {0, 0, 1});
+    RenderSettings s = smallFrame(96, 96);
+    s.drawVolumeBox = false;
+    s.shading.densityScale = 0.05f;
+    s.background = glm::vec4(0.0f); // alpha is then the hair's coverage
+    s.camera.eye = {0.15f, 0.1f, 3.0f};
+    s.camera.target = {0, 0, 0};
+    s.camera.fovYDegrees = 30.0f;
+    FrameStats st;
+    RgbaImage img = gRenderer->render(s, VolumePlacement::standing(), &st);
+    // Within the lock's middle (well inside its silhouette), the largest jump
+    // in coverage between neighbouring pixels.
+    double jump = 0.0, sum = 0.0;
+    int n = 0;
+    for (uint32_t y = 42; y < 54; ++y)
+        for (uint32_t x = 42; x < 54; ++x) {
+            jump = std::max(jump, double(std::abs(img.at(x + 1, y).a - img.at(x, y).a)));
+            jump = std::max(jump, double(std::abs(img.at(x, y + 1).a - img.at(x, y).a)));
+            sum += img.at(x, y).a;
+            ++n;
+        }
+    (void)writeImage(outDir() + "/end_on_lock.png", img);
+    std::printf("end-on lock: mean alpha %.3f, largest neighbour jump %.4f\n", sum / n, jump);
+    EXPECT_GT(sum / n, 0.2); // the lock is there
+    EXPECT_LT(jump, 0.02);
+    // Over a transparent background, hair covers exactly the pixels with any
+    // opacity: the pixels whose lists hold a node, as the stats count them.
+    size_t covered = 0;
+    for (const auto& p : img.pixels)
+        covered += p.a > 0.0f;
+    EXPECT_GT(covered, 500u);
+    EXPECT_EQ(st.hairPixels, covered);
+    gRenderer->setClusters({});
+}
+
+// Root fade (HairAttributes::rootFade): a lock whose density fades in over
+// the first quarter of its length is fainter there than the same lock cut,
+// more so nearer its start, and the same past the fade.
+TEST_F(Engine, RootFadeThinsTheStartOfALock) {
+    const texelgen::FuzzyTexture uniform = uniformTexture();
+    RenderSettings s = smallFrame(96, 96);
+    s.drawVolumeBox = false;
+    s.shading.densityScale = 0.05f;
+    s.background = glm::vec4(0.0f);
+    s.camera.eye = {0.0f, 0.0f, 3.0f};
+    s.camera.target = {0, 0, 0};
+    s.camera.fovYDegrees = 50.0f;
+    // From y = 1 (the start) down to y = −1: row y0 + (1 − y) × 96/2.8 px.
+    auto render = [&](std::optional<double> fade) {
+        SceneCluster c;
+        c.shape.trajectory = {{0, 1, 0}, {0, -1, 0}};
+        c.shape.rootRadius = c.shape.tipRadius = 0.3;
+        c.attributes.repeatLength = 0.5;
+        c.attributes.rootFade = fade;
+        gRenderer->setVolumes({&uniform});
+        gRenderer->setClusters(buildClusterRings({c}, {0u}, 16u));
+        return gRenderer->render(s, VolumePlacement::standing(), nullptr);
+    };
+    const RgbaImage cut = render(std::nullopt), faded = render(0.25);
+    (void)writeImage(outDir() + "/root_fade_cut.png", cut);
+    (void)writeImage(outDir() + "/root_fade.png", faded);
+    // Mean coverage of the lock's middle columns on the row showing height y.
+    const double pxPerUnit = 48.0 / std::tan(glm::radians(25.0)) / 3.0;
+    auto coverage = [&](const RgbaImage& img, double y) {
+        const uint32_t row = uint32_t(48.0 - y * pxPerUnit);
+        double sum = 0.0;
+        for (uint32_t x = 44; x < 52; ++x)
+            sum += img.at(x, row).a;
+        return sum / 8.0;
+    };
+    // The fade spans y = 1 … 0.5 (a quarter of 2).
+    const double near = coverage(faded, 0.92) / coverage(cut, 0.92),
+                 mid = coverage(faded, 0.75) / coverage(cut, 0.75),
+                 past = coverage(faded, 0.2) / coverage(cut, 0.2);
+    std::printf(
+        "root fade: faded/cut coverage %.3f at 4%%, %.3f at 12.5%%, %.3f at 40%% of the length\n",
+        near, mid, past);
+    EXPECT_GT(coverage(cut, 0.92), 0.05); // the cut lock shows there
+    EXPECT_LT(near, 0.25);                // smoothstep(0, 0.25, 0.04) ≈ 0.07
+    EXPECT_GT(mid, near);
+    EXPECT_LT(mid, 0.75);         // smoothstep at ½ of the fade = ½
+    EXPECT_NEAR(past, 1.0, 1e-3); // past the fade: the same
+    gRenderer->setClusters({});
+}
+
+// Merged slices (RenderSettings::clusterSliceMerge): one drawn slice samples
+// four along each pixel's ray and appends one node. On a stack of known
+// densities — a uniform texture, one tangent — the composite is the same as
+// four nodes: the same opacity and colour in the lock's interior, with a
+// quarter of the drawn slices and fewer fragments and nodes.
+TEST_F(Engine, MergedSlicesComposeAsTheSlicesTheyStandFor) {
+    const texelgen::FuzzyTexture uniform = uniformTexture();
+    showUniformLock(uniform, {0, -0.8, 0}, {0, 0.8, 0});
+    RenderSettings s = smallFrame(96, 96);
+    s.drawVolumeBox = false;
+    s.shading.densityScale = 0.2f;
+    s.camera.eye = {0.3f, 0.2f, 3.0f};
+    s.camera.target = {0, 0, 0};
+    s.camera.fovYDegrees = 40.0f;
+    s.clusterSlicePixels = 2.0f; // ~14 slices across the lock: groups of four
+    FrameStats one, four;
+    s.clusterSliceMerge = 1;
+    RgbaImage single = gRenderer->render(s, VolumePlacement::standing(), &one);
+    s.clusterSliceMerge = 4;
+    RgbaImage merged = gRenderer->render(s, VolumePlacement::standing(), &four);
+    (void)writeImage(outDir() + "/merged_lock_1.png", single);
+    (void)writeImage(outDir() + "/merged_lock_4.png", merged);
+    // The interior: pixels where the unmerged lock is nearly opaque's opposite
+    // (well inside, away from the silhouette and the tip fades).
+    double worst = 0.0;
+    int inside = 0;
+    for (uint32_t y = 30; y < 66; ++y)
+        for (uint32_t x = 40; x < 56; ++x) {
+            const auto &a = single.at(x, y), &b = merged.at(x, y);
+            worst = std::max({worst, double(std::abs(a.r - b.r)), double(std::abs(a.g - b.g)),
+                              double(std::abs(a.b - b.b)), double(std::abs(a.a - b.a))});
+            inside += a.a > 0.5f;
+        }
+    const ImageDiff d = compareImages(merged, single, 0.03);
+    std::printf("merged lock: %u vs %u drawn-slice triangles, %llu vs %llu nodes, interior worst "
+                "%.4f, rmse %.4f\n",
+                unsigned(four.sliceTriangles), unsigned(one.sliceTriangles),
+                (unsigned long long)four.nodes, (unsigned long long)one.nodes, worst, d.rmse);
+    EXPECT_EQ(inside, 36 * 16);    // the window is inside the lock
+    EXPECT_LT(worst, 3.0 / 255.0); // 16-bit alpha and 10-bit tangents in nodes, 8-bit output
+    EXPECT_LT(d.rmse, 0.01);       // edges: the drawn slice covers the others to within a pixel
+    EXPECT_EQ(one.slices, four.slices);                     // the same samples...
+    EXPECT_LE(four.sliceTriangles * 3, one.sliceTriangles); // ...drawn as a quarter of the slices
+    EXPECT_LT(four.nodes * 2, one.nodes);
+    gRenderer->setClusters({});
+}
+
+// tilesAcross: the texture's (s, t) square tiles n times, mirrored, across a
+// flattened cluster's wide axis (texture +y). A texture dense only where
+// t < ½, on a flat lock seen face-on: once across, one half of the lock
+// shows hair; twice, the two outer quarters (t < ¼ and, mirrored, t > ¾) and
+// not the middle.
+TEST_F(Engine, TilesAcrossMirrorTheTextureAcrossAFlatCluster) {
+    texelgen::FuzzyTexture half;
+    half.nx = half.ny = half.nz = 16;
+    half.density.assign(half.cells(), texelgen::floatToHalf(0.0f));
+    half.tangent.assign(half.cells(), {0, 0, 127, 127});
+    for (uint32_t z = 0; z < 16; ++z)
+        for (uint32_t y = 0; y < 8; ++y)
+            for (uint32_t x = 0; x < 16; ++x)
+                half.density[half.index(x, y, z)] = texelgen::floatToHalf(0.8f);
+    RenderSettings s = smallFrame(128, 128);
+    s.drawVolumeBox = false;
+    s.camera.eye = {0.0f, 0.0f, 3.0f};
+    s.camera.target = {0, 0, 0};
+    s.camera.fovYDegrees = 20.0f; // 128 px over 1.06: 121 px a unit
+    // The share of hair pixels (any channel 0.1 off the background) in the
+    // middle rows over columns whose offset from the lock's axis is a
+    // fraction [f0, f1) of its half-width on the side `side` (+1 or −1). The
+    // half-width in pixels is measured from the once-across image.
+    double halfWidth = 48.0;
+    auto isHair = [](const RgbaImage& img, uint32_t x, uint32_t y) {
+        const glm::vec4 a = img.at(x, y), bg = img.at(0, 0);
+        return std::max({std::abs(a.r - bg.r), std::abs(a.g - bg.g), std::abs(a.b - bg.b)}) > 0.1f;
+    };
+    auto band = [&](const RgbaImage& img, double f0, double f1, int side) {
+        double sum = 0.0;
+        int n = 0;
+        for (uint32_t y = 48; y < 80; ++y)
+            for (int x = 0; x < int(img.width); ++x) {
+                double f = side * (x + 0.5 - 64.0) / halfWidth;
+                if (f >= f0 && f < f1)
+                    sum += isHair(img, uint32_t(x), y), ++n;
+            }
+        return n ? sum / n : -1.0;
+    };
+    RgbaImage images[2];
+    for (int n = 1; n <= 2; ++n) {
+        SceneCluster c;
+        c.shape.trajectory = {{0, -0.8, 0}, {0, 0.8, 0}};
+        c.shape.rootRadius = c.shape.tipRadius = 0.1;
+        c.shape.aspect = 4.0;            // 0.4 wide either side, along x
+        c.shape.startNormal = {0, 0, 1}; // thickness towards the eye
+        c.attributes.repeatLength = 0.5;
+        c.attributes.tilesAcross = n;
+        gRenderer->setVolumes({&half});
+        gRenderer->setClusters(buildClusterRings({c}, {0u}, 16u));
+        images[n - 1] = gRenderer->render(s, VolumePlacement::standing(), nullptr);
+        (void)writeImage(outDir() + "/tiles_across_" + std::to_string(n) + ".png", images[n - 1]);
+    }
+    gRenderer->setClusters({});
+    // Once across: hair on one side of the axis only (which is the frame's);
+    // its extent there is the lock's half-width (less the fuzzy edge).
+    int first = -1, last = -1;
+    for (uint32_t x = 0; x < 128; ++x)
+        if (isHair(images[0], x, 64))
+            last = int(x), first = first < 0 ? int(x) : first;
+    ASSERT_GE(first, 0);
+    const bool onLeft = first + last < 128;
+    halfWidth = onLeft ? 64.0 - first : last + 1 - 64.0;
+    EXPECT_GT(halfWidth, 30.0);
+    const double dense1 = band(images[0], 0.15, 0.8, onLeft ? -1 : 1);
+    const double empty1 = band(images[0], 0.15, 0.8, onLeft ? 1 : -1);
+    std::printf("tiles across 1: half-width %.0f px, dense side %.3f, other %.3f\n", halfWidth,
+                dense1, empty1);
+    EXPECT_GT(dense1, 0.9);
+    EXPECT_LT(empty1, 0.02);
+    // Twice: mirrored about the axis, the outer parts dense, the middle empty.
+    const double outL = band(images[1], 0.6, 0.85, -1), outR = band(images[1], 0.6, 0.85, 1);
+    const double mid = 0.5 * (band(images[1], 0.0, 0.3, -1) + band(images[1], 0.0, 0.3, 1));
+    int asymmetric = 0;
+    for (uint32_t y = 48; y < 80; ++y)
+        for (uint32_t x = 0; x < 64; ++x)
+            asymmetric += isHair(images[1], x, y) != isHair(images[1], 127 - x, y);
+    std::printf("tiles across 2: outer %.3f / %.3f, middle %.3f, %d columns off mirror\n", outL,
+                outR, mid, asymmetric);
+    EXPECT_GT(outL, 0.9);
+    EXPECT_GT(outR, 0.9);
+    EXPECT_LT(mid, 0.02);
+    EXPECT_LE(asymmetric, 2 * 32); // a pixel's rounding at each band edge, no more
+}
+
+TEST_F(Engine, ClustersTooManyForOneBindingAreRefused) {
+    const uint64_t limit = std::min<uint64_t>(gDevice->properties().limits.maxStorageBufferRange,
+                                              gDevice->maxAllocation());
+    if (limit > (1ull << 30))
+        GTEST_SKIP() << "the device binds " << (limit >> 20) << " MiB: too many rings to build";
+    // Separate one-stretch clusters: at the coarsest, 4 slices of one quad
+    // (6 vertices) each, drawn merged as one (the default four a drawn slice).
+    const RenderSettings s = smallFrame(16, 16);
+    ASSERT_EQ(s.clusterSliceMerge, 4u);
+    const uint64_t perStretch = 1 * 6 * sizeof(gpu::SliceVertex);
+    auto clusters = [](uint64_t n) {
+        ClusterRings r;
+        for (uint64_t i = 0; i < n; ++i) {
+            gpu::ClusterRing a{};
+            a.origin = glm::vec4(float(i % 100) * 0.01f, float(i / 100) * 0.01f, 0, 0);
+            a.normal = glm::vec4(1, 0, 0, 0.005f);
+            a.binormal = glm::vec4(0, 1, 0, 1.0f);
+            a.params = glm::vec4(0, 16, 0, 0);
+            gpu::ClusterRing b = a;
+            b.origin.z = -0.01f;
+            r.stretchFirstRing.push_back(uint32_t(r.rings.size()));
+            r.rings.push_back(a);
+            r.rings.push_back(b);
+        }
+        return r;
+    };
+    const uint64_t fits = limit / perStretch;
+    EXPECT_TRUE(gRenderer->checkClusters(clusters(fits), s));
+    Status over = gRenderer->checkClusters(clusters(fits + 1), s);
+    ASSERT_FALSE(over);
+    EXPECT_NE(over.error().message.find(std::to_string(fits + 1) + " clusters"), std::string::npos)
+        << over.error().message;
+    EXPECT_NE(over.error().message.find("fewer clusters"), std::string::npos);
+}
