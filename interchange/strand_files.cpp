@@ -291,10 +291,60 @@ Status writeHairSalon(const std::string& path, const StrandModel& m) {
     return writeFileAtomic(path, serializeHairSalon(m));
 }
 
+namespace {
+
+// How many bytes the file's own counts say it holds, read from the file
+// piece by piece before it is read whole: a header that describes less than
+// the file (a sparse file of zeros after a valid header) is refused without
+// reading gigabytes. 0 where the counts are malformed: the whole-file parser
+// then names what is wrong.
+uint64_t describedBytes(const std::string& path, bool cyHair, uint64_t fileSize) {
+    std::ifstream in(path, std::ios::binary);
+    auto read = [&](void* out, size_t n) {
+        return bool(in.read(reinterpret_cast<char*>(out), std::streamsize(n)));
+    };
+    if (cyHair) {
+        uint8_t h[kCyHairHeaderBytes];
+        if (fileSize < kCyHairHeaderBytes || !read(h, sizeof h) || std::memcmp(h, "HAIR", 4) != 0)
+            return 0;
+        uint32_t strands, points, flags;
+        std::memcpy(&strands, h + 4, 4), std::memcpy(&points, h + 8, 4),
+            std::memcpy(&flags, h + 12, 4);
+        return kCyHairHeaderBytes + ((flags & kCyHairSegmentsBit) ? 2ull * strands : 0) +
+               12ull * points + ((flags & kCyHairThicknessBit) ? 4ull * points : 0) +
+               ((flags & kCyHairTransparencyBit) ? 4ull * points : 0) +
+               ((flags & kCyHairColorBit) ? 12ull * points : 0);
+    }
+    int32_t strands = 0;
+    if (!read(&strands, 4) || strands < 0 || uint64_t(strands) * 4 > fileSize - 4)
+        return 0;
+    uint64_t at = 4;
+    for (int32_t i = 0; i < strands; ++i) {
+        int32_t n = 0;
+        if (!read(&n, 4) || n < 0 || at + 4 + 12ull * uint64_t(n) > fileSize)
+            return 0;
+        at += 4 + 12ull * uint64_t(n);
+        if (n > 0 && !in.seekg(std::streamoff(at)))
+            return 0;
+    }
+    return at;
+}
+
+} // namespace
+
 Result<StrandModel> readStrandFile(const std::string& path) {
     const std::string ext = std::filesystem::path(path).extension().string();
     if (ext != ".hair" && ext != ".data")
         return makeError(path, ": unknown strand file type '", ext, "' (.hair or .data)");
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(path, ec)) {
+        const uint64_t size = std::filesystem::file_size(path, ec);
+        const uint64_t described = ec ? 0 : describedBytes(path, ext == ".hair", size);
+        if (described > 0 && described < size)
+            return makeError(path, ": byte ", described, ": ", size - described,
+                             ext == ".hair" ? " unexpected bytes after the arrays"
+                                            : " unexpected bytes after the last strand");
+    }
     // .hair counts are 32-bit: 128 + 2·2³² + 32·2³² bytes at most; .data the same order.
     auto bytes = readFileBytes(path, uint64_t(146) << 30, "strand file");
     if (!bytes)

@@ -9,6 +9,7 @@
 #include "engine/scene/strand_export.h"
 #include "interchange/strand_files.h"
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <glm/geometric.hpp>
@@ -19,6 +20,13 @@ using namespace vkh;
 
 namespace {
 
+// A number as JSON writes it back exactly (std::to_string rounds 1e-300 to 0).
+std::string exact(double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.17g", v);
+    return text;
+}
+
 PreparedScene straightCluster(const std::string& tiling, double repeat,
                               const std::string& extra = "", const std::string& shape = "") {
     // One straight cluster 1 long along −y, radius 0.1, a straight texture.
@@ -26,7 +34,7 @@ PreparedScene straightCluster(const std::string& tiling, double repeat,
       "textures": {"s": {"recipe": {"resolution": 16, "seed": 2, "clusters": {"count": 0},
                                     "seeds": [{"preset": "straight"}]}}},
       "attributes": {"texture": "s", "repeatLength": )" +
-                             std::to_string(repeat) + extra + R"(, "tiling": ")" + tiling + R"(",
+                             exact(repeat) + extra + R"(, "tiling": ")" + tiling + R"(",
                      "hairColor": [0.3, 0.2, 0.1]},
       "nodes": [{"name": "c", "clusters": [{"points": [[0, 1, 0], [0, 0.5, 0], [0, 0, 0]],
                                              "radius": 0.1)" +
@@ -125,6 +133,23 @@ TEST(StrandExport, StrandsHoldTheHairTheClusterShadowsWith) {
                 }
             }
         }
+    }
+}
+
+// A repeat length so small that the tiles along a cluster would make more
+// points than an export writes is refused before anything is allocated, with
+// the cluster and the fix named (issue #26: 1e-4 aborted on bad_alloc at
+// 2.6 GB; 1e-300 reached an int cast of 1.6e300).
+TEST(StrandExport, TooManyTilesAreRefusedBeforeAllocating) {
+    for (double repeat : {1e-4, 1e-300}) {
+        const PreparedScene scene = straightCluster("mirror", repeat);
+        auto m = exportSceneStrands(scene, {});
+        ASSERT_FALSE(m) << repeat;
+        EXPECT_NE(m.error().message.find("cluster 1 of node 'c': repeatLength"), std::string::npos)
+            << m.error().message;
+        EXPECT_NE(m.error().message.find("give the cluster a larger repeatLength"),
+                  std::string::npos)
+            << m.error().message;
     }
 }
 

@@ -9,6 +9,8 @@
 
 #include <algorithm>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 #include <random>
@@ -203,6 +205,37 @@ TEST(StrandFiles, CountsClaimingMoreThanTheFileAreRefusedBeforeAllocating) {
     auto t = parseHairSalon(e.data(), e.size(), "lie.data");
     ASSERT_FALSE(t);
     EXPECT_NE(t.error().message.find("truncated in strand 0"), std::string::npos);
+}
+
+// A valid model followed by 150 GiB of nothing (a sparse file: no disk
+// used) is refused by what its own counts describe, before anything is read:
+// read whole, it would pass the 146 GiB limit, and under it be read into
+// memory first (issue #26: a 5 GB file took 42 s and 5.4 GB).
+TEST(StrandFiles, AFileLargerThanItsCountsIsRefusedBeforeItIsRead) {
+    const StrandModel m = twoStrands();
+    const auto dir = std::filesystem::temp_directory_path();
+    for (const char* ext : {".hair", ".data"}) {
+        const std::string path = (dir / (std::string("vkh-sparse") + ext)).string();
+        const auto bytes = std::string(ext) == ".hair" ? serializeCyHair(m) : serializeHairSalon(m);
+        {
+            std::ofstream out(path, std::ios::binary);
+            out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+        }
+        const uint64_t size = uint64_t(150) << 30;
+        std::error_code ec;
+        std::filesystem::resize_file(path, size, ec);
+        if (ec) {
+            std::filesystem::remove(path);
+            GTEST_SKIP() << "this file system makes no sparse files: " << ec.message();
+        }
+        auto r = readStrandFile(path);
+        std::filesystem::remove(path);
+        ASSERT_FALSE(r) << ext;
+        EXPECT_NE(r.error().message.find("byte " + std::to_string(bytes.size()) + ": " +
+                                         std::to_string(size - bytes.size()) + " unexpected bytes"),
+                  std::string::npos)
+            << r.error().message;
+    }
 }
 
 TEST(StrandFiles, BadValuesAreRefusedWithTheirOffset) {

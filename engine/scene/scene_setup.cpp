@@ -384,6 +384,11 @@ Status loadStrands(const Scene& scene, PreparedScene& out) {
         auto m = readStrandFile(s.file);
         if (!m)
             return m.error();
+        // A node that draws nothing is a mistake worth naming (the wrong
+        // file, an export that failed), not an empty image.
+        if (m->strands() == 0)
+            return makeError(s.file, ": the file holds no strands (node '", s.node,
+                             "' would draw nothing)");
         total += m->points.size();
         if (total > kMaxStrandPoints)
             return makeError(s.file, ": the scene's strands have ", total, " points; at most ",

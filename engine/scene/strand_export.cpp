@@ -83,6 +83,29 @@ Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
         }
         st.textureStrands += strands.size();
     }
+    // What the export will write, bounded before anything is allocated: a
+    // tiny repeatLength multiplies the tiles along a cluster, and every tile
+    // holds every texture strand.
+    double planned = 0.0;
+    for (size_t ci = 0; ci < scene.clusters.size(); ++ci) {
+        const SceneCluster& c = scene.clusters[ci];
+        const double tiles =
+            c.attributes.tiling == HairAttributes::Tiling::kOnce
+                ? 1.0
+                : std::ceil(c.attributes.textureOffset +
+                            GeneralizedCylinder(c.shape).length() / c.attributes.repeatLength) -
+                      std::floor(c.attributes.textureOffset) + 1.0;
+        double perTile = 0.0;
+        for (const auto& line : sampled[scene.clusterTextures[ci]].lines)
+            perTile += double(line.size());
+        planned += tiles * perTile;
+        if (!std::isfinite(tiles) || tiles > double(kMaxExportPoints) ||
+            !(planned <= double(kMaxExportPoints)))
+            return makeError("cluster ", ci + 1, " of node '", c.node, "': repeatLength ",
+                             c.attributes.repeatLength, " makes ", tiles,
+                             " texture tiles along it; the export would write over ",
+                             kMaxExportPoints, " points (give the cluster a larger repeatLength)");
+    }
     StrandModel m;
     m.defaultThickness = 0.0f;
     m.info = "vkhair export";

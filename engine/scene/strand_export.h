@@ -33,6 +33,9 @@ namespace vkh {
 
 // The share of a cluster's length its tip fades over (hair_append.frag).
 constexpr double kTipFade = 1.0 - VKH_TIP_FADE_START;
+// The most points an export writes (1.9 GB of points, widths and colours):
+// a scene that would make more is refused before anything is allocated.
+constexpr uint64_t kMaxExportPoints = uint64_t(1) << 26;
 
 struct StrandExportOptions {
     int samplesPerSpan = 3; // polyline points per texture control-point span

@@ -83,6 +83,17 @@ expect_fail lock-none "no strand of two points or more" --strands-from "$tmp/loc
 head -c 200 "$tmp/lock.hair" >"$tmp/lock-trunc.hair"
 expect_fail lock-trunc "lock-trunc.hair: byte 200: truncated" --strands-from "$tmp/lock-trunc.hair" -o "$tmp/out/x.fzt"
 expect_fail lock-range "--lock-strands: expected FIRST:COUNT" --strands-from "$tmp/lock.hair" --lock-strands 5 -o "$tmp/out/x.fzt"
+# A range outside the model's 40 strands, or a negative count, is refused
+# (not clamped to some other lock); --lock-radius alone is bad usage.
+expect_fail lock-beyond "--lock-strands 30:20: " --strands-from "$tmp/lock.hair" --lock-strands 30:20 -o "$tmp/out/x.fzt"
+expect_fail lock-first "has 40 strands (0 … 39)" --strands-from "$tmp/lock.hair" --lock-strands 40:1 -o "$tmp/out/x.fzt"
+expect_fail lock-negative "two whole numbers" --strands-from "$tmp/lock.hair" --lock-strands 0:-1 -o "$tmp/out/x.fzt"
+expect_fail lock-radius-alone "--lock-radius goes with --lock-near" --strands-from "$tmp/lock.hair" --lock-radius 0.1 -o "$tmp/out/x.fzt"
+"$bake" --strands-from "$tmp/lock.hair" --lock-radius 0.1 -o "$tmp/out/x.fzt" 2>/dev/null
+if [ $? -eq 2 ]; then ok; else bad "--lock-radius alone: exit not 2"; fi
+"$bake" --strands-from "$tmp/lock.hair" --lock-strands 0:40 --resolution 16x16x24 -o "$tmp/lockall.fzt" -q
+if [ "$("$bake" --info "$tmp/lockall.fzt" --json | grep -E "totalDensity|nonEmpty")" = "$l_total" ]; then ok
+else bad "--lock-strands 0:40 is not the whole model's lock"; fi
 
 # Overwriting an existing output is atomic: a failed bake keeps the old file.
 cp "$tmp/a.fzt" "$tmp/keep.fzt"

@@ -235,6 +235,10 @@ expect_fail strands-missing "strands-missing.json:3:" render "$tmp/strands-missi
 head -c 300 "$tmp/e.hair" >"$tmp/trunc.hair"
 printf '{"format": "vkhair-scene",\n "nodes": [{"name": "s", "strands": {"file": "trunc.hair"}}]}\n' >"$tmp/strands-trunc.json"
 expect_fail strands-trunc "trunc.hair: byte 300: truncated" render "$tmp/strands-trunc.json" -o "$tmp/out/x.png"
+# A strands node whose file holds no strands draws nothing: refused, named.
+python3 -c 'import struct,sys; open(sys.argv[1],"wb").write(b"HAIR"+struct.pack("<IIII5f",0,0,2,0,0,0,1,1,1)+bytes(88))' "$tmp/zero.hair"
+printf '{"format": "vkhair-scene",\n "nodes": [{"name": "s", "strands": {"file": "zero.hair"}}]}\n' >"$tmp/strands-zero.json"
+expect_fail strands-zero "zero.hair: the file holds no strands (node 's' would draw nothing)" render "$tmp/strands-zero.json" -o "$tmp/out/x.png"
 # A node pool larger than one storage binding is lowered with a warning.
 "$vkhair" render --fzt "$tmp/w.fzt" -o "$tmp/pool.png" --size 16x16 --node-pool-mib 2048 2>"$tmp/err"
 if grep -q "warning: --node-pool-mib 2048 is more than" "$tmp/err" && [ -f "$tmp/pool.png" ]; then ok; else bad "node pool warning: $(cat "$tmp/err")"; fi

@@ -163,10 +163,22 @@ Result<FittedLock> lockFromModel(const Settings& s, const BakeRecipe& recipe) {
     if (!s.lockStrands.empty()) {
         unsigned long long first = 0, count = 0;
         char tail = 0;
-        if (std::sscanf(s.lockStrands.c_str(), "%llu:%llu%c", &first, &count, &tail) != 2 ||
+        // Digits only: sscanf's %llu would take "-1" as 2⁶⁴ − 1.
+        const bool digits = s.lockStrands.find_first_not_of("0123456789:") == std::string::npos;
+        if (!digits ||
+            std::sscanf(s.lockStrands.c_str(), "%llu:%llu%c", &first, &count, &tail) != 2 ||
             count == 0)
-            return makeError("--lock-strands: expected FIRST:COUNT (e.g. 0:200), got '",
+            return makeError("--lock-strands: expected FIRST:COUNT, two whole numbers, COUNT at "
+                             "least 1 (e.g. 0:200), got '",
                              s.lockStrands, "'");
+        // The range must lie in the model: a range clamped to fit would bake
+        // some other lock than the one asked for, and say nothing.
+        const size_t strands = model->strands();
+        if (first >= strands || count > strands - first)
+            return makeError("--lock-strands ", s.lockStrands, ": ", s.strandsFrom, " has ",
+                             strands, " strands (0 … ", strands - 1,
+                             "), so FIRST:COUNT must lie "
+                             "within them");
         sel.first = size_t(first);
         sel.count = size_t(count);
     }
@@ -220,6 +232,9 @@ int run(const Settings& s) {
         return usage("give --strands or --strands-from, not both");
     if (s.strandsFrom.empty() && (!s.lockStrands.empty() || !s.lockNear.empty()))
         return usage("--lock-strands and --lock-near choose strands of --strands-from");
+    if (s.lockRadius != 0.0 && s.lockNear.empty())
+        return usage("--lock-radius goes with --lock-near X,Y,Z (the strands rooted within "
+                     "that distance of the point)");
 
     Result<BakeRecipe> recipe = s.recipePath.empty()
                                     ? presetRecipe(s.preset.empty() ? "curly" : s.preset)
