@@ -2,6 +2,7 @@ add_library(vkhair_common STATIC
   atomic_file.cpp
   json_doc.cpp
   progress.cpp
+  spelling.cpp
   result.cpp)
 target_include_directories(vkhair_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vkhair_common PUBLIC PkgConfig::JSONCPP PRIVATE vkhair_warnings)

@@ -1,6 +1,7 @@
 #include "common/json_doc.h"
 
 #include "common/atomic_file.h"
+#include "common/spelling.h"
 
 #include <cmath>
 #include <memory>
@@ -202,6 +203,11 @@ Status JsonFields::rejectUnknown() const {
     for (auto it = m_obj.begin(); it != m_obj.end(); ++it) {
         std::string name = it.name();
         if (!m_known.count(name)) {
+            const std::string guess =
+                nearestName(name, std::vector<std::string>(m_known.begin(), m_known.end()));
+            if (!guess.empty())
+                return error(*it, "unknown field '" + fieldName(name.c_str()) +
+                                      "' (did you mean '" + guess + "'?)");
             std::string known;
             for (const auto& k : m_known)
                 known += (known.empty() ? "" : ", ") + k;

@@ -2,6 +2,7 @@
 // engine/cli/ (its options and run()); main() registers them and dispatches.
 //   vkhair render scenes/fig7_9.json -o head.png --size 512x512
 //   vkhair bench  --fzt curly.fzt --size 256x256
+#include "common/spelling.h"
 #include "engine/cli/bench_command.h"
 #include "engine/cli/devices_command.h"
 #include "engine/cli/drape_command.h"
@@ -13,9 +14,37 @@
 #include "engine/vk/device.h"
 
 #include <CLI/CLI.hpp>
+#include <cstdio>
+#include <sstream>
 #include <string>
+#include <vector>
 
 using namespace vkh;
+
+namespace {
+
+// After CLI11's "The following argument was not expected: --sise", a line
+// naming the nearest flag of the command given ("did you mean --size?").
+void suggestFlags(const CLI::App& app, const CLI::ParseError& e) {
+    const std::string what = e.what();
+    const size_t colon = what.find("not expected: ");
+    if (colon == std::string::npos)
+        return;
+    std::vector<std::string> names;
+    for (const CLI::App* sub : app.get_subcommands())
+        for (const CLI::Option* opt : sub->get_options())
+            for (const std::string& n : opt->get_lnames())
+                names.push_back(n);
+    std::istringstream words(what.substr(colon + 14));
+    for (std::string w; words >> w;)
+        if (w.size() > 2 && w.rfind("--", 0) == 0) {
+            const std::string name = w.substr(2, w.find('=') - 2);
+            if (const std::string guess = nearestName(name, names); !guess.empty())
+                std::fprintf(stderr, "vkhair: %s: did you mean --%s?\n", w.c_str(), guess.c_str());
+        }
+}
+
+} // namespace
 
 int main(int argc, char** argv) {
     CLI::App app{"vkhair: render hair made of 3D fuzzy textures with Vulkan.\n"
@@ -46,7 +75,9 @@ int main(int argc, char** argv) {
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-        return app.exit(e) == 0 ? 0 : 2; // --help, --version: 0; bad usage: 2
+        const int code = app.exit(e) == 0 ? 0 : 2; // --help, --version: 0; bad usage: 2
+        suggestFlags(app, e);
+        return code;
     }
     for (CLI::App* sub : {render, bench, view})
         for (const CLI::Option* opt : sub->get_options())

@@ -1,3 +1,4 @@
+#include "common/spelling.h"
 #include "texelgen/recipe.h"
 #include "texelgen/strand_growth.h"
 
@@ -70,7 +71,9 @@ TEST(Recipe, OutOfRangeValuesNameFileLineAndField) {
     EXPECT_ERROR("{\"filter\": \"box\"}", "expected \"gaussian\" or \"none\"");
     EXPECT_ERROR("{\"tension\": 0.5}", "unknown field 'tension'");
     EXPECT_ERROR("{\"clusters\": {\"count\": 3, \"radious\": 0.2}}",
-                 "unknown field 'clusters.radious'");
+                 "unknown field 'clusters.radious' (did you mean 'radius'?)");
+    // Nothing near: the fields that exist are listed instead.
+    EXPECT_ERROR("{\"clusters\": {\"zzz\": 1}}", "(expected one of: ");
     EXPECT_ERROR("{\"seeds\": [{\"preset\": \"frizzy\"}]}", "unknown preset 'frizzy'");
 }
 
@@ -179,4 +182,18 @@ TEST(StrandGrowth, PhaseJitterShiftsEachStrandsWaveAndNothingElse) {
     EXPECT_ERROR(R"({"seeds": [{"preset": "straight", "phaseJitter": 0.2}]})",
                  "only the wavy and curly presets");
     EXPECT_ERROR(R"({"seeds": [{"preset": "wavy", "phaseJitter": 2}]})", "phaseJitter");
+}
+
+// "Did you mean" (common/spelling.h): a swap, a letter too many or too few,
+// case; nothing when a third of the letters or more are off.
+TEST(Spelling, TheNearestKnownNameWithinAThirdOfTheLetters) {
+    const std::vector<std::string> names = {"radius", "count", "clump", "strandDensity"};
+    EXPECT_EQ(nearestName("raduis", names), "radius");
+    EXPECT_EQ(nearestName("radious", names), "radius");
+    EXPECT_EQ(nearestName("cont", names), "count");
+    EXPECT_EQ(nearestName("STRANDdensity", names), "strandDensity");
+    EXPECT_EQ(nearestName("strandDensty", names), "strandDensity");
+    EXPECT_EQ(nearestName("xyz", names), "");
+    EXPECT_EQ(nearestName("", names), "");
+    EXPECT_EQ(nearestName("colour", {"color", "texture"}), "color");
 }

@@ -191,6 +191,8 @@ TEST(Scene, EveryClassOfMalformedSceneNamesFileLineAndField) {
            "missing 'from'");
     expect(head + R"("nodes": [{"children": [{"colour": 1}]}]})",
            "unknown field 'nodes[0].children[0].colour'");
+    expect(head + R"("nodes": [{"name": "n", "atributes": {"texture": "c"}}]})",
+           "unknown field 'nodes[0].atributes' (did you mean 'attributes'?)");
 }
 
 TEST(Camera, ClipPlanesHoldTheBoxAtAnyScale) {

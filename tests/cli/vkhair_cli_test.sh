@@ -55,6 +55,9 @@ expect_usage() { # NAME NEEDLE ARGS...
 expect_usage size "--size: expected WxH" render --fzt "$tmp/w.fzt" -o "$tmp/x.png" --size 512
 expect_usage colour "--hair-color: 'red'" render --fzt "$tmp/w.fzt" -o "$tmp/x.png" --hair-color red
 expect_usage no-output "--output is required" render --fzt "$tmp/w.fzt"
+# A mistyped flag is bad usage, and the nearest flag of that command is named.
+expect_usage typo-size "--sise: did you mean --size?" render --fzt "$tmp/w.fzt" -o "$tmp/x.png" --sise 64x64
+expect_usage typo-vdb "--vdb-resolutoin: did you mean --vdb-resolution?" export "$scenes/fig7_6.json" --vdb "$tmp/x.vdb" --vdb-resolutoin 16
 expect_usage no-content "one of them" render -o "$tmp/x.png"
 expect_usage export-nothing-2 "nothing to do" export "$scenes/fig7_6.json"
 expect_usage fit-ext-2 "must be a .json" fit "$tmp/none.hair" -o "$tmp/x.png"
