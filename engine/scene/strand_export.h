@@ -13,12 +13,12 @@
 // running at each point is the renderer's fade (seeded by the cluster and
 // strand: the same scene exports the same strands).
 //
-// Widths: a strand of opacity α crossing a cell of width w covers α of it,
-// so its thickness is α · (cluster width / texture width), times the
-// texture's density over its strands' length in cells (a bake counts a cell
-// once a visit, and aslant strands visit more cells than their length):
-// the strands hold the hair the texture holds. Colour is the cluster's hair
-// colour. Short hair (drapes) is not exported.
+// Widths: a cluster's strands hold its hair — their Σ width × length is the
+// ∫σ dV the shadow grid splats for it (clusterHairVolume, shadow_volume.h) —
+// each strand as wide as the local radius allows and thinning to nothing
+// over the texture's fuzzy edge (shared/cluster_fades.h), as the rendered
+// density does. Colour is the cluster's hair colour. Short hair (drapes) is
+// not exported.
 //
 //   auto m = exportSceneStrands(prepared, {});     // Result<StrandModel>
 //   VKH_TRY(writeCyHair("hair.hair", *m));
