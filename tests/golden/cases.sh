@@ -17,6 +17,7 @@ GOLDEN_CASES=(
   "scene_curly|@scenes/curly.json|"
   "scene_straight|@scenes/straight.json|"
   "scene_bob|@scenes/bob.json|"
+  "scene_short|@scenes/short.json|"
   "scene_ponytail|@scenes/ponytail.json|"
   "scene_braid|@scenes/braid.json|"
   "scene_fig7_5|@scenes/fig7_5.json|"
