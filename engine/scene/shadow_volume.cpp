@@ -225,6 +225,11 @@ double ShadowVolume::sigmaAt(glm::dvec3 p) const {
     return out;
 }
 
+double meanTextureDensity(const texelgen::FuzzyTexture& t) {
+    const texelgen::TextureStats st = texelgen::computeStats(t);
+    return st.cells ? st.totalDensity / double(st.cells) : 0.0;
+}
+
 double clusterSigma(const SceneCluster& c, double r, double meanDensity, double nxTex,
                     double densityScale) {
     return densityScale * meanDensity * nxTex / (2.0 * r * std::sqrt(c.shape.aspect));
@@ -287,8 +292,7 @@ ShadowVolume buildShadowVolume(const std::vector<SceneCluster>& clusters,
     // trilinearly into the grid.
     std::vector<double> meanDensity;
     for (const auto& t : textures) {
-        texelgen::TextureStats st = texelgen::computeStats(t);
-        meanDensity.push_back(st.cells ? st.totalDensity / double(st.cells) : 0.0);
+        meanDensity.push_back(meanTextureDensity(t));
     }
     std::vector<double> acc(n, 0.0);
     for (size_t ci = 0; ci < clusters.size(); ++ci) {

@@ -72,6 +72,8 @@ struct ShadowVolume {
     glm::vec4 lightAt(glm::dvec3 p) const;
 };
 
+// A texture's mean density per cell (what a cluster's σ is made from).
+double meanTextureDensity(const texelgen::FuzzyTexture& t);
 // A cluster's optical depth per length across it, σ (world units⁻¹), at a
 // contour of radius r: densityScale · ρ̄ per texture cell, a cell 2r·√aspect
 // / nx across (ρ̄ the texture's mean density, nx its cells across).

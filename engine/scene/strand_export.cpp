@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <map>
 #include <numbers>
+#include <utility>
 
 namespace vkh {
 
@@ -53,6 +54,15 @@ double inverseSmoothstep(double y) {
     return 0.5 - std::sin(std::asin(std::clamp(1.0 - 2.0 * y, -1.0, 1.0)) / 3.0);
 }
 
+// The texture coordinate r a cluster runs over, [r0, r1]: its tiles are
+// floor(r0) … ceil(r1) − 1.
+std::pair<double, double> textureRange(const SceneCluster& c, double length) {
+    const HairAttributes& a = c.attributes;
+    if (a.tiling == HairAttributes::Tiling::kOnce)
+        return {0.0, 1.0};
+    return {a.textureOffset, a.textureOffset + length / a.repeatLength};
+}
+
 } // namespace
 
 Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
@@ -71,8 +81,7 @@ Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
                              "strands: export needs a recipe texture)");
         const std::vector<texelgen::Strand> strands = texelgen::growStrands(*recipe);
         TextureLines& out = sampled[ti];
-        const texelgen::TextureStats ts = texelgen::computeStats(scene.textures[ti]);
-        out.meanDensity = ts.cells ? ts.totalDensity / double(ts.cells) : 0.0;
+        out.meanDensity = meanTextureDensity(scene.textures[ti]);
         for (const texelgen::Strand& s : strands) {
             texelgen::CardinalSpline spline(s.points, s.tension);
             std::vector<glm::dvec3> line;
@@ -89,22 +98,22 @@ Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
     double planned = 0.0;
     for (size_t ci = 0; ci < scene.clusters.size(); ++ci) {
         const SceneCluster& c = scene.clusters[ci];
-        const double tiles =
-            c.attributes.tiling == HairAttributes::Tiling::kOnce
-                ? 1.0
-                : std::ceil(c.attributes.textureOffset +
-                            GeneralizedCylinder(c.shape).length() / c.attributes.repeatLength) -
-                      std::floor(c.attributes.textureOffset) + 1.0;
+        const auto [r0, r1] = textureRange(c, GeneralizedCylinder(c.shape).length());
+        const double tiles = std::ceil(r1) - std::floor(r0);
         double perTile = 0.0;
         for (const auto& line : sampled[scene.clusterTextures[ci]].lines)
             perTile += double(line.size());
-        planned += tiles * perTile;
+        const double own = tiles * perTile;
         if (!std::isfinite(tiles) || tiles > double(kMaxExportPoints) ||
-            !(planned <= double(kMaxExportPoints)))
+            !(own <= double(kMaxExportPoints)))
             return makeError("cluster ", ci + 1, " of node '", c.node, "': repeatLength ",
                              c.attributes.repeatLength, " makes ", tiles,
                              " texture tiles along it; the export would write over ",
                              kMaxExportPoints, " points (give the cluster a larger repeatLength)");
+        planned += own;
+        if (!(planned <= double(kMaxExportPoints)))
+            return makeError("the scene's first ", ci + 1, " clusters would write over ",
+                             kMaxExportPoints, " points (fewer clusters, or larger repeatLength)");
     }
     StrandModel m;
     m.defaultThickness = 0.0f;
@@ -116,8 +125,7 @@ Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
         const GeneralizedCylinder g(c.shape);
         const HairAttributes& a = c.attributes;
         const bool once = a.tiling == HairAttributes::Tiling::kOnce;
-        const double r0 = once ? 0.0 : a.textureOffset;
-        const double r1 = once ? 1.0 : a.textureOffset + g.length() / a.repeatLength;
+        const auto [r0, r1] = textureRange(c, g.length());
         const TextureLines& lines = sampled[ti];
         // Widths follow the local radius (a ray through the axis crosses the
         // same nx texture cells whatever the radius, so strands squeezed
