@@ -1,5 +1,6 @@
 add_library(vkhair_common STATIC
   atomic_file.cpp
+  budget.cpp
   json_doc.cpp
   progress.cpp
   spelling.cpp

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <embree3/rtcore.h>
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <limits>
 #include <map>
@@ -139,9 +140,14 @@ MeshDistance::build(const std::vector<MeshPrimitive>& primitives) {
         return makeError("mesh distance: the mesh has no triangles with area");
     m->m_triGeometry.reserve(m->m_tris.size());
     m->m_triSphere.reserve(m->m_tris.size());
+    m->m_bounds = {m->m_vertices[m->m_tris[0].v[0]], m->m_vertices[m->m_tris[0].v[0]]};
     for (const Tri& t : m->m_tris) {
         const auto& v = m->m_vertices;
         MeshDistance::TriGeometry g{v[t.v[0]], v[t.v[1]], v[t.v[2]]};
+        for (glm::dvec3 corner : {g.a, g.b, g.c}) {
+            m->m_bounds.lo = glm::min(m->m_bounds.lo, corner);
+            m->m_bounds.hi = glm::max(m->m_bounds.hi, corner);
+        }
         // A float sphere (a sixth of the bytes: the query is bound by memory)
         // that holds the triangle, its own rounding included.
         const glm::vec3 centre((g.a + g.b + g.c) / 3.0);

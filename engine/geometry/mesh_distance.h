@@ -23,6 +23,7 @@
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,9 +36,17 @@ struct SurfacePoint {
 };
 
 // Anything cluster growth can lie on and must stay out of.
+// An axis-aligned box holding a surface.
+struct Bounds {
+    glm::dvec3 lo, hi;
+};
+
 class Obstacle {
   public:
     virtual ~Obstacle() = default;
+    // A box holding the whole surface, if the obstacle has one: what falls
+    // past it can no longer touch (the drape stops there).
+    virtual std::optional<Bounds> bounds() const { return std::nullopt; }
     virtual SurfacePoint closest(glm::dvec3 p) const = 0;
     // The same, looking only within `reach` of p: a point farther than that
     // from the surface (outside or inside) reports distance = reach and its
@@ -66,6 +75,9 @@ class SphereObstacle final : public Obstacle {
   public:
     SphereObstacle(glm::dvec3 centre, double radius) : m_centre(centre), m_radius(radius) {}
     SurfacePoint closest(glm::dvec3 p) const override;
+    std::optional<Bounds> bounds() const override {
+        return Bounds{m_centre - glm::dvec3(m_radius), m_centre + glm::dvec3(m_radius)};
+    }
     bool openBoundaryWithin(glm::dvec3, double) const override { return false; }
 
   private:
@@ -91,6 +103,7 @@ class MeshDistance final : public Obstacle {
     SurfacePoint closestWithin(glm::dvec3 p, double reach) const override;
     SurfacePoint closestNear(glm::dvec3 p, double bound) const override;
     bool openBoundaryWithin(glm::dvec3 p, double r) const override;
+    std::optional<Bounds> bounds() const override { return m_bounds; }
     size_t triangleCount() const { return m_tris.size(); }
 
     // Closest point on triangle (a, b, c) to p; `feature` says which part is
@@ -108,6 +121,7 @@ class MeshDistance final : public Obstacle {
     };
     friend struct MeshDistanceQuery;
     std::vector<glm::dvec3> m_vertices;
+    Bounds m_bounds{};
     std::vector<glm::dvec3> m_vertexNormal; // angle-weighted
     std::vector<glm::dvec3> m_edgeNormal;   // sum of the adjacent faces' unit normals
     std::vector<glm::dvec3> m_faceNormal;

@@ -1,9 +1,12 @@
 #include "engine/scene/cloth_drape.h"
 
+#include "common/budget.h"
 #include "common/progress.h"
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <optional>
 #include <glm/geometric.hpp>
 
 namespace vkh {
@@ -69,11 +72,35 @@ Status validateDrape(const DrapeSettings& s, const std::string& where) {
         return makeError(where, ": snap must be in [0, 4] grid spacings, got ", s.snap);
     if (s.iterations < 1 || s.iterations > 64)
         return makeError(where, ": iterations must be in [1, 64], got ", s.iterations);
-    return {};
+    // Each step projects every constraint `iterations` times (about four a
+    // particle); the product is the run's cost if it never settles.
+    return checkBudget(where, "the drape (grid × steps × iterations)",
+                       {s.nx, s.nz, s.maxSteps, s.iterations}, kDrapeWorkLimit,
+                       "particle projections",
+                       "lower 'steps' or 'grid' (a 64 × 64 grid settles within 4000 steps)");
 }
 
 Result<DrapeGrid> drapeCloth(const DrapeSettings& s, const Obstacle& obstacle, bool progress) {
     VKH_TRY(validateDrape(s, "drape"));
+    // A grid that can never touch would fall through every step it is
+    // allowed: refuse one dropped beside or below the obstacle at once, and
+    // stop one that has fallen past it.
+    const std::optional<Bounds> box = obstacle.bounds();
+    if (box) {
+        const glm::dvec3 lo = box->lo - s.thickness, hi = box->hi + s.thickness;
+        const glm::dvec2 half = 0.5 * s.size;
+        if (s.centre.x + half.x < lo.x || s.centre.x - half.x > hi.x ||
+            s.centre.z + half.y < lo.z || s.centre.z - half.y > hi.z)
+            return makeError("the grid (x ", s.centre.x - half.x, " … ", s.centre.x + half.x,
+                             ", z ", s.centre.z - half.y, " … ", s.centre.z + half.y,
+                             ") is dropped beside the mesh (x ", box->lo.x, " … ", box->hi.x,
+                             ", z ", box->lo.z, " … ", box->hi.z,
+                             ") and would never touch it: move 'centre' over it");
+        if (s.centre.y < lo.y)
+            return makeError("the grid is dropped at y = ", s.centre.y,
+                             ", below the mesh (its lowest point is at y = ", box->lo.y,
+                             "), and would never touch it: raise 'centre' above the mesh");
+    }
     DrapeGrid g;
     g.nx = s.nx, g.nz = s.nz;
     const size_t n = size_t(s.nx) * s.nz;
@@ -152,6 +179,14 @@ Result<DrapeGrid> drapeCloth(const DrapeSettings& s, const Obstacle& obstacle, b
             ++free;
         }
         ++g.steps;
+        if (box && !touched) {
+            double top = -std::numeric_limits<double>::infinity();
+            for (const glm::dvec3& p : g.positions)
+                top = std::max(top, p.y);
+            if (top < box->lo.y - s.thickness)
+                return makeError("the grid fell past the mesh without touching it (",
+                                 g.steps, " steps): move 'centre' over it");
+        }
         const double mean = free ? energy / double(free) : 0.0;
         g.energy.push_back(mean);
         if (touched && mean < s.restEnergy) {

@@ -65,10 +65,19 @@ struct DrapeGrid {
     size_t index(uint32_t i, uint32_t j) const { return size_t(j) * nx + i; }
 };
 
-// Checks the settings (an Error names the field, `where` first).
+// The most particle projections (nx · nz · steps · iterations) one drape may
+// ask for: about three minutes on a 2-core machine if it never settles
+// (a 256 × 256 grid over 4000 steps, 2.6e9, took 120 s). A 64 × 64 drape
+// asks for 1.6e8.
+constexpr uint64_t kDrapeWorkLimit = uint64_t(1) << 32;
+
+// Checks the settings (an Error names the field, `where` first), the work
+// within kDrapeWorkLimit among them.
 Status validateDrape(const DrapeSettings& s, const std::string& where);
 // progress: a progress line on stderr (over the step limit) when it takes
-// more than a second.
+// more than a second. Where the obstacle has bounds, a grid dropped beside
+// or below them, or one that falls past them without touching, is an Error
+// (it could only fall until the step limit).
 Result<DrapeGrid> drapeCloth(const DrapeSettings& s, const Obstacle& obstacle,
                              bool progress = false);
 

@@ -166,8 +166,19 @@ drape_with drape-region 'd["from"] = {"mesh": "head", "material": "beard"}'
 expect_fail drape-region "does not have" render "$tmp/drape-region.json" -o "$tmp/out/x.png"
 drape_with drape-no-from 'del d["from"]'
 expect_fail drape-no-from "needs 'from'" render "$tmp/drape-no-from.json" -o "$tmp/out/x.png"
-drape_with drape-miss 'd["centre"] = [3, 0.93, 0]; d["grid"] = 8; d["steps"] = 200'
+# On the face, not the scalp; then grids that could never touch, refused at
+# once or as soon as they have fallen past the head (issue #26: one took 245 s
+# of steps before its error), and a drape over the work limit.
+drape_with drape-miss 'd["centre"] = [0, 0.8, 0.15]; d["size"] = 0.02; d["grid"] = 8; d["steps"] = 200'
 expect_fail drape-miss "no cell of the settled grid rests on 'scalp'" render "$tmp/drape-miss.json" -o "$tmp/out/x.png"
+drape_with drape-beside 'd["centre"] = [3, 0.93, 0]; d["grid"] = 256; d["steps"] = 6000'
+expect_fail drape-beside "dropped beside the mesh (x -0.18" render "$tmp/drape-beside.json" -o "$tmp/out/x.png"
+drape_with drape-below 'd["centre"] = [0, -5, 0]'
+expect_fail drape-below "below the mesh (its lowest point is at y = 0.55" render "$tmp/drape-below.json" -o "$tmp/out/x.png"
+drape_with drape-past 'd["centre"] = [0.175, 0.93, 0.155]; d["size"] = 0.02; d["grid"] = 8; d["steps"] = 1000000'
+expect_fail drape-past "fell past the mesh without touching it (69 steps)" render "$tmp/drape-past.json" -o "$tmp/out/x.png"
+drape_with drape-work 'd["grid"] = 256; d["steps"] = 1000000'
+expect_fail drape-work "asks for 256 × 256 × 1000000 × 10 = 655360000000 particle projections, over the limit of 4294967296; lower 'steps' or 'grid'" render "$tmp/drape-work.json" -o "$tmp/out/x.png"
 # vkhair drape: the settled grid as JSON; a scene without a drape is an error
 # that writes nothing.
 if "$vkhair" drape "$scenes/fig7_5.json" --dump "$tmp/drape.json" >"$tmp/drape.out" &&

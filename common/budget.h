@@ -1,0 +1,33 @@
+#pragma once
+// Work and memory one input asks for, checked before the work is done: a
+// count from a file or flag multiplies into steps or bytes, and a product
+// that passes a stated limit (or 64 bits) is an Error that names the input,
+// the amount asked, the limit and how to stay under it.
+//
+//   VKH_TRY(checkBudget(where, "the drape", {nx, nz, steps, iterations}, kDrapeWork,
+//                       "constraint projections", "lower 'steps' or 'grid'"));
+//   auto tiles = countFrom(std::ceil(length / repeat)); // nullopt: NaN, < 0 or ≥ 2^64
+#include "common/result.h"
+
+#include <cstdint>
+#include <initializer_list>
+#include <optional>
+#include <string>
+
+namespace vkh {
+
+// The product of the factors; nullopt where it passes 2^64 - 1.
+std::optional<uint64_t> productOf(std::initializer_list<uint64_t> factors);
+
+// An Error "WHERE: WHAT asks for A × B × … = N UNIT, over the limit of
+// LIMIT; HOW" where the product passes `limit` (or 64 bits); else success.
+Status checkBudget(const std::string& where, const std::string& what,
+                   std::initializer_list<uint64_t> factors, uint64_t limit,
+                   const std::string& unit, const std::string& how);
+
+// A double from a file or flag as a count: nullopt for NaN, a negative value
+// or one at or past 2^64 (where a plain cast is undefined behaviour); else
+// the value truncated toward zero.
+std::optional<uint64_t> countFrom(double x);
+
+} // namespace vkh
