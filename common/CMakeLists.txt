@@ -4,6 +4,7 @@ add_library(vkhair_common STATIC
   json_doc.cpp
   progress.cpp
   spelling.cpp
+  tool_main.cpp
   result.cpp)
 target_include_directories(vkhair_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vkhair_common PUBLIC PkgConfig::JSONCPP PRIVATE vkhair_warnings)

@@ -17,8 +17,8 @@ std::optional<uint64_t> productOf(std::initializer_list<uint64_t> factors) {
 }
 
 Status checkBudget(const std::string& where, const std::string& what,
-                   std::initializer_list<uint64_t> factors, uint64_t limit,
-                   const std::string& unit, const std::string& how) {
+                   std::initializer_list<uint64_t> factors, uint64_t limit, const std::string& unit,
+                   const std::string& how) {
     const std::optional<uint64_t> p = productOf(factors);
     if (p && *p <= limit)
         return {};

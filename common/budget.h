@@ -22,8 +22,8 @@ std::optional<uint64_t> productOf(std::initializer_list<uint64_t> factors);
 // An Error "WHERE: WHAT asks for A × B × … = N UNIT, over the limit of
 // LIMIT; HOW" where the product passes `limit` (or 64 bits); else success.
 Status checkBudget(const std::string& where, const std::string& what,
-                   std::initializer_list<uint64_t> factors, uint64_t limit,
-                   const std::string& unit, const std::string& how);
+                   std::initializer_list<uint64_t> factors, uint64_t limit, const std::string& unit,
+                   const std::string& how);
 
 // A double from a file or flag as a count: nullopt for NaN, a negative value
 // or one at or past 2^64 (where a plain cast is undefined behaviour); else

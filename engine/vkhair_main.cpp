@@ -3,6 +3,7 @@
 //   vkhair render scenes/fig7_9.json -o head.png --size 512x512
 //   vkhair bench  --fzt curly.fzt --size 256x256
 #include "common/spelling.h"
+#include "common/tool_main.h"
 #include "engine/cli/bench_command.h"
 #include "engine/cli/devices_command.h"
 #include "engine/cli/drape_command.h"
@@ -83,19 +84,25 @@ int main(int argc, char** argv) {
         for (const CLI::Option* opt : sub->get_options())
             if (opt->count() > 0)
                 flags.given.insert(opt->get_name());
+    // Each command's work; what it throws is reported, never an abort.
+    constexpr const char* kLessFrame =
+        "lower --size or --antialias, or the scene's grow counts and texture resolutions";
     if (render->parsed())
-        return runRender(flags);
+        return runTool("vkhair render", kLessFrame, [&] { return runRender(flags); });
     if (bench->parsed())
-        return runBench(flags);
+        return runTool("vkhair bench", kLessFrame, [&] { return runBench(flags); });
     if (view->parsed())
-        return runView(flags);
+        return runTool("vkhair view", kLessFrame, [&] { return runView(flags); });
     if (drape->parsed())
-        return runDrape(drapeOptions);
+        return runTool("vkhair drape", "lower the drape's 'grid'",
+                       [&] { return runDrape(drapeOptions); });
     if (exp->parsed())
-        return runExport(exportOptions);
+        return runTool("vkhair export", "export fewer clusters, or give them a larger repeatLength",
+                       [&] { return runExport(exportOptions); });
     if (fit->parsed())
-        return runFit(fitOptions);
+        return runTool("vkhair fit", "fit a model with fewer strands or points",
+                       [&] { return runFit(fitOptions); });
     if (devices->parsed())
-        return runDevices();
+        return runTool("vkhair devices", "close other programs", [] { return runDevices(); });
     return 0;
 }

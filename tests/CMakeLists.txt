@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One binary a library, named after it; only engine_tests needs a device.
-add_executable(common_tests budget_test.cpp)
+add_executable(common_tests budget_test.cpp tool_main_test.cpp)
 target_link_libraries(common_tests PRIVATE vkhair_common GTest::gtest_main vkhair_warnings)
 gtest_discover_tests(common_tests DISCOVERY_TIMEOUT 60)
 

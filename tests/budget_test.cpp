@@ -24,8 +24,9 @@ TEST(Budget, TheLimitItselfPassesAndOneMoreIsRefusedWithTheNumbers) {
     EXPECT_TRUE(checkBudget("a.json:3:4", "the drape", {10, 10}, 100, "steps", "lower it"));
     auto over = checkBudget("a.json:3:4", "the drape", {101}, 100, "steps", "lower 'steps'");
     ASSERT_FALSE(over);
-    EXPECT_EQ(over.error().message,
-              "a.json:3:4: the drape asks for 101 = 101 steps, over the limit of 100; lower 'steps'");
+    EXPECT_EQ(
+        over.error().message,
+        "a.json:3:4: the drape asks for 101 = 101 steps, over the limit of 100; lower 'steps'");
     auto wrapped = checkBudget("x", "it", {uint64_t(1) << 32, uint64_t(1) << 32}, 100, "b", "h");
     ASSERT_FALSE(wrapped);
     EXPECT_NE(wrapped.error().message.find("4294967296 × 4294967296 = more than 2^64"),

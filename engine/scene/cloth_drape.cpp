@@ -5,9 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <glm/geometric.hpp>
 #include <limits>
 #include <optional>
-#include <glm/geometric.hpp>
 
 namespace vkh {
 
@@ -184,8 +184,8 @@ Result<DrapeGrid> drapeCloth(const DrapeSettings& s, const Obstacle& obstacle, b
             for (const glm::dvec3& p : g.positions)
                 top = std::max(top, p.y);
             if (top < box->lo.y - s.thickness)
-                return makeError("the grid fell past the mesh without touching it (",
-                                 g.steps, " steps): move 'centre' over it");
+                return makeError("the grid fell past the mesh without touching it (", g.steps,
+                                 " steps): move 'centre' over it");
         }
         const double mean = free ? energy / double(free) : 0.0;
         g.energy.push_back(mean);

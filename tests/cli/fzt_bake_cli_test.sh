@@ -124,4 +124,11 @@ if "$bake" --preset curly --seed -1 -o "$tmp/out/x.fzt" 2>/dev/null; then bad "s
 "$bake" --preset curly --resolution 8 -o "$tmp/out/x.fzt" --preview "$tmp/nodir/p.png" -q 2>"$tmp/err"
 if grep -q "nodir/p.png" "$tmp/err" && ! grep -q "\.tmp-" "$tmp/err" && [ ! -e "$tmp/out/x.fzt" ]; then ok; else bad "temp name or partial output: $(cat "$tmp/err")"; fi
 
+# Host memory running out is a message and exit 1, not an abort (issue #26).
+if ldd "$bake" | grep -q libasan; then
+  echo "skip: host out-of-memory under ulimit -v (an AddressSanitizer build)"
+else
+  expect_fail_with prlimit host-oom "fzt-bake: out of host memory: the input asks for more than this machine can allocate; lower --resolution" --as=800000000 "$bake" --preset curly --resolution 512 -o "$tmp/out/big.fzt" -q
+fi
+
 finish fzt_bake_cli

@@ -270,5 +270,20 @@ if command -v script >/dev/null; then
 fi
 "$vkhair" render --fzt "$tmp/w.fzt" -o "$tmp/nodir/x.png" --size 16x16 --validate 2>"$tmp/err"
 if grep -q "nodir/x.png" "$tmp/err" && ! grep -q "\.tmp-" "$tmp/err"; then ok; else bad "temp name in error: $(cat "$tmp/err")"; fi
+# Host memory running out is a message and exit 1, not an abort (issue #26):
+# a 256³ texture under a 1.5 GB address-space cap. Not under AddressSanitizer,
+# whose shadow memory needs more address space than any cap leaves.
+if ldd "$vkhair" | grep -q libasan; then
+  echo "skip: host out-of-memory under ulimit -v (an AddressSanitizer build)"
+else
+  python3 - "$scenes/straight.json" "$tmp/bigtex.json" "$scenes" <<'PY2'
+import json, os, sys
+s = json.loads("".join(l for l in open(sys.argv[1]) if not l.lstrip().startswith("//")))
+s["textures"]["straight"]["recipe"]["resolution"] = 256
+s["nodes"][0]["mesh"]["file"] = os.path.join(sys.argv[3], s["nodes"][0]["mesh"]["file"])
+json.dump(s, open(sys.argv[2], "w"))
+PY2
+  expect_fail_with prlimit host-oom "vkhair render: out of host memory: the input asks for more than this machine can allocate; lower --size" --as=1500000000 "$vkhair" render "$tmp/bigtex.json" -o "$tmp/out/x.png"
+fi
 
 finish vkhair_cli

@@ -2,6 +2,7 @@
 // Settings, calls the texelgen library, returns an exit code.
 #include "common/atomic_file.h"
 #include "common/json_doc.h"
+#include "common/tool_main.h"
 #include "interchange/lock_fit.h"
 #include "interchange/vdb_export.h"
 #include "texelgen/baker.h"
@@ -434,5 +435,6 @@ int main(int argc, char** argv) {
     } catch (const CLI::ParseError& e) {
         return app.exit(e) == 0 ? 0 : 2; // --help, --version: 0; bad usage: 2
     }
-    return run(s);
+    return runTool("fzt-bake", "lower --resolution, or bake a model with fewer strands",
+                   [&] { return run(s); });
 }
