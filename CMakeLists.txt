@@ -24,9 +24,12 @@ if(VKHAIR_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 if(VKHAIR_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+  # float-cast-overflow is not in GCC's "undefined": a double past an int's range
+  # cast to it (a count from a file) is undefined behaviour it would not see.
+  add_compile_options(-fsanitize=address,undefined,float-cast-overflow
+                      -fno-sanitize-recover=undefined,float-cast-overflow
                       -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 
 add_library(vkhair_warnings INTERFACE)

@@ -7,6 +7,7 @@
 //   VKH_TRY(checkBudget(where, "the drape", {nx, nz, steps, iterations}, kDrapeWork,
 //                       "constraint projections", "lower 'steps' or 'grid'"));
 //   auto tiles = countFrom(std::ceil(length / repeat)); // nullopt: NaN, < 0 or ≥ 2^64
+//   int rings = clampedTo<int>(std::ceil(length / radius), 8, 512); // any double
 #include "common/result.h"
 
 #include <cstdint>
@@ -29,5 +30,16 @@ Status checkBudget(const std::string& where, const std::string& what,
 // or one at or past 2^64 (where a plain cast is undefined behaviour); else
 // the value truncated toward zero.
 std::optional<uint64_t> countFrom(double x);
+
+// x clamped to [lo, hi] before it becomes an integer, NaN giving lo: a
+// plain cast of a value past the type's range (a length over a radius of
+// 1e-300) is undefined behaviour, and clamping after it is too late.
+template <class I> I clampedTo(double x, I lo, I hi) {
+    if (!(x > double(lo)))
+        return lo;
+    if (!(x < double(hi)))
+        return hi;
+    return I(x);
+}
 
 } // namespace vkh

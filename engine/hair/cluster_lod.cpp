@@ -1,5 +1,6 @@
 #include "engine/hair/cluster_lod.h"
 
+#include "common/budget.h"
 #include "engine/geometry/generalized_cylinder.h"
 
 #include <algorithm>
@@ -20,11 +21,11 @@ uint32_t clusterSlicePieces(const gpu::ClusterRing& a, const gpu::ClusterRing& b
     const float wide = std::max(a.normal.w * a.binormal.w, b.normal.w * b.binormal.w);
     const float sag = 0.5f * std::max(std::fabs(a.shape.x), std::fabs(b.shape.x)) * wide * wide;
     const float thick = std::max(1e-6f, std::min(a.normal.w, b.normal.w));
-    return std::clamp(uint32_t(std::ceil(std::sqrt(2.0f * sag / thick) - 1e-3f)), 1u, 8u);
+    return clampedTo<uint32_t>(std::ceil(std::sqrt(2.0f * sag / thick) - 1e-3f), 1u, 8u);
 }
 
 uint32_t stretchDisks(float cellsAlong) {
-    return std::clamp(uint32_t(std::ceil(cellsAlong / 8.0f)), 1u, kMaxDisksPerStretch);
+    return clampedTo<uint32_t>(std::ceil(cellsAlong / 8.0f), 1u, kMaxDisksPerStretch);
 }
 
 ClusterStretches ClusterStretches::from(const ClusterRings& r) {
@@ -230,7 +231,7 @@ StretchPlan planStretches(const ClusterStretches& st, const RenderSettings& s, f
         uint32_t used = k;
         if (slicePixels > 0.0f && dist[i] > 1e-4f) {
             double px = 2.0 * radius[i] * pixelsPerWorld / dist[i];
-            used = std::clamp(uint32_t(std::ceil(px / slicePixels)), std::min(4u, k), k);
+            used = clampedTo<uint32_t>(std::ceil(px / slicePixels), std::min(4u, k), k);
         }
         clusterSum[cluster[i]] += used * spans[i].count;
         clusterStretches[cluster[i]] += spans[i].count;

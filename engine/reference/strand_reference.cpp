@@ -1,5 +1,6 @@
 #include "engine/reference/strand_reference.h"
 
+#include "common/budget.h"
 #include "shared/strand_points.h"
 
 #include <algorithm>
@@ -62,10 +63,10 @@ RgbaImage renderStrandOpacity(const std::vector<glm::uvec4>& points, const Rende
         glm::dvec2 lo = q[0], hi = q[0];
         for (const auto& c : q)
             lo = glm::min(lo, c), hi = glm::max(hi, c);
-        const int x0 = std::max(0, int(std::floor(lo.x))),
-                  x1 = std::min(int(s.width) - 1, int(hi.x));
-        const int y0 = std::max(0, int(std::floor(lo.y))),
-                  y1 = std::min(int(s.height) - 1, int(hi.y));
+        const int x0 = clampedTo<int>(std::floor(lo.x), 0, int(s.width)),
+                  x1 = clampedTo<int>(hi.x, -1, int(s.width) - 1);
+        const int y0 = clampedTo<int>(std::floor(lo.y), 0, int(s.height)),
+                  y1 = clampedTo<int>(hi.y, -1, int(s.height) - 1);
         const double len2 = glm::dot(d, d);
         for (int y = y0; y <= y1; ++y)
             for (int x = x0; x <= x1; ++x) {

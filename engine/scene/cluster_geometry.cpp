@@ -1,5 +1,6 @@
 #include "engine/scene/cluster_geometry.h"
 
+#include "common/budget.h"
 #include "common/check.h"
 
 #include <algorithm>
@@ -33,7 +34,7 @@ ClusterRings buildClusterRings(const std::vector<SceneCluster>& clusters,
         // wide as a round one of that radius).
         double meanRadius =
             0.5 * (c.shape.rootRadius + c.shape.tipRadius) * std::max(1.0, c.shape.aspect);
-        int n = std::clamp(int(std::ceil(g.length() / (0.5 * meanRadius))), 8, 512);
+        int n = clampedTo<int>(std::ceil(g.length() / (0.5 * meanRadius)), 8, 512);
         uint32_t first = uint32_t(out.rings.size());
         for (int i = 0; i <= n; ++i) {
             double u = double(i) / n;

@@ -1,5 +1,7 @@
 #include "engine/scene/growth_roots.h"
 
+#include "common/budget.h"
+
 #include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
@@ -44,8 +46,12 @@ std::vector<Root> poissonRoots(const std::vector<Root>& pool, uint32_t count, do
     while (roots.size() < count) {
         std::unordered_map<int64_t, std::vector<uint32_t>> grid;
         auto cell = [&](glm::dvec3 p, int dx, int dy, int dz) {
-            int64_t x = int64_t(std::floor(p.x / d)) + dx, y = int64_t(std::floor(p.y / d)) + dy,
-                    z = int64_t(std::floor(p.z / d)) + dz;
+            // Clamped: as d shrinks toward a pool's coincident points, p / d
+            // may pass what an int64_t holds (the hash only needs to agree
+            // for neighbours).
+            constexpr int64_t kFar = int64_t(1) << 40;
+            auto at = [&](double x) { return clampedTo<int64_t>(std::floor(x / d), -kFar, kFar); };
+            int64_t x = at(p.x) + dx, y = at(p.y) + dy, z = at(p.z) + dz;
             return (x * 73856093) ^ (y * 19349663) ^ (z * 83492791);
         };
         for (uint32_t i = 0; i < roots.size(); ++i)
