@@ -1,4 +1,5 @@
 add_library(vkhair_interchange STATIC
+  file_axes.cpp
   lock_fit.cpp
   strand_files.cpp)
 target_include_directories(vkhair_interchange PUBLIC ${PROJECT_SOURCE_DIR})

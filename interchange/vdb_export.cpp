@@ -73,13 +73,14 @@ Status writeTextureVdb(const std::string& path, const texelgen::FuzzyTexture& t,
 }
 
 Status writeDensityVdb(const std::string& path, const std::vector<float>& values, uint32_t nx,
-                       uint32_t ny, uint32_t nz, glm::dvec3 origin, double voxel) {
+                       uint32_t ny, uint32_t nz, glm::dvec3 origin, double voxel,
+                       const glm::dmat4& worldToFile) {
     openvdb::initialize();
     glm::dmat4 indexToWorld(voxel);
     indexToWorld[3] = glm::dvec4(origin + 0.5 * voxel, 1.0);
     auto density = openvdb::FloatGrid::create(0.0f);
     density->setName("density");
-    density->setTransform(transformFor(indexToWorld));
+    density->setTransform(transformFor(worldToFile * indexToWorld));
     density->setGridClass(openvdb::GRID_FOG_VOLUME);
     auto da = density->getAccessor();
     for (uint32_t z = 0; z < nz; ++z)

@@ -21,9 +21,11 @@ namespace vkh {
 Status writeTextureVdb(const std::string& path, const texelgen::FuzzyTexture& t,
                        const glm::dmat4& cubeToWorld);
 // A dense world grid (values per voxel, x fastest): nx × ny × nz voxels of
-// `voxel` size whose corner is at `origin`.
+// `voxel` size whose corner is at `origin`, written with its transform
+// mapped by `worldToFile` (interchange/file_axes.h: another tool's up axis).
 Status writeDensityVdb(const std::string& path, const std::vector<float>& values, uint32_t nx,
-                       uint32_t ny, uint32_t nz, glm::dvec3 origin, double voxel);
+                       uint32_t ny, uint32_t nz, glm::dvec3 origin, double voxel,
+                       const glm::dmat4& worldToFile = glm::dmat4(1.0));
 
 // Reading back (tests): the "density" grid's active voxels and the world
 // position of their centres, and the "tangent" grid's value at each (zero

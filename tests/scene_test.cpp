@@ -189,6 +189,10 @@ TEST(Scene, EveryClassOfMalformedSceneNamesFileLineAndField) {
         "field 'nodes[0].clusters[0].tension'");
     expect(head + R"("nodes": [{"grow": {"count": 3, "attributes": {"texture": "c"}}}]})",
            "missing 'from'");
+    expect(head + R"("nodes": [{"grow": []}]})",
+           "field 'nodes[0].grow': an empty list grows nothing");
+    expect(head + R"("nodes": [{"clusters": []}]})",
+           "field 'nodes[0].clusters': an empty list draws nothing");
     expect(head + R"("nodes": [{"children": [{"colour": 1}]}]})",
            "unknown field 'nodes[0].children[0].colour'");
     expect(head + R"("nodes": [{"name": "n", "atributes": {"texture": "c"}}]})",

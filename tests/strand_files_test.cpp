@@ -4,6 +4,7 @@
 // file holds).
 #include "interchange/lock_fit.h"
 #include "interchange/strand_files.h"
+#include "interchange/file_axes.h"
 #include "interchange/vdb_export.h"
 #include "texelgen/baker.h"
 
@@ -379,6 +380,46 @@ TEST(VdbExport, TheTextureReadsBackAsItsDensityAndTangentsAtCellCentres) {
         total += v.density;
     }
     EXPECT_NEAR(total, st.totalDensity, 1e-6 * st.totalDensity);
+}
+
+// Blender's axes (interchange/file_axes.h): glTF's up (+Y) becomes +Z and
+// the face (+Z) looks towards −Y; y is the identity.
+TEST(FileAxes, ZUpTurnsGltfIntoBlendersAxes) {
+    const glm::dmat4 z = worldToFileAxes(UpAxis::kZ);
+    EXPECT_EQ(glm::dvec3(z * glm::dvec4(0, 1, 0, 0)), glm::dvec3(0, 0, 1));  // up
+    EXPECT_EQ(glm::dvec3(z * glm::dvec4(0, 0, 1, 0)), glm::dvec3(0, -1, 0)); // the face
+    EXPECT_EQ(glm::dvec3(z * glm::dvec4(1, 0, 0, 0)), glm::dvec3(1, 0, 0));
+    EXPECT_EQ(worldToFileAxes(UpAxis::kY), glm::dmat4(1.0));
+    EXPECT_EQ(parseUpAxis("z"), UpAxis::kZ);
+    EXPECT_EQ(parseUpAxis("Z"), std::nullopt);
+    StrandModel m;
+    m.counts = {2};
+    m.points = {{0.1f, 1.7f, 0.05f}, {0.1f, 1.5f, 0.2f}};
+    transformPoints(m, z);
+    EXPECT_EQ(m.points[0], glm::vec3(0.1f, -0.05f, 1.7f));
+    EXPECT_EQ(m.points[1], glm::vec3(0.1f, -0.2f, 1.5f));
+}
+
+// The same grid written with Blender's up: each voxel's centre lands at
+// (x, −z, y) of where it is in glTF axes.
+TEST(VdbExport, AZUpGridPutsEachVoxelWhereBlenderExpectsIt) {
+    const uint32_t nx = 3, ny = 2, nz = 4;
+    std::vector<float> v(nx * ny * nz, 0.0f);
+    v[1 + nx * (1 + ny * 2)] = 2.5f;
+    v[2 + nx * (0 + ny * 3)] = 0.5f;
+    const std::string path = testing::TempDir() + "vdb_zup_test.vdb";
+    ASSERT_TRUE(writeDensityVdb(path, v, nx, ny, nz, glm::dvec3(-1, 2, 0.5), 0.25,
+                                worldToFileAxes(UpAxis::kZ)));
+    auto voxels = readVdbVoxels(path);
+    ASSERT_TRUE(voxels) << voxels.error().message;
+    ASSERT_EQ(voxels->size(), 2u);
+    for (const VdbVoxel& x : *voxels) {
+        const glm::dvec3 gltf(-1 + (x.index.x + 0.5) * 0.25, 2 + (x.index.y + 0.5) * 0.25,
+                              0.5 + (x.index.z + 0.5) * 0.25);
+        EXPECT_NEAR(x.world.x, gltf.x, 1e-12);
+        EXPECT_NEAR(x.world.y, -gltf.z, 1e-12);
+        EXPECT_NEAR(x.world.z, gltf.y, 1e-12);
+    }
 }
 
 TEST(VdbExport, AWorldGridKeepsItsValuesAndVoxelCentres) {

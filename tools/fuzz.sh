@@ -16,9 +16,33 @@ fi
 ninja -C "$build" "fuzz_$name" >/dev/null
 
 corpus=$build/corpus/$name findings=$build/findings/$name
+extra=()
 mkdir -p "$corpus" "$findings"
 case $name in
-  scene) cp "$root"/scenes/*.json "$corpus/" ;;
+  scene) cp "$root"/scenes/*.json "$corpus/"
+    # A dictionary of the format's keys and words (from the scenes, so it
+    # follows the format), for the byte mutator's share of the mutations.
+    python3 - "$root" "$build/scene.dict" <<'PY'
+import glob, json, os, sys
+words = set()
+def walk(v):
+    if isinstance(v, dict):
+        for k, x in v.items():
+            words.add(k)
+            walk(x)
+    elif isinstance(v, list):
+        for x in v:
+            walk(x)
+    elif isinstance(v, str) and len(v) < 40:
+        words.add(v)
+for path in glob.glob(os.path.join(sys.argv[1], "scenes", "*.json")):
+    walk(json.loads("".join(l for l in open(path) if not l.lstrip().startswith("//"))))
+with open(sys.argv[2], "w") as out:
+    for i, w in enumerate(sorted(words)):
+        w = w.replace("\\", "").replace('"', "")
+        out.write('w%d="\\"%s\\""\n' % (i, w))
+PY
+    extra=(-dict="$build/scene.dict") ;;
   recipe) # the first byte picks the parser: even = recipe, odd = strand file
     python3 - "$root" "$corpus" <<'PY'
 import json, glob, os, sys
@@ -74,7 +98,7 @@ PY
     fi ;;
 esac
 # -rss_limit_mb: an input of a few KB must not need more; -max_len keeps runs fast.
-"$build/fuzz/fuzz_$name" "$corpus" -max_total_time="$secs" -max_len=65536 \
+"$build/fuzz/fuzz_$name" "$corpus" "${extra[@]}" -max_total_time="$secs" -max_len=65536 \
   -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 -artifact_prefix="$findings/" 2>&1 |
   tee "$build/fuzz-$name.log" | grep -E "^#[0-9]+ +(DONE|INITED)|stat::|ERROR|SUMMARY|Test unit written" || true
 echo "tools/fuzz.sh: $name: findings in $findings: $(ls "$findings" | wc -l)"

@@ -5,6 +5,7 @@
 #include "engine/scene/scene_setup.h"
 #include "engine/scene/shadow_volume.h"
 #include "engine/scene/strand_export.h"
+#include "interchange/file_axes.h"
 #include "interchange/vdb_export.h"
 
 #include <CLI/CLI.hpp>
@@ -29,6 +30,11 @@ CLI::App* addExportCommand(CLI::App& app, ExportCommandOptions& o) {
     exp->add_option("--vdb-resolution", o.vdbResolution, "Voxels along the density's longest side")
         ->check(CLI::Range(8u, 512u))
         ->capture_default_str();
+    exp->add_option("--up", o.up,
+                    "Up axis of every file written: y (glTF and vkhair's scenes, the face towards "
+                    "+Z) or z (Blender: +90° about X, the face towards -Y)")
+        ->check(CLI::IsMember({"y", "z"}))
+        ->capture_default_str();
     exp->add_flag("-q,--quiet", o.quiet, "No progress or summary on stderr");
     return exp;
 }
@@ -44,12 +50,14 @@ int runExport(const ExportCommandOptions& o) {
     auto ready = prepareScene(*scene, 0, !o.quiet);
     if (!ready)
         return fail(ready.error().message);
+    const glm::dmat4 toFile = worldToFileAxes(*parseUpAxis(o.up));
     std::vector<AtomicOutput> outs;
     if (!o.hair.empty() || !o.data.empty() || !o.pbrt.empty()) {
         StrandExportStats st;
         auto m = exportSceneStrands(*ready, {}, &st);
         if (!m)
             return fail(o.scene + ": " + m.error().message);
+        transformPoints(*m, toFile);
         if (!o.hair.empty()) {
             outs.emplace_back(o.hair);
             if (auto w = writeCyHair(outs.back().tempPath(), *m); !w)
@@ -79,7 +87,7 @@ int runExport(const ExportCommandOptions& o) {
             return fail(o.scene + ": the scene has no hair volume to export");
         outs.emplace_back(o.vdb);
         if (auto w = writeDensityVdb(outs.back().tempPath(), v.sigma, v.nx, v.ny, v.nz, v.origin,
-                                     v.voxel);
+                                     v.voxel, toFile);
             !w)
             return fail(w.error().message);
         if (!o.quiet)

@@ -19,6 +19,7 @@ struct ExportCommandOptions {
     std::string scene;
     std::string hair, data, pbrt, vdb;
     uint32_t vdbResolution = 128;
+    std::string up = "y"; // the files' up axis (interchange/file_axes.h)
     bool quiet = false;
 };
 

@@ -354,6 +354,10 @@ Status parseNode(Ctx& c, const Json::Value& v, const std::string& path, const gl
     if (const Json::Value* cl = f.get("clusters")) {
         if (!cl->isArray())
             return f.error(*cl, "field '" + f.fieldName("clusters") + "': expected an array");
+        if (cl->empty())
+            return f.error(*cl, "field '" + f.fieldName("clusters") +
+                                    "': an empty list draws nothing (give a cluster, or remove "
+                                    "the field)");
         for (Json::ArrayIndex i = 0; i < cl->size(); ++i)
             VKH_TRY(parseCluster(c, (*cl)[i],
                                  f.fieldName("clusters") + "[" + std::to_string(i) + "]", xf, attrs,
@@ -361,6 +365,10 @@ Status parseNode(Ctx& c, const Json::Value& v, const std::string& path, const gl
     }
     if (const Json::Value* g = f.get("grow")) {
         if (g->isArray()) {
+            if (g->empty())
+                return f.error(*g, "field '" + f.fieldName("grow") +
+                                       "': an empty list grows nothing (give a rule, or remove "
+                                       "the field)");
             for (Json::ArrayIndex i = 0; i < g->size(); ++i)
                 VKH_TRY(parseGrow(c, (*g)[i], f.fieldName("grow") + "[" + std::to_string(i) + "]",
                                   xf, attrs, name));

@@ -207,6 +207,23 @@ if "$vkhair" export "$scenes/fig7_6.json" --hair "$tmp/e.hair" --data "$tmp/e.da
    "$bake" --strands-from "$tmp/e.hair" --lock-strands 0:50 --resolution 8 -o "$tmp/e.fzt" -q &&
    grep -q "strands, .* points from 1 clusters" "$tmp/export.err"; then ok; else bad "export: $(cat "$tmp/export.err")"; fi
 expect_fail export-nothing "nothing to do" export "$scenes/fig7_6.json"
+# --up z writes Blender's axes: every point of the .hair at (x, -z, y) of
+# where --up y (the default) put it.
+if "$vkhair" export "$scenes/fig7_6.json" --hair "$tmp/ez.hair" --up z -q &&
+   python3 - "$tmp/e.hair" "$tmp/ez.hair" <<'PY2'
+import struct, sys
+def points(path):
+    b = open(path, "rb").read()
+    n, npts, flags = struct.unpack_from("<III", b, 4)
+    off = 128 + (2 * n if flags & 1 else 0)
+    return [struct.unpack_from("<3f", b, off + 12 * i) for i in range(npts)]
+y, z = points(sys.argv[1]), points(sys.argv[2])
+assert len(y) == len(z) > 1000, (len(y), len(z))
+for a, b in zip(y, z):
+    assert (b[0], b[1], b[2]) == (a[0], -a[2], a[1]), (a, b)
+PY2
+then ok; else bad "export --up z"; fi
+expect_usage export-up "--up: x not in {y,z}" export "$scenes/fig7_6.json" --hair "$tmp/out/e.hair" --up x
 expect_fail export-partial "nodir/e.pbrt" export "$scenes/fig7_6.json" --hair "$tmp/out/e.hair" --pbrt "$tmp/nodir/e.pbrt"
 # vkhair fit: the exported strands of fig7_6 back into a cluster scene that
 # renders (validation clean), the same bytes twice, a strands scene beside
