@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # Runs one libFuzzer harness for a while, from a seed corpus of the repo's own
 # files. Findings (crash-*, leak-*, timeout-*) land in build-fuzz/findings/NAME/.
-#   tools/fuzz.sh NAME SECONDS        NAME: scene | recipe | gltf | fzt | strands
+#   tools/fuzz.sh NAME SECONDS        NAME: scene | export | recipe | gltf | fzt | strands
 # Builds build-fuzz/ with clang (-DVKHAIR_FUZZ=ON) first if needed.
 set -euo pipefail
-name=${1:?usage: tools/fuzz.sh scene|recipe|gltf|fzt|strands SECONDS} secs=${2:-600}
+name=${1:?usage: tools/fuzz.sh scene|export|recipe|gltf|fzt|strands SECONDS} secs=${2:-600}
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${VKHAIR_FUZZ_BUILD:-$root/build-fuzz}
-case $name in scene|recipe|gltf|fzt|strands) ;; *) echo "tools/fuzz.sh: no harness '$name'" >&2; exit 2;; esac
+case $name in scene|export|recipe|gltf|fzt|strands) ;; *) echo "tools/fuzz.sh: no harness '$name'" >&2; exit 2;; esac
 if [ ! -f "$build/build.ninja" ]; then
   cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_COMPILER=clang++ -DVKHAIR_FUZZ=ON -DVKHAIR_BUILD_TESTS=OFF \
@@ -19,7 +19,24 @@ corpus=$build/corpus/$name findings=$build/findings/$name
 extra=()
 mkdir -p "$corpus" "$findings"
 case $name in
-  scene) cp "$root"/scenes/*.json "$corpus/"
+  scene|export)
+    if [ "$name" = scene ]; then cp "$root"/scenes/*.json "$corpus/"; else
+      # What fuzz_export affords: each scene's explicit clusters, without
+      # meshes, with its recipes at 12³ and roots at least 0.03 apart.
+      python3 - "$root" "$corpus" <<'PY'
+import glob, json, os, sys
+for path in glob.glob(os.path.join(sys.argv[1], "scenes", "*.json")):
+    s = json.loads("".join(l for l in open(path) if not l.lstrip().startswith("//")))
+    s["nodes"] = [n for n in s.get("nodes", []) if "clusters" in n and not set(n) & {"mesh", "grow", "drape", "strands", "children"}]
+    if not s["nodes"] or any("recipe" not in t for t in s.get("textures", {}).values()):
+        continue
+    for t in s["textures"].values():
+        r = t["recipe"]
+        r["resolution"] = 12
+        r.setdefault("roots", {})["poissonDistance"] = max(0.03, r["roots"].get("poissonDistance", 0))
+    json.dump(s, open(os.path.join(sys.argv[2], os.path.basename(path)), "w"), indent=1)
+PY
+    fi
     # A dictionary of the format's keys and words (from the scenes, so it
     # follows the format), for the byte mutator's share of the mutations.
     python3 - "$root" "$build/scene.dict" <<'PY'

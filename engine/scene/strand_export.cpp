@@ -104,16 +104,16 @@ Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
         for (const auto& line : sampled[scene.clusterTextures[ci]].lines)
             perTile += double(line.size());
         const double own = tiles * perTile;
-        if (!std::isfinite(tiles) || tiles > double(kMaxExportPoints) ||
-            !(own <= double(kMaxExportPoints)))
+        if (!std::isfinite(tiles) || tiles > double(options.maxPoints) ||
+            !(own <= double(options.maxPoints)))
             return makeError("cluster ", ci + 1, " of node '", c.node, "': repeatLength ",
                              c.attributes.repeatLength, " makes ", tiles,
                              " texture tiles along it; the export would write over ",
-                             kMaxExportPoints, " points (give the cluster a larger repeatLength)");
+                             options.maxPoints, " points (give the cluster a larger repeatLength)");
         planned += own;
-        if (!(planned <= double(kMaxExportPoints)))
+        if (!(planned <= double(options.maxPoints)))
             return makeError("the scene's first ", ci + 1, " clusters would write over ",
-                             kMaxExportPoints, " points (fewer clusters, or larger repeatLength)");
+                             options.maxPoints, " points (fewer clusters, or larger repeatLength)");
     }
     StrandModel m;
     m.defaultThickness = 0.0f;

@@ -38,7 +38,8 @@ constexpr double kTipFade = 1.0 - VKH_TIP_FADE_START;
 constexpr uint64_t kMaxExportPoints = uint64_t(1) << 26;
 
 struct StrandExportOptions {
-    int samplesPerSpan = 3; // polyline points per texture control-point span
+    int samplesPerSpan = 3;                // polyline points per texture control-point span
+    uint64_t maxPoints = kMaxExportPoints; // refuse a scene that would write more
 };
 
 struct StrandExportStats {

@@ -199,6 +199,20 @@ s["nodes"][0]["grow"]["from"] = {"mesh": s["nodes"][0]["name"], "material": "ski
 json.dump(s, open(sys.argv[2], "w"), indent=1)
 PY
 expect_fail sphere-material "a sphere, which has no materials" render "$tmp/sphere-material.json" -o "$tmp/out/x.png"
+# Extreme but valid numbers render and export: a radius of 1e-300 once made
+# int(ceil(length / radius)) of 1e300, undefined behaviour that the sanitizer
+# build (float-cast-overflow) reports as an error.
+python3 - "$tmp/tiny-radius.json" <<'PY'
+import json, sys
+json.dump({"format": "vkhair-scene", "image": {"width": 32, "height": 32, "antialias": 1},
+           "textures": {"t": {"recipe": {"resolution": 8, "seeds": [{"preset": "wavy"}]}}},
+           "nodes": [{"clusters": [{"points": [[0, 0, 0], [0, 0.2, 0]], "radius": [1e-300, 0.03],
+                                    "aspect": 1e-300, "attributes": {"texture": "t"}}]}]},
+          open(sys.argv[1], "w"))
+PY
+if "$vkhair" render "$tmp/tiny-radius.json" -o "$tmp/tiny.png" -q 2>"$tmp/err" && [ -s "$tmp/tiny.png" ] &&
+   "$vkhair" export "$tmp/tiny-radius.json" --hair "$tmp/tiny.hair" -q 2>>"$tmp/err"; then ok
+else bad "tiny radius: $(cat "$tmp/err")"; fi
 # vkhair export: strands as .hair (read back by fzt-bake --strands-from),
 # .data and pbrt-v4 curves, the density as OpenVDB; nothing to do is an
 # error, and a failed output leaves none of the others.
