@@ -5,9 +5,11 @@
 // boundary of the kind counts and sizes have, a string or key to another from
 // the same document, an array grown or cut, a member dropped, renamed or
 // copied from elsewhere) and writes valid JSON back. Inputs that do not
-// parse, and one mutation in four, go to libFuzzer's byte mutator.
+// parse, and one mutation in four, go to libFuzzer's byte mutator (all of
+// them with VKHAIR_FUZZ_BYTES_ONLY set, to compare).
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <json/json.h>
 #include <memory>
@@ -172,7 +174,9 @@ extern "C" size_t LLVMFuzzerCustomMutator(uint8_t* data, size_t size, size_t max
                                           unsigned int seed) {
     std::mt19937 rng(seed);
     Json::Value doc;
-    if (rng() % 4 == 0 || !parseJson(data, size, doc))
+    // VKHAIR_FUZZ_BYTES_ONLY: libFuzzer's byte mutator alone, to compare.
+    static const bool bytesOnly = std::getenv("VKHAIR_FUZZ_BYTES_ONLY") != nullptr;
+    if (bytesOnly || rng() % 4 == 0 || !parseJson(data, size, doc))
         return LLVMFuzzerMutate(data, size, maxSize);
     std::vector<Json::Value*> values;
     std::vector<std::string> words;

@@ -189,6 +189,19 @@ TEST(Scene, EveryClassOfMalformedSceneNamesFileLineAndField) {
         "field 'nodes[0].clusters[0].tension'");
     expect(head + R"("nodes": [{"grow": {"count": 3, "attributes": {"texture": "c"}}}]})",
            "missing 'from'");
+    // Numbers float geometry cannot hold (fuzz_export: a control point at
+    // 1e300 became inf and its spline NaN), in the file and after transforms.
+    expect(
+        head +
+            R"("nodes": [{"clusters": [{"points": [[0, 0, 0], [0, 0, 1e300]], "attributes": {"texture": "c"}}]}]})",
+        "field 'nodes[0].clusters[0].points[1]': 1e+300 is beyond the ±1000000");
+    expect(head + R"("nodes": [{"transform": {"scale": 1e7}}]})",
+           "field 'nodes[0].transform.scale': beyond the ±1e6");
+    expect(
+        head +
+            R"("nodes": [{"transform": {"scale": 1e5}, "children": [{"transform": {"scale": 1e5}, "clusters": [{"points": [[0, 0, 0], [0, 0, 1]], "attributes": {"texture": "c"}}]}]}]})",
+        "field 'nodes[0].children[0].clusters[0].points[1]': the node transforms put this point at "
+        "(0, 0, 1e+10)");
     expect(head + R"("nodes": [{"grow": []}]})",
            "field 'nodes[0].grow': an empty list grows nothing");
     expect(head + R"("nodes": [{"clusters": []}]})",

@@ -6,7 +6,7 @@
 set -euo pipefail
 name=${1:?usage: tools/fuzz.sh scene|export|recipe|gltf|fzt|strands SECONDS} secs=${2:-600}
 root=$(cd "$(dirname "$0")/.." && pwd)
-build=${VKHAIR_FUZZ_BUILD:-$root/build-fuzz}
+build=$(realpath -m "${VKHAIR_FUZZ_BUILD:-$root/build-fuzz}")
 case $name in scene|export|recipe|gltf|fzt|strands) ;; *) echo "tools/fuzz.sh: no harness '$name'" >&2; exit 2;; esac
 if [ ! -f "$build/build.ninja" ]; then
   cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
@@ -33,7 +33,8 @@ for path in glob.glob(os.path.join(sys.argv[1], "scenes", "*.json")):
     for t in s["textures"].values():
         r = t["recipe"]
         r["resolution"] = 12
-        r.setdefault("roots", {})["poissonDistance"] = max(0.03, r["roots"].get("poissonDistance", 0))
+        roots = r.setdefault("roots", {})
+        roots["poissonDistance"] = max(0.03, roots.get("poissonDistance", 0))
     json.dump(s, open(os.path.join(sys.argv[2], os.path.basename(path)), "w"), indent=1)
 PY
     fi
@@ -115,6 +116,9 @@ PY
     fi ;;
 esac
 # -rss_limit_mb: an input of a few KB must not need more; -max_len keeps runs fast.
+# From scenes/, so a scene's relative mesh paths resolve and its grow and
+# drape rules are parsed rather than refused for a missing file.
+cd "$root/scenes"
 "$build/fuzz/fuzz_$name" "$corpus" "${extra[@]}" -max_total_time="$secs" -max_len=65536 \
   -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 -artifact_prefix="$findings/" 2>&1 |
   tee "$build/fuzz-$name.log" | grep -E "^#[0-9]+ +(DONE|INITED)|stat::|ERROR|SUMMARY|Test unit written" || true

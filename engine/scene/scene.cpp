@@ -6,7 +6,9 @@
 
 #include <cmath>
 #include <filesystem>
+#include <glm/common.hpp>
 #include <glm/gtc/matrix_transform.hpp>
+#include <glm/vector_relational.hpp>
 
 namespace vkh {
 namespace fs = std::filesystem;
@@ -21,6 +23,11 @@ Result<glm::dvec3> vec3At(const JsonDoc& doc, const Json::Value& v, const std::s
         auto c = jsonFiniteNumber(doc, v[i], field);
         if (!c)
             return c.error();
+        // Past this the float geometry overflows (a point at 1e300 became
+        // inf, and its spline NaN); no position, colour or direction needs it.
+        if (!(std::fabs(*c) <= kMaxSceneCoordinate))
+            return makeError(doc.where(v[i]), ": field '", field, "': ", *c, " is beyond the ±",
+                             kMaxSceneCoordinate, " a scene's numbers may hold (metres)");
         out[int(i)] = *c;
     }
     return out;
@@ -137,6 +144,10 @@ Result<glm::mat4> parseTransform(Ctx& c, const Json::Value& v, const std::string
             auto x = jsonFiniteNumber(c.doc, (*mv)[i], f.fieldName("matrix"));
             if (!x)
                 return x.error();
+            if (!(std::fabs(*x) <= kMaxSceneCoordinate))
+                return makeError(c.doc.where((*mv)[i]), ": field '", f.fieldName("matrix"),
+                                 "': ", *x, " is beyond the ±", kMaxSceneCoordinate,
+                                 " a scene's numbers may hold");
             m[int(i / 4)][int(i % 4)] = float(*x);
         }
     }
@@ -163,6 +174,10 @@ Result<glm::mat4> parseTransform(Ctx& c, const Json::Value& v, const std::string
             auto x = jsonFiniteNumber(c.doc, *sv, f.fieldName("scale"));
             if (!x)
                 return x.error();
+            if (!(std::fabs(*x) <= kMaxSceneCoordinate))
+                return f.error(*sv, "field '" + f.fieldName("scale") +
+                                        "': beyond the ±1e6 a "
+                                        "scene's numbers may hold");
             s = glm::vec3(float(*x));
         } else {
             auto x = vec3At(c.doc, *sv, f.fieldName("scale"));
@@ -198,7 +213,14 @@ Status parseCluster(Ctx& c, const Json::Value& v, const std::string& path, const
         auto p = vec3At(c.doc, (*pts)[i], f.fieldName("points") + "[" + std::to_string(i) + "]");
         if (!p)
             return p.error();
-        out.shape.trajectory.push_back(glm::dvec3(xf * glm::vec4(glm::vec3(*p), 1.0f)));
+        const glm::dvec3 w(xf * glm::vec4(glm::vec3(*p), 1.0f));
+        // Nested transforms multiply: the world point is bounded too.
+        if (!(glm::all(glm::lessThanEqual(glm::abs(w), glm::dvec3(kMaxWorldCoordinate)))))
+            return makeError(c.doc.where((*pts)[i]), ": field '", f.fieldName("points"), "[", i,
+                             "]': the node transforms put this point at (", w.x, ", ", w.y, ", ",
+                             w.z, "), beyond the ±", kMaxWorldCoordinate,
+                             " the renderer holds (metres)");
+        out.shape.trajectory.push_back(w);
     }
     VKH_TRY(f.number("tension", out.shape.tension, {texelgen::kMinTension, texelgen::kMaxTension}));
     if (const Json::Value* r = f.get("radius")) {

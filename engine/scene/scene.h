@@ -75,6 +75,13 @@ struct TextureSource {
     std::optional<texelgen::BakeRecipe> recipe; // or baked from this inline recipe
 };
 
+// The largest magnitude of any [x, y, z] a scene writes (positions, colours,
+// directions, scales) or of a matrix entry, and of a cluster's control point
+// once its node transforms are applied: beyond them float geometry
+// overflows (squared lengths pass 3.4e38).
+constexpr double kMaxSceneCoordinate = 1e6;
+constexpr double kMaxWorldCoordinate = 1e9;
+
 // The most [u, radius] pairs a cluster's `profile` may hold.
 constexpr size_t kMaxRadiusProfile = 64;
 

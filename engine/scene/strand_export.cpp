@@ -125,7 +125,10 @@ Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
         const GeneralizedCylinder g(c.shape);
         const HairAttributes& a = c.attributes;
         const bool once = a.tiling == HairAttributes::Tiling::kOnce;
-        const auto [r0, r1] = textureRange(c, g.length());
+        // Named, not a structured binding: the lambdas below capture them
+        // (clang 14, which builds the fuzzers, cannot capture bindings).
+        const std::pair<double, double> range = textureRange(c, g.length());
+        const double r0 = range.first, r1 = range.second;
         const TextureLines& lines = sampled[ti];
         // Widths follow the local radius (a ray through the axis crosses the
         // same nx texture cells whatever the radius, so strands squeezed
