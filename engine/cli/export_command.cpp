@@ -2,6 +2,7 @@
 
 #include "common/atomic_file.h"
 #include "engine/cli/cli_common.h"
+#include "engine/scene/pbrt_scene.h"
 #include "engine/scene/scene_setup.h"
 #include "engine/scene/shadow_volume.h"
 #include "engine/scene/strand_export.h"
@@ -10,6 +11,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <utility>
 #include <vector>
 
 namespace vkh {
@@ -24,6 +26,10 @@ CLI::App* addExportCommand(CLI::App& app, ExportCommandOptions& o) {
     exp->add_option("--pbrt", o.pbrt,
                     "Strands as pbrt-v4 Shape \"curve\" (Bézier segments through every point, hair "
                     "material), to Include");
+    exp->add_option("--pbrt-scene", o.pbrtScene,
+                    "A whole pbrt-v4 scene FILE.pbrt of the view `vkhair render` draws: camera, "
+                    "film, lights, the meshes as FILE-mesh-N.ply, the hair as FILE-hair.pbrt "
+                    "(docs/interchange.md)");
     exp->add_option("--vdb", o.vdb,
                     "Hair extinction as an OpenVDB float grid 'density', world space (Blender: "
                     "a Volume object)");
@@ -40,10 +46,22 @@ CLI::App* addExportCommand(CLI::App& app, ExportCommandOptions& o) {
 }
 
 int runExport(const ExportCommandOptions& o) {
-    if (o.hair.empty() && o.data.empty() && o.pbrt.empty() && o.vdb.empty())
-        return usage("nothing to do: give --hair OUT.hair, --data OUT.data, --pbrt OUT.pbrt or "
-                     "--vdb OUT.vdb",
+    if (o.hair.empty() && o.data.empty() && o.pbrt.empty() && o.pbrtScene.empty() && o.vdb.empty())
+        return usage("nothing to do: give --hair OUT.hair, --data OUT.data, --pbrt OUT.pbrt, "
+                     "--pbrt-scene OUT.pbrt or --vdb OUT.vdb",
                      "export");
+    if (!o.pbrtScene.empty() &&
+        (o.pbrtScene.size() <= 5 || o.pbrtScene.compare(o.pbrtScene.size() - 5, 5, ".pbrt") != 0))
+        return usage("--pbrt-scene " + o.pbrtScene + ": the name must end in .pbrt", "export");
+    // Every output's folder before any work.
+    for (const auto& [flag, out] : {std::pair<const char*, const std::string*>{"--hair", &o.hair},
+                                    {"--data", &o.data},
+                                    {"--pbrt", &o.pbrt},
+                                    {"--pbrt-scene", &o.pbrtScene},
+                                    {"--vdb", &o.vdb}})
+        if (!out->empty())
+            if (auto w = checkWritableFolder(*out, flag); !w)
+                return fail(w.error().message);
     auto scene = loadScene(o.scene);
     if (!scene)
         return fail(scene.error().message);
@@ -52,7 +70,7 @@ int runExport(const ExportCommandOptions& o) {
         return fail(ready.error().message);
     const glm::dmat4 toFile = worldToFileAxes(*parseUpAxis(o.up));
     std::vector<AtomicOutput> outs;
-    if (!o.hair.empty() || !o.data.empty() || !o.pbrt.empty()) {
+    if (!o.hair.empty() || !o.data.empty() || !o.pbrt.empty() || !o.pbrtScene.empty()) {
         StrandExportStats st;
         auto m = exportSceneStrands(*ready, {}, &st);
         if (!m)
@@ -73,6 +91,9 @@ int runExport(const ExportCommandOptions& o) {
             if (auto w = writePbrtCurves(outs.back().tempPath(), *m); !w)
                 return fail(w.error().message);
         }
+        if (!o.pbrtScene.empty())
+            if (auto w = writePbrtScene(o.pbrtScene, *ready, *m, toFile, outs); !w)
+                return fail(w.error().message);
         if (!o.quiet)
             std::fprintf(stderr,
                          "vkhair export: %zu strands, %zu points from %zu clusters (%zu texture "

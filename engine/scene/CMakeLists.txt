@@ -5,7 +5,7 @@
 add_library(vkhair_render_common STATIC
             scene.cpp scene_grow.cpp scene_drape.cpp scene_write.cpp cluster_growth.cpp growth_roots.cpp
             cluster_geometry.cpp scene_setup.cpp shadow_volume.cpp cloth_drape.cpp drape_shell.cpp
-            strand_export.cpp strand_model_scene.cpp)
+            strand_export.cpp strand_model_scene.cpp pbrt_scene.cpp)
 target_include_directories(vkhair_render_common PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/shaders)
 target_link_libraries(vkhair_render_common PUBLIC vkhair_geometry vkhair_frame vkhair_common vkhair_texelgen
                       vkhair_interchange glm::glm

@@ -221,6 +221,32 @@ if "$vkhair" export "$scenes/fig7_6.json" --hair "$tmp/e.hair" --data "$tmp/e.da
    "$bake" --strands-from "$tmp/e.hair" --lock-strands 0:50 --resolution 8 -o "$tmp/e.fzt" -q &&
    grep -q "strands, .* points from 1 clusters" "$tmp/export.err"; then ok; else bad "export: $(cat "$tmp/export.err")"; fi
 expect_fail export-nothing "nothing to do" export "$scenes/fig7_6.json"
+# --pbrt-scene: a whole pbrt-v4 scene, checked by a parser of the grammar's
+# subset (pbrt is not in Debian) and by its camera: the hair and mesh pushed
+# through pbrt's camera model cover the box vkhair's own render covers, in a
+# portrait frame (pbrt's fov spans the shorter side) and a landscape one with
+# the target off-centre (pbrt is left-handed: a missing flip mirrors it).
+for shape in 96x128 128x96; do
+  python3 - "$scenes/fig7_7.json" "$tmp/pbrt-$shape.json" "$shape" <<'PY'
+import json, sys
+s = json.loads("".join(l for l in open(sys.argv[1]) if not l.lstrip().startswith("//")))
+w, h = map(int, sys.argv[3].split("x"))
+s["image"].update(width=w, height=h, antialias=1)
+s["camera"]["orbit"].update(target=[0.5, 0.3, 0], distance=4.5)
+s["textures"]["curly"]["recipe"].update(resolution=16, roots={"poissonDistance": 0.08})
+s["nodes"][0]["grow"]["count"] = 12
+json.dump(s, open(sys.argv[2], "w"))
+PY
+  mkdir -p "$tmp/pbrt-$shape"
+  if "$vkhair" export "$tmp/pbrt-$shape.json" --pbrt-scene "$tmp/pbrt-$shape/s.pbrt" --hair "$tmp/pbrt-$shape/s.hair" -q 2>"$tmp/err" &&
+     [ -s "$tmp/pbrt-$shape/s-mesh-0.ply" ] && [ -s "$tmp/pbrt-$shape/s-hair.pbrt" ] &&
+     "$vkhair" render "$tmp/pbrt-$shape.json" -o "$tmp/pbrt-$shape/v.png" --background transparent -q 2>>"$tmp/err" &&
+     oiiotool "$tmp/pbrt-$shape/v.png" --ch A -d uint8 -o "$tmp/pbrt-$shape/a.pgm" 2>>"$tmp/err" &&
+     python3 "$(dirname "$0")/pbrt_subset.py" "$tmp/pbrt-$shape/s.pbrt" --hair "$tmp/pbrt-$shape/s.hair" --alpha "$tmp/pbrt-$shape/a.pgm" >"$tmp/pbrt.out" 2>&1
+  then ok; else bad "--pbrt-scene $shape: $(cat "$tmp/err" "$tmp/pbrt.out")"; fi
+done
+expect_usage pbrt-scene-name "x.txt: the name must end in .pbrt" export "$scenes/fig7_6.json" --pbrt-scene "$tmp/out/x.txt"
+expect_fail pbrt-scene-folder "the folder" export "$scenes/fig7_6.json" --pbrt-scene "$tmp/nodir/x.pbrt"
 # --up z writes Blender's axes: every point of the .hair at (x, -z, y) of
 # where --up y (the default) put it.
 if "$vkhair" export "$scenes/fig7_6.json" --hair "$tmp/ez.hair" --up z -q &&
