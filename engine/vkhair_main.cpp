@@ -2,6 +2,7 @@
 // engine/cli/ (its options and run()); main() registers them and dispatches.
 //   vkhair render scenes/fig7_9.json -o head.png --size 512x512
 //   vkhair bench  --fzt curly.fzt --size 256x256
+#include "common/cli_value_names.h"
 #include "common/spelling.h"
 #include "common/tool_main.h"
 #include "engine/cli/bench_command.h"
@@ -16,6 +17,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -51,6 +53,7 @@ int main(int argc, char** argv) {
     CLI::App app{"vkhair: render hair made of 3D fuzzy textures with Vulkan.\n"
                  "Exit status: 0 success, 1 bad input or failed work, 2 bad usage.",
                  "vkhair"};
+    app.formatter(std::make_shared<ValueNames>());
     app.set_version_flag("--version", [] {
         std::string v = "vkhair " VKHAIR_VERSION;
         if (auto l = Device::list(); l && !l->empty())

@@ -15,15 +15,21 @@ missing=$("$bake" --help | python3 -c '
 import re, sys
 text = sys.stdin.read()
 # Options with a value: "--name TYPE" then the description up to the next option.
-for m in re.finditer(r"^  (-\w,)?(--[\w-]+) ((?:TEXT|UINT|INT|FLOAT)[^\n]*\n)((?:\s{10,}[^\n]*\n)*)", text, re.M):
+for m in re.finditer(r"^  (-\w,)?(--[\w-]+) (\S[^\n]*\n)((?:\s{10,}[^\n]*\n)*)", text, re.M):
     name, rest = m.group(2), m.group(3) + m.group(4)
     if name in ("--output", "--info", "--strands", "--strands-from", "--dump-strands", "--preview", "--vdb"):
         continue  # files: no default
+    if m.group(3).startswith("Needs:"):
+        continue  # a flag
     if "default" not in rest:
         print(name)
 ')
 if [ -z "$missing" ]; then ok; else bad "fzt-bake --help: no default for $missing"; fi
 if "$bake" --version | grep -q '^fzt-bake [0-9]'; then ok; else bad "--version"; fi
+# Help names what each value is (FILE, N|NXxNYxNZ, X,Y,Z), never CLI11's TEXT.
+if "$bake" --help >"$tmp/help" && ! grep -q TEXT "$tmp/help" && grep -q -- "-o,--output FILE " "$tmp/help" &&
+   grep -q -- "--lock-near X,Y,Z " "$tmp/help" && grep -q -- "--tension FLOAT in \[-1, 1\]" "$tmp/help"; then ok
+else bad "fzt-bake --help placeholders: $(grep -E 'TEXT|output|lock-near|tension' "$tmp/help")"; fi
 "$bake" --no-such-flag >/dev/null 2>&1; [ $? -eq 2 ] && ok || bad "usage error exits 2"
 "$bake" >/dev/null 2>"$tmp/uerr"; [ $? -eq 2 ] && grep -q "nothing to do" "$tmp/uerr" && ok || bad "bare fzt-bake exits 2: $(cat "$tmp/uerr")"
 

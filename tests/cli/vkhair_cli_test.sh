@@ -52,6 +52,16 @@ expect_usage() { # NAME NEEDLE ARGS...
   local rc=$?
   if [ $rc -eq 2 ] && grep -qF -- "$needle" "$tmp/uerr"; then ok; else bad "$name: exit $rc, $(cat "$tmp/uerr")"; fi
 }
+# Help names what each value is (FILE, WxH, X,Y,Z, R,G,B), never CLI11's TEXT.
+for c in render bench view export fit drape devices; do
+  "$vkhair" $c --help >"$tmp/help.$c" || bad "$c --help"
+  if grep -q TEXT "$tmp/help.$c"; then bad "$c --help says TEXT: $(grep TEXT "$tmp/help.$c")"; else ok; fi
+done
+if grep -q -- "-o,--output FILE REQUIRED" "$tmp/help.render" && grep -q -- "--size WxH=512x512" "$tmp/help.render" &&
+   grep -q -- "--target X,Y,Z=0,0,0" "$tmp/help.render" && grep -q -- "--hair-color R,G,B " "$tmp/help.render" &&
+   grep -q -- "--shadows {on,off}=on" "$tmp/help.render" && grep -q -- "--antialias UINT in \[1, 4\]=2" "$tmp/help.render" &&
+   grep -q -- "--up {y,z}=y" "$tmp/help.export"; then ok
+else bad "help placeholders: $(grep -E 'output|size|target|hair-color|shadows|antialias' "$tmp/help.render")"; fi
 expect_usage size "--size: expected WxH" render --fzt "$tmp/w.fzt" -o "$tmp/x.png" --size 512
 expect_usage colour "--hair-color: 'red'" render --fzt "$tmp/w.fzt" -o "$tmp/x.png" --hair-color red
 expect_usage no-output "--output is required" render --fzt "$tmp/w.fzt"

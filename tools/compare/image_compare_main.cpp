@@ -2,11 +2,13 @@
 // file, for golden tests. Exit 0 within tolerance, 1 outside (writing a diff
 // image), 2 on bad input.
 //   vkhair-compare ACTUAL.png REFERENCE.png --tolerance REF.tolerance.json --diff DIFF.png
+#include "common/cli_value_names.h"
 #include "common/json_doc.h"
 #include "engine/reference/cpu_reference.h"
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <memory>
 
 using namespace vkh;
 
@@ -14,6 +16,7 @@ int main(int argc, char** argv) {
     std::string actual, reference, tolerancePath, diffPath;
     CLI::App app{"vkhair-compare: compare an image with its reference under a tolerance",
                  "vkhair-compare"};
+    app.formatter(std::make_shared<ValueNames>());
     app.add_option("actual", actual, "Image to check (PNG)")->required()->check(CLI::ExistingFile);
     app.add_option("reference", reference, "Reference image (PNG)")->required();
     auto* tol = app.add_option("--tolerance", tolerancePath,

@@ -1,6 +1,7 @@
 // fzt-bake: bakes 3D fuzzy textures (.fzt) from seed strands. Parses flags into
 // Settings, calls the texelgen library, returns an exit code.
 #include "common/atomic_file.h"
+#include "common/cli_value_names.h"
 #include "common/json_doc.h"
 #include "common/tool_main.h"
 #include "interchange/lock_fit.h"
@@ -14,6 +15,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <zlib.h>
 
@@ -351,6 +353,7 @@ int main(int argc, char** argv) {
                  "Recipe format: docs/recipe-format.md; file format: docs/fzt-format.md.\n"
                  "Exit status: 0 success, 1 bad input or failed work, 2 bad usage.",
                  "fzt-bake"};
+    app.formatter(std::make_shared<ValueNames>());
     app.set_version_flag("--version", std::string("fzt-bake ") + VKHAIR_VERSION);
     app.add_option("recipe", s.recipePath, "Bake recipe (JSON)")->check(CLI::ExistingFile);
     app.add_option("-o,--output", s.output, "Write the fuzzy texture here (.fzt)");
