@@ -2,8 +2,8 @@
 # Renders every scene in scenes/ from three sides — its own camera, then
 # turned 120° and 240° about the vertical — into one small strip a scene,
 # docs/images/gallery/NAME.jpg (3 × 192² JPEG, about 20 KB), which the
-# README and scenes/README.md show. fig7_9_strands needs head.hair in the
-# repository root; it is exported first when missing. Run on purpose after a
+# README and scenes/README.md show. fig7_9_strands needs out/head.hair (the
+# README's scratch folder); it is exported first when missing. Run on purpose after a
 # change of the look, from any folder:
 #   tools/gallery.sh              # every scene
 #   tools/gallery.sh fig7_9 bob   # only these
@@ -26,8 +26,9 @@ fi
 for name in "${names[@]}"; do
   scene="scenes/$name.json"
   [ -f "$scene" ] || { echo "gallery: no scene $scene" >&2; exit 1; }
-  if [ "$name" = fig7_9_strands ] && [ ! -f head.hair ]; then
-    "$vkhair" export scenes/fig7_9.json --hair head.hair -q
+  if [ "$name" = fig7_9_strands ] && [ ! -f out/head.hair ]; then
+    mkdir -p out
+    "$vkhair" export scenes/fig7_9.json --hair out/head.hair -q
   fi
   # The scene's own orbit azimuth (every scene here has an orbit camera).
   azimuth=$(grep -o '"azimuth": *-\?[0-9.]*' "$scene" | head -1 | grep -o -- '-\?[0-9.]*$' || echo 0)

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs the README's example commands (its sh blocks' lines that start with
-# build/), in the order written, from a copy of the repository root's
+# build/, and the mkdir of their scratch folder), in the order written, from a copy of the repository root's
 # scenes/ and docs/, with this build's tools and the validation layer on
 # for renders; `vkhair view` is left out (it
 # needs a display: tests/cli/vkhair_view_test.sh covers it).
@@ -22,6 +22,6 @@ while IFS= read -r line; do
   cmd=${cmd//build\/texelgen\/fzt-bake/$bake}
   n=$((n + 1))
   if bash -c "$cmd" >"$tmp/out.txt" 2>&1; then ok; else bad "README command failed: $line: $(tail -3 "$tmp/out.txt")"; fi
-done < <(awk '/^```sh/{inblock=1; next} /^```/{inblock=0} inblock && /^build\//' "$repo/README.md")
+done < <(awk '/^```sh/{inblock=1; next} /^```/{inblock=0} inblock && (/^build\// || /^mkdir /)' "$repo/README.md")
 [ "$n" -ge 10 ] && ok || bad "found only $n README commands"
 finish readme_commands
