@@ -60,6 +60,7 @@ int runView(const RenderFlags& s) {
     cfg.device = s.device;
     cfg.spinDegrees = s.spin;
     cfg.spinFrames = s.spinFrames;
+    cfg.sizeGiven = s.given.count("--size") > 0;
     if (!s.resizeTo.empty()) {
         auto size = parseSize("--resize-to", s.resizeTo);
         if (!size)

@@ -14,16 +14,20 @@ void statistics(const PanelStats& p, bool& exactStats) {
     ImGui::Text("%.1f fps (last frame %.0f ms), GPU %.1f ms",
                 p.lastFrameSecs > 0.0 ? 1.0 / p.lastFrameSecs : 0.0, p.lastFrameSecs * 1e3,
                 st.gpuMs);
-    ImGui::Text("mesh %.1f  slice %.2f  count %.1f  append %.1f  resolve %.1f ms", st.meshMs,
-                st.sliceMs, st.countMs, st.appendMs, st.resolveMs);
-    ImGui::TextUnformatted(describeBrief(st, exactStats).c_str());
+    // Wrapped: the panel is at most 40% of the window wide, and a line cut
+    // at its edge ("append 914.0  re") says nothing.
+    ImGui::TextWrapped("mesh %.1f  slice %.2f  count %.1f  append %.1f  resolve %.1f ms", st.meshMs,
+                       st.sliceMs, st.countMs, st.appendMs, st.resolveMs);
+    ImGui::TextWrapped("%s", describeBrief(st, exactStats).c_str());
     ImGui::Checkbox("exact statistics (slower)", &exactStats);
 }
 
 void light(RenderSettings& s) {
     if (ImGui::CollapsingHeader("Light", ImGuiTreeNodeFlags_DefaultOpen) && !s.lights.empty()) {
         ImGui::SliderFloat3("direction", &s.lights[0].vector.x, -1.0f, 1.0f);
-        ImGui::ColorEdit3("colour", &s.lights[0].color.x);
+        // Linear 0–1, as scenes and flags write colours (ImGui's default is 0–255).
+        ImGui::ColorEdit3("colour", &s.lights[0].color.x,
+                          ImGuiColorEditFlags_Float | ImGuiColorEditFlags_HDR);
         ImGui::Checkbox("shadows (light through hair)", &s.shadows);
     }
 }
@@ -32,7 +36,7 @@ void shading(RenderSettings& s) {
     if (!ImGui::CollapsingHeader("Hair shading", ImGuiTreeNodeFlags_DefaultOpen))
         return;
     Shading& sh = s.shading;
-    bool changed = ImGui::ColorEdit3("hair colour", &sh.hairColor.x);
+    bool changed = ImGui::ColorEdit3("hair colour", &sh.hairColor.x, ImGuiColorEditFlags_Float);
     changed |= ImGui::SliderFloat("ambient", &sh.ambient, 0.0f, 1.0f);
     changed |= ImGui::SliderFloat("Kd", &sh.kd, 0.0f, 2.0f);
     changed |= ImGui::SliderFloat("Ks", &sh.ks, 0.0f, 2.0f);
@@ -146,15 +150,19 @@ PanelResult drawPanel(RenderSettings& settings, SceneEditor& editor, const Panel
                       bool& exactStats) {
     PanelResult r;
     // Docked to the left edge, at most 40% of the window wide and scrolling
-    // within its height, so the image stays visible; collapsed at first in
-    // windows under 600 pixels (the scene sizes), a click opens it.
+    // within its height, so the image stays visible; collapsed to its title
+    // bar at first in windows under 1200 pixels wide (the hair is framed in
+    // the middle, and an open panel of a 960-wide window covered a third of
+    // it), a click opens it.
     const ImVec2 display = ImGui::GetIO().DisplaySize;
+    const float wide = std::max(160.0f, 0.4f * display.x);
     ImGui::SetNextWindowPos(ImVec2(4, 4), ImGuiCond_FirstUseEver);
-    ImGui::SetNextWindowCollapsed(display.x < 600.0f || display.y < 600.0f, ImGuiCond_FirstUseEver);
-    ImGui::SetNextWindowSizeConstraints(ImVec2(160, 0),
-                                        ImVec2(std::max(160.0f, 0.4f * display.x), display.y - 8));
+    ImGui::SetNextWindowCollapsed(display.x < 1200.0f || display.y < 600.0f,
+                                  ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowSize(ImVec2(std::min(wide, 380.0f), 0.0f), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowSizeConstraints(ImVec2(160, 0), ImVec2(wide, display.y - 8));
     ImGui::SetNextWindowBgAlpha(0.8f);
-    ImGui::Begin("vkhair", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
+    ImGui::Begin("vkhair panel", nullptr, ImGuiWindowFlags_None);
     statistics(stats, exactStats);
     light(settings);
     shading(settings);

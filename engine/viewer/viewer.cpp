@@ -13,6 +13,7 @@
 
 #include <GLFW/glfw3.h>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <imgui.h>
@@ -334,6 +335,15 @@ class Viewer {
 
 } // namespace
 
+std::pair<uint32_t, uint32_t> viewerWindowSize(uint32_t w, uint32_t h, bool given, uint32_t fitW,
+                                               uint32_t fitH) {
+    if (given || w == 0 || h == 0)
+        return {w, h};
+    const double k = std::min(double(fitW) / w, double(fitH) / h);
+    return {std::max(64u, uint32_t(std::lround(w * k))),
+            std::max(64u, uint32_t(std::lround(h * k)))};
+}
+
 int runViewer(const ViewerConfig& cfg) {
     auto glfw = GlfwSession::open();
     if (!glfw) {
@@ -384,8 +394,21 @@ int runViewer(const ViewerConfig& cfg) {
         }
         other = std::move(*more);
     }
-    auto window =
-        Window::create(**dev, content->settings.width, content->settings.height, "vkhair view");
+    uint32_t fitW = kViewerWindowFitWidth, fitH = kViewerWindowFitHeight;
+    if (GLFWmonitor* monitor = glfwGetPrimaryMonitor()) {
+        int x = 0, y = 0, w = 0, h = 0;
+        glfwGetMonitorWorkarea(monitor, &x, &y, &w, &h);
+        if (w > 0 && h > 0) // leave room for the window's frame
+            fitW = std::min(fitW, uint32_t(0.9 * w)), fitH = std::min(fitH, uint32_t(0.9 * h));
+    }
+    const auto [winW, winH] = viewerWindowSize(content->settings.width, content->settings.height,
+                                               cfg.sizeGiven, fitW, fitH);
+    if (!cfg.sizeGiven && (winW != content->settings.width || winH != content->settings.height))
+        std::fprintf(stderr,
+                     "vkhair view: a %ux%u window (the scene's %ux%u scaled to fit; "
+                     "--size WxH sets it)\n",
+                     winW, winH, content->settings.width, content->settings.height);
+    auto window = Window::create(**dev, winW, winH, "vkhair view");
     if (!window) {
         std::fprintf(stderr, "%s\n", window.error().message.c_str());
         return 1;

@@ -23,6 +23,7 @@
 
 #include <functional>
 #include <string>
+#include <utility>
 
 namespace vkh {
 
@@ -36,12 +37,23 @@ struct ViewerConfig {
     float spinDegrees = 0.0f; // orbit this much each frame (scripted motion, for measuring)
     int spinFrames = -1;      // spin only for the first this many frames (−1: all)
     uint32_t resizeWidth = 0, resizeHeight = 0; // scripted: resize the window half-way through
+    // --size given: the window is that size. Otherwise the scene's image
+    // size, scaled (up or down, keeping its shape) to fit kViewerWindowFit.
+    bool sizeGiven = false;
     // A second scene shown instead of the first while C is toggled on
     // (empty: none), and its name for the title.
     std::function<Result<PreparedScene>()> loadCompare;
     std::string compareName;
     int switchAtFrame = -1; // scripted: press C once this frame has been presented
 };
+
+// The box a window the scene sizes is scaled to fit (and the display's work
+// area, where smaller): a 256² scene opens at 720², a 1920×1080 one at 960×540.
+constexpr uint32_t kViewerWindowFitWidth = 960, kViewerWindowFitHeight = 720;
+// The window for an image of w × h: itself when given, else scaled to fit
+// fitW × fitH, keeping its aspect (each side at least 64).
+std::pair<uint32_t, uint32_t> viewerWindowSize(uint32_t w, uint32_t h, bool given, uint32_t fitW,
+                                               uint32_t fitH);
 
 int runViewer(const ViewerConfig& config);
 

@@ -42,6 +42,16 @@ if xvfb-run -a -s "-screen 0 640x480x24" "$vkhair" view "$tmp/fit.json" --compar
    "$vkhair" render "$tmp/fit_s.json" --size 160x120 -o "$tmp/cmp_render.png" --validate -q &&
    "$compare" "$tmp/cmp.png" "$tmp/cmp_render.png" --tolerance "$tmp/tol.json" >"$tmp/ccmp"; then ok; else bad "view --compare: $(cat "$tmp/cerr" "$tmp/ccmp" 2>/dev/null)"; fi
 
+# Without --size the window is the scene's image scaled to fit 960×720 (and
+# 90% of the display): fig7_6's 256² opens at 720², on a 640×480 display at
+# 432²; the screenshot is the window's size.
+if xvfb-run -a -s "-screen 0 1280x1024x24" "$vkhair" view "$scenes/fig7_6.json" --frames 2 \
+     --screenshot "$tmp/fit.png" 2>"$tmp/ferr" && grep -q "a 720x720 window (the scene's 256x256 scaled to fit" "$tmp/ferr" &&
+   python3 -c 'import struct,sys; b=open(sys.argv[1],"rb").read(); sys.exit(struct.unpack(">II", b[16:24]) != (720, 720))' "$tmp/fit.png"
+then ok; else bad "window fitted to 960x720: $(cat "$tmp/ferr")"; fi
+if xvfb-run -a -s "-screen 0 640x480x24" "$vkhair" view "$scenes/fig7_6.json" --frames 1 2>"$tmp/ferr" &&
+   grep -q "a 432x432 window" "$tmp/ferr"; then ok; else bad "window fitted to the display: $(cat "$tmp/ferr")"; fi
+
 # Resizing the window half-way: the swapchain is remade, validation stays
 # quiet, and the final screenshot has the new size and equals a render of it.
 if xvfb-run -a -s "-screen 0 640x480x24" "$vkhair" view "$scenes/fig7_6.json" --size 160x120 \
