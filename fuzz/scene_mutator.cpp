@@ -4,9 +4,10 @@
 // parsed document instead: it changes one to three values (a number to a
 // boundary of the kind counts and sizes have, a string or key to another from
 // the same document, an array grown or cut, a member dropped, renamed or
-// copied from elsewhere) and writes valid JSON back. Inputs that do not
-// parse, and one mutation in four, go to libFuzzer's byte mutator (all of
-// them with VKHAIR_FUZZ_BYTES_ONLY set, to compare).
+// copied from elsewhere) and writes valid JSON back. One mutation in four
+// goes to libFuzzer's byte mutator (all of them with VKHAIR_FUZZ_BYTES_ONLY
+// set, to compare), and so does half of those of inputs that do not parse;
+// the other half mutate the last document that did.
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -176,8 +177,19 @@ extern "C" size_t LLVMFuzzerCustomMutator(uint8_t* data, size_t size, size_t max
     Json::Value doc;
     // VKHAIR_FUZZ_BYTES_ONLY: libFuzzer's byte mutator alone, to compare.
     static const bool bytesOnly = std::getenv("VKHAIR_FUZZ_BYTES_ONLY") != nullptr;
-    if (bytesOnly || rng() % 4 == 0 || !parseJson(data, size, doc))
+    if (bytesOnly || rng() % 4 == 0)
         return LLVMFuzzerMutate(data, size, maxSize);
+    // The corpus fills with byte mutants that are not JSON (each new parser
+    // error path is coverage); half the time one of those is replaced by the
+    // last document that parsed, so most mutants stay documents.
+    static std::string lastGood;
+    if (parseJson(data, size, doc)) {
+        lastGood.assign(reinterpret_cast<const char*>(data), size);
+    } else if (lastGood.empty() || rng() % 2 == 0 ||
+               !parseJson(reinterpret_cast<const uint8_t*>(lastGood.data()), lastGood.size(),
+                          doc)) {
+        return LLVMFuzzerMutate(data, size, maxSize);
+    }
     std::vector<Json::Value*> values;
     std::vector<std::string> words;
     collect(doc, values, words);
