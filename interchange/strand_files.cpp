@@ -250,11 +250,12 @@ Result<StrandModel> parseHairSalon(const uint8_t* data, size_t size, const std::
         if (n < 0)
             return r.fail(at, "strand " + std::to_string(i) + ": negative point count " +
                                   std::to_string(n));
+        // Named at the count that asks too much, not at the end of the file.
         if (!r.room(12ull * uint64_t(n)))
-            return r.fail(size, "truncated in strand " + std::to_string(i) + ": " +
-                                    std::to_string(n) + " points need " +
-                                    std::to_string(12ull * uint64_t(n)) + " bytes, " +
-                                    std::to_string(size - r.at) + " are left");
+            return r.fail(at, "strand " + std::to_string(i) + "'s point count " +
+                                  std::to_string(n) + " needs " +
+                                  std::to_string(12ull * uint64_t(n)) + " bytes; the file is " +
+                                  "truncated: " + std::to_string(size - r.at) + " are left");
         if (n == 0)
             continue; // a root without hair: nothing to keep
         m.counts.push_back(uint32_t(n));

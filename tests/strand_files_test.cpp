@@ -205,7 +205,11 @@ TEST(StrandFiles, CountsClaimingMoreThanTheFileAreRefusedBeforeAllocating) {
     std::memcpy(e.data() + 4, &lots, 4);
     auto t = parseHairSalon(e.data(), e.size(), "lie.data");
     ASSERT_FALSE(t);
-    EXPECT_NE(t.error().message.find("truncated in strand 0"), std::string::npos);
+    // Named at the count (byte 4), not at the end of the file (issue #23).
+    EXPECT_NE(t.error().message.find("lie.data: byte 4: strand 0's point count 1000000 needs "
+                                     "12000000 bytes; the file is truncated: 12 are left"),
+              std::string::npos)
+        << t.error().message;
 }
 
 // A valid model followed by 150 GiB of nothing (a sparse file: no disk

@@ -44,6 +44,13 @@ def cases(build, tmp):
     yield "grow-4096", "grow.count 4096 on the head, 256²", [
         vkhair, "render", write(tmp, "grow4096", s), "-o", out("grow.png"), "-q"]
 
+    s = load_scene("bob.json")
+    for node in s["nodes"]:
+        if "grow" in node:
+            node["grow"]["count"] = 800
+    yield "grow-800", "bob with 800 grown clusters, 256² (the most that fit lavapipe)", [
+        vkhair, "render", write(tmp, "grow800", s), "-o", out("grow800.png"), "-q"]
+
     s = load_scene("fig7_5.json")
     s["nodes"][0]["drape"]["grid"] = 256
     yield "drape-256", "a 256 × 256 drape grid (4000 steps at most)", [
@@ -54,7 +61,11 @@ def cases(build, tmp):
     yield "drape-beside", "the same grid dropped beside the head (refused)", [
         vkhair, "drape", write(tmp, "drapebeside", s)]
 
-    yield "frame-4096-aa4", "fig7_9 at 4096² and --antialias 4 (lowered, with a warning)", [
+    yield "frame-4096", "fig7_9 at 4096² (its antialias 2 lowered to fit, with a warning)", [
+        vkhair, "render", os.path.join(ROOT, "scenes", "fig7_9.json"), "-o", out("big.png"),
+        "--size", "4096x4096", "-q"]
+
+    yield "frame-4096-aa4", "fig7_9 at 4096², --antialias 4 asked for (refused: 4 GiB)", [
         vkhair, "render", os.path.join(ROOT, "scenes", "fig7_9.json"), "-o", out("big.png"),
         "--size", "4096x4096", "--antialias", "4", "-q"]
 
