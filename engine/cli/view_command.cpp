@@ -14,8 +14,9 @@ CLI::App* addViewCommand(CLI::App& app, RenderFlags& s) {
                 "when the file changes), C switches to the --compare scene and back");
     addRenderOptions(view, s);
     view->add_option("--frames", s.frames,
-                     "Exit after this many frames (scripted runs), and once the view has "
-                     "refined after the last camera move")
+                     "Exit after this many frames presented (scripted runs), and once the view "
+                     "has refined after the last camera move; the report counts the frames "
+                     "rendered apart from those presented again unchanged")
         ->check(CLI::Range(0, 1000000));
     view->add_option("--resize-to", s.resizeTo,
                      "Scripted runs: resize the window to WxH half-way through --frames");

@@ -78,13 +78,15 @@ struct FrameClock {
         (moving ? movingSecs : stillSecs) += lastFrameSecs;
     }
     void report() const {
+        // Rendered frames and their rates first: the loop's presentations of
+        // an unchanged view cost nothing and say nothing of the renderer.
         std::fprintf(stderr,
-                     "vkhair view: %d frames, %.1f fps (rendered — moving: %d frames at %.1f fps, "
-                     "a third of the resolution; still: %d frames at %.1f fps; the rest "
-                     "unchanged, presented again)\n",
-                     frames, frames / std::max(secondsSince(start), 1e-6), movingFrames,
+                     "vkhair view: rendered %d frames (moving: %d frames at %.1f fps, a third of "
+                     "the resolution; still: %d frames at %.1f fps), presented %d times in "
+                     "%.2f s (an unchanged view is presented again, not rendered)\n",
+                     movingFrames + stillFrames, movingFrames,
                      movingFrames / std::max(movingSecs, 1e-9), stillFrames,
-                     stillFrames / std::max(stillSecs, 1e-9));
+                     stillFrames / std::max(stillSecs, 1e-9), frames, secondsSince(start));
         if (stops > 0)
             std::fprintf(stderr,
                          "vkhair view: full resolution %.3f s after the camera stopped (worst of "
