@@ -151,15 +151,18 @@ Status shadingFlags(const RenderFlags& s, Shading& sh) {
             return c.error();
         sh.hairColor = *c;
     }
-    if (s.ambient >= 0)
+    // One way to say "given" for every flag (a negative value once meant
+    // "not given", so --ambient -1 was ignored without a word).
+    const auto given = [&](const char* f) { return s.given.count(f) > 0; };
+    if (given("--ambient"))
         sh.ambient = s.ambient;
-    if (s.kd >= 0)
+    if (given("--kd"))
         sh.kd = s.kd;
-    if (s.ks >= 0)
+    if (given("--ks"))
         sh.ks = s.ks;
-    if (s.exponent >= 0)
+    if (given("--exponent"))
         sh.exponent = s.exponent;
-    if (s.densityScale >= 0)
+    if (given("--density-scale"))
         sh.densityScale = s.densityScale;
     if (!s.hairModel.empty())
         sh.model = s.hairModel == "lobes" ? Shading::Model::kLobes : Shading::Model::kKajiyaKay;

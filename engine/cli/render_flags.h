@@ -34,7 +34,9 @@ struct RenderFlags {
     float fov = 40.0f;
     std::vector<std::string> lights;
     std::string hairColor;
-    float ambient = -1, kd = -1, ks = -1, exponent = -1, densityScale = -1;
+    // Shading's own defaults; applied where given (`given`), as every flag.
+    float ambient = Shading{}.ambient, kd = Shading{}.kd, ks = Shading{}.ks,
+          exponent = Shading{}.exponent, densityScale = Shading{}.densityScale;
     std::string hairModel;
     float lobeShift = -7.0f, lobeWidth = 8.0f, transmission = 0.5f;
     float sliceSpacing = 1.0f;

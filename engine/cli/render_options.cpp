@@ -77,12 +77,17 @@ void addRenderOptions(CLI::App* c, RenderFlags& s) {
     c->add_option("--hair-color", s.hairColor,
                   "Hair albedo R,G,B, linear (default 0.55,0.36,0.2; given, it overrides every "
                   "hair material of a scene, as the other shading flags do)");
-    c->add_option("--ambient", s.ambient, "Ambient term (default 0.12)");
+    // The ranges a scene's attributes take (docs/scene-format.md).
+    c->add_option("--ambient", s.ambient, "Ambient term (default 0.12)")
+        ->check(CLI::Range(0.0, 10.0));
     c->add_option("--kd", s.kd,
                   "Kajiya-Kay diffuse coefficient Kd (default 0.88: with the ambient 0.12 a lit "
-                  "strand returns its albedo)");
-    c->add_option("--ks", s.ks, "Kajiya-Kay specular coefficient (default 0.3)");
-    c->add_option("--exponent", s.exponent, "Kajiya-Kay Phong exponent p (default 40)");
+                  "strand returns its albedo)")
+        ->check(CLI::Range(0.0, 10.0));
+    c->add_option("--ks", s.ks, "Kajiya-Kay specular coefficient (default 0.3)")
+        ->check(CLI::Range(0.0, 10.0));
+    c->add_option("--exponent", s.exponent, "Kajiya-Kay Phong exponent p (default 40)")
+        ->check(CLI::Range(0.0, 10000.0));
     c->add_option("--hair-model", s.hairModel,
                   "Hair shading: kajiya-kay (thesis eq. 6.1-6.2) or lobes (R, TRT, TT after "
                   "Marschner et al.; default kajiya-kay, a scene's \"model\" otherwise)")
@@ -97,7 +102,8 @@ void addRenderOptions(CLI::App* c, RenderFlags& s) {
         ->check(CLI::Range(0.0, 10.0))
         ->capture_default_str();
     c->add_option("--density-scale", s.densityScale,
-                  "Optical depth per unit density per cell crossed (default 1)");
+                  "Optical depth per unit density per cell crossed (default 1)")
+        ->check(CLI::Range(0.0, 1000.0));
     c->add_option("--slice-spacing", s.sliceSpacing,
                   "Slice spacing in cells crossed along the view (1 = one slice per cell)")
         ->check(CLI::Range(0.05, 16.0))

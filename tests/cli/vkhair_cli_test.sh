@@ -62,6 +62,9 @@ if grep -q -- "-o,--output FILE REQUIRED" "$tmp/help.render" && grep -q -- "--si
    grep -q -- "--shadows {on,off}=on" "$tmp/help.render" && grep -q -- "--antialias UINT in \[1, 4\]=2" "$tmp/help.render" &&
    grep -q -- "--up {y,z}=y" "$tmp/help.export"; then ok
 else bad "help placeholders: $(grep -E 'output|size|target|hair-color|shadows|antialias' "$tmp/help.render")"; fi
+# A shading flag out of its range is bad usage (a negative value once meant
+# "not given" and was ignored without a word).
+expect_usage ambient-negative "--ambient: Value -1 not in range" render --fzt "$tmp/w.fzt" -o "$tmp/x.png" --ambient -1
 expect_usage size "--size: expected WxH" render --fzt "$tmp/w.fzt" -o "$tmp/x.png" --size 512
 expect_usage colour "--hair-color: 'red'" render --fzt "$tmp/w.fzt" -o "$tmp/x.png" --hair-color red
 expect_usage no-output "--output is required" render --fzt "$tmp/w.fzt"
