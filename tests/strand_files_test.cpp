@@ -2,9 +2,9 @@
 // optional array present and absent, and every kind of damage refused with a
 // byte offset (every prefix, random bit flips, counts claiming more than the
 // file holds).
+#include "interchange/file_axes.h"
 #include "interchange/lock_fit.h"
 #include "interchange/strand_files.h"
-#include "interchange/file_axes.h"
 #include "interchange/vdb_export.h"
 #include "texelgen/baker.h"
 
