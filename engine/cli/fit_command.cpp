@@ -67,7 +67,9 @@ CLI::App* addFitCommand(CLI::App& app, FitCommandOptions& o) {
                     "their RMS spread about it (fewer control points when larger)")
         ->check(CLI::Range(0.01, 10.0))
         ->capture_default_str();
-    fit->add_option("--width", o.width,
+    // --strand-width, as `vkhair render MODEL` names the same thing; --width
+    // stays as its first name was.
+    fit->add_option("--strand-width,--width", o.width,
                     "Every strand's width in model units (needed for .data, which has none; "
                     "default: the .hair file's thickness)")
         ->check(CLI::PositiveNumber);
@@ -95,8 +97,9 @@ int runFit(const FitCommandOptions& o) {
             return fail(w.error().message);
     const std::string ext = extensionOf(o.model);
     if (ext == ".data" && !(o.width > 0.0))
-        return usage(o.model + ": a .data model has no strand widths: give --width (model units, "
-                               "e.g. 0.0001 for 0.1 mm hair in metres)");
+        return usage(o.model +
+                     ": a .data model has no strand widths: give --strand-width (model units, "
+                     "e.g. 0.0001 for 0.1 mm hair in metres)");
     auto model = readStrandFile(o.model);
     if (!model)
         return fail(model.error().message);

@@ -295,7 +295,12 @@ head -c 300 "$tmp/e.hair" >"$tmp/trunc.hair"
 expect_fail fit-trunc "trunc.hair: byte 300: truncated" fit "$tmp/trunc.hair" -o "$tmp/out/f.json"
 expect_fail fit-nodir "does not exist" fit "$tmp/e.hair" -o "$tmp/nodir/f.json"
 expect_fail fit-ext "must be a .json" fit "$tmp/e.hair" -o "$tmp/out/f.png"
-expect_fail fit-data-width "give --width" fit "$tmp/e.data" -o "$tmp/out/f.json"
+expect_fail fit-data-width "give --strand-width" fit "$tmp/e.data" -o "$tmp/out/f.json"
+# The same name as `vkhair render MODEL --strand-width`; --width still works.
+mkdir -p "$tmp/fitw"
+if "$vkhair" fit "$tmp/e.data" -o "$tmp/fitw/a.json" --strand-width 0.0002 --clusters 4 --texture-resolution 8 -q &&
+   "$vkhair" fit "$tmp/e.data" -o "$tmp/fitw/b.json" --width 0.0002 --clusters 4 --texture-resolution 8 -q &&
+   cmp -s "$tmp/fitw/a.fit0.fzt" "$tmp/fitw/b.fit0.fzt"; then ok; else bad "fit --strand-width / --width"; fi
 printf 'HAIR' >"$tmp/one.hair"; head -c 124 /dev/zero >>"$tmp/one.hair"
 expect_fail fit-empty "one.hair" fit "$tmp/one.hair" -o "$tmp/out/f.json"
 expect_fail fit-clusters "--clusters" fit "$tmp/e.hair" -o "$tmp/out/f.json" --clusters 0
