@@ -1,6 +1,5 @@
 #include "common/budget.h"
 
-#include <cmath>
 #include <sstream>
 
 namespace vkh {
@@ -33,13 +32,6 @@ Status checkBudget(const std::string& where, const std::string& what,
         asked << "more than 2^64";
     return makeError(where, ": ", what, " asks for ", asked.str(), " ", unit,
                      ", over the limit of ", limit, "; ", how);
-}
-
-std::optional<uint64_t> countFrom(double x) {
-    // 2^64 is exact in a double; every double below it fits.
-    if (!(x >= 0.0 && x < 18446744073709551616.0))
-        return std::nullopt;
-    return uint64_t(x);
 }
 
 } // namespace vkh

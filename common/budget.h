@@ -6,7 +6,6 @@
 //
 //   VKH_TRY(checkBudget(where, "the drape", {nx, nz, steps, iterations}, kDrapeWork,
 //                       "constraint projections", "lower 'steps' or 'grid'"));
-//   auto tiles = countFrom(std::ceil(length / repeat)); // nullopt: NaN, < 0 or ≥ 2^64
 //   int rings = clampedTo<int>(std::ceil(length / radius), 8, 512); // any double
 #include "common/result.h"
 
@@ -25,11 +24,6 @@ std::optional<uint64_t> productOf(std::initializer_list<uint64_t> factors);
 Status checkBudget(const std::string& where, const std::string& what,
                    std::initializer_list<uint64_t> factors, uint64_t limit, const std::string& unit,
                    const std::string& how);
-
-// A double from a file or flag as a count: nullopt for NaN, a negative value
-// or one at or past 2^64 (where a plain cast is undefined behaviour); else
-// the value truncated toward zero.
-std::optional<uint64_t> countFrom(double x);
 
 // x clamped to [lo, hi] before it becomes an integer, NaN giving lo: a
 // plain cast of a value past the type's range (a length over a radius of

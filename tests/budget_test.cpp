@@ -33,15 +33,3 @@ TEST(Budget, TheLimitItselfPassesAndOneMoreIsRefusedWithTheNumbers) {
               std::string::npos)
         << wrapped.error().message;
 }
-
-TEST(Budget, CountsFromDoublesRefuseWhatACastCouldNotHold) {
-    EXPECT_EQ(countFrom(0.0), 0u);
-    EXPECT_EQ(countFrom(3.99), 3u);
-    EXPECT_EQ(countFrom(std::ldexp(1.0, 63)), uint64_t(1) << 63);
-    EXPECT_EQ(countFrom(std::nextafter(std::ldexp(1.0, 64), 0.0)), 0xFFFFFFFFFFFFF800u);
-    EXPECT_EQ(countFrom(std::ldexp(1.0, 64)), std::nullopt);
-    EXPECT_EQ(countFrom(1.6e300), std::nullopt);
-    EXPECT_EQ(countFrom(-1e-300), std::nullopt);
-    EXPECT_EQ(countFrom(std::numeric_limits<double>::quiet_NaN()), std::nullopt);
-    EXPECT_EQ(countFrom(std::numeric_limits<double>::infinity()), std::nullopt);
-}

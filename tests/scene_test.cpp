@@ -196,7 +196,7 @@ TEST(Scene, EveryClassOfMalformedSceneNamesFileLineAndField) {
             R"("nodes": [{"clusters": [{"points": [[0, 0, 0], [0, 0, 1e300]], "attributes": {"texture": "c"}}]}]})",
         "field 'nodes[0].clusters[0].points[1]': 1e+300 is beyond the ±1000000");
     expect(head + R"("nodes": [{"transform": {"scale": 1e7}}]})",
-           "field 'nodes[0].transform.scale': beyond the ±1e6");
+           "field 'nodes[0].transform.scale': 10000000 is beyond the ±1000000");
     expect(
         head +
             R"("nodes": [{"transform": {"scale": 1e5}, "children": [{"transform": {"scale": 1e5}, "clusters": [{"points": [[0, 0, 0], [0, 0, 1]], "attributes": {"texture": "c"}}]}]}]})",

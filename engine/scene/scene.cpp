@@ -15,19 +15,29 @@ namespace fs = std::filesystem;
 
 namespace scene_parse {
 
+namespace {
+
+// A finite number within ±kMaxSceneCoordinate: past it the float geometry
+// overflows (a point at 1e300 became inf, and its spline NaN); no position,
+// colour, direction, scale or matrix entry needs it.
+Result<double> sceneNumber(const JsonDoc& doc, const Json::Value& v, const std::string& field) {
+    auto x = jsonFiniteNumber(doc, v, field);
+    if (x && !(std::fabs(*x) <= kMaxSceneCoordinate))
+        return makeError(doc.where(v), ": field '", field, "': ", *x, " is beyond the ±",
+                         kMaxSceneCoordinate, " a scene's numbers may hold (metres)");
+    return x;
+}
+
+} // namespace
+
 Result<glm::dvec3> vec3At(const JsonDoc& doc, const Json::Value& v, const std::string& field) {
     if (!v.isArray() || v.size() != 3)
         return makeError(doc.where(v), ": field '", field, "': expected [x, y, z]");
     glm::dvec3 out(0.0);
     for (Json::ArrayIndex i = 0; i < 3; ++i) {
-        auto c = jsonFiniteNumber(doc, v[i], field);
+        auto c = sceneNumber(doc, v[i], field);
         if (!c)
             return c.error();
-        // Past this the float geometry overflows (a point at 1e300 became
-        // inf, and its spline NaN); no position, colour or direction needs it.
-        if (!(std::fabs(*c) <= kMaxSceneCoordinate))
-            return makeError(doc.where(v[i]), ": field '", field, "': ", *c, " is beyond the ±",
-                             kMaxSceneCoordinate, " a scene's numbers may hold (metres)");
         out[int(i)] = *c;
     }
     return out;
@@ -141,13 +151,9 @@ Result<glm::mat4> parseTransform(Ctx& c, const Json::Value& v, const std::string
         if (!mv->isArray() || mv->size() != 16)
             return f.error(*mv, "field '" + f.fieldName("matrix") + "': expected 16 numbers");
         for (Json::ArrayIndex i = 0; i < 16; ++i) {
-            auto x = jsonFiniteNumber(c.doc, (*mv)[i], f.fieldName("matrix"));
+            auto x = sceneNumber(c.doc, (*mv)[i], f.fieldName("matrix"));
             if (!x)
                 return x.error();
-            if (!(std::fabs(*x) <= kMaxSceneCoordinate))
-                return makeError(c.doc.where((*mv)[i]), ": field '", f.fieldName("matrix"),
-                                 "': ", *x, " is beyond the ±", kMaxSceneCoordinate,
-                                 " a scene's numbers may hold");
             m[int(i / 4)][int(i % 4)] = float(*x);
         }
     }
@@ -171,13 +177,9 @@ Result<glm::mat4> parseTransform(Ctx& c, const Json::Value& v, const std::string
     }
     if (const Json::Value* sv = f.get("scale")) {
         if (sv->isNumeric()) {
-            auto x = jsonFiniteNumber(c.doc, *sv, f.fieldName("scale"));
+            auto x = sceneNumber(c.doc, *sv, f.fieldName("scale"));
             if (!x)
                 return x.error();
-            if (!(std::fabs(*x) <= kMaxSceneCoordinate))
-                return f.error(*sv, "field '" + f.fieldName("scale") +
-                                        "': beyond the ±1e6 a "
-                                        "scene's numbers may hold");
             s = glm::vec3(float(*x));
         } else {
             auto x = vec3At(c.doc, *sv, f.fieldName("scale"));
