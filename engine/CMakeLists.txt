@@ -16,7 +16,7 @@ target_link_libraries(vkhair_hair_planning PUBLIC vkhair_render_common PRIVATE v
 # renderer and its passes).
 add_library(vkhair_engine STATIC
   vk/device.cpp vk/gpu_resources.cpp vk/gpu_timer.cpp vk/pipeline.cpp vk/vk_check.cpp
-  hair/append_pass.cpp hair/frame_targets.cpp hair/hair_renderer.cpp hair/hair_textures.cpp hair/mesh_pass.cpp
+  hair/accumulate_pass.cpp hair/append_pass.cpp hair/frame_targets.cpp hair/hair_renderer.cpp hair/hair_textures.cpp hair/mesh_pass.cpp
   hair/resolve_pass.cpp hair/slice_passes.cpp
   bench/baseline_fill.cpp)
 target_include_directories(vkhair_engine PUBLIC ${PROJECT_SOURCE_DIR})

@@ -3,6 +3,7 @@
 find_program(GLSLC glslc REQUIRED)
 set(VKHAIR_SHADER_SOURCES
   slice.comp cluster_slice.comp mesh.vert mesh.frag hair_append.vert hair_append.frag resolve.comp resolve_sort.comp
+  accumulate.comp
   strand_append.vert
   baseline_fill.vert baseline_fill.frag)
 set(VKHAIR_SHADER_OUT ${CMAKE_BINARY_DIR}/shaders)

@@ -1,7 +1,7 @@
 #version 460
 // Append pass for explicit strands (scene `strands`, vkhair export's .hair):
 // every segment a camera-facing ribbon of its world width, drawn at least a
-// pixel wide; a thinner strand covers that fraction of its pixel (coverage
+// pixel wide (a sample's cell of a pixel, u.strandLod.y); a thinner strand covers that fraction of its pixel (coverage
 // antialiasing), which becomes the node's opacity in hair_append.frag
 // (kStrands). Points: xyz as float bits and w packed (shared/strand_points.h).
 //
@@ -98,7 +98,7 @@ void main() {
     }
     vec2 size = vec2(u.counts.zw);
     float widthPx = pixelsWide(p, perp, width) / kept;
-    float drawnPx = max(widthPx, 1.0);
+    float drawnPx = max(widthPx, u.strandLod.y);
     vec2 d = (q1.xy / q1.w - q0.xy / q0.w) * size;
     vec2 n = dot(d, d) > 1e-12 ? normalize(vec2(-d.y, d.x)) : vec2(1.0, 0.0);
     c.xy += n * (side * drawnPx / size) * c.w;

@@ -1,5 +1,7 @@
 #include "engine/frame/render_settings.h"
 
+#include "common/check.h"
+
 #include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
@@ -21,12 +23,48 @@ Camera frameCamera(const RenderSettings& s) {
     return s.camera.clippedTo(s.boundsMin, s.boundsMax);
 }
 
+SubPixel subPixelSample(uint32_t n, uint32_t k) {
+    VKH_ASSERT(n >= 1);
+    VKH_ASSERT_LT(k, n * n);
+    // Cells in the order of their bit-reversed Morton code: 2 × 2 cells
+    // before any of their quarters, so that every prefix of 4^m samples is
+    // one a quadrant at each level. A grid that is not a power of two takes
+    // the power of two above it and skips the cells outside.
+    uint32_t bits = 0;
+    while ((1u << bits) < n)
+        ++bits;
+    uint32_t seen = 0;
+    for (uint32_t code = 0; code < (1u << (2 * bits)); ++code) {
+        uint32_t rev = 0;
+        for (uint32_t b = 0; b < 2 * bits; ++b)
+            rev |= ((code >> b) & 1u) << (2 * bits - 1 - b);
+        uint32_t x = 0, y = 0;
+        for (uint32_t b = 0; b < bits; ++b) {
+            x |= ((rev >> (2 * b)) & 1u) << b;
+            y |= ((rev >> (2 * b + 1)) & 1u) << b;
+        }
+        if (x >= n || y >= n || seen++ != k)
+            continue;
+        return {glm::vec2((float(x) + 0.5f) / float(n) - 0.5f, (float(y) + 0.5f) / float(n) - 0.5f),
+                n};
+    }
+    VKH_ASSERT(false); // unreachable: the loop meets every cell
+    return {};
+}
+
 gpu::FrameUniforms makeFrameUniforms(const RenderSettings& s, const VolumePlacement& v,
-                                     std::array<uint32_t, 3> res, uint32_t nodeCapacity) {
+                                     std::array<uint32_t, 3> res, uint32_t nodeCapacity,
+                                     const SubPixel& sub) {
     gpu::FrameUniforms u{};
     const Camera c = frameCamera(s);
     float aspect = float(s.width) / float(s.height);
-    u.viewProj = c.projection(aspect) * c.view();
+    // A sample off the pixel's centre: the image moves the other way, by the
+    // offset in normalized device coordinates (2 per frame width; +y is down
+    // the image, as Vulkan's framebuffer).
+    const glm::mat4 shift =
+        glm::translate(glm::mat4(1.0f), glm::vec3(-2.0f * sub.offset.x / float(s.width),
+                                                  -2.0f * sub.offset.y / float(s.height), 0.0f));
+    u.viewProj = shift * c.projection(aspect) * c.view();
     u.invViewProj = glm::inverse(u.viewProj);
     u.texToWorld = v.texToWorld;
     u.worldToTex = glm::inverse(v.texToWorld);
@@ -76,7 +114,8 @@ gpu::FrameUniforms makeFrameUniforms(const RenderSettings& s, const VolumePlacem
                              (s.fullListStats ? VKH_FRAME_FULL_STATS : 0u),
                          0u, 0u, 0u);
     u.shadowLights = glm::ivec4(-1, -1, -1, -1);
-    u.strandLod = glm::vec4(std::max(s.strandLodPixels, 0.0f), 0.0f, 0.0f, 0.0f);
+    u.strandLod = glm::vec4(std::max(s.strandLodPixels, 0.0f), 1.0f / float(std::max(sub.grid, 1u)),
+                            0.0f, 0.0f);
     return u;
 }
 

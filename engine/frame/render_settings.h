@@ -118,14 +118,30 @@ struct VolumePlacement {
     static VolumePlacement standing(float size = 1.0f);
 };
 
+// Where a frame samples its pixels: one sample of a grid of grid × grid a
+// pixel, at `offset` pixels from the pixel's centre (x right, y down the
+// image). The default is the centre, one sample a pixel. Pixel-sized
+// minimums (a strand's drawn width) are then 1/grid of a pixel, so that
+// the grid's frames, averaged, are the frame rendered grid× wider and
+// higher and box-filtered down (HairRenderer::renderProgressive).
+struct SubPixel {
+    glm::vec2 offset{0.0f};
+    uint32_t grid = 1;
+};
+// Sample k (0 ≤ k < n²) of an n × n grid, in the order progressive
+// refinement takes them: each prefix spread over the pixel (the four
+// quadrants before any second sample in one), every cell once.
+SubPixel subPixelSample(uint32_t n, uint32_t k);
+
 // The camera the frame is drawn with: s.camera with its near and far planes
 // fitted to s's bounds (unless the camera fixes them).
 Camera frameCamera(const RenderSettings& s);
 
 // The per-frame constants of the hair passes: view, shading, and the slicing
 // geometry (spacing from the texture's resolution along the view, the box's
-// extent along the view).
+// extent along the view), for the frame's samples at `sub`.
 gpu::FrameUniforms makeFrameUniforms(const RenderSettings& s, const VolumePlacement& v,
-                                     std::array<uint32_t, 3> resolution, uint32_t nodeCapacity);
+                                     std::array<uint32_t, 3> resolution, uint32_t nodeCapacity,
+                                     const SubPixel& sub = {});
 
 } // namespace vkh

@@ -2,6 +2,7 @@
 
 #include "common/check.h"
 #include "common/progress.h"
+#include "engine/hair/accumulate_pass.h"
 #include "engine/hair/append_pass.h"
 #include "engine/hair/bucket_plan.h"
 #include "engine/hair/cluster_lod.h"
@@ -38,6 +39,7 @@ struct HairRenderer::Impl {
     ClusterSlicePass clusters;
     AppendPass append;
     ResolvePass resolve;
+    AccumulatePass accumulate;
     GpuTimer timer;
     UniqueQueryPool fragmentQuery; // fragment shader invocations of the append pass, if available
 
@@ -64,6 +66,11 @@ struct HairRenderer::Impl {
     // and still), and switching back then costs no allocation, no first touch
     // of fresh memory and no counting pass.
     FrameTargets spare;
+    // Progressive refinement's running image (made at its first frame's size)
+    // and whether the last frame was one of its samples (outputImage() is it).
+    Image running;
+    uint32_t runningWidth = 0, runningHeight = 0, runningSamples = 0;
+    bool showRunning = false;
     bool descriptorsStale = true;
 
     void sceneChanged() {
@@ -108,11 +115,11 @@ struct HairRenderer::Impl {
     }
 
     gpu::FrameUniforms uniforms(const RenderSettings& s, const VolumePlacement& placement,
-                                uint32_t capacity, bool shadowsOn) const {
+                                uint32_t capacity, bool shadowsOn, const SubPixel& sub) const {
         RenderSettings clamped = s;
         clamped.maxSlices = std::min(s.maxSlices, BoxSlicePass::kMaxSlices);
         gpu::FrameUniforms u =
-            makeFrameUniforms(clamped, placement, atlas.firstResolution, capacity);
+            makeFrameUniforms(clamped, placement, atlas.firstResolution, capacity, sub);
         for (size_t i = 0; i < atlas.slots.size(); ++i)
             u.volumeSlot[i] = atlas.slots[i], u.volumeOrigin[i] = atlas.origins[i];
         u.volumeAtlas = atlas.inverseSize;
@@ -247,12 +254,44 @@ struct HairRenderer::Impl {
         return needed;
     }
 
-    RgbaImage readOutput() {
+    // The running image averaged over one more sample: the frame just
+    // resolved, sample k of its grid.
+    void accumulateSample(uint32_t k) {
+        if (running.get() == VK_NULL_HANDLE || runningWidth != targets.width ||
+            runningHeight != targets.height) {
+            VKH_ASSERT_EQ(k, 0u); // a new size starts with its first sample
+            dev.waitIdle();
+            running = Image::create(dev, VK_IMAGE_TYPE_2D, {targets.width, targets.height, 1},
+                                    kOutputFormat,
+                                    VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
+            runningWidth = targets.width, runningHeight = targets.height;
+            VkCommandBuffer cmd = dev.beginCommands();
+            transitionImage(cmd, running.get(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL,
+                            VK_PIPELINE_STAGE_2_NONE, 0, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                            VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT);
+            dev.submitAndWait(cmd);
+        }
+        VKH_ASSERT_LE(k, runningSamples); // in order: k = 0 restarts, else the next
+        // The views change when the targets swap sizes: written each sample
+        // (nothing is in flight between frames).
+        DescriptorWrites w;
+        accumulate.writeDescriptors(w, targets.output.view(), running.view());
+        w.submit(dev.device());
+        VkCommandBuffer cmd = dev.beginCommands();
+        accumulate.record(cmd, targets.width, targets.height, k);
+        memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                      VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                      VK_ACCESS_2_MEMORY_READ_BIT);
+        dev.submitAndWait(cmd);
+        runningSamples = k + 1;
+    }
+
+    RgbaImage readOutput(bool fromRunning = false) {
         VkCommandBuffer cmd = dev.beginCommands();
         VkBufferImageCopy region{};
         region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
         region.imageExtent = {targets.width, targets.height, 1};
-        VkImage out = targets.output.get();
+        VkImage out = fromRunning ? running.get() : targets.output.get();
         transitionImage(cmd, out, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
                         VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                         VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
@@ -290,8 +329,12 @@ Result<std::unique_ptr<HairRenderer>> HairRenderer::create(Device& device) {
         return resolve.error();
     std::unique_ptr<HairRenderer> r(new HairRenderer(device));
     VkDevice dev = device.device();
+    auto accumulate = AccumulatePass::create(device);
+    if (!accumulate)
+        return accumulate.error();
     r->m_impl.reset(new Impl{device, std::move(*mesh), std::move(*box), std::move(*clusters),
-                             std::move(*append), std::move(*resolve), GpuTimer(device)});
+                             std::move(*append), std::move(*resolve), std::move(*accumulate),
+                             GpuTimer(device)});
     Impl& m = *r->m_impl;
     if (device.pipelineStatistics()) {
         VkQueryPoolCreateInfo sqi{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
@@ -489,7 +532,7 @@ Status HairRenderer::checkClusters(const ClusterRings& rings, const RenderSettin
 }
 
 VkImage HairRenderer::outputImage() const {
-    return m_impl->targets.output.get();
+    return m_impl->showRunning ? m_impl->running.get() : m_impl->targets.output.get();
 }
 
 VkExtent2D HairRenderer::outputSize() const {
@@ -521,10 +564,27 @@ RgbaImage HairRenderer::render(const RenderSettings& s, const VolumePlacement& p
     return readback ? boxDownsample(img, n) : img;
 }
 
+RgbaImage HairRenderer::renderProgressive(const RenderSettings& s, uint32_t sample,
+                                          const VolumePlacement& placement, FrameStats* statsOut,
+                                          bool readback) {
+    const uint32_t n = std::max(1u, s.supersample);
+    VKH_ASSERT_LT(sample, n * n);
+    // One sample a pixel at the sample's place; the level-of-detail
+    // thresholds stay in output pixels, as render() keeps them, so every
+    // sample draws the slices of the supersampled frame.
+    RenderSettings one = s;
+    one.supersample = 1;
+    renderSamples(one, placement, statsOut, false, subPixelSample(n, sample));
+    m_impl->accumulateSample(sample);
+    m_impl->showRunning = true;
+    return readback ? m_impl->readOutput(true) : RgbaImage{};
+}
+
 RgbaImage HairRenderer::renderSamples(const RenderSettings& s, const VolumePlacement& placement,
-                                      FrameStats* statsOut, bool readback) {
+                                      FrameStats* statsOut, bool readback, const SubPixel& sub) {
     const auto wall0 = std::chrono::steady_clock::now();
     Impl& m = *m_impl;
+    m.showRunning = false;
     VKH_ASSERT(m.atlas.firstResolution[0] > 0); // setVolumes first
     const uint64_t nodeBytes =
         std::min<uint64_t>(std::max<uint64_t>(s.nodePoolBytes, 1u << 16), maxNodePoolBytes());
@@ -537,7 +597,8 @@ RgbaImage HairRenderer::renderSamples(const RenderSettings& s, const VolumePlace
     if (rewrite || m.descriptorsStale)
         m.writeDescriptors();
     const bool shadowsOn = s.shadows && m.shadow.present;
-    const gpu::FrameUniforms u = m.uniforms(s, placement, uint32_t(st.nodeCapacity), shadowsOn);
+    const gpu::FrameUniforms u =
+        m.uniforms(s, placement, uint32_t(st.nodeCapacity), shadowsOn, sub);
     std::memcpy(m.frameUniforms.mapped(), &u, sizeof u);
     st.slices = m.clusters.slices();
     st.sliceTriangles = 2ull * m.clusters.slots();

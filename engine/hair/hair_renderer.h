@@ -89,8 +89,22 @@ class HairRenderer {
     // statistics count its samples) and the returned image box-filtered down.
     RgbaImage render(const RenderSettings& s, const VolumePlacement& placement, FrameStats* stats,
                      bool readback = true);
+    // Progressive refinement (the viewer's still view): sample k (0 ≤ k < n²,
+    // n = s.supersample) of the frame render(s) gives, drawn as a one-sample
+    // frame at that sample's place in each pixel (subPixelSample(n, k)) and
+    // averaged into a running image of the output size; k = 0 starts it
+    // again, and samples come in order (0, 1, …) at one size. After all n²
+    // the running image is render(s)'s within float rounding. The statistics
+    // are the sample's frame's; readback returns the running image.
+    //
+    //   for (uint32_t k = 0; k < n * n; ++k)
+    //       renderer.renderProgressive(s, k, placement, &stats, false);  // present each
+    RgbaImage renderProgressive(const RenderSettings& s, uint32_t sample,
+                                const VolumePlacement& placement, FrameStats* stats,
+                                bool readback = true);
     // The last frame: premultiplied linear RGBA32F, layout GENERAL, of
-    // outputSize() (the supersampled size: a filtering blit brings it down).
+    // outputSize() (render(): the supersampled size, which a filtering blit
+    // brings down; renderProgressive(): the running image, at the output size).
     VkImage outputImage() const;
     VkExtent2D outputSize() const;
 
@@ -101,7 +115,7 @@ class HairRenderer {
   private:
     explicit HairRenderer(Device& d);
     RgbaImage renderSamples(const RenderSettings& s, const VolumePlacement& placement,
-                            FrameStats* stats, bool readback);
+                            FrameStats* stats, bool readback, const SubPixel& sub = {});
     struct Impl;
     Device& m_dev;
     std::unique_ptr<Impl> m_impl;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <imgui.h>
+#include <string>
 
 namespace vkh {
 
@@ -14,6 +15,13 @@ void statistics(const PanelStats& p, bool& exactStats) {
     ImGui::Text("%.1f fps (last frame %.0f ms), GPU %.1f ms",
                 p.lastFrameSecs > 0.0 ? 1.0 / p.lastFrameSecs : 0.0, p.lastFrameSecs * 1e3,
                 st.gpuMs);
+    // Progressive refinement: how far the still view has got.
+    if (p.samplesWanted > 1) {
+        const std::string label = std::to_string(p.samples) + " of " +
+                                  std::to_string(p.samplesWanted) + " samples a pixel";
+        ImGui::ProgressBar(float(p.samples) / float(p.samplesWanted), ImVec2(-1.0f, 0.0f),
+                           label.c_str());
+    }
     // Wrapped: the panel is at most 40% of the window wide, and a line cut
     // at its edge ("append 914.0  re") says nothing.
     ImGui::TextWrapped("mesh %.1f  slice %.2f  count %.1f  append %.1f  resolve %.1f ms", st.meshMs,

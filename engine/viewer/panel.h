@@ -4,7 +4,7 @@
 // fuzzy texture's recipe with a background re-bake.
 //
 //   ui.newFrame();
-//   PanelResult p = drawPanel(settings, editor, {stats, lastFrameSecs}, exactStats);
+//   PanelResult p = drawPanel(settings, editor, {stats, lastFrameSecs, 3, 4}, exactStats);
 //   if (p.sceneChanged) redraw();
 #include "engine/frame/render_settings.h"
 #include "engine/hair/frame_stats.h"
@@ -15,6 +15,9 @@ namespace vkh {
 struct PanelStats {
     const FrameStats& frame;
     double lastFrameSecs; // the last rendered frame, render to present
+    // Progressive refinement: samples a pixel the image shows, of how many
+    // the still view takes (1 of 1 while moving).
+    uint32_t samples = 1, samplesWanted = 1;
 };
 
 struct PanelResult {

@@ -54,44 +54,66 @@ struct KeyEdge {
     }
 };
 
-// Rates of rendered frames (an unchanged view is only presented again) and
-// how long the full-resolution frame takes after the camera stops.
+// What a frame rendered, if anything: a moving frame, or sample k of the
+// still view's n² (progressive refinement).
+struct Rendered {
+    bool any = false;
+    uint32_t sample = 0, samples = 1; // the still view's sample and how many it takes
+    bool refined() const { return sample + 1 >= samples; }
+};
+
+// Rates of rendered frames (an unchanged view is only presented again), how
+// long the first full-resolution sample takes after the camera stops, and
+// how long until the view has all its samples.
 struct FrameClock {
     Clock::time_point start = Clock::now();
-    int frames = 0, movingFrames = 0, stillFrames = 0, stops = 0;
-    double movingSecs = 0, stillSecs = 0, refineSecs = 0, lastFrameSecs = 0;
-    bool refinePending = false;
-    void presented(bool rendered, bool moving, Clock::time_point frameStart,
+    int frames = 0, movingFrames = 0, stillSamples = 0, stillViews = 0, stops = 0, refinedStops = 0;
+    double movingSecs = 0, stillSecs = 0, firstSecs = 0, refinedSecs = 0, lastFrameSecs = 0;
+    bool firstPending = false, refinePending = false;
+    uint32_t samplesPerView = 1;
+    void presented(const Rendered& r, bool moving, Clock::time_point frameStart,
                    Clock::time_point lastMove) {
         ++frames;
         if (moving) {
-            refinePending = true;
-        } else if (refinePending) {
-            refinePending = false;
+            firstPending = refinePending = true;
+        } else if (firstPending) {
+            firstPending = false;
             ++stops;
-            refineSecs = std::max(refineSecs, secondsSince(lastMove));
+            firstSecs = std::max(firstSecs, secondsSince(lastMove));
         }
-        if (!rendered)
+        if (!r.any)
             return;
         lastFrameSecs = secondsSince(frameStart);
-        (moving ? movingFrames : stillFrames) += 1;
-        (moving ? movingSecs : stillSecs) += lastFrameSecs;
+        if (moving) {
+            ++movingFrames, movingSecs += lastFrameSecs;
+            return;
+        }
+        ++stillSamples, stillSecs += lastFrameSecs;
+        stillViews += r.sample == 0;
+        samplesPerView = r.samples;
+        if (refinePending && r.refined()) {
+            refinePending = false;
+            ++refinedStops;
+            refinedSecs = std::max(refinedSecs, secondsSince(lastMove));
+        }
     }
     void report() const {
         // Rendered frames and their rates first: the loop's presentations of
         // an unchanged view cost nothing and say nothing of the renderer.
         std::fprintf(stderr,
                      "vkhair view: rendered %d frames (moving: %d frames at %.1f fps, a third of "
-                     "the resolution; still: %d frames at %.1f fps), presented %d times in "
-                     "%.2f s (an unchanged view is presented again, not rendered)\n",
-                     movingFrames + stillFrames, movingFrames,
-                     movingFrames / std::max(movingSecs, 1e-9), stillFrames,
-                     stillFrames / std::max(stillSecs, 1e-9), frames, secondsSince(start));
+                     "the resolution; still: %d view(s) refined over %u sample(s) a pixel, %d "
+                     "sample frames at %.1f fps), presented %d times in %.2f s (an unchanged "
+                     "view is presented again, not rendered)\n",
+                     movingFrames + stillSamples, movingFrames,
+                     movingFrames / std::max(movingSecs, 1e-9), stillViews, samplesPerView,
+                     stillSamples, stillSamples / std::max(stillSecs, 1e-9), frames,
+                     secondsSince(start));
         if (stops > 0)
             std::fprintf(stderr,
-                         "vkhair view: full resolution %.3f s after the camera stopped (worst of "
-                         "%d stop(s))\n",
-                         refineSecs, stops);
+                         "vkhair view: full resolution %.3f s after the camera stopped, all %u "
+                         "samples %.3f s after (worst of %d stop(s))\n",
+                         firstSecs, samplesPerView, refinedSecs, stops);
     }
 };
 
@@ -128,17 +150,21 @@ class Viewer {
                 glfwPollEvents();
             m_presenter.ui().newFrame();
             m_sceneDirty |=
-                drawPanel(m_settings, m_editor, {m_stats, m_clock.lastFrameSecs}, m_exactStats)
+                drawPanel(m_settings, m_editor,
+                          {m_stats, m_clock.lastFrameSecs, m_shown.sample + 1, m_shown.samples},
+                          m_exactStats)
                     .sceneChanged;
             ImGui::Render();
             steer();
             const Clock::time_point frameStart = Clock::now();
             const bool moving = updateMotion(frameStart);
-            const bool rendered = renderIfChanged();
+            const Rendered rendered = renderIfChanged(moving);
+            if (rendered.any)
+                m_shown = rendered;
             if (!m_presenter.present(m_renderer.outputImage(), m_renderer.outputSize(), moving))
                 continue; // the swapchain was remade: render at the new size
             m_clock.presented(rendered, moving, frameStart, m_lastMove);
-            m_idle = !rendered;
+            m_idle = !rendered.any;
             if (m_cfg.resizeWidth > 0 && m_clock.frames == std::max(1, m_cfg.frames / 2))
                 glfwSetWindowSize(m_window.get(), int(m_cfg.resizeWidth), int(m_cfg.resizeHeight));
             setTitle(moving);
@@ -147,10 +173,12 @@ class Viewer {
                 screenshot(m_cfg.screenshot.empty() ? "vkhair-screenshot.png" : m_cfg.screenshot);
             }
             // A scripted run ends on a settled view: after its N frames, and
-            // once the still frame has followed the last move (frames on a
-            // virtual display can be so quick that N of them pass within the
-            // 0.1 s the viewer waits before refining), unless it spins for ever.
-            const bool settled = !moving || (m_cfg.spinDegrees != 0.0f && m_cfg.spinFrames < 0);
+            // once the still view has followed the last move with all its
+            // samples (frames on a virtual display can be so quick that N of
+            // them pass within the 0.1 s the viewer waits before refining),
+            // unless it spins for ever.
+            const bool settled = (!moving && m_shown.refined() && !m_sceneDirty) ||
+                                 (m_cfg.spinDegrees != 0.0f && m_cfg.spinFrames < 0);
             if (m_cfg.frames > 0 && m_clock.frames >= m_cfg.frames && settled) {
                 if (!m_cfg.screenshot.empty() && !screenshot(m_cfg.screenshot))
                     exitCode = 1;
@@ -260,34 +288,47 @@ class Viewer {
         m_settings.height = std::max(1u, m_presenter.extent().height / div);
         m_settings.meshLodPixels = moving ? kMovingMeshLodPixels : m_stillMeshLodPixels;
         m_settings.clusterSpanPixels = moving ? kMovingSpanPixels : m_stillSpanPixels;
-        // Still frames are antialiased as `vkhair render` would, with at most
-        // 2×2 samples: the presenter's linear blit to half size is exactly
-        // their box filter (at 3× or 4× it would skip samples). Moving frames
-        // take one sample a pixel.
-        m_settings.supersample = moving ? 1u : std::min(m_antialias, 2u);
+        // Still views are antialiased as `vkhair render` would, all n × n
+        // samples, but one at a time (progressive refinement): the first
+        // full-resolution image comes as soon as a one-sample frame, and
+        // each frame after adds a sample. Moving frames take one sample a pixel.
+        m_settings.supersample = moving ? 1u : m_antialias;
         m_settings.fullListStats = m_exactStats;
         return moving;
     }
 
     // Frames are rendered only when something changed (settings, or what the
-    // renderer holds); otherwise the last image is presented again.
-    bool renderIfChanged() {
+    // renderer holds) or the still view has samples to add; otherwise the
+    // last image is presented again.
+    Rendered renderIfChanged(bool moving) {
         if (m_editor.updateShadows(m_settings, !ImGui::IsAnyItemActive()))
             m_sceneDirty = true;
-        const bool render = m_sceneDirty || !m_lastRendered || !(m_settings == *m_lastRendered);
-        if (render) {
-            m_renderer.render(m_settings, VolumePlacement::standing(), &m_stats, false);
-            m_lastRendered = m_settings;
-            m_sceneDirty = false;
+        const bool changed = m_sceneDirty || !m_lastRendered || !(m_settings == *m_lastRendered);
+        m_sceneDirty = false;
+        m_lastRendered = m_settings;
+        if (moving) {
+            if (changed)
+                m_renderer.render(m_settings, VolumePlacement::standing(), &m_stats, false);
+            m_nextSample = 0;
+            return {changed, 0, 1};
         }
-        return render;
+        const uint32_t samples = m_settings.supersample * m_settings.supersample;
+        if (changed)
+            m_nextSample = 0;
+        else if (m_nextSample >= samples)
+            return {}; // refined: nothing to add
+        const uint32_t k = m_nextSample++;
+        m_renderer.renderProgressive(m_settings, k, VolumePlacement::standing(), &m_stats, false);
+        return {true, k, samples};
     }
 
     void setTitle(bool moving) {
         char title[320];
         std::snprintf(title, sizeof title,
                       "vkhair view%s — %.1f fps, GPU %.1f ms (append %.1f, resolve %.1f), %s",
-                      moving ? " (moving: 1/3 resolution)" : "",
+                      moving              ? " (moving: 1/3 resolution)"
+                      : m_shown.refined() ? ""
+                                          : " (refining)",
                       m_clock.lastFrameSecs > 0.0 ? 1.0 / m_clock.lastFrameSecs : 0.0,
                       m_stats.gpuMs, m_stats.appendMs, m_stats.resolveMs,
                       describeBrief(m_stats, m_exactStats).c_str());
@@ -312,7 +353,9 @@ class Viewer {
     const ViewerConfig& m_cfg;
     float m_stillSpanPixels = 0.0f;    // the flags' clusterSpanPixels, for still frames
     float m_stillMeshLodPixels = 0.0f; // the flags' meshLodPixels, for still frames and shots
-    uint32_t m_antialias = 1; // the scene's (or the flags') samples a pixel, for still frames
+    uint32_t m_antialias = 1;  // the scene's (or the flags') samples a pixel, for still frames
+    uint32_t m_nextSample = 0; // the still view's next sample (progressive refinement)
+    Rendered m_shown;          // what the image on screen is
     Device& m_dev;
     HairRenderer& m_renderer;
     const Window& m_window;

@@ -38,6 +38,10 @@
 #define VKH_RESOLVE_SORT_LIST 7 // pixels queued for resolve_sort.comp
 #define VKH_RESOLVE_SHADOW 8    // sampler3D: light through hair (ShadowVolume)
 
+// accumulate.comp: progressive refinement, the frame averaged into the running image.
+#define VKH_ACCUMULATE_FRAME 0   // rgba32f image read: this sample's frame
+#define VKH_ACCUMULATE_RUNNING 1 // rgba32f image read and written: the mean so far
+
 // mesh.vert/.frag: opaque meshes.
 #define VKH_MESH_FRAME 0
 #define VKH_MESH_TEXTURES 1 // sampler2D[VKH_MAX_MESH_TEXTURES] base colours

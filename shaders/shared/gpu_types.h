@@ -32,6 +32,7 @@ static_assert(sizeof(ClusterRing) == 80 && offsetof(ClusterRing, shape) == 64);
 static_assert(sizeof(ClusterSlicePush) == 16);
 static_assert(sizeof(MeshVertex) == 32 && sizeof(MeshPush) == 32);
 static_assert(sizeof(BucketRect) == 16);
+static_assert(sizeof(AccumulatePush) == 16);
 // A list node: uvec4 {tangent 10:10:10, alpha16 | material << 16, depth bits, next}.
 constexpr size_t kNodeBytes = 16;
 } // namespace vkh::gpu

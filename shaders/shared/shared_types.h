@@ -80,6 +80,8 @@ struct FrameUniforms {
     // Explicit strands' level of detail (strand_append.vert): x the width, in
     // frame pixels, below which strands are drawn as a random subset widened
     // to keep their expected coverage; 0 draws every strand as it is.
+    // y: the narrowest a strand is drawn, in frame pixels (1, or 1/n for one
+    // sample of an n × n grid: SubPixel).
     vec4 strandLod;
     // x: where texture i's column starts in the atlas (its texel of zeros
     // excluded), in atlas texture coordinates: it samples (x + s·slot.x, …).
@@ -164,6 +166,12 @@ struct MeshPush {
 
 struct ClusterSlicePush {
     uvec4 counts; // x stretches, y slices in all, z 1 = near to far (testing)
+};
+
+// Progressive refinement (accumulate.comp): x width, y height, z the
+// sample's index k (the running image becomes the mean of samples 0 … k).
+struct AccumulatePush {
+    uvec4 counts;
 };
 
 // Region of the frame a bucket covers, in pixels: [x0, x1) × [y0, y1).

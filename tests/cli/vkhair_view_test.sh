@@ -16,8 +16,9 @@ if ! command -v xvfb-run >/dev/null; then
 fi
 if xvfb-run -a -s "-screen 0 640x480x24" "$vkhair" view "$scenes/fig7_6.json" --size 160x120 \
      --frames 4 --screenshot "$tmp/view.png" --validate 2>"$tmp/verr"; then ok; else bad "view run: $(cat "$tmp/verr")"; fi
-# An unchanged view is rendered once and then only presented again.
-if grep -q "still: 1 frames" "$tmp/verr"; then ok; else bad "static view re-rendered: $(cat "$tmp/verr")"; fi
+# An unchanged view is rendered once, refined progressively over its 2×2
+# samples (fig7_6's antialias), and then only presented again.
+if grep -q "still: 1 view(s) refined over 4 sample(s) a pixel, 4 sample frames" "$tmp/verr"; then ok; else bad "static view re-rendered: $(cat "$tmp/verr")"; fi
 "$vkhair" render "$scenes/fig7_6.json" --size 160x120 -o "$tmp/render.png" --validate
 # Same engine, same view: identical on one driver; the tolerance allows nothing visible.
 cat >"$tmp/tol.json" <<'TOL'
@@ -67,7 +68,7 @@ if "$compare" "$tmp/resized.png" "$tmp/render200.png" --tolerance "$tmp/tol.json
 # virtual display 150 frames could pass within the 0.1 s before refining).
 if xvfb-run -a -s "-screen 0 640x480x24" "$vkhair" view "$scenes/fig7_6.json" --size 160x120 \
      --frames 8 --spin 6 --spin-frames 5 --screenshot "$tmp/spun.png" --validate 2>"$tmp/serr"; then ok; else bad "spin run: $(cat "$tmp/serr")"; fi
-if grep -q "moving: [1-9][0-9]* frames" "$tmp/serr" && grep -q "full resolution .* s after the camera stopped" "$tmp/serr"; then ok; else bad "spin run did not move and refine: $(cat "$tmp/serr")"; fi
+if grep -q "moving: [1-9][0-9]* frames" "$tmp/serr" && grep -q "full resolution .* s after the camera stopped, all 4 samples .* s after" "$tmp/serr"; then ok; else bad "spin run did not move and refine: $(cat "$tmp/serr")"; fi
 "$vkhair" render "$scenes/fig7_6.json" --size 160x120 --azimuth 30 --elevation 10 --distance 2.4 \
   --target 0,0,0 --fov 40 -o "$tmp/render30.png" --validate
 cat >"$tmp/tol_spin.json" <<'TOL'
@@ -91,7 +92,7 @@ reload_run() { # EDIT-COMMAND LOG SHOT
 }
 reload_run "sed -i 's/\"repeatLength\": 0.6/\"repeatLength\": 0.3/' \"\$tmp/live.json\"" "$tmp/live.log" "$tmp/live.png"
 "$vkhair" render "$tmp/live.json" --size 160x120 -o "$tmp/live_render.png" --validate
-if grep -q "vkhair view: reloaded" "$tmp/live.log" && grep -q "still: 2 frames" "$tmp/live.log"; then ok; else bad "no reload on change: $(cat "$tmp/live.log")"; fi
+if grep -q "vkhair view: reloaded" "$tmp/live.log" && grep -q "still: 2 view(s) refined over 4 sample(s) a pixel, 8 sample frames" "$tmp/live.log"; then ok; else bad "no reload on change: $(cat "$tmp/live.log")"; fi
 if "$compare" "$tmp/live.png" "$tmp/live_render.png" --tolerance "$tmp/tol.json" >/dev/null; then ok; else bad "reloaded view differs from a render of the new file"; fi
 reload_run "echo '{ \"format\": ' > \"\$tmp/live.json\"" "$tmp/broken.log" "$tmp/kept.png"
 if grep -q "live.json:[0-9]*:[0-9]*: .*(keeping the last good scene)" "$tmp/broken.log"; then ok; else bad "broken edit: $(cat "$tmp/broken.log")"; fi
