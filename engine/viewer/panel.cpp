@@ -170,7 +170,15 @@ PanelResult drawPanel(RenderSettings& settings, SceneEditor& editor, const Panel
     ImGui::SetNextWindowSize(ImVec2(std::min(wide, 380.0f), 0.0f), ImGuiCond_FirstUseEver);
     ImGui::SetNextWindowSizeConstraints(ImVec2(160, 0), ImVec2(wide, display.y - 8));
     ImGui::SetNextWindowBgAlpha(0.8f);
-    ImGui::Begin("vkhair panel", nullptr, ImGuiWindowFlags_None);
+    // The title bar says how far the still view has refined, so that it
+    // shows with the panel collapsed too ("###": the window's identity stays
+    // the same while its title changes).
+    const std::string title = stats.samples < stats.samplesWanted
+                                  ? "vkhair panel (refining: " + std::to_string(stats.samples) +
+                                        " of " + std::to_string(stats.samplesWanted) +
+                                        " samples)###vkhair panel"
+                                  : std::string("vkhair panel###vkhair panel");
+    ImGui::Begin(title.c_str(), nullptr, ImGuiWindowFlags_None);
     statistics(stats, exactStats);
     light(settings);
     shading(settings);
