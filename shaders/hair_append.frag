@@ -116,7 +116,7 @@ vec3 textureCoord(uint tiling, out bool mirrored, out bvec2 mirroredXY) {
 }
 
 // The density scale and what does not change along the ray through this
-// slice: the material's scale, a cluster's tip and root fades, and for short
+// slice: the material's scale, and for short
 // hair the tip fade and the shell/fin weights.
 float densityScale(uint material, uint ring, vec3 ray) {
     float scale = u.materialColor[material].w;
@@ -136,13 +136,23 @@ float densityScale(uint material, uint ring, vec3 ray) {
             float ca = abs(dot(ray, inSlab.xyz)), cb = abs(dot(ray, cross(headN, inSlab.xyz)));
             scale *= (1.0 - wShells) * ca * ca / max(ca * ca + cb * cb, 1e-6);
         }
-    } else if (inAlong > 0.5) {
-        // Clusters end in tips, not cut-offs; grown ones (HairAttributes::
-        // rootFade) fade in from their start, which lies on the scalp
-        // (shared/cluster_fades.h).
-        scale *= lengthFade(inAlong - 1.0, ringRootFade(ring));
     }
+    // Clusters fade at their ends column by column, in sampleSlices.
     return scale;
+}
+
+// Where a cluster's texture tiles, a strand's slant across the cluster
+// changes sign at the seam (mirrored tiles reflect it; repeated ones jump to
+// another strand), and a highlight switched on one side and off the other
+// drew a straight line across the hair. Near the seam the tangent turns
+// towards the cluster's axis, as strands through it would run on average,
+// so the shading is continuous across it; its length (the coherence) stays.
+// (z: the tile's texture z, 0 to 1.)
+vec3 turnedToAxisAtSeam(vec3 t, float z) {
+    float w = smoothstep(0.0, VKH_SEAM_BAND, min(z, 1.0 - z));
+    vec3 turned = vec3(t.xy * w, t.z);
+    float len = length(turned);
+    return len > 1e-6 ? turned * (length(t) / len) : t;
 }
 
 // Sub-slice j's (s, t), slab thickness in cells, and where it crosses the
@@ -155,6 +165,7 @@ vec2 subTex(uint j) { return j == 0u ? inTex.xy : j == 1u ? inSubTex12.xy : j ==
 // weighted by what each adds, and its depth where its opacity lies.
 Sample sampleSlices(uint ring, vec3 tc, bool mirrored, bvec2 mirroredXY, float scale, vec3 ray) {
     const bool shell = ringTiling(ring) == VKH_TILING_SHELL || ringTiling(ring) == VKH_TILING_FIN;
+    const bool seamed = !shell && inAlong > 0.5 && ringTiling(ring) != VKH_TILING_ONCE;
     // Path length through a slab, in cells: a slab is so many cells thick
     // along its normal, and the ray crosses it obliquely.
     float cosRay = max(abs(dot(ray, inSlab.xyz)), 1e-3);
@@ -192,13 +203,24 @@ Sample sampleSlices(uint ring, vec3 tc, bool mirrored, bvec2 mirroredXY, float s
             t.x = -t.x;
         if (mirroredXY.y)
             t.y = -t.y;
+        if (seamed)
+            t.xyz = turnedToAxisAtSeam(t.xyz, tc.z);
         float rho = t.w * scale;
         if (!shell && inAlong > 0.5) {
-            // The cluster's volume has a fuzzy edge (shared/cluster_fades.h),
-            // and a merged sample whose ray misses the contour (st off the
-            // square) finds none.
+            // Clusters end in tips, not cut-offs, and grown ones
+            // (HairAttributes::rootFade) fade in from their start on the
+            // scalp; the volume has a fuzzy edge; each fade ragged, column
+            // by column of the cross-section, as strands end one by one
+            // (shared/cluster_fades.h). A merged sample whose ray misses the
+            // contour (st off the square) finds none.
             vec2 edge = abs(st - 0.5) * 2.0;
-            rho *= edgeFade(max(edge.x, edge.y));
+            float along = inAlong - 1.0;
+            // (Columns of the texture as fetched: tiles across mirror them too.)
+            rho *= raggedFade(tipFade(along), columnHash(fetch.x, fetch.y, VKH_FADE_SALT_TIP)) *
+                   raggedFade(rootFadeAt(along, ringRootFade(ring)),
+                              columnHash(fetch.x, fetch.y, VKH_FADE_SALT_ROOT)) *
+                   raggedFade(edgeFade(max(edge.x, edge.y)),
+                              columnHash(fetch.x, fetch.y, VKH_FADE_SALT_EDGE));
             if (subs > 1u && max(edge.x, edge.y) > 1.0)
                 rho = 0.0;
         }

@@ -311,12 +311,22 @@ TEST_F(Engine, ALocksTangentsSlantAsItsTextureIsStretched) {
     ASSERT_TRUE(ready);
     RgbaImage img =
         gRenderer->render(unshadowedFrame(*ready), VolumePlacement::standing(), nullptr);
+    // Over the middle of each tile: within a quarter tile of a seam the
+    // tangents turn towards the axis (hair_append.frag, turnedToAxisAtSeam).
+    // Row r shows y = (48 − r) / px; the tiles start at the root, y = 0.4.
+    const double px = 48.0 / std::tan(glm::radians(15.0)) / 1.6;
     double sum = 0.0;
     size_t n = 0;
-    for (const glm::vec4& p : img.pixels)
-        if (p.a > 0.9f)
-            sum += double(p.g / p.a), ++n;
-    ASSERT_GT(n, 200u);
+    for (uint32_t y = 0; y < img.height; ++y) {
+        const double along = (0.4 - (48.0 - (double(y) + 0.5)) / px) / 0.25;
+        const double z = along - std::floor(along);
+        if (z < 0.3 || z > 0.7)
+            continue;
+        for (uint32_t x = 0; x < img.width; ++x)
+            if (const glm::vec4 p = img.at(x, y); p.a > 0.9f)
+                sum += double(p.g / p.a), ++n;
+    }
+    ASSERT_GT(n, 60u);
     EXPECT_NEAR(sum / double(n), 0.12 / std::sqrt(1.0 + 0.12 * 0.12), 0.02);
     gRenderer->setClusters({});
 }
@@ -337,18 +347,25 @@ TEST_F(Engine, AClusterSeenEndOnHasNoCombStripes) {
     FrameStats st;
     RgbaImage img = gRenderer->render(s, VolumePlacement::standing(), &st);
     // Within the lock's middle (well inside its silhouette), the largest jump
-    // in coverage between neighbouring pixels.
+    // in coverage between neighbouring lines of pixels, averaged along the
+    // line: a comb stripe is a straight line of jumps. (Pixel by pixel the
+    // coverage varies: seen end-on, the ray runs through the tip, whose
+    // columns end one by one, shared/cluster_fades.h.)
     double jump = 0.0, sum = 0.0;
     int n = 0;
-    for (uint32_t y = 42; y < 54; ++y)
-        for (uint32_t x = 42; x < 54; ++x) {
-            jump = std::max(jump, double(std::abs(img.at(x + 1, y).a - img.at(x, y).a)));
-            jump = std::max(jump, double(std::abs(img.at(x, y + 1).a - img.at(x, y).a)));
-            sum += img.at(x, y).a;
+    for (uint32_t i = 42; i < 54; ++i) {
+        double across = 0.0, down = 0.0;
+        for (uint32_t j = 42; j < 54; ++j) {
+            across += double(img.at(i + 1, j).a - img.at(i, j).a) / 12.0;
+            down += double(img.at(j, i + 1).a - img.at(j, i).a) / 12.0;
+            sum += img.at(i, j).a;
             ++n;
         }
+        jump = std::max({jump, std::fabs(across), std::fabs(down)});
+    }
     (void)writeImage(outDir() + "/end_on_lock.png", img);
-    std::printf("end-on lock: mean alpha %.3f, largest neighbour jump %.4f\n", sum / n, jump);
+    std::printf("end-on lock: mean alpha %.3f, largest jump between neighbouring lines %.4f\n",
+                sum / n, jump);
     EXPECT_GT(sum / n, 0.2); // the lock is there
     EXPECT_LT(jump, 0.02);
     // Over a transparent background, hair covers exactly the pixels with any
@@ -576,4 +593,109 @@ TEST_F(Engine, ClustersTooManyForOneBindingAreRefused) {
     EXPECT_NE(over.error().message.find(std::to_string(fits + 1) + " clusters"), std::string::npos)
         << over.error().message;
     EXPECT_NE(over.error().message.find("fewer clusters"), std::string::npos);
+}
+
+namespace {
+
+// A straight lock face-on, from y = 1 (its start) to y = −1, in a `size`²
+// frame over a transparent background (alpha is its coverage).
+RenderSettings faceOnLockFrame(uint32_t size) {
+    RenderSettings s = smallFrame(size, size);
+    s.drawVolumeBox = false;
+    s.background = glm::vec4(0.0f);
+    s.shadows = false;
+    s.camera.eye = {0.0f, 0.0f, 3.0f};
+    s.camera.target = {0, 0, 0};
+    s.camera.fovYDegrees = 50.0f;
+    return s;
+}
+
+} // namespace
+
+// Ragged tips (shared/cluster_fades.h, raggedFade): a lock's tip fades
+// strand by strand — column by column of its cross-section — not as one
+// front cut square across it. Across the lock, the rows where coverage
+// falls below half spread over several pixels (before, every column ended
+// on the same row), centred near where the smooth fade is ½.
+TEST_F(Engine, ALocksTipEndsColumnByColumnNotSquare) {
+    const texelgen::FuzzyTexture uniform = uniformTexture();
+    SceneCluster c;
+    c.shape.trajectory = {{0, 1, 0}, {0, -1, 0}};
+    c.shape.rootRadius = c.shape.tipRadius = 0.3;
+    c.attributes.tiling = HairAttributes::Tiling::kOnce;
+    gRenderer->setVolumes({&uniform});
+    gRenderer->setClusters(buildClusterRings({c}, {0u}, 16u));
+    RenderSettings s = faceOnLockFrame(192);
+    s.shading.densityScale = 0.3f;
+    const RgbaImage img = gRenderer->render(s, VolumePlacement::standing(), nullptr);
+    (void)writeImage(outDir() + "/ragged_tip.png", img);
+    // Rows: y = 1 − 2u is at row 96 + (1 − 2u)·(−px) …, px pixels a unit.
+    const double px = 96.0 / std::tan(glm::radians(25.0)) / 3.0;
+    auto rowOf = [&](double u) { return 96.0 - (1.0 - 2.0 * u) * px; };
+    const uint32_t mid = uint32_t(rowOf(0.5));
+    std::vector<double> ends;
+    for (uint32_t x = 96 - uint32_t(0.2 * px); x <= 96 + uint32_t(0.2 * px); ++x) {
+        const float full = img.at(x, mid).a;
+        ASSERT_GT(full, 0.3f) << x;
+        uint32_t y = uint32_t(rowOf(0.8));
+        while (y < 191 && img.at(x, y).a >= 0.5f * full)
+            ++y;
+        ends.push_back(double(y));
+    }
+    double mean = 0.0, var = 0.0;
+    for (double e : ends)
+        mean += e / double(ends.size());
+    for (double e : ends)
+        var += (e - mean) * (e - mean) / double(ends.size());
+    // Where the smooth fade (1 − smoothstep(0.85, 1, u)) is ½: u = 0.925.
+    std::printf("lock tip: columns end at row %.1f ± %.1f (the smooth fade's half at %.1f)\n", mean,
+                std::sqrt(var), rowOf(0.925));
+    EXPECT_GT(std::sqrt(var), 1.5); // ragged, not one row
+    // Where the fade says, on average (within 4 px: coverage is not linear
+    // in density, so half the coverage lies a little past half the density).
+    EXPECT_NEAR(mean, rowOf(0.925), 0.06 * px);
+    gRenderer->setClusters({});
+}
+
+// Tile seams (hair_append.frag, turnedToAxisAtSeam): a lock whose texture
+// slants its strands 35° across it, tiled mirrored, flips that slant at
+// every seam; lit so that one slant catches the highlight and the other
+// does not, the seams drew straight lines across the lock. Down its middle
+// the shading now changes over a few rows at each seam: no jump between
+// neighbouring rows is more than a third of the tiles' contrast.
+TEST_F(Engine, ATileSeamDrawsNoStraightLineAcrossALock) {
+    texelgen::FuzzyTexture slanted = uniformTexture();
+    slanted.tangent.assign(slanted.cells(), {36, 0, 52, 127}); // 35° off the axis, over 0.6 / 0.5
+    SceneCluster c;
+    c.shape.trajectory = {{0, 1, 0}, {0, -1, 0}};
+    c.shape.rootRadius = c.shape.tipRadius = 0.3;
+    c.attributes.repeatLength = 0.5; // seams at y = 0.5, 0, −0.5
+    c.attributes.tiling = HairAttributes::Tiling::kMirror;
+    gRenderer->setVolumes({&slanted});
+    gRenderer->setClusters(buildClusterRings({c}, {0u}, 16u));
+    RenderSettings s = faceOnLockFrame(192);
+    s.shading.densityScale = 1.0f;
+    s.shading.ks = 1.0f;
+    s.shading.exponent = 40.0f;
+    s.lights = {Light{false, {0.82f, 0.57f, 1.0f}, {1, 1, 1}},
+                Light{false, {-0.82f, 0.57f, 1.0f}, {0, 0, 0}}};
+    const RgbaImage img = gRenderer->render(s, VolumePlacement::standing(), nullptr);
+    (void)writeImage(outDir() + "/tile_seams.png", img);
+    const double px = 96.0 / std::tan(glm::radians(25.0)) / 3.0;
+    // The lock's middle column, from u = 0.05 to 0.8 (past the start, before the tip).
+    std::vector<double> lum;
+    for (uint32_t y = uint32_t(96.0 - 0.9 * px); y <= uint32_t(96.0 + 0.6 * px); ++y) {
+        const glm::vec4 p = img.at(96, y);
+        lum.push_back(double(p.r + p.g + p.b) / 3.0);
+    }
+    const double contrast =
+        *std::max_element(lum.begin(), lum.end()) - *std::min_element(lum.begin(), lum.end());
+    double jump = 0.0;
+    for (size_t i = 1; i < lum.size(); ++i)
+        jump = std::max(jump, std::fabs(lum[i] - lum[i - 1]));
+    std::printf("tile seams: contrast between the tiles %.3f, largest jump between rows %.3f\n",
+                contrast, jump);
+    EXPECT_GT(contrast, 0.15); // the tiles do differ
+    EXPECT_LT(jump, contrast / 3.0);
+    gRenderer->setClusters({});
 }

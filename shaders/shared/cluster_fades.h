@@ -3,20 +3,30 @@
 // engine/scene/shadow_volume.cpp) and the strand export (how wide each
 // exported strand is where, engine/scene/strand_export.cpp), GLSL or C++.
 //
-//   float rho = texel.w * lengthFade(u, rootFade) * edgeFade(maxNorm);
+//   float rho = texel.w * lengthFade(u, rootFade) * edgeFade(maxNorm);   // a density
+//   rho *= raggedFade(tipFade(u), columnHash(s, t, VKH_FADE_SALT_TIP));   // strand by strand
 #ifndef VKHAIR_CLUSTER_FADES_H
 #define VKHAIR_CLUSTER_FADES_H
 
 #ifdef __cplusplus
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
 #define VKH_FADES_INLINE inline
 namespace vkh::gpu {
+using uint = uint32_t;
 VKH_FADES_INLINE float smoothstep(float e0, float e1, float x) {
     const float t = std::clamp((x - e0) / (e1 - e0), 0.0f, 1.0f);
     return t * t * (3.0f - 2.0f * t);
 }
+VKH_FADES_INLINE float clampFade(float x, float lo, float hi) {
+    return std::clamp(x, lo, hi);
+}
 #else
 #define VKH_FADES_INLINE
+float clampFade(float x, float lo, float hi) {
+    return clamp(x, lo, hi);
+}
 #endif
 
 // A cluster's tip fades out from this fraction of its length on (exported
@@ -28,10 +38,51 @@ VKH_FADES_INLINE float smoothstep(float e0, float e1, float x) {
 
 // Along the cluster, u its arc-length fraction: out over the tip, and in
 // over the first rootFade of the length for grown clusters (0: no root fade).
-VKH_FADES_INLINE float lengthFade(float u, float rootFade) {
-    float f = 1.0f - smoothstep(float(VKH_TIP_FADE_START), 1.0f, u);
-    return rootFade > 0.0f ? f * smoothstep(0.0f, rootFade, u) : f;
+VKH_FADES_INLINE float tipFade(float u) {
+    return 1.0f - smoothstep(float(VKH_TIP_FADE_START), 1.0f, u);
 }
+VKH_FADES_INLINE float rootFadeAt(float u, float rootFade) {
+    return rootFade > 0.0f ? smoothstep(0.0f, rootFade, u) : 1.0f;
+}
+// Both: the share of the cluster's strands running at u (what the shadow
+// grid, a density, uses).
+VKH_FADES_INLINE float lengthFade(float u, float rootFade) {
+    return tipFade(u) * rootFadeAt(u, rootFade);
+}
+
+// Ragged ends: the drawn volume fades strand by strand, not as one front cut
+// square across the cluster. The cross-section is cut into
+// VKH_FADE_COLUMNS² columns, each given a hash h in [0, 1) (one per fade,
+// `salt`); a column is there while the fade exceeds its h, so it ends at its
+// own u (the exported strands end alike, strand_export.cpp) and, over many
+// columns, the share still there is the fade itself. Within
+// VKH_FADE_SOFTNESS of its end a column thins linearly, so a strand end is
+// not a step inside one texel.
+#define VKH_FADE_COLUMNS 48.0
+#define VKH_FADE_SOFTNESS 0.06
+VKH_FADES_INLINE float columnHash(float s, float t, uint salt) {
+    // PCG-style integer hash of the column's cell and the salt.
+    uint cs = uint(int(floor(clampFade(s, -8.0f, 8.0f) * float(VKH_FADE_COLUMNS)) + 1024));
+    uint ct = uint(int(floor(clampFade(t, -8.0f, 8.0f) * float(VKH_FADE_COLUMNS)) + 1024));
+    uint h = cs * 0x9E3779B1u ^ (ct + 0x7F4A7C15u) * 0x85EBCA77u ^ salt * 0xC2B2AE3Du;
+    h ^= h >> 16;
+    h *= 0x7FEB352Du;
+    h ^= h >> 15;
+    h *= 0x846CA68Bu;
+    h ^= h >> 16;
+    return float(h >> 8) * (1.0f / 16777216.0f);
+}
+VKH_FADES_INLINE float raggedFade(float fade, float h) {
+    if (fade >= 1.0f)
+        return 1.0f; // not fading: every column there, soft edge or not
+    return clampFade((fade - h) / float(VKH_FADE_SOFTNESS) + 0.5f, 0.0f, 1.0f);
+}
+// Where a cluster's texture tiles along it, texel tangents turn towards the
+// axis within this much of a tile's ends (hair_append.frag, turnedToAxisAtSeam).
+#define VKH_SEAM_BAND 0.25
+#define VKH_FADE_SALT_TIP 1u
+#define VKH_FADE_SALT_ROOT 2u
+#define VKH_FADE_SALT_EDGE 3u
 
 // Across it, maxNorm = max(|s − ½|, |t − ½|)·2 (0 on the axis, 1 on the contour).
 VKH_FADES_INLINE float edgeFade(float maxNorm) {

@@ -318,7 +318,11 @@ def main():
             box_pbrt = (max(0.0, min(xs)), max(0.0, min(ys)), min(float(w), max(xs)),
                         min(float(h), max(ys)))
             box_vk = (min(rx), min(ry), max(rx) + 1, max(ry) + 1)
-            if max(abs(a - b) for a, b in zip(box_pbrt, box_vk)) > 2.0:
+            # 3 px: the render's extremes are the hair's faint, fuzzy edge,
+            # whose outer columns drop out one by one (shared/cluster_fades.h),
+            # the curves' the strands' centrelines; a camera that differs
+            # moves the whole box.
+            if max(abs(a - b) for a, b in zip(box_pbrt, box_vk)) > 3.0:
                 raise Bad("the hair through pbrt's camera spans %s, vkhair's render %s" %
                           (tuple(round(v, 1) for v in box_pbrt), box_vk))
             print("pbrt_subset: hair box through pbrt's camera %s, vkhair's %s" %
