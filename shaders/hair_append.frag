@@ -141,19 +141,29 @@ float densityScale(uint material, uint ring, vec3 ray) {
     return scale;
 }
 
-// Where a cluster's texture tiles, a strand's slant across the cluster
-// changes sign at the seam (mirrored tiles reflect it; repeated ones jump to
-// another strand), and a highlight switched on one side and off the other
-// drew a straight line across the hair. Near the seam the tangent turns
-// towards the cluster's axis, as strands through it would run on average,
-// so the shading is continuous across it; its length (the coherence) stays.
-// (z: the tile's texture z, 0 to 1.)
-vec3 turnedToAxisAtSeam(vec3 t, float z) {
-    float w = smoothstep(0.0, VKH_SEAM_BAND, min(z, 1.0 - z));
-    vec3 turned = vec3(t.xy * w, t.z);
+// The tangent a cluster's sample shades with, filtered towards the axis
+// (texture +z, along the cluster) where the hair's directions disagree:
+//  * within the texels a pixel's sample spans: tangents are stored scaled by
+//    their coherence and trilinear filtering shortens those that diverge, so
+//    the length a texel's tangent lacks (1 − |t|) is made up along the axis;
+//    a coherent texel (|t| = 1) keeps its own direction. Noisy directions
+//    had lit as speckles, not as a band along the hair.
+//  * across a tile seam: a strand's slant across the cluster changes sign
+//    there (mirrored tiles reflect it; repeated ones jump to another
+//    strand), and a highlight switched on one side and off the other drew a
+//    straight line across the hair; within VKH_SEAM_BAND of a seam the slant
+//    is scaled down (`slantKept`), as strands through it run on average.
+// Its length (the coherence, which widens the lobes) stays.
+vec3 filteredTangent(vec3 t, float slantKept) {
+    float c = length(t);
+    float axis = t.z < 0.0 ? -1.0 : 1.0; // the texture's tangents are sign-free
+    vec3 turned = vec3(t.xy * slantKept, t.z + axis * max(1.0 - c, 0.0));
     float len = length(turned);
-    return len > 1e-6 ? turned * (length(t) / len) : t;
+    return len > 1e-6 ? turned * (c / len) : t;
 }
+
+// How much of a texel's slant is kept at texture z of its tile (0 to 1).
+float slantAtSeam(float z) { return smoothstep(0.0, VKH_SEAM_BAND, min(z, 1.0 - z)); }
 
 // Sub-slice j's (s, t), slab thickness in cells, and where it crosses the
 // ray (0 is the drawn slice; the others exist only when merged).
@@ -203,8 +213,8 @@ Sample sampleSlices(uint ring, vec3 tc, bool mirrored, bvec2 mirroredXY, float s
             t.x = -t.x;
         if (mirroredXY.y)
             t.y = -t.y;
-        if (seamed)
-            t.xyz = turnedToAxisAtSeam(t.xyz, tc.z);
+        if (!shell && inAlong > 0.5)
+            t.xyz = filteredTangent(t.xyz, seamed ? slantAtSeam(tc.z) : 1.0);
         float rho = t.w * scale;
         if (!shell && inAlong > 0.5) {
             // Clusters end in tips, not cut-offs, and grown ones

@@ -312,7 +312,7 @@ TEST_F(Engine, ALocksTangentsSlantAsItsTextureIsStretched) {
     RgbaImage img =
         gRenderer->render(unshadowedFrame(*ready), VolumePlacement::standing(), nullptr);
     // Over the middle of each tile: within a quarter tile of a seam the
-    // tangents turn towards the axis (hair_append.frag, turnedToAxisAtSeam).
+    // tangents turn towards the axis (hair_append.frag, filteredTangent).
     // Row r shows y = (48 − r) / px; the tiles start at the root, y = 0.4.
     const double px = 48.0 / std::tan(glm::radians(15.0)) / 1.6;
     double sum = 0.0;
@@ -657,7 +657,7 @@ TEST_F(Engine, ALocksTipEndsColumnByColumnNotSquare) {
     gRenderer->setClusters({});
 }
 
-// Tile seams (hair_append.frag, turnedToAxisAtSeam): a lock whose texture
+// Tile seams (hair_append.frag, filteredTangent): a lock whose texture
 // slants its strands 35° across it, tiled mirrored, flips that slant at
 // every seam; lit so that one slant catches the highlight and the other
 // does not, the seams drew straight lines across the lock. Down its middle
@@ -697,5 +697,57 @@ TEST_F(Engine, ATileSeamDrawsNoStraightLineAcrossALock) {
                 contrast, jump);
     EXPECT_GT(contrast, 0.15); // the tiles do differ
     EXPECT_LT(jump, contrast / 3.0);
+    gRenderer->setClusters({});
+}
+
+// The filtered tangent (hair_append.frag, filteredTangent): where a texel's
+// directions agree (|tangent| = 1, full coherence) a lock shades with the
+// texel's own direction; where they disagree (a short tangent) the length it
+// lacks is made up along the axis, so it shades nearer the axis. A lock,
+// its texture's strands 80° off the axis (x 0.985, z 0.174; the lock 0.6
+// wide and 2 long, so 59.5° in the world), lit along the axis: Kajiya–Kay's
+// diffuse is the sine of the tangent's angle to the axis, computed here
+// from the texel on its own.
+TEST_F(Engine, TheTangentTurnsTowardsTheAxisWhereTexelsDisagree) {
+    auto shade = [&](float coherence) {
+        texelgen::FuzzyTexture t = uniformTexture();
+        const int8_t tx = int8_t(std::lround(127.0 * 0.985 * coherence)),
+                     tz = int8_t(std::lround(127.0 * 0.174 * coherence));
+        t.tangent.assign(t.cells(), {tx, 0, tz, 127});
+        SceneCluster c;
+        c.shape.trajectory = {{0, 1, 0}, {0, -1, 0}};
+        c.shape.rootRadius = c.shape.tipRadius = 0.3;
+        c.attributes.tiling = HairAttributes::Tiling::kOnce;
+        gRenderer->setVolumes({&t});
+        gRenderer->setClusters(buildClusterRings({c}, {0u}, 16u));
+        RenderSettings s = faceOnLockFrame(96);
+        s.shading = Shading{};
+        s.shading.hairColor = glm::vec3(1.0f);
+        s.shading.ambient = 0.0f, s.shading.kd = 1.0f, s.shading.ks = 0.0f;
+        s.shading.densityScale = 2.0f;
+        s.lights = {Light{false, {0, 1, 0}, {1, 1, 1}}};
+        const RgbaImage img = gRenderer->render(s, VolumePlacement::standing(), nullptr);
+        double sum = 0.0;
+        size_t n = 0;
+        for (uint32_t y = 30; y < 66; ++y) // the lock's middle, away from its ends
+            for (uint32_t x = 44; x < 52; ++x)
+                if (const glm::vec4 p = img.at(x, y); p.a > 0.9f)
+                    sum += double(p.g / p.a), ++n;
+        EXPECT_GT(n, 100u) << coherence;
+        return sum / double(std::max<size_t>(n, 1));
+    };
+    // The expected diffuse: the texel's direction (x, z), made up along the
+    // axis by 1 − coherence, through the lock's proportions (x × 0.6, z × 2).
+    auto expected = [](double coherence) {
+        const double x = 0.985 * coherence, z = 0.174 * coherence + (1.0 - coherence);
+        return std::sin(std::atan2(x * 0.6, z * 2.0));
+    };
+    const double agree = shade(1.0f), disagree = shade(0.2f);
+    std::printf("diffuse lit along the axis: coherent texels %.3f (expected %.3f), incoherent "
+                "%.3f (expected %.3f; unfiltered it would be %.3f)\n",
+                agree, expected(1.0), disagree, expected(0.2), expected(1.0));
+    EXPECT_NEAR(agree, expected(1.0), 0.03);
+    EXPECT_NEAR(disagree, expected(0.2), 0.03);
+    EXPECT_LT(disagree, 0.5 * agree);
     gRenderer->setClusters({});
 }

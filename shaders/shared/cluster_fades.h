@@ -78,7 +78,7 @@ VKH_FADES_INLINE float raggedFade(float fade, float h) {
     return clampFade((fade - h) / float(VKH_FADE_SOFTNESS) + 0.5f, 0.0f, 1.0f);
 }
 // Where a cluster's texture tiles along it, texel tangents turn towards the
-// axis within this much of a tile's ends (hair_append.frag, turnedToAxisAtSeam).
+// axis within this much of a tile's ends (hair_append.frag, filteredTangent).
 #define VKH_SEAM_BAND 0.25
 #define VKH_FADE_SALT_TIP 1u
 #define VKH_FADE_SALT_ROOT 2u
