@@ -751,3 +751,61 @@ TEST_F(Engine, TheTangentTurnsTowardsTheAxisWhereTexelsDisagree) {
     EXPECT_LT(disagree, 0.5 * agree);
     gRenderer->setClusters({});
 }
+
+// One highlight band that moves with the light as the model says: a lock
+// bent into a half circle of radius 0.8 in the image plane (its tangent at
+// arc angle θ is (−sin θ, cos θ)), seen face-on (the eye ⟂ every tangent),
+// coherent texture along it. Kajiya–Kay's highlight peaks where the tangent
+// is perpendicular to the light, θ = φ for a light at angle φ in the plane;
+// the R lobe (model "lobes") peaks where asin(t·l) = α = −7°: its directions
+// lean towards the root (Marschner et al.'s cuticle tilt), which on a bent
+// lock puts the band about 7.3° further towards the tip (θ = 180°), as
+// Marschner et al. and Scheuermann's real-time version show the primary
+// highlight.
+TEST_F(Engine, ABentLockShowsOneHighlightBandThatFollowsTheLight) {
+    const texelgen::FuzzyTexture uniform = uniformTexture();
+    SceneCluster c;
+    for (int k = 0; k <= 12; ++k) {
+        const double th = glm::radians(15.0 * k);
+        c.shape.trajectory.push_back({0.8 * std::cos(th), 0.8 * std::sin(th) - 0.3, 0.0});
+    }
+    c.shape.rootRadius = c.shape.tipRadius = 0.05;
+    c.attributes.tiling = HairAttributes::Tiling::kOnce;
+    gRenderer->setVolumes({&uniform});
+    gRenderer->setClusters(buildClusterRings({c}, {0u}, 16u));
+    auto peak = [&](double phiDegrees, Shading::Model model) {
+        RenderSettings s = faceOnLockFrame(160);
+        s.shading = Shading{};
+        s.shading.model = model;
+        s.shading.hairColor = glm::vec3(0.3f);
+        s.shading.ks = 1.0f;
+        s.shading.exponent = 80.0f;
+        s.shading.densityScale = 2.0f;
+        const double phi = glm::radians(phiDegrees);
+        s.lights = {Light{false, {float(std::cos(phi)), float(std::sin(phi)), 0.3f}, {1, 1, 1}}};
+        const RgbaImage img = gRenderer->render(s, VolumePlacement::standing(), nullptr);
+        (void)writeImage(outDir() + "/highlight_band_" + std::to_string(int(phiDegrees)) +
+                             (model == Shading::Model::kLobes ? "_lobes" : "") + ".png",
+                         img);
+        const double px = 80.0 / std::tan(glm::radians(25.0)) / 3.0;
+        double best = -1.0, bestTheta = 0.0;
+        for (double deg = 15.0; deg <= 150.0; deg += 0.5) {
+            const double th = glm::radians(deg);
+            const glm::vec4 p = img.at(uint32_t(80.0 + 0.8 * std::cos(th) * px),
+                                       uint32_t(80.0 - (0.8 * std::sin(th) - 0.3) * px));
+            const double lum = double(p.r + p.g + p.b);
+            if (lum > best)
+                best = lum, bestTheta = deg;
+        }
+        return bestTheta;
+    };
+    for (double phi : {50.0, 100.0}) {
+        const double kk = peak(phi, Shading::Model::kKajiyaKay),
+                     lobes = peak(phi, Shading::Model::kLobes);
+        std::printf("light at %.0f°: Kajiya–Kay highlight at %.1f°, R lobe at %.1f°\n", phi, kk,
+                    lobes);
+        EXPECT_NEAR(kk, phi, 4.0);
+        EXPECT_NEAR(lobes - kk, 7.3, 3.0); // towards the tip
+    }
+    gRenderer->setClusters({});
+}

@@ -39,9 +39,10 @@ struct Shading {
     // TT lobes (shaders/shared/kajiya_kay.h, hairResponse) where Ks is the R
     // strength, the TRT lobe 0.6·Ks tinted by the albedo.
     enum class Model { kKajiyaKay = 0, kLobes = 1 } model = Model::kKajiyaKay;
-    float lobeShiftDegrees = -7.0f; // α: the R highlight's shift towards the root
-    float lobeWidthDegrees = 8.0f;  // β: its longitudinal width
-    float transmission = 0.5f;      // TT strength (light from behind the hair)
+    float lobeShiftDegrees =
+        -7.0f; // α: the R lobe's lean towards the root (its band on a lock: tipwards)
+    float lobeWidthDegrees = 8.0f; // β: its longitudinal width
+    float transmission = 0.5f;     // TT strength (light from behind the hair)
     bool operator==(const Shading&) const = default;
 };
 

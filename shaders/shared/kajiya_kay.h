@@ -47,11 +47,12 @@ VKH_INLINE vec2 kajiyaKay(vec3 t, vec3 l, vec3 e, float kd, float ks, float p) {
 // measured from the normal plane, t pointing root to tip:
 //   R   (reflection, white)       Ks · M(θl + θe − α, β) · |cos(φ/2)|
 //   TRT (internal reflection,     0.6·Ks · albedo · M(θl + θe + 1.5α, 2β)
-//        tinted, shifted tipwards)
+//        tinted, its directions leaning tipwards)
 //   TT  (transmission, for back   tt · albedo · M(θl + θe + α/2, β/2) · sin^20(φ/2)
 //        light)
 // with M(x, w) = exp(−x²/2w²) and φ the azimuth between l and e round the
-// strand; α is negative (the R highlight moves towards the root), β its
+// strand; α is negative (the R lobe's directions lean towards the root, so
+// its band on a lock lies tipwards of Kajiya–Kay's), β its
 // width. Diffuse is Kajiya–Kay's, Kd·sin(t,l)·albedo. lobes = (model, α, β,
 // tt) with model 0 for Kajiya–Kay (sh = ambient, Kd, Ks, p). Returns what
 // the light's colour is multiplied by.
