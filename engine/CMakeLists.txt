@@ -2,6 +2,7 @@ find_package(Vulkan REQUIRED)
 
 add_subdirectory(frame)
 add_subdirectory(geometry)
+add_subdirectory(grooming)
 add_subdirectory(scene)
 add_subdirectory(reference)
 add_subdirectory(fit)

@@ -1,8 +1,8 @@
-// The cloth drape of thesis ch. 4 (engine/scene/cloth_drape.h): against an
+// The cloth drape of thesis ch. 4 (engine/grooming/cloth_drape.h): against an
 // analytic sphere and over the head.
 #include "engine/geometry/gltf_mesh.h"
-#include "engine/scene/cloth_drape.h"
-#include "engine/scene/drape_shell.h"
+#include "engine/grooming/cloth_drape.h"
+#include "engine/grooming/drape_shell.h"
 #include "engine/scene/scene_setup.h"
 #include "engine/scene/shadow_volume.h"
 

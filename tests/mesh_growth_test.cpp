@@ -2,7 +2,7 @@
 #include "engine/geometry/generalized_cylinder.h"
 #include "engine/geometry/gltf_mesh.h"
 #include "engine/geometry/mesh_distance.h"
-#include "engine/scene/cluster_growth.h"
+#include "engine/grooming/cluster_growth.h"
 
 #include <array>
 #include <cmath>

@@ -50,7 +50,7 @@ struct HairRenderer::Impl {
     UniqueSampler volumeSampler, shadowSampler;
 
     Buffer frameUniforms, counters, nodes;
-    Buffer shells; // short hair's shells and fins (static, engine/scene/drape_shell.h)
+    Buffer shells; // short hair's shells and fins (static, engine/grooming/drape_shell.h)
     uint32_t shellVertices = 0;
     Buffer strands; // explicit strands' points (shared/strand_points.h)
     uint32_t strandPoints = 0;

@@ -47,7 +47,7 @@ class HairRenderer {
     // Generalized-cylinder clusters to slice and draw (with the textures set
     // by setVolumes, tiled along each cluster). Empty: none.
     void setClusters(const ClusterRings& rings);
-    // Short hair's shells and fins (engine/scene/drape_shell.h), triangles,
+    // Short hair's shells and fins (engine/grooming/drape_shell.h), triangles,
     // drawn as they are every frame. Empty: none.
     void setShells(const std::vector<gpu::SliceVertex>& vertices);
     // Explicit strands' points (shared/strand_points.h: xyz, width, material,

@@ -25,7 +25,7 @@ Status parseAttributes(Ctx& c, const Json::Value& v, const std::string& path, Ha
 Status parseGrow(Ctx& c, const Json::Value& v, const std::string& path, const glm::mat4& xf,
                  const HairAttributes& inherited, const std::string& node);
 
-// A node's "drape" (engine/scene/cloth_drape.h), appended to c.scene.drapes.
+// A node's "drape" (engine/grooming/cloth_drape.h), appended to c.scene.drapes.
 Status parseDrape(Ctx& c, const Json::Value& v, const std::string& path, const glm::mat4& xf,
                   const HairAttributes& inherited, const std::string& node);
 

@@ -3,7 +3,7 @@
 #include "common/rng.h"
 #include "engine/geometry/gltf_mesh.h"
 #include "engine/geometry/mesh_distance.h"
-#include "engine/scene/cluster_growth.h"
+#include "engine/grooming/cluster_growth.h"
 #include "interchange/strand_files.h"
 #include "shared/strand_points.h"
 #include "texelgen/baker.h"

@@ -27,7 +27,7 @@ using uint = uint32_t;
 #define VKH_TILING_ONCE 0u   // r is already in [0, 1] (the bare box; thesis eq. 5.9: r = u)
 #define VKH_TILING_REPEAT 1u // fract(r): a seam at every tile
 #define VKH_TILING_MIRROR 2u // every other tile mirrored: continuous, no seam
-// Short hair (engine/scene/drape_shell.h): (s, t) tile mirrored across the
+// Short hair (engine/grooming/drape_shell.h): (s, t) tile mirrored across the
 // head, r once up the height; shells lie along the head, fins stand on it.
 #define VKH_TILING_SHELL 3u
 #define VKH_TILING_FIN 4u

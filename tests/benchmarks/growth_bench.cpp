@@ -3,7 +3,7 @@
 //   build/tests/benchmarks/growth_bench
 #include "engine/geometry/gltf_mesh.h"
 #include "engine/geometry/mesh_distance.h"
-#include "engine/scene/cluster_growth.h"
+#include "engine/grooming/cluster_growth.h"
 
 #include <benchmark/benchmark.h>
 

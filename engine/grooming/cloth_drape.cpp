@@ -1,4 +1,4 @@
-#include "engine/scene/cloth_drape.h"
+#include "engine/grooming/cloth_drape.h"
 
 #include "common/budget.h"
 #include "common/progress.h"

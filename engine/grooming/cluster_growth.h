@@ -31,7 +31,7 @@
 #include "common/result.h"
 #include "engine/geometry/gltf_mesh.h"
 #include "engine/geometry/mesh_distance.h"
-#include "engine/scene/scene.h"
+#include "engine/grooming/groom.h"
 
 #include <vector>
 

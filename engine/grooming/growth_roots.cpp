@@ -1,4 +1,4 @@
-#include "engine/scene/growth_roots.h"
+#include "engine/grooming/growth_roots.h"
 
 #include "common/budget.h"
 

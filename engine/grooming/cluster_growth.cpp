@@ -1,10 +1,10 @@
-#include "engine/scene/cluster_growth.h"
+#include "engine/grooming/cluster_growth.h"
 
 #include "common/parallel.h"
 #include "common/progress.h"
 #include "common/rng.h"
 #include "engine/geometry/generalized_cylinder.h"
-#include "engine/scene/growth_roots.h"
+#include "engine/grooming/growth_roots.h"
 
 #include <algorithm>
 #include <array>

@@ -9,7 +9,7 @@
 //   auto roots = growth::poissonRoots(*pool, rule.count, area);
 #include "common/result.h"
 #include "common/rng.h"
-#include "engine/scene/cluster_growth.h"
+#include "engine/grooming/cluster_growth.h"
 
 #include <glm/vec3.hpp>
 #include <optional>

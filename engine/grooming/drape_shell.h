@@ -18,7 +18,7 @@
 //   ShellSettings s;  s.height = 0.02;
 //   ShellGeometry g = buildShell(grid, s, {material, texture, nx, nz}, onRegion);
 //   renderer.setShells(g.vertices);
-#include "engine/scene/cloth_drape.h"
+#include "engine/grooming/cloth_drape.h"
 #include "shared/shared_types.h"
 
 #include <functional>

@@ -1,4 +1,4 @@
-#include "engine/scene/drape_shell.h"
+#include "engine/grooming/drape_shell.h"
 
 #include "common/rng.h"
 
