@@ -215,7 +215,7 @@ TEST(DrapeShell, TheSceneDrapesAndRedrapesWithEditedRules) {
     ASSERT_TRUE(ready) << ready.error().message;
     ASSERT_EQ(ready->drapes.size(), 1u);
     ASSERT_FALSE(ready->shellVertices.empty());
-    EXPECT_GT(ready->drapeCells[0], 300u);
+    EXPECT_GT(ready->drapes[0].cells, 300u);
     auto extent = [](const std::vector<gpu::SliceVertex>& vs) {
         float top = -1e9f;
         for (const auto& v : vs)
@@ -224,10 +224,10 @@ TEST(DrapeShell, TheSceneDrapesAndRedrapesWithEditedRules) {
     };
     const float before = extent(ready->shellVertices);
     PreparedScene edited = *ready;
-    edited.drapeRules[0].shell.height *= 2.0;
+    edited.drapes[0].rule.shell.height *= 2.0;
     ASSERT_TRUE(redrapeScene(edited));
-    EXPECT_EQ(edited.drapes[0].positions, ready->drapes[0].positions); // the same drape
-    EXPECT_EQ(edited.drapeCells, ready->drapeCells);
+    EXPECT_EQ(edited.drapes[0].grid.positions, ready->drapes[0].grid.positions); // the same drape
+    EXPECT_EQ(edited.drapes[0].cells, ready->drapes[0].cells);
     EXPECT_EQ(edited.shellVertices.size(), ready->shellVertices.size());
     EXPECT_GT(extent(edited.shellVertices), before + 0.01f); // the crown's hair twice as tall
 }
@@ -240,12 +240,12 @@ TEST(DrapeShell, ShortHairShadowsItsRoots) {
     ASSERT_TRUE(scene) << scene.error().message;
     auto ready = prepareScene(*scene, 1);
     ASSERT_TRUE(ready) << ready.error().message;
-    ASSERT_EQ(ready->shellProxies.size(), ready->drapeCells[0]);
+    ASSERT_EQ(ready->shellProxies.size(), ready->drapes[0].cells);
     ShadowVolume v = sceneShadowVolume(*ready, ready->settings.lights);
     ASSERT_FALSE(v.empty());
     int darker = 0, n = 0;
     for (size_t i = 0; i < ready->shellProxies.size(); i += 7) {
-        const auto& t = ready->shellProxies[i].shape.trajectory;
+        const auto& t = ready->shellProxies[i].cluster.shape.trajectory;
         const glm::dvec3 up = glm::normalize(t[1] - t[0]);
         if (up.y < 0.7)
             continue; // the crown, under the key light

@@ -41,7 +41,7 @@ int runDrape(const DrapeCommandOptions& o) {
     out["version"] = 1;
     Json::Value grids(Json::arrayValue);
     for (size_t k = 0; k < ready->drapes.size(); ++k) {
-        const DrapeGrid& g = ready->drapes[k];
+        const DrapeGrid& g = ready->drapes[k].grid;
         size_t touching = 0;
         for (uint8_t t : g.touching)
             touching += t;
@@ -49,7 +49,7 @@ int runDrape(const DrapeCommandOptions& o) {
                     "head, %u cells kept as hair\n",
                     k, scene->drapes[k].node.c_str(), g.nx, g.nz,
                     g.settled ? "settled" : "stopped at the step limit", g.steps, touching,
-                    ready->drapeCells[k]);
+                    ready->drapes[k].cells);
         Json::Value j(Json::objectValue);
         j["node"] = scene->drapes[k].node;
         j["nx"] = g.nx;
@@ -57,7 +57,7 @@ int runDrape(const DrapeCommandOptions& o) {
         j["steps"] = g.steps;
         j["settled"] = g.settled;
         j["restLength"] = g.restLength;
-        j["cellsKept"] = ready->drapeCells[k];
+        j["cellsKept"] = ready->drapes[k].cells;
         Json::Value pts(Json::arrayValue);
         for (size_t p = 0; p < g.positions.size(); ++p) {
             Json::Value q(Json::arrayValue);

@@ -82,14 +82,14 @@ ShadowVolume sceneShadowVolume(const PreparedScene& scene, const std::vector<Lig
     // Clusters, then the drapes' cells.
     std::vector<SceneCluster> hair = scene.clusters;
     std::vector<uint32_t> textures = scene.clusterTextures, mats = scene.clusterMaterials;
-    hair.insert(hair.end(), scene.shellProxies.begin(), scene.shellProxies.end());
-    textures.insert(textures.end(), scene.shellProxyTextures.begin(),
-                    scene.shellProxyTextures.end());
-    mats.insert(mats.end(), scene.shellProxyMaterials.begin(), scene.shellProxyMaterials.end());
     o.sigmaScale.assign(scene.clusters.size(), 1.0f);
     o.proxiesFrom = scene.clusters.size();
-    o.sigmaScale.insert(o.sigmaScale.end(), scene.shellProxySigma.begin(),
-                        scene.shellProxySigma.end());
+    for (const ShellProxy& p : scene.shellProxies) {
+        hair.push_back(p.cluster);
+        textures.push_back(p.texture);
+        mats.push_back(p.material);
+        o.sigmaScale.push_back(p.sigma);
+    }
     return buildShadowVolume(hair, textures, mats, scene.textures,
                              materials ? *materials : scene.settings.materials, obstacles, lights,
                              o, scene.strandPoints);
@@ -221,8 +221,10 @@ Status drapeAll(const Scene& scene, const MeshRanges& ranges, PreparedScene& out
         if (!region)
             return region.error();
         out.meshes[*region].hairRegion = true;
-        out.drapeRules.push_back(r);
-        out.drapeRegions.push_back(*region);
+        PreparedDrape d;
+        d.rule = r;
+        d.region = *region;
+        out.drapes.push_back(std::move(d));
     }
     return {};
 }
@@ -230,30 +232,25 @@ Status drapeAll(const Scene& scene, const MeshRanges& ranges, PreparedScene& out
 } // namespace
 
 Status redrapeScene(PreparedScene& out, bool progress) {
-    out.drapes.clear();
-    out.drapeCells.clear();
     out.shellVertices.clear();
     out.shellProxies.clear();
-    out.shellProxyTextures.clear();
-    out.shellProxyMaterials.clear();
-    out.shellProxySigma.clear();
-    for (size_t k = 0; k < out.drapeRules.size(); ++k) {
-        const DrapeRule& r = out.drapeRules[k];
+    for (PreparedDrape& d : out.drapes) {
+        const DrapeRule& r = d.rule;
         auto obstacle = sceneMeshDistance(out.meshes, out.meshKey);
         if (!obstacle)
             return makeError(r.where, ": ", obstacle.error().message);
         auto grid = drapeCloth(r.drape, **obstacle, progress);
         if (!grid)
             return makeError(r.where, ": ", grid.error().message);
-        const MeshPrimitive& regionMesh = out.meshes[out.drapeRegions[k]];
+        const MeshPrimitive& regionMesh = out.meshes[d.region];
         auto onRegion = MeshDistance::cached(out.meshKey + "|region:" + r.mesh + "/" + r.material,
                                              {regionMesh});
         if (!onRegion)
             return makeError(r.where, ": ", onRegion.error().message);
         const double near = 2.0 * r.drape.thickness + 1e-4;
         const std::shared_ptr<const MeshDistance> regionDistance = *onRegion;
-        const texelgen::FuzzyTexture& t = out.textures[out.drapeTextures[k]];
-        const ShellTexture tex{out.drapeMaterials[k], out.drapeTextures[k], t.nx, t.nz};
+        const texelgen::FuzzyTexture& t = out.textures[d.texture];
+        const ShellTexture tex{d.material, d.texture, t.nx, t.nz};
         ShellGeometry g = buildShell(*grid, r.shell, tex, [&](glm::dvec3 p) {
             return std::fabs(regionDistance->closestWithin(p, near).distance) < near;
         });
@@ -261,23 +258,22 @@ Status redrapeScene(PreparedScene& out, bool progress) {
             return makeError(r.where, ": no cell of the settled grid rests on '", r.material,
                              "': move 'centre' over it or make 'size' larger");
         for (const ShellCell& cell : g.cellShapes) {
-            SceneCluster c;
-            c.node = r.node;
-            c.attributes = r.attributes;
-            c.shape.trajectory = {cell.base, cell.top};
-            c.shape.rootRadius = c.shape.tipRadius = cell.radius;
-            out.shellProxies.push_back(std::move(c));
-            out.shellProxyTextures.push_back(tex.texture);
-            out.shellProxyMaterials.push_back(tex.material);
+            ShellProxy p;
+            p.cluster.node = r.node;
+            p.cluster.attributes = r.attributes;
+            p.cluster.shape.trajectory = {cell.base, cell.top};
+            p.cluster.shape.rootRadius = p.cluster.shape.tipRadius = cell.radius;
+            p.texture = tex.texture;
+            p.material = tex.material;
             // The splat takes texture cells 2r/nx across; the shells' are
             // height/nz up the cell.
             const double height = glm::length(cell.top - cell.base);
-            out.shellProxySigma.push_back(
-                height > 0.0 ? float(2.0 * cell.radius * t.nz / (height * t.nx)) : 0.0f);
+            p.sigma = height > 0.0 ? float(2.0 * cell.radius * t.nz / (height * t.nx)) : 0.0f;
+            out.shellProxies.push_back(std::move(p));
         }
-        out.drapes.push_back(std::move(*grid));
+        d.grid = std::move(*grid);
+        d.cells = g.cells;
         out.shellVertices.insert(out.shellVertices.end(), g.vertices.begin(), g.vertices.end());
-        out.drapeCells.push_back(g.cells);
     }
     return {};
 }
@@ -304,11 +300,11 @@ Status gatherTextures(const Scene& scene, PreparedScene& out, int threads, bool 
             return i.error();
         out.clusterTextures.push_back(*i);
     }
-    for (const DrapeRule& r : scene.drapes) {
-        auto i = indexOf(r.attributes.texture);
+    for (PreparedDrape& d : out.drapes) {
+        auto i = indexOf(d.rule.attributes.texture);
         if (!i)
             return i.error();
-        out.drapeTextures.push_back(*i);
+        d.texture = *i;
     }
     for (const std::string& name : out.textureNames) {
         auto src = scene.textures.find(name);
@@ -337,15 +333,15 @@ Status gatherTextures(const Scene& scene, PreparedScene& out, int threads, bool 
 }
 
 // Materials: each distinct set of hair attributes once, from index 1; the
-// index of each cluster's (and, in out.drapeMaterials, each drape's).
+// index of each cluster's (and, in out.drapes, each drape's).
 Result<std::vector<uint32_t>> assignMaterials(const Scene& scene, PreparedScene& out) {
     std::vector<Shading>& materials = out.settings.materials;
     std::vector<uint32_t> materialOf;
     std::vector<const Shading*> all;
     for (const auto& c : out.clusters)
         all.push_back(&c.attributes.shading);
-    for (const DrapeRule& r : scene.drapes)
-        all.push_back(&r.attributes.shading);
+    for (const PreparedDrape& d : out.drapes)
+        all.push_back(&d.rule.attributes.shading);
     for (const SceneStrands& s : scene.strands)
         all.push_back(&s.attributes.shading);
     for (const Shading* shading : all) {
@@ -363,9 +359,10 @@ Result<std::vector<uint32_t>> assignMaterials(const Scene& scene, PreparedScene&
         }
         materialOf.push_back(found);
     }
-    const auto drapesEnd = materialOf.begin() + long(out.clusters.size() + scene.drapes.size());
-    out.drapeMaterials.assign(materialOf.begin() + long(out.clusters.size()), drapesEnd);
-    out.strandMaterials.assign(drapesEnd, materialOf.end());
+    for (size_t k = 0; k < out.drapes.size(); ++k)
+        out.drapes[k].material = materialOf[out.clusters.size() + k];
+    out.strandMaterials.assign(materialOf.begin() + long(out.clusters.size() + out.drapes.size()),
+                               materialOf.end());
     materialOf.resize(out.clusters.size());
     return materialOf;
 }
@@ -435,7 +432,7 @@ Result<PreparedScene> prepareScene(const Scene& scene, int threads, bool progres
         return ranges.error();
     VKH_TRY(growAll(scene, *ranges, out, threads, progress));
     VKH_TRY(drapeAll(scene, *ranges, out));
-    if (out.clusters.empty() && out.drapeRules.empty() && scene.strands.empty())
+    if (out.clusters.empty() && out.drapes.empty() && scene.strands.empty())
         return makeError(scene.file, ": the scene has no hair (clusters, grow, drape or strands)");
     VKH_TRY(gatherTextures(scene, out, threads, progress));
     if (out.textures.empty()) {

@@ -17,6 +17,27 @@
 
 namespace vkh {
 
+// A drape rule made ready (Scene::drapes): the rule (world units), the
+// primitive of PreparedScene::meshes it keeps hair on, its texture and
+// material; and, once settled (redrapeScene), its grid and the cells of it
+// kept as hair.
+struct PreparedDrape {
+    DrapeRule rule;
+    size_t region = 0;
+    uint32_t texture = 0, material = 0;
+    DrapeGrid grid;
+    uint32_t cells = 0;
+};
+
+// A drape's kept cell as light through hair sees it: a short upright
+// cluster, its texture and material, and the σ scale that makes its optical
+// depth up the cell the shells' (nz texture cells over the height).
+struct ShellProxy {
+    SceneCluster cluster;
+    uint32_t texture = 0, material = 0;
+    float sigma = 1.0f;
+};
+
 struct PreparedScene {
     // In order of first use by a cluster; clusterTextures[i] indexes it.
     std::vector<texelgen::FuzzyTexture> textures;
@@ -27,25 +48,16 @@ struct PreparedScene {
     std::vector<MeshImage> meshImages;  // their base-colour textures
     ClusterRings rings;
     std::vector<uint32_t> clusterMaterials; // material index of each cluster
-    // Short hair (Scene::drapes): each rule (world units) and the primitive of
-    // `meshes` it keeps hair on; its settled grid, texture and material; and
-    // all their shells and fins (drape_shell.h). redrapeScene remakes them.
-    std::vector<DrapeRule> drapeRules;
-    std::vector<size_t> drapeRegions;
-    std::vector<DrapeGrid> drapes;
-    std::vector<uint32_t> drapeTextures, drapeMaterials;
-    std::vector<uint32_t> strandMaterials; // per Scene::strands entry
-    std::vector<uint32_t> drapeCells;      // cells of each grid kept as hair
+    // Short hair (Scene::drapes), and all their shells and fins
+    // (drape_shell.h) and proxies; redrapeScene remakes what a settled drape
+    // makes (grids, shells, proxies).
+    std::vector<PreparedDrape> drapes;
     std::vector<gpu::SliceVertex> shellVertices;
+    std::vector<ShellProxy> shellProxies;
+    std::vector<uint32_t> strandMaterials; // per Scene::strands entry
     // Explicit strands' points for HairRenderer::setStrands
     // (shared/strand_points.h), world space.
     std::vector<glm::uvec4> strandPoints;
-    // The drapes' hair as light through hair sees it: a short upright cluster
-    // a kept cell, its texture and material, and the σ scale that makes its
-    // optical depth up the cell the shells' (nz texture cells over the height).
-    std::vector<SceneCluster> shellProxies;
-    std::vector<uint32_t> shellProxyTextures, shellProxyMaterials;
-    std::vector<float> shellProxySigma;
     RenderSettings settings;
     std::string meshKey; // names the meshes (files, transforms): a cache key for their distance
     // Light through hair for settings.lights, when asked for (sceneShadowVolume;

@@ -79,10 +79,10 @@ bool clusters(SceneEditor& ed) {
 bool drapes(SceneEditor& ed) {
     if (!ed.hasDrapes() || !ImGui::CollapsingHeader("Short hair (drape)"))
         return false;
-    std::vector<DrapeRule>& rules = ed.drapeRules();
-    for (size_t k = 0; k < rules.size(); ++k) {
+    std::vector<PreparedDrape>& drapes = ed.drapes();
+    for (size_t k = 0; k < drapes.size(); ++k) {
         ImGui::PushID(int(k));
-        DrapeRule& r = rules[k];
+        DrapeRule& r = drapes[k].rule;
         int grid = int(r.drape.nx);
         float height = float(r.shell.height * 100.0), jitter = float(r.shell.heightJitter),
               friction = float(r.drape.friction);
@@ -94,10 +94,9 @@ bool drapes(SceneEditor& ed) {
             r.shell.heightJitter = jitter;
         if (ImGui::SliderFloat("friction", &friction, 0.0f, 1.0f))
             r.drape.friction = friction;
-        if (k < ed.scene().drapes.size())
-            ImGui::Text("%s after %u steps; %u cells of hair",
-                        ed.scene().drapes[k].settled ? "settled" : "step limit",
-                        ed.scene().drapes[k].steps, ed.scene().drapeCells[k]);
+        const PreparedDrape& d = drapes[k];
+        ImGui::Text("%s after %u steps; %u cells of hair",
+                    d.grid.settled ? "settled" : "step limit", d.grid.steps, d.cells);
         ImGui::PopID();
     }
     bool changed = false;

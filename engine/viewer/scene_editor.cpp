@@ -65,12 +65,8 @@ bool SceneEditor::redrape() {
     }
     drapeError.clear();
     m_scene.drapes = std::move(next.drapes);
-    m_scene.drapeCells = std::move(next.drapeCells);
     m_scene.shellVertices = std::move(next.shellVertices);
     m_scene.shellProxies = std::move(next.shellProxies);
-    m_scene.shellProxyTextures = std::move(next.shellProxyTextures);
-    m_scene.shellProxyMaterials = std::move(next.shellProxyMaterials);
-    m_scene.shellProxySigma = std::move(next.shellProxySigma);
     m_renderer.setShells(m_scene.shellVertices);
     m_haveShadows = false; // light through the new hair, on the next still frame
     return true;

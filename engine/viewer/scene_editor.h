@@ -33,8 +33,8 @@ class SceneEditor {
 
     // Short hair: the drape rules the panel edits (world units), and a re-run
     // of every drape with them (synchronous: a 64×64 drape takes ~0.3 s).
-    bool hasDrapes() const { return !m_scene.drapeRules.empty(); }
-    std::vector<DrapeRule>& drapeRules() { return m_scene.drapeRules; }
+    bool hasDrapes() const { return !m_scene.drapes.empty(); }
+    std::vector<PreparedDrape>& drapes() { return m_scene.drapes; }
     // The error of the last re-run, if it failed (the old hair stays).
     std::string drapeError;
     bool redrape();
