@@ -7,8 +7,6 @@
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <limits>
-#include <map>
-#include <mutex>
 #include <unordered_map>
 
 namespace vkh {
@@ -243,20 +241,6 @@ MeshDistance::build(const std::vector<MeshPrimitive>& primitives) {
     rtcReleaseGeometry(geom);
     rtcCommitScene(scene);
     return std::shared_ptr<const MeshDistance>(std::move(m));
-}
-
-Result<std::shared_ptr<const MeshDistance>>
-MeshDistance::cached(const std::string& key, const std::vector<MeshPrimitive>& primitives) {
-    static std::mutex mutex;
-    static std::map<std::string, std::shared_ptr<const MeshDistance>> cache;
-    std::lock_guard lock(mutex);
-    if (auto it = cache.find(key); it != cache.end())
-        return it->second;
-    auto built = build(primitives);
-    if (!built)
-        return built.error();
-    cache[key] = *built;
-    return *built;
 }
 
 MeshDistance::~MeshDistance() {

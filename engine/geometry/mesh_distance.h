@@ -15,7 +15,6 @@
 //   auto head = MeshDistance::build(worldPrimitives);        // Result<shared_ptr>
 //   SurfacePoint s = (*head)->closest({0, 0.9, 0.1});
 //   if (s.distance < 0) { /* inside */ }
-//   auto again = MeshDistance::cached(key, worldPrimitives);  // built once per key
 #include "common/result.h"
 #include "engine/geometry/gltf_mesh.h"
 
@@ -91,10 +90,6 @@ class MeshDistance final : public Obstacle {
     // mesh is an error.
     static Result<std::shared_ptr<const MeshDistance>>
     build(const std::vector<MeshPrimitive>& primitives);
-    // The same, built once per `key` in this process (e.g. file + transform)
-    // and shared afterwards: growth re-run by the viewer reuses it.
-    static Result<std::shared_ptr<const MeshDistance>>
-    cached(const std::string& key, const std::vector<MeshPrimitive>& primitives);
     ~MeshDistance() override;
     MeshDistance(const MeshDistance&) = delete;
     MeshDistance& operator=(const MeshDistance&) = delete;

@@ -42,37 +42,14 @@ MeshPrimitive uvSphere(float radius, glm::vec4 color) {
         }
     return p;
 }
-// The distance to all of a scene's meshes (world space), built once per
-// process for their key.
-Result<std::shared_ptr<const MeshDistance>>
-sceneMeshDistance(const std::vector<MeshPrimitive>& meshes, const std::string& meshKey) {
-    return MeshDistance::cached("all:" + meshKey, meshes);
-}
-
-// Names a scene mesh: its file (or sphere) and transform.
-std::string meshKey(const SceneMesh& mesh) {
-    std::string key = mesh.file;
-    if (mesh.file.empty()) {
-        key += "sphere:";
-        key += std::to_string(mesh.sphereRadius);
-    }
-    for (int c = 0; c < 4; ++c)
-        for (int r = 0; r < 4; ++r)
-            key += ' ', key += std::to_string(mesh.transform[c][r]);
-    return key;
-}
 } // namespace
 
 ShadowVolume sceneShadowVolume(const PreparedScene& scene, const std::vector<Light>& lights,
                                const ShadowOptions& options,
                                const std::vector<Shading>* materials) {
-    std::shared_ptr<const MeshDistance> distance;
-    if (!scene.meshes.empty())
-        if (auto built = sceneMeshDistance(scene.meshes, scene.meshKey))
-            distance = *built;
     std::vector<const Obstacle*> obstacles;
-    if (distance)
-        obstacles.push_back(distance.get());
+    if (scene.meshDistance)
+        obstacles.push_back(scene.meshDistance.get());
     // The grid covers the meshes too, so they receive the hair's shadow.
     ShadowOptions o = options;
     for (const MeshPrimitive& m : scene.meshes)
@@ -136,8 +113,13 @@ Result<MeshRanges> loadMeshes(const Scene& scene, PreparedScene& out) {
         }
         ranges.push_back({first, out.meshes.size()});
     }
-    for (const SceneMesh& m : scene.meshes)
-        out.meshKey += meshKey(m) + ";";
+    // Their distance, once: growth, drapes and light through hair share it.
+    if (!out.meshes.empty()) {
+        auto distance = MeshDistance::build(out.meshes);
+        if (!distance)
+            return makeError(scene.file, ": ", distance.error().message);
+        out.meshDistance = std::move(*distance);
+    }
     return ranges;
 }
 
@@ -201,11 +183,8 @@ Status growAll(const Scene& scene, const MeshRanges& ranges, PreparedScene& out,
             return region.error();
         out.meshes[*region].hairRegion = true;
         // Hair stays out of every mesh of the scene: the same distance the
-        // shadows use, so it is built once.
-        auto obstacle = sceneMeshDistance(out.meshes, out.meshKey);
-        if (!obstacle)
-            return makeError(g.where, ": ", obstacle.error().message);
-        auto grown = growClusters(g, &out.meshes[*region], **obstacle, threads, progress);
+        // shadows use.
+        auto grown = growClusters(g, &out.meshes[*region], *out.meshDistance, threads, progress);
         if (!grown)
             return grown.error();
         out.clusters.insert(out.clusters.end(), grown->begin(), grown->end());
@@ -224,6 +203,10 @@ Status drapeAll(const Scene& scene, const MeshRanges& ranges, PreparedScene& out
         PreparedDrape d;
         d.rule = r;
         d.region = *region;
+        auto onRegion = MeshDistance::build({out.meshes[*region]});
+        if (!onRegion)
+            return makeError(r.where, ": ", onRegion.error().message);
+        d.regionDistance = std::move(*onRegion);
         out.drapes.push_back(std::move(d));
     }
     return {};
@@ -236,23 +219,15 @@ Status redrapeScene(PreparedScene& out, bool progress) {
     out.shellProxies.clear();
     for (PreparedDrape& d : out.drapes) {
         const DrapeRule& r = d.rule;
-        auto obstacle = sceneMeshDistance(out.meshes, out.meshKey);
-        if (!obstacle)
-            return makeError(r.where, ": ", obstacle.error().message);
-        auto grid = drapeCloth(r.drape, **obstacle, progress);
+        auto grid = drapeCloth(r.drape, *out.meshDistance, progress);
         if (!grid)
             return makeError(r.where, ": ", grid.error().message);
-        const MeshPrimitive& regionMesh = out.meshes[d.region];
-        auto onRegion = MeshDistance::cached(out.meshKey + "|region:" + r.mesh + "/" + r.material,
-                                             {regionMesh});
-        if (!onRegion)
-            return makeError(r.where, ": ", onRegion.error().message);
         const double near = 2.0 * r.drape.thickness + 1e-4;
-        const std::shared_ptr<const MeshDistance> regionDistance = *onRegion;
+        const MeshDistance& regionDistance = *d.regionDistance;
         const texelgen::FuzzyTexture& t = out.textures[d.texture];
         const ShellTexture tex{d.material, d.texture, t.nx, t.nz};
         ShellGeometry g = buildShell(*grid, r.shell, tex, [&](glm::dvec3 p) {
-            return std::fabs(regionDistance->closestWithin(p, near).distance) < near;
+            return std::fabs(regionDistance.closestWithin(p, near).distance) < near;
         });
         if (g.cells == 0)
             return makeError(r.where, ": no cell of the settled grid rests on '", r.material,

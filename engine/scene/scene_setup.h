@@ -10,6 +10,7 @@
 //   renderer.setClusters(ready->rings);
 //   RgbaImage img = renderer.render(ready->settings, VolumePlacement::standing(), &stats);
 #include "engine/geometry/gltf_mesh.h"
+#include "engine/geometry/mesh_distance.h"
 #include "engine/scene/cluster_geometry.h"
 #include "engine/scene/scene.h"
 #include "engine/scene/shadow_volume.h"
@@ -24,6 +25,7 @@ namespace vkh {
 struct PreparedDrape {
     DrapeRule rule;
     size_t region = 0;
+    std::shared_ptr<const MeshDistance> regionDistance; // to that primitive alone
     uint32_t texture = 0, material = 0;
     DrapeGrid grid;
     uint32_t cells = 0;
@@ -59,7 +61,10 @@ struct PreparedScene {
     // (shared/strand_points.h), world space.
     std::vector<glm::uvec4> strandPoints;
     RenderSettings settings;
-    std::string meshKey; // names the meshes (files, transforms): a cache key for their distance
+    // The signed distance to all of `meshes` (growth, drapes and light
+    // through hair keep out of them), built once at set-up and shared by
+    // copies of the scene; null without meshes.
+    std::shared_ptr<const MeshDistance> meshDistance;
     // Light through hair for settings.lights, when asked for (sceneShadowVolume;
     // empty: none).
     ShadowVolume shadows;
@@ -67,13 +72,13 @@ struct PreparedScene {
 
 // Settles every drape rule of `scene` again (after its rules were edited,
 // e.g. by the viewer's panel) and remakes the shells; the meshes' distance
-// is cached, so this costs the simulation and the shells only.
+// is the scene's, so this costs the simulation and the shells only.
 Status redrapeScene(PreparedScene& scene, bool progress = false);
 
 // Light through hair for this scene under `lights` (shadow_volume.h): its
 // clusters and drapes, their textures and materials (`materials`, when
 // given, instead of the scene's: the viewer's edited shading), its meshes as
-// obstacles (their distance built once per process and cached).
+// obstacles (PreparedScene::meshDistance).
 ShadowVolume sceneShadowVolume(const PreparedScene& scene, const std::vector<Light>& lights,
                                const ShadowOptions& options = {},
                                const std::vector<Shading>* materials = nullptr);
