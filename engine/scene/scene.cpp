@@ -312,6 +312,81 @@ Status parseCluster(Ctx& c, const Json::Value& v, const std::string& path, const
     return {};
 }
 
+// A node's "mesh": a glTF file or a procedural sphere, in the node's transform.
+Status parseMesh(Ctx& c, JsonFields& f, const Json::Value& m, const std::string& name,
+                 const glm::mat4& xf) {
+    JsonFields mf(c.doc, m, f.fieldName("mesh"));
+    VKH_TRY(mf.isObject());
+    SceneMesh mesh;
+    mesh.node = name;
+    mesh.transform = xf;
+    VKH_TRY(pathField(c, mf, "file", mesh.file, "mesh file"));
+    double radius = 0.0;
+    VKH_TRY(mf.number("sphere", radius, {0.0, 1e6, true}));
+    mesh.sphereRadius = float(radius);
+    if (const Json::Value* col = mf.get("color")) {
+        auto rgb = vec3At(c.doc, *col, mf.fieldName("color"));
+        if (!rgb)
+            return rgb.error();
+        mesh.color = glm::vec4(glm::vec3(*rgb), 1.0f);
+    }
+    if (mesh.file.empty() == (mesh.sphereRadius == 0.0f))
+        return mf.error(m, "field '" + f.fieldName("mesh") +
+                               "': give either a glTF 'file' or a 'sphere' radius");
+    std::string ext = fs::path(mesh.file).extension().string();
+    if (!mesh.file.empty() && ext != ".gltf" && ext != ".glb")
+        return mf.error(*mf.get("file"),
+                        "field '" + mf.fieldName("file") + "': expected a .gltf or .glb file");
+    VKH_TRY(mf.rejectUnknown());
+    c.scene.meshes.push_back(mesh);
+    return {};
+}
+
+// A node's "strands": a .hair or .data file drawn as it is.
+Status parseStrands(Ctx& c, JsonFields& f, const Json::Value& st, const std::string& name,
+                    const glm::mat4& xf, const HairAttributes& attrs) {
+    JsonFields sf(c.doc, st, f.fieldName("strands"));
+    VKH_TRY(sf.isObject());
+    SceneStrands s;
+    s.node = name;
+    s.transform = xf;
+    s.attributes = attrs;
+    VKH_TRY(pathField(c, sf, "file", s.file, "strand file"));
+    if (s.file.empty())
+        return sf.error(st, "field '" + f.fieldName("strands") +
+                                "': give the strand 'file' (.hair or .data)");
+    const std::string ext = fs::path(s.file).extension().string();
+    if (ext != ".hair" && ext != ".data")
+        return sf.error(*sf.get("file"),
+                        "field '" + sf.fieldName("file") + "': expected a .hair or .data file");
+    VKH_TRY(sf.number("width", s.width, {0.0, 1.0, true}));
+    VKH_TRY(sf.rejectUnknown());
+    c.scene.strands.push_back(s);
+    return {};
+}
+
+// Field `key` of a node as a list of items (or, with `single`, one item
+// outside a list too), each parsed by `parse(item, its field name)`; an
+// empty list is an error that says it `doesWhat` nothing.
+template <typename Parse>
+Status eachItem(JsonFields& f, const Json::Value& list, const char* key, bool single,
+                const char* doesWhat, const char* give, Parse parse) {
+    if (!list.isArray()) {
+        if (single)
+            return parse(list, f.fieldName(key));
+        return f.error(list, "field '" + f.fieldName(key) + "': expected an array");
+    }
+    if (list.empty())
+        return f.error(list, "field '" + f.fieldName(key) + "': an empty list " + doesWhat +
+                                 " nothing (give " + give + ", or remove the field)");
+    for (Json::ArrayIndex i = 0; i < list.size(); ++i)
+        VKH_TRY(parse(list[i], f.fieldName(key) + "[" + std::to_string(i) + "]"));
+    return {};
+}
+
+// A node: its name, transform (after its parent's) and attributes (over
+// its parent's), then what it holds — a mesh, strands, clusters, grow and
+// drape rules — and its children, each in the node's transform.
 Status parseNode(Ctx& c, const Json::Value& v, const std::string& path, const glm::mat4& parent,
                  const HairAttributes& inherited, int depth) {
     if (depth > 64)
@@ -330,76 +405,21 @@ Status parseNode(Ctx& c, const Json::Value& v, const std::string& path, const gl
     HairAttributes attrs = inherited;
     if (const Json::Value* a = f.get("attributes"))
         VKH_TRY(parseAttributes(c, *a, f.fieldName("attributes"), attrs));
-    if (const Json::Value* m = f.get("mesh")) {
-        JsonFields mf(c.doc, *m, f.fieldName("mesh"));
-        VKH_TRY(mf.isObject());
-        SceneMesh mesh;
-        mesh.node = name;
-        mesh.transform = xf;
-        VKH_TRY(pathField(c, mf, "file", mesh.file, "mesh file"));
-        double radius = 0.0;
-        VKH_TRY(mf.number("sphere", radius, {0.0, 1e6, true}));
-        mesh.sphereRadius = float(radius);
-        if (const Json::Value* col = mf.get("color")) {
-            auto rgb = vec3At(c.doc, *col, mf.fieldName("color"));
-            if (!rgb)
-                return rgb.error();
-            mesh.color = glm::vec4(glm::vec3(*rgb), 1.0f);
-        }
-        if (mesh.file.empty() == (mesh.sphereRadius == 0.0f))
-            return mf.error(*m, "field '" + f.fieldName("mesh") +
-                                    "': give either a glTF 'file' or a 'sphere' radius");
-        std::string ext = fs::path(mesh.file).extension().string();
-        if (!mesh.file.empty() && ext != ".gltf" && ext != ".glb")
-            return mf.error(*mf.get("file"),
-                            "field '" + mf.fieldName("file") + "': expected a .gltf or .glb file");
-        VKH_TRY(mf.rejectUnknown());
-        c.scene.meshes.push_back(mesh);
-    }
-    if (const Json::Value* st = f.get("strands")) {
-        JsonFields sf(c.doc, *st, f.fieldName("strands"));
-        VKH_TRY(sf.isObject());
-        SceneStrands s;
-        s.node = name;
-        s.transform = xf;
-        s.attributes = attrs;
-        VKH_TRY(pathField(c, sf, "file", s.file, "strand file"));
-        if (s.file.empty())
-            return sf.error(*st, "field '" + f.fieldName("strands") +
-                                     "': give the strand 'file' (.hair or .data)");
-        const std::string ext = fs::path(s.file).extension().string();
-        if (ext != ".hair" && ext != ".data")
-            return sf.error(*sf.get("file"),
-                            "field '" + sf.fieldName("file") + "': expected a .hair or .data file");
-        VKH_TRY(sf.number("width", s.width, {0.0, 1.0, true}));
-        VKH_TRY(sf.rejectUnknown());
-        c.scene.strands.push_back(s);
-    }
-    if (const Json::Value* cl = f.get("clusters")) {
-        if (!cl->isArray())
-            return f.error(*cl, "field '" + f.fieldName("clusters") + "': expected an array");
-        if (cl->empty())
-            return f.error(*cl, "field '" + f.fieldName("clusters") +
-                                    "': an empty list draws nothing (give a cluster, or remove "
-                                    "the field)");
-        for (Json::ArrayIndex i = 0; i < cl->size(); ++i)
-            VKH_TRY(parseCluster(c, (*cl)[i],
-                                 f.fieldName("clusters") + "[" + std::to_string(i) + "]", xf, attrs,
-                                 name));
-    }
-    if (const Json::Value* g = f.get("grow")) {
-        if (g->isArray()) {
-            if (g->empty())
-                return f.error(*g, "field '" + f.fieldName("grow") +
-                                       "': an empty list grows nothing (give a rule, or remove "
-                                       "the field)");
-            for (Json::ArrayIndex i = 0; i < g->size(); ++i)
-                VKH_TRY(parseGrow(c, (*g)[i], f.fieldName("grow") + "[" + std::to_string(i) + "]",
-                                  xf, attrs, name));
-        } else {
-            VKH_TRY(parseGrow(c, *g, f.fieldName("grow"), xf, attrs, name));
-        }
-    }
+
+    if (const Json::Value* m = f.get("mesh"))
+        VKH_TRY(parseMesh(c, f, *m, name, xf));
+    if (const Json::Value* st = f.get("strands"))
+        VKH_TRY(parseStrands(c, f, *st, name, xf, attrs));
+    if (const Json::Value* cl = f.get("clusters"))
+        VKH_TRY(eachItem(f, *cl, "clusters", false, "draws", "a cluster",
+                         [&](const Json::Value& item, const std::string& field) {
+                             return parseCluster(c, item, field, xf, attrs, name);
+                         }));
+    if (const Json::Value* g = f.get("grow"))
+        VKH_TRY(eachItem(f, *g, "grow", true, "grows", "a rule",
+                         [&](const Json::Value& item, const std::string& field) {
+                             return parseGrow(c, item, field, xf, attrs, name);
+                         }));
     if (const Json::Value* d = f.get("drape"))
         VKH_TRY(parseDrape(c, *d, f.fieldName("drape"), xf, attrs, name));
     if (const Json::Value* ch = f.get("children")) {
