@@ -3,6 +3,7 @@ find_package(Vulkan REQUIRED)
 add_subdirectory(frame)
 add_subdirectory(geometry)
 add_subdirectory(grooming)
+add_subdirectory(light)
 add_subdirectory(scene)
 add_subdirectory(reference)
 add_subdirectory(fit)
@@ -11,7 +12,7 @@ add_subdirectory(fit)
 # statistics): Vulkan-free, unit-tested without a device.
 add_library(vkhair_hair_planning STATIC hair/bucket_plan.cpp hair/cluster_lod.cpp hair/frame_stats.cpp)
 target_include_directories(vkhair_hair_planning PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/shaders)
-target_link_libraries(vkhair_hair_planning PUBLIC vkhair_render_common PRIVATE vkhair_warnings)
+target_link_libraries(vkhair_hair_planning PUBLIC vkhair_scene PRIVATE vkhair_warnings)
 
 # The Vulkan side: vk/ (device, resources, pipelines, timers) and hair/ (the
 # renderer and its passes).
@@ -21,7 +22,7 @@ add_library(vkhair_engine STATIC
   hair/resolve_pass.cpp hair/slice_passes.cpp
   bench/baseline_fill.cpp)
 target_include_directories(vkhair_engine PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(vkhair_engine PUBLIC vkhair_hair_planning vkhair_render_common vkhair_texelgen Vulkan::Vulkan meshoptimizer::meshoptimizer
+target_link_libraries(vkhair_engine PUBLIC vkhair_hair_planning vkhair_scene vkhair_texelgen Vulkan::Vulkan meshoptimizer::meshoptimizer
                       PRIVATE vkhair_warnings)
 target_compile_definitions(vkhair_engine PRIVATE VKHAIR_DEFAULT_SHADER_DIR="${VKHAIR_SHADER_DIR}")
 add_dependencies(vkhair_engine vkhair_shaders)

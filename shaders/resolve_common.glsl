@@ -17,7 +17,7 @@ layout(set = 0, binding = VKH_RESOLVE_UNDER, rgba16f) uniform readonly image2D u
 // Pixels (x | y << 16) whose lists need sorting, for resolve_sort.comp.
 layout(set = 0, binding = VKH_RESOLVE_SORT_LIST, std430) coherent buffer SortList { uint sortList[]; };
 layout(push_constant) uniform Push { BucketRect bucket; };
-// Light through hair (engine/scene/shadow_volume.h): x, y transmittance to
+// Light through hair (engine/light/shadow_volume.h): x, y transmittance to
 // the lights u.shadowLights.x, .y; z ambient visibility.
 layout(set = 0, binding = VKH_RESOLVE_SHADOW) uniform sampler3D shadowVolume;
 // Whether any light is a point light, and whether shadows are on (one

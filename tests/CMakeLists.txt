@@ -35,9 +35,14 @@ target_link_libraries(grooming_tests PRIVATE vkhair_grooming GTest::gtest_main v
 target_compile_definitions(grooming_tests PRIVATE VKHAIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(grooming_tests DISCOVERY_TIMEOUT 60)
 
+# engine/light: light through hair.
+add_executable(light_tests shadow_volume_test.cpp)
+target_link_libraries(light_tests PRIVATE vkhair_light GTest::gtest_main vkhair_warnings)
+gtest_discover_tests(light_tests DISCOVERY_TIMEOUT 60)
+
 add_executable(scene_tests generalized_cylinder_test.cpp scene_test.cpp scene_setup_test.cpp strand_export_test.cpp
-               shadow_volume_test.cpp cloth_drape_test.cpp)
-target_link_libraries(scene_tests PRIVATE vkhair_render_common GTest::gtest_main vkhair_warnings)
+               cloth_drape_test.cpp)
+target_link_libraries(scene_tests PRIVATE vkhair_scene GTest::gtest_main vkhair_warnings)
 target_compile_definitions(scene_tests PRIVATE VKHAIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(scene_tests DISCOVERY_TIMEOUT 60)
 

@@ -3,8 +3,8 @@
 #include "engine/geometry/gltf_mesh.h"
 #include "engine/grooming/cloth_drape.h"
 #include "engine/grooming/drape_shell.h"
+#include "engine/light/shadow_volume.h"
 #include "engine/scene/scene_setup.h"
-#include "engine/scene/shadow_volume.h"
 
 #include <chrono>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "engine/scene/shadow_volume.h"
+#include "engine/light/shadow_volume.h"
 #include "shared/strand_points.h"
 
 #include <cmath>

@@ -3,9 +3,9 @@
 // contour, strands along the axis, as many pieces as tiles), and the .hair
 // written reads back as the same strands.
 #include "engine/geometry/generalized_cylinder.h"
+#include "engine/light/shadow_volume.h"
 #include "engine/scene/scene.h"
 #include "engine/scene/scene_setup.h"
-#include "engine/scene/shadow_volume.h"
 #include "engine/scene/strand_export.h"
 #include "interchange/strand_files.h"
 

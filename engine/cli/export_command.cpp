@@ -2,9 +2,9 @@
 
 #include "common/atomic_file.h"
 #include "engine/cli/cli_common.h"
+#include "engine/light/shadow_volume.h"
 #include "engine/scene/pbrt_scene.h"
 #include "engine/scene/scene_setup.h"
-#include "engine/scene/shadow_volume.h"
 #include "engine/scene/strand_export.h"
 #include "interchange/file_axes.h"
 #include "interchange/vdb_export.h"

@@ -2,8 +2,8 @@
 
 #include "common/json_doc.h"
 #include "engine/cli/cli_common.h"
+#include "engine/light/shadow_volume.h"
 #include "engine/reference/cpu_reference.h"
-#include "engine/scene/shadow_volume.h"
 #include "texelgen/fzt_file.h"
 
 #include <CLI/CLI.hpp>

@@ -20,9 +20,9 @@
 #include "engine/frame/rgba_image.h"
 #include "engine/geometry/gltf_mesh.h"
 #include "engine/hair/frame_stats.h"
+#include "engine/light/shadow_volume.h"
 #include "engine/scene/cluster_geometry.h"
 #include "engine/scene/scene_setup.h"
-#include "engine/scene/shadow_volume.h"
 #include "engine/vk/device.h"
 #include "shared/gpu_types.h"
 #include "texelgen/fuzzy_texture.h"
@@ -60,7 +60,7 @@ class HairRenderer {
     // most VKH_MAX_MESH_TEXTURES). Empty: none.
     void setMeshes(const std::vector<MeshPrimitive>& meshes,
                    const std::vector<MeshImage>& images = {});
-    // Light through hair (engine/scene/shadow_volume.h) for the lights it was
+    // Light through hair (engine/light/shadow_volume.h) for the lights it was
     // built for; nullptr: none. Applied in frames with RenderSettings::shadows.
     void setShadowVolume(const ShadowVolume* volume, const std::vector<Light>& lights = {});
 

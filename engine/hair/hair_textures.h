@@ -4,12 +4,12 @@
 //   image (tangent × coherence in xyz, density in w), since lavapipe has no
 //   non-uniform descriptor indexing: stacked in height, in as many columns
 //   side by side as the device's largest 3D image needs;
-//   the shadow volume — light through hair (engine/scene/shadow_volume.h).
+//   the shadow volume — light through hair (engine/light/shadow_volume.h).
 //
 //   VolumeAtlas atlas = uploadVolumeAtlas(device, {&curly, &straight});
 //   u.volumeSlot[i] = atlas.slots[i];
 #include "common/result.h"
-#include "engine/scene/shadow_volume.h"
+#include "engine/light/shadow_volume.h"
 #include "engine/vk/gpu_resources.h"
 #include "texelgen/fuzzy_texture.h"
 

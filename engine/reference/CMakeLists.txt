@@ -2,5 +2,5 @@
 # independent computation) and image comparison.
 add_library(vkhair_reference STATIC cpu_reference.cpp strand_reference.cpp)
 target_include_directories(vkhair_reference PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/shaders)
-target_link_libraries(vkhair_reference PUBLIC vkhair_render_common vkhair_texelgen
+target_link_libraries(vkhair_reference PUBLIC vkhair_scene vkhair_texelgen
                       PRIVATE vkhair_warnings Threads::Threads)

@@ -13,7 +13,7 @@
 //   RgbaImage ref = renderReference(texture, settings, VolumePlacement::standing());
 #include "engine/frame/render_settings.h"
 #include "engine/frame/rgba_image.h"
-#include "engine/scene/shadow_volume.h"
+#include "engine/light/shadow_volume.h"
 #include "texelgen/fuzzy_texture.h"
 
 namespace vkh {

@@ -11,9 +11,9 @@
 //   RgbaImage img = renderer.render(ready->settings, VolumePlacement::standing(), &stats);
 #include "engine/geometry/gltf_mesh.h"
 #include "engine/geometry/mesh_distance.h"
+#include "engine/light/shadow_volume.h"
 #include "engine/scene/cluster_geometry.h"
 #include "engine/scene/scene.h"
-#include "engine/scene/shadow_volume.h"
 #include "texelgen/fuzzy_texture.h"
 
 namespace vkh {

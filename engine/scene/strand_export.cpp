@@ -2,7 +2,7 @@
 
 #include "common/atomic_file.h"
 #include "engine/geometry/generalized_cylinder.h"
-#include "engine/scene/shadow_volume.h"
+#include "engine/light/shadow_volume.h"
 #include "texelgen/cardinal_spline.h"
 #include "texelgen/fuzzy_texture.h"
 #include "texelgen/recipe.h"

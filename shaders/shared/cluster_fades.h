@@ -1,6 +1,6 @@
 // How a cluster's density fades towards its ends and its edge, one definition
 // for hair_append.frag (what is drawn), the shadow grid (what casts shadow,
-// engine/scene/shadow_volume.cpp) and the strand export (how wide each
+// engine/light/shadow_volume.cpp) and the strand export (how wide each
 // exported strand is where, engine/scene/strand_export.cpp), GLSL or C++.
 //
 //   float rho = texel.w * lengthFade(u, rootFade) * edgeFade(maxNorm);   // a density

@@ -72,7 +72,7 @@ struct FrameUniforms {
     // volumeSlot[i]. Filled by the renderer.
     vec4 volumeSlot[VKH_MAX_HAIR_TEXTURES];
     vec4 volumeAtlas; // xyz 1 / atlas size in texels
-    // Light through hair (engine/scene/shadow_volume.h), when VKH_FRAME_SHADOWS:
+    // Light through hair (engine/light/shadow_volume.h), when VKH_FRAME_SHADOWS:
     // world to the shadow grid's [0, 1]³, and the lights the grid's channels
     // x and y shadow (−1: none).
     mat4 worldToShadow;

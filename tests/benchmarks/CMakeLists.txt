@@ -4,7 +4,7 @@ target_link_libraries(texelgen_bench PRIVATE vkhair_texelgen benchmark::benchmar
 
 # Cluster growth on the head: distance structure built, and cached.
 add_executable(growth_bench growth_bench.cpp)
-target_link_libraries(growth_bench PRIVATE vkhair_render_common benchmark::benchmark vkhair_warnings)
+target_link_libraries(growth_bench PRIVATE vkhair_scene benchmark::benchmark vkhair_warnings)
 target_compile_definitions(growth_bench PRIVATE VKHAIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Reading strand files (.hair).

@@ -1,4 +1,4 @@
-#include "engine/scene/shadow_volume.h"
+#include "engine/light/shadow_volume.h"
 
 #include "common/parallel.h"
 #include "engine/geometry/generalized_cylinder.h"

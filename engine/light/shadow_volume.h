@@ -26,7 +26,7 @@
 //   glm::vec4 t = v.at(i, j, k);   // transmittances, ambient visibility
 #include "engine/frame/render_settings.h"
 #include "engine/geometry/mesh_distance.h"
-#include "engine/scene/scene.h"
+#include "engine/grooming/groom.h"
 #include "texelgen/fuzzy_texture.h"
 
 #include <array>
