@@ -50,6 +50,10 @@ struct PreparedScene {
     std::vector<MeshImage> meshImages;  // their base-colour textures
     ClusterRings rings;
     std::vector<uint32_t> clusterMaterials; // material index of each cluster
+    // (clusters, clusterTextures and clusterMaterials stay three arrays on
+    // purpose: buildClusterRings and buildShadowVolume take them so, and the
+    // viewer's editor rebuilds the rings from edited clusters with the same
+    // indices. Drapes and shell proxies are a struct each, below.)
     // Short hair (Scene::drapes), and all their shells and fins
     // (drape_shell.h) and proxies; redrapeScene remakes what a settled drape
     // makes (grids, shells, proxies).
