@@ -19,6 +19,7 @@ CLI::App* addDrapeCommand(CLI::App& app, DrapeCommandOptions& o) {
     drape->add_option("scene", o.scene, "Scene file with a 'drape' rule")->required();
     drape->add_option("--dump", o.dump,
                       "Write the settled grids as JSON (particles row-major: x, y, z, touching)");
+    drape->add_flag("-q,--quiet", o.quiet, "No progress on stderr (the report on stdout stays)");
     return drape;
 }
 

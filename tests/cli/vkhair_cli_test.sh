@@ -62,6 +62,11 @@ if grep -q -- "-o,--output FILE REQUIRED" "$tmp/help.render" && grep -q -- "--si
    grep -q -- "--shadows {on,off}=on" "$tmp/help.render" && grep -q -- "--antialias UINT in \[1, 4\]=2" "$tmp/help.render" &&
    grep -q -- "--up {y,z}=y" "$tmp/help.export"; then ok
 else bad "help placeholders: $(grep -E 'output|size|target|hair-color|shadows|antialias' "$tmp/help.render")"; fi
+# Every command that reports progress takes -q (drape's was declared but
+# never registered).
+for c in render export fit drape; do
+  if grep -q -- "-q,--quiet" "$tmp/help.$c"; then ok; else bad "$c has no -q,--quiet"; fi
+done
 # A shading flag out of its range is bad usage (a negative value once meant
 # "not given" and was ignored without a word).
 expect_usage ambient-negative "--ambient: Value -1 not in range" render --fzt "$tmp/w.fzt" -o "$tmp/x.png" --ambient -1
