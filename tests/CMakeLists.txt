@@ -35,6 +35,11 @@ target_link_libraries(grooming_tests PRIVATE vkhair_grooming GTest::gtest_main v
 target_compile_definitions(grooming_tests PRIVATE VKHAIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(grooming_tests DISCOVERY_TIMEOUT 60)
 
+# engine/motion: clusters that move.
+add_executable(motion_tests cluster_dynamics_test.cpp)
+target_link_libraries(motion_tests PRIVATE vkhair_motion GTest::gtest_main vkhair_warnings)
+gtest_discover_tests(motion_tests DISCOVERY_TIMEOUT 60)
+
 # engine/light: light through hair.
 add_executable(light_tests shadow_volume_test.cpp)
 target_link_libraries(light_tests PRIVATE vkhair_light GTest::gtest_main vkhair_warnings)

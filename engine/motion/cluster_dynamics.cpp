@@ -1,0 +1,130 @@
+#include "engine/motion/cluster_dynamics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <glm/geometric.hpp>
+#include <glm/matrix.hpp>
+#include <limits>
+
+namespace vkh {
+
+namespace {
+
+// Points 0 and 1 (the root and its direction) move with the head.
+constexpr size_t kPinned = 2;
+
+glm::dvec3 apply(const glm::dmat4& m, const glm::dvec3& p) {
+    return glm::dvec3(m * glm::dvec4(p, 1.0));
+}
+
+} // namespace
+
+ClusterDynamics::ClusterDynamics(const std::vector<SceneCluster>& clusters, const Obstacle* head,
+                                 DynamicsSettings settings)
+    : m_clusters(clusters), m_head(head), m_settings(settings) {
+    for (const SceneCluster& c : clusters) {
+        const std::vector<glm::dvec3>& t = c.shape.trajectory;
+        m_rest.push_back(t);
+        m_pos.push_back(t);
+        m_prev.push_back(t);
+        std::vector<double> len, goal;
+        double total = 0.0;
+        for (size_t i = 0; i + 1 < t.size(); ++i)
+            len.push_back(glm::length(t[i + 1] - t[i])), total += len.back();
+        // The shape's pull: full at the root, fading with the square of the
+        // arc length to nothing at the tip, so a tip swings and a root holds.
+        double s = 0.0;
+        for (size_t i = 0; i < t.size(); ++i) {
+            const double u = total > 0.0 ? s / total : 0.0;
+            goal.push_back(settings.stiffness * (1.0 - u) * (1.0 - u));
+            if (i < len.size())
+                s += len[i];
+        }
+        m_length.push_back(std::move(len));
+        m_goal.push_back(std::move(goal));
+    }
+}
+
+void ClusterDynamics::collide(glm::dvec3& p) const {
+    if (!m_head)
+        return;
+    // The whole query, not one within a reach: a point that went deeper
+    // than the reach in one step would read as far away, and stay inside.
+    const glm::dvec3 local = apply(m_worldToHead, p);
+    const SurfacePoint s = m_head->closest(local);
+    if (s.distance < m_settings.gap)
+        p = apply(m_headToWorld, s.point + s.normal * m_settings.gap);
+}
+
+void ClusterDynamics::step(const glm::dmat4& headToWorld) {
+    const DynamicsSettings& st = m_settings;
+    const double dt = st.step, keep = std::exp(-st.damping * dt);
+    m_headToWorld = headToWorld;
+    m_worldToHead = glm::inverse(headToWorld);
+    const glm::dvec3 accel = st.gravity + st.wind;
+    for (size_t c = 0; c < m_pos.size(); ++c) {
+        std::vector<glm::dvec3>& p = m_pos[c];
+        std::vector<glm::dvec3>& prev = m_prev[c];
+        const std::vector<glm::dvec3>& rest = m_rest[c];
+        // Verlet: the velocity the last step left, damped, plus the forces.
+        for (size_t i = 0; i < p.size(); ++i) {
+            const glm::dvec3 v = (p[i] - prev[i]) * keep;
+            prev[i] = p[i];
+            p[i] = i < kPinned ? apply(headToWorld, rest[i]) : p[i] + v + accel * dt * dt;
+        }
+        // Each pass: the groomed shape's pull, then each segment back to
+        // its rest length root to tip (moving only the point farther from
+        // the root: inextensible), then out of the head — last, so that no
+        // pass ends inside it (the lengths give a little there: tested, ≤ 1%).
+        for (int it = 0; it < st.iterations; ++it) {
+            for (size_t i = kPinned; i < p.size(); ++i)
+                p[i] += m_goal[c][i] * (apply(headToWorld, rest[i]) - p[i]);
+            for (size_t i = kPinned; i < p.size(); ++i) {
+                const glm::dvec3 d = p[i] - p[i - 1];
+                const double l = glm::length(d);
+                if (l > 1e-12)
+                    p[i] = p[i - 1] + d * (m_length[c][i - 1] / l);
+            }
+            for (size_t i = kPinned; i < p.size(); ++i)
+                collide(p[i]);
+        }
+    }
+}
+
+std::vector<SceneCluster> ClusterDynamics::clusters() const {
+    std::vector<SceneCluster> out = m_clusters;
+    for (size_t c = 0; c < out.size(); ++c)
+        out[c].shape.trajectory = m_pos[c];
+    return out;
+}
+
+double ClusterDynamics::lengthError() const {
+    double worst = 0.0;
+    for (size_t c = 0; c < m_pos.size(); ++c)
+        for (size_t i = 0; i + 1 < m_pos[c].size(); ++i)
+            if (m_length[c][i] > 0.0)
+                worst = std::max(
+                    worst, std::fabs(glm::length(m_pos[c][i + 1] - m_pos[c][i]) - m_length[c][i]) /
+                               m_length[c][i]);
+    return worst;
+}
+
+double ClusterDynamics::leastClearance() const {
+    double least = std::numeric_limits<double>::infinity();
+    if (!m_head)
+        return least;
+    for (const auto& chain : m_pos)
+        for (size_t i = kPinned; i < chain.size(); ++i)
+            least = std::min(least, m_head->closest(apply(m_worldToHead, chain[i])).distance);
+    return least;
+}
+
+double ClusterDynamics::topSpeed() const {
+    double top = 0.0;
+    for (size_t c = 0; c < m_pos.size(); ++c)
+        for (size_t i = 0; i < m_pos[c].size(); ++i)
+            top = std::max(top, glm::length(m_pos[c][i] - m_prev[c][i]) / m_settings.step);
+    return top;
+}
+
+} // namespace vkh
