@@ -12,6 +12,8 @@ namespace {
 
 // Points 0 and 1 (the root and its direction) move with the head.
 constexpr size_t kPinned = 2;
+// A point's distance to the head not known (ClusterDynamics::collide).
+constexpr double kUnknown = -1.0;
 
 glm::dvec3 apply(const glm::dmat4& m, const glm::dvec3& p) {
     return glm::dvec3(m * glm::dvec4(p, 1.0));
@@ -42,18 +44,42 @@ ClusterDynamics::ClusterDynamics(const std::vector<SceneCluster>& clusters, cons
         }
         m_length.push_back(std::move(len));
         m_goal.push_back(std::move(goal));
+        // Not yet checked.
+        m_checked.push_back(t);
+        m_clear.push_back(std::vector<double>(t.size(), kUnknown));
     }
 }
 
-void ClusterDynamics::collide(glm::dvec3& p) const {
+void ClusterDynamics::collide(size_t c, size_t i, glm::dvec3& p) {
     if (!m_head)
         return;
-    // The whole query, not one within a reach: a point that went deeper
-    // than the reach in one step would read as far away, and stay inside.
+    // Where the point was last checked (head frame) and its distance then:
+    // the distance is 1-Lipschitz, so while it has moved less than that
+    // distance less the gap it is still clear, and no query is needed. Else
+    // a query within the way it moved plus the gap is exact wherever the
+    // point can be inside or near (a point that went deeper than a fixed
+    // reach would read as far away, and stay inside).
+    // A distance not known (kUnknown: at the start, and after a push, whose
+    // landing point a concave surface may hold nearer than the gap) takes
+    // the whole query.
+    // Near an open boundary (a neck cut) the sign may flip without the
+    // surface being crossed, so the bound holds only away from one.
     const glm::dvec3 local = apply(m_worldToHead, p);
-    const SurfacePoint s = m_head->closest(local);
-    if (s.distance < m_settings.gap)
+    double known = m_clear[c][i];
+    const double moved = glm::length(local - m_checked[c][i]);
+    if (known != kUnknown && m_head->openBoundaryWithin(local, known + moved + m_settings.gap))
+        known = kUnknown;
+    if (known != kUnknown && known - moved >= m_settings.gap)
+        return;
+    const SurfacePoint s = known == kUnknown
+                               ? m_head->closest(local)
+                               : m_head->closestWithin(local, m_settings.gap + moved + known);
+    m_checked[c][i] = local;
+    m_clear[c][i] = s.distance;
+    if (s.distance < m_settings.gap) {
         p = apply(m_headToWorld, s.point + s.normal * m_settings.gap);
+        m_clear[c][i] = kUnknown;
+    }
 }
 
 void ClusterDynamics::step(const glm::dmat4& headToWorld) {
@@ -75,7 +101,8 @@ void ClusterDynamics::step(const glm::dmat4& headToWorld) {
         // Each pass: the groomed shape's pull, then each segment back to
         // its rest length root to tip (moving only the point farther from
         // the root: inextensible), then out of the head — last, so that no
-        // pass ends inside it (the lengths give a little there: tested, ≤ 1%).
+        // pass ends inside it; the lengths give a little where the head
+        // pushes (docs/BENCHMARKS.md, "Hair that moves").
         for (int it = 0; it < st.iterations; ++it) {
             for (size_t i = kPinned; i < p.size(); ++i)
                 p[i] += m_goal[c][i] * (apply(headToWorld, rest[i]) - p[i]);
@@ -86,7 +113,7 @@ void ClusterDynamics::step(const glm::dmat4& headToWorld) {
                     p[i] = p[i - 1] + d * (m_length[c][i - 1] / l);
             }
             for (size_t i = kPinned; i < p.size(); ++i)
-                collide(p[i]);
+                collide(c, i, p[i]);
         }
     }
 }

@@ -61,7 +61,7 @@ class ClusterDynamics {
     double topSpeed() const;
 
   private:
-    void collide(glm::dvec3& p) const;
+    void collide(size_t cluster, size_t point, glm::dvec3& p);
 
     const std::vector<SceneCluster>& m_clusters;
     const Obstacle* m_head;
@@ -70,6 +70,10 @@ class ClusterDynamics {
     std::vector<std::vector<glm::dvec3>> m_rest, m_pos, m_prev; // rest: head frame
     std::vector<std::vector<double>> m_length;                  // rest length of segment i → i+1
     std::vector<std::vector<double>> m_goal;                    // shape pull of each point
+    // Collisions: where each point was last checked (head frame) and its
+    // signed distance then (cluster_dynamics.cpp, collide).
+    std::vector<std::vector<glm::dvec3>> m_checked;
+    std::vector<std::vector<double>> m_clear;
 };
 
 } // namespace vkh

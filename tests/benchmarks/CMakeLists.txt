@@ -10,3 +10,8 @@ target_compile_definitions(growth_bench PRIVATE VKHAIR_SOURCE_DIR="${PROJECT_SOU
 # Reading strand files (.hair).
 add_executable(strand_io_bench strand_io_bench.cpp)
 target_link_libraries(strand_io_bench PRIVATE vkhair_interchange benchmark::benchmark vkhair_warnings)
+
+# One simulation step of grown clusters against the head.
+add_executable(motion_bench motion_bench.cpp)
+target_link_libraries(motion_bench PRIVATE vkhair_motion benchmark::benchmark vkhair_warnings)
+target_compile_definitions(motion_bench PRIVATE VKHAIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
