@@ -226,11 +226,10 @@ Sample sampleSlices(uint ring, vec3 tc, bool mirrored, bvec2 mirroredXY, float s
             vec2 edge = abs(st - 0.5) * 2.0;
             float along = inAlong - 1.0;
             // (Columns of the texture as fetched: tiles across mirror them too.)
-            rho *= raggedFade(tipFade(along), columnHash(fetch.x, fetch.y, VKH_FADE_SALT_TIP)) *
-                   raggedFade(rootFadeAt(along, ringRootFade(ring)),
-                              columnHash(fetch.x, fetch.y, VKH_FADE_SALT_ROOT)) *
-                   raggedFade(edgeFade(max(edge.x, edge.y)),
-                              columnHash(fetch.x, fetch.y, VKH_FADE_SALT_EDGE));
+            const uint column = fadeColumn(fetch.x, fetch.y);
+            rho *= raggedFade(tipFade(along), column, VKH_FADE_SALT_TIP) *
+                   raggedFade(rootFadeAt(along, ringRootFade(ring)), column, VKH_FADE_SALT_ROOT) *
+                   raggedFade(edgeFade(max(edge.x, edge.y)), column, VKH_FADE_SALT_EDGE);
             if (subs > 1u && max(edge.x, edge.y) > 1.0)
                 rho = 0.0;
         }

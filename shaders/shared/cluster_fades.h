@@ -4,7 +4,7 @@
 // exported strand is where, engine/scene/strand_export.cpp), GLSL or C++.
 //
 //   float rho = texel.w * lengthFade(u, rootFade) * edgeFade(maxNorm);   // a density
-//   rho *= raggedFade(tipFade(u), columnHash(s, t, VKH_FADE_SALT_TIP));   // strand by strand
+//   rho *= raggedFade(tipFade(u), fadeColumn(s, t), VKH_FADE_SALT_TIP);   // strand by strand
 #ifndef VKHAIR_CLUSTER_FADES_H
 #define VKHAIR_CLUSTER_FADES_H
 
@@ -60,11 +60,16 @@ VKH_FADES_INLINE float lengthFade(float u, float rootFade) {
 // not a step inside one texel.
 #define VKH_FADE_COLUMNS 48.0
 #define VKH_FADE_SOFTNESS 0.06
-VKH_FADES_INLINE float columnHash(float s, float t, uint salt) {
-    // PCG-style integer hash of the column's cell and the salt.
+// The column of cross-section point (s, t), mixed into one word once; each
+// fade's hash then adds its salt.
+VKH_FADES_INLINE uint fadeColumn(float s, float t) {
     uint cs = uint(int(floor(clampFade(s, -8.0f, 8.0f) * float(VKH_FADE_COLUMNS)) + 1024));
     uint ct = uint(int(floor(clampFade(t, -8.0f, 8.0f) * float(VKH_FADE_COLUMNS)) + 1024));
-    uint h = cs * 0x9E3779B1u ^ (ct + 0x7F4A7C15u) * 0x85EBCA77u ^ salt * 0xC2B2AE3Du;
+    return cs * 0x9E3779B1u ^ (ct + 0x7F4A7C15u) * 0x85EBCA77u;
+}
+// PCG-style integer hash of the column and the salt, in [0, 1).
+VKH_FADES_INLINE float columnHash(uint column, uint salt) {
+    uint h = column ^ salt * 0xC2B2AE3Du;
     h ^= h >> 16;
     h *= 0x7FEB352Du;
     h ^= h >> 15;
@@ -72,9 +77,11 @@ VKH_FADES_INLINE float columnHash(float s, float t, uint salt) {
     h ^= h >> 16;
     return float(h >> 8) * (1.0f / 16777216.0f);
 }
-VKH_FADES_INLINE float raggedFade(float fade, float h) {
+// The share of `column` there under `fade` (hashed only where it fades).
+VKH_FADES_INLINE float raggedFade(float fade, uint column, uint salt) {
     if (fade >= 1.0f)
         return 1.0f; // not fading: every column there, soft edge or not
+    float h = columnHash(column, salt);
     return clampFade((fade - h) / float(VKH_FADE_SOFTNESS) + 0.5f, 0.0f, 1.0f);
 }
 // Where a cluster's texture tiles along it, texel tangents turn towards the
