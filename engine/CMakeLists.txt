@@ -44,7 +44,7 @@ add_library(vkhair_viewer STATIC viewer/viewer.cpp viewer/window.cpp viewer/swap
 target_link_libraries(vkhair_viewer PUBLIC vkhair_engine PRIVATE vkhair_imgui_backends glfw
                       vkhair_warnings)
 
-add_executable(vkhair vkhair_main.cpp cli/cli_common.cpp cli/render_command.cpp cli/bench_command.cpp
+add_executable(vkhair vkhair_main.cpp cli/cli_common.cpp cli/render_command.cpp cli/render_frames.cpp cli/bench_command.cpp
                cli/view_command.cpp cli/drape_command.cpp cli/export_command.cpp
                cli/devices_command.cpp cli/fit_command.cpp cli/render_flags.cpp cli/render_options.cpp)
 target_compile_definitions(vkhair PRIVATE VKHAIR_VERSION="${VKHAIR_VERSION_STRING}")

@@ -36,7 +36,7 @@ target_compile_definitions(grooming_tests PRIVATE VKHAIR_SOURCE_DIR="${PROJECT_S
 gtest_discover_tests(grooming_tests DISCOVERY_TIMEOUT 60)
 
 # engine/motion: clusters that move.
-add_executable(motion_tests cluster_dynamics_test.cpp)
+add_executable(motion_tests cluster_dynamics_test.cpp keyframes_test.cpp)
 target_link_libraries(motion_tests PRIVATE vkhair_motion GTest::gtest_main vkhair_warnings)
 gtest_discover_tests(motion_tests DISCOVERY_TIMEOUT 60)
 
@@ -46,6 +46,7 @@ target_link_libraries(light_tests PRIVATE vkhair_light GTest::gtest_main vkhair_
 gtest_discover_tests(light_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(scene_tests generalized_cylinder_test.cpp scene_test.cpp scene_setup_test.cpp strand_export_test.cpp
+               scene_motion_test.cpp
                cloth_drape_test.cpp)
 target_link_libraries(scene_tests PRIVATE vkhair_scene GTest::gtest_main vkhair_warnings)
 target_compile_definitions(scene_tests PRIVATE VKHAIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

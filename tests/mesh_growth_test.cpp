@@ -253,6 +253,7 @@ TEST(MeshDistance, OpenBoundariesAgainstBruteForce) {
             if (std::fabs(best - r) < 1e-9)
                 continue; // too close to call
             EXPECT_EQ((*d)->openBoundaryWithin(p, r), best <= r) << i << " r " << r;
+            EXPECT_NEAR((*d)->openBoundaryDistance(p, r), std::min(best, r), 1e-12) << i;
             near += best <= r;
         }
     }
@@ -261,6 +262,7 @@ TEST(MeshDistance, OpenBoundariesAgainstBruteForce) {
     auto box = MeshDistance::build({cube(0.5)});
     ASSERT_TRUE(box);
     EXPECT_FALSE((*box)->openBoundaryWithin(glm::dvec3(0.5, 0, 0), 10.0));
+    EXPECT_EQ((*box)->openBoundaryDistance(glm::dvec3(0.5, 0, 0), 10.0), 10.0);
 }
 
 TEST(MeshDistance, EmptyMeshIsAnError) {

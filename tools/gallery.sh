@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Renders every scene in scenes/ from three sides — its own camera, then
-# turned 120° and 240° about the vertical — into one small strip a scene,
+# turned 120° and 240° about the vertical (a moving scene: frames 0, 20 and
+# 77 from its camera) — into one small strip a scene,
 # docs/images/gallery/NAME.jpg (3 × 192² JPEG, about 20 KB), which the
 # README and scenes/README.md show. fig7_9_strands needs out/head.hair (the
 # README's scratch folder); it is exported first when missing. Run on purpose after a
@@ -33,6 +34,19 @@ for name in "${names[@]}"; do
   # The scene's own orbit azimuth (every scene here has an orbit camera).
   azimuth=$(grep -o '"azimuth": *-\?[0-9.]*' "$scene" | head -1 | grep -o -- '-\?[0-9.]*$' || echo 0)
   views=()
+  if grep -q '"motion"' "$scene"; then
+    # A moving scene: three of its frames from its own camera (rest, turned,
+    # nodding), not three sides.
+    for f in 0 20 77; do
+      "$vkhair" render "$scene" -q --size ${size}x$size --antialias 2 --frames $f \
+        -o "$tmp/$name-$f.png"
+      views+=("$tmp/$name-$f.png")
+    done
+    oiiotool "${views[@]}" --mosaic 3x1 --ch R,G,B -o "$tmp/$name.png"
+    oiiotool "$tmp/$name.png" --attrib Compression jpeg:85 -o "$out/$name.jpg"
+    echo "gallery: $out/$name.jpg"
+    continue
+  fi
   for turn in 0 120 240; do
     a=$(awk -v a="$azimuth" -v t="$turn" 'BEGIN { print (a + t) % 360 }')
     "$vkhair" render "$scene" -q --size ${size}x$size --antialias 2 --azimuth "$a" \

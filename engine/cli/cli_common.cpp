@@ -46,7 +46,12 @@ Result<Session> openSession(const RenderFlags& s, RenderSettings* settings) {
     if (!fits)
         return makeError(s.scene.empty() ? s.fzt : s.scene, ": ", fits.error().message);
     (*r)->setScene(*content);
-    return Session{std::move(*dev), std::move(*r), std::move(content->textures[0])};
+    if (!s.frameRange.empty()) {
+        texelgen::FuzzyTexture first = content->textures[0];
+        auto kept = std::make_shared<PreparedScene>(std::move(*content));
+        return Session{std::move(*dev), std::move(*r), std::move(first), std::move(kept)};
+    }
+    return Session{std::move(*dev), std::move(*r), std::move(content->textures[0]), nullptr};
 }
 
 int fail(const std::string& msg) {

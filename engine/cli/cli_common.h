@@ -24,6 +24,9 @@ struct Session {
     std::unique_ptr<Device> device;
     std::unique_ptr<HairRenderer> renderer;
     texelgen::FuzzyTexture firstTexture;
+    // What was loaded, kept where the command draws it again (a render's
+    // frames: flags.frameRange); null otherwise.
+    std::shared_ptr<PreparedScene> content;
 };
 // Loads what `flags` names into `settings` and opens a device and renderer
 // that can hold it.

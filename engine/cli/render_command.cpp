@@ -2,6 +2,7 @@
 
 #include "common/json_doc.h"
 #include "engine/cli/cli_common.h"
+#include "engine/cli/render_frames.h"
 #include "engine/light/shadow_volume.h"
 #include "engine/reference/cpu_reference.h"
 #include "texelgen/fzt_file.h"
@@ -26,6 +27,15 @@ CLI::App* addRenderCommand(CLI::App& app, RenderFlags& s) {
                      "Render on the CPU with the reference ray marcher instead: 'slices' samples "
                      "at the GPU's slice planes, 'fine' every quarter cell")
         ->check(CLI::IsMember({"slices", "fine"}));
+    render->add_option("--frames", s.frameRange,
+                       "Render frames A:B (from 0 at the motion's first key), one frame A, or "
+                       "'all' of a scene's motion, into -o with a %04d for the frame number (one "
+                       "frame: any -o); the hair is simulated from frame 0, so any range gives "
+                       "the same frames. Without --frames a moving scene renders as its file "
+                       "places it, before any motion");
+    render->add_flag("--turntable", s.turntable,
+                     "With --frames: the camera orbits once round its target over the frames "
+                     "(any scene, moving or still)");
     return render;
 }
 
@@ -39,6 +49,11 @@ int runRender(const RenderFlags& s) {
         return usage(ok.error().message, "render");
     if (!s.reference.empty() && !s.scene.empty())
         return usage("--reference renders bare .fzt textures only", "render");
+    if (!s.frameRange.empty())
+        return runRenderFrames(s, *rs);
+    if (s.turntable)
+        return usage("--turntable orbits the camera over frames: give them with --frames A:B",
+                     "render");
     if (!s.reference.empty()) {
         // The CPU reference renderer instead of the GPU (no device needed).
         auto tex = texelgen::readFzt(s.fzt);

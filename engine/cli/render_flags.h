@@ -63,6 +63,8 @@ struct RenderFlags {
     double strandWidth = 0.0; // a strand model's strands (0: the file's, or from its extent)
     std::string compare;      // view: a second scene, C switches to it
     int switchAtFrame = -1;   // view, scripted: switch once after this many frames
+    std::string frameRange;   // render: "A:B", "A" or "all" (render_frames.cpp)
+    bool turntable = false;   // render: the camera orbits once over the frames
 };
 
 // "WxH", each side in 1..16384.

@@ -281,6 +281,20 @@ bool MeshDistance::openBoundaryWithin(glm::dvec3 p, double r) const {
     return false;
 }
 
+double MeshDistance::openBoundaryDistance(glm::dvec3 p, double atMost) const {
+    double best = atMost;
+    for (const OpenEdges& group : m_openEdges) {
+        if (glm::length(p - glm::dvec3(group.sphere)) - group.sphere.w >= best)
+            continue;
+        for (auto [a, b] : group.edges) {
+            const glm::dvec3 ab = b - a;
+            const double t = std::clamp(glm::dot(p - a, ab) / glm::dot(ab, ab), 0.0, 1.0);
+            best = std::min(best, glm::length(p - (a + t * ab)));
+        }
+    }
+    return best;
+}
+
 SurfacePoint MeshDistance::query(glm::dvec3 p, float radius) const {
     MeshDistanceQuery q{this, p, double(radius)}; // only closer triangles count
     RTCPointQuery query;

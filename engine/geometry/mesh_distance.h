@@ -68,6 +68,13 @@ class Obstacle {
         (void)p, (void)r;
         return true;
     }
+    // The distance from p to the nearest open boundary, or `atMost` where
+    // none is nearer (a lower bound that a cached point can carry: like the
+    // surface distance it is 1-Lipschitz). 0: may be anywhere.
+    virtual double openBoundaryDistance(glm::dvec3 p, double atMost) const {
+        (void)p, (void)atMost;
+        return 0.0;
+    }
 };
 
 class SphereObstacle final : public Obstacle {
@@ -78,6 +85,7 @@ class SphereObstacle final : public Obstacle {
         return Bounds{m_centre - glm::dvec3(m_radius), m_centre + glm::dvec3(m_radius)};
     }
     bool openBoundaryWithin(glm::dvec3, double) const override { return false; }
+    double openBoundaryDistance(glm::dvec3, double atMost) const override { return atMost; }
 
   private:
     glm::dvec3 m_centre;
@@ -98,6 +106,7 @@ class MeshDistance final : public Obstacle {
     SurfacePoint closestWithin(glm::dvec3 p, double reach) const override;
     SurfacePoint closestNear(glm::dvec3 p, double bound) const override;
     bool openBoundaryWithin(glm::dvec3 p, double r) const override;
+    double openBoundaryDistance(glm::dvec3 p, double atMost) const override;
     std::optional<Bounds> bounds() const override { return m_bounds; }
     size_t triangleCount() const { return m_tris.size(); }
 

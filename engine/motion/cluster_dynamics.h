@@ -38,18 +38,20 @@ struct DynamicsSettings {
 
 class ClusterDynamics {
   public:
-    // `clusters`: the groomed hair in the head's frame (its rest shape, and
-    // where the simulation starts); `head`: the obstacle in that frame (it
-    // moves with the head; nullptr: none). Both must outlive the simulation.
+    // `clusters`: the groomed hair in the head's frame (its rest shape);
+    // `head`: the obstacle in that frame (it moves with the head; nullptr:
+    // none). Both must outlive the simulation. The hair starts at rest,
+    // carried rigidly to where the head starts (`headToWorld`).
     ClusterDynamics(const std::vector<SceneCluster>& clusters, const Obstacle* head,
-                    DynamicsSettings settings = {});
+                    DynamicsSettings settings = {},
+                    const glm::dmat4& headToWorld = glm::dmat4(1.0));
 
     // One step; the head is at `headToWorld` (rigid) at its end.
     void step(const glm::dmat4& headToWorld);
 
     const DynamicsSettings& settings() const { return m_settings; }
     // The clusters as they are now (world space): the given ones with their
-    // trajectories moved.
+    // trajectories moved and their root frames turned with the head.
     std::vector<SceneCluster> clusters() const;
     const std::vector<std::vector<glm::dvec3>>& positions() const { return m_pos; }
 
@@ -61,7 +63,8 @@ class ClusterDynamics {
     double topSpeed() const;
 
   private:
-    void collide(size_t cluster, size_t point, glm::dvec3& p);
+    void collide(size_t cluster, size_t point, glm::dvec3& p, bool nearBoundaryToo);
+    void keepAbovePlane(size_t cluster, size_t point, glm::dvec3& p) const;
 
     const std::vector<SceneCluster>& m_clusters;
     const Obstacle* m_head;
@@ -70,10 +73,17 @@ class ClusterDynamics {
     std::vector<std::vector<glm::dvec3>> m_rest, m_pos, m_prev; // rest: head frame
     std::vector<std::vector<double>> m_length;                  // rest length of segment i → i+1
     std::vector<std::vector<double>> m_goal;                    // shape pull of each point
-    // Collisions: where each point was last checked (head frame) and its
-    // signed distance then (cluster_dynamics.cpp, collide).
-    std::vector<std::vector<glm::dvec3>> m_checked;
-    std::vector<std::vector<double>> m_clear;
+    // Collisions (cluster_dynamics.cpp, collide): where each point was last
+    // checked against the head (head frame), its signed distance and its
+    // distance to an open boundary then, and the surface's tangent plane there while it is near.
+    struct PointState {
+        glm::dvec3 checked{0.0};
+        double clear = -1.0; // not known
+        double boundary = 0.0;
+        bool contact = false;
+        glm::dvec3 surface{0.0}, normal{0.0, 1.0, 0.0};
+    };
+    std::vector<std::vector<PointState>> m_state;
 };
 
 } // namespace vkh

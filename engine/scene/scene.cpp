@@ -408,6 +408,8 @@ Status parseNode(Ctx& c, const Json::Value& v, const std::string& path, const gl
 
     if (const Json::Value* m = f.get("mesh"))
         VKH_TRY(parseMesh(c, f, *m, name, xf));
+    if (const Json::Value* mo = f.get("motion"))
+        VKH_TRY(parseMotion(c, f, *mo, name, xf));
     if (const Json::Value* st = f.get("strands"))
         VKH_TRY(parseStrands(c, f, *st, name, xf, attrs));
     if (const Json::Value* cl = f.get("clusters"))

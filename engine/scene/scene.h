@@ -13,6 +13,7 @@
 #include "common/result.h"
 #include "engine/frame/render_settings.h"
 #include "engine/grooming/groom.h"
+#include "engine/motion/keyframes.h"
 #include "texelgen/recipe.h"
 
 #include <glm/mat4x4.hpp>
@@ -79,6 +80,9 @@ struct Scene {
     std::vector<GrowRule> growth;
     std::vector<DrapeRule> drapes;
     std::vector<SceneStrands> strands;
+    // The one mesh node that moves, if any: its hair is simulated
+    // (engine/scene/scene_animation.h).
+    std::optional<NodeMotion> motion;
     Json::Value source; // the parsed document, for round trips
 };
 

@@ -1,7 +1,8 @@
 #pragma once
 // The scene parser's shared pieces (internal to engine/scene): the context a
 // node is parsed in and the field readers the parts use. scene.cpp parses
-// nodes, clusters and meshes; scene_grow.cpp the grow rules.
+// nodes, clusters and meshes; scene_grow.cpp the grow rules, scene_drape.cpp
+// the drapes, scene_motion.cpp a node's motion.
 #include "common/json_doc.h"
 #include "engine/scene/scene.h"
 
@@ -28,5 +29,10 @@ Status parseGrow(Ctx& c, const Json::Value& v, const std::string& path, const gl
 // A node's "drape" (engine/grooming/cloth_drape.h), appended to c.scene.drapes.
 Status parseDrape(Ctx& c, const Json::Value& v, const std::string& path, const glm::mat4& xf,
                   const HairAttributes& inherited, const std::string& node);
+
+// A mesh node's "motion" (engine/motion/keyframes.h), into c.scene.motion:
+// one node a scene; `f` is the node's fields.
+Status parseMotion(Ctx& c, JsonFields& f, const Json::Value& v, const std::string& node,
+                   const glm::mat4& xf);
 
 } // namespace vkh::scene_parse

@@ -45,10 +45,12 @@ MeshPrimitive uvSphere(float radius, glm::vec4 color) {
 } // namespace
 
 ShadowVolume sceneShadowVolume(const PreparedScene& scene, const std::vector<Light>& lights,
-                               const ShadowOptions& options,
-                               const std::vector<Shading>* materials) {
+                               const ShadowOptions& options, const std::vector<Shading>* materials,
+                               const Obstacle* blockers) {
     std::vector<const Obstacle*> obstacles;
-    if (scene.meshDistance)
+    if (blockers)
+        obstacles.push_back(blockers);
+    else if (scene.meshDistance)
         obstacles.push_back(scene.meshDistance.get());
     // The grid covers the meshes too, so they receive the hair's shadow.
     ShadowOptions o = options;
@@ -439,6 +441,12 @@ Result<PreparedScene> prepareScene(const Scene& scene, int threads, bool progres
     VKH_TRY(loadStrands(scene, out));
     VKH_TRY(redrapeScene(out, progress));
     sceneBounds(out, s.boundsMin, s.boundsMax);
+    if (scene.motion) {
+        out.motion = scene.motion;
+        for (size_t i = 0; i < scene.meshes.size(); ++i)
+            if (scene.meshes[i].node == scene.motion->node)
+                out.movingMeshes = (*ranges)[i];
+    }
     return out;
 }
 

@@ -72,6 +72,10 @@ struct PreparedScene {
     // Light through hair for settings.lights, when asked for (sceneShadowVolume;
     // empty: none).
     ShadowVolume shadows;
+    // The scene's moving node (Scene::motion), if any, and its meshes' range
+    // of `meshes` (scene_animation.h makes its frames).
+    std::optional<NodeMotion> motion;
+    std::pair<size_t, size_t> movingMeshes{0, 0};
 };
 
 // Settles every drape rule of `scene` again (after its rules were edited,
@@ -82,10 +86,12 @@ Status redrapeScene(PreparedScene& scene, bool progress = false);
 // Light through hair for this scene under `lights` (shadow_volume.h): its
 // clusters and drapes, their textures and materials (`materials`, when
 // given, instead of the scene's: the viewer's edited shading), its meshes as
-// obstacles (PreparedScene::meshDistance).
+// obstacles (PreparedScene::meshDistance, or `blockers` instead when given:
+// an animation's meshes where they have moved to).
 ShadowVolume sceneShadowVolume(const PreparedScene& scene, const std::vector<Light>& lights,
                                const ShadowOptions& options = {},
-                               const std::vector<Shading>* materials = nullptr);
+                               const std::vector<Shading>* materials = nullptr,
+                               const Obstacle* blockers = nullptr);
 // What HairRenderer::setVolumes and buildClusterRings take of a texture list.
 std::vector<const texelgen::FuzzyTexture*>
 texturePointers(const std::vector<texelgen::FuzzyTexture>& textures);

@@ -1,6 +1,8 @@
 #include "common/json_doc.h"
 #include "engine/scene/scene.h"
 
+#include <glm/matrix.hpp>
+
 namespace vkh {
 
 namespace {
@@ -87,6 +89,23 @@ Json::Value sceneToJson(const Scene& s) {
             for (int row = 0; row < 4; ++row)
                 mat.append(m.transform[col][row]);
         n["transform"]["matrix"] = mat;
+        if (s.motion && s.motion->node == m.node && !n.isMember("motion")) {
+            const NodeMotion& mo = *s.motion;
+            Json::Value jm(Json::objectValue);
+            // The pivot in the node's units, as it is read.
+            jm["pivot"] =
+                vec(glm::dvec3(glm::inverse(m.transform) * glm::vec4(glm::vec3(mo.pivot), 1.0f)));
+            jm["interpolation"] = mo.interpolation == Interpolation::Linear ? "linear" : "smooth";
+            jm["fps"] = mo.fps;
+            for (const MotionKey& k : mo.keys) {
+                Json::Value jk(Json::objectValue);
+                jk["time"] = k.time;
+                jk["translate"] = vec(k.translate);
+                jk["rotate"] = vec(k.rotate);
+                jm["keys"].append(jk);
+            }
+            n["motion"] = jm;
+        }
         nodes.append(n);
     }
     for (const SceneCluster& c : s.clusters) {

@@ -30,14 +30,21 @@ void BM_Step(benchmark::State& state) {
     for (const SceneCluster& c : hair)
         points += c.shape.trajectory.size();
     int n = 0;
+    double least = 1e9, stretched = 0.0;
     for (auto _ : state) {
         ++n;
         sim.step(glm::rotate(glm::dmat4(1.0), glm::radians(double(n % 360)), glm::dvec3(0, 1, 0)));
+        if (n % 16 == 0) { // every 16th step measured, untimed
+            state.PauseTiming();
+            least = std::min(least, sim.leastClearance());
+            stretched = std::max(stretched, sim.lengthError());
+            state.ResumeTiming();
+        }
     }
     state.counters["clusters"] = double(hair.size());
     state.counters["points"] = double(points);
-    state.counters["leastClearance_mm"] = 1e3 * sim.leastClearance();
-    state.counters["lengthError_pct"] = 100.0 * sim.lengthError();
+    state.counters["leastClearance_mm"] = 1e3 * least;
+    state.counters["lengthError_pct"] = 100.0 * stretched;
 }
 } // namespace
 

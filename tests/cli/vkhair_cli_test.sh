@@ -366,4 +366,35 @@ PY2
   expect_fail_with prlimit host-oom "vkhair render: out of host memory: the input asks for more than this machine can allocate; lower --size" --as=1500000000 "$vkhair" render "$tmp/bigtex.json" -o "$tmp/out/x.png"
 fi
 
+# Frames of a moving scene (issue #24): one file a frame, the same frame
+# whichever range holds it (a render farm's pieces), a turntable of a still
+# scene; bad ranges, patterns and folders refused before any frame.
+turn=("$scenes/fig7_9_turn.json" --size 32x32 --antialias 1 --shadows off --validate -q)
+if "$vkhair" render "${turn[@]}" --frames 0:2 -o "$tmp/anim/f_%03d.png" &&
+   [ -s "$tmp/anim/f_000.png" ] && [ -s "$tmp/anim/f_002.png" ] && [ ! -e "$tmp/anim/f_003.png" ] &&
+   ! cmp -s "$tmp/anim/f_000.png" "$tmp/anim/f_002.png"; then ok; else bad "--frames 0:2"; fi
+if "$vkhair" render "${turn[@]}" --frames 2 -o "$tmp/piece/f_%03d.png" &&
+   cmp -s "$tmp/anim/f_002.png" "$tmp/piece/f_002.png"; then ok; else bad "frame 2 alone differs from frame 2 of 0:2"; fi
+if "$vkhair" render "$scenes/fig7_5.json" --size 32x32 --antialias 1 --validate -q --frames 0:1 --turntable \
+     -o "$tmp/tt/t%d.png" && [ -s "$tmp/tt/t1.png" ] && ! cmp -s "$tmp/tt/t0.png" "$tmp/tt/t1.png"; then ok; else bad "--turntable"; fi
+frames_usage() { # NAME NEEDLE ARGS...: exit 2, the message, and no frame written
+  local name=$1 needle=$2
+  shift 2
+  rm -rf "$tmp/none"
+  "$vkhair" render "$@" >/dev/null 2>"$tmp/uerr"
+  local rc=$?
+  if [ $rc -eq 2 ] && grep -qF -- "$needle" "$tmp/uerr" && [ -z "$(ls -A "$tmp/none" 2>/dev/null)" ]; then ok
+  else bad "$name: exit $rc, $(cat "$tmp/uerr")"; fi
+}
+frames_usage pattern "frame number's place" "${turn[@]}" --frames 0:2 -o "$tmp/none/f.png"
+if "$vkhair" render "${turn[@]}" --frames 2 -o "$tmp/one.png" && cmp -s "$tmp/anim/f_002.png" "$tmp/one.png"; then ok; else bad "--frames 2 -o one.png"; fi
+frames_usage two-patterns "one %d or %0Nd" "${turn[@]}" --frames 0:2 -o "$tmp/none/f%d_%d.png"
+frames_usage order "comes before the first" "${turn[@]}" --frames 3:1 -o "$tmp/none/f%d.png"
+frames_usage range "expected A:B" "${turn[@]}" --frames 1-3 -o "$tmp/none/f%d.png"
+frames_usage still "has no motion" "$scenes/fig7_5.json" --frames 0:1 -o "$tmp/none/f%d.png"
+frames_usage turntable "give them with --frames" "$scenes/fig7_5.json" --turntable -o "$tmp/none/f.png"
+frames_usage all-still "no motion to take its frames from" "$scenes/fig7_5.json" --turntable --frames all -o "$tmp/none/f%d.png"
+: >"$tmp/blocker"
+expect_fail folder "cannot make the output folder" render "${turn[@]}" --frames 0:1 -o "$tmp/blocker/f%d.png"
+
 finish vkhair_cli

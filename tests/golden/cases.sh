@@ -22,6 +22,7 @@ GOLDEN_CASES=(
   "scene_braid|@scenes/braid.json|"
   "scene_fig7_5|@scenes/fig7_5.json|"
   "scene_fur|@scenes/fur.json|"
+  "scene_fig7_9_turn|@scenes/fig7_9_turn.json|--frames 20"
   "scene_strands|@tests/data/strands_scene.json|--strand-lod-pixels 0"
   "scene_strands_lod|@tests/data/strands_scene.json|"
 )

@@ -1,0 +1,182 @@
+// A scene's motion (engine/scene/scene_motion.cpp) and its frames
+// (engine/scene/scene_animation.h).
+#include "common/json_doc.h"
+#include "engine/scene/scene.h"
+#include "engine/scene/scene_animation.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+
+using namespace vkh;
+namespace fs = std::filesystem;
+
+namespace {
+fs::path scratch() {
+    static fs::path dir = [] {
+        fs::path d = fs::temp_directory_path() / "vkhair_scene_motion_test";
+        fs::create_directories(d);
+        std::ofstream(d / "head.glb") << "glTF";
+        return d;
+    }();
+    return dir;
+}
+// A head node with `motion` (a JSON object's text), moved by `transform`.
+std::string sceneWith(const std::string& motion, const std::string& extra = "") {
+    return R"({"format": "vkhair-scene",
+  "nodes": [{"name": "head", "transform": {"translate": [0, 1, 0]},
+             "mesh": {"file": "head.glb"}, "motion": )" +
+           motion + "}" + extra + "]}";
+}
+Result<Scene> parse(const std::string& text) {
+    return parseScene(text, (scratch() / "s.json").string());
+}
+std::string errorOf(const std::string& text) {
+    auto r = parse(text);
+    return r ? std::string("(accepted)") : r.error().message;
+}
+const char* kTurn = R"({"pivot": [0, -0.4, 0], "interpolation": "linear", "fps": 30,
+    "keys": [{"time": 0}, {"time": 1, "rotate": [0, 30, 0], "translate": [0.1, 0, 0]}]})";
+} // namespace
+
+TEST(SceneMotion, ParsesKeysAndPutsThePivotInTheNodesPlace) {
+    auto s = parse(sceneWith(kTurn));
+    ASSERT_TRUE(s) << s.error().message;
+    ASSERT_TRUE(s->motion);
+    const NodeMotion& m = *s->motion;
+    EXPECT_EQ(m.node, "head");
+    EXPECT_EQ(m.interpolation, Interpolation::Linear);
+    EXPECT_EQ(m.fps, 30.0);
+    ASSERT_EQ(m.keys.size(), 2u);
+    EXPECT_EQ(m.keys[1].rotate, glm::dvec3(0, 30, 0));
+    EXPECT_NEAR(m.pivot.y, 0.6, 1e-6); // −0.4 in the node, which stands 1 up
+    EXPECT_EQ(m.frameCount(), 31);
+    // Round trip: the same motion back.
+    auto b = parse(jsonToPrettyString(sceneToJson(*s)));
+    ASSERT_TRUE(b) << b.error().message;
+    ASSERT_TRUE(b->motion);
+    EXPECT_NEAR(glm::length(b->motion->pivot - m.pivot), 0.0, 1e-6);
+    EXPECT_EQ(b->motion->keys[1].translate, m.keys[1].translate);
+    EXPECT_EQ(b->motion->interpolation, m.interpolation);
+    // Without a motion a scene has none.
+    auto still = parse(R"({"format": "vkhair-scene"})");
+    ASSERT_TRUE(still);
+    EXPECT_FALSE(still->motion);
+}
+
+TEST(SceneMotion, BadMotionIsRefusedWithItsPosition) {
+    const auto e = [](const std::string& motion) { return errorOf(sceneWith(motion)); };
+    auto has = [](const std::string& msg, const std::string& needle) {
+        EXPECT_NE(msg.find(needle), std::string::npos) << msg;
+        EXPECT_NE(msg.find("s.json:"), std::string::npos) << msg; // file:line:column
+    };
+    has(e(R"({"keys": [{"time": 1}, {"time": 0.5}]})"), "not after the key before it");
+    has(e(R"({"keys": [{"time": 1}, {"time": 1}]})"), "keys go in time order");
+    has(e(R"({"keys": []})"), "give the motion's keys");
+    has(e(R"({"pivot": [0, 0, 0]})"), "give the motion's keys");
+    has(e(R"({"keys": [{"rotate": [0, 1, 0]}]})"), "needs its 'time'");
+    has(e(R"({"keys": [{"time": "soon"}]})"), "time");
+    has(e(R"({"keys": [{"time": 0, "rotate": [0, "NaN", 0]}]})"), "rotate");
+    has(e(R"({"keys": [{"time": 0, "rotate": [0, 1e300, 0]}]})"), "beyond");
+    has(e(R"({"keys": [{"time": 0, "spin": [0, 1, 0]}]})"), "spin");
+    has(e(R"({"keys": [{"time": 0}], "interpolation": "cubic"})"), "\"linear\" or \"smooth\"");
+    has(e(R"({"keys": [{"time": 0}], "fps": 0})"), "fps");
+    has(e(R"({"keys": [{"time": -1}]})"), "time");
+    has(e(R"({"keys": [{"time": 1e9}]})"), "time");
+    has(e(R"({"keys": [{"time": 0}], "node": "head"})"), "node");
+    // Only a mesh node moves, and only one.
+    has(errorOf(
+            R"({"format": "vkhair-scene", "nodes": [{"name": "empty", "motion": {"keys": [{"time": 0}]}}]})"),
+        "only a mesh node moves");
+    has(errorOf(sceneWith(kTurn, R"(, {"name": "other", "mesh": {"sphere": 0.1}, "motion": )" +
+                                     std::string(kTurn) + "}")),
+        "'head' already does");
+}
+
+namespace {
+const PreparedScene& turningHead() {
+    static PreparedScene p = [] {
+        auto s = loadScene(std::string(VKHAIR_SOURCE_DIR) + "/scenes/fig7_9_turn.json");
+        EXPECT_TRUE(s) << s.error().message;
+        auto r = prepareScene(*s, 2);
+        EXPECT_TRUE(r) << r.error().message;
+        r->settings.shadows = false; // light through hair each frame: 0.13 s (the CLI's frames)
+        return std::move(*r);
+    }();
+    return p;
+}
+} // namespace
+
+TEST(SceneAnimation, FramesCarryTheHeadAndKeepTheHairOnItAndOutOfIt) {
+    const PreparedScene& rest = turningHead();
+    ASSERT_TRUE(rest.motion);
+    auto anim = SceneAnimation::create(rest);
+    ASSERT_TRUE(anim) << anim.error().message;
+    SceneAnimation& a = **anim;
+    EXPECT_EQ(a.frameCount(), 145);  // 6 s at 24 frames a second
+    EXPECT_EQ(a.stepsPerFrame(), 3); // 72 steps a second: at least 60
+    double least = 1e9, stretched = 0.0, rootOff = 0.0, meshOff = 0.0;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int f = 0; f < a.frameCount(); ++f) {
+        const PreparedScene& frame = a.frame(f);
+        const glm::dmat4 m = a.motion().at(a.timeOf(f));
+        least = std::min(least, a.dynamics().leastClearance());
+        stretched = std::max(stretched, a.dynamics().lengthError());
+        // Roots ride with the head exactly; so do the mesh's vertices.
+        for (size_t c = 0; c < frame.clusters.size(); ++c) {
+            const glm::dvec3 want =
+                glm::dvec3(m * glm::dvec4(rest.clusters[c].shape.trajectory[0], 1));
+            rootOff = std::max(rootOff, glm::length(frame.clusters[c].shape.trajectory[0] - want));
+        }
+        const glm::dvec3 v(rest.meshes[0].positions[100]);
+        meshOff = std::max(meshOff, glm::length(glm::dvec3(frame.meshes[0].positions[100]) -
+                                                glm::dvec3(m * glm::dvec4(v, 1))));
+        ASSERT_EQ(frame.clusters.size(), rest.clusters.size());
+    }
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("fig7_9_turn: %d frames, least clearance %.2f mm, length error at most %.3f%%, "
+                "%.1f ms a frame (simulation and rings)\n",
+                a.frameCount(), 1e3 * least, 100.0 * stretched, ms / a.frameCount());
+    EXPECT_GT(least, -0.001);   // never 1 mm inside the head
+    EXPECT_LT(stretched, 0.01); // inextensible within 1%
+    EXPECT_LT(rootOff, 1e-9);
+    EXPECT_LT(meshOff, 1e-5); // float vertices
+}
+
+TEST(SceneAnimation, AFrameIsTheSameWhateverWasAskedBefore) {
+    // A render farm renders pieces of a range: frame 30 must come out the
+    // same after frames 0..29, after a restart, and twice.
+    const PreparedScene& rest = turningHead();
+    auto a = SceneAnimation::create(rest);
+    auto b = SceneAnimation::create(rest);
+    ASSERT_TRUE(a && b);
+    const std::vector<SceneCluster> direct = (*a)->frame(30).clusters;
+    for (int f = 0; f <= 40; ++f)
+        (*b)->frame(f);
+    const std::vector<SceneCluster> again = (*b)->frame(30).clusters; // starts over
+    ASSERT_EQ(direct.size(), again.size());
+    for (size_t c = 0; c < direct.size(); ++c)
+        ASSERT_EQ(direct[c].shape.trajectory, again[c].shape.trajectory) << c;
+    // And the hair has moved from the rigidly carried groom (it swings).
+    double swing = 0.0;
+    const glm::dmat4 m = (*a)->motion().at((*a)->timeOf(30));
+    for (size_t c = 0; c < direct.size(); ++c) {
+        const glm::dvec3 tip = rest.clusters[c].shape.trajectory.back();
+        swing = std::max(swing, glm::length(direct[c].shape.trajectory.back() -
+                                            glm::dvec3(m * glm::dvec4(tip, 1))));
+    }
+    std::printf("tips up to %.1f cm from the rigidly carried groom at frame 30\n", 1e2 * swing);
+    EXPECT_GT(swing, 0.01);
+}
+
+TEST(SceneAnimation, AStillSceneHasNoAnimation) {
+    PreparedScene still;
+    auto a = SceneAnimation::create(still);
+    ASSERT_FALSE(a);
+    EXPECT_NE(a.error().message.find("no motion"), std::string::npos);
+}
