@@ -174,6 +174,43 @@ TEST(SceneAnimation, AFrameIsTheSameWhateverWasAskedBefore) {
     EXPECT_GT(swing, 0.01);
 }
 
+TEST(SceneAnimation, ShortHairIsCarriedWithTheHead) {
+    // fig7_5_turn: a drape and no clusters. Its shells and shadow proxies
+    // ride with the head exactly, their texture frames turned with it.
+    auto s = loadScene(std::string(VKHAIR_SOURCE_DIR) + "/scenes/fig7_5_turn.json");
+    ASSERT_TRUE(s) << s.error().message;
+    auto rest = prepareScene(*s, 2);
+    ASSERT_TRUE(rest) << rest.error().message;
+    rest->settings.shadows = false;
+    ASSERT_GT(rest->shellVertices.size(), 1000u);
+    ASSERT_TRUE(rest->clusters.empty());
+    auto a = SceneAnimation::create(*rest);
+    ASSERT_TRUE(a) << a.error().message;
+    const int f = 19; // turned 40°
+    const PreparedScene& frame = (*a)->frame(f);
+    const glm::dmat4 m = (*a)->motion().at((*a)->timeOf(f));
+    double off = 0.0, turnOff = 0.0, moved = 0.0;
+    for (size_t i = 0; i < rest->shellVertices.size(); i += 7) {
+        const glm::dvec3 p(rest->shellVertices[i].world);
+        const glm::dvec3 want(m * glm::dvec4(p, 1.0));
+        off = std::max(off, glm::length(glm::dvec3(frame.shellVertices[i].world) - want));
+        moved = std::max(moved, glm::length(want - p));
+        const glm::dvec3 n(rest->shellVertices[i].frameN);
+        turnOff = std::max(turnOff, glm::length(glm::dvec3(frame.shellVertices[i].frameN) -
+                                                glm::dmat3(m) * n));
+    }
+    EXPECT_GT(moved, 0.05); // the head did turn
+    EXPECT_LT(off, 1e-5);
+    EXPECT_LT(turnOff, 1e-5);
+    ASSERT_EQ(frame.shellProxies.size(), rest->shellProxies.size());
+    if (!rest->shellProxies.empty()) {
+        const glm::dvec3 p = rest->shellProxies[0].cluster.shape.trajectory[0];
+        EXPECT_LT(glm::length(frame.shellProxies[0].cluster.shape.trajectory[0] -
+                              glm::dvec3(m * glm::dvec4(p, 1.0))),
+                  1e-9);
+    }
+}
+
 TEST(SceneAnimation, AStillSceneHasNoAnimation) {
     PreparedScene still;
     auto a = SceneAnimation::create(still);
