@@ -196,8 +196,8 @@ TEST(SceneAnimation, ShortHairIsCarriedWithTheHead) {
         off = std::max(off, glm::length(glm::dvec3(frame.shellVertices[i].world) - want));
         moved = std::max(moved, glm::length(want - p));
         const glm::dvec3 n(rest->shellVertices[i].frameN);
-        turnOff = std::max(turnOff, glm::length(glm::dvec3(frame.shellVertices[i].frameN) -
-                                                glm::dmat3(m) * n));
+        turnOff = std::max(
+            turnOff, glm::length(glm::dvec3(frame.shellVertices[i].frameN) - glm::dmat3(m) * n));
     }
     EXPECT_GT(moved, 0.05); // the head did turn
     EXPECT_LT(off, 1e-5);
