@@ -65,6 +65,7 @@ struct RenderFlags {
     int switchAtFrame = -1;   // view, scripted: switch once after this many frames
     std::string frameRange;   // render: "A:B", "A" or "all" (render_frames.cpp)
     bool turntable = false;   // render: the camera orbits once over the frames
+    bool play = false;        // view: start with the scene's motion playing
 };
 
 // "WxH", each side in 1..16384.

@@ -22,6 +22,9 @@ CLI::App* addViewCommand(CLI::App& app, RenderFlags& s) {
                      "Scripted runs: resize the window to WxH half-way through --frames");
     view->add_option("--spin", s.spin, "Orbit the camera this many degrees each frame")
         ->check(CLI::Range(-90.0, 90.0));
+    view->add_flag("--play", s.play,
+                   "Start with the scene's motion playing (the panel's Motion section: play, "
+                   "step, reset; Ctrl + drag turns the head)");
     view->add_option("--spin-frames", s.spinFrames,
                      "Spin only during the first N frames, then hold still (measures how soon "
                      "the full-resolution image follows)")
@@ -61,6 +64,7 @@ int runView(const RenderFlags& s) {
     cfg.device = s.device;
     cfg.spinDegrees = s.spin;
     cfg.spinFrames = s.spinFrames;
+    cfg.play = s.play;
     cfg.sizeGiven = s.given.count("--size") > 0;
     if (!s.resizeTo.empty()) {
         auto size = parseSize("--resize-to", s.resizeTo);

@@ -112,7 +112,16 @@ const PreparedScene& SceneAnimation::frame(int f) {
     return m_frame;
 }
 
-void SceneAnimation::makeFrame(const glm::dmat4& m) {
+const PreparedScene& SceneAnimation::follow(const glm::dmat4& headToWorld, int steps,
+                                            bool shadows) {
+    for (int k = 0; k < steps; ++k)
+        m_sim->step(headToWorld);
+    m_at = 1 << 30; // not a frame of the motion: frame() starts over
+    makeFrame(headToWorld, shadows);
+    return m_frame;
+}
+
+void SceneAnimation::makeFrame(const glm::dmat4& m, bool shadows) {
     PreparedScene& out = m_frame;
     auto [first, last] = m_rest.movingMeshes;
     for (size_t i = first; i < last; ++i)
@@ -133,7 +142,7 @@ void SceneAnimation::makeFrame(const glm::dmat4& m) {
     for (size_t i = 0; i < out.shellProxies.size(); ++i)
         out.shellProxies[i].cluster = carried(m_rest.shellProxies[i].cluster, m);
     sceneBounds(out, out.settings.boundsMin, out.settings.boundsMax);
-    if (out.settings.shadows && m_rest.meshDistance) {
+    if (shadows && out.settings.shadows && m_rest.meshDistance) {
         ShadowOptions o;
         o.resolution = out.settings.shadowResolution;
         // The meshes block light where they now are (the moving node's

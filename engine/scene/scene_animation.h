@@ -37,12 +37,18 @@ class SceneAnimation {
 
     // The scene at `frame` (0 ≤ frame < frameCount()), simulated up to it.
     const PreparedScene& frame(int frame);
+    // Live (the viewer): `steps` steps with the head at `headToWorld`, and
+    // the scene there, its light through hair rebuilt only if `shadows`
+    // (else the last frame's kept). frame() starts over after it.
+    const PreparedScene& follow(const glm::dmat4& headToWorld, int steps, bool shadows);
+    // The simulation back at rest, where the motion starts.
+    void restart();
+    double stepSeconds() const { return m_dynamics.step; }
     const ClusterDynamics& dynamics() const { return *m_sim; }
 
   private:
     SceneAnimation(const PreparedScene& rest) : m_rest(rest) {}
-    void restart();
-    void makeFrame(const glm::dmat4& headToWorld);
+    void makeFrame(const glm::dmat4& headToWorld, bool shadows = true);
 
     const PreparedScene& m_rest;
     NodeMotion m_motion;

@@ -15,11 +15,20 @@ void OrbitControl::onScroll(GLFWwindow* w, double, double dy) {
     static_cast<OrbitControl*>(glfwGetWindowUserPointer(w))->m_wheel += dy;
 }
 
-void OrbitControl::update(Camera& c, bool uiMouse) {
+void OrbitControl::update(Camera& c, bool uiMouse, glm::vec2* headDrag) {
     double x, y;
     glfwGetCursorPos(m_window, &x, &y);
-    const bool left =
-        !uiMouse && glfwGetMouseButton(m_window, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
+    bool left = !uiMouse && glfwGetMouseButton(m_window, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
+    const bool ctrl = glfwGetKey(m_window, GLFW_KEY_LEFT_CONTROL) == GLFW_PRESS ||
+                      glfwGetKey(m_window, GLFW_KEY_RIGHT_CONTROL) == GLFW_PRESS;
+    if (headDrag && left && ctrl) {
+        if (m_dragging)
+            *headDrag += glm::vec2(float(x - m_lastX), float(y - m_lastY));
+        m_dragging = true;
+        left = false; // not an orbit
+    } else {
+        m_dragging = false;
+    }
     const bool right =
         !uiMouse && (glfwGetMouseButton(m_window, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS ||
                      glfwGetMouseButton(m_window, GLFW_MOUSE_BUTTON_MIDDLE) == GLFW_PRESS);

@@ -75,6 +75,29 @@ bool clusters(SceneEditor& ed) {
     return changed;
 }
 
+// Hair that moves: play, step, reset, and where the motion is.
+bool motion(SceneEditor& ed) {
+    if (!ed.hasMotion() || !ImGui::CollapsingHeader("Motion", ImGuiTreeNodeFlags_DefaultOpen))
+        return false;
+    bool changed = false;
+    ImGui::Checkbox("play", &ed.playing);
+    ImGui::SameLine();
+    if (ImGui::Button("step"))
+        changed |= ed.advanceMotion(0.0, glm::vec2(0.0f), 1);
+    ImGui::SameLine();
+    if (ImGui::Button("reset")) {
+        ed.resetMotion();
+        changed = true;
+    }
+    if (ed.motionEnd() > 0.0)
+        ImGui::Text("t = %.2f s of %.2f s%s", ed.motionTime(), ed.motionEnd(),
+                    ed.hairMoving() ? ", hair moving" : "");
+    else
+        ImGui::Text("%s", ed.hairMoving() ? "hair moving" : "at rest");
+    ImGui::TextWrapped("Ctrl + drag turns and nods the head; the hair follows.");
+    return changed;
+}
+
 // Short hair: each drape's grid, height and friction, and a re-run.
 bool drapes(SceneEditor& ed) {
     if (!ed.hasDrapes() || !ImGui::CollapsingHeader("Short hair (drape)"))
@@ -186,6 +209,7 @@ PanelResult drawPanel(RenderSettings& settings, SceneEditor& editor, const Panel
                            "%.1f deg");
         ImGui::SliderFloat("box slice spacing", &settings.sliceSpacing, 0.25f, 4.0f, "%.2f cells");
     }
+    r.sceneChanged |= motion(editor);
     r.sceneChanged |= clusters(editor);
     r.sceneChanged |= drapes(editor);
     texture(editor);

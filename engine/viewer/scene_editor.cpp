@@ -2,6 +2,8 @@
 
 #include "texelgen/baker.h"
 
+#include <glm/gtc/matrix_transform.hpp>
+
 namespace vkh {
 
 SceneEditor::SceneEditor(HairRenderer& renderer, PreparedScene scene)
@@ -18,6 +20,7 @@ SceneEditor::~SceneEditor() {
 void SceneEditor::reload(PreparedScene scene) {
     if (m_bake.valid())
         (void)m_bake.get(); // as in exchange: the old scene's bake is dropped
+    m_anim.reset();
     m_scene = std::move(scene);
     m_renderer.setScene(m_scene);
     startOver();
@@ -26,6 +29,7 @@ void SceneEditor::reload(PreparedScene scene) {
 PreparedScene SceneEditor::exchange(PreparedScene scene) {
     if (m_bake.valid())
         (void)m_bake.get(); // a bake for the old scene's texture must not land in the new one
+    m_anim.reset();
     std::swap(m_scene, scene);
     m_renderer.setScene(m_scene);
     startOver();
@@ -39,6 +43,98 @@ void SceneEditor::startOver() {
     clusterTension = m_scene.clusters.empty() ? 0.0f : float(m_scene.clusters[0].shape.tension);
     m_shadowLights = m_scene.settings.lights;
     m_haveShadows = !m_scene.shadows.empty();
+    // A still scene with hair on a mesh can move too: every mesh is the
+    // head, turning about the bottom centre of their bounds (the neck).
+    if (!m_scene.motion && !m_scene.clusters.empty() && !m_scene.meshes.empty()) {
+        glm::dvec3 lo(1e300), hi(-1e300);
+        for (const MeshPrimitive& m : m_scene.meshes)
+            for (const glm::vec3& p : m.positions)
+                lo = glm::min(lo, glm::dvec3(p)), hi = glm::max(hi, glm::dvec3(p));
+        NodeMotion still;
+        still.node = "(all meshes)";
+        still.pivot = {0.5 * (lo.x + hi.x), lo.y, 0.5 * (lo.z + hi.z)};
+        still.keys = {MotionKey{}};
+        m_scene.motion = still;
+        m_scene.movingMeshes = {0, m_scene.meshes.size()};
+    }
+    m_anim.reset();
+    m_motionTime = m_scene.motion ? m_scene.motion->start() : 0.0;
+    m_turn = glm::dvec2(0.0);
+    playing = false;
+    m_hairMoving = m_shadowsStale = false;
+}
+
+glm::dmat4 SceneEditor::headPose() const {
+    const NodeMotion& m = *m_scene.motion;
+    const glm::dmat4 keyed = m.at(m_motionTime);
+    const glm::dvec3 p = glm::dvec3(keyed * glm::dvec4(m.pivot, 1.0));
+    return glm::translate(glm::dmat4(1.0), p) *
+           glm::rotate(glm::dmat4(1.0), glm::radians(m_turn.x), glm::dvec3(0, 1, 0)) *
+           glm::rotate(glm::dmat4(1.0), glm::radians(m_turn.y), glm::dvec3(1, 0, 0)) *
+           glm::translate(glm::dmat4(1.0), -p) * keyed;
+}
+
+bool SceneEditor::advanceMotion(double seconds, glm::vec2 turn, int steps) {
+    if (!m_scene.motion)
+        return false;
+    const bool dragged = turn != glm::vec2(0.0f);
+    if (!playing && !dragged && steps == 0 && !m_hairMoving) {
+        // Settled: light through the hair where it now lies.
+        return refreshShadows();
+    }
+    if (!m_anim) {
+        auto a = SceneAnimation::create(m_scene);
+        if (!a)
+            return false;
+        m_anim = std::move(*a);
+    }
+    const NodeMotion& m = *m_scene.motion;
+    const double dt = m_anim->stepSeconds();
+    const bool stepped = steps > 0; // the panel's step: the keys move on too
+    if (!stepped)                   // wall time, at most a tenth of a second a frame
+        steps = std::max(1, int(std::lround(std::min(seconds, 0.1) / dt)));
+    if (playing || stepped) {
+        m_motionTime += steps * dt;
+        // Held still for a second after the last key, then round again.
+        if (m_motionTime > m.end() + 1.0) {
+            m_motionTime = m.start();
+            m_anim->restart();
+        }
+    }
+    m_turn.x += turn.x;
+    m_turn.y = glm::clamp(m_turn.y + double(turn.y), -60.0, 60.0);
+    // Light through hair every fourth frame while the hair moves (0.13 s
+    // for fig7_9 here), so that its shadows stay with it.
+    const bool shadows = ++m_movingFrames % kShadowEvery == 0;
+    const PreparedScene& f = m_anim->follow(headPose(), steps, shadows);
+    m_renderer.setClusters(f.rings);
+    m_renderer.setMeshes(f.meshes, f.meshImages);
+    m_renderer.setShells(f.shellVertices);
+    if (shadows)
+        m_renderer.setShadowVolume(&f.shadows, f.settings.lights);
+    m_hairMoving = m_anim->dynamics().topSpeed() > 0.005; // m/s: settling still
+    m_shadowsStale = !shadows;
+    return true;
+}
+
+bool SceneEditor::refreshShadows() {
+    if (!m_anim || !m_shadowsStale)
+        return false;
+    const PreparedScene& f = m_anim->follow(headPose(), 0, true);
+    m_renderer.setShadowVolume(&f.shadows, f.settings.lights);
+    m_shadowsStale = false;
+    return true;
+}
+
+void SceneEditor::resetMotion() {
+    if (!m_scene.motion)
+        return;
+    m_motionTime = m_scene.motion->start();
+    m_turn = glm::dvec2(0.0);
+    playing = false;
+    m_hairMoving = m_shadowsStale = false;
+    m_anim.reset();
+    m_renderer.setScene(m_scene);
 }
 
 void SceneEditor::rebuildClusters() {

@@ -2,12 +2,15 @@
 // What the viewer's panel edits beyond the render settings, and how edits
 // reach the renderer: cluster radius and tension (rings rebuilt), a fuzzy
 // texture's recipe (re-baked on a background thread, swapped in when done),
-// and light through hair (rebuilt on the CPU when the lights change).
+// light through hair (rebuilt on the CPU when the lights change), and hair
+// that moves: the scene's motion played live, or the head turned by a drag,
+// the clusters simulated as they follow (engine/scene/scene_animation.h).
 //
 //   SceneEditor ed(renderer, std::move(prepared));      // uploads it
 //   ed.radiusScale = 1.5f; ed.rebuildClusters();
 //   if (ed.pollBake()) redraw();                         // each frame
 #include "engine/hair/hair_renderer.h"
+#include "engine/scene/scene_animation.h"
 #include "texelgen/recipe.h"
 
 #include <atomic>
@@ -60,8 +63,28 @@ class SceneEditor {
     // (and `now`: not while a slider is held); true if rebuilt.
     bool updateShadows(const RenderSettings& s, bool now);
 
+    // Hair that moves: a scene with a motion, or any with clusters on a
+    // mesh (the head, turned by Ctrl + drag about the bottom of the
+    // meshes' bounds). While the hair moves, frames keep the light through
+    // hair they had; it is rebuilt once the hair has settled.
+    bool hasMotion() const { return m_scene.motion.has_value(); }
+    bool playing = false; // the scene's keys run in real time (looping)
+    double motionTime() const { return m_motionTime; }
+    double motionEnd() const { return m_scene.motion ? m_scene.motion->end() : 0.0; }
+    // `seconds` of wall time on (`steps` > 0: that many simulation steps
+    // instead, the panel's step), the head turned further by `turn`
+    // (degrees: x a turn about the vertical, y a nod); true if the view
+    // changed.
+    bool advanceMotion(double seconds, glm::vec2 turn, int steps = 0);
+    void resetMotion(); // back to rest, the drag undone, paused
+    // Light through hair for the hair where it is now, if the last frames
+    // kept an older one; true if rebuilt (a screenshot's).
+    bool refreshShadows();
+    bool hairMoving() const { return m_hairMoving; }
+
   private:
     void startOver();
+    glm::dmat4 headPose() const;
     HairRenderer& m_renderer;
     PreparedScene m_scene;
     std::vector<Light> m_shadowLights; // what the shadows were built for
@@ -71,6 +94,14 @@ class SceneEditor {
     std::chrono::steady_clock::time_point m_bakeStart;
     // Shared with the bake thread, which is waited for before this goes.
     std::shared_ptr<std::atomic<float>> m_fraction = std::make_shared<std::atomic<float>>(0.0f);
+    // Hair that moves: made on the first advance, from m_scene (so dropped
+    // before m_scene changes).
+    std::unique_ptr<SceneAnimation> m_anim;
+    double m_motionTime = 0.0;
+    glm::dvec2 m_turn{0.0}; // the drag's turn and nod, degrees
+    bool m_hairMoving = false, m_shadowsStale = false;
+    static constexpr int kShadowEvery = 4;
+    int m_movingFrames = 0;
 };
 
 } // namespace vkh

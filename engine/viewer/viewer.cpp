@@ -157,6 +157,14 @@ class Viewer {
             ImGui::Render();
             steer();
             const Clock::time_point frameStart = Clock::now();
+            // Hair that moves: the motion plays, a Ctrl drag turns the head
+            // (a third of a degree a pixel), the hair follows and settles.
+            if (m_cfg.play && m_clock.frames == 0)
+                m_editor.playing = true;
+            const double since = std::chrono::duration<double>(frameStart - m_lastLoop).count();
+            m_lastLoop = frameStart;
+            if (m_editor.advanceMotion(since, m_headDrag * glm::vec2(0.33f, 0.33f)))
+                m_sceneDirty = true;
             const bool moving = updateMotion(frameStart);
             const Rendered rendered = renderIfChanged(moving);
             if (rendered.any)
@@ -178,7 +186,8 @@ class Viewer {
             // them pass within the 0.1 s the viewer waits before refining),
             // unless it spins for ever.
             const bool settled = (!moving && m_shown.refined() && !m_sceneDirty) ||
-                                 (m_cfg.spinDegrees != 0.0f && m_cfg.spinFrames < 0);
+                                 (m_cfg.spinDegrees != 0.0f && m_cfg.spinFrames < 0) ||
+                                 m_cfg.play; // a motion plays for ever
             if (m_cfg.frames > 0 && m_clock.frames >= m_cfg.frames && settled) {
                 if (!m_cfg.screenshot.empty() && !screenshot(m_cfg.screenshot))
                     exitCode = 1;
@@ -206,7 +215,9 @@ class Viewer {
     // and the watched file.
     void steer() {
         Camera& c = m_settings.camera;
-        m_orbit.update(c, ImGui::GetIO().WantCaptureMouse);
+        m_headDrag = glm::vec2(0.0f);
+        m_orbit.update(c, ImGui::GetIO().WantCaptureMouse,
+                       m_editor.hasMotion() ? &m_headDrag : nullptr);
         // Scripted spin: the first frame shows the view as loaded, as for a user.
         if (m_cfg.spinDegrees != 0.0f && m_clock.frames >= 1 &&
             (m_cfg.spinFrames < 0 || m_clock.frames <= m_cfg.spinFrames))
@@ -279,7 +290,9 @@ class Viewer {
     // Frame size and mesh detail for this frame: reduced while the camera moves.
     bool updateMotion(Clock::time_point now) {
         const Camera& c = m_settings.camera;
-        if (c.eye != m_lastEye || c.target != m_lastTarget)
+        // Moving hair renders as a moving camera does: a third of the size.
+        if (c.eye != m_lastEye || c.target != m_lastTarget ||
+            (m_editor.playing || m_editor.hairMoving()))
             m_lastMove = now;
         m_lastEye = c.eye, m_lastTarget = c.target;
         const bool moving = std::chrono::duration<double>(now - m_lastMove).count() < kStillSeconds;
@@ -341,6 +354,8 @@ class Viewer {
         shot.width = m_presenter.extent().width, shot.height = m_presenter.extent().height;
         shot.meshLodPixels = m_stillMeshLodPixels;
         shot.supersample = m_antialias;
+        if (m_editor.refreshShadows()) // moving hair's light through hair, brought up to date
+            m_sceneDirty = true;
         RgbaImage img = m_renderer.render(shot, VolumePlacement::standing(), nullptr, true);
         if (auto w = writeImage(path, img); !w) {
             std::fprintf(stderr, "vkhair: %s\n", withoutTemporaryNames(w.error().message).c_str());
@@ -363,6 +378,8 @@ class Viewer {
     Presenter m_presenter;
     RenderSettings m_settings;
     SceneEditor m_editor;
+    glm::vec2 m_headDrag{0.0f};
+    Clock::time_point m_lastLoop = Clock::now();
     const Camera m_home;
     std::filesystem::file_time_type m_watched;
     KeyEdge m_keyS{GLFW_KEY_S}, m_keyR{GLFW_KEY_R}, m_keyF{GLFW_KEY_F}, m_keyC{GLFW_KEY_C};

@@ -10,6 +10,10 @@
 // screenshot, R reloads; a scene file reloads by itself when it changes.
 // With a second scene (`--compare`: a fit's strands beside its clusters) C
 // switches between the two under the same camera and panel.
+// Hair moves: a scene's motion plays from the panel's Motion section (play,
+// step, reset; --play starts it), and Ctrl + left drag turns and nods the
+// head of any scene with clusters on a mesh; the clusters are simulated as
+// they follow (engine/scene/scene_animation.h) and settle when it stops.
 // While the camera moves, frames render at a third of the resolution (scaled
 // up on the blit) and the full-resolution frame follows once it has been still for
 // 0.1 s (kStillSeconds in viewer.cpp), as viewports do. Scripted runs (`--frames N --screenshot
@@ -45,6 +49,7 @@ struct ViewerConfig {
     std::function<Result<PreparedScene>()> loadCompare;
     std::string compareName;
     int switchAtFrame = -1; // scripted: press C once this frame has been presented
+    bool play = false;      // start with the scene's motion playing (--play)
 };
 
 // The box a window the scene sizes is scaled to fit (and the display's work

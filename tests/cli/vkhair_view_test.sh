@@ -26,6 +26,15 @@ cat >"$tmp/tol.json" <<'TOL'
 TOL
 if "$compare" "$tmp/view.png" "$tmp/render.png" --tolerance "$tmp/tol.json" >/dev/null; then ok; else bad "screenshot differs from render"; fi
 
+# Hair that moves: --play runs the scene's motion live, validation-clean, and
+# the view at the end is no longer the scene at rest (the head has turned,
+# the hair followed). Wall time sets how far it got, so no exact image.
+if xvfb-run -a -s "-screen 0 640x480x24" "$vkhair" view "$scenes/fig7_9_turn.json" --size 96x96 \
+     --play --frames 12 --screenshot "$tmp/play.png" --validate 2>"$tmp/perr" &&
+   "$vkhair" render "$scenes/fig7_9_turn.json" --size 96x96 -o "$tmp/rest.png" --validate -q &&
+   ! "$compare" "$tmp/play.png" "$tmp/rest.png" --tolerance "$tmp/tol.json" >/dev/null; then ok
+else bad "view --play: $(cat "$tmp/perr")"; fi
+
 # A strand model shown on its own, framed by its bounds: the same picture
 # as `vkhair render` of it.
 lock="$(dirname "$0")/../data/strand_lock.hair"
