@@ -159,3 +159,91 @@ TEST(ClusterDynamics, HairWithoutItsShapeFallsOntoTheHeadNotIntoIt) {
     EXPECT_LT(without, -0.02);
     EXPECT_LT(stretched, 0.01); // pushed out of the head, still inextensible within 1%
 }
+
+namespace {
+// A chain pinned at its root and the point below it (the root's direction),
+// hanging from there: `free` points `link` apart, laid out from the pinned
+// point along `dir`.
+std::vector<SceneCluster> chain(int free, double link, glm::dvec3 dir) {
+    SceneCluster c;
+    c.shape.trajectory = {{0, 0.01, 0}, {0, 0, 0}};
+    for (int i = 1; i <= free; ++i)
+        c.shape.trajectory.push_back(double(i) * link * glm::normalize(dir));
+    return {c};
+}
+} // namespace
+
+TEST(ClusterDynamics, APendulumSwingsAtItsAnalyticPeriod) {
+    // One free point on an inextensible link of L = 0.1 m from the pinned
+    // point, no shape pull, no damping, let go 5° from the vertical: a
+    // simple pendulum, T = 2π √(L/g) (0.6343 s) at small amplitude (5°
+    // lengthens it by 0.05%).
+    const double L = 0.1;
+    const auto hair = chain(1, L, {std::sin(glm::radians(5.0)), -std::cos(glm::radians(5.0)), 0});
+    DynamicsSettings s;
+    s.stiffness = 0.0, s.damping = 0.0, s.step = 1.0 / 600.0;
+    ClusterDynamics sim(hair, nullptr, s);
+    std::vector<double> crossings; // times x passes 0 going the same way
+    double lastX = sim.positions()[0][2].x;
+    for (int n = 1; n <= 600 * 4; ++n) {
+        sim.step(glm::dmat4(1.0));
+        const double x = sim.positions()[0][2].x;
+        if (lastX > 0.0 && x <= 0.0) // interpolated crossing time
+            crossings.push_back(s.step * (n - 1 + lastX / (lastX - x)));
+        lastX = x;
+    }
+    ASSERT_GE(crossings.size(), 5u);
+    const double period = (crossings.back() - crossings.front()) / double(crossings.size() - 1);
+    const double want = 2.0 * M_PI * std::sqrt(L / 9.81);
+    std::printf("pendulum: period %.4f s, analytic %.4f s (%.2f%%), length error %.2e\n", period,
+                want, 100.0 * (period / want - 1.0), sim.lengthError());
+    EXPECT_NEAR(period, want, 0.01 * want);
+    EXPECT_LT(sim.lengthError(), 1e-9);
+}
+
+TEST(ClusterDynamics, AHangingChainSettlesStraightDownAtItsRestLength) {
+    // Eight links laid out sideways, no shape pull, damped: the chain falls
+    // and comes to rest hanging straight down from the pinned point, each
+    // link its rest length.
+    const double link = 0.02;
+    const auto hair = chain(8, link, {1, 0, 0});
+    DynamicsSettings s;
+    s.stiffness = 0.0, s.damping = 3.0;
+    ClusterDynamics sim(hair, nullptr, s);
+    for (int n = 1; n <= 60 * 20; ++n)
+        sim.step(glm::dmat4(1.0));
+    const auto& p = sim.positions()[0];
+    double off = 0.0;
+    for (size_t i = 2; i < p.size(); ++i)
+        off = std::max(off, glm::length(p[i] - glm::dvec3(0, -link * double(i - 1), 0)));
+    std::printf("hanging chain: %.3f mm from straight down, %.2e length error, %.2e m/s\n",
+                1e3 * off, sim.lengthError(), sim.topSpeed());
+    EXPECT_LT(off, 0.001);
+    EXPECT_LT(sim.lengthError(), 1e-9);
+    EXPECT_LT(sim.topSpeed(), 1e-3);
+}
+
+TEST(ClusterDynamics, AChainDroppedOnASphereNeverEntersIt) {
+    // Pinned 5 cm above a sphere's top and laid out sideways, the chain
+    // falls across the sphere and drapes over it: no point is ever inside.
+    const SphereObstacle ball({0, -0.15, 0}, 0.1);
+    auto hair = chain(12, 0.02, {1, 0, 0.3});
+    DynamicsSettings s;
+    s.stiffness = 0.0;
+    ClusterDynamics sim(hair, &ball, s);
+    double least = 1e9;
+    for (int n = 1; n <= 60 * 6; ++n) {
+        sim.step(glm::dmat4(1.0));
+        for (size_t i = 2; i < sim.positions()[0].size(); ++i)
+            least = std::min(least, glm::length(sim.positions()[0][i] - glm::dvec3(0, -0.15, 0)) -
+                                        0.1);
+    }
+    std::printf("chain on a sphere: least distance %.2f mm (gap %.1f mm)\n", 1e3 * least,
+                1e3 * s.gap);
+    EXPECT_GT(least, 0.0);
+    // It rests on the sphere, not beside it: the lowest point lies on it.
+    double lowest = 1e9;
+    for (const glm::dvec3& q : sim.positions()[0])
+        lowest = std::min(lowest, q.y);
+    EXPECT_LT(lowest, -0.1);
+}

@@ -117,7 +117,7 @@ TEST(SceneAnimation, FramesCarryTheHeadAndKeepTheHairOnItAndOutOfIt) {
     auto anim = SceneAnimation::create(rest);
     ASSERT_TRUE(anim) << anim.error().message;
     SceneAnimation& a = **anim;
-    EXPECT_EQ(a.frameCount(), 145);  // 6 s at 24 frames a second
+    EXPECT_EQ(a.frameCount(), 241);  // 10 s at 24 frames a second
     EXPECT_EQ(a.stepsPerFrame(), 3); // 72 steps a second: at least 60
     double least = 1e9, stretched = 0.0, rootOff = 0.0, meshOff = 0.0;
     const auto t0 = std::chrono::steady_clock::now();
