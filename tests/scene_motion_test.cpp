@@ -40,6 +40,7 @@ std::string errorOf(const std::string& text) {
     return r ? std::string("(accepted)") : r.error().message;
 }
 const char* kTurn = R"({"pivot": [0, -0.4, 0], "interpolation": "linear", "fps": 30,
+    "wind": [1, 0, 0], "damping": 4, "stiffness": 0.3,
     "keys": [{"time": 0}, {"time": 1, "rotate": [0, 30, 0], "translate": [0.1, 0, 0]}]})";
 } // namespace
 
@@ -55,6 +56,9 @@ TEST(SceneMotion, ParsesKeysAndPutsThePivotInTheNodesPlace) {
     EXPECT_EQ(m.keys[1].rotate, glm::dvec3(0, 30, 0));
     EXPECT_NEAR(m.pivot.y, 0.6, 1e-6); // −0.4 in the node, which stands 1 up
     EXPECT_EQ(m.frameCount(), 31);
+    EXPECT_EQ(m.wind, glm::dvec3(1, 0, 0));
+    EXPECT_EQ(m.damping, 4.0);
+    EXPECT_EQ(m.stiffness, 0.3);
     // Round trip: the same motion back.
     auto b = parse(jsonToPrettyString(sceneToJson(*s)));
     ASSERT_TRUE(b) << b.error().message;
@@ -62,6 +66,8 @@ TEST(SceneMotion, ParsesKeysAndPutsThePivotInTheNodesPlace) {
     EXPECT_NEAR(glm::length(b->motion->pivot - m.pivot), 0.0, 1e-6);
     EXPECT_EQ(b->motion->keys[1].translate, m.keys[1].translate);
     EXPECT_EQ(b->motion->interpolation, m.interpolation);
+    EXPECT_EQ(b->motion->wind, m.wind);
+    EXPECT_EQ(b->motion->stiffness, m.stiffness);
     // Without a motion a scene has none.
     auto still = parse(R"({"format": "vkhair-scene"})");
     ASSERT_TRUE(still);
@@ -88,6 +94,9 @@ TEST(SceneMotion, BadMotionIsRefusedWithItsPosition) {
     has(e(R"({"keys": [{"time": -1}]})"), "time");
     has(e(R"({"keys": [{"time": 1e9}]})"), "time");
     has(e(R"({"keys": [{"time": 0}], "node": "head"})"), "node");
+    has(e(R"({"keys": [{"time": 0}], "wind": [500, 0, 0]})"), "ten times gravity");
+    has(e(R"({"keys": [{"time": 0}], "stiffness": 2})"), "stiffness");
+    has(e(R"({"keys": [{"time": 0}], "damping": -1})"), "damping");
     // Only a mesh node moves, and only one.
     has(errorOf(
             R"({"format": "vkhair-scene", "nodes": [{"name": "empty", "motion": {"keys": [{"time": 0}]}}]})"),

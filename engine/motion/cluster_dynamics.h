@@ -19,6 +19,7 @@
 //   }
 #include "engine/geometry/mesh_distance.h"
 #include "engine/grooming/groom.h"
+#include "engine/motion/keyframes.h"
 
 #include <glm/mat4x4.hpp>
 #include <vector>
@@ -29,10 +30,10 @@ struct DynamicsSettings {
     double step = 1.0 / 60.0; // seconds a step (fixed)
     int iterations = 8;       // constraint passes a step
     glm::dvec3 gravity{0.0, -9.81, 0.0};
-    glm::dvec3 wind{0.0}; // an acceleration, m/s², on every free point
-    double damping = 2.0; // velocity lost per second: v ← v·exp(−damping·step)
+    glm::dvec3 wind{0.0};          // an acceleration, m/s², on every free point
+    double damping = kHairDamping; // velocity lost per second: v ← v·exp(−damping·step)
     double stiffness =
-        0.15;           // the groomed shape's pull at the root per pass, fading to 0 at the tip
+        kHairStiffness; // the groomed shape's pull at the root per pass, fading to 0 at the tip
     double gap = 0.002; // clearance kept between a control point and the obstacle
 };
 

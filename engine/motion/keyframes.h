@@ -25,6 +25,10 @@ struct MotionKey {
 
 enum class Interpolation { Linear, Smooth };
 
+// The hair's response unless a scene says otherwise (DynamicsSettings'
+// defaults too).
+constexpr double kHairDamping = 2.0, kHairStiffness = 0.15;
+
 // The fewest and most frames a second an animation renders at.
 constexpr double kMinFps = 1.0, kMaxFps = 240.0;
 // The longest animation a scene may hold, seconds (a bound on the steps a
@@ -35,7 +39,11 @@ struct NodeMotion {
     std::string node;      // the mesh node that moves
     glm::dvec3 pivot{0.0}; // world space
     Interpolation interpolation = Interpolation::Smooth;
-    double fps = 24.0;           // frames a second a render writes
+    double fps = 24.0; // frames a second a render writes
+    // The hair's response (DynamicsSettings): a wind as an acceleration
+    // (m/s², world), velocity lost a second, the groomed shape's pull.
+    glm::dvec3 wind{0.0};
+    double damping = kHairDamping, stiffness = kHairStiffness;
     std::vector<MotionKey> keys; // at least one, times strictly increasing
 
     double start() const { return keys.empty() ? 0.0 : keys.front().time; }

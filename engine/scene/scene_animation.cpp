@@ -76,6 +76,9 @@ Result<std::unique_ptr<SceneAnimation>> SceneAnimation::create(const PreparedSce
     // At least 60 steps a second, a whole number of them a frame.
     a->m_stepsPerFrame = std::max(1, int(std::ceil(60.0 / a->m_motion.fps - 1e-9)));
     a->m_dynamics.step = 1.0 / (a->m_motion.fps * a->m_stepsPerFrame);
+    a->m_dynamics.wind = a->m_motion.wind;
+    a->m_dynamics.damping = a->m_motion.damping;
+    a->m_dynamics.stiffness = a->m_motion.stiffness;
     auto [first, last] = rest.movingMeshes;
     if (first == 0 && last == rest.meshes.size()) {
         a->m_head = rest.meshDistance; // the node holds every mesh

@@ -62,6 +62,17 @@ Status parseMotion(Ctx& c, JsonFields& f, const Json::Value& v, const std::strin
                         "field '" + mf.fieldName("interpolation") +
                             "': expected \"linear\" or \"smooth\", got \"" + interp + "\"");
     VKH_TRY(mf.number("fps", m.fps, {kMinFps, kMaxFps}));
+    if (const Json::Value* w = mf.get("wind")) {
+        auto v3 = vec3At(c.doc, *w, mf.fieldName("wind"));
+        if (!v3)
+            return v3.error();
+        if (glm::length(*v3) > 100.0)
+            return mf.error(*w, "field '" + mf.fieldName("wind") +
+                                    "': more than 100 m/s² (ten times gravity)");
+        m.wind = *v3;
+    }
+    VKH_TRY(mf.number("damping", m.damping, {0.0, 100.0}));
+    VKH_TRY(mf.number("stiffness", m.stiffness, {0.0, 1.0}));
     const Json::Value* keys = mf.get("keys");
     if (!keys || !keys->isArray() || keys->empty())
         return mf.error(keys ? *keys : v, "field '" + mf.fieldName("keys") +

@@ -97,6 +97,9 @@ Json::Value sceneToJson(const Scene& s) {
                 vec(glm::dvec3(glm::inverse(m.transform) * glm::vec4(glm::vec3(mo.pivot), 1.0f)));
             jm["interpolation"] = mo.interpolation == Interpolation::Linear ? "linear" : "smooth";
             jm["fps"] = mo.fps;
+            jm["wind"] = vec(mo.wind);
+            jm["damping"] = mo.damping;
+            jm["stiffness"] = mo.stiffness;
             for (const MotionKey& k : mo.keys) {
                 Json::Value jk(Json::objectValue);
                 jk["time"] = k.time;
