@@ -235,8 +235,8 @@ TEST(ClusterDynamics, AChainDroppedOnASphereNeverEntersIt) {
     for (int n = 1; n <= 60 * 6; ++n) {
         sim.step(glm::dmat4(1.0));
         for (size_t i = 2; i < sim.positions()[0].size(); ++i)
-            least = std::min(least, glm::length(sim.positions()[0][i] - glm::dvec3(0, -0.15, 0)) -
-                                        0.1);
+            least =
+                std::min(least, glm::length(sim.positions()[0][i] - glm::dvec3(0, -0.15, 0)) - 0.1);
     }
     std::printf("chain on a sphere: least distance %.2f mm (gap %.1f mm)\n", 1e3 * least,
                 1e3 * s.gap);
