@@ -89,6 +89,59 @@ TEST(HairFit, RecoversKnownCylinders) {
     EXPECT_EQ(fit->textures.size(), 3u); // fewer clusters than the limit: one texture each
 }
 
+TEST(HairFit, AnErrorBoundChoosesTheClusterCount) {
+    // Strands uniform in a disc of radius R spread R/√2 about their mean
+    // strand (RMS): the three known locks 0.0141, 0.0212 and 0.0106. A bound
+    // above all three gives exactly the three locks; one under the widest
+    // splits it, and only it; every lock is then within the bound.
+    const StrandModel m = strandsInside(kThree, 150);
+    const StrandShapes shapes = resampleStrands(m, 12);
+    for (uint32_t lock = 0; lock < 3; ++lock) {
+        std::vector<uint32_t> strands;
+        for (uint32_t s = 0; s < 150; ++s)
+            strands.push_back(lock * 150 + s);
+        EXPECT_NEAR(lockSpread(shapes, strands), kThree[lock].radius / std::sqrt(2.0),
+                    0.1 * kThree[lock].radius)
+            << lock;
+    }
+    auto locksFor = [&](double bound) {
+        ClusteringOptions co;
+        co.clusters = 4096;
+        co.maxSpread = bound;
+        return clusterStrands(shapes, co);
+    };
+    const Clustering three = locksFor(0.025);
+    EXPECT_EQ(three.groups, 3u);
+    EXPECT_TRUE(three.converged);
+    for (size_t s = 0; s < three.assignment.size(); ++s)
+        EXPECT_EQ(three.assignment[s], three.assignment[(s / 150) * 150]) << s; // a known lock each
+    const Clustering four = locksFor(0.018);
+    EXPECT_EQ(four.groups, 4u);
+    std::vector<std::vector<uint32_t>> members(four.groups);
+    for (size_t s = 0; s < four.assignment.size(); ++s)
+        members[four.assignment[s]].push_back(uint32_t(s));
+    for (const auto& mem : members)
+        EXPECT_LE(lockSpread(shapes, mem), 0.018);
+    // The same bytes twice, and a tighter bound never fewer locks.
+    EXPECT_EQ(locksFor(0.018).assignment, four.assignment);
+    EXPECT_GE(locksFor(0.008).groups, four.groups);
+    // Through the fit: the clusters and the widest spread it reports.
+    HairFitOptions o;
+    o.maxError = 0.025;
+    o.textureResolution = 8;
+    auto fit = fitHair(m, o);
+    ASSERT_TRUE(fit) << fit.error().message;
+    EXPECT_EQ(fit->clusters.size(), 3u);
+    EXPECT_TRUE(fit->stats.errorMet);
+    EXPECT_NEAR(fit->stats.widestSpread, 0.03 / std::sqrt(2.0), 0.003);
+    // A bound no count can meet stops at the cap and says so.
+    o.maxError = 1e-9;
+    auto tight = fitHair(m, o);
+    ASSERT_TRUE(tight);
+    EXPECT_FALSE(tight->stats.errorMet);
+    EXPECT_EQ(tight->clusters.size(), 450u / 4u); // a lock of 4 strands each, at most
+}
+
 TEST(HairFit, MappingInvertsTheCylinder) {
     // A curved, elliptical, bent cluster: a point at contour angle θ,
     // fraction ρ of the way out, u along, maps to ½ + ρ·(eq. 5.9(θ) − ½), u.

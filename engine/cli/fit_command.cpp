@@ -47,10 +47,17 @@ CLI::App* addFitCommand(CLI::App& app, FitCommandOptions& o) {
     fit->add_option("-o,--output", o.output,
                     "Scene to write (.json); its textures go beside it as NAME.fit0.fzt, …")
         ->required();
-    fit->add_option("--clusters", o.fit.clusters,
-                    "Clusters to group the strands into (at most a quarter of the strands)")
-        ->check(CLI::Range(1u, 4096u))
-        ->capture_default_str();
+    CLI::Option* clusters =
+        fit->add_option("--clusters", o.fit.clusters,
+                        "Clusters to group the strands into (at most a quarter of the strands)")
+            ->check(CLI::Range(1u, fit::kMaxFitClusters))
+            ->capture_default_str();
+    fit->add_option("--max-error", o.fit.maxError,
+                    "Instead of --clusters: as many clusters as it takes for no lock's strands to "
+                    "run more than this from their mean strand (RMS, model units; e.g. 0.01 for "
+                    "1 cm in metres); the summary says how many it took")
+        ->check(CLI::Range(1e-9, 1e9))
+        ->excludes(clusters);
     fit->add_option("--mesh", o.mesh,
                     "The head (.glb or .gltf, in the model's space): put in the scene, and no "
                     "cluster's axis enters it (docs/fitting.md says why not its whole volume)");
@@ -164,6 +171,11 @@ int runFit(const FitCommandOptions& o) {
     for (auto& f : outs)
         if (auto c = f.commit(); !c)
             return fail(c.error().message);
+    if (!fit->stats.errorMet)
+        std::fprintf(stderr,
+                     "vkhair fit: warning: --max-error %g needs more than %zu clusters (the most a "
+                     "fit makes, or a lock of 4 strands each); the widest lock spreads %.3g\n",
+                     options.maxError, fit->clusters.size(), fit->stats.widestSpread);
     if (!o.quiet) {
         const fit::HairFitStats& st = fit->stats;
         const double secs =
@@ -183,6 +195,11 @@ int runFit(const FitCommandOptions& o) {
                      "their cluster); %zu cluster axes pushed out of the mesh\n",
                      100.0 * double(st.pointsInside) / all, 100.0 * double(st.pointsPulledIn) / all,
                      100.0 * double(st.pointsCut) / all, st.strandsDropped, st.clustersPushedOut);
+        if (options.maxError > 0.0)
+            std::fprintf(stderr,
+                         "vkhair fit: --max-error %g took %zu clusters (the widest lock spreads "
+                         "%.3g)\n",
+                         options.maxError, fit->clusters.size(), st.widestSpread);
         std::fprintf(stderr, "vkhair fit: wrote %s\n", o.output.c_str());
     }
     return 0;

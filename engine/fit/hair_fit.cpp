@@ -180,7 +180,7 @@ Result<HairFit> fitHair(const StrandModel& input, const HairFitOptions& o, const
     // makes a fit run for hours (about 100 s here at the limit).
     const uint64_t pairs =
         uint64_t(st.strandsUsed) * std::min<uint64_t>(o.clusters, st.strandsUsed / kStrandsPerLock);
-    if (pairs > kMaxPairs)
+    if (o.maxError <= 0.0 && pairs > kMaxPairs)
         return makeError(name, ": grouping ", st.strandsUsed, " strands into ", o.clusters,
                          " clusters is more work than a fit takes (strands × clusters at most ",
                          kMaxPairs, "): give fewer --clusters");
@@ -191,8 +191,9 @@ Result<HairFit> fitHair(const StrandModel& input, const HairFitOptions& o, const
     auto t0 = std::chrono::steady_clock::now();
     const StrandShapes shapes = resampleStrands(model, o.shapeSamples);
     ClusteringOptions co;
-    co.clusters = uint32_t(
-        std::min<size_t>(o.clusters, std::max<size_t>(1, st.strandsUsed / kStrandsPerLock)));
+    co.clusters = uint32_t(std::min<size_t>(o.maxError > 0.0 ? kMaxFitClusters : o.clusters,
+                                            std::max<size_t>(1, st.strandsUsed / kStrandsPerLock)));
+    co.maxSpread = o.maxError;
     co.seed = o.seed;
     co.threads = threads;
     const Clustering groups = clusterStrands(shapes, co);
@@ -200,6 +201,9 @@ Result<HairFit> fitHair(const StrandModel& input, const HairFitOptions& o, const
     std::vector<std::vector<uint32_t>> members(groups.groups);
     for (size_t s = 0; s < groups.assignment.size(); ++s)
         members[groups.assignment[s]].push_back(uint32_t(s));
+    for (const std::vector<uint32_t>& m : members)
+        st.widestSpread = std::max(st.widestSpread, lockSpread(shapes, m));
+    st.errorMet = o.maxError <= 0.0 || st.widestSpread <= o.maxError;
     st.clusterSeconds = seconds(t0);
 
     // 3. A cylinder a lock, and its strands in its texture space.

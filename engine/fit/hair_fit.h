@@ -34,6 +34,10 @@ namespace vkh::fit {
 
 struct HairFitOptions {
     uint32_t clusters = 64;
+    // > 0: as many clusters as it takes for no lock's strands to spread
+    // more than this about their mean strand (RMS, model units:
+    // lockSpread), up to kMaxFitClusters, instead of `clusters`.
+    double maxError = 0.0;
     uint64_t seed = 1;
     uint32_t textureResolution = 32; // cells across a cluster's texture (4× along it)
     uint32_t maxTextures = 64;       // ≤ VKH_MAX_HAIR_TEXTURES
@@ -45,11 +49,16 @@ struct HairFitOptions {
     bool progress = false; // progress lines on stderr for stages over a second
 };
 
+// The most clusters a fit makes (--clusters' range, and an error bound's).
+constexpr uint32_t kMaxFitClusters = 4096;
+
 struct HairFitStats {
     size_t strands = 0, strandsUsed = 0, strandsSkipped = 0; // skipped: < 2 points or no length
     size_t pointsInside = 0, pointsPulledIn = 0, pointsCut = 0, strandsDropped = 0;
     size_t clustersPushedOut = 0;
     int clusteringIterations = 0;
+    double widestSpread = 0.0; // the widest lock's spread (lockSpread), model units
+    bool errorMet = true;      // with maxError: every lock within it
     double clusterSeconds = 0.0, fitSeconds = 0.0, bakeSeconds = 0.0;
 };
 

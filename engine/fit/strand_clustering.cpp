@@ -75,11 +75,133 @@ double distance2(const float* a, const float* b, size_t dim) {
 
 } // namespace
 
+double lockSpread(const StrandShapes& shapes, const std::vector<uint32_t>& strands) {
+    if (strands.size() < 2)
+        return 0.0;
+    const int m = shapes.samples;
+    std::vector<glm::dvec3> mean(size_t(m), glm::dvec3(0.0));
+    for (uint32_t s : strands)
+        for (int k = 0; k < m; ++k)
+            mean[size_t(k)] += shapes.strand(s)[k];
+    for (glm::dvec3& p : mean)
+        p /= double(strands.size());
+    double sum = 0.0;
+    for (uint32_t s : strands)
+        for (int k = 0; k < m; ++k) {
+            const glm::dvec3 d = shapes.strand(s)[k] - mean[size_t(k)];
+            sum += glm::dot(d, d);
+        }
+    return std::sqrt(sum / double(strands.size() * size_t(m)));
+}
+
+namespace {
+
+// Splits a lock in two: 2-means seeded by the strand farthest from the
+// lock's mean and the one farthest from that (no randomness), Lloyd
+// iterations until no strand moves (at most 30). Empty when the lock's
+// strands all coincide.
+std::pair<std::vector<uint32_t>, std::vector<uint32_t>>
+splitLock(const std::vector<float>& f, size_t dim, const std::vector<uint32_t>& lock) {
+    auto feature = [&](uint32_t i) { return f.data() + size_t(i) * dim; };
+    std::vector<double> mean(dim, 0.0);
+    for (uint32_t s : lock)
+        for (size_t a = 0; a < dim; ++a)
+            mean[a] += feature(s)[a];
+    std::vector<float> centre(dim);
+    for (size_t a = 0; a < dim; ++a)
+        centre[a] = float(mean[a] / double(lock.size()));
+    auto farthestFrom = [&](const float* c) {
+        uint32_t far = lock[0];
+        double d = -1.0;
+        for (uint32_t s : lock)
+            if (const double e = distance2(feature(s), c, dim); e > d)
+                d = e, far = s;
+        return far;
+    };
+    const uint32_t a0 = farthestFrom(centre.data());
+    const uint32_t b0 = farthestFrom(feature(a0));
+    std::vector<float> ca(feature(a0), feature(a0) + dim), cb(feature(b0), feature(b0) + dim);
+    if (distance2(ca.data(), cb.data(), dim) <= 0.0)
+        return {};
+    std::vector<uint8_t> side(lock.size(), 2);
+    for (int it = 0; it < 30; ++it) {
+        bool moved = false;
+        std::vector<double> sa(dim, 0.0), sb(dim, 0.0);
+        size_t na = 0, nb = 0;
+        for (size_t i = 0; i < lock.size(); ++i) {
+            const float* x = feature(lock[i]);
+            const uint8_t s = distance2(x, cb.data(), dim) < distance2(x, ca.data(), dim) ? 1 : 0;
+            moved |= s != side[i];
+            side[i] = s;
+            std::vector<double>& sum = s ? sb : sa;
+            (s ? nb : na)++;
+            for (size_t a = 0; a < dim; ++a)
+                sum[a] += x[a];
+        }
+        if (!moved || na == 0 || nb == 0)
+            break;
+        for (size_t a = 0; a < dim; ++a)
+            ca[a] = float(sa[a] / double(na)), cb[a] = float(sb[a] / double(nb));
+    }
+    std::pair<std::vector<uint32_t>, std::vector<uint32_t>> out;
+    for (size_t i = 0; i < lock.size(); ++i)
+        (side[i] ? out.second : out.first).push_back(lock[i]);
+    if (out.first.empty() || out.second.empty())
+        return {};
+    return out;
+}
+
+Clustering splitToSpread(const StrandShapes& shapes, const ClusteringOptions& options) {
+    const size_t n = shapes.strands();
+    size_t dim = 0;
+    const std::vector<float> f = features(shapes, options.rootWeight, dim);
+    std::vector<std::vector<uint32_t>> locks(1);
+    for (size_t i = 0; i < n; ++i)
+        locks[0].push_back(uint32_t(i));
+    std::vector<double> spread{lockSpread(shapes, locks[0])};
+    const size_t most = std::max<uint32_t>(1, options.clusters);
+    Clustering out;
+    // The widest lock first (the lowest index among equals), until every
+    // lock is within the bound, the most locks are made, or none can split.
+    while (locks.size() < most) {
+        size_t widest = 0;
+        for (size_t l = 1; l < locks.size(); ++l)
+            if (spread[l] > spread[widest])
+                widest = l;
+        if (!(spread[widest] > options.maxSpread))
+            break;
+        auto [a, b] = splitLock(f, dim, locks[widest]);
+        if (a.empty()) {
+            spread[widest] = 0.0; // coincident strands: nothing to split
+            continue;
+        }
+        ++out.iterations;
+        spread[widest] = lockSpread(shapes, a);
+        spread.push_back(lockSpread(shapes, b));
+        locks[widest] = std::move(a);
+        locks.push_back(std::move(b));
+    }
+    out.converged = *std::max_element(spread.begin(), spread.end()) <= options.maxSpread;
+    // Numbered in order of their first strand, as the k-means groups are.
+    std::sort(locks.begin(), locks.end(),
+              [](const auto& x, const auto& y) { return x.front() < y.front(); });
+    out.assignment.assign(n, 0);
+    for (size_t l = 0; l < locks.size(); ++l)
+        for (uint32_t s : locks[l])
+            out.assignment[s] = uint32_t(l);
+    out.groups = uint32_t(locks.size());
+    return out;
+}
+
+} // namespace
+
 Clustering clusterStrands(const StrandShapes& shapes, const ClusteringOptions& options) {
     Clustering out;
     const size_t n = shapes.strands();
     if (n == 0)
         return out;
+    if (options.maxSpread > 0.0)
+        return splitToSpread(shapes, options);
     const uint32_t k = uint32_t(std::min<size_t>(std::max<uint32_t>(1, options.clusters), n));
     const int threads = texelgen::resolveThreads(options.threads);
     size_t dim = 0;

@@ -3,7 +3,10 @@
 // strand resampled at equal fractions of its arc length, compared point by
 // point (so strands that start near each other but run apart, either side of
 // a parting, fall into different locks), grouped by k-means (k-means++
-// seeding from a PCG32 stream, Lloyd iterations until no strand moves).
+// seeding from a PCG32 stream, Lloyd iterations until no strand moves) into
+// a given number of locks, or, given an error bound, split in two the
+// widest lock first until every lock's spread is within it (bisecting
+// k-means: the fewest locks a bound needs, found in one pass).
 // Deterministic: the same strands, count and seed give the same groups at any
 // thread count (each strand's assignment is its own; sums run in strand order).
 //
@@ -31,7 +34,10 @@ struct StrandShapes {
 StrandShapes resampleStrands(const StrandModel& model, int samples);
 
 struct ClusteringOptions {
-    uint32_t clusters = 64;
+    uint32_t clusters = 64; // with maxSpread: the most locks a split may make
+    // > 0: instead of `clusters` locks, split locks in two (the widest
+    // first) until no lock's spread exceeds this (model units; lockSpread).
+    double maxSpread = 0.0;
     uint64_t seed = 1;
     int maxIterations = 50;
     double rootWeight = 4.0; // the root counts this many times among the samples
@@ -46,5 +52,9 @@ struct Clustering {
 };
 
 Clustering clusterStrands(const StrandShapes& shapes, const ClusteringOptions& options);
+
+// How widely a lock's strands run about their mean strand: the RMS distance
+// of their resampled points from the mean's, model units (0 for one strand).
+double lockSpread(const StrandShapes& shapes, const std::vector<uint32_t>& strands);
 
 } // namespace vkh::fit

@@ -294,6 +294,11 @@ if "$vkhair" fit "$tmp/e.hair" -o "$tmp/fit/f.json" --clusters 4 --texture-resol
    grep -q " [1-9][0-9]* slices" "$tmp/fit.out"; then ok; else bad "fit: $(cat "$tmp/fit.err" "$tmp/fit.out" 2>/dev/null)"; fi
 "$vkhair" fit "$tmp/e.hair" -o "$tmp/fit/g.json" --clusters 4 --texture-resolution 8 -q
 if cmp -s "$tmp/fit/f.fit0.fzt" "$tmp/fit/g.fit0.fzt" && [ "$(sed 1d "$tmp/fit/f.json" | sed 's/"f\.fit/"g.fit/')" = "$(sed 1d "$tmp/fit/g.json")" ]; then ok; else bad "fit is not deterministic"; fi
+# An error bound instead of a count: the summary says how many it took.
+if "$vkhair" fit "$tmp/e.hair" -o "$tmp/fit/m.json" --max-error 0.01 --texture-resolution 8 2>"$tmp/fit.err" &&
+   grep -q "max-error 0.01 took [0-9]* clusters" "$tmp/fit.err" && [ -s "$tmp/fit/m.fit0.fzt" ]; then ok; else bad "fit --max-error: $(cat "$tmp/fit.err")"; fi
+expect_usage fit-both "excludes" fit "$tmp/e.hair" -o "$tmp/fit/n.json" --clusters 4 --max-error 0.01
+expect_usage fit-bound "--max-error" fit "$tmp/e.hair" -o "$tmp/fit/n.json" --max-error -1
 "$vkhair" fit "$tmp/e.hair" >/dev/null 2>&1; [ $? -eq 2 ] && ok || bad "fit without -o exits 2"
 expect_fail fit-missing "none.hair" fit "$tmp/none.hair" -o "$tmp/out/f.json"
 head -c 300 "$tmp/e.hair" >"$tmp/trunc.hair"
