@@ -24,7 +24,7 @@ gtest_discover_tests(interchange_tests DISCOVERY_TIMEOUT 60)
 
 # engine/frame and engine/geometry.
 add_executable(geometry_tests rgba_image_test.cpp render_settings_test.cpp mesh_lod_test.cpp
-               gltf_reader_test.cpp)
+               gltf_reader_test.cpp gltf_animation_test.cpp)
 target_link_libraries(geometry_tests PRIVATE vkhair_geometry GTest::gtest_main vkhair_warnings)
 target_compile_definitions(geometry_tests PRIVATE VKHAIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(geometry_tests DISCOVERY_TIMEOUT 60)

@@ -220,6 +220,56 @@ TEST(SceneAnimation, ShortHairIsCarriedWithTheHead) {
     }
 }
 
+TEST(SceneAnimation, AMeshFilesOwnAnimationMovesItsNode) {
+    // tests/data/turning_cube.gltf's 'turn' on a node scaled 2× and moved:
+    // the motion is the file's, carried into the scene by the node's
+    // transform; the frames run over its keys.
+    const std::string cube = std::string(VKHAIR_SOURCE_DIR) + "/tests/data/turning_cube.gltf";
+    auto sceneWith = [&](const std::string& motion) {
+        return R"({"format": "vkhair-scene",
+            "textures": {"t": {"recipe": {"resolution": 8, "seeds": [{"preset": "straight"}]}}},
+            "attributes": {"texture": "t"},
+            "nodes": [{"name": "box", "transform": {"translate": [1, 0, 0], "scale": 2},
+            "clusters": [{"points": [[0, 1.6, 0], [0, 1.6, 0.6]], "radius": 0.05}],
+            "mesh": {"file": ")" +
+               cube + R"("}, "motion": )" + motion + "}]}";
+    };
+    auto s = parseScene(sceneWith(R"({"animation": "turn"})"), (scratch() / "a.json").string());
+    ASSERT_TRUE(s) << s.error().message;
+    auto rest = prepareScene(*s, 1);
+    ASSERT_TRUE(rest) << rest.error().message;
+    ASSERT_TRUE(rest->motion);
+    const NodeMotion& m = *rest->motion;
+    EXPECT_EQ(m.frameCount(), 25); // 1 s at 24 frames a second
+    // The cube's corner (0.5, 1.5, 0.5) in the file is (2, 3, 1) in the
+    // scene; at 1 s the file moves it to (0.6, 1.5, −0.5): (2.2, 3, −1).
+    const glm::dvec3 corner = glm::dvec3(m.at(1.0) * glm::dvec4(2, 3, 1, 1));
+    EXPECT_LT(glm::length(corner - glm::dvec3(2.2, 3, -1)), 1e-5);
+    // Between keys the motion is blended: at 0.25 s 22.5° of turn.
+    const glm::dvec3 q = glm::dvec3(m.at(0.25) * glm::dvec4(1, 3, 2, 1)); // the axis + 2 z
+    EXPECT_NEAR(std::atan2(q.x - 1.0 - 0.05, q.z), std::atan(1.0) / 2.0, 1e-6);
+    auto anim = SceneAnimation::create(*rest);
+    ASSERT_TRUE(anim) << anim.error().message;
+    const PreparedScene& last = (*anim)->frame(24);
+    glm::dvec3 lo(1e9);
+    for (const glm::vec3& p : last.meshes[0].positions)
+        lo = glm::min(lo, glm::dvec3(p));
+    EXPECT_NEAR(lo.y, 1.0, 1e-5); // the cube's bottom, 2 × 0.5 under y = 2 × 1
+    // An animation the file does not have, and keys with one, are refused.
+    auto missing =
+        parseScene(sceneWith(R"({"animation": "spin"})"), (scratch() / "b.json").string());
+    ASSERT_TRUE(missing);
+    auto notThere = prepareScene(*missing, 1);
+    ASSERT_FALSE(notThere);
+    EXPECT_NE(notThere.error().message.find("no animation 'spin' (it has 'turn', 'hop')"),
+              std::string::npos)
+        << notThere.error().message;
+    auto both = parseScene(sceneWith(R"({"animation": "turn", "keys": [{"time": 0}]})"),
+                           (scratch() / "c.json").string());
+    ASSERT_FALSE(both);
+    EXPECT_NE(both.error().message.find("not both"), std::string::npos);
+}
+
 TEST(SceneAnimation, AStillSceneHasNoAnimation) {
     PreparedScene still;
     auto a = SceneAnimation::create(still);

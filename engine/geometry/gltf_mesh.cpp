@@ -68,14 +68,17 @@ Result<AccessorBytes> accessorBytes(const tinygltf::Model& m, int index, int typ
                          size_t(count)};
 }
 
-// Accessor `index` as float vectors of `n` components (n = 2 or 3).
+// Accessor `index` as float vectors of `n` components (n = 1 … 4).
 Result<std::vector<float>> readFloats(const tinygltf::Model& m, int index, int n,
                                       const char* what) {
     const tinygltf::Accessor* a = at(m.accessors, index);
     if (a && a->componentType != TINYGLTF_COMPONENT_TYPE_FLOAT)
         return makeError(what, ": accessor ", index, " is not float");
-    auto bytes = accessorBytes(m, index, n == 2 ? TINYGLTF_TYPE_VEC2 : TINYGLTF_TYPE_VEC3,
-                               size_t(n) * 4, what);
+    const int type = n == 1   ? TINYGLTF_TYPE_SCALAR
+                     : n == 2 ? TINYGLTF_TYPE_VEC2
+                     : n == 3 ? TINYGLTF_TYPE_VEC3
+                              : TINYGLTF_TYPE_VEC4;
+    auto bytes = accessorBytes(m, index, type, size_t(n) * 4, what);
     if (!bytes)
         return bytes.error();
     std::vector<float> out(bytes->count * size_t(n));
@@ -130,6 +133,39 @@ glm::mat4 nodeMatrix(const tinygltf::Node& n) {
 }
 
 } // namespace
+
+namespace {
+// The key span holding t in `times` and how far along it (held before and
+// after the keys).
+std::pair<size_t, double> span(const std::vector<double>& times, double t) {
+    if (times.size() < 2 || t <= times.front())
+        return {0, 0.0};
+    if (t >= times.back())
+        return {times.size() - 2, 1.0};
+    const size_t k = size_t(std::upper_bound(times.begin(), times.end(), t) - times.begin()) - 1;
+    return {k, (t - times[k]) / (times[k + 1] - times[k])};
+}
+} // namespace
+
+glm::dmat4 MeshAnimation::motionAt(double t) const {
+    glm::dvec3 tr = restTranslate;
+    if (translate.size() == 1)
+        tr = translate[0];
+    else if (translate.size() > 1) {
+        auto [k, u] = span(translateTimes, t);
+        tr = translateStep ? translate[u >= 1.0 ? k + 1 : k]
+                           : glm::mix(translate[k], translate[k + 1], u);
+    }
+    glm::dquat r = restRotate;
+    if (rotate.size() == 1)
+        r = rotate[0];
+    else if (rotate.size() > 1) {
+        auto [k, u] = span(rotateTimes, t);
+        r = rotateStep ? rotate[u >= 1.0 ? k + 1 : k] : glm::slerp(rotate[k], rotate[k + 1], u);
+    }
+    return parent * glm::translate(glm::dmat4(1.0), tr) * glm::mat4_cast(r) *
+           glm::scale(glm::dmat4(1.0), scale) * restInverse;
+}
 
 const MeshPrimitive* LoadedMesh::find(const std::string& name) const {
     for (const auto& p : primitives)
@@ -307,6 +343,101 @@ Result<LoadedMesh> parseGlb(const uint8_t* data, size_t size, const std::string&
 }
 
 namespace {
+// The keys of one sampler as times and `n`-float values; the times finite
+// and increasing, one value a time.
+Status readSampler(const tinygltf::Model& m, const tinygltf::AnimationSampler& s, int n,
+                   std::vector<double>& times, std::vector<float>& values) {
+    if (s.interpolation == "CUBICSPLINE")
+        return makeError("CUBICSPLINE keys are not supported (export them LINEAR or STEP)");
+    auto t = readFloats(m, s.input, 1, "keyframe times");
+    if (!t)
+        return t.error();
+    auto v = readFloats(m, s.output, n, "keyframe values");
+    if (!v)
+        return v.error();
+    if (t->empty() || v->size() != t->size() * size_t(n))
+        return makeError("the keys have ", t->size(), " times and ", v->size() / size_t(n),
+                         " values");
+    if (t->size() > kMaxAnimationKeys)
+        return makeError(t->size(), " keys, more than ", kMaxAnimationKeys);
+    for (size_t i = 1; i < t->size(); ++i)
+        if (!((*t)[i] > (*t)[i - 1]))
+            return makeError("key times do not increase (", (*t)[i - 1], " then ", (*t)[i], ")");
+    if ((*t)[0] < 0.0f || double(t->back()) > kMaxAnimationSeconds)
+        return makeError("key times outside 0 … ", kMaxAnimationSeconds, " s");
+    times.assign(t->begin(), t->end());
+    values = std::move(*v);
+    return {};
+}
+
+Result<MeshAnimation> readAnimation(const tinygltf::Model& m, const tinygltf::Animation& a,
+                                    const std::vector<glm::mat4>& parentOf,
+                                    const std::vector<int>& depthOf) {
+    // The root-most node (of the scene drawn) with a translation or rotation
+    // channel carries the whole file; other nodes' channels, and scale, are
+    // not read.
+    int node = -1;
+    for (const tinygltf::AnimationChannel& c : a.channels) {
+        if (c.target_path != "translation" && c.target_path != "rotation")
+            continue;
+        if (!at(m.nodes, c.target_node) || depthOf[size_t(c.target_node)] < 0)
+            continue;
+        if (node < 0 || depthOf[size_t(c.target_node)] < depthOf[size_t(node)])
+            node = c.target_node;
+    }
+    if (node < 0)
+        return makeError("no channel moves or turns a node of the scene");
+    MeshAnimation out;
+    out.name = a.name;
+    std::vector<float> tv, rv;
+    for (const tinygltf::AnimationChannel& c : a.channels) {
+        if (c.target_node != node ||
+            (c.target_path != "translation" && c.target_path != "rotation"))
+            continue;
+        const tinygltf::AnimationSampler* s = at(a.samplers, c.sampler);
+        if (!s)
+            return makeError("channel names sampler ", c.sampler, ", which does not exist");
+        const bool rot = c.target_path == "rotation";
+        VKH_TRY(readSampler(m, *s, rot ? 4 : 3, rot ? out.rotateTimes : out.translateTimes,
+                            rot ? rv : tv));
+        (rot ? out.rotateStep : out.translateStep) = s->interpolation == "STEP";
+    }
+    for (size_t k = 0; k + 2 < tv.size(); k += 3)
+        out.translate.push_back({tv[k], tv[k + 1], tv[k + 2]});
+    for (size_t k = 0; k + 3 < rv.size(); k += 4) {
+        glm::dquat q(rv[k + 3], rv[k], rv[k + 1], rv[k + 2]);
+        if (!(glm::length(q) > 0.5))
+            return makeError("rotation key ", k / 4, " is not a unit quaternion");
+        q = glm::normalize(q);
+        // The nearer of ±q to the key before: a blend turns the short way.
+        if (!out.rotate.empty() && glm::dot(q, out.rotate.back()) < 0.0)
+            q = -q;
+        out.rotate.push_back(q);
+    }
+    // Every key of both channels, in time order.
+    out.times = out.translateTimes;
+    out.times.insert(out.times.end(), out.rotateTimes.begin(), out.rotateTimes.end());
+    std::sort(out.times.begin(), out.times.end());
+    out.times.erase(std::unique(out.times.begin(), out.times.end()), out.times.end());
+    const tinygltf::Node& n = m.nodes[size_t(node)];
+    if (n.matrix.size() == 16)
+        return makeError("node ", node, " is animated but placed by a matrix");
+    if (n.translation.size() == 3)
+        out.restTranslate = {n.translation[0], n.translation[1], n.translation[2]};
+    if (n.rotation.size() == 4)
+        out.restRotate =
+            glm::normalize(glm::dquat(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2]));
+    if (n.scale.size() == 3)
+        out.scale = {n.scale[0], n.scale[1], n.scale[2]};
+    out.parent = glm::dmat4(parentOf[size_t(node)]);
+    const glm::dmat4 rest = out.parent * glm::translate(glm::dmat4(1.0), out.restTranslate) *
+                            glm::mat4_cast(out.restRotate) * glm::scale(glm::dmat4(1.0), out.scale);
+    if (!std::isfinite(glm::determinant(rest)) || std::fabs(glm::determinant(rest)) < 1e-30)
+        return makeError("node ", node, "'s rest transform is degenerate");
+    out.restInverse = glm::inverse(rest);
+    return out;
+}
+
 Result<LoadedMesh> meshFromModel(const tinygltf::Model& model, const std::string& path) {
     LoadedMesh out;
     out.file = path;
@@ -314,6 +445,9 @@ Result<LoadedMesh> meshFromModel(const tinygltf::Model& model, const std::string
     // have one parent), so a cycle or a shared child is an error, not a
     // stack overflow or an exponential walk.
     std::vector<uint8_t> seen(model.nodes.size(), 0);
+    // Each node's parent's world transform and its depth, for animations.
+    std::vector<glm::mat4> parentOf(model.nodes.size(), glm::mat4(1.0f));
+    std::vector<int> depthOf(model.nodes.size(), -1);
     std::vector<std::pair<int, glm::mat4>> stack;
     const tinygltf::Scene* scene =
         at(model.scenes, model.defaultScene >= 0 ? model.defaultScene : 0);
@@ -342,6 +476,9 @@ Result<LoadedMesh> meshFromModel(const tinygltf::Model& model, const std::string
             return makeError(path, ": node ", index,
                              " is reached twice: the node hierarchy has a cycle or a shared child");
         seen[size_t(index)] = 1;
+        parentOf[size_t(index)] = parent;
+        if (depthOf[size_t(index)] < 0)
+            depthOf[size_t(index)] = 0; // a root
         const glm::mat4 xf = parent * nodeMatrix(*node);
         if (const tinygltf::Mesh* mesh = at(model.meshes, node->mesh)) {
             const float det = glm::determinant(glm::mat3(xf));
@@ -356,8 +493,20 @@ Result<LoadedMesh> meshFromModel(const tinygltf::Model& model, const std::string
                 out.primitives.push_back(std::move(*mp));
             }
         }
-        for (auto it = node->children.rbegin(); it != node->children.rend(); ++it)
+        for (auto it = node->children.rbegin(); it != node->children.rend(); ++it) {
             stack.push_back({*it, xf});
+            if (at(model.nodes, *it) && depthOf[size_t(*it)] < 0)
+                depthOf[size_t(*it)] = depthOf[size_t(index)] + 1;
+        }
+    }
+    for (size_t a = 0; a < model.animations.size(); ++a) {
+        auto anim = readAnimation(model, model.animations[a], parentOf, depthOf);
+        if (!anim)
+            return makeError(path, ": animation ", a, " ('", model.animations[a].name,
+                             "'): ", anim.error().message);
+        if (anim->name.empty())
+            anim->name = "animation " + std::to_string(a);
+        out.animations.push_back(std::move(*anim));
     }
     for (const tinygltf::Image& im : model.images)
         out.images.push_back(rgbaImage(im));

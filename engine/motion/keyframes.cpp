@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
+#include <glm/matrix.hpp>
 
 namespace vkh {
 
@@ -68,6 +69,8 @@ glm::dmat4 poseTransform(const MotionKey& pose, const glm::dvec3& pivot) {
 }
 
 glm::dmat4 NodeMotion::at(double t) const {
+    if (gltf)
+        return fileToScene * gltf->motionAt(t) * glm::inverse(fileToScene);
     return poseTransform(pose(t), pivot);
 }
 

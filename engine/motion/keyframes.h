@@ -10,8 +10,11 @@
 //   NodeMotion m;                                  // parsed from a scene's node
 //   m.keys = {{0.0}, {1.0, {}, {0, 30, 0}}};
 //   glm::dmat4 headToWorld = m.at(0.5);            // half way, eased
+#include "engine/geometry/gltf_mesh.h"
+
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -45,10 +48,19 @@ struct NodeMotion {
     glm::dvec3 wind{0.0};
     double damping = kHairDamping, stiffness = kHairStiffness;
     std::vector<MotionKey> keys; // at least one, times strictly increasing
+    // Or the node's glTF file's own animation (`animation`: its name),
+    // filled in when the scene's meshes load (scene_setup.cpp), with the
+    // node's transform that carries the file into the scene; `pivot` then
+    // only places the viewer's drag.
+    std::string animation;
+    std::optional<MeshAnimation> gltf;
+    glm::dmat4 fileToScene{1.0};
 
-    double start() const { return keys.empty() ? 0.0 : keys.front().time; }
-    double end() const { return keys.empty() ? 0.0 : keys.back().time; }
-    // The pose at time t (a key's exactly at its time).
+    double start() const {
+        return gltf ? gltf->times.front() : keys.empty() ? 0.0 : keys.front().time;
+    }
+    double end() const { return gltf ? gltf->times.back() : keys.empty() ? 0.0 : keys.back().time; }
+    // The pose at time t (a key's exactly at its time; keys only).
     MotionKey pose(double t) const;
     // The node's rigid motion at time t: world ← rest pose.
     glm::dmat4 at(double t) const;

@@ -73,12 +73,23 @@ Status parseMotion(Ctx& c, JsonFields& f, const Json::Value& v, const std::strin
     }
     VKH_TRY(mf.number("damping", m.damping, {0.0, 100.0}));
     VKH_TRY(mf.number("stiffness", m.stiffness, {0.0, 1.0}));
+    VKH_TRY(mf.string("animation", m.animation));
     const Json::Value* keys = mf.get("keys");
+    if (!m.animation.empty()) {
+        if (keys)
+            return mf.error(*keys, "field '" + mf.fieldName("keys") +
+                                       "': give either 'keys' or the mesh file's 'animation', "
+                                       "not both");
+        VKH_TRY(mf.rejectUnknown());
+        c.scene.motion = std::move(m);
+        return {};
+    }
     if (!keys || !keys->isArray() || keys->empty())
         return mf.error(keys ? *keys : v, "field '" + mf.fieldName("keys") +
                                               "': give the motion's keys, a list of { \"time\": "
                                               "seconds, \"rotate\": [x, y, z] degrees, "
-                                              "\"translate\": [x, y, z] }");
+                                              "\"translate\": [x, y, z] }, or the mesh "
+                                              "file's \"animation\" by name");
     for (Json::ArrayIndex i = 0; i < keys->size(); ++i) {
         const std::string kp = mf.fieldName("keys") + "[" + std::to_string(i) + "]";
         MotionKey key;

@@ -114,6 +114,25 @@ Result<MeshRanges> loadMeshes(const Scene& scene, PreparedScene& out) {
                 out.meshes.back().baseColorImage = imageBase + p.baseColorImage;
         }
         ranges.push_back({first, out.meshes.size()});
+        // The node's motion may be its file's own animation: its samples,
+        // carried into the scene by the node's transform.
+        if (out.motion && out.motion->node == m.node && !out.motion->animation.empty()) {
+            NodeMotion& mo = *out.motion;
+            const MeshAnimation* anim = nullptr;
+            std::string names;
+            for (const MeshAnimation& a : loaded->animations) {
+                if (a.name == mo.animation)
+                    anim = &a;
+                names += (names.empty() ? "'" : ", '") + a.name + "'";
+            }
+            if (!anim)
+                return makeError(scene.file, ": node '", m.node, "': its mesh ", m.file,
+                                 " has no animation '", mo.animation, "' (",
+                                 names.empty() ? std::string("it has none") : "it has " + names,
+                                 ")");
+            mo.gltf = *anim;
+            mo.fileToScene = glm::dmat4(m.transform);
+        }
     }
     // Their distance, once: growth, drapes and light through hair share it.
     if (!out.meshes.empty()) {
@@ -404,6 +423,7 @@ Status loadStrands(const Scene& scene, PreparedScene& out) {
 Result<PreparedScene> prepareScene(const Scene& scene, int threads, bool progress) {
     PreparedScene out;
     out.clusters = scene.clusters;
+    out.motion = scene.motion; // a glTF animation's samples come with the meshes
     auto ranges = loadMeshes(scene, out);
     if (!ranges)
         return ranges.error();
@@ -442,7 +462,6 @@ Result<PreparedScene> prepareScene(const Scene& scene, int threads, bool progres
     VKH_TRY(redrapeScene(out, progress));
     sceneBounds(out, s.boundsMin, s.boundsMax);
     if (scene.motion) {
-        out.motion = scene.motion;
         for (size_t i = 0; i < scene.meshes.size(); ++i)
             if (scene.meshes[i].node == scene.motion->node)
                 out.movingMeshes = (*ranges)[i];

@@ -100,6 +100,8 @@ Json::Value sceneToJson(const Scene& s) {
             jm["wind"] = vec(mo.wind);
             jm["damping"] = mo.damping;
             jm["stiffness"] = mo.stiffness;
+            if (!mo.animation.empty())
+                jm["animation"] = mo.animation;
             for (const MotionKey& k : mo.keys) {
                 Json::Value jk(Json::objectValue);
                 jk["time"] = k.time;
