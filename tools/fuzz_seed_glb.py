@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Writes a tiny valid .glb (a tetrahedron with normals, indices, a material and
-a node hierarchy): the glTF fuzzer's seed, small enough to mutate quickly."""
+a node hierarchy and an animation): the glTF fuzzer's seed, small enough to mutate quickly."""
 import json, struct, sys
 
 pos = [0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1]
@@ -25,6 +25,22 @@ gltf = {
         {"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC3"},
         {"bufferView": 2, "componentType": 5123, "count": 12, "type": "SCALAR"}],
 }
+# An animation of the child node (scene motion reads it): two rotation keys
+# and a STEP translation.
+times = struct.pack("<2f", 0.0, 1.0)
+rots = struct.pack("<8f", 0, 0, 0, 1, 0, 0.7071, 0, 0.7071)
+moves = struct.pack("<6f", 0, 0, 0, 0.1, 0, 0)
+for data, count, kind in ((times, 2, "SCALAR"), (rots, 2, "VEC4"), (moves, 2, "VEC3")):
+    gltf["bufferViews"].append({"buffer": 0, "byteOffset": len(binary), "byteLength": len(data)})
+    gltf["accessors"].append({"bufferView": len(gltf["bufferViews"]) - 1, "componentType": 5126,
+                              "count": count, "type": kind})
+    binary += data
+gltf["buffers"][0]["byteLength"] = len(binary)
+gltf["animations"] = [{"name": "turn",
+                       "samplers": [{"input": 3, "output": 4},
+                                    {"input": 3, "output": 5, "interpolation": "STEP"}],
+                       "channels": [{"sampler": 0, "target": {"node": 1, "path": "rotation"}},
+                                    {"sampler": 1, "target": {"node": 1, "path": "translation"}}]}]
 js = json.dumps(gltf).encode()
 js += b" " * (-len(js) % 4)
 binary += b"\0" * (-len(binary) % 4)
