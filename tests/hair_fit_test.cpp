@@ -3,10 +3,12 @@
 // every strand lands in a cluster; the same input gives the same bytes;
 // models a fit cannot use are refused with a reason.
 #include "common/rng.h"
+#include "engine/fit/fitted_scene.h"
 #include "engine/fit/hair_fit.h"
 #include "texelgen/fzt_file.h"
 
 #include <cmath>
+#include <cstdio>
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
@@ -140,6 +142,53 @@ TEST(HairFit, AnErrorBoundChoosesTheClusterCount) {
     ASSERT_TRUE(tight);
     EXPECT_FALSE(tight->stats.errorMet);
     EXPECT_EQ(tight->clusters.size(), 450u / 4u); // a lock of 4 strands each, at most
+}
+
+TEST(HairFit, ATwistedRibbonComesBackTwisted) {
+    // Strands across a flat ribbon 4 cm wide and 0.5 cm thick, straight down
+    // 30 cm, whose cross-section turns `turn` radians root to tip: each
+    // strand keeps its place across it, so it winds about the axis.
+    auto ribbon = [](double turn) {
+        StrandModel m;
+        Pcg32 rng(9, 2);
+        for (int s = 0; s < 400; ++s) {
+            const double a = rng.uniform(-1.0, 1.0), b = rng.uniform(-1.0, 1.0);
+            m.counts.push_back(40);
+            for (int k = 0; k < 40; ++k) {
+                const double u = k / 39.0, t = turn * u;
+                const glm::dvec3 wide(std::cos(t), 0.0, std::sin(t)),
+                    thin(-std::sin(t), 0.0, std::cos(t));
+                m.points.push_back(glm::vec3(glm::dvec3(0.0, 1.0 - 0.3 * u, 0.0) + 0.02 * a * wide +
+                                             0.0025 * b * thin));
+            }
+        }
+        m.thickness.assign(m.points.size(), 0.0002f);
+        return m;
+    };
+    HairFitOptions o;
+    o.clusters = 1;
+    o.textureResolution = 8;
+    for (double turn : {1.5707963, -1.0, 0.0}) {
+        auto fit = fitHair(ribbon(turn), o);
+        ASSERT_TRUE(fit) << fit.error().message;
+        ASSERT_EQ(fit->clusters.size(), 1u);
+        const ClusterShape& c = fit->clusters[0].shape;
+        std::printf("ribbon turned %.2f rad: fitted twist %.3f, aspect %.2f\n", turn, c.twist,
+                    c.aspect);
+        // The axis runs down −y, so a turn about +y is the other way round
+        // the axis: the twist's magnitude is the ribbon's.
+        EXPECT_NEAR(std::fabs(c.twist), std::fabs(turn), 0.1) << turn;
+        // The ribbon's shape comes back (a uniform 4 × 0.5 box: its RMS
+        // widths' ratio is 8), where an untwisted fit of a quarter turn
+        // reads a round lock.
+        EXPECT_GT(c.aspect, 5.0) << turn;
+        // The scene it writes says so (in degrees).
+        FittedSceneFiles files;
+        files.scene = "/tmp/ribbon.json";
+        files.textures = {"/tmp/ribbon.fit0.fzt"};
+        const std::string text = fittedSceneText(*fit, files, FittedSceneContent::kClusters);
+        EXPECT_EQ(text.find("\"twist\"") != std::string::npos, turn != 0.0) << turn;
+    }
 }
 
 TEST(HairFit, MappingInvertsTheCylinder) {

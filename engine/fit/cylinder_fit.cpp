@@ -119,7 +119,7 @@ glm::dvec3 AxisTable::toTexture(const glm::dvec3& p, int& hint, double* rhoOut) 
     const ClusterShape& s = m_g.shape();
     const double r = m_g.radiusAt(u);
     // The contour's (x − bend·y²/2, y) undone; bend and twist together are
-    // not supported (the fit makes no twist).
+    // not supported (the fit makes one or the other).
     const double x = (l.y + 0.5 * s.bend * l.z * l.z) / r, y = l.z / (r * s.aspect);
     const double rho = std::sqrt(x * x + y * y);
     if (rhoOut)
@@ -127,6 +127,51 @@ glm::dvec3 AxisTable::toTexture(const glm::dvec3& p, int& hint, double* rhoOut) 
     // surfacePoint's contour angle is the texture's plus the twist at u.
     const glm::dvec2 st = cylinderTexCoord(std::atan2(y, x) - s.twist * std::clamp(u, 0.0, 1.0));
     return {0.5 + rho * (st.x - 0.5), 0.5 + rho * (st.y - 0.5), u};
+}
+
+// How the cross-section turns along the lock (radians, root to tip): the
+// long axis of the offsets' ellipse in each stretch of the length, unwrapped
+// (an axis, so modulo π), fitted by a line through the stretches whose
+// cross-section is elongated (weighted by how much, and by their points).
+// A round lock has no long axis to follow, and a turn under kMinTwist is
+// noise: 0 for both.
+double fitTwist(const std::vector<glm::dvec3>& offsets, int stretches) {
+    constexpr double kPi = 3.14159265358979323846, kMinTwist = 0.25, kMinElongation = 0.3;
+    struct Stretch {
+        double xx = 0, yy = 0, xy = 0, u = 0, n = 0;
+    };
+    std::vector<Stretch> st(size_t(std::max(stretches, 1)));
+    for (const glm::dvec3& l : offsets) {
+        Stretch& b = st[std::min(st.size() - 1, size_t(std::max(0.0, l.x) * double(st.size())))];
+        b.xx += l.y * l.y, b.yy += l.z * l.z, b.xy += l.y * l.z, b.u += l.x, b.n += 1.0;
+    }
+    std::vector<double> us, angles, weights;
+    for (const Stretch& b : st) {
+        if (b.n < 8.0)
+            continue;
+        const double xx = b.xx / b.n, yy = b.yy / b.n, xy = b.xy / b.n;
+        const double mid = 0.5 * (xx + yy), half = std::hypot(0.5 * (xx - yy), xy);
+        const double elongation = mid > 0.0 ? half / mid : 0.0; // 0 round … 1 a line
+        if (elongation < kMinElongation)
+            continue;
+        double a = 0.5 * std::atan2(2.0 * xy, xx - yy);
+        if (!angles.empty()) // the nearer of a + kπ to the stretch before
+            a += kPi * std::round((angles.back() - a) / kPi);
+        us.push_back(b.u / b.n), angles.push_back(a), weights.push_back(elongation * b.n);
+    }
+    if (angles.size() < 3)
+        return 0.0;
+    double sw = 0, su = 0, sa = 0, suu = 0, sua = 0;
+    for (size_t i = 0; i < angles.size(); ++i) {
+        const double w = weights[i];
+        sw += w, su += w * us[i], sa += w * angles[i], suu += w * us[i] * us[i],
+            sua += w * us[i] * angles[i];
+    }
+    const double det = sw * suu - su * su;
+    if (!(det > 1e-12 * sw * sw))
+        return 0.0;
+    const double slope = (sw * sua - su * sa) / det;
+    return std::fabs(slope) < kMinTwist ? 0.0 : slope;
 }
 
 FittedCluster fitCluster(const StrandModel& model, const std::vector<size_t>& firstPoints,
@@ -229,10 +274,18 @@ FittedCluster fitCluster(const StrandModel& model, const std::vector<size_t>& fi
             }
             continue;
         }
-        double cxx = 0.0, cyy = 0.0, cxy = 0.0, n = 0.0;
-        for (const glm::dvec3& l : offsets)
-            cxx += l.y * l.y, cyy += l.z * l.z, cxy += l.y * l.z, n += 1.0;
         const Frame root = base.frameAt(0.0);
+        const double twist = fitTwist(offsets, o.profileStretches);
+        shape.twist = twist;
+        // The cross-section's covariance with each offset turned back by
+        // the twist at its u, so that a twisted ribbon reads as the ribbon
+        // it is, not as a round lock.
+        double cxx = 0.0, cyy = 0.0, cxy = 0.0, n = 0.0;
+        for (const glm::dvec3& l : offsets) {
+            const double a = -twist * l.x, ca = std::cos(a), sa = std::sin(a);
+            const double x = ca * l.y - sa * l.z, y = sa * l.y + ca * l.z;
+            cxx += x * x, cyy += y * y, cxy += x * y, n += 1.0;
+        }
         double phi = 0.0, aspect = 1.0, big = 0.0;
         if (n > 0.0) {
             cxx /= n, cyy /= n, cxy /= n;
@@ -245,16 +298,19 @@ FittedCluster fitCluster(const StrandModel& model, const std::vector<size_t>& fi
             aspect = std::clamp(aspect, 1.0, o.maxAspect);
         }
         shape.startNormal = std::cos(phi) * root.normal + std::sin(phi) * root.binormal;
-        // The rotated frame turns every offset by −phi.
-        const double c = std::cos(phi), s = std::sin(phi);
-        for (glm::dvec3& l : offsets)
+        // The rotated, twisted frame turns every offset by −(phi + twist·u).
+        for (glm::dvec3& l : offsets) {
+            const double a = phi + twist * l.x, c = std::cos(a), s = std::sin(a);
             l = {l.x, c * l.y + s * l.z, -s * l.y + c * l.z};
+        }
         // A lock lying on a head is a curved sheet: its short-axis offset
         // grows as the square of the long-axis one, x ≈ a + k·y². The
         // contour bends by −2k (x − bend·y²/2), so it wraps round the head
         // instead of standing off it at its edges; the aspect is then the
         // unbent spread's.
-        if (aspect > 1.5) {
+        // (Bend and twist do not go together: a twisted lock keeps its
+        // ellipse.)
+        if (aspect > 1.5 && twist == 0.0) {
             double sy2 = 0, sy4 = 0, sx = 0, sxy2 = 0, m = 0;
             for (const glm::dvec3& l : offsets) {
                 const double y2 = l.z * l.z;

@@ -14,8 +14,12 @@
 //    rotation-minimizing frame; their covariance gives the ellipse (the
 //    root normal along its short axis, `aspect` the ratio of the axes) and
 //    a radius profile along the length holds `radiusQuantile` of the points
-//    in each stretch. The contour's twist is left 0: however the strands
-//    turn about the axis is in the texture they are mapped into.
+//    in each stretch. A flat lock whose cross-section turns along its
+//    length (a twisted ribbon) gets the contour's twist: the long axis of
+//    each stretch's ellipse, fitted by a line root to tip, the ellipse then
+//    measured with the twist undone (a twist under 0.25 rad, or a round
+//    lock, is left 0: however its strands turn about the axis is in the
+//    texture they are mapped into). A twisted lock is not bent.
 // 4. With an obstacle (the head): control points pushed out until the axis
 //    keeps `gap` from it (the axis only: see the .cpp for why not the contour).
 //

@@ -66,6 +66,8 @@ std::string fittedSceneText(const HairFit& fit, const FittedSceneFiles& files,
             cl["aspect"] = roundedJson(s.aspect);
             if (s.bend != 0.0)
                 cl["bend"] = roundedJson(s.bend);
+            if (s.twist != 0.0) // the scene writes degrees
+                cl["twist"] = roundedJson(s.twist * 180.0 / 3.14159265358979323846);
             cl["attributes"]["texture"] = "fit" + std::to_string(fit.clusterTexture[c]);
             clusters.append(cl);
         }
