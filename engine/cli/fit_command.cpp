@@ -1,6 +1,7 @@
 #include "engine/cli/fit_command.h"
 
 #include "common/atomic_file.h"
+#include "common/cli_checks.h"
 #include "engine/fit/fitted_scene.h"
 #include "engine/geometry/gltf_mesh.h"
 #include "engine/geometry/mesh_distance.h"
@@ -79,7 +80,7 @@ CLI::App* addFitCommand(CLI::App& app, FitCommandOptions& o) {
     fit->add_option("--strand-width,--width", o.width,
                     "Every strand's width in model units (needed for .data, which has none; "
                     "default: the .hair file's thickness)")
-        ->check(CLI::PositiveNumber);
+        ->check(moreThanZero());
     fit->add_option("--seed", o.fit.seed, "Seed of the grouping: the same seed, the same bytes")
         ->capture_default_str();
     fit->add_option("--threads", o.fit.threads, "Worker threads (0: all)")

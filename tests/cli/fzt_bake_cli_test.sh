@@ -92,6 +92,8 @@ expect_fail lock-range "--lock-strands: expected FIRST:COUNT" --strands-from "$t
 # A range outside the model's 40 strands, or a negative count, is refused
 # (not clamped to some other lock); --lock-radius alone is bad usage.
 expect_fail lock-beyond "--lock-strands 30:20: " --strands-from "$tmp/lock.hair" --lock-strands 30:20 -o "$tmp/out/x.fzt"
+expect_fail seed "--seed: must be 0 or more, got -3" --preset wavy --seed -3 -o "$tmp/out/x.fzt"
+expect_fail lock-radius "--lock-radius: must be more than 0, got 0" --strands-from "$tmp/lock.hair" --lock-near 0,0,0 --lock-radius 0 -o "$tmp/out/x.fzt"
 expect_fail lock-first "has 40 strands (0 … 39)" --strands-from "$tmp/lock.hair" --lock-strands 40:1 -o "$tmp/out/x.fzt"
 expect_fail lock-negative "two whole numbers" --strands-from "$tmp/lock.hair" --lock-strands 0:-1 -o "$tmp/out/x.fzt"
 expect_fail lock-radius-alone "--lock-radius goes with --lock-near" --strands-from "$tmp/lock.hair" --lock-radius 0.1 -o "$tmp/out/x.fzt"

@@ -299,6 +299,7 @@ if "$vkhair" fit "$tmp/e.hair" -o "$tmp/fit/m.json" --max-error 0.01 --texture-r
    grep -q "max-error 0.01 took [0-9]* clusters" "$tmp/fit.err" && [ -s "$tmp/fit/m.fit0.fzt" ]; then ok; else bad "fit --max-error: $(cat "$tmp/fit.err")"; fi
 expect_usage fit-both "excludes" fit "$tmp/e.hair" -o "$tmp/fit/n.json" --clusters 4 --max-error 0.01
 expect_usage fit-bound "--max-error" fit "$tmp/e.hair" -o "$tmp/fit/n.json" --max-error -1
+expect_usage fit-width "--strand-width: must be more than 0, got -1" fit "$tmp/e.hair" -o "$tmp/fit/n.json" --strand-width -1
 "$vkhair" fit "$tmp/e.hair" >/dev/null 2>&1; [ $? -eq 2 ] && ok || bad "fit without -o exits 2"
 expect_fail fit-missing "none.hair" fit "$tmp/none.hair" -o "$tmp/out/f.json"
 head -c 300 "$tmp/e.hair" >"$tmp/trunc.hair"

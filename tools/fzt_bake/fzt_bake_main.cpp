@@ -1,6 +1,7 @@
 // fzt-bake: bakes 3D fuzzy textures (.fzt) from seed strands. Parses flags into
 // Settings, calls the texelgen library, returns an exit code.
 #include "common/atomic_file.h"
+#include "common/cli_checks.h"
 #include "common/cli_value_names.h"
 #include "common/json_doc.h"
 #include "common/tool_main.h"
@@ -375,7 +376,7 @@ int main(int argc, char** argv) {
                    "Cells per axis: N or NXxNYxNZ, each 1..512" +
                        recipeElse(std::to_string(d.resolution[0])));
     app.add_option("--seed", s.seed, "Random seed, 0 or more" + recipeElse(std::to_string(d.seed)))
-        ->check(CLI::NonNegativeNumber);
+        ->check(zeroOrMore());
     app.add_option("--poisson-distance", s.poissonDistance,
                    "Minimum distance between roots, unit-cube units (the cube is 1 wide), in "
                    "[0.002, 1]" +
@@ -418,7 +419,7 @@ int main(int argc, char** argv) {
                    "(model units; default: any)");
     app.add_option("--lock-radius", s.lockRadius,
                    "With --lock-near: the radius, model units (default 0: give one)")
-        ->check(CLI::PositiveNumber);
+        ->check(moreThanZero());
     app.add_option("--dump-strands", s.dumpStrandsPath,
                    "Write the strands baked (grown, or fitted from --strands-from) as JSON");
     CLI::Option* info = app.add_option("--info", s.infoPath,
