@@ -1,6 +1,9 @@
 // GPU tests: meshes: depth against hair, base-colour textures, levels of detail, the hair's shadow
 // on them.
+#include "engine/grooming/cluster_growth.h"
 #include "tests/engine_fixture.h"
+
+#include <glm/gtc/matrix_transform.hpp>
 
 using namespace vkh;
 using namespace vkh::test;
@@ -132,6 +135,36 @@ TEST_F(Engine, MeshLevelsOfDetailOnlyWhenAskedAndCloseToTheFullMesh) {
     ImageDiff d = compareImages(a, b, 0.1);
     EXPECT_LT(d.rmse, 0.03);
     EXPECT_LT(d.failFraction, 0.03); // silhouette pixels only
+    gRenderer->setMeshes({});
+}
+
+TEST_F(Engine, MovedMeshesDrawAsTheSameMeshesSetMoved) {
+    // An animation's frame moves the meshes in place (moveMeshes, keeping
+    // their levels of detail): at level 0 the image equals setMeshes of the
+    // moved meshes, bit for bit, and differs from the unmoved image.
+    const char* text = R"({
+      "format": "vkhair-scene",
+      "image": {"width": 64, "height": 64, "background": [0, 0, 0, 1]},
+      "camera": {"eye": [0, 0, 6], "target": [0, 0, 0], "fov": 40},
+      "textures": {"t": {"recipe": {"resolution": 16, "roots": {"poissonDistance": 0.1}}}},
+      "attributes": {"texture": "t"},
+      "nodes": [{"name": "ball", "mesh": {"sphere": 0.8, "color": [0.9, 0.5, 0.2]}},
+                {"name": "offscreen", "clusters": [{"points": [[9, 9, 0], [10, 9, 0]], "radius": 0.1}]}]})";
+    auto ready = loadIntoRenderer(text);
+    ASSERT_TRUE(ready);
+    const RenderSettings s = ready->settings; // meshLodPixels 0: the full mesh
+    const RgbaImage still = gRenderer->render(s, VolumePlacement::standing(), nullptr);
+    const glm::mat4 m = glm::translate(glm::mat4(1.0f), glm::vec3(0.5f, 0.2f, 0.0f)) *
+                        glm::rotate(glm::mat4(1.0f), 0.7f, glm::vec3(0, 0, 1));
+    std::vector<MeshPrimitive> moved;
+    for (const MeshPrimitive& p : ready->meshes)
+        moved.push_back(transformed(p, m));
+    gRenderer->moveMeshes(moved);
+    const RgbaImage inPlace = gRenderer->render(s, VolumePlacement::standing(), nullptr);
+    gRenderer->setMeshes(moved, ready->meshImages);
+    const RgbaImage rebuilt = gRenderer->render(s, VolumePlacement::standing(), nullptr);
+    EXPECT_NE(inPlace.pixels, still.pixels);
+    EXPECT_EQ(inPlace.pixels, rebuilt.pixels);
     gRenderer->setMeshes({});
 }
 

@@ -42,17 +42,14 @@ for name in "${names[@]}"; do
         -o "$tmp/$name-$f.png"
       views+=("$tmp/$name-$f.png")
     done
-    oiiotool "${views[@]}" --mosaic 3x1 --ch R,G,B -o "$tmp/$name.png"
-    oiiotool "$tmp/$name.png" --attrib Compression jpeg:85 -o "$out/$name.jpg"
-    echo "gallery: $out/$name.jpg"
-    continue
+  else
+    for turn in 0 120 240; do
+      a=$(awk -v a="$azimuth" -v t="$turn" 'BEGIN { print (a + t) % 360 }')
+      "$vkhair" render "$scene" -q --size ${size}x$size --antialias 2 --azimuth "$a" \
+        -o "$tmp/$name-$turn.png"
+      views+=("$tmp/$name-$turn.png")
+    done
   fi
-  for turn in 0 120 240; do
-    a=$(awk -v a="$azimuth" -v t="$turn" 'BEGIN { print (a + t) % 360 }')
-    "$vkhair" render "$scene" -q --size ${size}x$size --antialias 2 --azimuth "$a" \
-      -o "$tmp/$name-$turn.png"
-    views+=("$tmp/$name-$turn.png")
-  done
   oiiotool "${views[@]}" --mosaic 3x1 --ch R,G,B -o "$tmp/$name.png"
   oiiotool "$tmp/$name.png" --attrib Compression jpeg:85 -o "$out/$name.jpg"
   echo "gallery: $out/$name.jpg"

@@ -136,7 +136,7 @@ int runRenderFrames(const RenderFlags& s, RenderSettings rs) {
         if (anim) {
             frame = &anim->frame(f);
             r.setClusters(frame->rings);
-            r.setMeshes(frame->meshes, frame->meshImages);
+            r.moveMeshes(frame->meshes);
             r.setShells(frame->shellVertices);
             r.setShadowVolume(&frame->shadows, frame->settings.lights);
             rs.boundsMin = frame->settings.boundsMin, rs.boundsMax = frame->settings.boundsMax;

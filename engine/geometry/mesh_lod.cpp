@@ -12,17 +12,24 @@ constexpr size_t kMinTriangles = 64;
 constexpr int kMaxLevels = 8;
 } // namespace
 
+void boundingSphere(const std::vector<glm::vec3>& positions, glm::vec3& center, float& radius) {
+    center = glm::vec3(0.0f), radius = 0.0f;
+    if (positions.empty())
+        return;
+    glm::vec3 lo = positions[0], hi = positions[0];
+    for (const glm::vec3& p : positions)
+        lo = glm::min(lo, p), hi = glm::max(hi, p);
+    center = 0.5f * (lo + hi);
+    for (const glm::vec3& p : positions)
+        radius = std::max(radius, glm::length(p - center));
+}
+
 MeshLodChain buildMeshLods(const std::vector<glm::vec3>& positions,
                            const std::vector<uint32_t>& indices) {
     MeshLodChain c;
     if (positions.empty() || indices.empty())
         return c;
-    glm::vec3 lo = positions[0], hi = positions[0];
-    for (const glm::vec3& p : positions)
-        lo = glm::min(lo, p), hi = glm::max(hi, p);
-    c.center = 0.5f * (lo + hi);
-    for (const glm::vec3& p : positions)
-        c.radius = std::max(c.radius, glm::length(p - c.center));
+    boundingSphere(positions, c.center, c.radius);
 
     const float* xyz = &positions[0].x;
     // meshoptimizer reports errors relative to the mesh's extent.

@@ -29,6 +29,11 @@ struct MeshLodChain {
     float radius = 0.0f;
 };
 
+// The sphere a chain's levels are chosen by: the box's centre and the
+// farthest vertex from it (a mesh moved rigidly keeps its levels and takes
+// a new sphere).
+void boundingSphere(const std::vector<glm::vec3>& positions, glm::vec3& center, float& radius);
+
 // Stops when a level would keep more than 80% of its predecessor's triangles
 // (the simplifier is stuck on borders) or has under kMinTriangles.
 MeshLodChain buildMeshLods(const std::vector<glm::vec3>& positions,

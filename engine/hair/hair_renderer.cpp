@@ -442,6 +442,11 @@ void HairRenderer::setMeshes(const std::vector<MeshPrimitive>& meshes,
     m_impl->sceneChanged();
 }
 
+void HairRenderer::moveMeshes(const std::vector<MeshPrimitive>& meshes) {
+    m_impl->mesh.moveMeshes(m_dev, meshes);
+    m_impl->sceneChanged();
+}
+
 void HairRenderer::setShadowVolume(const ShadowVolume* v, const std::vector<Light>& lights) {
     m_dev.waitIdle();
     m_impl->shadow = uploadShadowTexture(m_dev, v, lights);

@@ -60,6 +60,9 @@ class HairRenderer {
     // most VKH_MAX_MESH_TEXTURES). Empty: none.
     void setMeshes(const std::vector<MeshPrimitive>& meshes,
                    const std::vector<MeshImage>& images = {});
+    // The meshes last set, moved (the same primitives and vertex counts:
+    // an animation's frame): their levels of detail are kept, not rebuilt.
+    void moveMeshes(const std::vector<MeshPrimitive>& meshes);
     // Light through hair (engine/light/shadow_volume.h) for the lights it was
     // built for; nullptr: none. Applied in frames with RenderSettings::shadows.
     void setShadowVolume(const ShadowVolume* volume, const std::vector<Light>& lights = {});

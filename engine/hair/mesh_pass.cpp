@@ -1,5 +1,6 @@
 #include "engine/hair/mesh_pass.h"
 
+#include "common/check.h"
 #include "engine/vk/vk_check.h"
 #include "shared/bindings.h"
 #include "shared/gpu_types.h"
@@ -45,6 +46,7 @@ void MeshPass::setMeshes(Device& dev, const std::vector<MeshPrimitive>& meshes,
     std::vector<uint32_t> indices;
     m_draws.clear();
     m_textures.clear();
+    m_vertexCounts.clear();
     auto addTexture = [&](uint32_t w, uint32_t h, const uint8_t* rgba) {
         Image im = Image::create(dev, VK_IMAGE_TYPE_2D, {w, h, 1}, VK_FORMAT_R8G8B8A8_SRGB,
                                  VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
@@ -61,6 +63,7 @@ void MeshPass::setMeshes(Device& dev, const std::vector<MeshPrimitive>& meshes,
         }
     for (const MeshPrimitive& p : meshes) {
         const uint32_t base = uint32_t(verts.size());
+        m_vertexCounts.push_back(uint32_t(p.positions.size()));
         const bool textured = p.baseColorImage >= 0 && size_t(p.baseColorImage) < images.size() &&
                               slotOf[size_t(p.baseColorImage)] > 0 &&
                               p.uvs.size() == p.positions.size();
@@ -69,7 +72,8 @@ void MeshPass::setMeshes(Device& dev, const std::vector<MeshPrimitive>& meshes,
             verts.push_back({glm::vec4(p.positions[i], uv.x), glm::vec4(p.normals[i], uv.y)});
         }
         Draw d{buildMeshLods(p.positions, p.indices), p.baseColor,
-               textured ? slotOf[size_t(p.baseColorImage)] : 0u, p.hairRegion};
+               textured ? slotOf[size_t(p.baseColorImage)] : 0u, p.hairRegion,
+               uint32_t(m_vertexCounts.size() - 1)};
         if (d.lods.levels.empty())
             continue;
         for (MeshLodLevel& lv : d.lods.levels)
@@ -87,6 +91,24 @@ void MeshPass::setMeshes(Device& dev, const std::vector<MeshPrimitive>& meshes,
     m_indices =
         Buffer::create(dev, indices.size() * 4, VK_BUFFER_USAGE_INDEX_BUFFER_BIT, kHostVisible);
     std::memcpy(m_indices.mapped(), indices.data(), indices.size() * 4);
+}
+
+void MeshPass::moveMeshes(Device& dev, const std::vector<MeshPrimitive>& meshes) {
+    VKH_ASSERT_EQ(meshes.size(), m_vertexCounts.size());
+    dev.waitIdle();
+    auto* verts = static_cast<gpu::MeshVertex*>(m_vertices.mapped());
+    size_t base = 0;
+    for (size_t m = 0; m < meshes.size(); ++m) {
+        const MeshPrimitive& p = meshes[m];
+        VKH_ASSERT_EQ(p.positions.size(), size_t(m_vertexCounts[m]));
+        for (size_t i = 0; i < p.positions.size(); ++i) { // the uvs in w stay
+            verts[base + i].position = glm::vec4(p.positions[i], verts[base + i].position.w);
+            verts[base + i].normal = glm::vec4(p.normals[i], verts[base + i].normal.w);
+        }
+        base += p.positions.size();
+    }
+    for (Draw& d : m_draws)
+        boundingSphere(meshes[d.primitive].positions, d.lods.center, d.lods.radius);
 }
 
 void MeshPass::writeDescriptors(DescriptorWrites& w, const FrameInputs& in) const {

@@ -25,6 +25,10 @@ class MeshPass {
     static Result<MeshPass> create(Device& dev);
     void setMeshes(Device& dev, const std::vector<MeshPrimitive>& meshes,
                    const std::vector<MeshImage>& images);
+    // The meshes last set, moved (the same primitives, vertex for vertex,
+    // with new positions and normals: an animation's frame): the vertices
+    // rewritten in place, the levels of detail kept, their spheres remade.
+    void moveMeshes(Device& dev, const std::vector<MeshPrimitive>& meshes);
     void writeDescriptors(DescriptorWrites& w, const FrameInputs& in) const;
     // Clears under to `background` and depth to far, then draws the meshes
     // at the level of detail the settings allow.
@@ -37,7 +41,9 @@ class MeshPass {
         glm::vec4 color;
         uint32_t textureSlot; // 0: none
         bool hairRegion;      // marked for the coverage report
+        uint32_t primitive;   // which of the meshes set
     };
+    std::vector<uint32_t> m_vertexCounts; // per primitive set (moveMeshes checks them)
     UniqueShaderModule m_vs, m_fs;
     DescriptorLayout m_setLayout;
     UniquePipelineLayout m_layout;

@@ -108,7 +108,7 @@ bool SceneEditor::advanceMotion(double seconds, glm::vec2 turn, int steps) {
     const bool shadows = ++m_movingFrames % kShadowEvery == 0;
     const PreparedScene& f = m_anim->follow(headPose(), steps, shadows);
     m_renderer.setClusters(f.rings);
-    m_renderer.setMeshes(f.meshes, f.meshImages);
+    m_renderer.moveMeshes(f.meshes);
     m_renderer.setShells(f.shellVertices);
     if (shadows)
         m_renderer.setShadowVolume(&f.shadows, f.settings.lights);
