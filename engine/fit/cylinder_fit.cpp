@@ -129,6 +129,16 @@ glm::dvec3 AxisTable::toTexture(const glm::dvec3& p, int& hint, double* rhoOut) 
     return {0.5 + rho * (st.x - 0.5), 0.5 + rho * (st.y - 0.5), u};
 }
 
+// A 2×2 covariance's ellipse: its long axis's angle and the variances
+// along its long and short axes.
+struct Ellipse {
+    double angle, big, small;
+};
+Ellipse ellipseOf(double xx, double yy, double xy) {
+    const double mid = 0.5 * (xx + yy), half = std::hypot(0.5 * (xx - yy), xy);
+    return {0.5 * std::atan2(2.0 * xy, xx - yy), mid + half, mid - half};
+}
+
 // How the cross-section turns along the lock (radians, root to tip): the
 // long axis of the offsets' ellipse in each stretch of the length, unwrapped
 // (an axis, so modulo π), fitted by a line through the stretches whose
@@ -149,12 +159,12 @@ double fitTwist(const std::vector<glm::dvec3>& offsets, int stretches) {
     for (const Stretch& b : st) {
         if (b.n < 8.0)
             continue;
-        const double xx = b.xx / b.n, yy = b.yy / b.n, xy = b.xy / b.n;
-        const double mid = 0.5 * (xx + yy), half = std::hypot(0.5 * (xx - yy), xy);
+        const Ellipse e = ellipseOf(b.xx / b.n, b.yy / b.n, b.xy / b.n);
+        const double mid = 0.5 * (e.big + e.small), half = 0.5 * (e.big - e.small);
         const double elongation = mid > 0.0 ? half / mid : 0.0; // 0 round … 1 a line
         if (elongation < kMinElongation)
             continue;
-        double a = 0.5 * std::atan2(2.0 * xy, xx - yy);
+        double a = e.angle;
         if (!angles.empty()) // the nearer of a + kπ to the stretch before
             a += kPi * std::round((angles.back() - a) / kPi);
         us.push_back(b.u / b.n), angles.push_back(a), weights.push_back(elongation * b.n);
@@ -288,12 +298,10 @@ FittedCluster fitCluster(const StrandModel& model, const std::vector<size_t>& fi
         }
         double phi = 0.0, aspect = 1.0, big = 0.0;
         if (n > 0.0) {
-            cxx /= n, cyy /= n, cxy /= n;
-            const double major = 0.5 * std::atan2(2.0 * cxy, cxx - cyy);
-            const double mid = 0.5 * (cxx + cyy), half = std::hypot(0.5 * (cxx - cyy), cxy);
-            big = mid + half;
-            const double small = mid - half;
-            phi = major + 0.5 * 3.14159265358979323846; // the normal along the short axis
+            const Ellipse e = ellipseOf(cxx / n, cyy / n, cxy / n);
+            big = e.big;
+            const double small = e.small;
+            phi = e.angle + 0.5 * 3.14159265358979323846; // the normal along the short axis
             aspect = small > 0.0 ? std::sqrt(big / small) : o.maxAspect;
             aspect = std::clamp(aspect, 1.0, o.maxAspect);
         }
