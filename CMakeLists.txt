@@ -48,9 +48,11 @@ find_package(CLI11 REQUIRED)
 find_package(glm REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(meshoptimizer REQUIRED)
-# Debian's OpenImageIOConfig.cmake names /usr/include/opencv4, which exists only
-# with libopencv-dev installed; its pkg-config file has no such problem.
-pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+# Images: PNG through libstb, EXR through OpenEXR. Not OpenImageIO: it loads
+# some 250 shared libraries (OpenCV, GDAL, codecs), 0.26 s of every process's
+# start on this machine, for the two formats vkhair writes.
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+pkg_check_modules(OPENEXR REQUIRED IMPORTED_TARGET OpenEXR)
 pkg_check_modules(JSONCPP REQUIRED IMPORTED_TARGET jsoncpp)
 
 # The revision --version reports. CMake configures again whenever HEAD or

@@ -29,7 +29,7 @@ class AtomicOutput {
     AtomicOutput& operator=(AtomicOutput&&) = delete;
 
     // The temporary path keeps the final extension, so format-by-extension
-    // writers (OpenImageIO) pick the right format.
+    // writers (OpenEXR, by its own rules) see the right format.
     const std::string& tempPath() const { return m_temp; }
     const std::string& finalPath() const { return m_final; }
     Status commit();

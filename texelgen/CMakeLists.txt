@@ -13,7 +13,7 @@ add_library(vkhair_texelgen STATIC
 target_include_directories(vkhair_texelgen PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vkhair_texelgen
   PUBLIC vkhair_common glm::glm
-  PRIVATE vkhair_warnings ZLIB::ZLIB PkgConfig::OIIO Threads::Threads)
+  PRIVATE vkhair_warnings ZLIB::ZLIB Threads::Threads)
 
 # The fzt-bake tool drives this library and interchange/: it lives in
 # tools/fzt_bake/, above both, so the folders layer without a cycle.

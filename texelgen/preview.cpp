@@ -1,15 +1,19 @@
 #include "texelgen/preview.h"
 
-#include "common/atomic_file.h"
+#include "common/png_file.h"
 
-#include <OpenImageIO/imageio.h>
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <vector>
 
 namespace vkh::texelgen {
 
 Status writePreview(const std::string& path, const FuzzyTexture& t, int axis) {
+    std::string ext = std::filesystem::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+    if (ext != ".png")
+        return makeError(path, ": a preview is a PNG image: name it .png");
     // Panel axes: the two remaining cube axes, the vertical one drawn upwards.
     int u = axis == 0 ? 1 : 0;
     int v = axis == 2 ? 1 : 2;
@@ -74,15 +78,7 @@ Status writePreview(const std::string& path, const FuzzyTexture& t, int axis) {
                 bright * (0.25 + 0.75 * std::abs(tg[1]) / 127.0),
                 bright * (0.25 + 0.75 * std::abs(tg[2]) / 127.0));
         }
-    AtomicOutput out(path);
-    auto file = OIIO::ImageOutput::create(path);
-    if (!file)
-        return makeError(path, ": cannot write images of this type: ", OIIO::geterror());
-    OIIO::ImageSpec spec(int(W), int(H), 3, OIIO::TypeDesc::UINT8);
-    if (!file->open(out.tempPath(), spec) ||
-        !file->write_image(OIIO::TypeDesc::UINT8, img.data()) || !file->close())
-        return makeError(path, ": writing the preview failed: ", file->geterror());
-    return out.commit();
+    return writePng(path, W, H, 3, img);
 }
 
 } // namespace vkh::texelgen

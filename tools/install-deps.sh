@@ -7,7 +7,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config ninja-build
   libgtest-dev libgmock-dev googletest libbenchmark-dev
-  libopenimageio-dev openimageio-tools
+  libopenexr-dev libstb-dev openimageio-tools
   libjsoncpp-dev zlib1g-dev libcli11-dev libglm-dev
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools
   glslc glslang-tools spirv-tools

@@ -3,4 +3,4 @@
 # RGBA images in and out (PNG, EXR). The bottom of the engine's libraries.
 add_library(vkhair_frame STATIC camera.cpp render_settings.cpp rgba_image.cpp)
 target_include_directories(vkhair_frame PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/shaders)
-target_link_libraries(vkhair_frame PUBLIC vkhair_common glm::glm PRIVATE vkhair_warnings PkgConfig::OIIO)
+target_link_libraries(vkhair_frame PUBLIC vkhair_common glm::glm PRIVATE vkhair_warnings PkgConfig::OPENEXR)

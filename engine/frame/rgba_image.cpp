@@ -2,8 +2,9 @@
 
 #include "common/atomic_file.h"
 #include "common/check.h"
+#include "common/png_file.h"
 
-#include <OpenImageIO/imageio.h>
+#include <ImfRgbaFile.h>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -50,47 +51,83 @@ std::vector<uint8_t> toSrgb8(const RgbaImage& img) {
     return out;
 }
 
-Status writeImage(const std::string& path, const RgbaImage& img) {
+namespace {
+
+std::string lowerExtension(const std::string& path) {
     std::string ext = std::filesystem::path(path).extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-    if (ext != ".png" && ext != ".exr")
-        return makeError(path, ": unsupported image type '", ext, "' (use .png or .exr)");
-    AtomicOutput out(path);
-    auto file = OIIO::ImageOutput::create(path);
-    if (!file)
-        return makeError(path, ": cannot write: ", OIIO::geterror());
-    bool ok;
-    if (ext == ".png") {
-        OIIO::ImageSpec spec(int(img.width), int(img.height), 4, OIIO::TypeDesc::UINT8);
-        std::vector<uint8_t> px = toSrgb8(img);
-        ok = file->open(out.tempPath(), spec) &&
-             file->write_image(OIIO::TypeDesc::UINT8, px.data()) && file->close();
-    } else {
-        OIIO::ImageSpec spec(int(img.width), int(img.height), 4, OIIO::TypeDesc::HALF);
-        spec.attribute("oiio:ColorSpace", "Linear");
-        ok = file->open(out.tempPath(), spec) &&
-             file->write_image(OIIO::TypeDesc::FLOAT, img.pixels.data()) && file->close();
+    return ext;
+}
+
+// EXR holds linear premultiplied colour, as RgbaImage does: half floats,
+// ZIP-compressed (OpenEXR's default), written atomically.
+Status writeExr(const std::string& path, const RgbaImage& img) {
+    std::vector<Imf::Rgba> px(img.pixels.size());
+    for (size_t i = 0; i < px.size(); ++i) {
+        const glm::vec4& p = img.pixels[i];
+        px[i] = Imf::Rgba(half(p.r), half(p.g), half(p.b), half(p.a));
     }
-    if (!ok) // (the library names the temporary file: withoutTemporaryNames, where printed)
-        return makeError(path, ": writing failed: ", file->geterror());
+    AtomicOutput out(path);
+    try {
+        Imf::RgbaOutputFile file(out.tempPath().c_str(), int(img.width), int(img.height),
+                                 Imf::WRITE_RGBA);
+        file.setFrameBuffer(px.data(), 1, img.width);
+        file.writePixels(int(img.height));
+    } catch (const std::exception& e) {
+        return makeError(path, ": writing failed: ", withoutTemporaryNames(e.what()));
+    }
     return out.commit();
 }
 
+Result<RgbaImage> readExr(const std::string& path) {
+    try {
+        Imf::RgbaInputFile file(path.c_str());
+        if (!(file.channels() & Imf::WRITE_RGB))
+            return makeError(path, ": the EXR has no R, G and B channels (vkhair reads RGB(A) "
+                                   "images, not layered or single-channel ones)");
+        const Imath::Box2i dw = file.dataWindow();
+        const int64_t w = int64_t(dw.max.x) - dw.min.x + 1, h = int64_t(dw.max.y) - dw.min.y + 1;
+        // The header first, so a file that claims a huge size allocates nothing.
+        if (w <= 0 || h <= 0 || uint64_t(w) * uint64_t(h) > kMaxPngPixels)
+            return makeError(path, ": a ", w, "x", h, " EXR is larger than vkhair reads (at most ",
+                             kMaxPngPixels, " pixels)");
+        std::vector<Imf::Rgba> px(size_t(w) * size_t(h));
+        // The frame buffer is addressed by data-window coordinates.
+        file.setFrameBuffer(px.data() - int64_t(dw.min.x) - int64_t(dw.min.y) * w, 1, size_t(w));
+        file.readPixels(dw.min.y, dw.max.y);
+        RgbaImage img{uint32_t(w), uint32_t(h)};
+        for (size_t i = 0; i < px.size(); ++i)
+            img.pixels[i] = glm::vec4(float(px[i].r), float(px[i].g), float(px[i].b),
+                                      float(px[i].a)); // a missing A reads as 1
+        return img;
+    } catch (const std::exception& e) {
+        return makeError(path, ": cannot read image: ", e.what());
+    }
+}
+
+} // namespace
+
+Status writeImage(const std::string& path, const RgbaImage& img) {
+    const std::string ext = lowerExtension(path);
+    if (ext == ".png")
+        return writePng(path, img.width, img.height, 4, toSrgb8(img));
+    if (ext == ".exr")
+        return writeExr(path, img);
+    return makeError(path, ": unsupported image type '", ext, "' (use .png or .exr)");
+}
+
 Result<RgbaImage> readImage(const std::string& path) {
-    auto in = OIIO::ImageInput::open(path);
-    if (!in)
-        return makeError(path, ": cannot read image: ", OIIO::geterror());
-    const OIIO::ImageSpec& spec = in->spec();
-    if (spec.nchannels != 4)
-        return makeError(path, ": expected 4 channels, found ", spec.nchannels);
-    RgbaImage img(uint32_t(spec.width), uint32_t(spec.height));
-    std::vector<uint8_t> px(size_t(spec.width) * size_t(spec.height) * 4);
-    if (!in->read_image(0, 0, 0, 4, OIIO::TypeDesc::UINT8, px.data()))
-        return makeError(path, ": read failed: ", in->geterror());
+    if (lowerExtension(path) == ".exr")
+        return readExr(path);
+    auto png = readPng(path);
+    if (!png)
+        return png.error();
+    RgbaImage img(png->width, png->height);
     for (size_t i = 0; i < img.pixels.size(); ++i) {
-        float a = px[i * 4 + 3] / 255.0f;
+        const uint8_t* p = &png->rgba[i * 4];
+        const float a = p[3] / 255.0f;
         for (int c = 0; c < 3; ++c)
-            img.pixels[i][c] = srgbToLinear(px[i * 4 + size_t(c)] / 255.0f) * a;
+            img.pixels[i][c] = srgbToLinear(p[c] / 255.0f) * a;
         img.pixels[i].a = a;
     }
     return img;

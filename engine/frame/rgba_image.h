@@ -34,7 +34,9 @@ float srgbToLinear(float v);
 std::vector<uint8_t> toSrgb8(const RgbaImage& img);
 
 Status writeImage(const std::string& path, const RgbaImage& img);
-// Reads a PNG written by writeImage back to premultiplied linear floats.
+// Reads an image back to premultiplied linear floats: a PNG as writeImage
+// writes it (sRGB, straight alpha, any channel count) or an EXR (linear,
+// premultiplied; its RGB and, if it has one, A), by extension.
 Result<RgbaImage> readImage(const std::string& path);
 
 } // namespace vkh

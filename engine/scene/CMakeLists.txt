@@ -9,4 +9,4 @@ add_library(vkhair_scene STATIC
 target_include_directories(vkhair_scene PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/shaders)
 target_link_libraries(vkhair_scene PUBLIC vkhair_light vkhair_motion vkhair_grooming vkhair_geometry vkhair_frame vkhair_common vkhair_texelgen
                       vkhair_interchange glm::glm
-                      PRIVATE vkhair_warnings PkgConfig::OIIO)
+                      PRIVATE vkhair_warnings)

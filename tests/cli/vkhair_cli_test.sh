@@ -356,8 +356,8 @@ if command -v script >/dev/null; then
 fi
 "$vkhair" render --fzt "$tmp/w.fzt" -o "$tmp/nodir/x.png" --size 16x16 --validate 2>"$tmp/err"
 if grep -q "nodir/x.png" "$tmp/err" && ! grep -q "\.tmp-" "$tmp/err"; then ok; else bad "temp name in error: $(cat "$tmp/err")"; fi
-# Host memory running out is a message and exit 1, not an abort (issue #26):
-# a 256³ texture under a 1.5 GB address-space cap. Not under AddressSanitizer,
+# Memory running out is a message and exit 1, not an abort (issue #26): a
+# 256³ texture under a 1.5 GB address-space cap. Not under AddressSanitizer,
 # whose shadow memory needs more address space than any cap leaves.
 if ldd "$vkhair" | grep -q libasan; then
   echo "skip: host out-of-memory under ulimit -v (an AddressSanitizer build)"
@@ -369,7 +369,16 @@ s["textures"]["straight"]["recipe"]["resolution"] = 256
 s["nodes"][0]["mesh"]["file"] = os.path.join(sys.argv[3], s["nodes"][0]["mesh"]["file"])
 json.dump(s, open(sys.argv[2], "w"))
 PY2
-  expect_fail_with prlimit host-oom "vkhair render: out of host memory: the input asks for more than this machine can allocate; lower --size" --as=1500000000 "$vkhair" render "$tmp/bigtex.json" -o "$tmp/out/x.png"
+  # Which runs out first, the host's allocations or lavapipe's (its device
+  # memory is host memory too), depends on how much address space the loaded
+  # libraries take: either is a message naming what to lower, exit 1.
+  rm -rf "$tmp/out" && mkdir -p "$tmp/out"
+  prlimit --as=1500000000 "$vkhair" render "$tmp/bigtex.json" -o "$tmp/out/x.png" 2>"$tmp/err"
+  rc=$?
+  if [ "$rc" -eq 1 ] && [ -z "$(ls -A "$tmp/out")" ] &&
+     { grep -qF "vkhair render: out of host memory: the input asks for more than this machine can allocate; lower --size" "$tmp/err" ||
+       grep -qF "vkhair: out of device memory: llvmpipe" "$tmp/err"; }; then ok
+  else bad "host-oom: exit $rc, $(cat "$tmp/err")"; fi
 fi
 
 # Frames of a moving scene (issue #24): one file a frame, the same frame
