@@ -43,7 +43,7 @@ struct RenderFlags {
     float alphaCutoff = 1.0f / 1024.0f;
     float meshLodPixels = 0.5f; // RenderSettings keeps 0 (the full mesh) for the library's callers
     float strandLodPixels = 0.5f; // RenderSettings keeps 0 (every strand) for the library's callers
-    double nodePoolMiB = 64;
+    double nodePoolMiB = 128;
     std::string background = "transparent";
     bool stats = false, json = false, validate = false, quiet = false;
     std::string device;

@@ -64,9 +64,9 @@ struct RenderSettings {
     float sliceSpacing = 1.0f; // slices per cell crossed along the view, inverted: 1 = one per cell
     float alphaCutoff = 1.0f / 1024.0f; // samples fainter than this are dropped
     uint32_t maxSlices = 4096;
-    uint64_t nodePoolBytes = 64ull << 20; // per-pixel list node pool (16 bytes a node)
-    bool drawVolumeBox = true;            // the bare texture's unit cube (scenes draw clusters)
-    float clusterSliceDegrees = 5.0f;     // contour angle between cluster slices (thesis: 4–5°)
+    uint64_t nodePoolBytes = 128ull << 20; // per-pixel list node pool (16 bytes a node)
+    bool drawVolumeBox = true;             // the bare texture's unit cube (scenes draw clusters)
+    float clusterSliceDegrees = 5.0f;      // contour angle between cluster slices (thesis: 4–5°)
     // Level of detail: a stretch whose contour is D pixels across on screen
     // gets at most ⌈D / clusterSlicePixels⌉ slices (at least 4), thicker so
     // the opacity is the same; 0 = always the full angle step (the thesis).

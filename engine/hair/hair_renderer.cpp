@@ -27,8 +27,12 @@ namespace vkh {
 namespace {
 
 // Pools with at least this many nodes a pixel skip the counting pre-pass on a
-// frame size's first frame (the scenes here need up to ~5 a pixel at 512²).
-constexpr uint64_t kOptimisticNodesPerPixel = 16;
+// frame size's first frame (the scenes here need up to ~5 a pixel at 512²,
+// the 60 000-strand groom 2.8). A guess that overflows costs one append; the
+// pre-pass costs most of one for explicit strands, whose vertices are what a
+// CPU driver pays for, and counts the hair behind the head too (no depth
+// test at its resolution), so it plans more buckets than the frame needs.
+constexpr uint64_t kOptimisticNodesPerPixel = 8;
 
 } // namespace
 

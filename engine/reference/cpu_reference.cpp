@@ -224,10 +224,13 @@ RegionRms compareOverHair(const RgbaImage& a, const RgbaImage& b, const RgbaImag
         for (int c = 0; c < 3; ++c) {
             const double e = double(a.pixels[i][c]) - double(b.pixels[i][c]);
             sum += e * e;
+            r.bias[c] += e;
         }
     }
     r.pixels = n;
     r.rms = n ? std::sqrt(sum / double(n * 3)) : 0.0;
+    for (double& m : r.bias)
+        m = n ? m / double(n) : 0.0;
     return r;
 }
 

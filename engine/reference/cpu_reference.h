@@ -56,6 +56,7 @@ Likeness compareLikeness(const RgbaImage& a, const RgbaImage& b, double alphaThr
 // match (else rms 1).
 struct RegionRms {
     double rms = 1.0;
+    double bias[3] = {0, 0, 0}; // mean a - b of each of R, G, B over the region
     size_t pixels = 0;
 };
 RegionRms compareOverHair(const RgbaImage& a, const RgbaImage& b, const RgbaImage& bare,

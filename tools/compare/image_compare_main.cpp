@@ -67,7 +67,9 @@ int main(int argc, char** argv) {
                 return 2;
             }
             const RegionRms r = compareOverHair(*a, *b, *bare);
-            std::printf("over hair: rms %.4f (%zu pixels)\n", r.rms, r.pixels);
+            std::printf("over hair: rms %.4f (%zu pixels), mean actual - reference %+.4f %+.4f "
+                        "%+.4f\n",
+                        r.rms, r.pixels, r.bias[0], r.bias[1], r.bias[2]);
         }
         return 0;
     }
