@@ -66,6 +66,16 @@ VolumeAtlas uploadVolumeAtlas(Device& dev,
     // snorm8 tangents decode exactly as the sampler would (k / 127); halves
     // keep them to 11 bits, below anything shading shows.
     std::vector<uint16_t> packed(size_t(nx) * ny * nz * 4, 0);
+    // Every (component, coherence) pair of snorm8s as a half, once: a
+    // conversion a texel channel was most of this upload (64 textures of a
+    // fitted groom: a sixth of a 256² render's whole process).
+    std::vector<uint16_t> half(256 * 256);
+    for (int w = 0; w < 256; ++w)
+        for (int c = 0; c < 256; ++c) {
+            const float coherence = std::max(0.0f, float(int8_t(uint8_t(w))) / 127.0f);
+            half[size_t(w) * 256 + size_t(c)] =
+                glm::packHalf1x16(coherence * std::max(-1.0f, float(int8_t(uint8_t(c))) / 127.0f));
+        }
     for (size_t i = 0; i < textures.size(); ++i) {
         const texelgen::FuzzyTexture* t = textures[i];
         const glm::uvec3 o = l.origins[i];
@@ -76,11 +86,9 @@ VolumeAtlas uploadVolumeAtlas(Device& dev,
                     size_t dst = ((size_t(o.z + z) * ny + y) * nx + o.x + x) * 4;
                     // The tangent scaled by its coherence (w): filtered, its
                     // length still says how parallel the hair is there.
-                    const float coherence = std::max(0.0f, float(t->tangent[src][3]) / 127.0f);
+                    const uint16_t* row = &half[size_t(uint8_t(t->tangent[src][3])) * 256];
                     for (int c = 0; c < 3; ++c)
-                        packed[dst + size_t(c)] = glm::packHalf1x16(
-                            coherence *
-                            std::max(-1.0f, float(t->tangent[src][size_t(c)]) / 127.0f));
+                        packed[dst + size_t(c)] = row[uint8_t(t->tangent[src][size_t(c)])];
                     packed[dst + 3] = t->density[src];
                 }
         a.slots.push_back({float(t->nx) / float(nx), float(t->ny) / float(ny),
