@@ -65,7 +65,9 @@ Result<Png8> readPng(const std::string& path) {
     int dw = 0, dh = 0, channels = 0;
     uint8_t* data = stbi_load_from_file(file.get(), &dw, &dh, &channels, 4);
     if (!data)
-        return makeError(path, ": cannot decode the PNG (", stbi_failure_reason(),
+        // (stb leaves no reason for some broken files: a null string.)
+        return makeError(path, ": cannot decode the PNG (",
+                         stbi_failure_reason() ? stbi_failure_reason() : "no reason given",
                          "): the file is corrupt or cut short");
     Png8 png;
     png.width = uint32_t(dw);

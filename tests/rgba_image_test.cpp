@@ -114,6 +114,16 @@ TEST(ImageFiles, BadFilesAreRefusedWithTheirName) {
     EXPECT_NE(b.error().message.find("larger than vkhair reads"), std::string::npos)
         << b.error().message;
 
+    // A PNG with bytes changed inside its data (tests/data/png_without_reason.png,
+    // from a mutation run), which stb refuses without a reason: a message
+    // naming the file, not a crash (the null reason once segfaulted). Before any other
+    // decode fails: stb keeps the last reason for the process.
+    auto f = readImage(std::string(VKHAIR_SOURCE_DIR) + "/tests/data/png_without_reason.png");
+    ASSERT_FALSE(f);
+    EXPECT_NE(f.error().message.find("png_without_reason.png: cannot decode the PNG"),
+              std::string::npos)
+        << f.error().message;
+
     // A good PNG cut short: an error, not a crash.
     const std::string good = tempPath("good.png"), cut = tempPath("cut.png");
     ASSERT_TRUE(writeImage(good, gradient(32, 32)));
