@@ -113,18 +113,20 @@ TEST_F(Engine, MeshBaseColourTextures) {
     gRenderer->setMeshes({});
 }
 
+// A sphere seen small, and a cluster off screen (a scene needs hair).
+constexpr const char* kBallScene = R"({
+  "format": "vkhair-scene",
+  "image": {"width": 64, "height": 64, "background": [0, 0, 0, 1]},
+  "camera": {"eye": [0, 0, 6], "target": [0, 0, 0], "fov": 40},
+  "textures": {"t": {"recipe": {"resolution": 16, "roots": {"poissonDistance": 0.1}}}},
+  "attributes": {"texture": "t"},
+  "nodes": [{"name": "ball", "mesh": {"sphere": 0.8, "color": [0.9, 0.5, 0.2]}},
+            {"name": "offscreen", "clusters": [{"points": [[9, 9, 0], [10, 9, 0]], "radius": 0.1}]}]})";
+
 TEST_F(Engine, MeshLevelsOfDetailOnlyWhenAskedAndCloseToTheFullMesh) {
     // A sphere seen small: with a pixel of allowed error the mesh pass draws a
     // coarser level; the image stays within a pixel's worth of the full one.
-    const char* text = R"({
-      "format": "vkhair-scene",
-      "image": {"width": 64, "height": 64, "background": [0, 0, 0, 1]},
-      "camera": {"eye": [0, 0, 6], "target": [0, 0, 0], "fov": 40},
-      "textures": {"t": {"recipe": {"resolution": 16, "roots": {"poissonDistance": 0.1}}}},
-      "attributes": {"texture": "t"},
-      "nodes": [{"name": "ball", "mesh": {"sphere": 0.8, "color": [0.9, 0.5, 0.2]}},
-                {"name": "offscreen", "clusters": [{"points": [[9, 9, 0], [10, 9, 0]], "radius": 0.1}]}]})";
-    auto ready = loadIntoRenderer(text);
+    auto ready = loadIntoRenderer(kBallScene);
     ASSERT_TRUE(ready);
     RenderSettings s = ready->settings;
     FrameStats full, coarse;
@@ -142,15 +144,7 @@ TEST_F(Engine, MovedMeshesDrawAsTheSameMeshesSetMoved) {
     // An animation's frame moves the meshes in place (moveMeshes, keeping
     // their levels of detail): at level 0 the image equals setMeshes of the
     // moved meshes, bit for bit, and differs from the unmoved image.
-    const char* text = R"({
-      "format": "vkhair-scene",
-      "image": {"width": 64, "height": 64, "background": [0, 0, 0, 1]},
-      "camera": {"eye": [0, 0, 6], "target": [0, 0, 0], "fov": 40},
-      "textures": {"t": {"recipe": {"resolution": 16, "roots": {"poissonDistance": 0.1}}}},
-      "attributes": {"texture": "t"},
-      "nodes": [{"name": "ball", "mesh": {"sphere": 0.8, "color": [0.9, 0.5, 0.2]}},
-                {"name": "offscreen", "clusters": [{"points": [[9, 9, 0], [10, 9, 0]], "radius": 0.1}]}]})";
-    auto ready = loadIntoRenderer(text);
+    auto ready = loadIntoRenderer(kBallScene);
     ASSERT_TRUE(ready);
     const RenderSettings s = ready->settings; // meshLodPixels 0: the full mesh
     const RgbaImage still = gRenderer->render(s, VolumePlacement::standing(), nullptr);
