@@ -41,7 +41,7 @@ target_link_libraries(motion_tests PRIVATE vkhair_motion GTest::gtest_main vkhai
 gtest_discover_tests(motion_tests DISCOVERY_TIMEOUT 60)
 
 # engine/light: light through hair.
-add_executable(light_tests shadow_volume_test.cpp)
+add_executable(light_tests shadow_volume_test.cpp density_pyramid_test.cpp)
 target_link_libraries(light_tests PRIVATE vkhair_light GTest::gtest_main vkhair_warnings)
 gtest_discover_tests(light_tests DISCOVERY_TIMEOUT 60)
 

@@ -1,3 +1,4 @@
+#include "engine/geometry/generalized_cylinder.h"
 #include "engine/light/shadow_volume.h"
 #include "shared/strand_points.h"
 
@@ -119,4 +120,35 @@ TEST(ShadowVolume, AStrandSheetLetsThroughExpOfMinusItsCoverage) {
         p.w |= VKH_STRAND_END_BIT;
     ShadowVolume dots = buildShadowVolume({}, {}, {}, {}, {}, {}, {top}, o, pts);
     EXPECT_NEAR(double(dots.lightAt({0.01, 0.1, 0.01}).x), 1.0, 1e-6);
+}
+
+// A lock whose texture holds all its hair on one side (texture x < ½, the
+// side towards −normal: eq. 5.9 puts s = 1 at +normal) splats it there, not
+// spread over the cross-section at the texture's mean; the total stays the
+// hair volume the strand export gives such a lock.
+TEST(ShadowVolume, ALockSplatsItsTexturesDensityWhereTheTextureHoldsIt) {
+    texelgen::FuzzyTexture half = uniformTexture(16, 0.0f);
+    for (uint32_t z = 0; z < 16; ++z)
+        for (uint32_t y = 0; y < 16; ++y)
+            for (uint32_t x = 0; x < 8; ++x)
+                half.density[half.index(x, y, z)] = texelgen::floatToHalf(1.0f);
+    const SceneCluster c = lock(0.05);
+    ShadowOptions o;
+    o.resolution = 96;
+    Light top;
+    top.vector = {0, 1, 0};
+    ShadowVolume v = buildShadowVolume({c}, {0}, {1}, {half}, {Shading{}}, {}, {top}, o);
+    ASSERT_FALSE(v.empty());
+    const Frame f = GeneralizedCylinder(c.shape).frameAt(0.5);
+    const double hairSide = v.sigmaAt(f.origin - 0.6 * 0.05 * f.normal);
+    const double bareSide = v.sigmaAt(f.origin + 0.6 * 0.05 * f.normal);
+    // σ on the hair's side: twice the mean's (ρ = 1 where the mean is ½).
+    const double meanSigma = clusterSigma(c, 0.05, 0.5, 16);
+    EXPECT_NEAR(hairSide, 2.0 * meanSigma, 0.1 * meanSigma);
+    EXPECT_LT(bareSide, 0.05 * meanSigma);
+    double total = 0.0;
+    for (float s : v.sigma)
+        total += double(s);
+    total *= v.voxel * v.voxel * v.voxel;
+    EXPECT_NEAR(total, clusterHairVolume(c, 0.5, 16), 0.02 * total);
 }

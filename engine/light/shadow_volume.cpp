@@ -2,6 +2,7 @@
 
 #include "common/parallel.h"
 #include "engine/geometry/generalized_cylinder.h"
+#include "engine/light/density_pyramid.h"
 #include "shared/cluster_fades.h"
 #include "shared/strand_points.h"
 
@@ -289,10 +290,17 @@ ShadowVolume buildShadowVolume(const std::vector<SceneCluster>& clusters,
 
     // Splat: points spread over each cross-section every half voxel along
     // the cluster, each carrying σ times its share of the volume,
-    // trilinearly into the grid.
+    // trilinearly into the grid. A cluster's σ at a point follows its
+    // texture's density there, box-filtered to the points' spacing: spread
+    // evenly at the texture's mean instead, its hair shadowed as a fog,
+    // darker than the clumps of strands it stands for, which let light
+    // through between them (docs/rendering.md, "Shadows"). Proxies (short
+    // hair's shells) keep the mean: their cells are not the cylinder's.
     std::vector<double> meanDensity;
+    std::vector<DensityPyramid> pyramids;
     for (const auto& t : textures) {
         meanDensity.push_back(meanTextureDensity(t));
+        pyramids.emplace_back(t);
     }
     std::vector<double> acc(n, 0.0);
     for (size_t ci = 0; ci < clusters.size(); ++ci) {
@@ -307,6 +315,26 @@ ShadowVolume buildShadowVolume(const std::vector<SceneCluster>& clusters,
         const float rootFade = float(clusterRootFade(clusters[ci]));
         const int steps = std::max(2, int(std::ceil(g.length() / (0.5 * v.voxel))));
         const double du = 1.0 / steps;
+        const HairAttributes& attr = clusters[ci].attributes;
+        const bool once = attr.tiling == HairAttributes::Tiling::kOnce;
+        const bool mirror = attr.tiling == HairAttributes::Tiling::kMirror;
+        const double tilesPerU = once ? 1.0 : g.length() / attr.repeatLength;
+        const int across = std::clamp(attr.tilesAcross, 1, 16);
+        // Where the point at fraction f of the contour, material angle th,
+        // u along the axis, reads the texture: eq. 5.9 scaled towards the
+        // square's centre (as the strand export maps it back), tiled along
+        // and across as the append pass tiles it (hair_append.frag).
+        auto texCoord = [&](double f, double th, double u) {
+            const glm::dvec2 st = 0.5 + f * (cylinderTexCoord(th) - 0.5);
+            auto tiled = [](double x, bool mirrored) {
+                const double tile = std::floor(x), within = x - tile;
+                return mirrored && (int64_t(tile) & 1) ? 1.0 - within : within;
+            };
+            const double r = once ? u : u * tilesPerU + attr.textureOffset;
+            return glm::dvec3(st.x, across > 1 ? tiled(st.y * across, true) : st.y,
+                              once ? std::clamp(r, 0.0, 1.0) : tiled(r, mirror));
+        };
+        const double alongTexels = du * tilesPerU * double(textures[tex].nz);
         for (int i = 0; i < steps; ++i) {
             const double u = (i + 0.5) * du;
             const double r = g.radiusAt(u);
@@ -316,7 +344,7 @@ ShadowVolume buildShadowVolume(const std::vector<SceneCluster>& clusters,
             // a cell 2r·√aspect / nx across.
             // The density fades out over the tip and in over a grown root as
             // the append pass draws it (shared/cluster_fades.h).
-            const double sigma = clusterSigma(clusters[ci], r, meanDensity[tex], nxTex, scale) *
+            const double sigma = clusterSigma(clusters[ci], r, 1.0, nxTex, scale) *
                                  (ci < options.sigmaScale.size() ? options.sigmaScale[ci] : 1.0) *
                                  (faded ? gpu::lengthFade(float(u), rootFade) : 1.0f);
             const double sliceVolume = kPi * r * r * s.aspect * du * g.length();
@@ -325,6 +353,8 @@ ShadowVolume buildShadowVolume(const std::vector<SceneCluster>& clusters,
             // voxel apart along it, weighted by the ring's share of the area.
             const double wide = r * std::max(1.0, s.aspect);
             const int rings = std::max(1, int(std::ceil(wide / (0.5 * v.voxel))));
+            // Texels between neighbouring rings (and points along a ring).
+            const double acrossTexels = 0.5 * nxTex / rings;
             for (int ring = 0; ring < rings; ++ring) {
                 const double f = (ring + 0.5) / rings;
                 const int around =
@@ -335,7 +365,10 @@ ShadowVolume buildShadowVolume(const std::vector<SceneCluster>& clusters,
                                   around * (faded ? gpu::edgeFade(float(f)) : 1.0f);
                 for (int a = 0; a < around; ++a) {
                     const double th = 2.0 * kPi * (a + 0.5 * (ring & 1)) / around;
-                    splat(v, c + f * (g.surfacePoint(u, th) - c), sigma * dV, acc);
+                    const double rho =
+                        faded ? pyramids[tex].sample(texCoord(f, th, u), acrossTexels, alongTexels)
+                              : meanDensity[tex];
+                    splat(v, c + f * (g.surfacePoint(u, th) - c), sigma * rho * dV, acc);
                 }
             }
         }

@@ -75,8 +75,10 @@ struct ShadowVolume {
 // A texture's mean density per cell (what a cluster's σ is made from).
 double meanTextureDensity(const texelgen::FuzzyTexture& t);
 // A cluster's optical depth per length across it, σ (world units⁻¹), at a
-// contour of radius r: densityScale · ρ̄ per texture cell, a cell 2r·√aspect
-// / nx across (ρ̄ the texture's mean density, nx its cells across).
+// contour of radius r: densityScale · ρ per texture cell, a cell 2r·√aspect
+// / nx across (nx its cells across). The grid splats it with the texture's
+// density where each point reads it; the texture's mean density ρ̄ gives
+// the cluster's mean σ.
 double clusterSigma(const SceneCluster& c, double r, double meanDensity, double nxTex,
                     double densityScale = 1.0);
 // ∫σ dV over a cluster as the grid splats it, with the tip, root and edge
@@ -90,7 +92,7 @@ double clusterHairVolume(const SceneCluster& c, double meanDensity, double nxTex
 std::array<int, 2> shadowedLights(const std::vector<Light>& lights);
 
 // The same for a bare fuzzy texture's box (texToWorld: the unit cube to
-// world), from its own density rather than a mean.
+// world), from its own density.
 ShadowVolume buildTextureShadowVolume(const texelgen::FuzzyTexture& texture,
                                       const glm::mat4& texToWorld, float densityScale,
                                       const std::vector<Light>& lights,
@@ -99,6 +101,8 @@ ShadowVolume buildTextureShadowVolume(const texelgen::FuzzyTexture& texture,
 // clusters with their texture index and material index (materials[m - 1] is
 // a cluster's shading, as RenderSettings::materials); obstacles are the
 // meshes light cannot pass. Directional lights only: the first two with Light::shadow.
+// A cluster's σ follows its texture's density where each splat point maps
+// into the texture (box-filtered to the points' spacing, density_pyramid.h).
 // Explicit strands (shared/strand_points.h, world space) add their own σ: a
 // strand is an opaque fibre as the append pass draws it, so a voxel holding
 // strands of width w and length L in all has σ = Σ w·L / voxel volume (their
