@@ -172,7 +172,8 @@ vec2 subTex(uint j) { return j == 0u ? inTex.xy : j == 1u ? inSubTex12.xy : j ==
 // Samples the slice — or, merged (cluster_slice.comp), the sub-slices it
 // stands for, where this pixel's ray crosses each, near to far — and
 // composites them into one node: its opacity, its tangent as the samples'
-// weighted by what each adds, and its depth where its opacity lies.
+// weighted by what each adds, and its depth in front of where its opacity
+// lies (see the node's depth below).
 Sample sampleSlices(uint ring, vec3 tc, bool mirrored, bvec2 mirroredXY, float scale, vec3 ray) {
     const bool shell = ringTiling(ring) == VKH_TILING_SHELL || ringTiling(ring) == VKH_TILING_FIN;
     const bool seamed = !shell && inAlong > 0.5 && ringTiling(ring) != VKH_TILING_ONCE;
@@ -184,7 +185,7 @@ Sample sampleSlices(uint ring, vec3 tc, bool mirrored, bvec2 mirroredXY, float s
     // tilesAcross), mirrored like those along it; 1 leaves t as it is.
     const float across = float(ringTilesAcross(ring));
     const float halfY = 0.5 * u.volumeAtlas.y / inSlot.y;
-    float trans = 1.0, raySum = 0.0;
+    float trans = 1.0, raySum = 0.0, rayWeight = 0.0;
     vec3 tangentSum = vec3(0.0);
     Sample smp;
     smp.depth = gl_FragCoord.z;
@@ -235,7 +236,8 @@ Sample sampleSlices(uint ring, vec3 tc, bool mirrored, bvec2 mirroredXY, float s
         }
         float a = 1.0 - exp(-rho * slab / cosRay);
         tangentSum += (trans * a) * t.xyz;
-        raySum += (trans * a) * inSubRay[j];
+        raySum += (trans * trans * a) * inSubRay[j];
+        rayWeight += trans * trans * a;
         trans *= 1.0 - a;
         if (j < subs)
             smp.texel = t;
@@ -243,9 +245,14 @@ Sample sampleSlices(uint ring, vec3 tc, bool mirrored, bvec2 mirroredXY, float s
     smp.alpha = 1.0 - trans;
     if (subs > 1u && smp.alpha > 0.0) {
         smp.texel.xyz = tangentSum / smp.alpha;
-        // The node lies where its opacity does (the samples' weighted
-        // crossing): that depth orders it and places it in the shadow grid.
-        vec4 clip = u.viewProj * vec4(u.eye.xyz + (raySum / smp.alpha) * (inWorld - u.eye.xyz), 1.0);
+        // The node lies where what it shows does: the samples' crossings
+        // weighted by what each adds (trans·a) and once more by what lies in
+        // front of it (trans). That depth orders it and places it in the
+        // shadow grid, and light falls off into the hair as exp(−τ), which
+        // is convex: the mean of the samples' light lies in front of their
+        // mean crossing (weighted by trans·a alone, fig7_9 came out 0.009
+        // darker in red than its strands at 512² from the front; 0.007 so).
+        vec4 clip = u.viewProj * vec4(u.eye.xyz + (raySum / max(rayWeight, 1e-12)) * (inWorld - u.eye.xyz), 1.0);
         smp.depth = clamp(clip.z / clip.w, 0.0, 1.0);
     }
     return smp;
