@@ -2,9 +2,11 @@
 
 #include "common/atomic_file.h"
 
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <memory>
 #include <stb_image.h>
 #include <stb_image_write.h>
@@ -24,6 +26,13 @@ struct FileCloser {
 };
 
 } // namespace
+
+std::string lowerExtension(const std::string& path) {
+    std::string ext = std::filesystem::path(path).extension().string();
+    for (char& c : ext)
+        c = char(std::tolower(static_cast<unsigned char>(c)));
+    return ext;
+}
 
 Status writePng(const std::string& path, uint32_t width, uint32_t height, int channels,
                 std::span<const uint8_t> pixels) {
@@ -58,9 +67,9 @@ Result<Png8> readPng(const std::string& path) {
                uint32_t(head[at + 2]) << 8 | uint32_t(head[at + 3]);
     };
     const uint32_t w = bigEndian(16), h = bigEndian(20);
-    if (w == 0 || h == 0 || uint64_t(w) * h > kMaxPngPixels)
+    if (w == 0 || h == 0 || uint64_t(w) * h > kMaxImagePixels)
         return makeError(path, ": byte 16: a ", w, "x", h,
-                         " PNG is larger than vkhair reads (at most ", kMaxPngPixels, " pixels)");
+                         " PNG is larger than vkhair reads (at most ", kMaxImagePixels, " pixels)");
     std::rewind(file.get());
     int dw = 0, dh = 0, channels = 0;
     uint8_t* data = stbi_load_from_file(file.get(), &dw, &dh, &channels, 4);

@@ -1,7 +1,7 @@
 #pragma once
 // 8-bit PNG files in and out, through libstb (stb_image, stb_image_write).
 // Writes are atomic (the file appears whole or not at all); reads refuse
-// anything that is not a PNG, or larger than kMaxPngPixels, before decoding.
+// anything that is not a PNG, or larger than kMaxImagePixels, before decoding.
 //
 //   VKH_TRY(writePng("out.png", w, h, 4, rgba));      // rows top first
 //   auto png = readPng("golden.png");                 // always 4 channels
@@ -15,8 +15,13 @@
 
 namespace vkh {
 
-// 16384² (the largest image vkhair renders): what a read may allocate.
-inline constexpr uint64_t kMaxPngPixels = uint64_t(16384) * 16384;
+// 16384² (the largest image vkhair renders): what a read of a PNG or an EXR
+// may allocate.
+inline constexpr uint64_t kMaxImagePixels = uint64_t(16384) * 16384;
+
+// A path's extension in lower case, with its dot (".png"; "" for none):
+// images are told apart by it.
+std::string lowerExtension(const std::string& path);
 
 // `pixels` holds width × height × channels bytes (channels 1..4: grey, grey
 // and alpha, RGB, RGBA).

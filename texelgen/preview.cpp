@@ -4,15 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <vector>
 
 namespace vkh::texelgen {
 
 Status writePreview(const std::string& path, const FuzzyTexture& t, int axis) {
-    std::string ext = std::filesystem::path(path).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-    if (ext != ".png")
+    if (lowerExtension(path) != ".png")
         return makeError(path, ": a preview is a PNG image: name it .png");
     // Panel axes: the two remaining cube axes, the vertical one drawn upwards.
     int u = axis == 0 ? 1 : 0;

@@ -125,8 +125,9 @@ glm::dvec3 AxisTable::toTexture(const glm::dvec3& p, int& hint, double* rhoOut) 
     if (rhoOut)
         *rhoOut = rho;
     // surfacePoint's contour angle is the texture's plus the twist at u.
-    const glm::dvec2 st = cylinderTexCoord(std::atan2(y, x) - s.twist * std::clamp(u, 0.0, 1.0));
-    return {0.5 + rho * (st.x - 0.5), 0.5 + rho * (st.y - 0.5), u};
+    const glm::dvec2 st =
+        contourTexCoord(std::atan2(y, x) - s.twist * std::clamp(u, 0.0, 1.0), rho);
+    return {st, u};
 }
 
 // A 2×2 covariance's ellipse: its long axis's angle and the variances

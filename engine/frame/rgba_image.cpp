@@ -7,7 +7,6 @@
 #include <ImfRgbaFile.h>
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <glm/vec3.hpp>
 
 namespace vkh {
@@ -53,12 +52,6 @@ std::vector<uint8_t> toSrgb8(const RgbaImage& img) {
 
 namespace {
 
-std::string lowerExtension(const std::string& path) {
-    std::string ext = std::filesystem::path(path).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-    return ext;
-}
-
 // EXR holds linear premultiplied colour, as RgbaImage does: half floats,
 // ZIP-compressed (OpenEXR's default), written atomically.
 Status writeExr(const std::string& path, const RgbaImage& img) {
@@ -88,9 +81,9 @@ Result<RgbaImage> readExr(const std::string& path) {
         const Imath::Box2i dw = file.dataWindow();
         const int64_t w = int64_t(dw.max.x) - dw.min.x + 1, h = int64_t(dw.max.y) - dw.min.y + 1;
         // The header first, so a file that claims a huge size allocates nothing.
-        if (w <= 0 || h <= 0 || uint64_t(w) * uint64_t(h) > kMaxPngPixels)
+        if (w <= 0 || h <= 0 || uint64_t(w) * uint64_t(h) > kMaxImagePixels)
             return makeError(path, ": a ", w, "x", h, " EXR is larger than vkhair reads (at most ",
-                             kMaxPngPixels, " pixels)");
+                             kMaxImagePixels, " pixels)");
         std::vector<Imf::Rgba> px(size_t(w) * size_t(h));
         // The frame buffer is addressed by data-window coordinates.
         file.setFrameBuffer(px.data() - int64_t(dw.min.x) - int64_t(dw.min.y) * w, 1, size_t(w));

@@ -172,6 +172,10 @@ glm::dvec2 cylinderTexCoord(double theta) {
     return {(th - 5.0 * kPi / 4.0) / q, 0.0};
 }
 
+glm::dvec2 contourTexCoord(double theta, double fraction) {
+    return 0.5 + fraction * (cylinderTexCoord(theta) - 0.5);
+}
+
 std::vector<ClusterSlice> sliceStretch(const GeneralizedCylinder& g, double u0, double u1,
                                        glm::dvec3 eye, double stepRadians, double repeatLength,
                                        double textureOffset) {

@@ -88,6 +88,11 @@ class GeneralizedCylinder {
 // on the boundary of the texture's square cross-section, counter-clockwise,
 // θ = 0 at (1, ½).
 glm::dvec2 cylinderTexCoord(double theta);
+// The same scaled towards the square's centre: the texture's (s, t) of the
+// contour point at angle theta drawn in to `fraction` of the way from the
+// axis (0 the centre, 1 the contour), whose Chebyshev radius |2(st − ½)|∞ is
+// then `fraction` (the strand export maps it back, strand_export.cpp).
+glm::dvec2 contourTexCoord(double theta, double fraction);
 
 // One slice across a stretch of cluster between two contours (§5.4): a chord
 // of each contour perpendicular to the eye direction, at contour angle ±phi

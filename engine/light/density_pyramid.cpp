@@ -16,21 +16,23 @@ size_t levelCount(uint32_t n) {
 
 } // namespace
 
-size_t DensityPyramid::levelsAcross() const {
-    return m_texture->cells() ? levelCount(std::max(m_texture->nx, m_texture->ny)) : 0;
-}
-
-size_t DensityPyramid::levelsAlong() const {
-    return m_texture->cells() ? levelCount(m_texture->nz) : 0;
+DensityPyramid::DensityPyramid(const texelgen::FuzzyTexture& texture) : m_texture(&texture) {
+    if (texture.cells()) {
+        m_levelsAcross = levelCount(std::max(texture.nx, texture.ny));
+        m_levelsAlong = levelCount(texture.nz);
+    }
 }
 
 // Level (a, b) straight from the texture, in one pass: cells 2^a texels
 // across and 2^b along, each the mean of the texels under it (a short last
 // cell the mean of those it has), never a mean of means.
 const DensityPyramid::Level& DensityPyramid::level(size_t a, size_t b) {
+    if (m_last && m_lastKey == std::pair{a, b})
+        return *m_last;
+    m_lastKey = {a, b};
     auto found = m_levels.find({a, b});
     if (found != m_levels.end())
-        return found->second;
+        return *(m_last = &found->second);
     const texelgen::FuzzyTexture& t = *m_texture;
     const uint32_t sxy = 1u << a, sz = 1u << b;
     Level L;
@@ -47,7 +49,8 @@ const DensityPyramid::Level& DensityPyramid::level(size_t a, size_t b) {
             }
     for (size_t i = 0; i < L.rho.size(); ++i)
         L.rho[i] = float(sum[i] / count[i]);
-    return m_levels.emplace(std::pair{a, b}, std::move(L)).first->second;
+    m_last = &m_levels.emplace(std::pair{a, b}, std::move(L)).first->second;
+    return *m_last;
 }
 
 double DensityPyramid::sample(glm::dvec3 c, double across, double along) {

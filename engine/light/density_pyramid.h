@@ -13,6 +13,7 @@
 // pyramid serves one thread.
 #include "texelgen/fuzzy_texture.h"
 
+#include <cstdint>
 #include <glm/vec3.hpp>
 #include <map>
 #include <utility>
@@ -22,7 +23,12 @@ namespace vkh {
 
 class DensityPyramid {
   public:
-    explicit DensityPyramid(const texelgen::FuzzyTexture& texture) : m_texture(&texture) {}
+    explicit DensityPyramid(const texelgen::FuzzyTexture& texture);
+    // Moved, not copied: the level read last is remembered by address.
+    DensityPyramid(DensityPyramid&&) = default;
+    DensityPyramid& operator=(DensityPyramid&&) = default;
+    DensityPyramid(const DensityPyramid&) = delete;
+    DensityPyramid& operator=(const DensityPyramid&) = delete;
 
     // Mean density per texture cell around c ([0, 1]³, clamped to the edge
     // cells' centres as a tile is sampled), trilinear in the level whose
@@ -31,8 +37,8 @@ class DensityPyramid {
     double sample(glm::dvec3 c, double across, double along);
 
     // How many levels there are across (1 × 1 the last) and along.
-    size_t levelsAcross() const;
-    size_t levelsAlong() const;
+    size_t levelsAcross() const { return m_levelsAcross; }
+    size_t levelsAlong() const { return m_levelsAlong; }
 
   private:
     struct Level {
@@ -45,7 +51,11 @@ class DensityPyramid {
     const Level& level(size_t across, size_t along);
 
     const texelgen::FuzzyTexture* m_texture;
+    size_t m_levelsAcross = 0, m_levelsAlong = 0;
     std::map<std::pair<size_t, size_t>, Level> m_levels; // built so far
+    // The level read last (a splat reads one per cluster, point after point).
+    std::pair<size_t, size_t> m_lastKey{SIZE_MAX, SIZE_MAX};
+    const Level* m_last = nullptr;
 };
 
 } // namespace vkh

@@ -296,12 +296,8 @@ ShadowVolume buildShadowVolume(const std::vector<SceneCluster>& clusters,
     // darker than the clumps of strands it stands for, which let light
     // through between them (docs/rendering.md, "Shadows"). Proxies (short
     // hair's shells) keep the mean: their cells are not the cylinder's.
-    std::vector<double> meanDensity;
-    std::vector<DensityPyramid> pyramids;
-    for (const auto& t : textures) {
-        meanDensity.push_back(meanTextureDensity(t));
-        pyramids.emplace_back(t);
-    }
+    std::vector<double> meanDensity(textures.size(), -1.0); // read where a proxy needs it
+    std::vector<DensityPyramid> pyramids(textures.begin(), textures.end());
     std::vector<double> acc(n, 0.0);
     for (size_t ci = 0; ci < clusters.size(); ++ci) {
         const GeneralizedCylinder& g = cyl[ci];
@@ -325,7 +321,7 @@ ShadowVolume buildShadowVolume(const std::vector<SceneCluster>& clusters,
         // square's centre (as the strand export maps it back), tiled along
         // and across as the append pass tiles it (hair_append.frag).
         auto texCoord = [&](double f, double th, double u) {
-            const glm::dvec2 st = 0.5 + f * (cylinderTexCoord(th) - 0.5);
+            const glm::dvec2 st = contourTexCoord(th, f);
             auto tiled = [](double x, bool mirrored) {
                 const double tile = std::floor(x), within = x - tile;
                 return mirrored && (int64_t(tile) & 1) ? 1.0 - within : within;
@@ -335,6 +331,8 @@ ShadowVolume buildShadowVolume(const std::vector<SceneCluster>& clusters,
                               once ? std::clamp(r, 0.0, 1.0) : tiled(r, mirror));
         };
         const double alongTexels = du * tilesPerU * double(textures[tex].nz);
+        if (!faded && meanDensity[tex] < 0.0)
+            meanDensity[tex] = meanTextureDensity(textures[tex]);
         for (int i = 0; i < steps; ++i) {
             const double u = (i + 0.5) * du;
             const double r = g.radiusAt(u);
