@@ -5,6 +5,7 @@
 #include "engine/scene/strand_model_scene.h"
 
 #include <chrono>
+#include <future>
 #include <iostream>
 
 namespace vkh {
@@ -19,6 +20,13 @@ double processSeconds() {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - kStart).count();
 }
 
+void printStartup(const StartupTimes& t, FILE* f) {
+    std::fprintf(f,
+                 "start-up: scene %.0f ms, device and pipelines %.0f ms (beside it), upload %.0f "
+                 "ms\n",
+                 1e3 * t.load, 1e3 * t.device, 1e3 * t.upload);
+}
+
 void printStats(const FrameStats& st, const RenderSettings& r, FILE* f) {
     std::fprintf(f, "%s\n%s\n", describeCounts(st, r.width, r.height).c_str(),
                  describeTimes(st).c_str());
@@ -27,31 +35,58 @@ void printStats(const FrameStats& st, const RenderSettings& r, FILE* f) {
 }
 
 Result<Session> openSession(const RenderFlags& s, RenderSettings* settings) {
+    // The device and the passes' pipelines need nothing from the scene, and
+    // compiling the pipelines is a fifth of a fitted groom's start-up on
+    // lavapipe: they are made beside the loading, which is CPU work too.
+    struct Gpu {
+        std::unique_ptr<Device> device;
+        std::unique_ptr<HairRenderer> renderer; // destroyed before its device
+    };
+    using Clock = std::chrono::steady_clock;
+    auto seconds = [](Clock::time_point from) {
+        return std::chrono::duration<double>(Clock::now() - from).count();
+    };
+    StartupTimes times;
+    const Clock::time_point start = Clock::now();
+    auto opening = std::async(std::launch::async, [&]() -> Result<Gpu> {
+        DeviceOptions o;
+        o.validation = s.validate;
+        o.select = s.device;
+        auto dev = Device::create(o);
+        if (!dev)
+            return dev.error();
+        auto r = HairRenderer::create(**dev);
+        if (!r)
+            return r.error();
+        times.device = seconds(start);
+        return Gpu{std::move(*dev), std::move(*r)};
+    });
     auto content = loadContent(s, *settings);
+    times.load = seconds(start);
+    auto gpu = opening.get();
+    // The scene's errors first: they are the user's to fix, and the same
+    // whether or not this machine has a device.
     if (!content)
         return content.error();
+    if (!gpu)
+        return gpu.error();
     *settings = content->settings;
-    DeviceOptions o;
-    o.validation = s.validate;
-    o.select = s.device;
-    auto dev = Device::create(o);
-    if (!dev)
-        return dev.error();
-    auto r = HairRenderer::create(**dev);
-    if (!r)
-        return r.error();
-    Status fits = (*r)->checkVolumes(texturePointers(content->textures));
+    std::unique_ptr<Device>& dev = gpu->device;
+    std::unique_ptr<HairRenderer>& r = gpu->renderer;
+    Status fits = r->checkVolumes(texturePointers(content->textures));
     if (fits)
-        fits = (*r)->checkClusters(content->rings, *settings);
+        fits = r->checkClusters(content->rings, *settings);
     if (!fits)
         return makeError(s.scene.empty() ? s.fzt : s.scene, ": ", fits.error().message);
-    (*r)->setScene(*content);
+    const Clock::time_point uploading = Clock::now();
+    r->setScene(*content);
+    times.upload = seconds(uploading);
     if (!s.frameRange.empty()) {
         texelgen::FuzzyTexture first = content->textures[0];
         auto kept = std::make_shared<PreparedScene>(std::move(*content));
-        return Session{std::move(*dev), std::move(*r), std::move(first), std::move(kept)};
+        return Session{std::move(dev), std::move(r), std::move(first), std::move(kept), times};
     }
-    return Session{std::move(*dev), std::move(*r), std::move(content->textures[0]), nullptr};
+    return Session{std::move(dev), std::move(r), std::move(content->textures[0]), nullptr, times};
 }
 
 int fail(const std::string& msg) {

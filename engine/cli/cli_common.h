@@ -20,6 +20,13 @@ namespace vkh {
 
 // A device, the renderer on it with the content loaded, and the first
 // texture (the benchmark's fill baseline samples it).
+// Where a session's start-up went, wall seconds: loading the scene (files,
+// bakes, growth, the light grid), opening the device and compiling the
+// pipelines (beside the loading), and handing the scene to the GPU.
+struct StartupTimes {
+    double load = 0.0, device = 0.0, upload = 0.0;
+};
+
 struct Session {
     std::unique_ptr<Device> device;
     std::unique_ptr<HairRenderer> renderer;
@@ -27,6 +34,7 @@ struct Session {
     // What was loaded, kept where the command draws it again (a render's
     // frames: flags.frameRange); null otherwise.
     std::shared_ptr<PreparedScene> content;
+    StartupTimes startup;
 };
 // Loads what `flags` names into `settings` and opens a device and renderer
 // that can hold it.
@@ -43,6 +51,8 @@ Status checkContentFlags(const RenderFlags& flags);
 // not fit is lowered, with a warning; one the user asked for is an error.
 Status fitFrame(const HairRenderer& r, const RenderFlags& flags, RenderSettings& rs);
 void printStats(const FrameStats& st, const RenderSettings& r, FILE* f);
+// "start-up: scene … ms, device and pipelines … ms (beside it), upload … ms".
+void printStartup(const StartupTimes& t, FILE* f);
 // Seconds since the process started.
 double processSeconds();
 

@@ -21,7 +21,8 @@ CLI::App* addRenderCommand(CLI::App& app, RenderFlags& s) {
                      "Output image (.png: sRGB straight alpha; .exr: "
                      "linear premultiplied)")
         ->required();
-    render->add_flag("--stats", s.stats, "Print fragments, nodes, lists, buckets and pass times");
+    render->add_flag("--stats", s.stats,
+                     "Print fragments, nodes, lists, buckets, pass times and where start-up went");
     render
         ->add_option("--reference", s.reference,
                      "Render on the CPU with the reference ray marcher instead: 'slices' samples "
@@ -102,8 +103,10 @@ int runRender(const RenderFlags& s) {
                      rs->height, processSeconds());
     if (s.json)
         std::cout << jsonToPrettyString(statsJson(st, rs->width, rs->height)) << "\n";
-    else if (s.stats)
+    else if (s.stats) {
         printStats(st, *rs, stdout);
+        printStartup(session->startup, stdout);
+    }
     if (s.validate && session->device->validationMessages() > 0)
         return fail(std::to_string(session->device->validationMessages()) + " validation messages");
     return 0;

@@ -21,6 +21,7 @@
 #include <cstdio>
 #include <cstring>
 #include <deque>
+#include <future>
 
 namespace vkh {
 
@@ -370,11 +371,15 @@ HairRenderer::~HairRenderer() {
 }
 
 void HairRenderer::setScene(const PreparedScene& scene) {
+    // The meshes' levels of detail are CPU work alone (meshoptimizer), about
+    // as long as packing the atlas: they are simplified beside it.
+    auto lods = std::async(std::launch::async, [&scene] { return meshLods(scene.meshes); });
     setVolumes(texturePointers(scene.textures));
     setClusters(scene.rings);
     setShells(scene.shellVertices);
     setStrands(scene.strandPoints);
-    setMeshes(scene.meshes, scene.meshImages);
+    m_impl->mesh.setMeshes(m_dev, scene.meshes, scene.meshImages, lods.get());
+    m_impl->sceneChanged();
     setShadowVolume(&scene.shadows, scene.settings.lights);
 }
 

@@ -43,7 +43,7 @@ Result<AtlasLayout> planVolumeAtlas(const std::vector<const texelgen::FuzzyTextu
         if (tallest <= maxDimension && column < columns)
             break;
     }
-    l.nx = (column + 1) * cx, l.ny = cy, l.nz = tallest;
+    l.nx = (column + 1) * cx, l.ny = cy, l.nz = tallest, l.columnWidth = cx;
     if (l.nx > maxDimension || l.ny > maxDimension)
         return makeError(textures.size(), " fuzzy textures need ", column + 1,
                          " columns of the atlas, wider than this device's largest 3D image (",
@@ -55,6 +55,54 @@ Result<AtlasLayout> planVolumeAtlas(const std::vector<const texelgen::FuzzyTextu
     return l;
 }
 
+void packVolumeAtlas(const std::vector<const texelgen::FuzzyTexture*>& textures,
+                     const AtlasLayout& l, uint16_t* out) {
+    const uint32_t nx = l.nx, ny = l.ny, nz = l.nz, width = l.columnWidth;
+    // snorm8 tangents decode exactly as the sampler would (k / 127); halves
+    // keep them to 11 bits, below anything shading shows. Every (component,
+    // coherence) pair of snorm8s as a half, once: a conversion a texel
+    // channel was most of the upload (64 textures of a fitted groom: a sixth
+    // of a 256² render's whole process).
+    std::vector<uint16_t> half(256 * 256);
+    for (int w = 0; w < 256; ++w)
+        for (int c = 0; c < 256; ++c) {
+            const float coherence = std::max(0.0f, float(int8_t(uint8_t(w))) / 127.0f);
+            half[size_t(w) * 256 + size_t(c)] =
+                glm::packHalf1x16(coherence * std::max(-1.0f, float(int8_t(uint8_t(c))) / 127.0f));
+        }
+    // Which texture each column holds at each depth, -1 for the zeros
+    // between: the atlas is written once, row by row, in place.
+    const uint32_t columns = nx / width;
+    std::vector<int> holder(size_t(columns) * nz, -1);
+    for (size_t i = 0; i < textures.size(); ++i)
+        for (uint32_t z = 0; z < textures[i]->nz; ++z)
+            holder[size_t(l.origins[i].x / width) * nz + l.origins[i].z + z] = int(i);
+    for (uint32_t z = 0; z < nz; ++z)
+        for (uint32_t y = 0; y < ny; ++y)
+            for (uint32_t c = 0; c < columns; ++c) {
+                uint16_t* row = out + ((size_t(z) * ny + y) * nx + size_t(c) * width) * 4;
+                const int i = holder[size_t(c) * nz + z];
+                const texelgen::FuzzyTexture* t = i < 0 ? nullptr : textures[size_t(i)];
+                if (!t || y >= t->ny) {
+                    std::fill_n(row, size_t(width) * 4, uint16_t(0));
+                    continue;
+                }
+                std::fill_n(row, 4, uint16_t(0));
+                uint16_t* texel = row + 4;
+                const size_t src0 = (size_t(z - l.origins[size_t(i)].z) * t->ny + y) * t->nx;
+                for (uint32_t x = 0; x < t->nx; ++x, texel += 4) {
+                    const size_t src = src0 + x;
+                    // The tangent scaled by its coherence (w): filtered, its
+                    // length still says how parallel the hair is there.
+                    const uint16_t* h = &half[size_t(uint8_t(t->tangent[src][3])) * 256];
+                    for (int k = 0; k < 3; ++k)
+                        texel[k] = h[uint8_t(t->tangent[src][size_t(k)])];
+                    texel[3] = t->density[src];
+                }
+                std::fill_n(texel, size_t(width - 1 - t->nx) * 4, uint16_t(0));
+            }
+}
+
 VolumeAtlas uploadVolumeAtlas(Device& dev,
                               const std::vector<const texelgen::FuzzyTexture*>& textures) {
     VolumeAtlas a;
@@ -63,42 +111,21 @@ VolumeAtlas uploadVolumeAtlas(Device& dev,
     VKH_ASSERT(bool(planned)); // HairRenderer::checkVolumes
     const AtlasLayout& l = *planned;
     const uint32_t nx = l.nx, ny = l.ny, nz = l.nz;
-    // snorm8 tangents decode exactly as the sampler would (k / 127); halves
-    // keep them to 11 bits, below anything shading shows.
-    std::vector<uint16_t> packed(size_t(nx) * ny * nz * 4, 0);
-    // Every (component, coherence) pair of snorm8s as a half, once: a
-    // conversion a texel channel was most of this upload (64 textures of a
-    // fitted groom: a sixth of a 256² render's whole process).
-    std::vector<uint16_t> half(256 * 256);
-    for (int w = 0; w < 256; ++w)
-        for (int c = 0; c < 256; ++c) {
-            const float coherence = std::max(0.0f, float(int8_t(uint8_t(w))) / 127.0f);
-            half[size_t(w) * 256 + size_t(c)] =
-                glm::packHalf1x16(coherence * std::max(-1.0f, float(int8_t(uint8_t(c))) / 127.0f));
-        }
     for (size_t i = 0; i < textures.size(); ++i) {
-        const texelgen::FuzzyTexture* t = textures[i];
         const glm::uvec3 o = l.origins[i];
-        for (uint32_t z = 0; z < t->nz; ++z)
-            for (uint32_t y = 0; y < t->ny; ++y)
-                for (uint32_t x = 0; x < t->nx; ++x) {
-                    size_t src = (size_t(z) * t->ny + y) * t->nx + x;
-                    size_t dst = ((size_t(o.z + z) * ny + y) * nx + o.x + x) * 4;
-                    // The tangent scaled by its coherence (w): filtered, its
-                    // length still says how parallel the hair is there.
-                    const uint16_t* row = &half[size_t(uint8_t(t->tangent[src][3])) * 256];
-                    for (int c = 0; c < 3; ++c)
-                        packed[dst + size_t(c)] = row[uint8_t(t->tangent[src][size_t(c)])];
-                    packed[dst + 3] = t->density[src];
-                }
-        a.slots.push_back({float(t->nx) / float(nx), float(t->ny) / float(ny),
-                           float(o.z) / float(nz), float(t->nz) / float(nz)});
+        a.slots.push_back({float(textures[i]->nx) / float(nx), float(textures[i]->ny) / float(ny),
+                           float(o.z) / float(nz), float(textures[i]->nz) / float(nz)});
         a.origins.push_back({float(o.x) / float(nx), 0.0f, 0.0f, 0.0f});
     }
-    a.inverseSize = glm::vec4(1.0f / float(nx), 1.0f / float(ny), 1.0f / float(nz), 0.0f);
     a.image = Image::create(dev, VK_IMAGE_TYPE_3D, {nx, ny, nz}, VK_FORMAT_R16G16B16A16_SFLOAT,
                             VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
-    uploadImage(dev, a.image, packed.data(), packed.size() * 2);
+    // Packed straight into the staging memory: a packed copy first, zeroed,
+    // then copied, was half of the upload for a fitted groom's 64 textures,
+    // most of it in page faults.
+    uploadImage(dev, a.image, size_t(l.bytes()), [&](void* texels) {
+        packVolumeAtlas(textures, l, static_cast<uint16_t*>(texels));
+    });
+    a.inverseSize = glm::vec4(1.0f / float(nx), 1.0f / float(ny), 1.0f / float(nz), 0.0f);
     a.firstResolution = {textures[0]->nx, textures[0]->ny, textures[0]->nz};
     return a;
 }

@@ -24,6 +24,7 @@ namespace vkh {
 struct AtlasLayout {
     std::vector<glm::uvec3> origins;
     uint32_t nx = 0, ny = 0, nz = 0;
+    uint32_t columnWidth = 0; // texels: the widest texture and a texel of zeros either side
     uint64_t bytes() const { return uint64_t(nx) * ny * nz * 8; } // RGBA16F
 };
 
@@ -31,6 +32,12 @@ struct AtlasLayout {
 // a side and maxBytes in all; an error saying which limit and what to do.
 Result<AtlasLayout> planVolumeAtlas(const std::vector<const texelgen::FuzzyTexture*>& textures,
                                     uint32_t maxDimension, uint64_t maxBytes);
+
+// Writes the atlas `l` plans for `textures` into `out` (l.bytes() of it,
+// RGBA16F texels, x fastest): each texel's tangent scaled by its coherence
+// and its density, zeros everywhere else. Every byte of `out` is written.
+void packVolumeAtlas(const std::vector<const texelgen::FuzzyTexture*>& textures,
+                     const AtlasLayout& l, uint16_t* out);
 
 struct VolumeAtlas {
     Image image;

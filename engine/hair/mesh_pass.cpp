@@ -39,8 +39,21 @@ Result<MeshPass> MeshPass::create(Device& device) {
     return p;
 }
 
+std::vector<MeshLodChain> meshLods(const std::vector<MeshPrimitive>& meshes) {
+    std::vector<MeshLodChain> lods;
+    for (const MeshPrimitive& p : meshes)
+        lods.push_back(buildMeshLods(p.positions, p.indices));
+    return lods;
+}
+
 void MeshPass::setMeshes(Device& dev, const std::vector<MeshPrimitive>& meshes,
                          const std::vector<MeshImage>& images) {
+    setMeshes(dev, meshes, images, meshLods(meshes));
+}
+
+void MeshPass::setMeshes(Device& dev, const std::vector<MeshPrimitive>& meshes,
+                         const std::vector<MeshImage>& images, std::vector<MeshLodChain> lods) {
+    VKH_ASSERT_EQ(lods.size(), meshes.size());
     dev.waitIdle();
     std::vector<gpu::MeshVertex> verts;
     std::vector<uint32_t> indices;
@@ -61,7 +74,8 @@ void MeshPass::setMeshes(Device& dev, const std::vector<MeshPrimitive>& meshes,
             addTexture(images[i].width, images[i].height, images[i].rgba.data());
             slotOf[i] = uint32_t(m_textures.size() - 1);
         }
-    for (const MeshPrimitive& p : meshes) {
+    for (size_t m = 0; m < meshes.size(); ++m) {
+        const MeshPrimitive& p = meshes[m];
         const uint32_t base = uint32_t(verts.size());
         m_vertexCounts.push_back(uint32_t(p.positions.size()));
         const bool textured = p.baseColorImage >= 0 && size_t(p.baseColorImage) < images.size() &&
@@ -71,9 +85,8 @@ void MeshPass::setMeshes(Device& dev, const std::vector<MeshPrimitive>& meshes,
             glm::vec2 uv = textured ? p.uvs[i] : glm::vec2(0.0f);
             verts.push_back({glm::vec4(p.positions[i], uv.x), glm::vec4(p.normals[i], uv.y)});
         }
-        Draw d{buildMeshLods(p.positions, p.indices), p.baseColor,
-               textured ? slotOf[size_t(p.baseColorImage)] : 0u, p.hairRegion,
-               uint32_t(m_vertexCounts.size() - 1)};
+        Draw d{std::move(lods[m]), p.baseColor, textured ? slotOf[size_t(p.baseColorImage)] : 0u,
+               p.hairRegion, uint32_t(m_vertexCounts.size() - 1)};
         if (d.lods.levels.empty())
             continue;
         for (MeshLodLevel& lv : d.lods.levels)

@@ -20,11 +20,18 @@
 
 namespace vkh {
 
+// buildMeshLods for each primitive, in order.
+std::vector<MeshLodChain> meshLods(const std::vector<MeshPrimitive>& meshes);
+
 class MeshPass {
   public:
     static Result<MeshPass> create(Device& dev);
     void setMeshes(Device& dev, const std::vector<MeshPrimitive>& meshes,
                    const std::vector<MeshImage>& images);
+    // The same with each primitive's levels of detail already built
+    // (meshLods(meshes), perhaps on another thread: it is CPU work alone).
+    void setMeshes(Device& dev, const std::vector<MeshPrimitive>& meshes,
+                   const std::vector<MeshImage>& images, std::vector<MeshLodChain> lods);
     // The meshes last set, moved (the same primitives, vertex for vertex,
     // with new positions and normals: an animation's frame): the vertices
     // rewritten in place, the levels of detail kept, their spheres remade.

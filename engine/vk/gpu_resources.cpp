@@ -94,8 +94,13 @@ void memoryBarrier(VkCommandBuffer cmd, VkPipelineStageFlags2 srcStage, VkAccess
 }
 
 void uploadImage(Device& dev, const Image& image, const void* data, size_t bytes) {
+    uploadImage(dev, image, bytes, [&](void* texels) { std::memcpy(texels, data, bytes); });
+}
+
+void uploadImage(Device& dev, const Image& image, size_t bytes,
+                 const std::function<void(void* texels)>& fill) {
     Buffer staging = Buffer::create(dev, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, kHostVisible);
-    std::memcpy(staging.mapped(), data, bytes);
+    fill(staging.mapped());
     VkCommandBuffer cmd = dev.beginCommands();
     transitionImage(cmd, image.get(), VK_IMAGE_LAYOUT_UNDEFINED,
                     VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, 0,

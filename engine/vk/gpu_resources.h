@@ -10,6 +10,7 @@
 #include "engine/vk/vk_handles.h"
 
 #include <cstddef>
+#include <functional>
 #include <vulkan/vulkan.h>
 
 namespace vkh {
@@ -65,5 +66,11 @@ void memoryBarrier(VkCommandBuffer cmd, VkPipelineStageFlags2 srcStage, VkAccess
 // Copies tightly packed texels into the image through a staging buffer and
 // leaves it in SHADER_READ_ONLY_OPTIMAL. Waits for completion.
 void uploadImage(Device& dev, const Image& image, const void* data, size_t bytes);
+// The same, with `fill` writing the texels straight into the staging memory
+// (`bytes` of it, contents undefined before): a large image is then built in
+// place rather than built, then copied.
+//   uploadImage(dev, atlas, bytes, [&](void* texels) { pack(texels); });
+void uploadImage(Device& dev, const Image& image, size_t bytes,
+                 const std::function<void(void* texels)>& fill);
 
 } // namespace vkh
