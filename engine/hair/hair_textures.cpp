@@ -56,7 +56,9 @@ Result<AtlasLayout> planVolumeAtlas(const std::vector<const texelgen::FuzzyTextu
 }
 
 void packVolumeAtlas(const std::vector<const texelgen::FuzzyTexture*>& textures,
-                     const AtlasLayout& l, uint16_t* out) {
+                     const AtlasLayout& l, void* out, TexelPitch pitch) {
+    if (pitch.row == 0)
+        pitch = {size_t(l.nx) * 8, size_t(l.nx) * l.ny * 8};
     const uint32_t nx = l.nx, ny = l.ny, nz = l.nz, width = l.columnWidth;
     // snorm8 tangents decode exactly as the sampler would (k / 127); halves
     // keep them to 11 bits, below anything shading shows. Every (component,
@@ -80,7 +82,9 @@ void packVolumeAtlas(const std::vector<const texelgen::FuzzyTexture*>& textures,
     for (uint32_t z = 0; z < nz; ++z)
         for (uint32_t y = 0; y < ny; ++y)
             for (uint32_t c = 0; c < columns; ++c) {
-                uint16_t* row = out + ((size_t(z) * ny + y) * nx + size_t(c) * width) * 4;
+                uint16_t* row = reinterpret_cast<uint16_t*>(static_cast<uint8_t*>(out) +
+                                                            z * pitch.slice + y * pitch.row) +
+                                size_t(c) * width * 4;
                 const int i = holder[size_t(c) * nz + z];
                 const texelgen::FuzzyTexture* t = i < 0 ? nullptr : textures[size_t(i)];
                 if (!t || y >= t->ny) {
@@ -117,14 +121,13 @@ VolumeAtlas uploadVolumeAtlas(Device& dev,
                            float(o.z) / float(nz), float(textures[i]->nz) / float(nz)});
         a.origins.push_back({float(o.x) / float(nx), 0.0f, 0.0f, 0.0f});
     }
-    a.image = Image::create(dev, VK_IMAGE_TYPE_3D, {nx, ny, nz}, VK_FORMAT_R16G16B16A16_SFLOAT,
-                            VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
-    // Packed straight into the staging memory: a packed copy first, zeroed,
-    // then copied, was half of the upload for a fitted groom's 64 textures,
-    // most of it in page faults.
-    uploadImage(dev, a.image, size_t(l.bytes()), [&](void* texels) {
-        packVolumeAtlas(textures, l, static_cast<uint16_t*>(texels));
-    });
+    // Packed where the texels lie (the image itself on lavapipe, else the
+    // staging memory): a packed copy first, zeroed, then copied, then copied
+    // again into the image, touched the atlas's bytes three times, and on
+    // this project's VM a first touch of memory is what costs.
+    a.image = createFilledImage(
+        dev, VK_IMAGE_TYPE_3D, {nx, ny, nz}, VK_FORMAT_R16G16B16A16_SFLOAT, 8,
+        [&](void* texels, TexelPitch pitch) { packVolumeAtlas(textures, l, texels, pitch); });
     a.inverseSize = glm::vec4(1.0f / float(nx), 1.0f / float(ny), 1.0f / float(nz), 0.0f);
     a.firstResolution = {textures[0]->nx, textures[0]->ny, textures[0]->nz};
     return a;

@@ -33,11 +33,12 @@ struct AtlasLayout {
 Result<AtlasLayout> planVolumeAtlas(const std::vector<const texelgen::FuzzyTexture*>& textures,
                                     uint32_t maxDimension, uint64_t maxBytes);
 
-// Writes the atlas `l` plans for `textures` into `out` (l.bytes() of it,
-// RGBA16F texels, x fastest): each texel's tangent scaled by its coherence
-// and its density, zeros everywhere else. Every byte of `out` is written.
+// Writes the atlas `l` plans for `textures` into `out`: RGBA16F texels, x
+// fastest, rows and slices `pitch` bytes apart (zero: tightly packed,
+// l.bytes() in all); each texel's tangent scaled by its coherence and its
+// density, zeros everywhere else. Every texel is written, no padding byte.
 void packVolumeAtlas(const std::vector<const texelgen::FuzzyTexture*>& textures,
-                     const AtlasLayout& l, uint16_t* out);
+                     const AtlasLayout& l, void* out, TexelPitch pitch = {});
 
 struct VolumeAtlas {
     Image image;

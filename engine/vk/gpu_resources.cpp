@@ -26,8 +26,8 @@ Buffer Buffer::create(const Device& dev, VkDeviceSize size, VkBufferUsageFlags u
     return b;
 }
 
-Image Image::create(const Device& dev, VkImageType type, VkExtent3D extent, VkFormat format,
-                    VkImageUsageFlags usage, VkImageAspectFlags aspect) {
+Image Image::make(const Device& dev, VkImageType type, VkExtent3D extent, VkFormat format,
+                  VkImageUsageFlags usage, VkImageAspectFlags aspect, bool linear) {
     Image im;
     VkImageCreateInfo ci{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
     ci.imageType = type;
@@ -36,16 +36,25 @@ Image Image::create(const Device& dev, VkImageType type, VkExtent3D extent, VkFo
     ci.mipLevels = 1;
     ci.arrayLayers = 1;
     ci.samples = VK_SAMPLE_COUNT_1_BIT;
-    ci.tiling = VK_IMAGE_TILING_OPTIMAL;
+    ci.tiling = linear ? VK_IMAGE_TILING_LINEAR : VK_IMAGE_TILING_OPTIMAL;
     ci.usage = usage;
-    ci.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+    ci.initialLayout = linear ? VK_IMAGE_LAYOUT_PREINITIALIZED : VK_IMAGE_LAYOUT_UNDEFINED;
     VkImage raw = VK_NULL_HANDLE;
     VK_CHECK(vkCreateImage(dev.device(), &ci, nullptr, &raw));
     im.m_image = UniqueImage(dev.device(), raw);
     VkMemoryRequirements req;
     vkGetImageMemoryRequirements(dev.device(), raw, &req);
-    im.m_memory = dev.allocate(req, kDeviceLocal);
+    im.m_memory = dev.allocate(req, linear ? kHostVisible : kDeviceLocal);
     VK_CHECK(vkBindImageMemory(dev.device(), raw, im.m_memory.get(), 0));
+    if (linear) {
+        VkImageSubresource sub{aspect, 0, 0};
+        VkSubresourceLayout layout;
+        vkGetImageSubresourceLayout(dev.device(), raw, &sub, &layout);
+        void* base = nullptr;
+        VK_CHECK(vkMapMemory(dev.device(), im.m_memory.get(), 0, VK_WHOLE_SIZE, 0, &base));
+        im.m_mapped = static_cast<uint8_t*>(base) + layout.offset;
+        im.m_pitch = {size_t(layout.rowPitch), size_t(layout.depthPitch)};
+    }
     VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
     vi.image = raw;
     vi.viewType = type == VK_IMAGE_TYPE_3D ? VK_IMAGE_VIEW_TYPE_3D : VK_IMAGE_VIEW_TYPE_2D;
@@ -57,6 +66,16 @@ Image Image::create(const Device& dev, VkImageType type, VkExtent3D extent, VkFo
     im.m_extent = extent;
     im.m_format = format;
     return im;
+}
+
+Image Image::create(const Device& dev, VkImageType type, VkExtent3D extent, VkFormat format,
+                    VkImageUsageFlags usage, VkImageAspectFlags aspect) {
+    return make(dev, type, extent, format, usage, aspect, false);
+}
+
+Image Image::createLinear(const Device& dev, VkImageType type, VkExtent3D extent, VkFormat format,
+                          VkImageUsageFlags usage) {
+    return make(dev, type, extent, format, usage, VK_IMAGE_ASPECT_COLOR_BIT, true);
 }
 
 void transitionImage(VkCommandBuffer cmd, VkImage image, VkImageLayout from, VkImageLayout to,
@@ -117,6 +136,38 @@ void uploadImage(Device& dev, const Image& image, size_t bytes,
                         VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                     VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
     dev.submitAndWait(cmd);
+}
+
+Image createFilledImage(Device& dev, VkImageType type, VkExtent3D extent, VkFormat format,
+                        size_t texelBytes,
+                        const std::function<void(void* texels, TexelPitch pitch)>& fill) {
+    const VkImageUsageFlags usage = VK_IMAGE_USAGE_SAMPLED_BIT;
+    VkImageFormatProperties fp{};
+    const bool linear = dev.properties().deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU &&
+                        vkGetPhysicalDeviceImageFormatProperties(dev.physical(), format, type,
+                                                                 VK_IMAGE_TILING_LINEAR, usage, 0,
+                                                                 &fp) == VK_SUCCESS &&
+                        extent.width <= fp.maxExtent.width &&
+                        extent.height <= fp.maxExtent.height && extent.depth <= fp.maxExtent.depth;
+    if (!linear) {
+        const TexelPitch tight{extent.width * texelBytes,
+                               size_t(extent.width) * extent.height * texelBytes};
+        Image im =
+            Image::create(dev, type, extent, format, usage | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
+        uploadImage(dev, im, tight.slice * extent.depth,
+                    [&](void* texels) { fill(texels, tight); });
+        return im;
+    }
+    Image im = Image::createLinear(dev, type, extent, format, usage);
+    fill(im.mapped(), im.pitch());
+    VkCommandBuffer cmd = dev.beginCommands();
+    transitionImage(
+        cmd, im.get(), VK_IMAGE_LAYOUT_PREINITIALIZED, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+        VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_WRITE_BIT,
+        VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+        VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+    dev.submitAndWait(cmd);
+    return im;
 }
 
 } // namespace vkh

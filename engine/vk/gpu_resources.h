@@ -35,23 +35,38 @@ class Buffer {
     void* m_mapped = nullptr;
 };
 
+// Where an image's texels lie in memory, in bytes from the first.
+struct TexelPitch {
+    size_t row = 0, slice = 0;
+};
+
 class Image {
   public:
     Image() = default;
     static Image create(const Device& dev, VkImageType type, VkExtent3D extent, VkFormat format,
                         VkImageUsageFlags usage,
                         VkImageAspectFlags aspect = VK_IMAGE_ASPECT_COLOR_BIT);
+    // Linear tiling in host-visible memory, mapped, PREINITIALIZED: for
+    // texels written in place (createFilledImage). Check support first.
+    static Image createLinear(const Device& dev, VkImageType type, VkExtent3D extent,
+                              VkFormat format, VkImageUsageFlags usage);
+    void* mapped() const { return m_mapped; } // linear images only
+    TexelPitch pitch() const { return m_pitch; }
     VkImage get() const { return m_image.get(); }
     VkImageView view() const { return m_view.get(); }
     VkExtent3D extent() const { return m_extent; }
     VkFormat format() const { return m_format; }
 
   private:
+    static Image make(const Device& dev, VkImageType type, VkExtent3D extent, VkFormat format,
+                      VkImageUsageFlags usage, VkImageAspectFlags aspect, bool linear);
     UniqueImage m_image;
     UniqueMemory m_memory;
     UniqueImageView m_view;
     VkExtent3D m_extent{};
     VkFormat m_format = VK_FORMAT_UNDEFINED;
+    void* m_mapped = nullptr;
+    TexelPitch m_pitch;
 };
 
 // Records a layout transition of a whole colour (or depth) image.
@@ -72,5 +87,16 @@ void uploadImage(Device& dev, const Image& image, const void* data, size_t bytes
 //   uploadImage(dev, atlas, bytes, [&](void* texels) { pack(texels); });
 void uploadImage(Device& dev, const Image& image, size_t bytes,
                  const std::function<void(void* texels)>& fill);
+
+// A sampled image whose texels `fill` writes where they lie: on a CPU device
+// (lavapipe) with linear tiling straight into the image's own memory, with
+// no staging copy (memory there is memory, and a first touch of it is what
+// costs); elsewhere, or where linear tiling cannot hold the image, through
+// a tightly packed staging buffer. Left in SHADER_READ_ONLY_OPTIMAL.
+//   Image vol = createFilledImage(dev, VK_IMAGE_TYPE_3D, ext, format, 8,
+//                                 [&](void* texels, TexelPitch p) { pack(texels, p); });
+Image createFilledImage(Device& dev, VkImageType type, VkExtent3D extent, VkFormat format,
+                        size_t texelBytes,
+                        const std::function<void(void* texels, TexelPitch pitch)>& fill);
 
 } // namespace vkh

@@ -357,7 +357,7 @@ fi
 "$vkhair" render --fzt "$tmp/w.fzt" -o "$tmp/nodir/x.png" --size 16x16 --validate 2>"$tmp/err"
 if grep -q "nodir/x.png" "$tmp/err" && ! grep -q "\.tmp-" "$tmp/err"; then ok; else bad "temp name in error: $(cat "$tmp/err")"; fi
 # Memory running out is a message and exit 1, not an abort (issue #26): a
-# 256³ texture under a 1.5 GB address-space cap. Not under AddressSanitizer,
+# 256³ texture at 1024² under a 1.4 GB address-space cap. Not under AddressSanitizer,
 # whose shadow memory needs more address space than any cap leaves.
 if ldd "$vkhair" | grep -q libasan; then
   echo "skip: host out-of-memory under ulimit -v (an AddressSanitizer build)"
@@ -373,7 +373,9 @@ PY2
   # memory is host memory too), depends on how much address space the loaded
   # libraries take: either is a message naming what to lower, exit 1.
   rm -rf "$tmp/out" && mkdir -p "$tmp/out"
-  prlimit --as=1500000000 "$vkhair" render "$tmp/bigtex.json" -o "$tmp/out/x.png" 2>"$tmp/err"
+  # It needs about 1.8 GB of address space (at 256² it fits since the atlas
+  # is written in place on lavapipe).
+  prlimit --as=1400000000 "$vkhair" render "$tmp/bigtex.json" -o "$tmp/out/x.png" --size 1024x1024 2>"$tmp/err"
   rc=$?
   if [ "$rc" -eq 1 ] && [ -z "$(ls -A "$tmp/out")" ] &&
      { grep -qF "vkhair render: out of host memory: the input asks for more than this machine can allocate; lower --size" "$tmp/err" ||
