@@ -136,6 +136,70 @@ TEST(StrandExport, StrandsHoldTheHairTheClusterShadowsWith) {
     }
 }
 
+// Tiles across (tilesAcross): every texture strand in each, the texture's t
+// over 1/across of the square, mirrored in every other tile as the append
+// pass fetches it. With two, the strands' roots are the mirror images of
+// each other across the plane of the axis and the frame's normal (t → 1 − t
+// is θ → −θ about the contour); with one they are not (a random texture).
+// And a material's density scale thickens the strands as it does the hair.
+TEST(StrandExport, TilesAcrossHoldEveryStrandMirroredAndDensityScaleThickens) {
+    auto roots = [](const StrandModel& m) {
+        std::vector<glm::dvec3> r;
+        const std::vector<size_t> first = m.firstPoints();
+        for (size_t s = 0; s < m.strands(); ++s)
+            if (m.points[first[s]].y > 1.0f - 1e-5f) // starts at the cluster's root
+                r.push_back(glm::dvec3(m.points[first[s]]));
+        return r;
+    };
+    auto mirrored = [](const std::vector<glm::dvec3>& r, const Frame& f) {
+        size_t matched = 0;
+        for (const glm::dvec3& p : r) {
+            const glm::dvec3 q = p - 2.0 * glm::dot(p - f.origin, f.binormal) * f.binormal;
+            for (const glm::dvec3& o : r)
+                if (glm::length(o - q) < 1e-5) {
+                    ++matched;
+                    break;
+                }
+        }
+        return double(matched) / double(std::max<size_t>(1, r.size()));
+    };
+    const PreparedScene one = straightCluster("repeat", 0.25);
+    const PreparedScene two = straightCluster("repeat", 0.25, R"(, "tilesAcross": 2)");
+    StrandExportStats st1, st2;
+    auto m1 = exportSceneStrands(one, {}, &st1);
+    auto m2 = exportSceneStrands(two, {}, &st2);
+    ASSERT_TRUE(m1 && m2);
+    EXPECT_EQ(m2->strands(), 2 * m1->strands());
+    const Frame f = GeneralizedCylinder(two.clusters[0].shape).frameAt(0.0);
+    const std::vector<glm::dvec3> r1 = roots(*m1), r2 = roots(*m2);
+    ASSERT_GT(r1.size(), 20u);
+    EXPECT_EQ(r2.size(), 2 * r1.size());
+    EXPECT_EQ(mirrored(r2, f), 1.0);
+    EXPECT_LT(mirrored(r1, f), 0.5);
+    // Σ width × length against the shadow grid's ∫σ dV, which honours the
+    // density scale: within 3% for both, and the scaled twice the other.
+    auto held = [](const StrandModel& m) {
+        const std::vector<size_t> first = m.firstPoints();
+        double h = 0.0;
+        for (size_t s = 0; s < m.strands(); ++s)
+            for (size_t k = first[s]; k + 1 < first[s] + m.counts[s]; ++k)
+                h += 0.5 * double(m.thickness[k] + m.thickness[k + 1]) *
+                     double(glm::length(m.points[k + 1] - m.points[k]));
+        return h;
+    };
+    const PreparedScene dense = straightCluster("repeat", 0.25, R"(, "densityScale": 2)");
+    auto md = exportSceneStrands(dense, {});
+    ASSERT_TRUE(md);
+    for (const auto& [scene, m] : {std::pair{&two, &*m2}, std::pair{&dense, &*md}}) {
+        const ShadowVolume v = sceneShadowVolume(*scene, {}, {});
+        double cast = 0.0;
+        for (float sigma : v.sigma)
+            cast += double(sigma) * v.voxel * v.voxel * v.voxel;
+        EXPECT_NEAR(held(*m) / cast, 1.0, 0.03);
+    }
+    EXPECT_NEAR(held(*md) / held(*m1), 2.0, 1e-4);
+}
+
 // A repeat length so small that the tiles along a cluster would make more
 // points than an export writes is refused before anything is allocated, with
 // the cluster and the fix named (issue #26: 1e-4 aborted on bad_alloc at

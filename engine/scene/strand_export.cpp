@@ -103,6 +103,7 @@ Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
         double perTile = 0.0;
         for (const auto& line : sampled[scene.clusterTextures[ci]].lines)
             perTile += double(line.size());
+        perTile *= double(std::clamp(c.attributes.tilesAcross, 1, 16));
         const double own = tiles * perTile;
         if (!std::isfinite(tiles) || tiles > double(options.maxPoints) ||
             !(own <= double(options.maxPoints)))
@@ -142,8 +143,14 @@ Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
         // at its own u, drawn so that the share still running at u is that
         // fade, and starts likewise.
         const double rootFade = clusterRootFade(c);
-        std::vector<double> uStart(lines.lines.size()), uEnd(lines.lines.size());
-        for (size_t li = 0; li < lines.lines.size(); ++li) {
+        // Tiles across the cross-section (tilesAcross), mirrored as the
+        // append pass fetches them: the texture's t runs over 1/across of
+        // the square in each, reversed in every other one. Each holds every
+        // texture strand, with ends of its own.
+        const int across = std::clamp(a.tilesAcross, 1, 16);
+        const size_t nLines = lines.lines.size();
+        std::vector<double> uStart(nLines * size_t(across)), uEnd(nLines * size_t(across));
+        for (size_t li = 0; li < uStart.size(); ++li) {
             uEnd[li] = 1.0 - kTipFade + kTipFade * inverseSmoothstep(hashUniform(ci, 2 * li));
             uStart[li] = rootFade * inverseSmoothstep(hashUniform(ci, 2 * li + 1));
         }
@@ -151,7 +158,9 @@ Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
         for (int k = int(std::floor(r0)); k < int(std::ceil(r1)); ++k) {
             ++st.tiles;
             const bool flip = a.tiling == HairAttributes::Tiling::kMirror && (k & 1);
-            for (size_t li = 0; li < lines.lines.size(); ++li) {
+            for (size_t ai = 0; ai < uStart.size(); ++ai) {
+                const size_t li = ai % nLines;
+                const int tileAcross = int(ai / nLines);
                 const auto& line = lines.lines[li];
                 std::vector<glm::vec3> pts;
                 std::vector<float> widths;
@@ -173,7 +182,9 @@ Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
                     return once ? r : (r - r0) / (r1 - r0);
                 };
                 auto add = [&](const glm::dvec3& p, double u) {
-                    const glm::dvec2 d(p.x - 0.5, p.y - 0.5);
+                    const double ty =
+                        (double(tileAcross) + (tileAcross & 1 ? 1.0 - p.y : p.y)) / double(across);
+                    const glm::dvec2 d(p.x - 0.5, ty - 0.5);
                     const double rho =
                         std::min(1.0, 2.0 * std::max(std::fabs(d.x), std::fabs(d.y)));
                     const glm::dvec3 o = g.frameAt(u).origin;
@@ -187,7 +198,7 @@ Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
                 // The strand runs over [lo, hi] of the cluster: a segment
                 // that crosses an end is cut there (u is linear in the
                 // texture's z within a tile), not at its last point inside.
-                const double lo = std::max(0.0, uStart[li]), hi = std::min(1.0, uEnd[li]);
+                const double lo = std::max(0.0, uStart[ai]), hi = std::min(1.0, uEnd[ai]);
                 double u0 = 0.0;
                 for (size_t j = 0; j < line.size(); ++j) {
                     const double u = uOf(line[j]);
@@ -224,7 +235,10 @@ Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
             for (size_t j = i; j + 1 < i + m.counts[s]; ++j)
                 held += 0.5 * double(m.thickness[j] + m.thickness[j + 1]) *
                         double(glm::length(m.points[j + 1] - m.points[j]));
-        const double want = clusterHairVolume(c, lines.meanDensity, double(tex.nx));
+        // The material's density scale thickens the cluster's hair in the
+        // renderer (and its shadow), so it thickens its strands too.
+        const double want =
+            a.shading.densityScale * clusterHairVolume(c, lines.meanDensity, double(tex.nx));
         const float scale = held > 0.0 ? float(want / held) : 0.0f;
         for (size_t i = firstPoint; i < m.thickness.size(); ++i)
             m.thickness[i] *= scale;
