@@ -64,7 +64,8 @@ gtest_discover_tests(fit_tests DISCOVERY_TIMEOUT 60)
 
 # GPU tests (engine_fixture.h: one lavapipe device, validation on).
 add_executable(engine_tests engine_reference_test.cpp engine_lists_test.cpp engine_mesh_test.cpp
-               engine_cluster_test.cpp engine_strand_test.cpp engine_progressive_test.cpp)
+               engine_cluster_test.cpp engine_strand_test.cpp engine_progressive_test.cpp
+               engine_upload_test.cpp)
 target_link_libraries(engine_tests PRIVATE vkhair_engine vkhair_reference GTest::gtest_main vkhair_warnings)
 target_compile_definitions(engine_tests PRIVATE VKHAIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Lavapipe only, so golden images do not depend on which GPU a machine has.

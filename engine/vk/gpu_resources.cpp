@@ -140,15 +140,16 @@ void uploadImage(Device& dev, const Image& image, size_t bytes,
 
 Image createFilledImage(Device& dev, VkImageType type, VkExtent3D extent, VkFormat format,
                         size_t texelBytes,
-                        const std::function<void(void* texels, TexelPitch pitch)>& fill) {
-    const VkImageUsageFlags usage = VK_IMAGE_USAGE_SAMPLED_BIT;
+                        const std::function<void(void* texels, TexelPitch pitch)>& fill,
+                        VkImageUsageFlags extraUsage, FillPath path) {
+    const VkImageUsageFlags usage = VK_IMAGE_USAGE_SAMPLED_BIT | extraUsage;
     VkImageFormatProperties fp{};
-    const bool linear = dev.properties().deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU &&
-                        vkGetPhysicalDeviceImageFormatProperties(dev.physical(), format, type,
-                                                                 VK_IMAGE_TILING_LINEAR, usage, 0,
-                                                                 &fp) == VK_SUCCESS &&
-                        extent.width <= fp.maxExtent.width &&
-                        extent.height <= fp.maxExtent.height && extent.depth <= fp.maxExtent.depth;
+    const bool linear =
+        path == FillPath::kAuto && dev.properties().deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU &&
+        vkGetPhysicalDeviceImageFormatProperties(
+            dev.physical(), format, type, VK_IMAGE_TILING_LINEAR, usage, 0, &fp) == VK_SUCCESS &&
+        extent.width <= fp.maxExtent.width && extent.height <= fp.maxExtent.height &&
+        extent.depth <= fp.maxExtent.depth;
     if (!linear) {
         const TexelPitch tight{extent.width * texelBytes,
                                size_t(extent.width) * extent.height * texelBytes};
@@ -168,6 +169,31 @@ Image createFilledImage(Device& dev, VkImageType type, VkExtent3D extent, VkForm
         VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
     dev.submitAndWait(cmd);
     return im;
+}
+
+std::vector<uint8_t> downloadImage(Device& dev, const Image& image, size_t texelBytes) {
+    const VkExtent3D e = image.extent();
+    const size_t bytes = size_t(e.width) * e.height * e.depth * texelBytes;
+    Buffer readback = Buffer::create(dev, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, kHostVisible);
+    VkCommandBuffer cmd = dev.beginCommands();
+    transitionImage(cmd, image.get(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                    VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                    VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
+                    VK_ACCESS_2_TRANSFER_READ_BIT);
+    VkBufferImageCopy region{};
+    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    region.imageExtent = e;
+    vkCmdCopyImageToBuffer(cmd, image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback.get(),
+                           1, &region);
+    transitionImage(cmd, image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                    VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
+                    VK_ACCESS_2_TRANSFER_READ_BIT, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                    VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+    memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                  VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
+    dev.submitAndWait(cmd);
+    const auto* p = static_cast<const uint8_t*>(readback.mapped());
+    return std::vector<uint8_t>(p, p + bytes);
 }
 
 } // namespace vkh

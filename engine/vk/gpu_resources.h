@@ -11,6 +11,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <vector>
 #include <vulkan/vulkan.h>
 
 namespace vkh {
@@ -95,8 +96,17 @@ void uploadImage(Device& dev, const Image& image, size_t bytes,
 // a tightly packed staging buffer. Left in SHADER_READ_ONLY_OPTIMAL.
 //   Image vol = createFilledImage(dev, VK_IMAGE_TYPE_3D, ext, format, 8,
 //                                 [&](void* texels, TexelPitch p) { pack(texels, p); });
+// `extraUsage` adds to SAMPLED; kStaged always stages (tests of that path
+// on lavapipe).
+enum class FillPath { kAuto, kStaged };
 Image createFilledImage(Device& dev, VkImageType type, VkExtent3D extent, VkFormat format,
                         size_t texelBytes,
-                        const std::function<void(void* texels, TexelPitch pitch)>& fill);
+                        const std::function<void(void* texels, TexelPitch pitch)>& fill,
+                        VkImageUsageFlags extraUsage = 0, FillPath path = FillPath::kAuto);
+
+// An image's texels, tightly packed (texelBytes each, x fastest), read back
+// through a buffer: for tests. The image must have TRANSFER_SRC usage and be
+// in SHADER_READ_ONLY_OPTIMAL, where it is left. Waits for completion.
+std::vector<uint8_t> downloadImage(Device& dev, const Image& image, size_t texelBytes);
 
 } // namespace vkh
