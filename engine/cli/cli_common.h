@@ -18,8 +18,6 @@
 
 namespace vkh {
 
-// A device, the renderer on it with the content loaded, and the first
-// texture (the benchmark's fill baseline samples it).
 // Where a session's start-up went, wall seconds: loading the scene (files,
 // bakes, growth, the light grid), opening the device and compiling the
 // pipelines (beside the loading), and handing the scene to the GPU.
@@ -27,6 +25,8 @@ struct StartupTimes {
     double load = 0.0, device = 0.0, upload = 0.0;
 };
 
+// A device, the renderer on it with the content loaded, and the first
+// texture (the benchmark's fill baseline samples it).
 struct Session {
     std::unique_ptr<Device> device;
     std::unique_ptr<HairRenderer> renderer;

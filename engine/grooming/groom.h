@@ -13,6 +13,7 @@
 #include "engine/grooming/cloth_drape.h"
 #include "engine/grooming/drape_shell.h"
 
+#include <algorithm>
 #include <glm/mat4x4.hpp>
 #include <optional>
 #include <string>
@@ -34,8 +35,13 @@ struct HairAttributes {
     enum class Tiling { kOnce = 0, kRepeat = 1, kMirror = 2 } tiling = Tiling::kMirror;
     // Mirrored tiles of the texture across a cluster's wide axis (texture
     // +y, the binormal), so that a flattened cluster (aspect A) shows strands
-    // of their own width rather than A times it: 1 (default) … 16.
+    // of their own width rather than A times it: 1 (default) …
+    // kMaxTilesAcross (the ring word's 4 bits, shared/material_word.h).
+    static constexpr int kMaxTilesAcross = 16;
     int tilesAcross = 1;
+    // tilesAcross within [1, kMaxTilesAcross], as the renderer, the shadow
+    // splat and the strand export all tile (a scene refuses others).
+    int acrossTiles() const { return std::clamp(tilesAcross, 1, kMaxTilesAcross); }
     // Density fades in over this fraction of a cluster's length from its
     // start, [0, kMaxRootFade] (clusterRootFade: unset, grown clusters fade
     // in over kGrownRootFade, placed ones start cut). A grown cluster starts

@@ -315,7 +315,7 @@ ShadowVolume buildShadowVolume(const std::vector<SceneCluster>& clusters,
         const bool once = attr.tiling == HairAttributes::Tiling::kOnce;
         const bool mirror = attr.tiling == HairAttributes::Tiling::kMirror;
         const double tilesPerU = once ? 1.0 : g.length() / attr.repeatLength;
-        const int across = std::clamp(attr.tilesAcross, 1, 16);
+        const int across = attr.acrossTiles();
         // Where the point at fraction f of the contour, material angle th,
         // u along the axis, reads the texture: eq. 5.9 scaled towards the
         // square's centre (as the strand export maps it back), tiled along

@@ -51,7 +51,7 @@ ClusterRings buildClusterRings(const std::vector<SceneCluster>& clusters,
             r.normal = glm::vec4(glm::vec3(nrm), float(g.radiusAt(u)));
             r.binormal = glm::vec4(glm::vec3(bin), float(c.shape.aspect));
             VKH_ASSERT_LT(size_t(textures[ci]), widths.size());
-            const int across = std::clamp(c.attributes.tilesAcross, 1, 16);
+            const int across = c.attributes.acrossTiles();
             // The root fade in 1/VKH_ROOT_FADE_SCALE of the length (8 bits).
             const int fade = int(std::lround(std::clamp(clusterRootFade(c), 0.0, kMaxRootFade) *
                                              VKH_ROOT_FADE_SCALE));

@@ -117,7 +117,7 @@ Status parseAttributes(Ctx& c, const Json::Value& v, const std::string& path, Ha
     }
     if (f.get("tilesAcross")) {
         double n = a.tilesAcross;
-        VKH_TRY(f.number("tilesAcross", n, {1.0, 16.0}));
+        VKH_TRY(f.number("tilesAcross", n, {1.0, double(HairAttributes::kMaxTilesAcross)}));
         if (n != std::floor(n))
             return f.error(*f.get("tilesAcross"), "field '" + f.fieldName("tilesAcross") +
                                                       "': expected a whole number of tiles, got " +

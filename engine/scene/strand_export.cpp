@@ -103,7 +103,7 @@ Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
         double perTile = 0.0;
         for (const auto& line : sampled[scene.clusterTextures[ci]].lines)
             perTile += double(line.size());
-        perTile *= double(std::clamp(c.attributes.tilesAcross, 1, 16));
+        perTile *= double(c.attributes.acrossTiles());
         const double own = tiles * perTile;
         if (!std::isfinite(tiles) || tiles > double(options.maxPoints) ||
             !(own <= double(options.maxPoints)))
@@ -147,7 +147,7 @@ Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
         // append pass fetches them: the texture's t runs over 1/across of
         // the square in each, reversed in every other one. Each holds every
         // texture strand, with ends of its own.
-        const int across = std::clamp(a.tilesAcross, 1, 16);
+        const int across = a.acrossTiles();
         const size_t nLines = lines.lines.size();
         std::vector<double> uStart(nLines * size_t(across)), uEnd(nLines * size_t(across));
         for (size_t li = 0; li < uStart.size(); ++li) {
