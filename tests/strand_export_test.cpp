@@ -28,11 +28,13 @@ std::string exact(double v) {
 }
 
 PreparedScene straightCluster(const std::string& tiling, double repeat,
-                              const std::string& extra = "", const std::string& shape = "") {
+                              const std::string& extra = "", const std::string& shape = "",
+                              const std::string& seed = R"({"preset": "straight"})") {
     // One straight cluster 1 long along −y, radius 0.1, a straight texture.
     const std::string text = R"({"format": "vkhair-scene",
       "textures": {"s": {"recipe": {"resolution": 16, "seed": 2, "clusters": {"count": 0},
-                                    "seeds": [{"preset": "straight"}]}}},
+                                    "seeds": [)" +
+                             seed + R"(]}}},
       "attributes": {"texture": "s", "repeatLength": )" +
                              exact(repeat) + extra + R"(, "tiling": ")" + tiling + R"(",
                      "hairColor": [0.3, 0.2, 0.1]},
@@ -58,8 +60,9 @@ TEST(StrandExport, StrandsLieInsideTheClusterAndRunAlongItTileByTile) {
         const bool once = std::string(tiling) == "once";
         EXPECT_EQ(st.clusters, 1u);
         EXPECT_EQ(st.tiles, once ? 1u : 4u) << tiling; // 1 / 0.25
-        // Straight texture strands: one piece a tile each.
-        EXPECT_EQ(m->strands(), st.tiles * st.textureStrands) << tiling;
+        // Straight texture strands meet themselves at every seam, so each
+        // runs on through the tiles: one whole strand each, root to tip.
+        EXPECT_EQ(m->strands(), st.textureStrands) << tiling;
         const std::vector<size_t> first = m->firstPoints();
         double lengthSum = 0.0;
         for (size_t s = 0; s < m->strands(); ++s) {
@@ -72,9 +75,10 @@ TEST(StrandExport, StrandsLieInsideTheClusterAndRunAlongItTileByTile) {
             }
             const glm::vec3 a = m->points[first[s]], b = m->points[first[s] + m->counts[s] - 1];
             lengthSum += std::fabs(a.y - b.y);
+            EXPECT_GT(a.y, b.y) << tiling << ": strand " << s << " starts at its tip";
             EXPECT_EQ(m->color[first[s]], glm::vec3(0.3f, 0.2f, 0.1f));
         }
-        // Together the pieces of each texture strand cover the cluster's
+        // Together the strands cover the cluster's
         // length, less the tip, where they end one by one: on average half
         // the tip's share.
         EXPECT_NEAR(lengthSum / double(st.textureStrands), 1.0 - 0.5 * kTipFade, 0.01) << tiling;
@@ -93,6 +97,39 @@ TEST(StrandExport, StrandsLieInsideTheClusterAndRunAlongItTileByTile) {
             EXPECT_NEAR(double(reach) / double(st.textureStrands), expected, 0.05)
                 << tiling << " at u " << u;
         }
+    }
+}
+
+// Texture strands with a wave and a quarter end where they began only in a
+// mirrored tile (its z = 1 end is the last tile's): mirrored, each runs
+// whole through the four tiles, its points going steadily down the cluster;
+// repeated, it breaks at every seam, as the rendered texture does.
+TEST(StrandExport, MirroredTilesJoinEachStrandAndRepeatedOnesBreakItAtTheSeams) {
+    for (const char* tiling : {"mirror", "repeat"}) {
+        const PreparedScene scene =
+            straightCluster(tiling, 0.25, "", "", R"({"preset": "wavy", "frequency": 1.25})");
+        StrandExportStats st;
+        auto m = exportSceneStrands(scene, {}, &st);
+        ASSERT_TRUE(m) << m.error().message;
+        ASSERT_EQ(st.tiles, 4u);
+        const bool mirror = std::string(tiling) == "mirror";
+        if (mirror)
+            EXPECT_EQ(m->strands(), st.textureStrands);
+        else
+            EXPECT_GT(m->strands(), 3 * st.textureStrands);
+        const std::vector<size_t> first = m->firstPoints();
+        double reach = 0.0;
+        for (size_t s = 0; s < m->strands(); ++s) {
+            for (uint32_t k = 1; k < m->counts[s]; ++k)
+                ASSERT_LE(m->points[first[s] + k].y, m->points[first[s] + k - 1].y + 1e-6f)
+                    << tiling << ": strand " << s << " turns back at point " << k;
+            reach += double(m->points[first[s]].y - m->points[first[s] + m->counts[s] - 1].y);
+        }
+        // Mirrored, a strand spans the cluster less its share of the tip.
+        if (mirror)
+            EXPECT_NEAR(reach / double(m->strands()), 1.0 - 0.5 * kTipFade, 0.01);
+        else
+            EXPECT_LT(reach / double(m->strands()), 0.26);
     }
 }
 

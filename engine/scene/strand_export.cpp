@@ -155,53 +155,80 @@ Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
             uStart[li] = rootFade * inverseSmoothstep(hashUniform(ci, 2 * li + 1));
         }
         ++st.clusters;
-        for (int k = int(std::floor(r0)); k < int(std::ceil(r1)); ++k) {
-            ++st.tiles;
-            const bool flip = a.tiling == HairAttributes::Tiling::kMirror && (k & 1);
-            for (size_t ai = 0; ai < uStart.size(); ++ai) {
-                const size_t li = ai % nLines;
-                const int tileAcross = int(ai / nLines);
-                const auto& line = lines.lines[li];
-                std::vector<glm::vec3> pts;
-                std::vector<float> widths;
-                auto flush = [&] {
-                    if (pts.size() >= 2) {
-                        m.counts.push_back(uint32_t(pts.size()));
-                        m.points.insert(m.points.end(), pts.begin(), pts.end());
-                        m.thickness.insert(m.thickness.end(), widths.begin(), widths.end());
-                        m.color.insert(m.color.end(), pts.size(), a.shading.hairColor);
-                    }
-                    pts.clear();
-                    widths.clear();
-                };
-                // u along the cluster of texture point p in this tile, and
-                // the world point it maps to.
-                auto uOf = [&](const glm::dvec3& p) {
+        const int kFirst = int(std::floor(r0)), kEnd = int(std::ceil(r1));
+        st.tiles += size_t(kEnd - kFirst);
+        // A texture strand runs on from tile to tile where its end in one
+        // is its start in the next — always with mirrored tiles, which meet
+        // at the same (x, y) — so each is written as one whole strand, root
+        // to tip, as the hair it stands for is (a fit of the export groups
+        // whole strands into locks, not tile-long pieces of them). In a
+        // mirrored tile the line is walked from its z = 1 end, so u grows
+        // along every strand. Where the ends do not meet (repeat tiling) the
+        // strand breaks at the seam, as the rendered texture does.
+        constexpr double kJoin = 1e-4;     // texture units across
+        constexpr double kJoinAlong = 0.1; // tiles along
+        for (size_t ai = 0; ai < uStart.size(); ++ai) {
+            const size_t li = ai % nLines;
+            const int tileAcross = int(ai / nLines);
+            const auto& line = lines.lines[li];
+            std::vector<glm::vec3> pts;
+            std::vector<float> widths;
+            auto flush = [&] {
+                if (pts.size() >= 2) {
+                    m.counts.push_back(uint32_t(pts.size()));
+                    m.points.insert(m.points.end(), pts.begin(), pts.end());
+                    m.thickness.insert(m.thickness.end(), widths.begin(), widths.end());
+                    m.color.insert(m.color.end(), pts.size(), a.shading.hairColor);
+                }
+                pts.clear();
+                widths.clear();
+            };
+            // The texture point (x, y), u and r last written, to join the
+            // next tile's start to.
+            glm::dvec2 lastXY(0.0);
+            double lastU = 0.0, lastR = 0.0;
+            auto add = [&](const glm::dvec3& p, double u, double r) {
+                if (!pts.empty() && glm::dvec2(p) == lastXY && u == lastU)
+                    return; // the same point, reached from both tiles
+                lastXY = glm::dvec2(p), lastU = u, lastR = r;
+                const double ty =
+                    (double(tileAcross) + (tileAcross & 1 ? 1.0 - p.y : p.y)) / double(across);
+                const glm::dvec2 d(p.x - 0.5, ty - 0.5);
+                const double rho = std::min(1.0, 2.0 * std::max(std::fabs(d.x), std::fabs(d.y)));
+                const glm::dvec3 o = g.frameAt(u).origin;
+                const glm::dvec3 w =
+                    rho < 1e-9 ? o : o + rho * (g.surfacePoint(u, boundaryAngle(d)) - o);
+                pts.push_back(glm::vec3(w));
+                widths.push_back(float(g.radiusAt(u) * gpu::edgeFade(float(rho))));
+                if (pts.size() == 65536)
+                    flush();
+            };
+            // The strand runs over [lo, hi] of the cluster: a segment that
+            // crosses an end is cut there (u is linear in the texture's z
+            // within a tile), not at its last point inside.
+            const double lo = std::max(0.0, uStart[ai]), hi = std::min(1.0, uEnd[ai]);
+            for (int k = kFirst; k < kEnd; ++k) {
+                const bool flip = a.tiling == HairAttributes::Tiling::kMirror && (k & 1);
+                // The texture coordinate r along the cluster of texture
+                // point p in this tile, and its u.
+                auto rOf = [&](const glm::dvec3& p) {
                     const double z = std::clamp(p.z, 0.0, 1.0);
-                    const double r = double(k) + (flip ? 1.0 - z : z);
+                    return double(k) + (flip ? 1.0 - z : z);
+                };
+                auto uOf = [&](const glm::dvec3& p) {
+                    const double r = rOf(p);
                     return once ? r : (r - r0) / (r1 - r0);
                 };
-                auto add = [&](const glm::dvec3& p, double u) {
-                    const double ty =
-                        (double(tileAcross) + (tileAcross & 1 ? 1.0 - p.y : p.y)) / double(across);
-                    const glm::dvec2 d(p.x - 0.5, ty - 0.5);
-                    const double rho =
-                        std::min(1.0, 2.0 * std::max(std::fabs(d.x), std::fabs(d.y)));
-                    const glm::dvec3 o = g.frameAt(u).origin;
-                    const glm::dvec3 w =
-                        rho < 1e-9 ? o : o + rho * (g.surfacePoint(u, boundaryAngle(d)) - o);
-                    pts.push_back(glm::vec3(w));
-                    widths.push_back(float(g.radiusAt(u) * gpu::edgeFade(float(rho))));
-                    if (pts.size() == 65536)
-                        flush();
-                };
-                // The strand runs over [lo, hi] of the cluster: a segment
-                // that crosses an end is cut there (u is linear in the
-                // texture's z within a tile), not at its last point inside.
-                const double lo = std::max(0.0, uStart[ai]), hi = std::min(1.0, uEnd[ai]);
+                const size_t n = line.size();
+                auto at = [&](size_t j) -> const glm::dvec3& { return line[flip ? n - 1 - j : j]; };
+                // Joined to the last tile's piece only where it starts where
+                // that one ended.
+                if (!pts.empty() && !(glm::length(glm::dvec2(at(0)) - lastXY) < kJoin &&
+                                      std::fabs(rOf(at(0)) - lastR) < kJoinAlong))
+                    flush();
                 double u0 = 0.0;
-                for (size_t j = 0; j < line.size(); ++j) {
-                    const double u = uOf(line[j]);
+                for (size_t j = 0; j < n; ++j) {
+                    const double u = uOf(at(j));
                     const bool inside = u >= lo && u <= hi;
                     if (j > 0) {
                         const bool wasInside = u0 >= lo && u0 <= hi;
@@ -209,20 +236,21 @@ Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
                             // Crossing `end` between the two points, either way.
                             if ((u0 - end) * (u - end) < 0.0 && wasInside != inside) {
                                 const double t = (end - u0) / (u - u0);
-                                add(line[j - 1] + t * (line[j] - line[j - 1]), end);
+                                const glm::dvec3 q = at(j - 1) + t * (at(j) - at(j - 1));
+                                add(q, end, rOf(q));
                                 if (!inside)
                                     flush(); // the cluster, or this strand, ends here
                             }
                         }
                     }
                     if (inside)
-                        add(line[j], u);
+                        add(at(j), u, rOf(at(j)));
                     else
                         flush();
                     u0 = u;
                 }
-                flush();
             }
+            flush();
         }
         // The cluster's strands hold the hair its volume does: Σ width ×
         // length equals ∫σ dV, what the shadow grid splats for it, so both

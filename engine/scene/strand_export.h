@@ -3,14 +3,16 @@
 // texture's own strands — regrown from the recipe the texture records —
 // mapped through the cluster's generalized cylinder, tile by tile as the
 // renderer tiles the texture along it (repeat, mirror or once, with the
-// cluster's offset). A texture point (x, y, z) goes to arc-length fraction u
-// from z and its tile, and across to the contour: the square's boundary to
-// the contour by the inverse of eq. 5.9's mapping (cylinderTexCoord), the
-// inside radially (Chebyshev radius of (x, y) about the centre). Where the
-// renderer fades a cluster's density (its tip, kTipFade of the length, and a
-// grown cluster's root, HairAttributes::rootFade) strands end one by one
-// instead, each texture strand at its own place, so that the share of them
-// running at each point is the renderer's fade (seeded by the cluster and
+// cluster's offset), each texture strand written whole through the tiles
+// where its ends meet (mirrored tiles always do). A texture point
+// (x, y, z) goes to arc-length fraction u from z and its tile, and across
+// to the contour: the square's boundary to the contour by the inverse of
+// eq. 5.9's mapping (cylinderTexCoord), the inside radially (Chebyshev
+// radius of (x, y) about the centre). Where the renderer fades a cluster's
+// density (its tip, kTipFade of the length, and a grown cluster's root,
+// HairAttributes::rootFade) strands end one by one instead, each texture
+// strand at its own place, so that the share of them running at each point
+// is the renderer's fade (seeded by the cluster and
 // strand: the same scene exports the same strands).
 //
 // Widths: a cluster's strands hold its hair — their Σ width × length is the
