@@ -191,6 +191,53 @@ TEST(HairFit, ATwistedRibbonComesBackTwisted) {
     }
 }
 
+// A lock leaving a parting sideways: its strands run alike along +x, but
+// their roots are strung 4 cm along the run. The cluster starts back where
+// they begin (behind the roots' mean, by no more than the lock's spread), so
+// that their hair is inside it: nearly every root lies at or after its
+// first cross-section, where half of them lay before it when the axis
+// started at the roots' mean (the bare band along a parting).
+TEST(HairFit, ALockStartsWhereItsRootsBegin) {
+    StrandModel m;
+    Pcg32 rng(7, 1);
+    for (int s = 0; s < 200; ++s) {
+        const double along = 0.04 * rng.uniform();
+        const double r = 0.02 * std::sqrt(rng.uniform()), t = 6.283185307 * rng.uniform();
+        const glm::dvec3 root(along, 1.0 + r * std::cos(t), r * std::sin(t));
+        m.counts.push_back(20);
+        for (int k = 0; k < 20; ++k)
+            m.points.push_back(glm::vec3(root + glm::dvec3(0.3 * k / 19.0, 0.0, 0.0)));
+    }
+    m.thickness.assign(m.points.size(), 0.0002f);
+    const std::vector<size_t> first = m.firstPoints();
+    std::vector<uint32_t> all(m.strands());
+    for (uint32_t i = 0; i < all.size(); ++i)
+        all[i] = i;
+    for (double upstream : {0.0, 0.95}) {
+        ClusterFitOptions o;
+        o.rootsUpstream = upstream;
+        const FittedCluster c = fitCluster(m, first, all, o);
+        const GeneralizedCylinder g(c.shape);
+        const Frame start = g.frameAt(0.0);
+        size_t behind = 0;
+        for (size_t s = 0; s < m.strands(); ++s)
+            behind +=
+                glm::dot(glm::dvec3(m.points[first[s]]) - start.origin, start.tangent) < -1e-3;
+        const double share = double(behind) / double(m.strands());
+        if (upstream > 0.0) {
+            EXPECT_LT(share, 0.1);
+            // Back by about the roots' reach less the 5% left out, 1.8 cm;
+            // never past the first of them.
+            EXPECT_NEAR(start.origin.x, 0.002, 0.004);
+            // The tip stays where the strands end on average.
+            EXPECT_NEAR(g.frameAt(1.0).origin.x, 0.02 + 0.3, 0.01);
+        } else {
+            EXPECT_GT(share, 0.4);
+            EXPECT_NEAR(start.origin.x, 0.02, 0.004);
+        }
+    }
+}
+
 TEST(HairFit, MappingInvertsTheCylinder) {
     // A curved, elliptical, bent cluster: a point at contour angle θ,
     // fraction ρ of the way out, u along, maps to ½ + ρ·(eq. 5.9(θ) − ½), u.

@@ -227,6 +227,27 @@ FittedCluster fitCluster(const StrandModel& model, const std::vector<size_t>& fi
             spread2 += glm::dot(s[j] - mean[j], s[j] - mean[j]), spreadN += 1.0;
     const double spread = std::sqrt(spread2 / std::max(spreadN, 1.0));
     const double tol = std::max(o.axisError * spread, 1e-6 * length);
+    // Roots upstream of the roots' mean (a lock leaving a parting sideways
+    // has its roots spread along its run): the axis starts back where the
+    // first of them begin, so that their hair is inside the cluster rather
+    // than squeezed onto its first cross-section, which left a bare band of
+    // scalp along partings. Back along the axis's first step, no further
+    // than the lock's spread, and (with a head) only where that point keeps
+    // to the scalp: a lock whose roots string along a hairline would start
+    // in the air.
+    if (o.rootsUpstream > 0.0 && glm::length(mean[1] - mean[0]) > 0.0) {
+        const glm::dvec3 dir = glm::normalize(mean[1] - mean[0]);
+        std::vector<double> back;
+        for (const auto& line : lines)
+            back.push_back(glm::dot(line.front() - mean[0], dir));
+        const double reach = std::min(-quantile(back, 1.0 - o.rootsUpstream), spread);
+        const glm::dvec3 start = mean[0] - reach * dir;
+        const bool onScalp =
+            !obstacle || std::fabs(obstacle->closest(start).distance) <=
+                             std::fabs(obstacle->closest(mean[0]).distance) + 0.25 * reach;
+        if (reach > 0.5 * step && onScalp)
+            mean.insert(mean.begin(), start);
+    }
 
     // 2. The fewest control points (on the mean, evenly) that follow it.
     ClusterShape& shape = out.shape;
@@ -281,7 +302,12 @@ FittedCluster fitCluster(const StrandModel& model, const std::vector<size_t>& fi
                 const double cx = 0.5 * (quantile(xs[i], 0.05) + quantile(xs[i], 0.95));
                 const double cy = 0.5 * (quantile(ys[i], 0.05) + quantile(ys[i], 0.95));
                 const Frame f = base.frameAt(double(i) / double(n - 1));
-                shape.trajectory[i] += cx * f.normal + cy * f.binormal;
+                // By no more than the lock's spread: near a lock's ends few
+                // strands may span a wide range (roots strung along a
+                // hairline), and the whole move stood its start off the head.
+                const double move = std::hypot(cx, cy), share = std::min(1.0, spread / move);
+                if (move > 0.0)
+                    shape.trajectory[i] += share * (cx * f.normal + cy * f.binormal);
             }
             continue;
         }

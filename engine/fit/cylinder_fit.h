@@ -7,19 +7,24 @@
 // The fit:
 // 1. Axis: the strands' mean point at equal arc lengths from the root, over
 //    the strands that reach each length, out to the `lengthQuantile` of their
-//    lengths (longer strands' tips are cut there; shorter ones end inside).
+//    lengths (longer strands' tips are cut there; shorter ones end inside),
+//    started back along its first step behind `rootsUpstream` of the roots
+//    (by at most the strands' RMS spread; with an obstacle, only where that
+//    point keeps to it), so that roots strung along the lock's run are in it.
 // 2. Trajectory: a Catmull–Rom spline through as few points of that mean as
 //    keep every mean point within `axisError` × the strands' RMS spread about it.
-// 3. Cross-section: the strand points' offsets from the axis in its
-//    rotation-minimizing frame; their covariance gives the ellipse (the
-//    root normal along its short axis, `aspect` the ratio of the axes) and
-//    a radius profile along the length holds `radiusQuantile` of the points
-//    in each stretch. A flat lock whose cross-section turns along its
-//    length (a twisted ribbon) gets the contour's twist: the long axis of
-//    each stretch's ellipse, fitted by a line root to tip, the ellipse then
-//    measured with the twist undone (a twist under 0.25 rad, or a round
-//    lock, is left 0: however its strands turn about the axis is in the
-//    texture they are mapped into). A twisted lock is not bent.
+// 3. Cross-section: the control points moved (by at most that spread) to
+//    the middle of the strands' extent across; the strand points' offsets
+//    from the axis in its rotation-minimizing frame; their covariance gives
+//    the ellipse (the root normal along its short axis, `aspect` the ratio
+//    of the axes) and a radius profile along the length holds
+//    `radiusQuantile` of the points in each stretch. A flat lock whose
+//    cross-section turns along its length (a twisted ribbon) gets the
+//    contour's twist: the long axis of each stretch's ellipse, fitted by a
+//    line root to tip, the ellipse then measured with the twist undone (a
+//    twist under 0.25 rad, or a round lock, is left 0: however its strands
+//    turn about the axis is in the texture they are mapped into). A twisted
+//    lock is not bent.
 // 4. With an obstacle (the head): control points pushed out until the axis
 //    keeps `gap` from it (the axis only: see the .cpp for why not the contour).
 //
@@ -47,6 +52,8 @@ struct ClusterFitOptions {
     int profileStretches = 8;     // the radius profile's stretches along the length
     double maxAspect = 20.0;
     double gap = 0.0; // with an obstacle: clearance, model units (0: 5% of the root radius)
+    // The share of roots the axis starts behind (0: at the roots' mean).
+    double rootsUpstream = 0.95;
 };
 
 struct FittedCluster {
