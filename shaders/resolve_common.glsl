@@ -66,8 +66,9 @@ vec4 shade(uvec4 node, vec3 pixelNdc, vec3 e) {
     vec3 t = normalize(unpackTangent(node.x));
     uint m = min(node.y >> 16, uint(VKH_MAX_MATERIALS - 1));
     vec3 albedo = u.materialColor[m].rgb;
-    vec4 sh = u.materialShading[m];
-    vec4 lobes = coherentLobes(u.materialLobes[m], unpackCoherence(node.x));
+    float coherence = unpackCoherence(node.x);
+    vec4 sh = coherentShading(u.materialShading[m], u.materialLobes[m], coherence);
+    vec4 lobes = coherentLobes(u.materialLobes[m], coherence);
     vec4 light = vec4(1.0);
     if (kShadows)
         light = texture(shadowVolume, (u.worldToShadow * vec4(pos, 1.0)).xyz);

@@ -94,3 +94,61 @@ TEST(HairLobes, WidenWhereDirectionsSpread) {
     EXPECT_LT(narrow, 0.2f);
     EXPECT_GT(wide, 0.7f);
 }
+
+// Kajiya–Kay over spread directions (spreadKajiyaKay) against the mean of
+// the highlights of the directions themselves: 4 000 tangents spread about
+// +y by a Gaussian angle (σ 12°), their coherence from their own tensor as
+// the bake computes it (λ1/trace mapped to 0 … 1), σ² from it. Over a sweep
+// of eye directions across the highlight, the mean highlight and the
+// widened one of the principal direction hold the same energy and the same
+// peak (0.97 and 1.00 of it, measured); the principal direction's own
+// highlight (what shading did before) peaks over three times too high.
+// coherentShading widens by VKH_SPREAD_SEEN of that spread.
+TEST(HairShading, KajiyaKayWidensWhereDirectionsSpreadAsTheirMeanHighlightDoes) {
+    Pcg32 rng(11, 2);
+    const double sigma = glm::radians(12.0);
+    std::vector<glm::vec3> ts;
+    double xx = 0, yy = 0, zz = 0, xy = 0, xz = 0, yz = 0;
+    for (int i = 0; i < 4000; ++i) {
+        // Box–Muller: two Gaussian tilts away from +y.
+        const double r = std::sqrt(-2.0 * std::log(1.0 - rng.uniform())),
+                     a = 6.2831853 * rng.uniform();
+        const double tx = sigma * r * std::cos(a), tz = sigma * r * std::sin(a);
+        const glm::vec3 t =
+            glm::normalize(glm::vec3(float(std::tan(tx)), 1.0f, float(std::tan(tz))));
+        ts.push_back(t);
+        xx += t.x * t.x, yy += t.y * t.y, zz += t.z * t.z, xy += t.x * t.y, xz += t.x * t.z,
+            yz += t.y * t.z;
+    }
+    // +y is the principal direction by symmetry; its eigenvalue share is yy
+    // over the trace (the off-diagonal terms vanish on average).
+    const double lambdaShare = yy / (xx + yy + zz);
+    const float c = float(std::clamp((lambdaShare - 1.0 / 3.0) * 1.5, 0.0, 1.0));
+    EXPECT_GT(c, 0.8f);
+    EXPECT_LT(c, 0.95f);
+    const gpu::vec4 sh(0.0f, 0.0f, 1.0f, 60.0f), kk(0.0f);
+    const gpu::vec4 wide = gpu::spreadKajiyaKay(sh, (1.0f - c) / 3.0f);
+    EXPECT_EQ(gpu::coherentShading(sh, kk, 1.0f), sh); // coherent: unchanged
+    const gpu::vec4 seen = gpu::coherentShading(sh, kk, c);
+    EXPECT_NEAR(seen.w, gpu::spreadKajiyaKay(sh, VKH_SPREAD_SEEN * (1.0f - c) / 3.0f).w, 1e-4f);
+    EXPECT_LT(seen.w, sh.w);
+    EXPECT_GT(seen.w, wide.w);
+    EXPECT_EQ(gpu::coherentShading(sh, gpu::vec4(1.0f, -0.1f, 0.1f, 0.0f), c), sh); // lobes
+    const glm::vec3 l = dirAt(30.0, 1.0), t(0, 1, 0);
+    double meanSum = 0, wideSum = 0, sharpSum = 0, meanPeak = 0, widePeak = 0, sharpPeak = 0;
+    for (double th = -70.0; th <= 10.0; th += 0.5) {
+        const glm::vec3 e = dirAt(th, 1.0);
+        double mean = 0.0;
+        for (const glm::vec3& d : ts)
+            mean += gpu::kajiyaKay(d, l, e, 0.0f, 1.0f, sh.w).y;
+        mean /= double(ts.size());
+        const double w = gpu::kajiyaKay(t, l, e, 0.0f, wide.z, wide.w).y;
+        const double s = gpu::kajiyaKay(t, l, e, 0.0f, sh.z, sh.w).y;
+        meanSum += mean, wideSum += w, sharpSum += s;
+        meanPeak = std::max(meanPeak, mean), widePeak = std::max(widePeak, w);
+        sharpPeak = std::max(sharpPeak, s);
+    }
+    EXPECT_NEAR(wideSum / meanSum, 1.0, 0.06);
+    EXPECT_NEAR(widePeak / meanPeak, 1.0, 0.06);
+    EXPECT_GT(sharpPeak / meanPeak, 2.0);
+}

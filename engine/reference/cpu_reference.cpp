@@ -101,6 +101,8 @@ RgbaImage renderReference(const texelgen::FuzzyTexture& tex, const RenderSetting
             // In thirds, as the GPU's nodes carry it.
             const float coherence = std::round(std::min(1.0f, glm::length(tt)) * 3.0f) / 3.0f;
             const glm::vec4 lobes = gpu::coherentLobes(u.materialLobes[0], coherence);
+            const glm::vec4 shading =
+                gpu::coherentShading(u.materialShading[0], u.materialLobes[0], coherence);
             glm::vec3 t = texRot * tt;
             float len = glm::length(t);
             t = len > 1e-6f ? t / len : glm::vec3(0, 1, 0);
@@ -114,8 +116,7 @@ RgbaImage renderReference(const texelgen::FuzzyTexture& tex, const RenderSetting
                                       : int(l) == shadowLight[1] ? vis.y
                                                                  : 1.0f;
                 rgb += glm::vec3(u.lightColor[l]) * through *
-                       gpu::hairResponse(t, ld, e, glm::vec3(u.materialColor[0]),
-                                         u.materialShading[0], lobes);
+                       gpu::hairResponse(t, ld, e, glm::vec3(u.materialColor[0]), shading, lobes);
             }
             acc += (1.0f - acc.a) * glm::vec4(rgb * alpha, alpha);
         }

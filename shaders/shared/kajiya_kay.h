@@ -84,6 +84,39 @@ VKH_INLINE vec4 coherentLobes(vec4 lobes, float c) {
     return vec4(lobes.x, lobes.y, lobes.z * (3.0f - 2.0f * c), lobes.w);
 }
 
+// Kajiya–Kay over directions that spread by σ² a side about t (as Toksvig
+// treats filtered normals, for tangents): the mean of their highlights is a
+// wider, dimmer one. The lobe cos^p of the angle to the mirror cone is about
+// a Gaussian of variance 1/p; tilting the tangent by δ tilts the cone by 2δ,
+// so the variance becomes 1/p + 4σ², and Ks keeps the lobe's integral
+// (∝ 1/√p: the lobe is one-dimensional about the cone).
+VKH_INLINE vec4 spreadKajiyaKay(vec4 sh, float sigma2) {
+    float p = max(sh.w, 1e-3f);
+    float q = 1.0f / (1.0f / p + 4.0f * max(sigma2, 0.0f));
+    return vec4(sh.x, sh.y, sh.z * sqrt(q / p), q);
+}
+
+// The share of a texel's spread of directions that a pixel's sample sees:
+// its coherence c (λ1/trace = 1 − 2σ², mapped from 1/3 … 1 to 0 … 1, so
+// σ² = (1 − c)/3) is over every strand through the cell, front to back,
+// while a sample is mostly its front strands. Measured, not derived: fitted
+// locks against their strands at 512² (docs/rendering.md, "Highlights where
+// directions spread"), the whole spread made most views worse, none of it
+// left the blotches, 0.3 came closest.
+#define VKH_SPREAD_SEEN 0.3f
+
+// Kajiya–Kay where a texture's directions spread: a texel whose strands
+// disagree lights as a wider, dimmer highlight, not as one strand along
+// their principal direction, which drew a lock's highlight as a bright
+// blotch wherever that direction caught the light where its strands draw
+// streaks. The lobes model widens β instead (coherentLobes); its shading is
+// returned unchanged, as is a coherent texel's (c = 1: explicit strands).
+VKH_INLINE vec4 coherentShading(vec4 sh, vec4 lobes, float c) {
+    if (lobes.x >= 0.5 || c >= 1.0f)
+        return sh;
+    return spreadKajiyaKay(sh, VKH_SPREAD_SEEN * (1.0f - clamp(c, 0.0f, 1.0f)) / 3.0f);
+}
+
 #ifdef __cplusplus
 } // namespace vkh::gpu
 #endif
