@@ -22,8 +22,8 @@ double processSeconds() {
 
 void printStartup(const StartupTimes& t, FILE* f) {
     std::fprintf(f,
-                 "start-up: scene %.0f ms, device and pipelines %.0f ms (beside it), upload %.0f "
-                 "ms\n",
+                 "start-up: scene %.0f ms, device and pipelines %.0f ms (beside it), upload "
+                 "%.0f ms (the light grid beside it)\n",
                  1e3 * t.load, 1e3 * t.device, 1e3 * t.upload);
 }
 
@@ -61,8 +61,15 @@ Result<Session> openSession(const RenderFlags& s, RenderSettings* settings) {
         times.device = seconds(start);
         return Gpu{std::move(*dev), std::move(*r)};
     });
-    auto content = loadContent(s, *settings);
+    // A scene's light grid is CPU work too (a quarter of a fitted groom's
+    // start-up): built beside the rest of the device's opening and the
+    // upload, and handed to the renderer last.
+    const bool scene = !s.scene.empty();
+    auto content = loadContent(s, *settings, !scene);
     times.load = seconds(start);
+    std::future<ShadowVolume> light;
+    if (scene && content)
+        light = std::async(std::launch::async, [&c = *content] { return sceneLight(c); });
     auto gpu = opening.get();
     // The scene's errors first: they are the user's to fix, and the same
     // whether or not this machine has a device.
@@ -80,6 +87,10 @@ Result<Session> openSession(const RenderFlags& s, RenderSettings* settings) {
         return makeError(s.scene.empty() ? s.fzt : s.scene, ": ", fits.error().message);
     const Clock::time_point uploading = Clock::now();
     r->setScene(*content);
+    if (light.valid()) {
+        content->shadows = light.get();
+        r->setShadowVolume(&content->shadows, content->settings.lights);
+    }
     times.upload = seconds(uploading);
     if (!s.frameRange.empty()) {
         texelgen::FuzzyTexture first = content->textures[0];

@@ -297,7 +297,16 @@ Result<RenderSettings> mergeSceneSettings(const RenderFlags& s, RenderSettings s
 }
 
 // What to draw: a scene (its settings merged with the flags) or a bare texture.
-Result<PreparedScene> loadContent(const RenderFlags& s, const RenderSettings& flags) {
+ShadowVolume sceneLight(const PreparedScene& scene) {
+    if (!scene.settings.shadows)
+        return {};
+    ShadowOptions o;
+    o.resolution = scene.settings.shadowResolution;
+    return sceneShadowVolume(scene, scene.settings.lights, o);
+}
+
+Result<PreparedScene> loadContent(const RenderFlags& s, const RenderSettings& flags,
+                                  bool sceneShadows) {
     if (s.fzt.empty() == s.scene.empty())
         return makeError("give a scene file (SCENE.json), a strand model (MODEL.hair, .data) or a "
                          "fuzzy texture (--fzt FILE.fzt), one of them");
@@ -315,11 +324,8 @@ Result<PreparedScene> loadContent(const RenderFlags& s, const RenderSettings& fl
         if (!merged)
             return merged.error();
         ready->settings = *merged;
-        if (ready->settings.shadows) {
-            ShadowOptions o;
-            o.resolution = ready->settings.shadowResolution;
-            ready->shadows = sceneShadowVolume(*ready, ready->settings.lights, o);
-        }
+        if (sceneShadows)
+            ready->shadows = sceneLight(*ready);
         return std::move(*ready);
     }
     PreparedScene c;

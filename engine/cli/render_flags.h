@@ -76,7 +76,13 @@ Result<RenderSettings> toRenderSettings(const RenderFlags& flags);
 // Scene values first, then whatever the command line names explicitly.
 Result<RenderSettings> mergeSceneSettings(const RenderFlags& flags, RenderSettings scene);
 // A scene (its settings merged with the flags) or a bare texture, with its
-// light through hair when the settings ask for it.
-Result<PreparedScene> loadContent(const RenderFlags& flags, const RenderSettings& settings);
+// light through hair when the settings ask for it — a scene's only with
+// `sceneShadows` (false: the caller builds it, sceneLight, as openSession
+// does beside the upload).
+Result<PreparedScene> loadContent(const RenderFlags& flags, const RenderSettings& settings,
+                                  bool sceneShadows = true);
+// A prepared scene's light through hair, as its settings ask for it (none
+// when they turn it off).
+ShadowVolume sceneLight(const PreparedScene& scene);
 
 } // namespace vkh

@@ -346,7 +346,10 @@ ShadowVolume buildShadowVolume(const std::vector<SceneCluster>& clusters,
                                  (ci < options.sigmaScale.size() ? options.sigmaScale[ci] : 1.0) *
                                  (faded ? gpu::lengthFade(float(u), rootFade) : 1.0f);
             const double sliceVolume = kPi * r * r * s.aspect * du * g.length();
-            const glm::dvec3 c = g.frameAt(u).origin;
+            // One frame a step: each point's own (surfacePoint(u, θ)) was a
+            // fifth of the splat.
+            const Frame frame = g.frameAt(u);
+            const glm::dvec3 c = frame.origin;
             // Rings about half a voxel apart, each with points about half a
             // voxel apart along it, weighted by the ring's share of the area.
             const double wide = r * std::max(1.0, s.aspect);
@@ -366,7 +369,7 @@ ShadowVolume buildShadowVolume(const std::vector<SceneCluster>& clusters,
                     const double rho =
                         faded ? pyramids[tex].sample(texCoord(f, th, u), acrossTexels, alongTexels)
                               : meanDensity[tex];
-                    splat(v, c + f * (g.surfacePoint(u, th) - c), sigma * rho * dV, acc);
+                    splat(v, c + f * (g.surfacePoint(frame, u, th) - c), sigma * rho * dV, acc);
                 }
             }
         }
