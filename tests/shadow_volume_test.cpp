@@ -150,5 +150,36 @@ TEST(ShadowVolume, ALockSplatsItsTexturesDensityWhereTheTextureHoldsIt) {
     for (float s : v.sigma)
         total += double(s);
     total *= v.voxel * v.voxel * v.voxel;
-    EXPECT_NEAR(total, clusterHairVolume(c, 0.5, 16), 0.02 * total);
+    EXPECT_NEAR(total, clusterHairVolume(c, fadedTextureDensity(half), 16), 0.02 * total);
+}
+
+// A texture whose hair keeps off its sides (all of it inside Chebyshev
+// radius ½, where the edge fade is 1) splats as much hair as
+// clusterHairVolume gives with the texture's faded density, and more than
+// the mean density times the edge fade's mean gives (what the strand export
+// used, which left fig7_9's strands 8.5% short of the hybrid's hair).
+TEST(ShadowVolume, AClustersHairFollowsWhereItsTextureHoldsItUnderTheEdgeFade) {
+    texelgen::FuzzyTexture core = uniformTexture(16, 0.0f);
+    for (uint32_t z = 0; z < 16; ++z)
+        for (uint32_t y = 4; y < 12; ++y)
+            for (uint32_t x = 4; x < 12; ++x)
+                core.density[core.index(x, y, z)] = texelgen::floatToHalf(1.0f);
+    const double mean = meanTextureDensity(core), faded = fadedTextureDensity(core);
+    EXPECT_NEAR(faded, mean, 1e-9); // nothing under the fade
+    texelgen::FuzzyTexture even = uniformTexture(16, 0.25f);
+    EXPECT_NEAR(meanTextureDensity(even), mean, 1e-9); // the same mean
+    EXPECT_LT(fadedTextureDensity(even), 0.9 * faded); // part of it faded
+    const SceneCluster c = lock(0.05);
+    ShadowOptions o;
+    o.resolution = 96;
+    Light top;
+    top.vector = {0, 1, 0};
+    for (texelgen::FuzzyTexture* t : {&core, &even}) {
+        ShadowVolume v = buildShadowVolume({c}, {0}, {1}, {*t}, {Shading{}}, {}, {top}, o);
+        double total = 0.0;
+        for (float s : v.sigma)
+            total += double(s);
+        total *= v.voxel * v.voxel * v.voxel;
+        EXPECT_NEAR(total, clusterHairVolume(c, fadedTextureDensity(*t), 16), 0.02 * total);
+    }
 }

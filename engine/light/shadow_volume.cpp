@@ -236,15 +236,21 @@ double clusterSigma(const SceneCluster& c, double r, double meanDensity, double 
     return densityScale * meanDensity * nxTex / (2.0 * r * std::sqrt(c.shape.aspect));
 }
 
-double clusterHairVolume(const SceneCluster& c, double meanDensity, double nxTex) {
-    // The edge fade's mean over the cross-section: the ring at fraction f of
-    // the contour weighs 2f df.
-    constexpr int kRings = 256;
-    double edge = 0.0;
-    for (int i = 0; i < kRings; ++i) {
-        const double f = (i + 0.5) / kRings;
-        edge += gpu::edgeFade(float(f)) * 2.0 * f / kRings;
-    }
+double fadedTextureDensity(const texelgen::FuzzyTexture& t) {
+    if (!t.cells())
+        return 0.0;
+    double sum = 0.0;
+    for (uint32_t z = 0; z < t.nz; ++z)
+        for (uint32_t y = 0; y < t.ny; ++y)
+            for (uint32_t x = 0; x < t.nx; ++x) {
+                const double dx = std::fabs((x + 0.5) / t.nx - 0.5);
+                const double dy = std::fabs((y + 0.5) / t.ny - 0.5);
+                sum += double(t.densityAt(x, y, z)) * gpu::edgeFade(float(2.0 * std::max(dx, dy)));
+            }
+    return sum / double(t.cells());
+}
+
+double clusterHairVolume(const SceneCluster& c, double fadedDensity, double nxTex) {
     const GeneralizedCylinder g(c.shape);
     const float rootFade = float(clusterRootFade(c));
     constexpr int kSteps = 512;
@@ -252,10 +258,10 @@ double clusterHairVolume(const SceneCluster& c, double meanDensity, double nxTex
     for (int i = 0; i < kSteps; ++i) {
         const double u = (i + 0.5) / kSteps, r = g.radiusAt(u);
         if (r > 0.0)
-            sum += clusterSigma(c, r, meanDensity, nxTex) * kPi * r * r * c.shape.aspect *
+            sum += clusterSigma(c, r, fadedDensity, nxTex) * kPi * r * r * c.shape.aspect *
                    gpu::lengthFade(float(u), rootFade);
     }
-    return sum * edge * g.length() / kSteps;
+    return sum * g.length() / kSteps;
 }
 
 ShadowVolume buildShadowVolume(const std::vector<SceneCluster>& clusters,

@@ -81,10 +81,16 @@ double meanTextureDensity(const texelgen::FuzzyTexture& t);
 // the cluster's mean σ.
 double clusterSigma(const SceneCluster& c, double r, double meanDensity, double nxTex,
                     double densityScale = 1.0);
+// A texture's mean density per cell as a cluster draws it: each cell's
+// density times the edge fade at its Chebyshev radius across the square
+// (shared/cluster_fades.h). Not the mean times the fade's mean: a texture
+// whose strands keep off its sides holds more hair inside the fade than
+// that (fig7_9's: 8.5% more).
+double fadedTextureDensity(const texelgen::FuzzyTexture& t);
 // ∫σ dV over a cluster as the grid splats it, with the tip, root and edge
-// fades the append pass draws: the Σ width × length that strands standing
-// for it hold (strand_export.h).
-double clusterHairVolume(const SceneCluster& c, double meanDensity, double nxTex);
+// fades the append pass draws (`fadedDensity` from fadedTextureDensity):
+// the Σ width × length that strands standing for it hold (strand_export.h).
+double clusterHairVolume(const SceneCluster& c, double fadedDensity, double nxTex);
 
 // Which lights the grid's x and y channels stand for: the first two
 // directional lights with Light::shadow (−1: none). The renderer and the CPU

@@ -24,7 +24,7 @@ constexpr double kPi = std::numbers::pi;
 // A texture's strands as polylines, and the opacity each adds to a cell.
 struct TextureLines {
     std::vector<std::vector<glm::dvec3>> lines;
-    double meanDensity = 0.0; // per texture cell
+    double fadedDensity = 0.0; // per texture cell, under the edge fade (fadedTextureDensity)
 };
 
 // The angle whose eq. 5.9 coordinate is the boundary point b of [0, 1]²
@@ -81,7 +81,7 @@ Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
                              "strands: export needs a recipe texture)");
         const std::vector<texelgen::Strand> strands = texelgen::growStrands(*recipe);
         TextureLines& out = sampled[ti];
-        out.meanDensity = meanTextureDensity(scene.textures[ti]);
+        out.fadedDensity = fadedTextureDensity(scene.textures[ti]);
         for (const texelgen::Strand& s : strands) {
             texelgen::CardinalSpline spline(s.points, s.tension);
             std::vector<glm::dvec3> line;
@@ -266,7 +266,7 @@ Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
         // The material's density scale thickens the cluster's hair in the
         // renderer (and its shadow), so it thickens its strands too.
         const double want =
-            a.shading.densityScale * clusterHairVolume(c, lines.meanDensity, double(tex.nx));
+            a.shading.densityScale * clusterHairVolume(c, lines.fadedDensity, double(tex.nx));
         const float scale = held > 0.0 ? float(want / held) : 0.0f;
         for (size_t i = firstPoint; i < m.thickness.size(); ++i)
             m.thickness[i] *= scale;
