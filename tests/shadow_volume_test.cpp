@@ -15,6 +15,16 @@ texelgen::FuzzyTexture uniformTexture(uint32_t n, float density) {
     t.tangent.assign(t.cells(), {0, 0, 127, 127});
     return t;
 }
+// An n³ texture with density 1 in columns x0 ≤ x < x1, y0 ≤ y < y1 (every
+// z), 0 elsewhere.
+texelgen::FuzzyTexture hairIn(uint32_t n, uint32_t x0, uint32_t x1, uint32_t y0, uint32_t y1) {
+    texelgen::FuzzyTexture t = uniformTexture(n, 0.0f);
+    for (uint32_t z = 0; z < n; ++z)
+        for (uint32_t y = y0; y < y1; ++y)
+            for (uint32_t x = x0; x < x1; ++x)
+                t.density[t.index(x, y, z)] = texelgen::floatToHalf(1.0f);
+    return t;
+}
 // A straight vertical lock of radius r from y = 0.5 down to y = 0.
 SceneCluster lock(double r) {
     SceneCluster c;
@@ -127,11 +137,7 @@ TEST(ShadowVolume, AStrandSheetLetsThroughExpOfMinusItsCoverage) {
 // spread over the cross-section at the texture's mean; the total stays the
 // hair volume the strand export gives such a lock.
 TEST(ShadowVolume, ALockSplatsItsTexturesDensityWhereTheTextureHoldsIt) {
-    texelgen::FuzzyTexture half = uniformTexture(16, 0.0f);
-    for (uint32_t z = 0; z < 16; ++z)
-        for (uint32_t y = 0; y < 16; ++y)
-            for (uint32_t x = 0; x < 8; ++x)
-                half.density[half.index(x, y, z)] = texelgen::floatToHalf(1.0f);
+    const texelgen::FuzzyTexture half = hairIn(16, 0, 8, 0, 16);
     const SceneCluster c = lock(0.05);
     ShadowOptions o;
     o.resolution = 96;
@@ -159,14 +165,10 @@ TEST(ShadowVolume, ALockSplatsItsTexturesDensityWhereTheTextureHoldsIt) {
 // the mean density times the edge fade's mean gives (what the strand export
 // used, which left fig7_9's strands 8.5% short of the hybrid's hair).
 TEST(ShadowVolume, AClustersHairFollowsWhereItsTextureHoldsItUnderTheEdgeFade) {
-    texelgen::FuzzyTexture core = uniformTexture(16, 0.0f);
-    for (uint32_t z = 0; z < 16; ++z)
-        for (uint32_t y = 4; y < 12; ++y)
-            for (uint32_t x = 4; x < 12; ++x)
-                core.density[core.index(x, y, z)] = texelgen::floatToHalf(1.0f);
+    const texelgen::FuzzyTexture core = hairIn(16, 4, 12, 4, 12);
     const double mean = meanTextureDensity(core), faded = fadedTextureDensity(core);
     EXPECT_NEAR(faded, mean, 1e-9); // nothing under the fade
-    texelgen::FuzzyTexture even = uniformTexture(16, 0.25f);
+    const texelgen::FuzzyTexture even = uniformTexture(16, 0.25f);
     EXPECT_NEAR(meanTextureDensity(even), mean, 1e-9); // the same mean
     EXPECT_LT(fadedTextureDensity(even), 0.9 * faded); // part of it faded
     const SceneCluster c = lock(0.05);
@@ -174,7 +176,7 @@ TEST(ShadowVolume, AClustersHairFollowsWhereItsTextureHoldsItUnderTheEdgeFade) {
     o.resolution = 96;
     Light top;
     top.vector = {0, 1, 0};
-    for (texelgen::FuzzyTexture* t : {&core, &even}) {
+    for (const texelgen::FuzzyTexture* t : {&core, &even}) {
         ShadowVolume v = buildShadowVolume({c}, {0}, {1}, {*t}, {Shading{}}, {}, {top}, o);
         double total = 0.0;
         for (float s : v.sigma)
