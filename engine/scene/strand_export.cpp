@@ -195,9 +195,11 @@ Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
                     (double(tileAcross) + (tileAcross & 1 ? 1.0 - p.y : p.y)) / double(across);
                 const glm::dvec2 d(p.x - 0.5, ty - 0.5);
                 const double rho = std::min(1.0, 2.0 * std::max(std::fabs(d.x), std::fabs(d.y)));
-                const glm::dvec3 o = g.frameAt(u).origin;
+                const Frame f = g.frameAt(u); // once a point, not again for its contour point
                 const glm::dvec3 w =
-                    rho < 1e-9 ? o : o + rho * (g.surfacePoint(u, boundaryAngle(d)) - o);
+                    rho < 1e-9
+                        ? f.origin
+                        : f.origin + rho * (g.surfacePoint(f, u, boundaryAngle(d)) - f.origin);
                 pts.push_back(glm::vec3(w));
                 widths.push_back(float(g.radiusAt(u) * gpu::edgeFade(float(rho))));
                 if (pts.size() == 65536)
