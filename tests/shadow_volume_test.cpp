@@ -185,3 +185,28 @@ TEST(ShadowVolume, AClustersHairFollowsWhereItsTextureHoldsItUnderTheEdgeFade) {
         EXPECT_NEAR(total, clusterHairVolume(c, fadedTextureDensity(*t), 16), 0.02 * total);
     }
 }
+
+// A lock only a few voxels wide is splatted in 2-4 rings; each carries the
+// edge fade's mean over its annulus, so the total is still the hair
+// clusterHairVolume gives. With the fade taken at each ring's own radius, the
+// outer ring (5/9 of the area at 3 rings; all of it at 1) kept almost all
+// of an annulus that mostly fades out: this lock splatted 12% too much hair,
+// fig7_9's clusters 4%, and its hybrid shadowed darker than its strands.
+TEST(ShadowVolume, AThinLocksEdgeFadeHoldsAsMuchHairAsItsVolume) {
+    const texelgen::FuzzyTexture even = uniformTexture(16, 0.25f);
+    const SceneCluster c = lock(0.01);
+    Light top;
+    top.vector = {0, 1, 0};
+    for (uint32_t res : {24u, 32u, 48u, 64u}) {
+        ShadowOptions o;
+        o.resolution = res;
+        ShadowVolume v = buildShadowVolume({c}, {0}, {1}, {even}, {Shading{}}, {}, {top}, o);
+        ASSERT_FALSE(v.empty());
+        double total = 0.0;
+        for (float s : v.sigma)
+            total += double(s);
+        total *= v.voxel * v.voxel * v.voxel;
+        const double want = clusterHairVolume(c, fadedTextureDensity(even), 16);
+        EXPECT_NEAR(total, want, 0.02 * want) << "resolution " << res << ", voxel " << v.voxel;
+    }
+}

@@ -305,6 +305,7 @@ ShadowVolume buildShadowVolume(const std::vector<SceneCluster>& clusters,
     std::vector<double> meanDensity(textures.size(), -1.0); // read where a proxy needs it
     std::vector<DensityPyramid> pyramids(textures.begin(), textures.end());
     std::vector<double> acc(n, 0.0);
+    std::vector<double> ringFade;
     for (size_t ci = 0; ci < clusters.size(); ++ci) {
         const GeneralizedCylinder& g = cyl[ci];
         const ClusterShape& s = clusters[ci].shape;
@@ -362,6 +363,23 @@ ShadowVolume buildShadowVolume(const std::vector<SceneCluster>& clusters,
             const int rings = std::max(1, int(std::ceil(wide / (0.5 * v.voxel))));
             // Texels between neighbouring rings (and points along a ring).
             const double acrossTexels = 0.5 * nxTex / rings;
+            // The fuzzy edge's mean over each ring's annulus, not its value
+            // at the ring: a cluster a few voxels wide has 2–4 rings, and the
+            // outermost, at f = 5/6 with 5/9 of the area, would carry the
+            // fade's value there for an annulus it mostly fades out across
+            // (fig7_9's grid held 4% more hair than its strands).
+            ringFade.assign(size_t(rings), 1.0);
+            if (faded)
+                for (int ring = 0; ring < rings; ++ring) {
+                    constexpr int kSub = 16;
+                    double sum = 0.0, area = 0.0;
+                    for (int k = 0; k < kSub; ++k) {
+                        const double fk = (ring + (k + 0.5) / kSub) / rings;
+                        sum += fk * gpu::edgeFade(float(fk));
+                        area += fk;
+                    }
+                    ringFade[size_t(ring)] = sum / area;
+                }
             for (int ring = 0; ring < rings; ++ring) {
                 const double f = (ring + 0.5) / rings;
                 const int around =
@@ -369,7 +387,7 @@ ShadowVolume buildShadowVolume(const std::vector<SceneCluster>& clusters,
                 // The ring at fraction f of the contour is where the texture's
                 // square has Chebyshev radius f: its fuzzy edge fades there.
                 const double dV = sliceVolume * (double(2 * ring + 1) / double(rings * rings)) /
-                                  around * (faded ? gpu::edgeFade(float(f)) : 1.0f);
+                                  around * (faded ? ringFade[size_t(ring)] : 1.0);
                 for (int a = 0; a < around; ++a) {
                     const double th = 2.0 * kPi * (a + 0.5 * (ring & 1)) / around;
                     const double rho =
