@@ -7,7 +7,8 @@
 
 namespace vkh {
 
-int runTool(const char* tool, const char* lessMemory, const std::function<int()>& work) {
+int runTool(const char* tool, const char* lessMemory, const std::function<int()>& work,
+            int failed) {
     try {
         return work();
     } catch (const std::bad_alloc&) {
@@ -23,7 +24,7 @@ int runTool(const char* tool, const char* lessMemory, const std::function<int()>
     } catch (const std::exception& e) {
         std::fprintf(stderr, "%s: failed: %s\n", tool, e.what());
     }
-    return 1;
+    return failed;
 }
 
 } // namespace vkh

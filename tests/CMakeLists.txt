@@ -127,6 +127,10 @@ add_test(NAME vkhair_view
           $<TARGET_FILE:vkhair-compare> ${PROJECT_SOURCE_DIR}/scenes)
 set_tests_properties(vkhair_view PROPERTIES ENVIRONMENT "${VKHAIR_TEST_ENV}")
 
+add_test(NAME vkhair_compare_cli
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/vkhair_compare_test.sh
+          $<TARGET_FILE:vkhair-compare> ${CMAKE_CURRENT_SOURCE_DIR}/golden)
+
 add_test(NAME fzt_bake_cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/fzt_bake_cli_test.sh $<TARGET_FILE:fzt-bake>
           ${CMAKE_CURRENT_SOURCE_DIR}/data)

@@ -1,118 +1,160 @@
-// vkhair-compare: compares an image against a reference under a tolerance
-// file, for golden tests. Exit 0 within tolerance, 1 outside (writing a diff
-// image), 2 on bad input.
+// vkhair-compare: compares an image against a reference, for golden tests
+// (under a tolerance file) and for likeness measures (docs/fitting.md). Exit
+// 0 within tolerance (or after printing the likeness), 1 outside it (writing
+// a diff image when asked), 2 on bad input or any other failure.
 //   vkhair-compare ACTUAL.png REFERENCE.png --tolerance REF.tolerance.json --diff DIFF.png
+//   vkhair-compare A.exr B.exr --likeness --over-hair BARE.exr
 #include "common/cli_value_names.h"
 #include "common/json_doc.h"
+#include "common/tool_main.h"
 #include "engine/reference/cpu_reference.h"
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <memory>
+#include <optional>
 
 using namespace vkh;
 
+namespace {
+
+constexpr int kOutside = 1;
+constexpr int kBadInput = 2;
+
+struct CompareOptions {
+    std::string actual, reference;
+    std::string tolerancePath; // a golden comparison's tolerance (JSON)
+    std::string diffPath;      // where to write the diff image when outside it
+    bool likeness = false;     // print IoU and RMS instead
+    std::string barePath;      // with likeness: the view without hair, for the RMS over the hair
+};
+
+struct Tolerance {
+    double maxRmse = 0, maxError = 0, maxFail = 0, threshold = 0;
+};
+
+int badInput(const std::string& message) {
+    std::fprintf(stderr, "vkhair-compare: %s\n", message.c_str());
+    return kBadInput;
+}
+
+Result<Tolerance> loadTolerance(const std::string& path) {
+    auto doc = JsonDoc::load(path);
+    if (!doc)
+        return doc.error();
+    JsonFields f(*doc, doc->root(), "");
+    Tolerance t;
+    std::string note;
+    VKH_TRY(f.number("maxRmse", t.maxRmse, {0.0, 1.0}));
+    VKH_TRY(f.number("maxError", t.maxError, {0.0, 1.0}));
+    VKH_TRY(f.number("maxFailFraction", t.maxFail, {0.0, 1.0}));
+    VKH_TRY(f.number("failThreshold", t.threshold, {0.0, 1.0}));
+    VKH_TRY(f.string("note", note));
+    VKH_TRY(f.rejectUnknown());
+    return t;
+}
+
+// Both images, read and checked to be the same size.
+Result<std::pair<RgbaImage, RgbaImage>> readPair(const CompareOptions& o) {
+    auto a = readImage(o.actual);
+    if (!a)
+        return a.error();
+    auto b = readImage(o.reference);
+    if (!b)
+        return b.error();
+    if (a->width != b->width || a->height != b->height)
+        return makeError("the images differ in size (", o.actual, " is ", a->width, "x", a->height,
+                         ", ", o.reference, " ", b->width, "x", b->height, ")");
+    return std::make_pair(std::move(*a), std::move(*b));
+}
+
+int printLikeness(const CompareOptions& o) {
+    auto pair = readPair(o);
+    if (!pair)
+        return badInput(pair.error().message);
+    const auto& [a, b] = *pair;
+    std::optional<RgbaImage> bare;
+    if (!o.barePath.empty()) {
+        auto read = readImage(o.barePath);
+        if (!read)
+            return badInput(read.error().message);
+        if (read->width != a.width || read->height != a.height)
+            return badInput(o.barePath + " is " + std::to_string(read->width) + "x" +
+                            std::to_string(read->height) + ", the images " +
+                            std::to_string(a.width) + "x" + std::to_string(a.height));
+        bare = std::move(*read);
+    }
+    const Likeness l = compareLikeness(a, b);
+    std::printf("iou %.4f rms %.4f (covered %zu and %zu pixels, %zu either)\n", l.iou, l.rms,
+                l.coveredA, l.coveredB, l.union_);
+    if (bare) {
+        const RegionRms r = compareOverHair(a, b, *bare);
+        std::printf("over hair: rms %.4f (%zu pixels), mean actual - reference %+.4f %+.4f %+.4f\n",
+                    r.rms, r.pixels, r.bias[0], r.bias[1], r.bias[2]);
+    }
+    return 0;
+}
+
+int checkTolerance(const CompareOptions& o) {
+    auto tol = loadTolerance(o.tolerancePath);
+    if (!tol)
+        return badInput(tol.error().message);
+    auto pair = readPair(o);
+    if (!pair)
+        return badInput(pair.error().message);
+    const auto& [a, b] = *pair;
+    const ImageDiff d = compareImages(a, b, tol->threshold);
+    const bool ok =
+        d.rmse <= tol->maxRmse && d.maxError <= tol->maxError && d.failFraction <= tol->maxFail;
+    std::printf("%s: rmse %.5f (max %.5f), largest error %.4f (max %.4f), failing pixels %.4f%% "
+                "(max %.4f%%, threshold %.3f): %s\n",
+                o.actual.c_str(), d.rmse, tol->maxRmse, d.maxError, tol->maxError,
+                d.failFraction * 100, tol->maxFail * 100, tol->threshold,
+                ok ? "ok" : "OUTSIDE TOLERANCE");
+    if (!ok && !o.diffPath.empty()) {
+        if (auto w = writeImage(o.diffPath, diffImage(a, b)); !w)
+            std::fprintf(stderr, "vkhair-compare: %s\n", w.error().message.c_str());
+        else
+            std::printf("diff written to %s\n", o.diffPath.c_str());
+    }
+    return ok ? 0 : kOutside;
+}
+
+} // namespace
+
 int main(int argc, char** argv) {
-    std::string actual, reference, tolerancePath, diffPath;
-    CLI::App app{"vkhair-compare: compare an image with its reference under a tolerance",
+    CompareOptions o;
+    CLI::App app{"vkhair-compare: compare an image with its reference under a tolerance "
+                 "(exit 0 within it, 1 outside, 2 on bad input), or print how alike they are",
                  "vkhair-compare"};
     app.formatter(std::make_shared<ValueNames>());
-    app.add_option("actual", actual, "Image to check (PNG)")->required()->check(CLI::ExistingFile);
-    app.add_option("reference", reference, "Reference image (PNG)")->required();
-    auto* tol = app.add_option("--tolerance", tolerancePath,
+    app.set_version_flag("--version", std::string("vkhair-compare ") + VKHAIR_VERSION);
+    app.add_option("actual", o.actual, "Image to check (PNG, or EXR: linear premultiplied)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    app.add_option("reference", o.reference, "Reference image (PNG or EXR)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    auto* tol = app.add_option("--tolerance", o.tolerancePath,
                                "JSON with maxRmse, maxError, maxFailFraction, failThreshold");
-    bool likeness = false;
-    app.add_flag("--likeness", likeness,
+    app.add_flag("--likeness", o.likeness,
                  "Print how alike the two renders are instead (docs/fitting.md): silhouette IoU "
                  "(alpha > 0.1, dilated a pixel) and RMS of RGB over the pixels either covers; "
                  "EXR for linear premultiplied")
         ->excludes(tol);
-    std::string barePath;
-    app.add_option("--over-hair", barePath,
+    app.add_option("--over-hair", o.barePath,
                    "With --likeness, also the RMS of RGB over the hair only: the pixels where "
                    "either image differs from this one, the same view rendered without hair "
                    "(e.g. --density-scale 0)");
-    app.add_option("--diff", diffPath, "Write a diff image here when outside tolerance");
+    app.add_option("--diff", o.diffPath, "Write a diff image here when outside tolerance");
     try {
         app.parse(argc, argv);
-        if (!likeness && tolerancePath.empty())
+        if (!o.likeness && o.tolerancePath.empty())
             throw CLI::RequiredError("--tolerance (or --likeness)");
     } catch (const CLI::ParseError& e) {
-        return app.exit(e);
+        return app.exit(e) == 0 ? 0 : kBadInput; // --help, --version: 0; bad usage: 2
     }
-    if (likeness) {
-        auto a = readImage(actual);
-        auto b = readImage(reference);
-        if (!a || !b) {
-            std::fprintf(stderr, "vkhair-compare: %s\n", (!a ? a : b).error().message.c_str());
-            return 2;
-        }
-        if (a->width != b->width || a->height != b->height) {
-            std::fprintf(stderr, "vkhair-compare: the images differ in size (%ux%u, %ux%u)\n",
-                         a->width, a->height, b->width, b->height);
-            return 2;
-        }
-        const Likeness l = compareLikeness(*a, *b);
-        std::printf("iou %.4f rms %.4f (covered %zu and %zu pixels, %zu either)\n", l.iou, l.rms,
-                    l.coveredA, l.coveredB, l.union_);
-        if (!barePath.empty()) {
-            auto bare = readImage(barePath);
-            if (!bare) {
-                std::fprintf(stderr, "vkhair-compare: %s\n", bare.error().message.c_str());
-                return 2;
-            }
-            if (bare->width != a->width || bare->height != a->height) {
-                std::fprintf(stderr, "vkhair-compare: %s is %ux%u, the images %ux%u\n",
-                             barePath.c_str(), bare->width, bare->height, a->width, a->height);
-                return 2;
-            }
-            const RegionRms r = compareOverHair(*a, *b, *bare);
-            std::printf("over hair: rms %.4f (%zu pixels), mean actual - reference %+.4f %+.4f "
-                        "%+.4f\n",
-                        r.rms, r.pixels, r.bias[0], r.bias[1], r.bias[2]);
-        }
-        return 0;
-    }
-    auto doc = JsonDoc::load(tolerancePath);
-    if (!doc) {
-        std::fprintf(stderr, "vkhair-compare: %s\n", doc.error().message.c_str());
-        return 2;
-    }
-    JsonFields f(*doc, doc->root(), "");
-    double maxRmse = 0, maxError = 0, maxFail = 0, threshold = 0;
-    std::string note;
-    Status st = f.number("maxRmse", maxRmse, {0.0, 1.0});
-    if (st)
-        st = f.number("maxError", maxError, {0.0, 1.0});
-    if (st)
-        st = f.number("maxFailFraction", maxFail, {0.0, 1.0});
-    if (st)
-        st = f.number("failThreshold", threshold, {0.0, 1.0});
-    if (st)
-        st = f.string("note", note);
-    if (st)
-        st = f.rejectUnknown();
-    if (!st) {
-        std::fprintf(stderr, "vkhair-compare: %s\n", st.error().message.c_str());
-        return 2;
-    }
-    auto a = readImage(actual);
-    auto b = readImage(reference);
-    if (!a || !b) {
-        std::fprintf(stderr, "vkhair-compare: %s\n", (!a ? a : b).error().message.c_str());
-        return 2;
-    }
-    ImageDiff d = compareImages(*a, *b, threshold);
-    bool ok = d.rmse <= maxRmse && d.maxError <= maxError && d.failFraction <= maxFail;
-    std::printf("%s: rmse %.5f (max %.5f), largest error %.4f (max %.4f), failing pixels %.4f%% "
-                "(max %.4f%%, threshold %.3f): %s\n",
-                actual.c_str(), d.rmse, maxRmse, d.maxError, maxError, d.failFraction * 100,
-                maxFail * 100, threshold, ok ? "ok" : "OUTSIDE TOLERANCE");
-    if (!ok && !diffPath.empty()) {
-        if (auto w = writeImage(diffPath, diffImage(*a, *b)); !w)
-            std::fprintf(stderr, "vkhair-compare: %s\n", w.error().message.c_str());
-        else
-            std::printf("diff written to %s\n", diffPath.c_str());
-    }
-    return ok ? 0 : 1;
+    return runTool(
+        "vkhair-compare", "compare smaller images",
+        [&] { return o.likeness ? printLikeness(o) : checkTolerance(o); }, kBadInput);
 }
