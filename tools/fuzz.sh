@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # Runs one libFuzzer harness for a while, from a seed corpus of the repo's own
 # files. Findings (crash-*, leak-*, timeout-*) land in build-fuzz/findings/NAME/.
-#   tools/fuzz.sh NAME SECONDS        NAME: scene | export | recipe | gltf | fzt | strands
+#   tools/fuzz.sh NAME SECONDS        NAME: scene | export | recipe | gltf | fzt | strands | image
 # Builds build-fuzz/ with clang (-DVKHAIR_FUZZ=ON) first if needed.
 set -euo pipefail
-name=${1:?usage: tools/fuzz.sh scene|export|recipe|gltf|fzt|strands SECONDS} secs=${2:-600}
+name=${1:?usage: tools/fuzz.sh scene|export|recipe|gltf|fzt|strands|image SECONDS} secs=${2:-600}
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=$(realpath -m "${VKHAIR_FUZZ_BUILD:-$root/build-fuzz}")
-case $name in scene|export|recipe|gltf|fzt|strands) ;; *) echo "tools/fuzz.sh: no harness '$name'" >&2; exit 2;; esac
+case $name in scene|export|recipe|gltf|fzt|strands|image) ;; *) echo "tools/fuzz.sh: no harness '$name'" >&2; exit 2;; esac
 if [ ! -f "$build/build.ninja" ]; then
   cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_COMPILER=clang++ -DVKHAIR_FUZZ=ON -DVKHAIR_BUILD_TESTS=OFF \
@@ -108,6 +108,20 @@ data = struct.pack("<i", len(strands)) + b"".join(struct.pack("<i", len(p)) + b"
 open("%s/d.data" % out, "wb").write(b"\1" + data)
 PY
     ;;
+  image) # the goldens (PNG) and a small EXR; the first byte picks the reader (even: PNG)
+    for f in "$root"/tests/golden/fig7_1_straight.png "$root"/tests/golden/scene_strands.png; do
+      { printf '\0'; cat "$f"; } >"$corpus/p-$(basename "$f")"
+    done
+    # An 8² EXR rendered by the normal build, if there is one.
+    bake=${VKHAIR_BAKE:-$root/build/texelgen/fzt-bake} vkhair=${VKHAIR_BIN:-$root/build/engine/vkhair}
+    if [ -x "$bake" ] && [ -x "$vkhair" ]; then
+      scratch=$(mktemp -d)
+      if "$bake" --preset straight --clusters 0 --resolution 8 -o "$scratch/t.fzt" -q &&
+         "$vkhair" render --fzt "$scratch/t.fzt" --size 8x8 --antialias 1 -o "$scratch/t.exr" -q 2>/dev/null; then
+        { printf '\1'; cat "$scratch/t.exr"; } >"$corpus/e-tiny.exr"
+      fi
+      rm -rf "$scratch"
+    fi ;;
   fzt) # small bakes from the normal build, if there is one
     bake=${VKHAIR_BAKE:-$root/build/texelgen/fzt-bake}
     if [ -x "$bake" ]; then
