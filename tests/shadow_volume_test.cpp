@@ -152,10 +152,7 @@ TEST(ShadowVolume, ALockSplatsItsTexturesDensityWhereTheTextureHoldsIt) {
     const double meanSigma = clusterSigma(c, 0.05, 0.5, 16);
     EXPECT_NEAR(hairSide, 2.0 * meanSigma, 0.1 * meanSigma);
     EXPECT_LT(bareSide, 0.05 * meanSigma);
-    double total = 0.0;
-    for (float s : v.sigma)
-        total += double(s);
-    total *= v.voxel * v.voxel * v.voxel;
+    const double total = v.hairVolume();
     EXPECT_NEAR(total, clusterHairVolume(c, fadedTextureDensity(half), 16), 0.02 * total);
 }
 
@@ -178,10 +175,7 @@ TEST(ShadowVolume, AClustersHairFollowsWhereItsTextureHoldsItUnderTheEdgeFade) {
     top.vector = {0, 1, 0};
     for (const texelgen::FuzzyTexture* t : {&core, &even}) {
         ShadowVolume v = buildShadowVolume({c}, {0}, {1}, {*t}, {Shading{}}, {}, {top}, o);
-        double total = 0.0;
-        for (float s : v.sigma)
-            total += double(s);
-        total *= v.voxel * v.voxel * v.voxel;
+        const double total = v.hairVolume();
         EXPECT_NEAR(total, clusterHairVolume(c, fadedTextureDensity(*t), 16), 0.02 * total);
     }
 }
@@ -202,10 +196,7 @@ TEST(ShadowVolume, AThinLocksEdgeFadeHoldsAsMuchHairAsItsVolume) {
         o.resolution = res;
         ShadowVolume v = buildShadowVolume({c}, {0}, {1}, {even}, {Shading{}}, {}, {top}, o);
         ASSERT_FALSE(v.empty());
-        double total = 0.0;
-        for (float s : v.sigma)
-            total += double(s);
-        total *= v.voxel * v.voxel * v.voxel;
+        const double total = v.hairVolume();
         const double want = clusterHairVolume(c, fadedTextureDensity(even), 16);
         EXPECT_NEAR(total, want, 0.02 * want) << "resolution " << res << ", voxel " << v.voxel;
     }

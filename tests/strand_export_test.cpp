@@ -152,9 +152,7 @@ TEST(StrandExport, StrandsHoldTheHairTheClusterShadowsWith) {
                     widest = std::max(widest, double(m->thickness[k]));
                 }
             const ShadowVolume v = sceneShadowVolume(scene, {}, {});
-            double cast = 0.0;
-            for (float sigma : v.sigma)
-                cast += double(sigma) * v.voxel * v.voxel * v.voxel;
+            const double cast = v.hairVolume();
             EXPECT_NEAR(held / cast, 1.0, 0.03) << tiling << extra;
             // Radius 0.1 and round: a point's distance from the axis (x, z) is
             // its Chebyshev radius in the texture times 0.1.
@@ -229,9 +227,7 @@ TEST(StrandExport, TilesAcrossHoldEveryStrandMirroredAndDensityScaleThickens) {
     ASSERT_TRUE(md);
     for (const auto& [scene, m] : {std::pair{&two, &*m2}, std::pair{&dense, &*md}}) {
         const ShadowVolume v = sceneShadowVolume(*scene, {}, {});
-        double cast = 0.0;
-        for (float sigma : v.sigma)
-            cast += double(sigma) * v.voxel * v.voxel * v.voxel;
+        const double cast = v.hairVolume();
         EXPECT_NEAR(held(*m) / cast, 1.0, 0.03);
     }
     EXPECT_NEAR(held(*md) / held(*m1), 2.0, 1e-4);

@@ -209,6 +209,13 @@ glm::mat4 ShadowVolume::worldToGrid() const {
     return glm::translate(m, glm::vec3(-origin));
 }
 
+double ShadowVolume::hairVolume() const {
+    double sum = 0.0;
+    for (float s : sigma)
+        sum += double(s);
+    return sum * voxel * voxel * voxel;
+}
+
 double ShadowVolume::sigmaAt(glm::dvec3 p) const {
     glm::dvec3 g = (p - origin) / voxel - 0.5;
     glm::dvec3 f = glm::floor(g);

@@ -68,6 +68,9 @@ struct ShadowVolume {
     glm::mat4 worldToGrid() const;
     // Trilinear σ at a world point (0 outside), for marching.
     double sigmaAt(glm::dvec3 p) const;
+    // ∫σ dV over the grid: the hair it holds (a cluster's clusterHairVolume,
+    // strands' Σ width × length), in world units².
+    double hairVolume() const;
     // Trilinear light factors at a world point (1 outside), as the GPU samples them.
     glm::vec4 lightAt(glm::dvec3 p) const;
 };

@@ -54,17 +54,24 @@ Result<Tolerance> loadTolerance(const std::string& path) {
     return t;
 }
 
+// The image at `path`, checked to be as large as `like` (read from likePath).
+Result<RgbaImage> readSized(const std::string& path, const RgbaImage& like,
+                            const std::string& likePath) {
+    auto img = readImage(path);
+    if (img && (img->width != like.width || img->height != like.height))
+        return makeError("the images differ in size (", likePath, " is ", like.width, "x",
+                         like.height, ", ", path, " ", img->width, "x", img->height, ")");
+    return img;
+}
+
 // Both images, read and checked to be the same size.
 Result<std::pair<RgbaImage, RgbaImage>> readPair(const CompareOptions& o) {
     auto a = readImage(o.actual);
     if (!a)
         return a.error();
-    auto b = readImage(o.reference);
+    auto b = readSized(o.reference, *a, o.actual);
     if (!b)
         return b.error();
-    if (a->width != b->width || a->height != b->height)
-        return makeError("the images differ in size (", o.actual, " is ", a->width, "x", a->height,
-                         ", ", o.reference, " ", b->width, "x", b->height, ")");
     return std::make_pair(std::move(*a), std::move(*b));
 }
 
@@ -75,13 +82,9 @@ int printLikeness(const CompareOptions& o) {
     const auto& [a, b] = *pair;
     std::optional<RgbaImage> bare;
     if (!o.barePath.empty()) {
-        auto read = readImage(o.barePath);
+        auto read = readSized(o.barePath, a, o.actual);
         if (!read)
             return badInput(read.error().message);
-        if (read->width != a.width || read->height != a.height)
-            return badInput(o.barePath + " is " + std::to_string(read->width) + "x" +
-                            std::to_string(read->height) + ", the images " +
-                            std::to_string(a.width) + "x" + std::to_string(a.height));
         bare = std::move(*read);
     }
     const Likeness l = compareLikeness(a, b);
