@@ -4,8 +4,9 @@
 // both contours at angles nearest ± φ from the contour point nearest the eye,
 // φ = (k + ½)·step, so the slabs [k·step, (k+1)·step] cover the contour once
 // at equal arc-length (angle) spacing. Each slice is a quad (two triangles)
-// with 3D texture coordinates from the cylindrical mapping (eq. 5.9) and the
-// contour frame for the tangents. engine/geometry/generalized_cylinder.h holds the same
+// carrying, per vertex, its unit-disk cross-section point and texture r (the
+// fragment stage maps the point to (s, t) by eq. 5.9 radially,
+// shared/cluster_mapping.h) and the contour frame for the tangents. engine/geometry/generalized_cylinder.h holds the same
 // geometry on the CPU (sliceStretch), which the tests compare against.
 #extension GL_GOOGLE_include_directive : require
 #include "shared/bindings.h"
@@ -26,17 +27,6 @@ layout(push_constant) uniform Push { ClusterSlicePush pc; };
 
 const float kPi = 3.14159265358979;
 
-// Eq. 5.9, as cylinderTexCoord() in engine/geometry/generalized_cylinder.cpp.
-vec2 cylinderTexCoord(float theta) {
-    float th = mod(theta, 2.0 * kPi);
-    const float q = kPi / 2.0;
-    if (th >= 7.0 * kPi / 4.0) return vec2(1.0, (th - 7.0 * kPi / 4.0) / q);
-    if (th <= kPi / 4.0) return vec2(1.0, (th + kPi / 4.0) / q);
-    if (th <= 3.0 * kPi / 4.0) return vec2(1.0 - (th - kPi / 4.0) / q, 1.0);
-    if (th <= 5.0 * kPi / 4.0) return vec2(0.0, 1.0 - (th - 3.0 * kPi / 4.0) / q);
-    return vec2((th - 5.0 * kPi / 4.0) / q, 0.0);
-}
-
 // A point on ring r's contour plane in its own coordinates: x along the
 // normal, y along the binormal; a bent ring moves it towards −normal by
 // bend·y²/2 (ClusterShape::bend).
@@ -56,18 +46,22 @@ void textureFrame(ClusterRing r, out vec4 frameN, out vec4 frameB) {
     frameB = vec4(r.binormal.xyz * (width * r.binormal.w / across), r.params.w);
 }
 
+// The contour point at angle theta as a unit-disk coordinate (what a slice
+// vertex carries for the fragment stage: shared/cluster_mapping.h).
+vec2 unitContour(float theta) { return vec2(cos(theta), sin(theta)); }
+
 vec2 contourXY(ClusterRing r, float theta) {
     return vec2(r.normal.w * cos(theta), r.normal.w * r.binormal.w * sin(theta));
 }
 
 float cross2(vec2 a, vec2 b) { return a.x * b.y - a.y * b.x; }
 
-// Merged slices: the (s, t) where the eye's ray through the point xy of ring
+// Merged slices: the unit-disk point where the eye's ray through the point xy of ring
 // r's contour plane (its own coordinates, before the bend; eye2 is the eye
 // projected into that plane) crosses the chord between contour angles th0 and
 // th1. The fraction along that chord is extrapolated past its ends, where the
-// ray misses the contour and (s, t) leaves the texture's square (the fragment
-// stage finds no hair there). Chords of one ring are parallel, and rays from
+// ray misses the contour and the point leaves the disk (the fragment stage
+// finds no hair there). Chords of one ring are parallel, and rays from
 // the eye between parallel lines scale uniformly, so interpolating these
 // across the drawn slice gives each pixel its own crossing.
 vec3 subTexCoord(ClusterRing r, vec2 eye2, vec2 xy, float th0, float th1) {
@@ -80,14 +74,14 @@ vec3 subTexCoord(ClusterRing r, vec2 eye2, vec2 xy, float th0, float th1) {
     // The crossing as a multiple of the way from the eye to xy (the same in 3D
     // along the ray, whose projection into the plane this is).
     float along = cross2(c0 - eye2, d2) / -den;
-    return vec3(mix(cylinderTexCoord(th0), cylinderTexCoord(th1), w), along);
+    return vec3(mix(unitContour(th0), unitContour(th1), w), along);
 }
 
 // The vertex of ring r at fraction w along the chord between contour angles
-// nearest ∓ φ of the drawn slice kr: position and texture coordinate
+// nearest ∓ φ of the drawn slice kr: position and unit-disk point
 // interpolated across the flat chord, then the position bent with the ring.
 // The drawn slice stands for sub-slices k0 … k0 + subs − 1 (slabs: their
-// thickness in cells), whose (s, t) it carries for the fragment stage.
+// thickness in cells), whose disk points it carries for the fragment stage.
 SliceVertex chordVertex(ClusterRing r, float nearest, float step, uint kr, uint k0, uint subs,
                         float w, vec4 slabs, vec3 slabNormal) {
     SliceVertex v;
@@ -102,7 +96,7 @@ SliceVertex chordVertex(ClusterRing r, float nearest, float step, uint kr, uint 
         uint k = k0 + j;
         float pk = (float(k) + 0.5) * step;
         st[j] = j >= subs ? vec3(-1.0, -1.0, 1.0)
-                : k == kr ? vec3(mix(cylinderTexCoord(th0), cylinderTexCoord(th1), w), 1.0)
+                : k == kr ? vec3(mix(unitContour(th0), unitContour(th1), w), 1.0)
                           : subTexCoord(r, eye2, xy, nearest - pk, nearest + pk);
     }
     v.tex = vec4(st[0].xy, r.origin.w, r.params.x);
@@ -138,7 +132,7 @@ SliceVertex diskVertex(ClusterRing r, bool centre, float theta, float slabCells,
     SliceVertex v;
     vec2 xy = centre ? vec2(0.0) : contourXY(r, theta);
     v.world = vec4(ringPoint(r, xy), slabCells);
-    v.tex = vec4(centre ? vec2(0.5) : cylinderTexCoord(theta), r.origin.w, r.params.x);
+    v.tex = vec4(centre ? vec2(0.0) : unitContour(theta), r.origin.w, r.params.x);
     textureFrame(r, v.frameN, v.frameB);
     v.slabNormal = vec4(axis, 1.0 + r.shape.y);
     v.subTex12 = vec4(0.0);

@@ -16,6 +16,7 @@
 #include "shared/shared_types.h"
 #include "shared/node_packing.h"
 #include "shared/cluster_fades.h"
+#include "shared/cluster_mapping.h"
 
 layout(early_fragment_tests) in;
 // One counter atomic per subgroup instead of one per fragment. Only safe where
@@ -89,8 +90,9 @@ struct Sample {
     float depth;
 };
 
-// Where this fragment reads its texture (texture space, before the atlas):
-// along a cluster the texture tiles, mirrored tiles keeping density
+// Where this fragment reads its texture (texture space, before the atlas;
+// a cluster's xy is still its unit-disk point, mapped per sample in
+// sampleSlices): along a cluster the texture tiles, mirrored tiles keeping density
 // continuous at every tile boundary (their tangents are then reflected:
 // `mirrored`, `mirroredXY`). Tiles clamp to their texel centres (the
 // neighbour in the atlas is the zero padding); the bare box keeps that
@@ -162,11 +164,24 @@ vec3 filteredTangent(vec3 t, float slantKept) {
     return len > 1e-6 ? turned * (c / len) : t;
 }
 
+// A cluster texel's tangent carried through the radial mapping at unit-disk
+// point p (diskTangentAt), as the straight frame's coefficients that
+// worldTangent turns to the world: the strands a texture holds run across
+// the cluster as its exported strands do (texture y spans `across` tiles).
+// Its length, the coherence, stays.
+vec3 throughMapping(vec3 t, DiskPoint p, float across) {
+    vec2 ab = diskTangentAt(p, vec2(t.x, t.y / across));
+    vec3 mapped = vec3(ab.x, ab.y * across, t.z);
+    float len = length(mapped);
+    return len > 1e-12 ? mapped * (length(t) / len) : t;
+}
+
 // How much of a texel's slant is kept at texture z of its tile (0 to 1).
 float slantAtSeam(float z) { return smoothstep(0.0, VKH_SEAM_BAND, min(z, 1.0 - z)); }
 
-// Sub-slice j's (s, t), slab thickness in cells, and where it crosses the
-// ray (0 is the drawn slice; the others exist only when merged).
+// Sub-slice j's (s, t) (a cluster's: its unit-disk point), slab thickness in
+// cells, and where it crosses the ray (0 is the drawn slice; the others exist
+// only when merged).
 vec2 subTex(uint j) { return j == 0u ? inTex.xy : j == 1u ? inSubTex12.xy : j == 2u ? inSubTex12.zw : inSubTex3; }
 
 // Samples the slice — or, merged (cluster_slice.comp), the sub-slices it
@@ -198,7 +213,13 @@ Sample sampleSlices(uint ring, vec3 tc, bool mirrored, bvec2 mirroredXY, float s
     [[unroll]] for (uint j = 0u; j < VKH_MAX_SLICE_MERGE; ++j) {
         if (j > 0u && !kMerged)
             break;
-        vec2 st = j == 0u ? tc.xy : subTex(j);
+        // A cluster's slices carry unit-disk points, mapped here
+        // (shared/cluster_mapping.h): the same texel at the same place in
+        // the cluster from every side.
+        const bool cluster = !shell && inAlong > 0.5;
+        vec2 disk = j == 0u ? tc.xy : subTex(j);
+        DiskPoint mapped = mapDisk(disk);
+        vec2 st = cluster ? mapped.st : disk;
         float slab = j == 0u ? inSlab.w : j < subs ? inSubSlab[j - 1u] : 0.0;
         // Explicit LOD: 3D textures have one level and no derivatives are needed.
         bool flipY = false;
@@ -214,10 +235,12 @@ Sample sampleSlices(uint ring, vec3 tc, bool mirrored, bvec2 mirroredXY, float s
             t.x = -t.x;
         if (mirroredXY.y)
             t.y = -t.y;
-        if (!shell && inAlong > 0.5)
+        if (cluster) {
             t.xyz = filteredTangent(t.xyz, seamed ? slantAtSeam(tc.z) : 1.0);
+            t.xyz = throughMapping(t.xyz, mapped, across);
+        }
         float rho = t.w * scale;
-        if (!shell && inAlong > 0.5) {
+        if (cluster) {
             // Clusters end in tips, not cut-offs, and grown ones
             // (HairAttributes::rootFade) fade in from their start on the
             // scalp; the volume has a fuzzy edge; each fade ragged, column

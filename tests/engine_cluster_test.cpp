@@ -1,5 +1,6 @@
 // GPU tests: clusters: slices against the CPU geometry, tiling, the atlas, bends, fades, merged
 // slices, shading through the cluster's frame.
+#include "shared/cluster_mapping.h"
 #include "tests/engine_fixture.h"
 
 using namespace vkh;
@@ -50,7 +51,11 @@ TEST_F(Engine, ClusterSlicePassMatchesTheCpuGeometry) {
                 best = d, bi = i;
         }
         worst = std::max(worst, best);
-        worstTex = std::max(worstTex, glm::length(cpuTex[bi] - glm::dvec3(verts[q * 6].tex)));
+        // The GPU's vertex carries the unit-disk point the fragment stage maps
+        // to (s, t) (shared/cluster_mapping.h); on the contour, eq. 5.9's.
+        const glm::vec4 t = verts[q * 6].tex;
+        const glm::dvec3 gpuTex(glm::dvec2(gpu::diskToTexture({t.x, t.y})), double(t.z));
+        worstTex = std::max(worstTex, glm::length(cpuTex[bi] - gpuTex));
     }
     EXPECT_LT(worst, 2e-3);    // world units; the cluster is 0.3 across
     EXPECT_LT(worstTex, 2e-2); // texture units
@@ -375,6 +380,72 @@ TEST_F(Engine, AClusterSeenEndOnHasNoCombStripes) {
         covered += p.a > 0.0f;
     EXPECT_GT(covered, 500u);
     EXPECT_EQ(st.hairPixels, covered);
+    gRenderer->setClusters({});
+}
+
+// A texel lies at one place in its cluster whichever way the cluster is
+// seen (shared/cluster_mapping.h): a texture whose only hair is one column
+// at (s, t) = (27, 19)/32 + half a cell, a straight lock seen from eight
+// directions round its axis. Each view's coverage centroid across the lock
+// is that column's place by the export's mapping (its Chebyshev radius and
+// eq. 5.9's angle), projected. (The thesis's chords carried (s, t)
+// linearly across each slice, so the column moved across the lock with the
+// view: by up to 6.6 px, 0.04 of the lock's 0.6, here.)
+TEST_F(Engine, ATexelLiesAtTheSamePlaceFromEverySide) {
+    texelgen::FuzzyTexture t;
+    t.nx = t.ny = t.nz = 32;
+    t.density.assign(t.cells(), texelgen::floatToHalf(0.0f));
+    t.tangent.assign(t.cells(), {0, 0, 127, 127});
+    const uint32_t cx = 27, cy = 19;
+    for (uint32_t z = 0; z < t.nz; ++z)
+        t.density[t.index(cx, cy, z)] = texelgen::floatToHalf(4.0f);
+    SceneCluster c;
+    c.shape.trajectory = {{0, -1, 0}, {0, 1, 0}};
+    c.shape.rootRadius = c.shape.tipRadius = 0.3;
+    c.attributes.repeatLength = 2.0;
+    c.attributes.tiling = HairAttributes::Tiling::kOnce;
+    gRenderer->setVolumes({&t});
+    gRenderer->setClusters(buildClusterRings({c}, {0u}, 16u));
+    // The column's place: (s, t) at its cell's centre, to the disk point
+    // ρ·(cos θ, sin θ) — θ from the boundary point on the side |s − ½| ≥ |t − ½|.
+    const glm::dvec2 st((cx + 0.5) / 32.0, (cy + 0.5) / 32.0), d = st - 0.5;
+    const double rho = 2.0 * std::max(std::fabs(d.x), std::fabs(d.y));
+    ASSERT_GT(std::fabs(d.x), std::fabs(d.y)); // the +s side: θ = (π/4)·2(t − ½)/ρ
+    const double theta = 3.14159265358979 / 4.0 * (2.0 * d.y / rho);
+    GeneralizedCylinder g(c.shape);
+    const Frame f = g.frameAt(0.5);
+    const glm::dvec3 column =
+        f.origin + 0.3 * rho * (std::cos(theta) * f.normal + std::sin(theta) * f.binormal);
+    RenderSettings s = smallFrame(160, 96);
+    s.drawVolumeBox = false;
+    s.background = glm::vec4(0.0f); // alpha is the column's coverage
+    s.shading.densityScale = 1.0f;
+    s.clusterSlicePixels = 0.0f;
+    double worst = 0.0;
+    for (int view = 0; view < 8; ++view) {
+        const double az = (view + 0.3) * 3.14159265358979 / 4.0;
+        const glm::dvec3 eye(20.0 * std::sin(az), 0.0, 20.0 * std::cos(az));
+        s.camera.eye = glm::vec3(eye);
+        s.camera.target = {0, 0, 0};
+        s.camera.fovYDegrees = 1.6f; // 0.56 across 96 rows: 171 px a unit
+        const RgbaImage img = gRenderer->render(s, VolumePlacement::standing(), nullptr);
+        if (view == 2)
+            (void)writeImage(outDir() + "/texel_place.png", img);
+        const glm::dvec3 right = glm::normalize(glm::cross(-eye, glm::dvec3(0, 1, 0)));
+        const double pxPerUnit = 48.0 / (glm::length(eye) * std::tan(glm::radians(0.8)));
+        const double want = 80.0 + glm::dot(column, right) * pxPerUnit - 0.5;
+        // Coverage-weighted mean column over the middle rows.
+        double sum = 0.0, sumX = 0.0;
+        for (uint32_t y = 40; y < 56; ++y)
+            for (uint32_t x = 0; x < 160; ++x)
+                sum += img.at(x, y).a, sumX += x * double(img.at(x, y).a);
+        ASSERT_GT(sum, 1.0) << "view " << view << ": the column shows";
+        const double got = sumX / sum;
+        std::printf("texel place, view %d: column at x %.2f px, the mapping says %.2f\n", view, got,
+                    want);
+        worst = std::max(worst, std::fabs(got - want));
+    }
+    EXPECT_LT(worst, 1.0); // pixels; the lock is 103 px across
     gRenderer->setClusters({});
 }
 
@@ -705,22 +776,29 @@ TEST_F(Engine, ATileSeamDrawsNoStraightLineAcrossALock) {
 // texel's own direction; where they disagree (a short tangent) the length it
 // lacks is made up along the axis, so it shades nearer the axis. A lock,
 // its texture's strands 80° off the axis (x 0.985, z 0.174; the lock 0.6
-// wide and 2 long, so 59.5° in the world), lit along the axis: Kajiya–Kay's
-// diffuse is the sine of the tangent's angle to the axis, computed here
-// from the texel on its own.
+// wide and 2 long, so 59.5° in the world where the texture's x runs
+// radially), lit along the axis: Kajiya–Kay's diffuse is the sine of the
+// tangent's angle to the axis, computed here from the texel on its own.
+// Seen along the contour's binormal, the same texels run round the contour
+// there, and the mapping shortens their slant to π/4 (diskTangent).
 TEST_F(Engine, TheTangentTurnsTowardsTheAxisWhereTexelsDisagree) {
-    auto shade = [&](float coherence) {
+    SceneCluster c;
+    c.shape.trajectory = {{0, 1, 0}, {0, -1, 0}};
+    c.shape.rootRadius = c.shape.tipRadius = 0.3;
+    c.attributes.tiling = HairAttributes::Tiling::kOnce;
+    const Frame f = GeneralizedCylinder(c.shape).frameAt(0.5);
+    // Seen along `axis` (the contour's normal or binormal), the middle
+    // column's rays cross the cross-section along that diameter.
+    auto shade = [&](float coherence, glm::dvec3 axis) {
         texelgen::FuzzyTexture t = uniformTexture();
         const int8_t tx = int8_t(std::lround(127.0 * 0.985 * coherence)),
                      tz = int8_t(std::lround(127.0 * 0.174 * coherence));
         t.tangent.assign(t.cells(), {tx, 0, tz, 127});
-        SceneCluster c;
-        c.shape.trajectory = {{0, 1, 0}, {0, -1, 0}};
-        c.shape.rootRadius = c.shape.tipRadius = 0.3;
-        c.attributes.tiling = HairAttributes::Tiling::kOnce;
         gRenderer->setVolumes({&t});
         gRenderer->setClusters(buildClusterRings({c}, {0u}, 16u));
         RenderSettings s = faceOnLockFrame(96);
+        s.camera.eye = glm::vec3(3.0 * axis);
+        s.camera.fovYDegrees = 8.0f; // nearly parallel rays: one diameter
         s.shading = Shading{};
         s.shading.hairColor = glm::vec3(1.0f);
         s.shading.ambient = 0.0f, s.shading.kd = 1.0f, s.shading.ks = 0.0f;
@@ -729,26 +807,34 @@ TEST_F(Engine, TheTangentTurnsTowardsTheAxisWhereTexelsDisagree) {
         const RgbaImage img = gRenderer->render(s, VolumePlacement::standing(), nullptr);
         double sum = 0.0;
         size_t n = 0;
-        for (uint32_t y = 30; y < 66; ++y) // the lock's middle, away from its ends
-            for (uint32_t x = 44; x < 52; ++x)
+        for (uint32_t y = 20; y < 76; ++y) // the lock's middle, away from its ends
+            for (uint32_t x = 46; x < 50; ++x)
                 if (const glm::vec4 p = img.at(x, y); p.a > 0.9f)
                     sum += double(p.g / p.a), ++n;
         EXPECT_GT(n, 100u) << coherence;
         return sum / double(std::max<size_t>(n, 1));
     };
     // The expected diffuse: the texel's direction (x, z), made up along the
-    // axis by 1 − coherence, through the lock's proportions (x × 0.6, z × 2).
-    auto expected = [](double coherence) {
+    // axis by 1 − coherence, through the lock's proportions (x × 0.6, z × 2),
+    // and through the cross-section's mapping (shared/cluster_mapping.h): on
+    // the normal's diameter a step in s is radial and keeps its length, on
+    // the binormal's it runs along the contour, π/4 as long.
+    auto expected = [](double coherence, double alongS) {
         const double x = 0.985 * coherence, z = 0.174 * coherence + (1.0 - coherence);
-        return std::sin(std::atan2(x * 0.6, z * 2.0));
+        return std::sin(std::atan2(x * alongS * 0.6, z * 2.0));
     };
-    const double agree = shade(1.0f), disagree = shade(0.2f);
+    const double quarter = 3.14159265358979 / 4.0;
+    const double agree = shade(1.0f, f.normal), disagree = shade(0.2f, f.normal),
+                 agreeB = shade(1.0f, f.binormal);
     std::printf("diffuse lit along the axis: coherent texels %.3f (expected %.3f), incoherent "
-                "%.3f (expected %.3f; unfiltered it would be %.3f)\n",
-                agree, expected(1.0), disagree, expected(0.2), expected(1.0));
-    EXPECT_NEAR(agree, expected(1.0), 0.03);
-    EXPECT_NEAR(disagree, expected(0.2), 0.03);
+                "%.3f (expected %.3f; unfiltered it would be %.3f); seen along the binormal "
+                "%.3f (expected %.3f)\n",
+                agree, expected(1.0, 1.0), disagree, expected(0.2, 1.0), expected(1.0, 1.0), agreeB,
+                expected(1.0, quarter));
+    EXPECT_NEAR(agree, expected(1.0, 1.0), 0.03);
+    EXPECT_NEAR(disagree, expected(0.2, 1.0), 0.03);
     EXPECT_LT(disagree, 0.5 * agree);
+    EXPECT_NEAR(agreeB, expected(1.0, quarter), 0.03);
     gRenderer->setClusters({});
 }
 

@@ -1,6 +1,7 @@
 #include "common/rng.h"
 #include "engine/geometry/generalized_cylinder.h"
 #include "engine/scene/cluster_geometry.h"
+#include "shared/cluster_mapping.h"
 
 #include <cmath>
 #include <glm/geometric.hpp>
@@ -159,6 +160,73 @@ TEST(CylinderMapping, ContinuousAroundTheContourAndOnTheSquare) {
         prev = st;
     }
     EXPECT_NEAR(perimeter, 4.0, 1e-6); // uniform speed: the whole perimeter once
+}
+
+// The fragment stage's mapping of a cluster's cross-section
+// (shared/cluster_mapping.h) is the export's, the fit's and the shadow
+// grid's (contourTexCoord): a unit-disk point goes to eq. 5.9's boundary at
+// its angle, scaled in by its radius.
+TEST(ClusterMapping, DiskToTextureIsContourTexCoord) {
+    Pcg32 rng(7, 1);
+    double worst = 0.0;
+    for (int i = 0; i < 20000; ++i) {
+        const double th = rng.uniform(-4.0 * kPi, 4.0 * kPi), rho = rng.uniform(0.0, 1.3);
+        const glm::vec2 q(float(rho * std::cos(th)), float(rho * std::sin(th)));
+        const glm::dvec2 want = contourTexCoord(th, rho);
+        worst = std::max(worst, glm::length(glm::dvec2(gpu::diskToTexture(q)) - want));
+    }
+    EXPECT_LT(worst, 5e-5); // float, and atanUnit's 2e-5 rad
+    EXPECT_EQ(gpu::diskToTexture({0.0f, 0.0f}), glm::vec2(0.5f, 0.5f));
+    // Outside the disk, outside the square (the fragment stage drops it).
+    const glm::vec2 out = gpu::diskToTexture({-1.0f, -1.0f});
+    EXPECT_GT(std::max(std::fabs(out.x - 0.5f), std::fabs(out.y - 0.5f)) * 2.0f, 1.0f);
+}
+
+// diskTangent is the derivative of the mapping: a texture step d at a point
+// moves its disk point by 2·(a, b) — checked against central differences of
+// the inverse mapping written out here on its own (Chebyshev radius, then
+// eq. 5.9's boundary point back to its angle).
+TEST(ClusterMapping, DiskTangentIsTheMappingsDerivative) {
+    auto toDisk = [](glm::dvec2 st) {
+        const glm::dvec2 c = st - 0.5;
+        const double rho = 2.0 * std::max(std::fabs(c.x), std::fabs(c.y));
+        const glm::dvec2 b = c / (0.5 * rho); // on the square [-1, 1]²
+        double th;
+        if (b.x >= 1.0 - 1e-12)
+            th = b.y * kPi / 4;
+        else if (b.y >= 1.0 - 1e-12)
+            th = kPi / 2 - b.x * kPi / 4;
+        else if (b.x <= -1.0 + 1e-12)
+            th = kPi - b.y * kPi / 4;
+        else
+            th = 3 * kPi / 2 + b.x * kPi / 4;
+        return rho * glm::dvec2(std::cos(th), std::sin(th));
+    };
+    Pcg32 rng(11, 1);
+    double worst = 0.0;
+    int checked = 0;
+    for (int i = 0; i < 5000; ++i) {
+        const glm::dvec2 st(rng.uniform(0.05, 0.95), rng.uniform(0.05, 0.95));
+        const glm::dvec2 c = st - 0.5;
+        // Off the diagonals, where the mapping kinks, and off the centre.
+        if (std::fabs(std::fabs(c.x) - std::fabs(c.y)) < 0.01 || glm::length(c) < 0.05)
+            continue;
+        const double a = rng.uniform(0.0, 2.0 * kPi);
+        const glm::dvec2 d(std::cos(a), std::sin(a));
+        const double h = 1e-5;
+        const glm::dvec2 want = 0.5 * (toDisk(st + h * d) - toDisk(st - h * d)) / (2.0 * h);
+        const glm::dvec2 q = toDisk(st);
+        const glm::vec2 got = gpu::diskTangent(glm::vec2(q), glm::vec2(d));
+        worst = std::max(worst, glm::length(glm::dvec2(got) - want));
+        ++checked;
+    }
+    EXPECT_GT(checked, 4000);
+    EXPECT_LT(worst, 1e-4);
+    // On the contour's normal axis (θ = 0) a step in s is radial and keeps its
+    // length; a step in t is along the contour, π/4 as long (a quarter of the
+    // contour's angle spans the square's side).
+    EXPECT_NEAR(gpu::diskTangent({0.5f, 0.0f}, {1.0f, 0.0f}).x, 1.0f, 1e-6f);
+    EXPECT_NEAR(gpu::diskTangent({0.5f, 0.0f}, {0.0f, 1.0f}).y, float(kPi / 4), 1e-6f);
 }
 
 TEST(ClusterSlicing, EvenInAngleFacingTheEye) {

@@ -101,7 +101,10 @@ struct FrameUniforms {
 // cluster_slice.comp (generalized cylinders), read by hair_append.vert.
 struct SliceVertex {
     vec4 world; // xyz world position, w = the slab's thickness in cells
-    vec4 tex;   // xyz texture coordinate, w = material index
+    // xyz texture coordinate, w = material index. A cluster's (cluster_slice.comp)
+    // xy is its unit-disk cross-section point instead, which the fragment stage
+    // maps to (s, t) (shared/cluster_mapping.h); the box's and short hair's is (s, t).
+    vec4 tex;
     // The texture's frame: xyz of frameN and frameB are the world directions of
     // texture +x and +y, each as long as one texture unit along it spans in
     // the world relative to one along +z, whose direction is N × B. A texel's
@@ -115,10 +118,10 @@ struct SliceVertex {
                      // cluster (arc-length fraction, for the fade at its tip), 0 for the box
     // Merged cluster slices (RenderSettings::clusterSliceMerge): one drawn slice
     // stands for up to VKH_MAX_SLICE_MERGE consecutive ones (sub-slices, near to
-    // far), sampled along the eye ray. tex.xy is sub-slice 0's (s, t) where the
-    // ray through this vertex crosses it; these are the others', and their slabs.
-    vec4 subTex12; // (s, t) of sub-slices 1 and 2
-    vec4 subTex3;  // xy (s, t) of sub-slice 3, zw unused
+    // far), sampled along the eye ray. tex.xy is sub-slice 0's disk point where
+    // the ray through this vertex crosses it; these are the others', and their slabs.
+    vec4 subTex12; // disk points of sub-slices 1 and 2
+    vec4 subTex3;  // xy disk point of sub-slice 3, zw unused
     vec4 subSlab;  // xyz slab thickness in cells of sub-slices 1..3 (0's is world.w),
                    // w sub-slices (0 or 1: an ordinary slice)
     vec4 subRay;   // where each sub-slice crosses the eye's ray through this vertex:
