@@ -6,8 +6,9 @@
 // at equal arc-length (angle) spacing. Each slice is a quad (two triangles)
 // carrying, per vertex, its unit-disk cross-section point and texture r (the
 // fragment stage maps the point to (s, t) by eq. 5.9 radially,
-// shared/cluster_mapping.h) and the contour frame for the tangents. engine/geometry/generalized_cylinder.h holds the same
-// geometry on the CPU (sliceStretch), which the tests compare against.
+// shared/cluster_mapping.h) and the contour frame for the tangents.
+// engine/geometry/generalized_cylinder.h holds the same geometry on the CPU
+// (sliceStretch), which the tests compare against.
 #extension GL_GOOGLE_include_directive : require
 #include "shared/bindings.h"
 #include "shared/shared_types.h"
@@ -56,8 +57,8 @@ vec2 contourXY(ClusterRing r, float theta) {
 
 float cross2(vec2 a, vec2 b) { return a.x * b.y - a.y * b.x; }
 
-// Merged slices: the unit-disk point where the eye's ray through the point xy of ring
-// r's contour plane (its own coordinates, before the bend; eye2 is the eye
+// Merged slices: the unit-disk point where the eye's ray through the point xy
+// of ring r's contour plane (its own coordinates, before the bend; eye2 is the eye
 // projected into that plane) crosses the chord between contour angles th0 and
 // th1. The fraction along that chord is extrapolated past its ends, where the
 // ray misses the contour and the point leaves the disk (the fragment stage

@@ -13,8 +13,9 @@
 // centre) — a fixed 3D mapping, whichever way the cluster is seen.
 // (Interpolating (s, t) itself along each slice's chord, as the thesis
 // does, maps a chord's inside by the eye's angle: texels drifted across the
-// cluster by up to a sixth of its width as the view turned, and the hybrid's
-// detail matched no fixed set of strands, docs/rendering.md.)
+// cluster as the view turned, by 6% of its width in
+// Engine.ATexelLiesAtTheSamePlaceFromEverySide, and the hybrid's detail
+// matched no fixed set of strands, docs/rendering.md.)
 //
 //   DiskPoint p = mapDisk(q);                            // p.st: (s, t) in [0, 1]²
 //   vec2 ab = diskTangentAt(p, vec2(t.x, t.y));         // a texel tangent, through it
