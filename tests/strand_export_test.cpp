@@ -133,6 +133,42 @@ TEST(StrandExport, MirroredTilesJoinEachStrandAndRepeatedOnesBreakItAtTheSeams) 
     }
 }
 
+// A seamless texture (docs/recipe-format.md, "Seamless textures"): a wave
+// with a whole frequency and no clumps ends every strand where it began, so
+// repeated tiles join each strand whole through the four tiles, as fig7_9's
+// do; with clumps (their tips pulled towards the clump's seed) the same wave
+// breaks at every seam.
+TEST(StrandExport, ASeamlessTextureRunsEachStrandWholeThroughRepeatedTiles) {
+    for (const bool clumped : {false, true}) {
+        const std::string recipeWave = R"({"preset": "wavy", "frequency": 2, "phaseJitter": 0.35})";
+        PreparedScene scene = straightCluster("repeat", 0.25, "", "", recipeWave);
+        if (clumped) {
+            const std::string text = R"({"format": "vkhair-scene",
+              "textures": {"s": {"recipe": {"resolution": 16, "seed": 2,
+                                            "seeds": [)" +
+                                     recipeWave + R"(]}}},
+              "attributes": {"texture": "s", "repeatLength": 0.25, "tiling": "repeat",
+                             "hairColor": [0.3, 0.2, 0.1]},
+              "nodes": [{"name": "c", "clusters": [{"points": [[0, 1, 0], [0, 0.5, 0], [0, 0, 0]],
+                                                     "radius": 0.1}]}]})";
+            auto parsed =
+                parseScene(text, (std::filesystem::temp_directory_path() / "export.json").string());
+            ASSERT_TRUE(parsed) << parsed.error().message;
+            auto ready = prepareScene(*parsed);
+            ASSERT_TRUE(ready) << ready.error().message;
+            scene = std::move(*ready);
+        }
+        StrandExportStats st;
+        auto m = exportSceneStrands(scene, {}, &st);
+        ASSERT_TRUE(m) << m.error().message;
+        ASSERT_EQ(st.tiles, 4u);
+        if (clumped)
+            EXPECT_GT(m->strands(), 3 * st.textureStrands);
+        else
+            EXPECT_EQ(m->strands(), st.textureStrands);
+    }
+}
+
 // Widths: the strands hold the hair the cluster does — Σ width × length is
 // the ∫σ dV that the shadow grid splats for the cluster (a separate
 // computation: points spread over the cylinder into voxels) — and they thin
