@@ -29,10 +29,13 @@ std::string exact(double v) {
 
 PreparedScene straightCluster(const std::string& tiling, double repeat,
                               const std::string& extra = "", const std::string& shape = "",
-                              const std::string& seed = R"({"preset": "straight"})") {
-    // One straight cluster 1 long along −y, radius 0.1, a straight texture.
+                              const std::string& seed = R"({"preset": "straight"})",
+                              const std::string& clusters = R"("clusters": {"count": 0},)") {
+    // One straight cluster 1 long along −y, radius 0.1, a straight texture
+    // (no clumps, unless `clusters` says otherwise).
     const std::string text = R"({"format": "vkhair-scene",
-      "textures": {"s": {"recipe": {"resolution": 16, "seed": 2, "clusters": {"count": 0},
+      "textures": {"s": {"recipe": {"resolution": 16, "seed": 2, )" +
+                             clusters + R"(
                                     "seeds": [)" +
                              seed + R"(]}}},
       "attributes": {"texture": "s", "repeatLength": )" +
@@ -140,24 +143,10 @@ TEST(StrandExport, MirroredTilesJoinEachStrandAndRepeatedOnesBreakItAtTheSeams) 
 // breaks at every seam.
 TEST(StrandExport, ASeamlessTextureRunsEachStrandWholeThroughRepeatedTiles) {
     for (const bool clumped : {false, true}) {
-        const std::string recipeWave = R"({"preset": "wavy", "frequency": 2, "phaseJitter": 0.35})";
-        PreparedScene scene = straightCluster("repeat", 0.25, "", "", recipeWave);
-        if (clumped) {
-            const std::string text = R"({"format": "vkhair-scene",
-              "textures": {"s": {"recipe": {"resolution": 16, "seed": 2,
-                                            "seeds": [)" +
-                                     recipeWave + R"(]}}},
-              "attributes": {"texture": "s", "repeatLength": 0.25, "tiling": "repeat",
-                             "hairColor": [0.3, 0.2, 0.1]},
-              "nodes": [{"name": "c", "clusters": [{"points": [[0, 1, 0], [0, 0.5, 0], [0, 0, 0]],
-                                                     "radius": 0.1}]}]})";
-            auto parsed =
-                parseScene(text, (std::filesystem::temp_directory_path() / "export.json").string());
-            ASSERT_TRUE(parsed) << parsed.error().message;
-            auto ready = prepareScene(*parsed);
-            ASSERT_TRUE(ready) << ready.error().message;
-            scene = std::move(*ready);
-        }
+        // Clumped: the recipe's default clusters.
+        const PreparedScene scene = straightCluster(
+            "repeat", 0.25, "", "", R"({"preset": "wavy", "frequency": 2, "phaseJitter": 0.35})",
+            clumped ? "" : R"("clusters": {"count": 0},)");
         StrandExportStats st;
         auto m = exportSceneStrands(scene, {}, &st);
         ASSERT_TRUE(m) << m.error().message;
