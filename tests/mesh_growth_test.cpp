@@ -411,6 +411,42 @@ TEST(ClusterGrowth, LongHairHangsBelowItsRootsAtAboutItsLength) {
     }
 }
 
+// A parting ends at the crown: its push fades out where the head faces the
+// way the hair is combed, so the clusters rooted behind the crown grow as if
+// there were no parting (pushed apart down the back, they had left a strip of
+// scalp bare between them, fig7_10's crown), while those in front of the
+// crown are still pushed away from it.
+TEST(ClusterGrowth, APartingEndsAtTheCrown) {
+    const Head& h = head();
+    GrowRule combed;
+    combed.count = 40, combed.seed = 3, combed.length = 0.3, combed.gravity = 0.7;
+    combed.comb = {0, 0, -0.4}, combed.flatten = 2;
+    GrowRule parted = combed;
+    parted.parting = true, parted.partingNormal = {1, 0, 0}, parted.partingWeight = 0.5;
+    auto plain = growClusters(combed, h.scalp, *h.distance, 2);
+    auto split = growClusters(parted, h.scalp, *h.distance, 2);
+    ASSERT_TRUE(plain && split);
+    ASSERT_EQ(plain->size(), split->size());
+    int behind = 0, front = 0;
+    for (size_t i = 0; i < plain->size(); ++i) {
+        const glm::dvec3 n = (*split)[i].shape.startNormal;
+        const auto& a = (*plain)[i].shape.trajectory;
+        const auto& b = (*split)[i].shape.trajectory;
+        if (n.z < -0.5) { // facing the comb by 30° past the top or more: no push
+            ++behind;
+            EXPECT_EQ(a, b) << "cluster " << i << " behind the crown was pushed";
+        } else if (n.z > 0.0 && n.y > 0.7) { // the top of the head in front of the crown
+            ++front;
+            const double side = (*split)[i].root->x;
+            // pushed away from the plane x = 0: its tip lies farther out on its side
+            EXPECT_GT(side > 0.0 ? b.back().x - a.back().x : a.back().x - b.back().x, 0.005)
+                << "cluster " << i << " in front of the crown was not pushed";
+        }
+    }
+    EXPECT_GE(behind, 3);
+    EXPECT_GE(front, 2);
+}
+
 TEST(ClusterGrowth, APonytailMeetsAtItsTie) {
     const Head& h = head();
     GrowRule rule = styles()[3];

@@ -128,12 +128,24 @@ TEST(SceneAnimation, FramesCarryTheHeadAndKeepTheHairOnItAndOutOfIt) {
     SceneAnimation& a = **anim;
     EXPECT_EQ(a.frameCount(), 241);  // 10 s at 24 frames a second
     EXPECT_EQ(a.stepsPerFrame(), 3); // 72 steps a second: at least 60
-    double least = 1e9, stretched = 0.0, rootOff = 0.0, meshOff = 0.0;
+    double least = 1e9, inside = 1e9, stretched = 0.0, rootOff = 0.0, meshOff = 0.0;
     const auto t0 = std::chrono::steady_clock::now();
     for (int f = 0; f < a.frameCount(); ++f) {
         const PreparedScene& frame = a.frame(f);
         const glm::dmat4 m = a.motion().at(a.timeOf(f));
         least = std::min(least, a.dynamics().leastClearance());
+        // Inside the head, away from its open boundary (the neck and
+        // shoulders' cut rim): within 1 cm of it the sign of the distance
+        // says nothing of inside (open boundaries count as outside, and the
+        // sign flips in mid-air), and a lock's tip hanging at the shoulders'
+        // rim measured 1.8 mm "inside" there.
+        const glm::dmat4 toHead = glm::inverse(m);
+        for (const SceneCluster& c : frame.clusters)
+            for (size_t i = 2; i < c.shape.trajectory.size(); ++i) {
+                const glm::dvec3 q(toHead * glm::dvec4(c.shape.trajectory[i], 1));
+                if (!rest.meshDistance->openBoundaryWithin(q, 0.01))
+                    inside = std::min(inside, rest.meshDistance->closest(q).distance);
+            }
         stretched = std::max(stretched, a.dynamics().lengthError());
         // Roots ride with the head exactly; so do the mesh's vertices.
         for (size_t c = 0; c < frame.clusters.size(); ++c) {
@@ -148,10 +160,11 @@ TEST(SceneAnimation, FramesCarryTheHeadAndKeepTheHairOnItAndOutOfIt) {
     }
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("fig7_9_turn: %d frames, least clearance %.2f mm, length error at most %.3f%%, "
-                "%.1f ms a frame (simulation and rings)\n",
-                a.frameCount(), 1e3 * least, 100.0 * stretched, ms / a.frameCount());
-    EXPECT_GT(least, -0.001);   // never 1 mm inside the head
+    std::printf("fig7_9_turn: %d frames, least clearance %.2f mm (%.2f mm away from the open "
+                "boundary), length error at most %.3f%%, %.1f ms a frame (simulation and rings)\n",
+                a.frameCount(), 1e3 * least, 1e3 * inside, 100.0 * stretched, ms / a.frameCount());
+    EXPECT_GT(inside, -0.001);  // never 1 mm inside the head
+    EXPECT_GT(least, -0.003);   // nor 3 mm at its rim
     EXPECT_LT(stretched, 0.01); // inextensible within 1%
     EXPECT_LT(rootOff, 1e-9);
     EXPECT_LT(meshOff, 1e-5); // float vertices

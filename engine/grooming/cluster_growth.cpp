@@ -26,7 +26,13 @@ using namespace growth;
 constexpr double kPi = std::numbers::pi;
 constexpr int kSteps = 20;          // path points after the root (a tie adds its own)
 constexpr int kContourSamples = 24; // contour angles checked for clearance
+// A control segment is sampled twice as finely where its contour's edge
+// sweeps more than this many times as far as its axis moves.
+constexpr double kSweepRatio = 1.5;
 const glm::dvec3 kDown(0.0, -1.0, 0.0);
+// How fast a parting's push fades where the head faces the comb: gone where
+// the normal is 30° past the top towards it (1 / sin 30°).
+constexpr double kPartingFade = 2.0;
 
 struct PathContext {
     const GrowRule& rule;
@@ -40,10 +46,17 @@ glm::dvec3 combAt(const GrowRule& rule, glm::dvec3 p, glm::dvec3 n) {
     glm::dvec3 c(rule.comb);
     if (rule.parting) {
         // A parting runs over the top of the head: its push fades out where
-        // the surface turns to face sideways and down (the back of the head).
+        // the surface turns to face sideways and down, and where it faces
+        // the way the hair is combed (the crown and the back, for hair combed
+        // back), so that it ends at the crown, as a parting does: pushed
+        // apart down the back, the locks either side left the scalp bare
+        // between them (fig7_10's crown, issue #27).
         glm::dvec3 pn = glm::normalize(glm::dvec3(rule.partingNormal));
         double side = glm::dot(p - glm::dvec3(rule.partingPoint), pn);
         double top = std::clamp(2.0 * glm::dot(n, -kDown), 0.0, 1.0);
+        glm::dvec3 along = glm::dvec3(rule.comb) - glm::dot(glm::dvec3(rule.comb), pn) * pn;
+        if (glm::length(along) > 1e-9)
+            top *= std::clamp(1.0 - kPartingFade * glm::dot(n, glm::normalize(along)), 0.0, 1.0);
         c += (side >= 0.0 ? 1.0 : -1.0) * rule.partingWeight * top * pn;
     }
     if (rule.tie.enabled)
@@ -136,16 +149,35 @@ void clearObstacle(ClusterShape& shape, const Obstacle& obstacle, double gap) {
         const size_t n = shape.trajectory.size();
         std::vector<glm::dvec3> push(n, glm::dvec3(0.0));
         bool moved = false;
-        // Four samples a segment: at each control point and a quarter, half
-        // and three quarters of the way to the next.
-        constexpr size_t kPer = 4;
+        // Samples along each control segment: at its control point and four
+        // ways between, eight where the contour's edge sweeps farther than
+        // the axis moves (the frame turns or the width changes fast). With
+        // four everywhere, a flattened cluster 3 cm wide turning over the
+        // shoulder dipped 3.7 mm into it between samples
+        // (ClusterGrowth.NothingEntersTheHeadForAnyStyleOrSeed, once the
+        // parting's push ended at the crown); eight everywhere cost
+        // 200-cluster growth 94 → 146 ms (tests/benchmarks/growth_bench).
+        std::vector<std::pair<size_t, double>> samples; // {segment, fraction of the way}
+        for (size_t seg = 0; seg < n; ++seg) {
+            size_t per = 1;
+            if (seg + 1 < n) {
+                const Frame f0 = g.frameAt(u[seg]), f1 = g.frameAt(u[seg + 1]);
+                const double w0 = g.radiusAt(u[seg]) * shape.aspect;
+                const double w1 = g.radiusAt(u[seg + 1]) * shape.aspect;
+                const double chord = glm::length(f1.origin - f0.origin);
+                const double turn = std::max(glm::length(f1.normal - f0.normal),
+                                             glm::length(f1.binormal - f0.binormal));
+                const double sweep = chord + std::max(w0, w1) * turn + std::fabs(w1 - w0);
+                per = sweep > kSweepRatio * chord ? 8 : 4;
+            }
+            for (size_t k = 0; k < per; ++k)
+                samples.push_back({seg, double(k) / double(per)});
+        }
         // Each search starts from a bound on its answer: the distance to the
         // last surface point found.
         glm::dvec3 lastOrigin(0.0), lastPoint(0.0);
         double lastCentre = std::numeric_limits<double>::infinity();
-        for (size_t i = 0; i + kPer - 1 < kPer * n; ++i) {
-            const size_t seg = i / kPer;
-            const double w = double(i % kPer) / kPer;
+        for (const auto& [seg, w] : samples) {
             const double ui = w == 0.0 ? u[seg] : (1.0 - w) * u[seg] + w * u[seg + 1];
             Frame fr = g.frameAt(ui);
             const double R = g.radiusAt(ui), W = R * shape.aspect;
