@@ -149,9 +149,10 @@ void clearObstacle(ClusterShape& shape, const Obstacle& obstacle, double gap) {
         const size_t n = shape.trajectory.size();
         std::vector<glm::dvec3> push(n, glm::dvec3(0.0));
         bool moved = false;
-        // Samples along each control segment: at its control point and four
-        // ways between, eight where the contour's edge sweeps farther than
-        // the axis moves (the frame turns or the width changes fast). With
+        // Four samples a control segment (at its control point and a
+        // quarter, half and three quarters of the way to the next), eight
+        // where the contour's edge sweeps more than kSweepRatio times as far
+        // as the axis moves (the frame turns or the width changes fast). With
         // four everywhere, a flattened cluster 3 cm wide turning over the
         // shoulder dipped 3.7 mm into it between samples
         // (ClusterGrowth.NothingEntersTheHeadForAnyStyleOrSeed, once the
