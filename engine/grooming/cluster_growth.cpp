@@ -158,17 +158,20 @@ void clearObstacle(ClusterShape& shape, const Obstacle& obstacle, double gap) {
         // (ClusterGrowth.NothingEntersTheHeadForAnyStyleOrSeed, once the
         // parting's push ended at the crown); eight everywhere cost
         // 200-cluster growth 94 → 146 ms (tests/benchmarks/growth_bench).
+        std::vector<Frame> at(n);
+        std::vector<double> wide(n);
+        for (size_t j = 0; j < n; ++j)
+            at[j] = g.frameAt(u[j]), wide[j] = g.radiusAt(u[j]) * shape.aspect;
         std::vector<std::pair<size_t, double>> samples; // {segment, fraction of the way}
         for (size_t seg = 0; seg < n; ++seg) {
             size_t per = 1;
             if (seg + 1 < n) {
-                const Frame f0 = g.frameAt(u[seg]), f1 = g.frameAt(u[seg + 1]);
-                const double w0 = g.radiusAt(u[seg]) * shape.aspect;
-                const double w1 = g.radiusAt(u[seg + 1]) * shape.aspect;
+                const Frame &f0 = at[seg], &f1 = at[seg + 1];
                 const double chord = glm::length(f1.origin - f0.origin);
                 const double turn = std::max(glm::length(f1.normal - f0.normal),
                                              glm::length(f1.binormal - f0.binormal));
-                const double sweep = chord + std::max(w0, w1) * turn + std::fabs(w1 - w0);
+                const double sweep = chord + std::max(wide[seg], wide[seg + 1]) * turn +
+                                     std::fabs(wide[seg + 1] - wide[seg]);
                 per = sweep > kSweepRatio * chord ? 8 : 4;
             }
             for (size_t k = 0; k < per; ++k)
@@ -180,7 +183,7 @@ void clearObstacle(ClusterShape& shape, const Obstacle& obstacle, double gap) {
         double lastCentre = std::numeric_limits<double>::infinity();
         for (const auto& [seg, w] : samples) {
             const double ui = w == 0.0 ? u[seg] : (1.0 - w) * u[seg] + w * u[seg + 1];
-            Frame fr = g.frameAt(ui);
+            Frame fr = w == 0.0 ? at[seg] : g.frameAt(ui);
             const double R = g.radiusAt(ui), W = R * shape.aspect;
             const double rho = 1.001 * std::hypot(R + 0.5 * std::fabs(shape.bend) * W * W, W);
             // Far from the surface (most of a falling cluster), the last
