@@ -103,7 +103,9 @@ struct GrowRule {
     double gap = 0.002;    // clearance kept between a cluster's volume and the obstacle
     double backstep = 0.7; // the cluster starts this many root radii behind its root
     double clump = 0.0;    // 0..1: tips drawn towards their neighbours' mean
-    // Parting plane (world): hair is combed away from it on both sides.
+    // Parting plane (world): hair is combed away from it on both sides, over
+    // the top of the head; the push fades where the head faces down or the
+    // way `comb` points, so a parting ends at the crown (docs/scene-format.md).
     bool parting = false;
     glm::vec3 partingPoint{0.0f}, partingNormal{1.0f, 0.0f, 0.0f};
     double partingWeight = 1.0; // strength of the push away from the parting
