@@ -45,7 +45,7 @@ add_executable(light_tests shadow_volume_test.cpp density_pyramid_test.cpp)
 target_link_libraries(light_tests PRIVATE vkhair_light GTest::gtest_main vkhair_warnings)
 gtest_discover_tests(light_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(scene_tests generalized_cylinder_test.cpp scene_test.cpp scene_setup_test.cpp strand_export_test.cpp
+add_executable(scene_tests generalized_cylinder_test.cpp scene_test.cpp scene_setup_test.cpp strand_export_test.cpp close_up_strands_test.cpp
                scene_motion_test.cpp
                cloth_drape_test.cpp)
 target_link_libraries(scene_tests PRIVATE vkhair_scene GTest::gtest_main vkhair_warnings)

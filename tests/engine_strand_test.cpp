@@ -1,4 +1,6 @@
 // GPU tests: explicit strands: coverage, level of detail, and scenes at any scale.
+#include "engine/scene/close_up_strands.h"
+#include "engine/scene/strand_export.h"
 #include "tests/engine_fixture.h"
 
 using namespace vkh;
@@ -166,4 +168,69 @@ TEST_F(Engine, StrandLevelOfDetailKeepsTheExpectedCoverage) {
     EXPECT_LT(double(fragments[1]), 0.15 * double(fragments[0]));
     EXPECT_GT(double(fragments[1]), 0.05 * double(fragments[0]));
     gRenderer->setStrands({});
+}
+
+TEST_F(Engine, ACloseUpDrawsAsTheStrandsItsExportWrites) {
+    // A curly lock seen from near: its texture cells cover about 1.9
+    // pixels, so drawCloseUpsAsStrands at 1.5 swaps it for its strands. The frame must be
+    // the one a scene of its exported .hair draws (the same strands, widths
+    // and material; every strand drawn), and not the volume's.
+    const std::string common = R"({"format": "vkhair-scene",
+      "image": {"width": 160, "height": 160, "background": [0.1, 0.1, 0.12, 1]},
+      "camera": {"eye": [0, 0.5, 1.6], "target": [0, 0.5, 0], "fov": 40},
+      "textures": {"c": {"recipe": {"resolution": 24, "seed": 3, "seeds": [{"preset": "curly"}]}}},
+      "attributes": {"texture": "c", "repeatLength": 0.5, "hairColor": [0.35, 0.2, 0.1]},
+      "nodes": [)";
+    const std::string lock = R"({"name": "c", "clusters": [{"points": [[0, 1, 0], [0.05, 0.5, 0],
+                                   [0, 0, 0]], "radius": [0.15, 0.1]}]})";
+    auto scene = parseScene(common + lock + "]}", "close.json");
+    ASSERT_TRUE(scene) << scene.error().message;
+    auto ready = prepareScene(*scene, 1);
+    ASSERT_TRUE(ready) << ready.error().message;
+    PreparedScene volume = *ready;
+    auto m = exportSceneStrands(*ready);
+    ASSERT_TRUE(m) << m.error().message;
+    const std::string hair = outDir() + "/close_up.hair";
+    ASSERT_TRUE(writeCyHair(hair, *m));
+    ASSERT_EQ(drawCloseUpsAsStrands(*ready, 1.5f).clusters, 1u);
+    gRenderer->setVolumes(texturePointers(ready->textures));
+    const RgbaImage closeUp =
+        gRenderer->render(unshadowedFrame(*ready), VolumePlacement::standing(), nullptr);
+
+    auto strands = parseScene(common + R"({"name": "s", "strands": {"file": ")" + hair + R"("}}]})",
+                              "strands.json");
+    ASSERT_TRUE(strands) << strands.error().message;
+    auto drawn = prepareScene(*strands, 1);
+    ASSERT_TRUE(drawn) << drawn.error().message;
+    const RgbaImage exported =
+        gRenderer->render(unshadowedFrame(*drawn), VolumePlacement::standing(), nullptr);
+    const RgbaImage asVolume =
+        gRenderer->render(unshadowedFrame(volume), VolumePlacement::standing(), nullptr);
+
+    auto rms = [](const RgbaImage& a, const RgbaImage& b) {
+        double sum = 0;
+        for (size_t i = 0; i < a.pixels.size(); ++i) {
+            const glm::vec4 d = a.pixels[i] - b.pixels[i];
+            sum += double(glm::dot(d, d));
+        }
+        return std::sqrt(sum / (4.0 * double(a.pixels.size())));
+    };
+    size_t covered = 0;
+    for (const glm::vec4& p : closeUp.pixels)
+        covered += std::fabs(p.r - 0.1f) > 0.02f;
+    const double same = rms(closeUp, exported), other = rms(closeUp, asVolume);
+    std::printf("close-up against its export %.5f, against the volume %.5f (%zu px hair)\n", same,
+                other, covered);
+    // Tolerance: the same strands in another order in the buffer, so only
+    // fragments at equal depth may blend differently.
+    EXPECT_LT(same, 0.002);
+    EXPECT_GT(other, 5.0 * std::max(same, 0.002)); // it is not the volume
+    EXPECT_GT(covered, 2000u);
+    if (same >= 0.002) {
+        (void)writeImage(outDir() + "/close_up.png", closeUp);
+        (void)writeImage(outDir() + "/close_up_export.png", exported);
+        (void)writeImage(outDir() + "/close_up_diff.png", diffImage(closeUp, exported));
+    }
+    gRenderer->setStrands({});
+    gRenderer->setClusters({});
 }

@@ -1,5 +1,6 @@
 #include "engine/cli/render_flags.h"
 
+#include "engine/scene/close_up_strands.h"
 #include "engine/scene/strand_model_scene.h"
 #include "texelgen/fzt_file.h"
 
@@ -51,27 +52,29 @@ namespace {
 
 // Every number a flag gives is finite (CLI11 reads "nan" and "inf" as floats).
 Status checkFinite(const RenderFlags& s) {
-    const std::pair<const char*, double> values[] = {{"--azimuth", s.azimuth},
-                                                     {"--elevation", s.elevation},
-                                                     {"--distance", s.distance},
-                                                     {"--fov", s.fov},
-                                                     {"--ambient", s.ambient},
-                                                     {"--kd", s.kd},
-                                                     {"--ks", s.ks},
-                                                     {"--exponent", s.exponent},
-                                                     {"--density-scale", s.densityScale},
-                                                     {"--lobe-shift", s.lobeShift},
-                                                     {"--lobe-width", s.lobeWidth},
-                                                     {"--transmission", s.transmission},
-                                                     {"--slice-spacing", s.sliceSpacing},
-                                                     {"--alpha-cutoff", s.alphaCutoff},
-                                                     {"--mesh-lod-pixels", s.meshLodPixels},
-                                                     {"--strand-lod-pixels", s.strandLodPixels},
-                                                     {"--node-pool-mib", s.nodePoolMiB},
-                                                     {"--slice-degrees", s.sliceDegrees},
-                                                     {"--cluster-slice-pixels", s.slicePixels},
-                                                     {"--cluster-span-pixels", s.spanPixels},
-                                                     {"--spin", s.spin}};
+    const std::pair<const char*, double> values[] = {
+        {"--azimuth", s.azimuth},
+        {"--elevation", s.elevation},
+        {"--distance", s.distance},
+        {"--fov", s.fov},
+        {"--ambient", s.ambient},
+        {"--kd", s.kd},
+        {"--ks", s.ks},
+        {"--exponent", s.exponent},
+        {"--density-scale", s.densityScale},
+        {"--lobe-shift", s.lobeShift},
+        {"--lobe-width", s.lobeWidth},
+        {"--transmission", s.transmission},
+        {"--slice-spacing", s.sliceSpacing},
+        {"--alpha-cutoff", s.alphaCutoff},
+        {"--mesh-lod-pixels", s.meshLodPixels},
+        {"--strand-lod-pixels", s.strandLodPixels},
+        {"--cluster-strand-pixels", s.clusterStrandPixels},
+        {"--node-pool-mib", s.nodePoolMiB},
+        {"--slice-degrees", s.sliceDegrees},
+        {"--cluster-slice-pixels", s.slicePixels},
+        {"--cluster-span-pixels", s.spanPixels},
+        {"--spin", s.spin}};
     for (const auto& [flag, v] : values)
         if (!std::isfinite(v))
             return makeError(flag, ": must be a finite number, got ", v);
@@ -324,6 +327,21 @@ Result<PreparedScene> loadContent(const RenderFlags& s, const RenderSettings& fl
         if (!merged)
             return merged.error();
         ready->settings = *merged;
+        // Close-ups as strands for one still frame only: frames of a moving
+        // scene simulate every cluster, and a turntable's camera moves.
+        if (s.clusterStrandPixels > 0.0f && s.frameRange.empty() && !ready->motion) {
+            const CloseUpStats close = drawCloseUpsAsStrands(*ready, s.clusterStrandPixels);
+            if (!s.quiet && close.clusters > 0)
+                std::fprintf(stderr,
+                             "vkhair: %zu cluster%s seen close up (texture cells up to %.1f "
+                             "pixels) drawn as %zu strands (--cluster-strand-pixels %g)\n",
+                             close.clusters, close.clusters == 1 ? "" : "s",
+                             double(close.largestCellPixels), close.strands,
+                             double(s.clusterStrandPixels));
+            if (!s.quiet && close.keptTooMany > 0) // the frame is still drawn
+                std::fprintf(stderr, "vkhair: note: %zu clusters seen close up stay volumes: %s\n",
+                             close.keptTooMany, close.why.c_str());
+        }
         if (sceneShadows)
             ready->shadows = sceneLight(*ready);
         return std::move(*ready);

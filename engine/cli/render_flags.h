@@ -43,6 +43,9 @@ struct RenderFlags {
     float alphaCutoff = 1.0f / 1024.0f;
     float meshLodPixels = 0.5f; // RenderSettings keeps 0 (the full mesh) for the library's callers
     float strandLodPixels = 0.5f; // RenderSettings keeps 0 (every strand) for the library's callers
+    // Clusters whose texture cells cover more than this many pixels are drawn
+    // as their texture's strands (engine/scene/close_up_strands.h); 0: never.
+    float clusterStrandPixels = 2.0f;
     double nodePoolMiB = 128;
     std::string background = "transparent";
     bool stats = false, json = false, validate = false, quiet = false;

@@ -122,6 +122,14 @@ void addRenderOptions(CLI::App* c, RenderFlags& s) {
                   "fragments, some noise); 0: every strand")
         ->check(CLI::Range(0.0, 16.0))
         ->capture_default_str();
+    c->add_option("--cluster-strand-pixels", s.clusterStrandPixels,
+                  "Clusters seen so close that one of their texture's cells covers more than "
+                  "this many pixels are drawn as the texture's own strands (those `vkhair "
+                  "export --hair` writes), which hold up where a volume of cells would show "
+                  "as soft ribbons; 0: always as volumes. One still frame: frames of a "
+                  "moving scene, turntables and the viewer draw volumes")
+        ->check(CLI::Range(0.0, 1000.0))
+        ->capture_default_str();
     c->add_option("--node-pool-mib", s.nodePoolMiB,
                   "Per-pixel list node pool, MiB; frames that need more are rendered in buckets")
         ->check(CLI::Range(0.0625, 2048.0))

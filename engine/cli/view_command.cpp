@@ -48,9 +48,12 @@ int runView(const RenderFlags& s) {
     if (auto ok = checkContentFlags(s); !ok)
         return usage(ok.error().message, "view");
     ViewerConfig cfg;
-    cfg.load = [s, flags = *rs] { return loadContent(s, flags); };
+    // The camera moves: every cluster stays a volume (close_up_strands.h).
+    RenderFlags volumes = s;
+    volumes.clusterStrandPixels = 0.0f;
+    cfg.load = [volumes, flags = *rs] { return loadContent(volumes, flags); };
     if (!s.compare.empty()) {
-        RenderFlags other = s;
+        RenderFlags other = volumes;
         other.scene = s.compare;
         other.fzt.clear();
         cfg.loadCompare = [other, flags = *rs] { return loadContent(other, flags); };

@@ -1,5 +1,6 @@
 #include "engine/scene/scene_setup.h"
 
+#include "common/check.h"
 #include "common/rng.h"
 #include "engine/geometry/gltf_mesh.h"
 #include "engine/geometry/mesh_distance.h"
@@ -11,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <glm/gtc/type_ptr.hpp>
 #include <glm/mat3x3.hpp>
 #include <set>
@@ -363,14 +365,10 @@ Result<std::vector<uint32_t>> assignMaterials(const Scene& scene, PreparedScene&
     return materialOf;
 }
 
-// Each strand file read, transformed to world space and packed for the GPU.
-// Each strand gets a rank for the strand level of detail (shared/strand_points.h):
-// a seeded shuffle of the node's strands cut into VKH_STRAND_RANKS equal
-// shares, so that any fraction kept is that fraction of the strands, spread
-// over the whole model; then every node's strands are emitted rank by rank,
-// so that a frame keeping ranks below k draws a prefix of the buffer.
+// Each strand file read, transformed to world space and packed for the GPU
+// (packStrands), every node's strands emitted rank by rank.
 Status loadStrands(const Scene& scene, PreparedScene& out) {
-    std::vector<std::vector<glm::uvec4>> byRank(VKH_STRAND_RANKS);
+    StrandsByRank byRank(VKH_STRAND_RANKS);
     uint64_t total = 0;
     for (size_t k = 0; k < scene.strands.size(); ++k) {
         const SceneStrands& s = scene.strands[k];
@@ -386,39 +384,67 @@ Status loadStrands(const Scene& scene, PreparedScene& out) {
         if (total > kMaxStrandPoints)
             return makeError(s.file, ": the scene's strands have ", total, " points; at most ",
                              kMaxStrandPoints, " fit one storage binding on every device");
-        const size_t n = m->strands();
-        std::vector<uint32_t> order(n);
-        for (size_t j = 0; j < n; ++j)
-            order[j] = uint32_t(j);
-        Pcg32 rng(kStrandRankSeed, k);
-        for (size_t j = n; j > 1; --j)
-            std::swap(order[j - 1], order[rng.below(uint32_t(j))]);
-        // Widths scale with the transform (the cube root of its volume scale).
-        const float scale = std::cbrt(std::fabs(glm::determinant(glm::mat3(s.transform))));
         const uint32_t material = out.strandMaterials[k];
-        size_t at = 0;
-        for (size_t j = 0; j < n; ++j) {
-            const uint32_t count = m->counts[j];
-            const uint32_t rank = uint32_t(uint64_t(order[j]) * VKH_STRAND_RANKS / n);
-            std::vector<glm::uvec4>& dst = byRank[rank];
-            for (uint32_t i = 0; i < count; ++i, ++at) {
-                const glm::vec3 p = glm::vec3(s.transform * glm::vec4(m->points[at], 1.0f));
-                const float w = s.width > 0.0 ? float(s.width)
-                                              : scale * (m->thickness.empty() ? m->defaultThickness
-                                                                              : m->thickness[at]);
-                dst.push_back(gpu::packStrandPoint(p, w, material, i + 1 == count, rank));
-            }
-        }
+        packStrands(
+            *m, s.transform, float(s.width), [&](size_t) { return material; }, k, byRank);
     }
-    out.strandPoints.reserve(size_t(total));
-    for (std::vector<glm::uvec4>& r : byRank) {
-        out.strandPoints.insert(out.strandPoints.end(), r.begin(), r.end());
-        r = {};
-    }
+    out.strandPoints.clear();
+    appendStrandsByRank(out.strandPoints, byRank);
     return {};
 }
 
 } // namespace
+
+// A seeded shuffle of the model's strands cut into VKH_STRAND_RANKS equal
+// shares, so that any fraction kept is that fraction of the strands, spread
+// over the whole model.
+void packStrands(const StrandModel& m, const glm::mat4& transform, float width,
+                 const std::function<uint32_t(size_t)>& materialOf, uint64_t stream,
+                 StrandsByRank& byRank) {
+    VKH_ASSERT_EQ(byRank.size(), size_t(VKH_STRAND_RANKS));
+    const size_t n = m.strands();
+    std::vector<uint32_t> order(n);
+    for (size_t j = 0; j < n; ++j)
+        order[j] = uint32_t(j);
+    Pcg32 rng(kStrandRankSeed, stream);
+    for (size_t j = n; j > 1; --j)
+        std::swap(order[j - 1], order[rng.below(uint32_t(j))]);
+    // Widths scale with the transform (the cube root of its volume scale).
+    const float scale = std::cbrt(std::fabs(glm::determinant(glm::mat3(transform))));
+    size_t at = 0;
+    for (size_t j = 0; j < n; ++j) {
+        const uint32_t count = m.counts[j];
+        const uint32_t rank = uint32_t(uint64_t(order[j]) * VKH_STRAND_RANKS / n);
+        const uint32_t material = materialOf(j);
+        std::vector<glm::uvec4>& dst = byRank[rank];
+        for (uint32_t i = 0; i < count; ++i, ++at) {
+            const glm::vec3 p = glm::vec3(transform * glm::vec4(m.points[at], 1.0f));
+            const float w =
+                width > 0.0f ? width
+                             : scale * (m.thickness.empty() ? m.defaultThickness : m.thickness[at]);
+            dst.push_back(gpu::packStrandPoint(p, w, material, i + 1 == count, rank));
+        }
+    }
+}
+
+void appendStrandsByRank(std::vector<glm::uvec4>& points, StrandsByRank& byRank) {
+    VKH_ASSERT_EQ(byRank.size(), size_t(VKH_STRAND_RANKS));
+    // Both sorted by rank: merged rank by rank, each rank's strands whole.
+    std::vector<glm::uvec4> merged;
+    size_t extra = 0;
+    for (const auto& r : byRank)
+        extra += r.size();
+    merged.reserve(points.size() + extra);
+    size_t at = 0;
+    for (uint32_t rank = 0; rank < VKH_STRAND_RANKS; ++rank) {
+        while (at < points.size() && gpu::strandPointRank(points[at]) == rank)
+            merged.push_back(points[at++]);
+        merged.insert(merged.end(), byRank[rank].begin(), byRank[rank].end());
+        byRank[rank] = {};
+    }
+    VKH_ASSERT_EQ(at, points.size());
+    points = std::move(merged);
+}
 
 Result<PreparedScene> prepareScene(const Scene& scene, int threads, bool progress) {
     PreparedScene out;

@@ -14,7 +14,10 @@
 #include "engine/light/shadow_volume.h"
 #include "engine/scene/cluster_geometry.h"
 #include "engine/scene/scene.h"
+#include "interchange/strand_files.h"
 #include "texelgen/fuzzy_texture.h"
+
+#include <functional>
 
 namespace vkh {
 
@@ -101,6 +104,19 @@ std::vector<uint32_t> textureWidths(const std::vector<texelgen::FuzzyTexture>& t
 // strands and shells (empty, lo > hi, when it draws nothing). prepareScene
 // puts it in the settings, for the camera's near and far planes.
 void sceneBounds(const PreparedScene& scene, glm::vec3& lo, glm::vec3& hi);
+
+// Explicit strands for the GPU, one list of packed points a rank of the
+// strand level of detail (VKH_STRAND_RANKS of them; shared/strand_points.h).
+using StrandsByRank = std::vector<std::vector<glm::uvec4>>;
+// Packs `m`'s strands, moved by `transform` (widths scaled with it, or all
+// `width` when > 0), each with material materialOf(strand) and a rank from
+// a shuffle seeded by `stream`, into `byRank`.
+void packStrands(const StrandModel& m, const glm::mat4& transform, float width,
+                 const std::function<uint32_t(size_t)>& materialOf, uint64_t stream,
+                 StrandsByRank& byRank);
+// Adds `byRank` to `points` (PreparedScene::strandPoints, sorted by rank),
+// keeping them sorted by rank; empties `byRank`'s lists.
+void appendStrandsByRank(std::vector<glm::uvec4>& points, StrandsByRank& byRank);
 
 // progress: progress lines on stderr for inline bakes, growth and drapes
 // that take more than a second (common/progress.h).

@@ -1,6 +1,7 @@
 #include "engine/scene/strand_export.h"
 
 #include "common/atomic_file.h"
+#include "common/check.h"
 #include "engine/geometry/generalized_cylinder.h"
 #include "engine/light/shadow_volume.h"
 #include "texelgen/cardinal_spline.h"
@@ -69,9 +70,12 @@ Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
                                        const StrandExportOptions& options,
                                        StrandExportStats* stats) {
     StrandExportStats st;
+    VKH_ASSERT(options.only.empty() || options.only.size() == scene.clusters.size());
+    auto chosen = [&](size_t ci) { return options.only.empty() || options.only[ci]; };
     std::map<uint32_t, TextureLines> sampled; // per texture
-    for (uint32_t ti : scene.clusterTextures) {
-        if (sampled.count(ti))
+    for (size_t ci = 0; ci < scene.clusters.size(); ++ci) {
+        const uint32_t ti = scene.clusterTextures[ci];
+        if (!chosen(ci) || sampled.count(ti))
             continue;
         // The texture's strands, regrown from the recipe its provenance records.
         const auto recipe = texelgen::recipeFromProvenance(scene.textures[ti].provenance);
@@ -97,6 +101,8 @@ Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
     // holds every texture strand.
     double planned = 0.0;
     for (size_t ci = 0; ci < scene.clusters.size(); ++ci) {
+        if (!chosen(ci))
+            continue;
         const SceneCluster& c = scene.clusters[ci];
         const auto [r0, r1] = textureRange(c, GeneralizedCylinder(c.shape).length());
         const double tiles = std::ceil(r1) - std::floor(r0);
@@ -120,6 +126,8 @@ Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
     m.defaultThickness = 0.0f;
     m.info = "vkhair export";
     for (size_t ci = 0; ci < scene.clusters.size(); ++ci) {
+        if (!chosen(ci))
+            continue;
         const SceneCluster& c = scene.clusters[ci];
         const uint32_t ti = scene.clusterTextures[ci];
         const texelgen::FuzzyTexture& tex = scene.textures[ti];
@@ -272,6 +280,7 @@ Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
         const float scale = held > 0.0 ? float(want / held) : 0.0f;
         for (size_t i = firstPoint; i < m.thickness.size(); ++i)
             m.thickness[i] *= scale;
+        st.strandCluster.resize(m.counts.size(), uint32_t(ci));
     }
     if (stats)
         *stats = st;

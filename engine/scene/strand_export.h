@@ -42,10 +42,14 @@ constexpr uint64_t kMaxExportPoints = uint64_t(1) << 26;
 struct StrandExportOptions {
     int samplesPerSpan = 3;                // polyline points per texture control-point span
     uint64_t maxPoints = kMaxExportPoints; // refuse a scene that would write more
+    // Only the clusters marked here (indices into PreparedScene::clusters);
+    // empty: every cluster. Each keeps the strands a whole export gives it.
+    std::vector<bool> only;
 };
 
 struct StrandExportStats {
     size_t clusters = 0, tiles = 0, textureStrands = 0;
+    std::vector<uint32_t> strandCluster; // the cluster each strand written came from
 };
 
 Result<StrandModel> exportSceneStrands(const PreparedScene& scene,

@@ -94,6 +94,14 @@ if cmp -s "$tmp/own.png" "$tmp/same.png" && ! cmp -s "$tmp/own.png" "$tmp/turned
 green_minus_red() { oiiotool "$1" --printstats | awk '/Stats Avg/ {print $4 - $3}'; }
 if awk -v g="$(green_minus_red "$tmp/green.exr")" -v o="$(green_minus_red "$tmp/own.exr")" \
      'BEGIN { exit !(g > 0 && o < 0) }'; then ok; else bad "--hair-color on a scene"; fi
+# Close-ups: fig7_6's lock (cells 0.3 pixels across at 64²) is drawn as its
+# texture's strands when the bound is below that, and says so; at 0 it stays
+# a volume, silently, and the two frames differ.
+"$vkhair" render "$scenes/fig7_6.json" -o "$tmp/close.png" --size 64x64 --cluster-strand-pixels 0.1 --validate 2>"$tmp/close.err"
+"$vkhair" render "$scenes/fig7_6.json" -o "$tmp/volume.png" --size 64x64 --cluster-strand-pixels 0 --validate 2>"$tmp/volume.err"
+if grep -q "1 cluster seen close up (texture cells up to 0.3 pixels) drawn as 696 strands" "$tmp/close.err" &&
+   ! grep -q "close up" "$tmp/volume.err" && ! cmp -s "$tmp/close.png" "$tmp/volume.png"; then ok; else bad "--cluster-strand-pixels"; cat "$tmp/close.err"; fi
+expect_fail nan--cluster-strand-pixels "--cluster-strand-pixels: must be a finite number" render "$scenes/fig7_6.json" -o "$tmp/out/x.png" --cluster-strand-pixels nan
 printf '{\n  "format": "vkhair-scene",\n  "nodes": [\n    {"clusters": [{"points": [[0, 0, 0]]}]}\n  ]\n}\n' >"$tmp/bad_scene.json"
 expect_fail scene-points "bad_scene.json:4:" render "$tmp/bad_scene.json" -o "$tmp/out/x.png"
 # The grow, shading and shadow fields refuse bad values with their position
