@@ -67,8 +67,11 @@ TEST(CloseUps, OnlyTheCloseClustersBecomeTheStrandsTheirExportWrites) {
     // Near: cells of 1.9 px at depth 1.9; far: 0.74 px at 4.9. At 1.5 px
     // the near one is drawn as strands, the far one stays a volume.
     PreparedScene scene = clustersAt({0.0, -3.0});
+    // Sampled as close-ups of under 4-pixel cells are: a point a control point.
+    StrandExportOptions coarse;
+    coarse.samplesPerSpan = 1;
     StrandExportStats whole;
-    auto all = exportSceneStrands(scene, {}, &whole);
+    auto all = exportSceneStrands(scene, coarse, &whole);
     ASSERT_TRUE(all) << all.error().message;
     const PreparedScene farOnly = clustersAt({-3.0});
 
@@ -145,4 +148,12 @@ TEST(CloseUps, StrandsThatWouldNotFitAScenesLimitStayVolumes) {
     EXPECT_NE(st.why.find("repeatLength"), std::string::npos) << st.why;
     EXPECT_EQ(scene.clusters.size(), 1u);
     EXPECT_TRUE(scene.strandPoints.empty());
+}
+
+TEST(CloseUps, StrandsAreSampledAsFinelyAsTheirCellsNeed) {
+    EXPECT_EQ(closeUpSamplesPerSpan(2.1f), 1);
+    EXPECT_EQ(closeUpSamplesPerSpan(4.0f), 1);
+    EXPECT_EQ(closeUpSamplesPerSpan(4.7f), 2);
+    EXPECT_EQ(closeUpSamplesPerSpan(8.5f), 3);
+    EXPECT_EQ(closeUpSamplesPerSpan(500.0f), StrandExportOptions{}.samplesPerSpan);
 }

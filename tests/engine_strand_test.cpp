@@ -188,7 +188,9 @@ TEST_F(Engine, ACloseUpDrawsAsTheStrandsItsExportWrites) {
     auto ready = prepareScene(*scene, 1);
     ASSERT_TRUE(ready) << ready.error().message;
     PreparedScene volume = *ready;
-    auto m = exportSceneStrands(*ready);
+    StrandExportOptions sampled; // as the close-up samples them (cells under 4 px)
+    sampled.samplesPerSpan = closeUpSamplesPerSpan(1.9f);
+    auto m = exportSceneStrands(*ready, sampled);
     ASSERT_TRUE(m) << m.error().message;
     const std::string hair = outDir() + "/close_up.hair";
     ASSERT_TRUE(writeCyHair(hair, *m));

@@ -23,6 +23,10 @@ constexpr uint64_t kCloseUpRankStream = uint64_t(1) << 40;
 
 } // namespace
 
+int closeUpSamplesPerSpan(float cellPixels) {
+    return std::clamp(int(std::ceil(cellPixels / 4.0f)), 1, StrandExportOptions{}.samplesPerSpan);
+}
+
 float clusterCellPixels(const PreparedScene& scene, size_t ci, const RenderSettings& settings) {
     const SceneCluster& c = scene.clusters[ci];
     const texelgen::FuzzyTexture& tex = scene.textures[scene.clusterTextures[ci]];
@@ -55,6 +59,7 @@ CloseUpStats drawCloseUpsAsStrands(PreparedScene& scene, float cellPixels) {
     const size_t n = scene.clusters.size();
     std::vector<bool> close(n, false);
     size_t chosen = 0;
+    float largest = 0.0f; // of those chosen
     for (size_t ci = 0; ci < n; ++ci) {
         const float px = clusterCellPixels(scene, ci, scene.settings);
         st.largestCellPixels = std::max(st.largestCellPixels, px);
@@ -67,10 +72,12 @@ CloseUpStats drawCloseUpsAsStrands(PreparedScene& scene, float cellPixels) {
         }
         close[ci] = true;
         ++chosen;
+        largest = std::max(largest, px);
     }
     if (chosen == 0)
         return st;
     StrandExportOptions eo;
+    eo.samplesPerSpan = closeUpSamplesPerSpan(largest);
     eo.only = close;
     eo.maxPoints =
         kMaxStrandPoints > scene.strandPoints.size()

@@ -7,7 +7,8 @@
 // at any size, and are few where a handful of clusters fill the frame. So a
 // cluster whose texture cells cover more than `cellPixels` pixels of the
 // frame is exported (strand_export.h: the same strands, ends and widths as
-// the whole scene's export gives it) and drawn as explicit strands with its
+// the whole scene's export gives it, sampled as finely as the frame needs)
+// and drawn as explicit strands with its
 // material, into the same per-pixel lists and light through hair; the rest
 // stay volumes.
 //
@@ -34,6 +35,15 @@ struct CloseUpStats {
 // as `settings`' camera sees it at the image's height; 0 where every point
 // of it is behind the eye.
 float clusterCellPixels(const PreparedScene& scene, size_t ci, const RenderSettings& settings);
+
+// Polyline points a texture control-point span the close-ups' strands take
+// when their largest cells cover `cellPixels` pixels: one (through the
+// control points) up to 4 pixels, where a span is some 10 pixels and the
+// curve through its ends is smooth to the eye — a third of the segments,
+// which on lavapipe are what strands cost (fig7_7 at 1024²: 7.4 s a frame
+// against 16.0 s at the export's 3) — then one more every 4 pixels, up to
+// the export's own.
+int closeUpSamplesPerSpan(float cellPixels);
 
 // Clusters of `scene` whose cells cover more than `cellPixels` pixels of
 // scene.settings' frame become explicit strands (0: none do); the rings and
