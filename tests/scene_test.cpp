@@ -147,6 +147,8 @@ TEST(Scene, EveryClassOfMalformedSceneNamesFileLineAndField) {
     expect(R"({"format": "scene"})", "field 'format'");
     expect(R"({"format": "vkhair-scene", "version": 2})", "field 'version'");
     expect(R"({"format": "vkhair-scene", "image": {"width": 0}})", "field 'image.width'");
+    expect(R"({"format": "vkhair-scene", "image": {"clusterStrandPixels": -1}})",
+           "field 'image.clusterStrandPixels'");
     expect(R"({"format": "vkhair-scene", "camera": {"eye": [0, 0, 1], "target": [0, 0, 1]}})",
            "the eye must differ");
     expect(R"({"format": "vkhair-scene", "camera": {"near": 0.1}})", "give both \"near\"");
@@ -252,4 +254,19 @@ TEST(Scene, CameraNearAndFarParseAndRoundTrip) {
     auto free = parseScene(R"({"format": "vkhair-scene"})", "s.json");
     ASSERT_TRUE(free);
     EXPECT_FALSE(free->camera.fixedClip);
+}
+
+TEST(Scene, AClusterStrandBoundParsesAndRoundTripsOnlyWhereGiven) {
+    auto s = parseScene(R"({"format": "vkhair-scene", "image": {"clusterStrandPixels": 1.5}})",
+                        "s.json");
+    ASSERT_TRUE(s) << s.error().message;
+    EXPECT_EQ(s->clusterStrandPixels, 1.5);
+    auto again = parseScene(jsonToPrettyString(sceneToJson(*s)), "s.json");
+    ASSERT_TRUE(again) << again.error().message;
+    EXPECT_EQ(again->clusterStrandPixels, 1.5);
+    // Not given: the renderer's own, and not written back.
+    auto plain = parseScene(R"({"format": "vkhair-scene"})", "s.json");
+    ASSERT_TRUE(plain);
+    EXPECT_LT(plain->clusterStrandPixels, 0.0);
+    EXPECT_FALSE(sceneToJson(*plain)["image"].isMember("clusterStrandPixels"));
 }

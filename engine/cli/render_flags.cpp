@@ -329,15 +329,19 @@ Result<PreparedScene> loadContent(const RenderFlags& s, const RenderSettings& fl
         ready->settings = *merged;
         // Close-ups as strands for one still frame only: frames of a moving
         // scene simulate every cluster, and a turntable's camera moves.
-        if (s.clusterStrandPixels > 0.0f && s.frameRange.empty() && !ready->motion) {
-            const CloseUpStats close = drawCloseUpsAsStrands(*ready, s.clusterStrandPixels);
+        // The flag where given, else the scene's own bound, else the flag's default.
+        const float bound =
+            s.given.count("--cluster-strand-pixels") || scene->clusterStrandPixels < 0.0
+                ? s.clusterStrandPixels
+                : float(scene->clusterStrandPixels);
+        if (bound > 0.0f && s.frameRange.empty() && !ready->motion) {
+            const CloseUpStats close = drawCloseUpsAsStrands(*ready, bound);
             if (!s.quiet && close.clusters > 0)
                 std::fprintf(stderr,
                              "vkhair: %zu cluster%s seen close up (texture cells up to %.1f "
                              "pixels) drawn as %zu strands (--cluster-strand-pixels %g)\n",
                              close.clusters, close.clusters == 1 ? "" : "s",
-                             double(close.largestCellPixels), close.strands,
-                             double(s.clusterStrandPixels));
+                             double(close.largestCellPixels), close.strands, double(bound));
             if (!s.quiet && close.keptTooMany > 0) // the frame is still drawn
                 std::fprintf(stderr, "vkhair: note: %zu clusters seen close up stay volumes: %s\n",
                              close.keptTooMany, close.why.c_str());

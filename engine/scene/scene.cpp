@@ -458,6 +458,8 @@ Status parseImage(const JsonDoc* doc, const Json::Value& im, Scene& scene) {
     int64_t aa = scene.antialias;
     VKH_TRY(imf.integer("antialias", aa, 1, 4));
     scene.antialias = uint32_t(aa);
+    if (imf.has("clusterStrandPixels"))
+        VKH_TRY(imf.number("clusterStrandPixels", scene.clusterStrandPixels, {0.0, 1000.0}));
     if (const Json::Value* bg = imf.get("background")) {
         if (!bg->isArray() || bg->size() != 4)
             return imf.error(*bg, "field 'image.background': expected [r, g, b, a]");

@@ -69,6 +69,9 @@ struct Scene {
     std::string file;
     uint32_t width = 512, height = 512;
     uint32_t antialias = 2; // samples a pixel along each axis (RenderSettings::supersample)
+    // image.clusterStrandPixels: the scene's own bound for drawing close
+    // clusters as strands (close_up_strands.h); below 0: the renderer's.
+    double clusterStrandPixels = -1.0;
     glm::vec4 background{0.0f};
     Camera camera;
     std::vector<Light> lights;

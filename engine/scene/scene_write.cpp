@@ -44,6 +44,8 @@ Json::Value sceneToJson(const Scene& s) {
     j["image"]["width"] = s.width;
     j["image"]["height"] = s.height;
     j["image"]["antialias"] = s.antialias;
+    if (s.clusterStrandPixels >= 0.0)
+        j["image"]["clusterStrandPixels"] = s.clusterStrandPixels;
     Json::Value bg(Json::arrayValue);
     for (int i = 0; i < 4; ++i)
         bg.append(s.background[i]);
