@@ -8,9 +8,8 @@
 // cluster whose texture cells cover more than `cellPixels` pixels of the
 // frame is exported (strand_export.h: the same strands, ends and widths as
 // the whole scene's export gives it, sampled as finely as the frame needs)
-// and drawn as explicit strands with its
-// material, into the same per-pixel lists and light through hair; the rest
-// stay volumes.
+// and drawn as explicit strands with its material, into the same per-pixel
+// lists and light through hair; the rest stay volumes.
 //
 //   auto ready = prepareScene(*scene);
 //   CloseUpStats st = drawCloseUpsAsStrands(*ready, 2.0f);  // before its shadow volume
