@@ -126,7 +126,8 @@ void addRenderOptions(CLI::App* c, RenderFlags& s) {
                   "Clusters seen so close that one of their texture's cells covers more than "
                   "this many pixels are drawn as the texture's own strands (those `vkhair "
                   "export --hair` writes), which hold up where a volume of cells would show "
-                  "as soft ribbons; 0: always as volumes. One still frame: frames of a "
+                  "as soft ribbons; 0: always as volumes (a scene: its "
+                  "image.clusterStrandPixels, unless given). One still frame: frames of a "
                   "moving scene, turntables and the viewer draw volumes")
         ->check(CLI::Range(0.0, 1000.0))
         ->capture_default_str();
