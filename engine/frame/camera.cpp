@@ -30,6 +30,10 @@ glm::mat4 Camera::projection(float aspect) const {
     return p;
 }
 
+double Camera::pixelsPerUnit(uint32_t imageHeight) const {
+    return 0.5 * imageHeight / std::tan(0.5 * glm::radians(double(fovYDegrees)));
+}
+
 glm::vec2 Camera::depthRange(glm::vec3 lo, glm::vec3 hi) const {
     const glm::vec3 f = forward();
     glm::vec2 r(INFINITY, -INFINITY);

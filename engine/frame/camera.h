@@ -7,6 +7,7 @@
 //   Camera c = Camera::orbit({0, 0, 0}, 30.0f, 20.0f, 2.2f);   // degrees, distance
 //   Camera drawn = c.clippedTo(boundsMin, boundsMax);         // near, far from the bounds
 //   glm::mat4 vp = drawn.projection(aspect) * drawn.view();
+#include <cstdint>
 #include <glm/mat4x4.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
@@ -36,6 +37,9 @@ struct Camera {
     // The nearest and farthest depth along forward() of the world box [lo, hi]
     // (its corners bound it); negative where the box is behind the eye.
     glm::vec2 depthRange(glm::vec3 lo, glm::vec3 hi) const;
+    // Pixels a world length spans across the view at depth 1, in an image
+    // `imageHeight` pixels high (divide by the depth for any other).
+    double pixelsPerUnit(uint32_t imageHeight) const;
     bool operator==(const Camera&) const = default;
 };
 

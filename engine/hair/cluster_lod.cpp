@@ -172,8 +172,7 @@ std::vector<Span> joinStretches(const ClusterStretches& st, const RenderSettings
 
 StretchPlan planStretches(const ClusterStretches& st, const RenderSettings& s, float slicePixels,
                           bool allowDisks) {
-    const double pixelsPerWorld =
-        0.5 * s.height / std::tan(0.5 * glm::radians(double(s.camera.fovYDegrees)));
+    const double pixelsPerWorld = s.camera.pixelsPerUnit(s.height);
     // Spans follow the slices' level of detail: none at full (thesis) detail.
     // The span tolerance is in output pixels, as slicePixels (scaled with it
     // when supersampling).

@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
-#include <glm/trigonometric.hpp>
 
 namespace vkh {
 
@@ -32,9 +31,7 @@ float clusterCellPixels(const PreparedScene& scene, size_t ci, const RenderSetti
     const texelgen::FuzzyTexture& tex = scene.textures[scene.clusterTextures[ci]];
     const Camera& cam = settings.camera;
     const glm::dvec3 eye(cam.eye), forward(cam.forward());
-    // Pixels per world unit at depth 1.
-    const double perUnit =
-        double(settings.height) / (2.0 * std::tan(glm::radians(double(cam.fovYDegrees)) / 2.0));
+    const double perUnit = cam.pixelsPerUnit(settings.height); // at depth 1
     const double across = double(std::max(1u, tex.nx)) * double(c.attributes.acrossTiles());
     const GeneralizedCylinder g(c.shape);
     double most = 0.0;
@@ -60,13 +57,17 @@ CloseUpStats drawCloseUpsAsStrands(PreparedScene& scene, float cellPixels) {
     std::vector<bool> close(n, false);
     size_t chosen = 0;
     float largest = 0.0f; // of those chosen
+    // Per texture: whether its provenance records a recipe (-1: not yet read).
+    std::vector<int> hasRecipe(scene.textures.size(), -1);
     for (size_t ci = 0; ci < n; ++ci) {
         const float px = clusterCellPixels(scene, ci, scene.settings);
         st.largestCellPixels = std::max(st.largestCellPixels, px);
         if (!(cellPixels > 0.0f && px > cellPixels))
             continue;
         const uint32_t ti = scene.clusterTextures[ci];
-        if (!texelgen::recipeFromProvenance(scene.textures[ti].provenance)) {
+        if (hasRecipe[ti] < 0)
+            hasRecipe[ti] = texelgen::recipeFromProvenance(scene.textures[ti].provenance) ? 1 : 0;
+        if (!hasRecipe[ti]) {
             ++st.keptNoRecipe;
             continue;
         }

@@ -103,8 +103,8 @@ if grep -q "1 cluster seen close up (texture cells up to 0.3 pixels) drawn as 69
    ! grep -q "close up" "$tmp/volume.err" && ! cmp -s "$tmp/close.png" "$tmp/volume.png"; then ok; else bad "--cluster-strand-pixels"; cat "$tmp/close.err"; fi
 # A scene's own bound (image.clusterStrandPixels) holds unless the flag is given.
 sed 's/"background": \[0.18, 0.18, 0.2, 1\]/&, "clusterStrandPixels": 0.1/' "$scenes/fig7_6.json" >"$tmp/close_scene.json"
-"$vkhair" render "$tmp/close_scene.json" -o "$tmp/close2.png" --size 64x64 2>"$tmp/close2.err"
-"$vkhair" render "$tmp/close_scene.json" -o "$tmp/close3.png" --size 64x64 --cluster-strand-pixels 2 2>"$tmp/close3.err"
+"$vkhair" render "$tmp/close_scene.json" -o "$tmp/close2.png" --size 64x64 --validate 2>"$tmp/close2.err"
+"$vkhair" render "$tmp/close_scene.json" -o "$tmp/close3.png" --size 64x64 --cluster-strand-pixels 2 --validate 2>"$tmp/close3.err"
 if grep -q "drawn as 696 strands (--cluster-strand-pixels 0.1)" "$tmp/close2.err" && ! grep -q "close up" "$tmp/close3.err" &&
    cmp -s "$tmp/close2.png" "$tmp/close.png"; then ok; else bad "image.clusterStrandPixels"; cat "$tmp/close2.err" "$tmp/close3.err"; fi
 expect_fail nan--cluster-strand-pixels "--cluster-strand-pixels: must be a finite number" render "$scenes/fig7_6.json" -o "$tmp/out/x.png" --cluster-strand-pixels nan
