@@ -91,6 +91,69 @@ TEST(HairFit, RecoversKnownCylinders) {
     EXPECT_EQ(fit->textures.size(), 3u); // fewer clusters than the limit: one texture each
 }
 
+TEST(HairFit, ALockReachesItsLongestStrandsTips) {
+    // One straight lock whose strands end anywhere from 60% to 100% of the
+    // way: the cluster runs to the longest tip, so no point is cut past it
+    // (a cluster as long as 95% of the lengths cut the longest strands'
+    // tips: a curly fringe's ringlets ended at the eyes, docs/fitting.md).
+    const KnownLock lock{{0.0, 1.0, 0.0}, {0.0, 0.6, 0.0}, 0.02};
+    const StrandModel whole = strandsInside({lock}, 200);
+    Pcg32 rng(5, 2);
+    StrandModel m;
+    double longest = 0.0;
+    for (size_t s = 0, a = 0; s < whole.counts.size(); a += whole.counts[s], ++s) {
+        const double f = 0.6 + 0.4 * rng.uniform(); // the share of the lock it runs
+        const glm::dvec3 root = whole.points[a], tip = whole.points[a + whole.counts[s] - 1];
+        m.counts.push_back(20);
+        for (int k = 0; k < 20; ++k)
+            m.points.push_back(glm::vec3(root + (tip - root) * (f * k / 19.0)));
+        longest = std::max(longest, f * glm::length(tip - root));
+    }
+    m.thickness.assign(m.points.size(), 0.0002f);
+    HairFitOptions o;
+    o.clusters = 1;
+    o.textureResolution = 16;
+    auto fit = fitHair(m, o);
+    ASSERT_TRUE(fit) << fit.error().message;
+    ASSERT_EQ(fit->clusters.size(), 1u);
+    EXPECT_NEAR(fit->clusters[0].length, longest, 0.01 * longest);
+    EXPECT_EQ(fit->stats.pointsCut, 0u);
+    EXPECT_EQ(fit->stats.strandsDropped, 0u);
+}
+
+TEST(HairFit, ALocksLastFewStrandsDoNotLoopItsAxis) {
+    // 100 straight strands and one that runs on 16 cm further in a curl of
+    // 1 cm radius about the lock's axis: past the others' tips the axis keeps the lock's
+    // direction, leaning towards that strand by a share, rather than
+    // following its curl (a loop folded the cylinder into a flat card).
+    const KnownLock lock{{0.0, 1.0, 0.0}, {0.0, 0.6, 0.0}, 0.02};
+    StrandModel m = strandsInside({lock}, 100);
+    const double curl = 0.01;
+    m.counts.push_back(60);
+    for (int k = 0; k < 60; ++k) {
+        const double y = 1.0 - 0.56 * k / 59.0; // 0.16 m past the others' tips at the end
+        // A curl about the lock's axis, its radius growing over its first 2 cm.
+        const double past = std::max(0.0, 0.6 - y), a = past / 0.01;
+        const double r = curl * std::min(1.0, past / 0.02);
+        m.points.push_back(glm::vec3(r * std::sin(a), y, r * std::cos(a)));
+    }
+    m.thickness.assign(m.points.size(), 0.0002f);
+    HairFitOptions o;
+    o.clusters = 1;
+    o.textureResolution = 16;
+    auto fit = fitHair(m, o);
+    ASSERT_TRUE(fit) << fit.error().message;
+    const GeneralizedCylinder g(fit->clusters[0].shape);
+    double off = 0.0;
+    for (int i = 0; i <= 64; ++i) {
+        const glm::dvec3 p = g.frameAt(i / 64.0).origin;
+        if (p.y < 0.6)
+            off = std::max(off, std::hypot(p.x, p.z));
+    }
+    EXPECT_LT(off, 0.3 * curl);
+    EXPECT_EQ(fit->stats.pointsCut, 0u);
+}
+
 TEST(HairFit, AnErrorBoundChoosesTheClusterCount) {
     // Strands uniform in a disc of radius R spread R/√2 about their mean
     // strand (RMS): the three known locks 0.0141, 0.0212 and 0.0106. A bound

@@ -12,6 +12,7 @@ namespace vkh::fit {
 namespace {
 
 constexpr int kAxisSamples = 33; // mean points along a lock (32 stretches)
+constexpr double kSupport = 8.0; // strands a mean step needs to be followed fully
 
 double quantile(std::vector<double> v, double q) {
     if (v.empty())
@@ -213,11 +214,28 @@ FittedCluster fitCluster(const StrandModel& model, const std::vector<size_t>& fi
         for (size_t j = 0; j < samples[i].size(); ++j)
             sum[j] += j == 0 ? samples[i][0] : samples[i][j] - samples[i][j - 1], count[j] += 1.0;
     }
+    // Where only a few strands reach (a lock's longest tips), their mean
+    // step is one strand's own wave or curl, and an axis that followed it
+    // looped, its cross-sections folding into a flat card; there the step
+    // keeps the lock's last direction, leaning towards those strands by
+    // their share of kSupport.
+    const double support = std::min(kSupport, double(lines.size()));
     std::vector<glm::dvec3> mean;
-    for (int j = 0; j < kAxisSamples; ++j)
-        if (count[size_t(j)] > 0.0)
-            mean.push_back((j == 0 ? glm::dvec3(0.0) : mean.back()) +
-                           sum[size_t(j)] / count[size_t(j)]);
+    glm::dvec3 last(0.0);
+    for (int j = 0; j < kAxisSamples; ++j) {
+        const double n = count[size_t(j)];
+        if (!(n > 0.0))
+            continue;
+        if (j == 0) {
+            mean.push_back(sum[0] / n);
+            continue;
+        }
+        glm::dvec3 d = sum[size_t(j)] / n;
+        if (n < support && mean.size() >= 2)
+            d = (sum[size_t(j)] + (support - n) * last) / support;
+        mean.push_back(mean.back() + d);
+        last = d;
+    }
     if (mean.size() < 2) // every strand a point: a stub along +y of the lock's size
         mean = {mean.front(), mean.front() + glm::dvec3(0.0, -1e-3, 0.0)};
     // The strands' spread about it, for the tolerance.

@@ -7,7 +7,11 @@
 // The fit:
 // 1. Axis: the strands' mean point at equal arc lengths from the root, over
 //    the strands that reach each length, out to the `lengthQuantile` of their
-//    lengths (longer strands' tips are cut there; shorter ones end inside),
+//    lengths (by default the longest: a lock's longest strands are often
+//    the ones that show, a fringe's ringlets over the eyes; shorter ones
+//    end inside; where under 8 strands reach, the axis keeps its last
+//    direction, leaning towards them by their share, so as not to take one
+//    strand's curl),
 //    started back along its first step behind `rootsUpstream` of the roots
 //    (by at most the strands' RMS spread; with an obstacle, only where that
 //    point keeps to it), so that roots strung along the lock's run are in it.
@@ -47,7 +51,7 @@ namespace vkh::fit {
 struct ClusterFitOptions {
     double axisError = 0.25;      // trajectory tolerance, × the strands' RMS spread
     int maxControlPoints = 24;    // the most the trajectory may take
-    double lengthQuantile = 0.95; // of the strands' lengths: the cluster's length
+    double lengthQuantile = 1.0;  // of the strands' lengths: the cluster's length
     double radiusQuantile = 0.95; // of the points inside the contour, per stretch
     int profileStretches = 8;     // the radius profile's stretches along the length
     double maxAspect = 20.0;
