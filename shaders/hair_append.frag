@@ -251,7 +251,7 @@ Sample sampleSlices(uint ring, vec3 tc, bool mirrored, bvec2 mirroredXY, float s
             float along = inAlong - 1.0;
             // (Columns of the texture as fetched: tiles across mirror them too.)
             const uint column = fadeColumn(fetch.x, fetch.y);
-            rho *= raggedFade(tipFade(along), column, VKH_FADE_SALT_TIP) *
+            rho *= raggedFade(tipFade(along, ringTipFade(ring)), column, VKH_FADE_SALT_TIP) *
                    raggedFade(rootFadeAt(along, ringRootFade(ring)), column, VKH_FADE_SALT_ROOT) *
                    raggedFade(edgeFade(max(edge.x, edge.y)), column, VKH_FADE_SALT_EDGE);
             if (subs > 1u && max(edge.x, edge.y) > 1.0)

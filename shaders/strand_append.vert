@@ -70,7 +70,7 @@ void main() {
     perp = dot(perp, perp) > 1e-20 ? normalize(perp) : normalize(cross(t, vec3(0.3, 0.5, 0.8)));
     vec4 c = u.viewProj * vec4(p, 1.0);
     vec4 q0 = u.viewProj * vec4(p0, 1.0), q1 = u.viewProj * vec4(p1, 1.0);
-    outMaterial = fragmentWord(strandPointMaterial(a.w), packRingWord(VKH_TILING_ONCE, 1u, 0u));
+    outMaterial = fragmentWord(strandPointMaterial(a.w), packRingWord(VKH_TILING_ONCE, 1u, 0u, 0u));
     outSlot = vec4(0.0);
     outSlotX = 0.0;
     outSubTex12 = vec4(0.0);

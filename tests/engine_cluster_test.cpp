@@ -499,6 +499,53 @@ TEST_F(Engine, RootFadeThinsTheStartOfALock) {
     gRenderer->setClusters({});
 }
 
+// Tip fade (HairAttributes::tipFade): by default a lock's density fades out
+// over the last 15% of its length; at 0 (a fitted scene's: its texture
+// holds where its strands end) the lock is as dense at its tip as in its
+// middle, and the same as the default away from the tip.
+TEST_F(Engine, TipFadeZeroKeepsTheTipOfALock) {
+    const texelgen::FuzzyTexture uniform = uniformTexture();
+    RenderSettings s = smallFrame(96, 96);
+    s.drawVolumeBox = false;
+    s.shading.densityScale = 0.05f;
+    s.background = glm::vec4(0.0f);
+    s.camera.eye = {0.0f, 0.0f, 3.0f};
+    s.camera.target = {0, 0, 0};
+    s.camera.fovYDegrees = 50.0f;
+    auto render = [&](std::optional<double> tip) {
+        SceneCluster c;
+        c.shape.trajectory = {{0, 1, 0}, {0, -1, 0}};
+        c.shape.rootRadius = c.shape.tipRadius = 0.3;
+        c.attributes.repeatLength = 0.5;
+        c.attributes.tipFade = tip;
+        gRenderer->setVolumes({&uniform});
+        gRenderer->setClusters(buildClusterRings({c}, {0u}, 16u));
+        return gRenderer->render(s, VolumePlacement::standing(), nullptr);
+    };
+    const RgbaImage faded = render(std::nullopt), kept = render(0.0);
+    (void)writeImage(outDir() + "/tip_fade.png", faded);
+    (void)writeImage(outDir() + "/tip_fade_none.png", kept);
+    const double pxPerUnit = 48.0 / std::tan(glm::radians(25.0)) / 3.0;
+    auto coverage = [&](const RgbaImage& img, double y) {
+        const uint32_t row = uint32_t(48.0 - y * pxPerUnit);
+        double sum = 0.0;
+        for (uint32_t x = 44; x < 52; ++x)
+            sum += img.at(x, row).a;
+        return sum / 8.0;
+    };
+    // y = −0.92 is 4% of the length from the tip: the default fade there is
+    // 1 − smoothstep(0.85, 1, 0.96) ≈ 0.18.
+    const double nearTip = coverage(faded, -0.92) / coverage(kept, -0.92),
+                 middle = coverage(faded, 0.0) / coverage(kept, 0.0);
+    std::printf("tip fade: default/none coverage %.3f at 4%% from the tip, %.3f mid-length\n",
+                nearTip, middle);
+    EXPECT_GT(coverage(kept, -0.92), 0.05);
+    EXPECT_NEAR(coverage(kept, -0.92), coverage(kept, 0.0), 0.1 * coverage(kept, 0.0));
+    EXPECT_LT(nearTip, 0.35);
+    EXPECT_NEAR(middle, 1.0, 1e-3);
+    gRenderer->setClusters({});
+}
+
 // Merged slices (RenderSettings::clusterSliceMerge): one drawn slice samples
 // four along each pixel's ray and appends one node. On a stack of known
 // densities — a uniform texture, one tangent — the composite is the same as

@@ -2,6 +2,7 @@
 #include "engine/geometry/generalized_cylinder.h"
 #include "engine/scene/cluster_geometry.h"
 #include "shared/cluster_mapping.h"
+#include "shared/material_word.h"
 
 #include <cmath>
 #include <glm/geometric.hpp>
@@ -276,8 +277,15 @@ TEST(ClusterRings, TilingSetsTheTextureHeightCoordinate) {
         const bool once = tiling == HairAttributes::Tiling::kOnce;
         EXPECT_NEAR(rings.rings.front().origin.w, 0.0f, 1e-6f);
         EXPECT_NEAR(rings.rings.back().origin.w, once ? 1.0f : 4.0f, 1e-4f);
-        for (const auto& r : rings.rings)
-            EXPECT_EQ(r.params.z, float(int(tiling)));
+        // The ring word: the tiling, one tile across, no root fade, the
+        // default tip fade (shared/material_word.h).
+        for (const auto& r : rings.rings) {
+            const uint32_t word = uint32_t(r.params.z);
+            EXPECT_EQ(gpu::ringTiling(word), uint32_t(tiling));
+            EXPECT_EQ(gpu::ringTilesAcross(word), 1u);
+            EXPECT_EQ(gpu::ringRootFade(word), 0.0f);
+            EXPECT_NEAR(gpu::ringTipFade(word), kDefaultTipFade, 0.5 / VKH_FADE_SCALE);
+        }
         // A texture offset advances tiled clusters by that many tiles; the
         // once-over texture ignores it.
         SceneCluster shifted = c;

@@ -82,6 +82,11 @@ TEST(Scene, ParsesHierarchyTransformsAndAttributes) {
     EXPECT_EQ(clusterRootFade(grown), kGrownRootFade);
     grown.attributes.rootFade = 0.0; // named: as given
     EXPECT_EQ(clusterRootFade(grown), 0.0);
+    // Unset tip fade: the default; named, as given.
+    EXPECT_FALSE(c.attributes.tipFade.has_value());
+    EXPECT_EQ(clusterTipFade(c), kDefaultTipFade);
+    grown.attributes.tipFade = 0.0;
+    EXPECT_EQ(clusterTipFade(grown), 0.0);
     ASSERT_TRUE(s->textures.at("wavy").recipe.has_value());
     EXPECT_EQ(s->textures.at("wavy").recipe->resolution[0], 32u);
 }
@@ -100,6 +105,13 @@ TEST(Scene, RoundTrips) {
     ASSERT_EQ(b->meshes.size(), 1u);
     EXPECT_EQ(b->meshes[0].transform, a->meshes[0].transform); // rotation survives
     EXPECT_NE(a->meshes[0].transform[0].z, 0.0f);
+    // A tip fade is written only where a scene gives one, and reads back.
+    EXPECT_EQ(text.find("tipFade"), std::string::npos);
+    Scene faded = *a;
+    faded.clusters[0].attributes.tipFade = 0.05;
+    auto c = parse(jsonToPrettyString(sceneToJson(faded)));
+    ASSERT_TRUE(c) << c.error().message;
+    EXPECT_EQ(c->clusters[0].attributes.tipFade, 0.05);
 }
 
 TEST(Scene, ClusterProfileAndNormalParseScaleAndRoundTrip) {
@@ -181,6 +193,10 @@ TEST(Scene, EveryClassOfMalformedSceneNamesFileLineAndField) {
            "nodes[0].attributes.rootFade");
     expect(head + R"("nodes": [{"attributes": {"rootFade": -0.01}}]})",
            "nodes[0].attributes.rootFade");
+    expect(head + R"("nodes": [{"attributes": {"tipFade": 0.26}}]})",
+           "nodes[0].attributes.tipFade");
+    expect(head + R"("nodes": [{"attributes": {"tipFade": "none"}}]})",
+           "nodes[0].attributes.tipFade");
     expect(
         head +
             R"("nodes": [{"clusters": [{"points": [[0, 0, 0], [1, 0, 0]], "radius": -1, "attributes": {"texture": "c"}}]}]})",

@@ -156,6 +156,31 @@ TEST(ShadowVolume, ALockSplatsItsTexturesDensityWhereTheTextureHoldsIt) {
     EXPECT_NEAR(total, clusterHairVolume(c, fadedTextureDensity(half), 16), 0.02 * total);
 }
 
+// A lock's tip fade (HairAttributes::tipFade) thins the hair it splats: a
+// uniform lock fading out over the last 0.15 of its length holds
+// 1 − 0.15/2 of the hair the same lock holds with no tip fade (a fitted
+// scene's), as the smoothstep's mean is ½; each is what clusterHairVolume
+// gives.
+TEST(ShadowVolume, ATipFadeThinsTheHairALockSplats) {
+    const texelgen::FuzzyTexture full = hairIn(16, 0, 16, 0, 16);
+    ShadowOptions o;
+    o.resolution = 96;
+    Light top;
+    top.vector = {0, 1, 0};
+    double total[2] = {0.0, 0.0};
+    for (int i = 0; i < 2; ++i) {
+        SceneCluster c = lock(0.05);
+        c.attributes.tiling = HairAttributes::Tiling::kOnce;
+        if (i == 1)
+            c.attributes.tipFade = 0.0;
+        ShadowVolume v = buildShadowVolume({c}, {0}, {1}, {full}, {Shading{}}, {}, {top}, o);
+        ASSERT_FALSE(v.empty());
+        total[i] = v.hairVolume();
+        EXPECT_NEAR(total[i], clusterHairVolume(c, fadedTextureDensity(full), 16), 0.02 * total[i]);
+    }
+    EXPECT_NEAR(total[0] / total[1], 1.0 - 0.5 * kDefaultTipFade, 0.01);
+}
+
 // A texture whose hair keeps off its sides (all of it inside Chebyshev
 // radius ½, where the edge fade is 1) splats as much hair as
 // clusterHairVolume gives with the texture's faded density, and more than

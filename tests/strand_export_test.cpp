@@ -84,11 +84,12 @@ TEST(StrandExport, StrandsLieInsideTheClusterAndRunAlongItTileByTile) {
         // Together the strands cover the cluster's
         // length, less the tip, where they end one by one: on average half
         // the tip's share.
-        EXPECT_NEAR(lengthSum / double(st.textureStrands), 1.0 - 0.5 * kTipFade, 0.01) << tiling;
+        EXPECT_NEAR(lengthSum / double(st.textureStrands), 1.0 - 0.5 * kDefaultTipFade, 0.01)
+            << tiling;
         // The share still running at u is the renderer's density fade,
-        // 1 − smoothstep(1 − kTipFade, 1, u) (u = 1 − y here).
+        // 1 − smoothstep(1 − kDefaultTipFade, 1, u) (u = 1 − y here).
         for (double f : {0.25, 0.5, 0.75}) {
-            const double u = 1.0 - kTipFade + f * kTipFade;
+            const double u = 1.0 - kDefaultTipFade + f * kDefaultTipFade;
             size_t reach = 0;
             for (size_t s = 0; s < m->strands(); ++s) {
                 float lowest = 2.0f;
@@ -130,7 +131,7 @@ TEST(StrandExport, MirroredTilesJoinEachStrandAndRepeatedOnesBreakItAtTheSeams) 
         }
         // Mirrored, a strand spans the cluster less its share of the tip.
         if (mirror)
-            EXPECT_NEAR(reach / double(m->strands()), 1.0 - 0.5 * kTipFade, 0.01);
+            EXPECT_NEAR(reach / double(m->strands()), 1.0 - 0.5 * kDefaultTipFade, 0.01);
         else
             EXPECT_LT(reach / double(m->strands()), 0.26);
     }
@@ -294,6 +295,26 @@ TEST(StrandExport, StrandsStartOneByOneOverTheRootFade) {
         }
         EXPECT_NEAR(double(running) / double(st.textureStrands), f * f * (3.0 - 2.0 * f), 0.05)
             << "at u " << u;
+    }
+}
+
+// A tip fade of the cluster's own (HairAttributes::tipFade): 0 — a fitted
+// scene's, whose texture holds where its strands end — runs every strand
+// to the tip; 0.24 ends them one by one over the last 0.24, on average
+// half of it short.
+TEST(StrandExport, StrandsEndOneByOneOverTheClustersOwnTipFade) {
+    for (double fade : {0.0, 0.24}) {
+        const PreparedScene scene =
+            straightCluster("once", 1.0, ", \"tipFade\": " + std::to_string(fade));
+        StrandExportStats st;
+        auto m = exportSceneStrands(scene, {}, &st);
+        ASSERT_TRUE(m) << m.error().message;
+        const std::vector<size_t> first = m->firstPoints();
+        double lengthSum = 0.0;
+        for (size_t s = 0; s < m->strands(); ++s)
+            lengthSum +=
+                std::fabs(m->points[first[s]].y - m->points[first[s] + m->counts[s] - 1].y);
+        EXPECT_NEAR(lengthSum / double(st.textureStrands), 1.0 - 0.5 * fade, 0.01) << fade;
     }
 }
 

@@ -47,6 +47,8 @@ std::string fittedSceneText(const HairFit& fit, const FittedSceneFiles& files,
         j["textures"] = textures;
         hair["attributes"]["tiling"] = "once";
         hair["attributes"]["rootFade"] = 0.02;
+        // The textures hold where each strand ends (docs/fitting.md).
+        hair["attributes"]["tipFade"] = 0.0;
         Json::Value clusters(Json::arrayValue);
         for (size_t c = 0; c < fit.clusters.size(); ++c) {
             const ClusterShape& s = fit.clusters[c].shape;

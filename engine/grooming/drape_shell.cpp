@@ -25,7 +25,7 @@ gpu::SliceVertex vertex(glm::dvec3 p, glm::dvec2 st, double r, const CellFrame& 
     gpu::SliceVertex v{};
     v.world = glm::vec4(glm::vec3(p), float(slabCells));
     v.tex = glm::vec4(float(st.x), float(st.y), float(r), float(tex.material));
-    v.frameN = glm::vec4(glm::vec3(f.x), float(gpu::packRingWord(tiling, 1, 0)));
+    v.frameN = glm::vec4(glm::vec3(f.x), float(gpu::packRingWord(tiling, 1, 0, 0)));
     v.frameB = glm::vec4(glm::vec3(f.y), float(tex.texture));
     v.slabNormal = glm::vec4(glm::vec3(slabNormal), float(1.0 + r)); // 1 + height: tips fade
     return v;

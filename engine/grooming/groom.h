@@ -12,6 +12,7 @@
 #include "engine/geometry/generalized_cylinder.h"
 #include "engine/grooming/cloth_drape.h"
 #include "engine/grooming/drape_shell.h"
+#include "shared/cluster_fades.h"
 
 #include <algorithm>
 #include <glm/mat4x4.hpp>
@@ -48,9 +49,16 @@ struct HairAttributes {
     // behind its root, on the scalp; cut, its first cross-section shows there
     // as a pale shard with straight edges.
     std::optional<double> rootFade;
+    // Density fades out over this fraction of a cluster's length at its tip,
+    // [0, kMaxTipFade] (clusterTipFade: unset, kDefaultTipFade). Fitted
+    // scenes set 0: their textures, baked from the strands, hold where each
+    // strand ends, and a fade over that cut the longest tips off.
+    std::optional<double> tipFade;
 };
 constexpr double kMaxRootFade = 0.25;
 constexpr double kGrownRootFade = 0.02;
+constexpr double kMaxTipFade = 0.25;
+constexpr double kDefaultTipFade = VKH_DEFAULT_TIP_FADE;
 
 struct SceneCluster {
     std::string node;   // owning node's name
@@ -64,6 +72,11 @@ struct SceneCluster {
 // The fraction of c's length its density fades in over (HairAttributes::rootFade).
 inline double clusterRootFade(const SceneCluster& c) {
     return c.attributes.rootFade.value_or(c.root ? kGrownRootFade : 0.0);
+}
+
+// The fraction of c's length its density fades out over (HairAttributes::tipFade).
+inline double clusterTipFade(const SceneCluster& c) {
+    return c.attributes.tipFade.value_or(kDefaultTipFade);
 }
 
 // Clusters grown from a mesh region or a sphere (thesis §5.5), lying on the

@@ -259,14 +259,14 @@ double fadedTextureDensity(const texelgen::FuzzyTexture& t) {
 
 double clusterHairVolume(const SceneCluster& c, double fadedDensity, double nxTex) {
     const GeneralizedCylinder g(c.shape);
-    const float rootFade = float(clusterRootFade(c));
+    const float rootFade = float(clusterRootFade(c)), tipFade = float(clusterTipFade(c));
     constexpr int kSteps = 512;
     double sum = 0.0;
     for (int i = 0; i < kSteps; ++i) {
         const double u = (i + 0.5) / kSteps, r = g.radiusAt(u);
         if (r > 0.0)
             sum += clusterSigma(c, r, fadedDensity, nxTex) * kPi * r * r * c.shape.aspect *
-                   gpu::lengthFade(float(u), rootFade);
+                   gpu::lengthFade(float(u), rootFade, tipFade);
     }
     return sum * g.length() / kSteps;
 }
@@ -323,6 +323,7 @@ ShadowVolume buildShadowVolume(const std::vector<SceneCluster>& clusters,
         const double nxTex = textures[tex].nx;
         const bool faded = ci < options.proxiesFrom;
         const float rootFade = float(clusterRootFade(clusters[ci]));
+        const float tipFade = float(clusterTipFade(clusters[ci]));
         const int steps = std::max(2, int(std::ceil(g.length() / (0.5 * v.voxel))));
         const double du = 1.0 / steps;
         const HairAttributes& attr = clusters[ci].attributes;
@@ -358,7 +359,7 @@ ShadowVolume buildShadowVolume(const std::vector<SceneCluster>& clusters,
             // the append pass draws it (shared/cluster_fades.h).
             const double sigma = clusterSigma(clusters[ci], r, 1.0, nxTex, scale) *
                                  (ci < options.sigmaScale.size() ? options.sigmaScale[ci] : 1.0) *
-                                 (faded ? gpu::lengthFade(float(u), rootFade) : 1.0f);
+                                 (faded ? gpu::lengthFade(float(u), rootFade, tipFade) : 1.0f);
             const double sliceVolume = kPi * r * r * s.aspect * du * g.length();
             // One frame a step: each point's own (surfacePoint(u, θ)) was a
             // fifth of the splat.

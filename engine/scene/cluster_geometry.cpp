@@ -52,13 +52,16 @@ ClusterRings buildClusterRings(const std::vector<SceneCluster>& clusters,
             r.binormal = glm::vec4(glm::vec3(bin), float(c.shape.aspect));
             VKH_ASSERT_LT(size_t(textures[ci]), widths.size());
             const int across = c.attributes.acrossTiles();
-            // The root fade in 1/VKH_ROOT_FADE_SCALE of the length (8 bits).
-            const int fade = int(std::lround(std::clamp(clusterRootFade(c), 0.0, kMaxRootFade) *
-                                             VKH_ROOT_FADE_SCALE));
-            r.params = glm::vec4(float(materials[ci]), float(widths[textures[ci]]),
-                                 float(gpu::packRingWord(uint32_t(c.attributes.tiling),
-                                                         uint32_t(across), uint32_t(fade))),
-                                 float(textures[ci]));
+            // The root and tip fades in 1/VKH_FADE_SCALE of the length (8 bits each).
+            const int fade = int(
+                std::lround(std::clamp(clusterRootFade(c), 0.0, kMaxRootFade) * VKH_FADE_SCALE));
+            const int tip =
+                int(std::lround(std::clamp(clusterTipFade(c), 0.0, kMaxTipFade) * VKH_FADE_SCALE));
+            r.params =
+                glm::vec4(float(materials[ci]), float(widths[textures[ci]]),
+                          float(gpu::packRingWord(uint32_t(c.attributes.tiling), uint32_t(across),
+                                                  uint32_t(fade), uint32_t(tip))),
+                          float(textures[ci]));
             // The world length one texture unit spans along the axis: the
             // renderer maps a texel's tangent through the texture's real
             // proportions with it (ClusterRing::shape.z).

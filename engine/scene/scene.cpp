@@ -129,6 +129,11 @@ Status parseAttributes(Ctx& c, const Json::Value& v, const std::string& path, Ha
         VKH_TRY(f.number("rootFade", fade, {0.0, kMaxRootFade}));
         a.rootFade = fade;
     }
+    if (f.get("tipFade")) {
+        double fade = 0.0;
+        VKH_TRY(f.number("tipFade", fade, {0.0, kMaxTipFade}));
+        a.tipFade = fade;
+    }
     VKH_TRY(f.string("texture", a.texture));
     if (!a.texture.empty() && !c.scene.textures.count(a.texture))
         return f.error(*f.get("texture"), "field '" + f.fieldName("texture") +

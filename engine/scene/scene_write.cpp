@@ -28,6 +28,8 @@ Json::Value attributesJson(const HairAttributes& a) {
     j["tilesAcross"] = a.tilesAcross;
     if (a.rootFade)
         j["rootFade"] = *a.rootFade;
+    if (a.tipFade)
+        j["tipFade"] = *a.tipFade;
     j["tiling"] = a.tiling == HairAttributes::Tiling::kMirror   ? "mirror"
                   : a.tiling == HairAttributes::Tiling::kRepeat ? "repeat"
                                                                 : "once";

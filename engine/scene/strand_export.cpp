@@ -146,11 +146,11 @@ Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
         // strands are out, below.
         const size_t firstPoint = m.points.size(), firstStrand = m.counts.size();
         // The renderer fades a cluster's density out over the last
-        // kTipFade of its length (and a grown one's in over its root fade);
+        // tipFade of its length (clusterTipFade) (and a grown one's in over its root fade);
         // strands do it by number: each texture strand (in every tile) ends
         // at its own u, drawn so that the share still running at u is that
         // fade, and starts likewise.
-        const double rootFade = clusterRootFade(c);
+        const double rootFade = clusterRootFade(c), tipFade = clusterTipFade(c);
         // Tiles across the cross-section (tilesAcross), mirrored as the
         // append pass fetches them: the texture's t runs over 1/across of
         // the square in each, reversed in every other one. Each holds every
@@ -159,7 +159,7 @@ Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
         const size_t nLines = lines.lines.size();
         std::vector<double> uStart(nLines * size_t(across)), uEnd(nLines * size_t(across));
         for (size_t li = 0; li < uStart.size(); ++li) {
-            uEnd[li] = 1.0 - kTipFade + kTipFade * inverseSmoothstep(hashUniform(ci, 2 * li));
+            uEnd[li] = 1.0 - tipFade + tipFade * inverseSmoothstep(hashUniform(ci, 2 * li));
             uStart[li] = rootFade * inverseSmoothstep(hashUniform(ci, 2 * li + 1));
         }
         ++st.clusters;

@@ -9,7 +9,7 @@
 // to the contour: the square's boundary to the contour by the inverse of
 // eq. 5.9's mapping (cylinderTexCoord), the inside radially (Chebyshev
 // radius of (x, y) about the centre). Where the renderer fades a cluster's
-// density (its tip, kTipFade of the length, and a grown cluster's root,
+// density (its tip, tipFade of the length, and a grown cluster's root,
 // HairAttributes::rootFade) strands end one by one instead, each texture
 // strand at its own place, so that the share of them running at each point
 // is the renderer's fade (seeded by the cluster and
@@ -33,8 +33,6 @@
 
 namespace vkh {
 
-// The share of a cluster's length its tip fades over (hair_append.frag).
-constexpr double kTipFade = 1.0 - VKH_TIP_FADE_START;
 // The most points an export writes (1.9 GB of points, widths and colours):
 // a scene that would make more is refused before anything is allocated.
 constexpr uint64_t kMaxExportPoints = uint64_t(1) << 26;

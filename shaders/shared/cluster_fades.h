@@ -3,8 +3,8 @@
 // engine/light/shadow_volume.cpp) and the strand export (how wide each
 // exported strand is where, engine/scene/strand_export.cpp), GLSL or C++.
 //
-//   float rho = texel.w * lengthFade(u, rootFade) * edgeFade(maxNorm);   // a density
-//   rho *= raggedFade(tipFade(u), fadeColumn(s, t), VKH_FADE_SALT_TIP);   // strand by strand
+//   float rho = texel.w * lengthFade(u, rootFade, tip) * edgeFade(maxNorm);   // a density
+//   rho *= raggedFade(tipFade(u, tip), fadeColumn(s, t), VKH_FADE_SALT_TIP);  // strand by strand
 #ifndef VKHAIR_CLUSTER_FADES_H
 #define VKHAIR_CLUSTER_FADES_H
 
@@ -29,25 +29,28 @@ float clampFade(float x, float lo, float hi) {
 }
 #endif
 
-// A cluster's tip fades out from this fraction of its length on (exported
-// strands end one by one there, strand_export.h).
-#define VKH_TIP_FADE_START 0.85
+// The share of a cluster's length its tip fades out over unless it says
+// otherwise (HairAttributes::tipFade; exported strands end one by one
+// there, strand_export.h). Fitted clusters say 0: their textures, baked
+// from the strands themselves, hold where each strand ends.
+#define VKH_DEFAULT_TIP_FADE 0.15
 // Where the fuzzy edge of a cross-section begins: the texture square's
 // Chebyshev radius |st − ½|·2 beyond which density fades to 0 at the border.
 #define VKH_EDGE_FADE_START 0.88
 
-// Along the cluster, u its arc-length fraction: out over the tip, and in
-// over the first rootFade of the length for grown clusters (0: no root fade).
-VKH_FADES_INLINE float tipFade(float u) {
-    return 1.0f - smoothstep(float(VKH_TIP_FADE_START), 1.0f, u);
+// Along the cluster, u its arc-length fraction: out over the last
+// `fade` of the length (0: no tip fade), and in over the first rootFade of
+// the length for grown clusters (0: no root fade).
+VKH_FADES_INLINE float tipFade(float u, float fade) {
+    return fade > 0.0f ? 1.0f - smoothstep(1.0f - fade, 1.0f, u) : 1.0f;
 }
 VKH_FADES_INLINE float rootFadeAt(float u, float rootFade) {
     return rootFade > 0.0f ? smoothstep(0.0f, rootFade, u) : 1.0f;
 }
 // Both: the share of the cluster's strands running at u (what the shadow
 // grid, a density, uses).
-VKH_FADES_INLINE float lengthFade(float u, float rootFade) {
-    return tipFade(u) * rootFadeAt(u, rootFade);
+VKH_FADES_INLINE float lengthFade(float u, float rootFade, float tipFadeLength) {
+    return tipFade(u, tipFadeLength) * rootFadeAt(u, rootFade);
 }
 
 // Ragged ends: the drawn volume fades strand by strand, not as one front cut
