@@ -3,6 +3,8 @@
 #include "shared/cluster_mapping.h"
 #include "tests/engine_fixture.h"
 
+#include <functional>
+
 using namespace vkh;
 using namespace vkh::test;
 
@@ -449,11 +451,11 @@ TEST_F(Engine, ATexelLiesAtTheSamePlaceFromEverySide) {
     gRenderer->setClusters({});
 }
 
-// Root fade (HairAttributes::rootFade): a lock whose density fades in over
-// the first quarter of its length is fainter there than the same lock cut,
-// more so nearer its start, and the same past the fade.
-TEST_F(Engine, RootFadeThinsTheStartOfALock) {
-    const texelgen::FuzzyTexture uniform = uniformTexture();
+namespace {
+// A lock 2 long from y = 1 (its start) down to y = −1, radius 0.3, a
+// uniform texture, seen head-on: `attributes` sets its fades.
+RgbaImage renderFadedLock(const texelgen::FuzzyTexture& uniform,
+                          const std::function<void(HairAttributes&)>& attributes) {
     RenderSettings s = smallFrame(96, 96);
     s.drawVolumeBox = false;
     s.shading.densityScale = 0.05f;
@@ -461,29 +463,36 @@ TEST_F(Engine, RootFadeThinsTheStartOfALock) {
     s.camera.eye = {0.0f, 0.0f, 3.0f};
     s.camera.target = {0, 0, 0};
     s.camera.fovYDegrees = 50.0f;
-    // From y = 1 (the start) down to y = −1: row y0 + (1 − y) × 96/2.8 px.
-    auto render = [&](std::optional<double> fade) {
-        SceneCluster c;
-        c.shape.trajectory = {{0, 1, 0}, {0, -1, 0}};
-        c.shape.rootRadius = c.shape.tipRadius = 0.3;
-        c.attributes.repeatLength = 0.5;
-        c.attributes.rootFade = fade;
-        gRenderer->setVolumes({&uniform});
-        gRenderer->setClusters(buildClusterRings({c}, {0u}, 16u));
-        return gRenderer->render(s, VolumePlacement::standing(), nullptr);
-    };
-    const RgbaImage cut = render(std::nullopt), faded = render(0.25);
+    SceneCluster c;
+    c.shape.trajectory = {{0, 1, 0}, {0, -1, 0}};
+    c.shape.rootRadius = c.shape.tipRadius = 0.3;
+    c.attributes.repeatLength = 0.5;
+    attributes(c.attributes);
+    gRenderer->setVolumes({&uniform});
+    gRenderer->setClusters(buildClusterRings({c}, {0u}, 16u));
+    return gRenderer->render(s, VolumePlacement::standing(), nullptr);
+}
+// Mean coverage of the lock's middle columns on the row showing height y.
+double fadedLockCoverage(const RgbaImage& img, double y) {
+    const double pxPerUnit = 48.0 / std::tan(glm::radians(25.0)) / 3.0;
+    const uint32_t row = uint32_t(48.0 - y * pxPerUnit);
+    double sum = 0.0;
+    for (uint32_t x = 44; x < 52; ++x)
+        sum += img.at(x, row).a;
+    return sum / 8.0;
+}
+} // namespace
+
+// Root fade (HairAttributes::rootFade): a lock whose density fades in over
+// the first quarter of its length is fainter there than the same lock cut,
+// more so nearer its start, and the same past the fade.
+TEST_F(Engine, RootFadeThinsTheStartOfALock) {
+    const texelgen::FuzzyTexture uniform = uniformTexture();
+    const RgbaImage cut = renderFadedLock(uniform, [](HairAttributes&) {});
+    const RgbaImage faded = renderFadedLock(uniform, [](HairAttributes& a) { a.rootFade = 0.25; });
     (void)writeImage(outDir() + "/root_fade_cut.png", cut);
     (void)writeImage(outDir() + "/root_fade.png", faded);
-    // Mean coverage of the lock's middle columns on the row showing height y.
-    const double pxPerUnit = 48.0 / std::tan(glm::radians(25.0)) / 3.0;
-    auto coverage = [&](const RgbaImage& img, double y) {
-        const uint32_t row = uint32_t(48.0 - y * pxPerUnit);
-        double sum = 0.0;
-        for (uint32_t x = 44; x < 52; ++x)
-            sum += img.at(x, row).a;
-        return sum / 8.0;
-    };
+    auto coverage = fadedLockCoverage;
     // The fade spans y = 1 … 0.5 (a quarter of 2).
     const double near = coverage(faded, 0.92) / coverage(cut, 0.92),
                  mid = coverage(faded, 0.75) / coverage(cut, 0.75),
@@ -505,36 +514,13 @@ TEST_F(Engine, RootFadeThinsTheStartOfALock) {
 // middle, and the same as the default away from the tip.
 TEST_F(Engine, TipFadeZeroKeepsTheTipOfALock) {
     const texelgen::FuzzyTexture uniform = uniformTexture();
-    RenderSettings s = smallFrame(96, 96);
-    s.drawVolumeBox = false;
-    s.shading.densityScale = 0.05f;
-    s.background = glm::vec4(0.0f);
-    s.camera.eye = {0.0f, 0.0f, 3.0f};
-    s.camera.target = {0, 0, 0};
-    s.camera.fovYDegrees = 50.0f;
-    auto render = [&](std::optional<double> tip) {
-        SceneCluster c;
-        c.shape.trajectory = {{0, 1, 0}, {0, -1, 0}};
-        c.shape.rootRadius = c.shape.tipRadius = 0.3;
-        c.attributes.repeatLength = 0.5;
-        c.attributes.tipFade = tip;
-        gRenderer->setVolumes({&uniform});
-        gRenderer->setClusters(buildClusterRings({c}, {0u}, 16u));
-        return gRenderer->render(s, VolumePlacement::standing(), nullptr);
-    };
-    const RgbaImage faded = render(std::nullopt), kept = render(0.0);
+    const RgbaImage faded = renderFadedLock(uniform, [](HairAttributes&) {});
+    const RgbaImage kept = renderFadedLock(uniform, [](HairAttributes& a) { a.tipFade = 0.0; });
     (void)writeImage(outDir() + "/tip_fade.png", faded);
     (void)writeImage(outDir() + "/tip_fade_none.png", kept);
-    const double pxPerUnit = 48.0 / std::tan(glm::radians(25.0)) / 3.0;
-    auto coverage = [&](const RgbaImage& img, double y) {
-        const uint32_t row = uint32_t(48.0 - y * pxPerUnit);
-        double sum = 0.0;
-        for (uint32_t x = 44; x < 52; ++x)
-            sum += img.at(x, row).a;
-        return sum / 8.0;
-    };
+    auto coverage = fadedLockCoverage;
     // y = −0.92 is 4% of the length from the tip: the default fade there is
-    // 1 − smoothstep(0.85, 1, 0.96) ≈ 0.18.
+    // 1 − smoothstep(0.85, 1, 0.96) ≈ 0.18 of the density.
     const double nearTip = coverage(faded, -0.92) / coverage(kept, -0.92),
                  middle = coverage(faded, 0.0) / coverage(kept, 0.0);
     std::printf("tip fade: default/none coverage %.3f at 4%% from the tip, %.3f mid-length\n",

@@ -50,6 +50,18 @@ const std::vector<KnownLock> kThree = {
     {{-0.3, 1.0, 0.2}, {-0.3, 1.0, -0.2}, 0.015},
 };
 
+// One lock's strands fitted as one cluster, 16 cells across.
+HairFit fitOneLock(StrandModel& m) {
+    m.thickness.assign(m.points.size(), 0.0002f);
+    HairFitOptions o;
+    o.clusters = 1;
+    o.textureResolution = 16;
+    auto fit = fitHair(m, o);
+    EXPECT_TRUE(fit) << fit.error().message;
+    EXPECT_EQ(fit ? fit->clusters.size() : 0u, 1u);
+    return fit ? std::move(*fit) : HairFit{};
+}
+
 } // namespace
 
 TEST(HairFit, RecoversKnownCylinders) {
@@ -109,23 +121,19 @@ TEST(HairFit, ALockReachesItsLongestStrandsTips) {
             m.points.push_back(glm::vec3(root + (tip - root) * (f * k / 19.0)));
         longest = std::max(longest, f * glm::length(tip - root));
     }
-    m.thickness.assign(m.points.size(), 0.0002f);
-    HairFitOptions o;
-    o.clusters = 1;
-    o.textureResolution = 16;
-    auto fit = fitHair(m, o);
-    ASSERT_TRUE(fit) << fit.error().message;
-    ASSERT_EQ(fit->clusters.size(), 1u);
-    EXPECT_NEAR(fit->clusters[0].length, longest, 0.01 * longest);
-    EXPECT_EQ(fit->stats.pointsCut, 0u);
-    EXPECT_EQ(fit->stats.strandsDropped, 0u);
+    const HairFit fit = fitOneLock(m);
+    ASSERT_EQ(fit.clusters.size(), 1u);
+    EXPECT_NEAR(fit.clusters[0].length, longest, 0.01 * longest);
+    EXPECT_EQ(fit.stats.pointsCut, 0u);
+    EXPECT_EQ(fit.stats.strandsDropped, 0u);
 }
 
 TEST(HairFit, ALocksLastFewStrandsDoNotLoopItsAxis) {
     // 100 straight strands and one that runs on 16 cm further in a curl of
-    // 1 cm radius about the lock's axis: past the others' tips the axis keeps the lock's
-    // direction, leaning towards that strand by a share, rather than
-    // following its curl (a loop folded the cylinder into a flat card).
+    // 1 cm radius about the lock's axis: past the others' tips the axis
+    // keeps the lock's direction, leaning towards that strand by a share,
+    // rather than following its curl (a loop folded the cylinder into a
+    // flat card).
     const KnownLock lock{{0.0, 1.0, 0.0}, {0.0, 0.6, 0.0}, 0.02};
     StrandModel m = strandsInside({lock}, 100);
     const double curl = 0.01;
@@ -137,13 +145,9 @@ TEST(HairFit, ALocksLastFewStrandsDoNotLoopItsAxis) {
         const double r = curl * std::min(1.0, past / 0.02);
         m.points.push_back(glm::vec3(r * std::sin(a), y, r * std::cos(a)));
     }
-    m.thickness.assign(m.points.size(), 0.0002f);
-    HairFitOptions o;
-    o.clusters = 1;
-    o.textureResolution = 16;
-    auto fit = fitHair(m, o);
-    ASSERT_TRUE(fit) << fit.error().message;
-    const GeneralizedCylinder g(fit->clusters[0].shape);
+    const HairFit fit = fitOneLock(m);
+    ASSERT_EQ(fit.clusters.size(), 1u);
+    const GeneralizedCylinder g(fit.clusters[0].shape);
     double off = 0.0;
     for (int i = 0; i <= 64; ++i) {
         const glm::dvec3 p = g.frameAt(i / 64.0).origin;
@@ -151,7 +155,7 @@ TEST(HairFit, ALocksLastFewStrandsDoNotLoopItsAxis) {
             off = std::max(off, std::hypot(p.x, p.z));
     }
     EXPECT_LT(off, 0.3 * curl);
-    EXPECT_EQ(fit->stats.pointsCut, 0u);
+    EXPECT_EQ(fit.stats.pointsCut, 0u);
 }
 
 TEST(HairFit, AnErrorBoundChoosesTheClusterCount) {
