@@ -146,7 +146,8 @@ Result<StrandModel> exportSceneStrands(const PreparedScene& scene,
         // strands are out, below.
         const size_t firstPoint = m.points.size(), firstStrand = m.counts.size();
         // The renderer fades a cluster's density out over the last
-        // tipFade of its length (clusterTipFade) (and a grown one's in over its root fade);
+        // clusterTipFade of its length (and a grown one's in over its root
+        // fade);
         // strands do it by number: each texture strand (in every tile) ends
         // at its own u, drawn so that the share still running at u is that
         // fade, and starts likewise.
