@@ -89,9 +89,13 @@ if "$compare" "$tmp/spun.png" "$tmp/render30.png" --tolerance "$tmp/tol_spin.jso
 # rendered (the screenshot equals a render of the new file), and a broken edit
 # keeps the last good scene with a positioned error.
 cp "$scenes/fig7_6.json" "$tmp/live.json"
+# The viewer must still run when the edit lands: an unchanged view is only
+# presented again, about 1 500 times a second here, so 600 frames were over
+# in 0.4 s and a loaded machine edited the file after the viewer had quit;
+# 6 000 leave seconds.
 reload_run() { # EDIT-COMMAND LOG SHOT
   (xvfb-run -a -s "-screen 0 640x480x24" "$vkhair" view "$tmp/live.json" --size 160x120 \
-     --frames 600 --screenshot "$3" --validate 2>"$2") &
+     --frames 6000 --screenshot "$3" --validate 2>"$2") &
   local pid=$!
   # Edit only once the viewer watches the file (start-up may be slow on CI).
   for _ in $(seq 300); do grep -q "watching" "$2" 2>/dev/null && break; sleep 0.1; done
