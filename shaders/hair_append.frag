@@ -229,8 +229,14 @@ Sample sampleSlices(uint ring, vec3 tc, bool mirrored, bvec2 mirroredXY, float s
                             0.0);
         if (flipY)
             t.y = -t.y;
+        // A mirrored tile runs the texture's height backwards: its strands
+        // are reflected, and walked from the root they go as -t's x and y
+        // with t's z. Tangents point root to tip for the lobes model, whose
+        // highlight bands lean tipwards or rootwards (negating z instead
+        // drew the same line pointed tip to root: every mirrored tile's band
+        // moved, and stopped at the tile's edge as a straight-edged patch).
         if (mirrored)
-            t.z = -t.z;
+            t.xy = -t.xy;
         if (mirroredXY.x)
             t.x = -t.x;
         if (mirroredXY.y)

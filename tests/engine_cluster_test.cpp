@@ -881,28 +881,41 @@ TEST_F(Engine, TheTangentTurnsTowardsTheAxisWhereTexelsDisagree) {
 // lock puts the band about 7.3° further towards the tip (θ = 180°), as
 // Marschner et al. and Scheuermann's real-time version show the primary
 // highlight.
-TEST_F(Engine, ABentLockShowsOneHighlightBandThatFollowsTheLight) {
-    const texelgen::FuzzyTexture uniform = uniformTexture();
+namespace {
+// The lock of the highlight-band tests: a half circle of radius 0.8 in the
+// image plane from its root at arc angle 0 to its tip at 180°, coherent
+// texture along it, drawn lit from arc angle φ (and 0.3 towards the eye).
+void showBentLock(const texelgen::FuzzyTexture& uniform, HairAttributes::Tiling tiling) {
     SceneCluster c;
     for (int k = 0; k <= 12; ++k) {
         const double th = glm::radians(15.0 * k);
         c.shape.trajectory.push_back({0.8 * std::cos(th), 0.8 * std::sin(th) - 0.3, 0.0});
     }
     c.shape.rootRadius = c.shape.tipRadius = 0.05;
-    c.attributes.tiling = HairAttributes::Tiling::kOnce;
+    c.attributes.tiling = tiling;
+    c.attributes.repeatLength = 0.2; // about 14° of arc a tile, where it tiles
     gRenderer->setVolumes({&uniform});
     gRenderer->setClusters(buildClusterRings({c}, {0u}, 16u));
+}
+RgbaImage renderBentLock(double phiDegrees, Shading::Model model) {
+    RenderSettings s = faceOnLockFrame(160);
+    s.shading = Shading{};
+    s.shading.model = model;
+    s.shading.hairColor = glm::vec3(0.3f);
+    s.shading.ks = 1.0f;
+    s.shading.exponent = 80.0f;
+    s.shading.densityScale = 2.0f;
+    const double phi = glm::radians(phiDegrees);
+    s.lights = {Light{false, {float(std::cos(phi)), float(std::sin(phi)), 0.3f}, {1, 1, 1}}};
+    return gRenderer->render(s, VolumePlacement::standing(), nullptr);
+}
+} // namespace
+
+TEST_F(Engine, ABentLockShowsOneHighlightBandThatFollowsTheLight) {
+    const texelgen::FuzzyTexture uniform = uniformTexture();
+    showBentLock(uniform, HairAttributes::Tiling::kOnce);
     auto peak = [&](double phiDegrees, Shading::Model model) {
-        RenderSettings s = faceOnLockFrame(160);
-        s.shading = Shading{};
-        s.shading.model = model;
-        s.shading.hairColor = glm::vec3(0.3f);
-        s.shading.ks = 1.0f;
-        s.shading.exponent = 80.0f;
-        s.shading.densityScale = 2.0f;
-        const double phi = glm::radians(phiDegrees);
-        s.lights = {Light{false, {float(std::cos(phi)), float(std::sin(phi)), 0.3f}, {1, 1, 1}}};
-        const RgbaImage img = gRenderer->render(s, VolumePlacement::standing(), nullptr);
+        const RgbaImage img = renderBentLock(phiDegrees, model);
         (void)writeImage(outDir() + "/highlight_band_" + std::to_string(int(phiDegrees)) +
                              (model == Shading::Model::kLobes ? "_lobes" : "") + ".png",
                          img);
@@ -926,5 +939,47 @@ TEST_F(Engine, ABentLockShowsOneHighlightBandThatFollowsTheLight) {
         EXPECT_NEAR(kk, phi, 4.0);
         EXPECT_NEAR(lobes - kk, 7.3, 3.0); // towards the tip
     }
+    gRenderer->setClusters({});
+}
+
+// Mirrored tiles (the default tiling) run the texture's height backwards;
+// their strands, walked from the root, still point to the tip, so the lobes
+// model's band, which leans tipwards, lies where it does untiled. The
+// uniform texture is the same hair in every tile, so the image must be too:
+// a tangent pointed tip to root in every other tile moved the band there by
+// twice the cuticle tilt, and ended it at the tile's edge.
+TEST_F(Engine, MirroredTilesKeepTheLobesHighlightWhereItIs) {
+    const texelgen::FuzzyTexture uniform = uniformTexture();
+    showBentLock(uniform, HairAttributes::Tiling::kOnce);
+    const RgbaImage once = renderBentLock(50.0, Shading::Model::kLobes);
+    showBentLock(uniform, HairAttributes::Tiling::kMirror);
+    const RgbaImage mirrored = renderBentLock(50.0, Shading::Model::kLobes);
+    (void)writeImage(outDir() + "/highlight_once.png", once);
+    (void)writeImage(outDir() + "/highlight_mirrored.png", mirrored);
+    // The lock's ends are left out: untiled, its first and last texels
+    // blend with the atlas's zero padding, where tiles clamp to their texel
+    // centres, so the two differ there by design.
+    const double px = 80.0 / std::tan(glm::radians(25.0)) / 3.0, endX = 0.8 * px,
+                 endY = 80.0 + 0.3 * px;
+    double brightest = 0.0;
+    uint32_t lock = 0, differ = 0;
+    for (uint32_t y = 0; y < once.height; ++y)
+        for (uint32_t x = 0; x < once.width; ++x) {
+            if (std::fabs(y + 0.5 - endY) < 8.0 &&
+                std::fabs(std::fabs(x + 0.5 - 80.0) - endX) < 8.0)
+                continue;
+            const glm::vec4 a = once.at(x, y), b = mirrored.at(x, y);
+            brightest = std::max(brightest, double(a.r + a.g + a.b));
+            lock += a.a > 0.1f;
+            const float d =
+                std::max({std::fabs(a.r - b.r), std::fabs(a.g - b.g), std::fabs(a.b - b.b)});
+            differ += d > 0.01f;
+        }
+    std::printf("lobes band, mirrored tiles against none: %u of the lock's %u pixels differ by "
+                "over 0.01 (brightest %.3f)\n",
+                differ, lock, brightest);
+    EXPECT_GT(brightest, 1.0); // the band shows
+    EXPECT_GT(lock, 600u);
+    EXPECT_EQ(differ, 0u);
     gRenderer->setClusters({});
 }
