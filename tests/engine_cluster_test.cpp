@@ -703,6 +703,14 @@ namespace {
 
 // A straight lock face-on, from y = 1 (its start) to y = −1, in a `size`²
 // frame over a transparent background (alpha is its coverage).
+// faceOnLockFrame(192)'s pixels a unit at the origin's depth, and the row
+// showing height 1 − 2u of a lock from y = 1 to y = −1.
+double lockPixelsPerUnit() {
+    return 96.0 / std::tan(glm::radians(25.0)) / 3.0;
+}
+double lockRowOf(double u) {
+    return 96.0 - (1.0 - 2.0 * u) * lockPixelsPerUnit();
+}
 RenderSettings faceOnLockFrame(uint32_t size) {
     RenderSettings s = smallFrame(size, size);
     s.drawVolumeBox = false;
@@ -716,49 +724,140 @@ RenderSettings faceOnLockFrame(uint32_t size) {
 
 } // namespace
 
+namespace {
+// A lock 2 long from y = 1 (its start) down to y = −1, radius 0.3, a uniform
+// texture, seen face-on (faceOnLockFrame(192)); `attributes` sets its fades.
+// Across its middle 0.4, each column's row where coverage falls below half
+// its mid-length coverage, scanning from u = `from` towards u = `to`:
+// returned as the rows' mean and standard deviation, with the image.
+struct LockEnd {
+    double mean = 0.0, spread = 0.0;
+    RgbaImage image;
+};
+LockEnd lockEnd(double from, double to, const std::function<void(HairAttributes&)>& attributes) {
+    const texelgen::FuzzyTexture uniform = uniformTexture();
+    SceneCluster c;
+    c.shape.trajectory = {{0, 1, 0}, {0, -1, 0}};
+    c.shape.rootRadius = c.shape.tipRadius = 0.3;
+    c.attributes.tiling = HairAttributes::Tiling::kOnce;
+    attributes(c.attributes);
+    gRenderer->setVolumes({&uniform});
+    gRenderer->setClusters(buildClusterRings({c}, {0u}, 16u));
+    RenderSettings s = faceOnLockFrame(192);
+    s.shading.densityScale = 0.3f;
+    LockEnd out;
+    out.image = gRenderer->render(s, VolumePlacement::standing(), nullptr);
+    gRenderer->setClusters({});
+    const double px = lockPixelsPerUnit();
+    const uint32_t mid = uint32_t(lockRowOf(0.5)), last = uint32_t(lockRowOf(to));
+    std::vector<double> ends;
+    for (uint32_t x = 96 - uint32_t(0.2 * px); x <= 96 + uint32_t(0.2 * px); ++x) {
+        const float full = out.image.at(x, mid).a;
+        EXPECT_GT(full, 0.3f) << x;
+        uint32_t y = uint32_t(lockRowOf(from));
+        while (y != last && out.image.at(x, y).a >= 0.5f * full)
+            y = to > from ? y + 1 : y - 1;
+        ends.push_back(double(y));
+    }
+    for (double e : ends)
+        out.mean += e / double(ends.size());
+    for (double e : ends)
+        out.spread += (e - out.mean) * (e - out.mean) / double(ends.size());
+    out.spread = std::sqrt(out.spread);
+    return out;
+}
+} // namespace
+
 // Ragged tips (shared/cluster_fades.h, raggedFade): a lock's tip fades
 // strand by strand — column by column of its cross-section — not as one
 // front cut square across it. Across the lock, the rows where coverage
 // falls below half spread over several pixels (before, every column ended
 // on the same row), centred near where the smooth fade is ½.
 TEST_F(Engine, ALocksTipEndsColumnByColumnNotSquare) {
-    const texelgen::FuzzyTexture uniform = uniformTexture();
-    SceneCluster c;
-    c.shape.trajectory = {{0, 1, 0}, {0, -1, 0}};
-    c.shape.rootRadius = c.shape.tipRadius = 0.3;
-    c.attributes.tiling = HairAttributes::Tiling::kOnce;
-    gRenderer->setVolumes({&uniform});
-    gRenderer->setClusters(buildClusterRings({c}, {0u}, 16u));
-    RenderSettings s = faceOnLockFrame(192);
-    s.shading.densityScale = 0.3f;
-    const RgbaImage img = gRenderer->render(s, VolumePlacement::standing(), nullptr);
-    (void)writeImage(outDir() + "/ragged_tip.png", img);
-    // Rows: y = 1 − 2u is at row 96 + (1 − 2u)·(−px) …, px pixels a unit.
-    const double px = 96.0 / std::tan(glm::radians(25.0)) / 3.0;
-    auto rowOf = [&](double u) { return 96.0 - (1.0 - 2.0 * u) * px; };
-    const uint32_t mid = uint32_t(rowOf(0.5));
-    std::vector<double> ends;
-    for (uint32_t x = 96 - uint32_t(0.2 * px); x <= 96 + uint32_t(0.2 * px); ++x) {
-        const float full = img.at(x, mid).a;
-        ASSERT_GT(full, 0.3f) << x;
-        uint32_t y = uint32_t(rowOf(0.8));
-        while (y < 191 && img.at(x, y).a >= 0.5f * full)
-            ++y;
-        ends.push_back(double(y));
-    }
-    double mean = 0.0, var = 0.0;
-    for (double e : ends)
-        mean += e / double(ends.size());
-    for (double e : ends)
-        var += (e - mean) * (e - mean) / double(ends.size());
+    const LockEnd tip = lockEnd(0.8, 1.0, [](HairAttributes&) {});
+    (void)writeImage(outDir() + "/ragged_tip.png", tip.image);
     // Where the smooth fade (1 − smoothstep(0.85, 1, u)) is ½: u = 0.925.
-    std::printf("lock tip: columns end at row %.1f ± %.1f (the smooth fade's half at %.1f)\n", mean,
-                std::sqrt(var), rowOf(0.925));
-    EXPECT_GT(std::sqrt(var), 1.5); // ragged, not one row
+    std::printf("lock tip: columns end at row %.1f ± %.1f (the smooth fade's half at %.1f)\n",
+                tip.mean, tip.spread, lockRowOf(0.925));
+    EXPECT_GT(tip.spread, 1.5); // ragged, not one row
     // Where the fade says, on average (within 4 px: coverage is not linear
     // in density, so half the coverage lies a little past half the density).
-    EXPECT_NEAR(mean, rowOf(0.925), 0.06 * px);
+    EXPECT_NEAR(tip.mean, lockRowOf(0.925), 0.06 * lockPixelsPerUnit());
+}
+
+// Ragged starts, as the tips: a grown lock's start (rootFade), where the
+// thesis's cut cross-section drew a straight-edged block on the crown,
+// begins strand by strand. Cut (rootFade 0), every column begins on the
+// same row.
+TEST_F(Engine, ALocksStartBeginsColumnByColumnNotSquare) {
+    const LockEnd faded = lockEnd(0.3, 0.0, [](HairAttributes& a) { a.rootFade = 0.2f; });
+    const LockEnd cut = lockEnd(0.3, 0.0, [](HairAttributes& a) { a.rootFade = 0.0f; });
+    (void)writeImage(outDir() + "/ragged_start.png", faded.image);
+    (void)writeImage(outDir() + "/cut_start.png", cut.image);
+    // smoothstep(0, 0.2, u) is ½ at u = 0.1.
+    std::printf("lock start: columns begin at row %.1f ± %.1f (the fade from row %.1f to %.1f); "
+                "cut, at %.1f ± %.1f\n",
+                faded.mean, faded.spread, lockRowOf(0.0), lockRowOf(0.2), cut.mean, cut.spread);
+    EXPECT_GT(faded.spread, 1.5);
+    EXPECT_LT(cut.spread, 0.75);
+    // Within the fade, nearer its start than its half: coverage saturates,
+    // so half the coverage comes before half the density.
+    EXPECT_GT(faded.mean, lockRowOf(0.025));
+    EXPECT_LT(faded.mean, lockRowOf(0.1) + 1.0);
+}
+
+// Where one lock lies over another (a cluster overlap), the upper lock's
+// side ends over a few pixels (its fuzzy, ragged edge), not as a straight
+// cut: a vertical lock in front of a horizontal one, lit along the
+// horizontal, so that the lower lock is dark (its tangent along the light)
+// and the upper bright. Averaged down the upper lock's edge, no step between
+// neighbouring columns is more than a third of the two locks' contrast
+// (measured: 0.23 of 0.72). The fades act on density, so a lock far denser
+// than a baked texture's (densityScale 2 here) saturates before its fade
+// and still ends in one step (0.68 of 0.79).
+TEST_F(Engine, ALockOverAnotherEndsAtASoftEdge) {
+    const texelgen::FuzzyTexture uniform = uniformTexture();
+    SceneCluster upper, lower;
+    upper.shape.trajectory = {{0, 1, 0.4}, {0, -1, 0.4}};
+    lower.shape.trajectory = {{-1, 0, 0}, {1, 0, 0}};
+    for (SceneCluster* c : {&upper, &lower}) {
+        c->shape.rootRadius = c->shape.tipRadius = 0.3;
+        c->attributes.tiling = HairAttributes::Tiling::kOnce;
+    }
+    gRenderer->setVolumes({&uniform});
+    gRenderer->setClusters(buildClusterRings({upper, lower}, {0u, 0u}, 16u));
+    RenderSettings s = faceOnLockFrame(192);
+    s.shading.densityScale = 0.3f;
+    s.shading.ks = 0.0f;
+    s.lights = {Light{false, {1, 0, 0.2f}, {1, 1, 1}}};
+    const RgbaImage img = gRenderer->render(s, VolumePlacement::standing(), nullptr);
     gRenderer->setClusters({});
+    (void)writeImage(outDir() + "/lock_over_lock.png", img);
+    // The upper lock spans x in ±0.3 at depth 0.4, a little wider on screen
+    // (nearer the eye); the profile runs across its right edge over the
+    // lower lock, in rows within ±0.15 of y = 0.
+    const double px = lockPixelsPerUnit();
+    auto lum = [&](uint32_t x, uint32_t y) {
+        const glm::vec4 p = img.at(x, y);
+        return double(p.r + p.g + p.b);
+    };
+    std::vector<double> profile;
+    const uint32_t x0 = uint32_t(96.0 + 0.1 * px), x1 = uint32_t(96.0 + 0.6 * px);
+    for (uint32_t x = x0; x <= x1; ++x) {
+        double sum = 0.0;
+        int n = 0;
+        for (uint32_t y = uint32_t(96.0 - 0.15 * px); y <= uint32_t(96.0 + 0.15 * px); ++y)
+            sum += lum(x, y), ++n;
+        profile.push_back(sum / n);
+    }
+    const double upperLum = profile.front(), lowerLum = profile.back();
+    double step = 0.0;
+    for (size_t i = 1; i < profile.size(); ++i)
+        step = std::max(step, std::fabs(profile[i] - profile[i - 1]));
+    std::printf("lock over lock: upper %.3f, lower %.3f, largest step between columns %.3f\n",
+                upperLum, lowerLum, step);
+    ASSERT_GT(upperLum - lowerLum, 0.1); // the two locks differ
+    EXPECT_LT(step, (upperLum - lowerLum) / 3.0);
 }
 
 // Tile seams (hair_append.frag, filteredTangent): a lock whose texture
