@@ -92,16 +92,30 @@ cp "$scenes/fig7_6.json" "$tmp/live.json"
 # The viewer must still run when the edit lands: an unchanged view is only
 # presented again, about 1 500 times a second here, so 600 frames were over
 # in 0.4 s and a loaded machine edited the file after the viewer had quit;
-# 6 000 leave seconds.
+# 6 000 leave seconds. Should the viewer still have quit before the edit (a
+# machine much faster, or the test itself stalled), the run is made again
+# with four times the frames, the file not yet edited, so the outcome never
+# depends on timing.
 reload_run() { # EDIT-COMMAND LOG SHOT
-  (xvfb-run -a -s "-screen 0 640x480x24" "$vkhair" view "$tmp/live.json" --size 160x120 \
-     --frames 6000 --screenshot "$3" --validate 2>"$2") &
-  local pid=$!
-  # Edit only once the viewer watches the file (start-up may be slow on CI).
-  for _ in $(seq 300); do grep -q "watching" "$2" 2>/dev/null && break; sleep 0.1; done
-  sleep 0.3
-  eval "$1"
-  wait $pid
+  local frames=6000
+  for _ in 1 2 3; do
+    (xvfb-run -a -s "-screen 0 640x480x24" "$vkhair" view "$tmp/live.json" --size 160x120 \
+       --frames "$frames" --screenshot "$3" --validate 2>"$2") &
+    local pid=$!
+    # Edit only once the viewer watches the file (start-up may be slow on CI).
+    for _ in $(seq 300); do grep -q "watching" "$2" 2>/dev/null && break; sleep 0.1; done
+    sleep 0.3
+    if ! kill -0 "$pid" 2>/dev/null || grep -q "vkhair view: wrote" "$2" 2>/dev/null; then
+      wait $pid
+      echo "vkhair_view: the viewer quit before the edit after $frames frames; again with more" >&2
+      frames=$((frames * 4))
+      continue
+    fi
+    eval "$1"
+    wait $pid
+    return
+  done
+  bad "the viewer quit before every edit"
 }
 reload_run "sed -i 's/\"repeatLength\": 0.6/\"repeatLength\": 0.3/' \"\$tmp/live.json\"" "$tmp/live.log" "$tmp/live.png"
 "$vkhair" render "$tmp/live.json" --size 160x120 -o "$tmp/live_render.png" --validate
