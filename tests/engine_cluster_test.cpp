@@ -703,14 +703,6 @@ namespace {
 
 // A straight lock face-on, from y = 1 (its start) to y = −1, in a `size`²
 // frame over a transparent background (alpha is its coverage).
-// faceOnLockFrame(192)'s pixels a unit at the origin's depth, and the row
-// showing height 1 − 2u of a lock from y = 1 to y = −1.
-double lockPixelsPerUnit() {
-    return 96.0 / std::tan(glm::radians(25.0)) / 3.0;
-}
-double lockRowOf(double u) {
-    return 96.0 - (1.0 - 2.0 * u) * lockPixelsPerUnit();
-}
 RenderSettings faceOnLockFrame(uint32_t size) {
     RenderSettings s = smallFrame(size, size);
     s.drawVolumeBox = false;
@@ -721,10 +713,15 @@ RenderSettings faceOnLockFrame(uint32_t size) {
     s.camera.fovYDegrees = 50.0f;
     return s;
 }
+// faceOnLockFrame(192)'s pixels a unit at the origin's depth, and the row
+// showing height 1 − 2u of a lock from y = 1 to y = −1.
+double lockPixelsPerUnit() {
+    return 96.0 / std::tan(glm::radians(25.0)) / 3.0;
+}
+double lockRowOf(double u) {
+    return 96.0 - (1.0 - 2.0 * u) * lockPixelsPerUnit();
+}
 
-} // namespace
-
-namespace {
 // A lock 2 long from y = 1 (its start) down to y = −1, radius 0.3, a uniform
 // texture, seen face-on (faceOnLockFrame(192)); `attributes` sets its fades.
 // Across its middle 0.4, each column's row where coverage falls below half

@@ -94,8 +94,8 @@ cp "$scenes/fig7_6.json" "$tmp/live.json"
 # in 0.4 s and a loaded machine edited the file after the viewer had quit;
 # 6 000 leave seconds. Should the viewer still have quit before the edit (a
 # machine much faster, or the test itself stalled), the run is made again
-# with four times the frames, the file not yet edited, so the outcome never
-# depends on timing.
+# with four times the frames, the file not yet edited: a run that came too
+# fast or stalled is tried again, not failed.
 reload_run() { # EDIT-COMMAND LOG SHOT
   local frames=6000
   for _ in 1 2 3; do
