@@ -77,7 +77,8 @@ vec4 shade(uvec4 node, vec3 pixelNdc, vec3 e) {
         vec4 lv = u.lightVec[i];
         vec3 l = kPointLights && lv.w > 0.5 ? normalize(lv.xyz - pos) : lv.xyz;
         float through = int(i) == u.shadowLights.x ? light.x : int(i) == u.shadowLights.y ? light.y : 1.0;
-        rgb += u.lightColor[i].rgb * through * hairResponse(t, l, e, albedo, sh, lobes);
+        rgb += u.lightColor[i].rgb * through *
+               hairResponse(t, l, e, albedo, withSpecular(sh, u.lightColor[i].w), lobes);
     }
     return vec4(rgb * alpha, alpha);
 }

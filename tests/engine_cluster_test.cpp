@@ -993,17 +993,29 @@ void showBentLock(const texelgen::FuzzyTexture& uniform, HairAttributes::Tiling 
     gRenderer->setVolumes({&uniform});
     gRenderer->setClusters(buildClusterRings({c}, {0u}, 16u));
 }
-RgbaImage renderBentLock(double phiDegrees, Shading::Model model) {
+RgbaImage renderBentLock(double phiDegrees, Shading::Model model, float ks = 1.0f,
+                         float lightSpecular = 1.0f) {
     RenderSettings s = faceOnLockFrame(160);
     s.shading = Shading{};
     s.shading.model = model;
     s.shading.hairColor = glm::vec3(0.3f);
-    s.shading.ks = 1.0f;
+    s.shading.ks = ks;
     s.shading.exponent = 80.0f;
     s.shading.densityScale = 2.0f;
     const double phi = glm::radians(phiDegrees);
     s.lights = {Light{false, {float(std::cos(phi)), float(std::sin(phi)), 0.3f}, {1, 1, 1}}};
+    s.lights[0].specular = lightSpecular;
     return gRenderer->render(s, VolumePlacement::standing(), nullptr);
+}
+// The largest difference of two images' channels.
+float largestDifference(const RgbaImage& a, const RgbaImage& b) {
+    float worst = 0.0f;
+    for (uint32_t y = 0; y < a.height; ++y)
+        for (uint32_t x = 0; x < a.width; ++x) {
+            const glm::vec4 d = glm::abs(a.at(x, y) - b.at(x, y));
+            worst = std::max({worst, d.r, d.g, d.b, d.a});
+        }
+    return worst;
 }
 } // namespace
 
@@ -1034,6 +1046,30 @@ TEST_F(Engine, ABentLockShowsOneHighlightBandThatFollowsTheLight) {
                     lobes);
         EXPECT_NEAR(kk, phi, 4.0);
         EXPECT_NEAR(lobes - kk, 7.3, 3.0); // towards the tip
+    }
+    gRenderer->setClusters({});
+}
+
+// A light's specular (Light::specular) scales its highlights as Ks does and
+// nothing else, in both models: the lock lit by a light of specular k is the
+// lock whose Ks is k times as large, and the highlight shows at all.
+TEST_F(Engine, ALightsSpecularScalesItsHighlightsAsKsDoes) {
+    const texelgen::FuzzyTexture uniform = uniformTexture();
+    showBentLock(uniform, HairAttributes::Tiling::kOnce);
+    for (Shading::Model model : {Shading::Model::kKajiyaKay, Shading::Model::kLobes}) {
+        const RgbaImage full = renderBentLock(50.0, model, 0.8f, 1.0f);
+        const RgbaImage none = renderBentLock(50.0, model, 0.8f, 0.0f);
+        const RgbaImage half = renderBentLock(50.0, model, 0.8f, 0.5f);
+        const float offNone = largestDifference(none, renderBentLock(50.0, model, 0.0f, 1.0f)),
+                    offHalf = largestDifference(half, renderBentLock(50.0, model, 0.4f, 1.0f)),
+                    highlight = largestDifference(full, none);
+        std::printf("light specular, %s: highlight up to %.3f; specular 0 against Ks 0 off by "
+                    "%.5f, 0.5 against Ks/2 by %.5f\n",
+                    model == Shading::Model::kLobes ? "lobes" : "Kajiya-Kay", highlight, offNone,
+                    offHalf);
+        EXPECT_GT(highlight, 0.2f);
+        EXPECT_LT(offNone, 1e-4f);
+        EXPECT_LT(offHalf, 1e-4f);
     }
     gRenderer->setClusters({});
 }

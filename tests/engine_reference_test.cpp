@@ -57,7 +57,8 @@ TEST_F(Engine, MatchesCpuReferenceWithShadows) {
 }
 
 // The lobe model (R, TRT, TT) through the same comparison, lit from the
-// front and from behind so that every lobe shows.
+// front and from behind so that every lobe shows; the light behind draws its
+// highlights at 0.4 (Light::specular), which the reference scales as the GPU.
 TEST_F(Engine, MatchesCpuReferenceWithHairLobes) {
     auto tex = bake("curly", 6);
     gRenderer->setVolume(tex);
@@ -68,6 +69,7 @@ TEST_F(Engine, MatchesCpuReferenceWithHairLobes) {
     Light back;
     back.vector = {-0.3f, 0.4f, -1.0f};
     back.color = {0.8f, 0.8f, 0.9f};
+    back.specular = 0.4f;
     s.lights.push_back(back);
     RgbaImage gpu = gRenderer->render(s, VolumePlacement::standing(), nullptr);
     RgbaImage cpu = renderReference(tex, s, VolumePlacement::standing());

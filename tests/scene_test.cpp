@@ -272,6 +272,26 @@ TEST(Scene, CameraNearAndFarParseAndRoundTrip) {
     EXPECT_FALSE(free->camera.fixedClip);
 }
 
+TEST(Scene, ALightsSpecularParsesRoundTripsAndIsRangeChecked) {
+    auto s = parseScene(R"({"format": "vkhair-scene", "lights": [
+        {"direction": [0, 1, 0], "color": [1, 1, 1]},
+        {"direction": [0, 0, -1], "color": [0.3, 0.3, 0.4], "specular": 0.25}]})",
+                        "s.json");
+    ASSERT_TRUE(s) << s.error().message;
+    ASSERT_EQ(s->lights.size(), 2u);
+    EXPECT_EQ(s->lights[0].specular, 1.0f); // unset: whole highlights
+    EXPECT_EQ(s->lights[1].specular, 0.25f);
+    const Json::Value j = sceneToJson(*s);
+    EXPECT_FALSE(j["lights"][0].isMember("specular")); // the default is not written
+    auto again = parseScene(jsonToPrettyString(j), "s.json");
+    ASSERT_TRUE(again) << again.error().message;
+    EXPECT_EQ(again->lights, s->lights);
+    const std::string e = errorOf(
+        R"({"format": "vkhair-scene", "lights": [{"direction": [0, 1, 0], "specular": 1.5}]})");
+    EXPECT_NE(e.find("s.json:1:"), std::string::npos) << e;
+    EXPECT_NE(e.find("field 'lights[0].specular'"), std::string::npos) << e;
+}
+
 TEST(Scene, AClusterStrandBoundParsesAndRoundTripsOnlyWhereGiven) {
     auto s = parseScene(R"({"format": "vkhair-scene", "image": {"clusterStrandPixels": 1.5}})",
                         "s.json");

@@ -94,7 +94,7 @@ gpu::FrameUniforms makeFrameUniforms(const RenderSettings& s, const VolumePlacem
         const Light& l = s.lights[i];
         u.lightVec[i] =
             glm::vec4(l.point ? l.vector : glm::normalize(l.vector), l.point ? 1.0f : 0.0f);
-        u.lightColor[i] = glm::vec4(l.color, 0.0f);
+        u.lightColor[i] = glm::vec4(l.color, l.specular);
     }
     glm::vec4 bg = s.background;
     u.background = glm::vec4(glm::vec3(bg) * bg.a, bg.a);

@@ -22,6 +22,9 @@ struct Light {
     glm::vec3 vector{0.5f, 0.8f, 0.6f}; // direction to the light, or its position
     glm::vec3 color{1.0f, 1.0f, 1.0f};
     bool shadow = true; // a directional light: shadowed by hair and meshes (the first two)
+    // What its highlights are scaled by, 0 … 1 (Blender's light Specular):
+    // a fill or rim light can light the hair without drawing a highlight.
+    float specular = 1.0f;
     bool operator==(const Light&) const = default;
 };
 

@@ -116,7 +116,8 @@ RgbaImage renderReference(const texelgen::FuzzyTexture& tex, const RenderSetting
                                       : int(l) == shadowLight[1] ? vis.y
                                                                  : 1.0f;
                 rgb += glm::vec3(u.lightColor[l]) * through *
-                       gpu::hairResponse(t, ld, e, glm::vec3(u.materialColor[0]), shading, lobes);
+                       gpu::hairResponse(t, ld, e, glm::vec3(u.materialColor[0]),
+                                         gpu::withSpecular(shading, u.lightColor[l].w), lobes);
             }
             acc += (1.0f - acc.a) * glm::vec4(rgb * alpha, alpha);
         }

@@ -119,6 +119,11 @@ Status writePbrtScene(const std::string& path, const PreparedScene& scene, const
         f, "# vkhair's ambient term.\nLightSource \"infinite\" \"rgb L\" [ %.9g %.9g %.9g ]\n",
         s.shading.ambient, s.shading.ambient, s.shading.ambient);
     for (const Light& l : s.lights) {
+        if (l.specular != 1.0f)
+            std::fprintf(f,
+                         "# vkhair scales this light's highlights by %.9g; pbrt's hair has no such "
+                         "control, so here they are whole.\n",
+                         double(l.specular));
         if (l.point) {
             const glm::dvec3 p = point(l.vector);
             std::fprintf(f,

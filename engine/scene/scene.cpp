@@ -542,6 +542,9 @@ Status parseLights(const JsonDoc* doc, JsonFields& f, const Json::Value& ls, Sce
         VKH_TRY(vec3Field(lf, l.point ? "position" : "direction", l.vector));
         VKH_TRY(vec3Field(lf, "color", l.color));
         VKH_TRY(lf.boolean("shadow", l.shadow));
+        double specular = l.specular;
+        VKH_TRY(lf.number("specular", specular, {0.0, 1.0}));
+        l.specular = float(specular);
         if (!l.point && glm::length(l.vector) < 1e-6f)
             return lf.error(lf.has("direction") ? *lf.get("direction") : ls[i],
                             "field '" + lp + ".direction': must not be zero");

@@ -67,6 +67,8 @@ Json::Value sceneToJson(const Scene& s) {
         lj[l.point ? "position" : "direction"] = vec(glm::dvec3(l.vector));
         lj["color"] = vec(glm::dvec3(l.color));
         lj["shadow"] = l.shadow;
+        if (l.specular != 1.0f)
+            lj["specular"] = double(l.specular);
         lights.append(lj);
     }
     j["lights"] = lights;

@@ -36,6 +36,7 @@ void light(RenderSettings& s) {
         // Linear 0–1, as scenes and flags write colours (ImGui's default is 0–255).
         ImGui::ColorEdit3("colour", &s.lights[0].color.x,
                           ImGuiColorEditFlags_Float | ImGuiColorEditFlags_HDR);
+        ImGui::SliderFloat("specular (its highlights' share)", &s.lights[0].specular, 0.0f, 1.0f);
         ImGui::Checkbox("shadows (light through hair)", &s.shadows);
     }
 }

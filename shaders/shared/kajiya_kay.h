@@ -77,6 +77,13 @@ VKH_INLINE vec3 hairResponse(vec3 t, vec3 l, vec3 e, vec3 albedo, vec4 sh, vec4 
            albedo * (lobes.w * mTT * nTT);
 }
 
+// One light's share of the highlights (Light::specular, the light colour's
+// w): Ks scaled, for Kajiya–Kay's highlight and the lobes model's R and TRT
+// alike; diffuse, ambient and transmission stay.
+VKH_INLINE vec4 withSpecular(vec4 sh, float specular) {
+    return vec4(sh.x, sh.y, sh.z * specular, sh.w);
+}
+
 // The lobes widen where the hair's directions spread: β grows to 3β as the
 // texture's coherence c (0..1; nodes carry it in thirds) falls to 0. Model 0
 // (Kajiya–Kay) ignores β.

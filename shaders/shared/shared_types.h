@@ -54,7 +54,7 @@ struct FrameUniforms {
     vec4 eye;     // xyz world eye position, w = near plane distance
     vec4 forward; // xyz unit view direction, w = slice spacing (world, along forward)
     vec4 lightVec[VKH_MAX_LIGHTS];   // xyz: direction to light (w = 0) or position (w = 1)
-    vec4 lightColor[VKH_MAX_LIGHTS]; // rgb intensity
+    vec4 lightColor[VKH_MAX_LIGHTS]; // rgb intensity, w its highlights' scale (Light::specular)
     vec4 background;                 // premultiplied linear RGBA
     uvec4 counts;                    // x lights, y node capacity, z width, w height
     vec4 volume;   // x cell size (texture units, geometric mean), y alpha cut-off,
