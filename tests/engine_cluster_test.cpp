@@ -463,13 +463,7 @@ RgbaImage renderFadedLock(const texelgen::FuzzyTexture& uniform,
     s.camera.eye = {0.0f, 0.0f, 3.0f};
     s.camera.target = {0, 0, 0};
     s.camera.fovYDegrees = 50.0f;
-    SceneCluster c;
-    c.shape.trajectory = {{0, 1, 0}, {0, -1, 0}};
-    c.shape.rootRadius = c.shape.tipRadius = 0.3;
-    c.attributes.repeatLength = 0.5;
-    attributes(c.attributes);
-    gRenderer->setVolumes({&uniform});
-    gRenderer->setClusters(buildClusterRings({c}, {0u}, 16u));
+    showUniformLock(uniform, {0, 1, 0}, {0, -1, 0}, attributes);
     return gRenderer->render(s, VolumePlacement::standing(), nullptr);
 }
 // Mean coverage of the lock's middle columns on the row showing height y.
@@ -733,13 +727,10 @@ struct LockEnd {
 };
 LockEnd lockEnd(double from, double to, const std::function<void(HairAttributes&)>& attributes) {
     const texelgen::FuzzyTexture uniform = uniformTexture();
-    SceneCluster c;
-    c.shape.trajectory = {{0, 1, 0}, {0, -1, 0}};
-    c.shape.rootRadius = c.shape.tipRadius = 0.3;
-    c.attributes.tiling = HairAttributes::Tiling::kOnce;
-    attributes(c.attributes);
-    gRenderer->setVolumes({&uniform});
-    gRenderer->setClusters(buildClusterRings({c}, {0u}, 16u));
+    showUniformLock(uniform, {0, 1, 0}, {0, -1, 0}, [&](HairAttributes& a) {
+        a.tiling = HairAttributes::Tiling::kOnce;
+        attributes(a);
+    });
     RenderSettings s = faceOnLockFrame(192);
     s.shading.densityScale = 0.3f;
     LockEnd out;

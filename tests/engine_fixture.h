@@ -23,6 +23,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <gtest/gtest.h>
 #include <optional>
 
@@ -120,11 +121,15 @@ inline texelgen::FuzzyTexture uniformTexture() {
     t.tangent.assign(t.cells(), {0, 0, 127, 127});
     return t;
 }
-inline void showUniformLock(const texelgen::FuzzyTexture& t, glm::dvec3 a, glm::dvec3 b) {
+// A straight lock of radius 0.3 from a to b; `attributes` may set its own.
+inline void showUniformLock(const texelgen::FuzzyTexture& t, glm::dvec3 a, glm::dvec3 b,
+                            const std::function<void(HairAttributes&)>& attributes = {}) {
     SceneCluster c;
     c.shape.trajectory = {a, b};
     c.shape.rootRadius = c.shape.tipRadius = 0.3;
     c.attributes.repeatLength = 0.5;
+    if (attributes)
+        attributes(c.attributes);
     gRenderer->setVolumes({&t});
     gRenderer->setClusters(buildClusterRings({c}, {0u}, 16u));
 }
